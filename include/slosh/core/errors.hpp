@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: MIT
+// Validation helpers and error types shared by every slosh component.
+#pragma once
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace slosh {
+
+/// Thrown when a computation produces a non-finite value (NaN or infinity) that would
+/// otherwise leave the library silently.
+class NumericalError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+namespace detail {
+
+inline std::string format_value(double value) {
+  std::ostringstream os;
+  os.precision(17);
+  os << value;
+  return os.str();
+}
+
+/// Builds the message "<field> = <value>: <rule>" used by every validation error.
+inline std::string invalid_message(std::string_view field, double value, std::string_view rule) {
+  std::string msg(field);
+  msg += " = ";
+  msg += format_value(value);
+  msg += ": ";
+  msg += rule;
+  return msg;
+}
+
+}  // namespace detail
+
+/// Throws std::invalid_argument naming the field, its value and the rule it breaks.
+[[noreturn]] inline void throw_invalid(std::string_view field, double value, std::string_view rule) {
+  throw std::invalid_argument(detail::invalid_message(field, value, rule));
+}
+
+/// Requires a finite value (not NaN, not infinite).
+inline void require_finite(std::string_view field, double value) {
+  if (!std::isfinite(value)) throw_invalid(field, value, "must be finite");
+}
+
+/// Requires a finite, strictly positive value.
+inline void require_positive(std::string_view field, double value) {
+  require_finite(field, value);
+  if (!(value > 0.0)) throw_invalid(field, value, "must be > 0");
+}
+
+/// Requires a finite, non-negative value.
+inline void require_non_negative(std::string_view field, double value) {
+  require_finite(field, value);
+  if (!(value >= 0.0)) throw_invalid(field, value, "must be >= 0");
+}
+
+/// Indexed field name, e.g. indexed("m", 2) == "m[2]".
+inline std::string indexed(std::string_view field, long index) {
+  std::string s(field);
+  s += '[';
+  s += std::to_string(index);
+  s += ']';
+  return s;
+}
+
+}  // namespace slosh
