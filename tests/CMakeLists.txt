@@ -9,3 +9,7 @@ function(slosh_add_test name)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# Packaging tests (version header, find_package and add_subdirectory consumers).
+add_subdirectory(consumer)
+slosh_add_test(vehicle_properties_test SOURCES models/vehicle_properties_test.cpp)

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+// State and generalized-velocity layout shared by every rigid-body-plus-slosh model.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace slosh {
+
+/// Number of states for N slosh coordinates: [v_x, v_z, theta, theta_dot, eta_1..eta_N,
+/// eta_dot_1..eta_dot_N], i.e. 4 + 2N (Eigen::Dynamic when N is).
+template <int N>
+inline constexpr int kStateSize = (N == Eigen::Dynamic) ? Eigen::Dynamic : 4 + 2 * N;
+
+/// Number of generalized velocities [v_x, v_z, theta_dot, eta_dot_1..eta_dot_N], i.e. 3 + N.
+template <int N>
+inline constexpr int kDofSize = (N == Eigen::Dynamic) ? Eigen::Dynamic : 3 + N;
+
+/// State vector of a vehicle with N slosh coordinates (see kStateSize for the layout).
+/// Units: v_x, v_z in m/s (velocity of the tank centre in body axes), theta in rad,
+/// theta_dot in rad/s, eta_n in m (mass-spring s_n) or rad (pendulum psi_n), eta_dot_n in
+/// m/s or rad/s.
+template <class Scalar, int N>
+using StateVector = Eigen::Matrix<Scalar, kStateSize<N>, 1>;
+
+/// Generalized-velocity vector nu = [v_x, v_z, theta_dot, eta_dot_1..eta_dot_N].
+template <class Scalar, int N>
+using DofVector = Eigen::Matrix<Scalar, kDofSize<N>, 1>;
+
+/// Mass matrix over the generalized velocities nu, (3+N) x (3+N).
+template <class Scalar, int N>
+using DofMatrix = Eigen::Matrix<Scalar, kDofSize<N>, kDofSize<N>>;
+
+/// Index helpers for the state layout.
+namespace state_index {
+inline constexpr Eigen::Index kVx = 0;        ///< v_x [m/s]
+inline constexpr Eigen::Index kVz = 1;        ///< v_z [m/s]
+inline constexpr Eigen::Index kTheta = 2;     ///< theta [rad]
+inline constexpr Eigen::Index kThetaDot = 3;  ///< theta_dot [rad/s]
+/// Index of eta_n (0-based n).
+constexpr Eigen::Index eta(Eigen::Index n) { return 4 + n; }
+/// Index of eta_dot_n (0-based n) for a model with `modes` slosh coordinates.
+constexpr Eigen::Index eta_dot(Eigen::Index modes, Eigen::Index n) { return 4 + modes + n; }
+}  // namespace state_index
+
+/// Physical inputs of the vehicle.
+template <class Scalar>
+struct Inputs {
+  Scalar delta{0};  ///< gimbal deflection angle [rad]; thrust in body axes is F (cos delta, sin delta)
+  Scalar M{0};      ///< pitching moment about the body y axis [N m], e.g. from RCS thrusters
+};
+
+}  // namespace slosh

@@ -1,0 +1,202 @@
+// SPDX-License-Identifier: MIT
+// Property suite run over every model kind and size: energy, momentum, dissipation, mass
+// matrix, and AD Jacobians against finite differences.
+#include <cmath>
+#include <random>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include "slosh/core/linearize.hpp"
+#include "support/finite_difference.hpp"
+#include "support/rk4.hpp"
+#include "support/vehicles.hpp"
+
+namespace slosh {
+namespace {
+
+// Each configuration names a vehicle type and how to build it (undamped/damped, thrust F).
+struct MassSpring4 {
+  using V = MassSpringVehicle<4>;
+  static V make(bool damped, double F) { return make_vehicle<4>(test::four_mass(damped, F)); }
+  static constexpr double kEta = 0.2;  // m
+};
+struct MassSpringDyn {
+  using V = MassSpringVehicle<>;
+  static V make(bool damped, double F) { return make_vehicle(test::four_mass(damped, F)); }
+  static constexpr double kEta = 0.2;
+};
+struct MassSpringTwo {
+  using V = MassSpringVehicle<2>;
+  static V make(bool damped, double F) {
+    auto p = presets::avum_two_mass().parameters;
+    p.body.F = F;
+    if (!damped)
+      for (auto& m : p.modes) m.c = 0.0;
+    return make_vehicle<2>(p);
+  }
+  static constexpr double kEta = 0.2;
+};
+struct Pendulum3 {
+  using V = PendulumVehicle<3>;
+  static V make(bool damped, double F) { return make_vehicle<3>(test::three_pendulums(damped, F)); }
+  static constexpr double kEta = 0.8;  // rad
+};
+struct PendulumDyn {
+  using V = PendulumVehicle<>;
+  static V make(bool damped, double F) { return make_vehicle(test::three_pendulums(damped, F)); }
+  static constexpr double kEta = 0.8;
+};
+struct PendulumThesis {
+  using V = PendulumVehicle<1>;
+  static V make(bool damped, double F) {
+    auto p = presets::pendulum_table_4_1().parameters;
+    p.body.F = F;
+    if (!damped) p.pendulums[0].epsilon = 0.0;
+    return make_vehicle<1>(p);
+  }
+  static constexpr double kEta = 0.8;
+};
+
+template <class C>
+class VehicleProperties : public ::testing::Test {};
+using Configs =
+    ::testing::Types<MassSpring4, MassSpringDyn, MassSpringTwo, Pendulum3, PendulumDyn, PendulumThesis>;
+TYPED_TEST_SUITE(VehicleProperties, Configs);
+
+template <class V>
+auto free_rhs(const V& v) {
+  return [&v](const Eigen::VectorXd& x) -> Eigen::VectorXd { return v.derivative(x, Inputs<double>{}); };
+}
+
+// Without thrust, moment and damping the energy T + U is conserved: relative drift below 1e-8
+// at every sample over 100 s of RK4 at h = 1e-3 s, and inertial linear momentum and angular
+// momentum about the mass centre are conserved too.
+TYPED_TEST(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping) {
+  const auto v = TypeParam::make(false, 0.0);
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 2; ++trial) {
+    const Eigen::VectorXd x0 = test::random_state(v.modes(), rng, TypeParam::kEta);
+    const double E0 = v.energy(x0);
+    const auto P0 = v.momentum(x0);
+    const double Pscale = P0.inertial.norm();
+    const double Hscale = std::max(std::abs(P0.angular_about_com), 1.0);
+    double worst_e = 0.0, worst_p = 0.0, worst_h = 0.0;
+    test::rk4_integrate(free_rhs(v), x0, 1e-3, 100000, [&](long i, const Eigen::VectorXd& x) {
+      if (i % 50 != 0) return;
+      worst_e = std::max(worst_e, std::abs(v.energy(x) - E0) / E0);
+      const auto P = v.momentum(x);
+      worst_p = std::max(worst_p, (P.inertial - P0.inertial).norm() / Pscale);
+      worst_h = std::max(worst_h, std::abs(P.angular_about_com - P0.angular_about_com) / Hscale);
+    });
+    EXPECT_LT(worst_e, 1e-8) << "trial " << trial;
+    EXPECT_LT(worst_p, 1e-9) << "trial " << trial;
+    EXPECT_LT(worst_h, 1e-9) << "trial " << trial;
+  }
+}
+
+// With damping (and no thrust or moment) energy never rises between samples, falls overall,
+// and the loss equals the integrated damper power (trapezoid rule on the samples).
+TYPED_TEST(VehicleProperties, DampingRemovesEnergyMonotonically) {
+  const auto v = TypeParam::make(true, 0.0);
+  std::mt19937 rng(11);
+  const Eigen::VectorXd x0 = test::random_state(v.modes(), rng, TypeParam::kEta);
+  const double E0 = v.energy(x0), h = 1e-3;
+  double prev = E0, worst_rise = 0.0, dissipated = 0.0, prev_power = v.dissipation_power(x0);
+  const Eigen::VectorXd x_end =
+      test::rk4_integrate(free_rhs(v), x0, h, 30000, [&](long i, const Eigen::VectorXd& x) {
+        const double power = v.dissipation_power(x);
+        dissipated += 0.5 * h * (power + prev_power);
+        prev_power = power;
+        if (i % 10 != 0) return;
+        const double E = v.energy(x);
+        worst_rise = std::max(worst_rise, (E - prev) / E0);
+        prev = E;
+      });
+  EXPECT_LE(worst_rise, 1e-13);
+  const double loss = E0 - v.energy(x_end);
+  EXPECT_GT(loss, 0.0);
+  EXPECT_GT(dissipated, 0.0);
+  EXPECT_NEAR(loss, dissipated, 1e-6 * dissipated + 1e-9 * E0);
+}
+
+// Power balance at random states: dE/dt (by AD along f) equals minus the damper power when
+// F = 0 and M = 0. This catches a missing moment arm that conservation alone would not.
+TYPED_TEST(VehicleProperties, EnergyRateEqualsMinusDissipation) {
+  const auto v = TypeParam::make(true, 0.0);
+  std::mt19937 rng(13);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::VectorXd x = test::random_state(v.modes(), rng, TypeParam::kEta);
+    const Eigen::VectorXd xd = v.derivative(x, Inputs<double>{});
+    const Eigen::MatrixXd g = ad_jacobian(
+        [&](const Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>& xa) {
+          Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1> e(1);
+          e(0) = v.energy(xa);
+          return e;
+        },
+        x);
+    const double dEdt = (g * xd)(0);
+    const double P = v.dissipation_power(x);
+    EXPECT_NEAR(dEdt, -P, 1e-9 * (std::abs(P) + v.energy(x))) << "trial " << trial;
+    EXPECT_GT(P, 0.0);
+  }
+}
+
+// The mass matrix is symmetric positive definite and T = nu^T M nu / 2.
+TYPED_TEST(VehicleProperties, MassMatrixSymmetricPositiveDefinite) {
+  const auto v = TypeParam::make(true, 1000.0);
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::VectorXd x = test::random_state(v.modes(), rng, 3.0 * TypeParam::kEta);
+    const Eigen::MatrixXd M = v.mass_matrix(x);
+    ASSERT_EQ(M.rows(), 3 + v.modes());
+    EXPECT_LE((M - M.transpose()).norm(), 1e-14 * M.norm());
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
+    EXPECT_GT(es.eigenvalues().minCoeff(), 0.0) << "trial " << trial;
+    Eigen::VectorXd nu(3 + v.modes());
+    nu << x(0), x(1), x(3), x.tail(v.modes());
+    EXPECT_NEAR(0.5 * nu.dot(M * nu), v.kinetic_energy(x), 1e-12 * v.kinetic_energy(x));
+  }
+}
+
+// The AD Jacobian of f(x, delta, M) equals central finite differences at several points.
+TYPED_TEST(VehicleProperties, AutodiffJacobianMatchesFiniteDifferences) {
+  const auto v = TypeParam::make(true, 2400.0);
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Index n = v.state_size();
+  for (int trial = 0; trial < 4; ++trial) {
+    Eigen::VectorXd z(n + 2);
+    z.head(n) = test::random_state(v.modes(), rng, TypeParam::kEta);
+    z(n) = 0.2 * u(rng);
+    z(n + 1) = 50.0 * u(rng);
+    auto f_ad = [&](const Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>& za) {
+      Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1> xd(n);
+      v.derivative(za.head(n), Inputs<AutoDiff>{za(n), za(n + 1)}, xd);
+      return xd;
+    };
+    auto f_d = [&](const Eigen::VectorXd& zz) -> Eigen::VectorXd {
+      return v.derivative(zz.head(n), Inputs<double>{zz(n), zz(n + 1)});
+    };
+    const Eigen::MatrixXd Jad = ad_jacobian(f_ad, z);
+    const Eigen::MatrixXd Jfd = test::central_difference(f_d, z, 1e-6, 1e-2);
+    const Eigen::MatrixXd tol = 1e-6 * (1.0 + Jad.array().abs()).matrix();
+    for (Eigen::Index r = 0; r < Jad.rows(); ++r)
+      for (Eigen::Index c = 0; c < Jad.cols(); ++c)
+        EXPECT_NEAR(Jad(r, c), Jfd(r, c), tol(r, c)) << "trial " << trial << " entry " << r << "," << c;
+  }
+}
+
+// Rigid translation: with every slosh coordinate at rest and no rotation, the thrust gives the
+// whole vehicle a_x = F/(m + m_f) and nothing else moves.
+TYPED_TEST(VehicleProperties, UniformAccelerationAtRest) {
+  const auto v = TypeParam::make(true, 2300.0);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(v.state_size());
+  x(0) = 1234.0;
+  const Eigen::VectorXd xd = v.derivative(x, Inputs<double>{});
+  EXPECT_NEAR(xd(0), v.nominal_axial_acceleration(), 1e-12);
+  EXPECT_NEAR(xd.tail(v.state_size() - 1).norm(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace slosh
