@@ -281,6 +281,43 @@ class Vehicle {
     return Eigen::Matrix<Scalar, 2, 1>(sx / fuel_mass(), sz / fuel_mass());
   }
 
+  /// Result of prescribed_motion().
+  template <class Scalar>
+  struct PrescribedMotion {
+    Eigen::Matrix<Scalar, N, 1> eta_ddot;       ///< slosh accelerations [m/s^2 or rad/s^2]
+    Eigen::Matrix<Scalar, 3, 1> fuel_force;     ///< force (x, z) [N] and moment about the tank
+                                                ///< centre [N m], body axes, that the tank exerts
+                                                ///< on the fuel (fixed mass and slosh elements)
+  };
+
+  /// Slosh response to a prescribed motion of the vehicle body: given the state x and the
+  /// body accelerations r = (v_x_dot, v_z_dot, theta_ddot), the slosh accelerations from the
+  /// element rows of M nu_dot = Q - b, and the force the tank must exert on the fuel. A uniform
+  /// gravity field g enters by subtracting its body-axis components from (v_x_dot, v_z_dot)
+  /// (equivalence principle); thrust, moment and the dry body play no part. This is the
+  /// building block of the tank-excitation models (thesis chapter 2).
+  template <class DX>
+  PrescribedMotion<typename DX::Scalar> prescribed_motion(
+      const Eigen::MatrixBase<DX>& x, const Eigen::Matrix<typename DX::Scalar, 3, 1>& r) const {
+    using Scalar = typename DX::Scalar;
+    const Eigen::Index nm = modes();
+    PrescribedMotion<Scalar> out;
+    out.eta_ddot.resize(nm);
+    Eigen::Matrix<Scalar, 3, 3> A = Eigen::Matrix<Scalar, 3, 3>::Zero();
+    Eigen::Matrix<Scalar, 3, 1> rhs = Eigen::Matrix<Scalar, 3, 1>::Zero();
+    add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, Scalar(x(state_index::kVx)),
+                    Scalar(x(state_index::kVz)), Scalar(x(state_index::kThetaDot)), A, rhs);
+    Eigen::Matrix<Scalar, 3, 1> coupling = Eigen::Matrix<Scalar, 3, 1>::Zero();
+    for (Eigen::Index n = 0; n < nm; ++n) {
+      const auto e = element_terms(x, n, A, rhs);
+      out.eta_ddot(n) = (e.q - e.B.dot(r)) / e.D;
+      coupling += e.B * out.eta_ddot(n);
+    }
+    // Rigid rows restricted to the fuel: M_fuel r + sum B_n eta_ddot_n + velocity products.
+    out.fuel_force = A * r + coupling - rhs;
+    return out;
+  }
+
  private:
   template <class Scalar>
   struct ElementTerms {
@@ -298,6 +335,26 @@ class Vehicle {
     }
   }
 
+  /// Adds a body fixed at (px, 0) with mass mu and inertia J to the rigid block A and its
+  /// velocity products (w x V) to rhs.
+  template <class Scalar>
+  static void add_fixed_point(double mu, double J, double px, const Scalar& vx, const Scalar& vz,
+                              const Scalar& w, Eigen::Matrix<Scalar, 3, 3>& A,
+                              Eigen::Matrix<Scalar, 3, 1>& rhs) {
+    A(2, 2) += J;
+    if (mu == 0.0) return;
+    const Scalar Vz = vz - w * px;
+    const Scalar bx = w * Vz, bz = -w * vx;
+    A(0, 0) += mu;
+    A(1, 1) += mu;
+    A(1, 2) -= mu * px;
+    A(2, 1) -= mu * px;
+    A(2, 2) += mu * px * px;
+    rhs(0) -= mu * bx;
+    rhs(1) -= mu * bz;
+    rhs(2) -= mu * (-px * bz);
+  }
+
   /// Rigid-body block of M and right-hand side (thrust, moment, velocity products) for the
   /// vehicle body at (-h1, 0) and the fixed mass at (L0, 0).
   template <class DX, class Scalar>
@@ -309,23 +366,8 @@ class Vehicle {
     const Scalar sd = sin(u.delta);
     rhs << body_.F * cos(u.delta), body_.F * sd, u.M + body_.F * (body_.h1 + body_.h2) * sd;
     A.setZero();
-    A(2, 2) = Scalar(body_.I + fixed_.I0);
-    auto add_fixed_point = [&](double mu, double px) {
-      if (mu == 0.0) return;
-      // Point at (px, 0): velocity (vx, vz - w px); velocity products w x V.
-      const Scalar Vx = vx, Vz = vz - w * px;
-      const Scalar bx = w * Vz, bz = -w * Vx;
-      A(0, 0) += mu;
-      A(1, 1) += mu;
-      A(1, 2) -= mu * px;
-      A(2, 2) += mu * px * px;
-      rhs(0) -= mu * bx;
-      rhs(1) -= mu * bz;
-      rhs(2) -= mu * (-px * bz);
-    };
-    add_fixed_point(body_.m, -body_.h1);
-    add_fixed_point(fixed_.m0, fixed_.L0);
-    A(2, 1) = A(1, 2);
+    add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, A, rhs);
+    add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, vx, vz, w, A, rhs);
   }
 
   /// Element n's coupling row, diagonal entry and generalized force; adds its rigid-body block

@@ -1,0 +1,1082 @@
+// SPDX-License-Identifier: MIT
+// Generic RAII, move-only wrapper around the SUNDIALS 6.4 CVODE integrator (serial, dense).
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <concepts>
+#include <cstdlib>
+#include <exception>
+#include <iomanip>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_types.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include "slosh/core/errors.hpp"
+
+#if !defined(SUNDIALS_VERSION_MAJOR) || SUNDIALS_VERSION_MAJOR != 6
+#error "slosh/integrators/cvode.hpp targets the SUNDIALS 6.x API (tested with 6.4.1)"
+#endif
+
+namespace slosh {
+
+static_assert(std::is_same_v<sunrealtype, double>,
+              "slosh::Cvode needs SUNDIALS built in double precision");
+
+// ---------------------------------------------------------------------------------------------
+// Problem concepts
+// ---------------------------------------------------------------------------------------------
+
+/// An initial-value problem x' = f(t, x) that slosh::Cvode can integrate.
+///
+/// Required members:
+/// - `p.size()`: state dimension n (> 0), convertible to Eigen::Index; read once at construction.
+/// - `p.rhs(t, x, xdot)`: writes f(t, x) into `xdot` (length n). `t` is the independent variable
+///   (seconds for every slosh model), `x` is a `const Eigen::Ref<const Eigen::VectorXd>&`,
+///   `xdot` an `Eigen::Ref<Eigen::VectorXd>`. Both wrap SUNDIALS memory directly; nothing is
+///   copied. Declare the parameters with exactly these types: a `const Eigen::VectorXd&`
+///   parameter would still compile but would copy (allocate) on every call.
+///
+/// The member functions may be const or not; the integrator calls them through the reference
+/// it was given.
+template <class P>
+concept OdeProblem = requires(P& p, double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                              Eigen::Ref<Eigen::VectorXd> xdot) {
+  { p.size() } -> std::convertible_to<Eigen::Index>;
+  p.rhs(t, x, xdot);
+};
+
+/// An OdeProblem that also provides its dense Jacobian J = df/dx.
+///
+/// `p.jacobian(t, x, J)` writes the n x n Jacobian into the column-major `J`
+/// (an `Eigen::Ref<Eigen::MatrixXd>` mapping the SUNDIALS dense matrix; it is zeroed before the
+/// call, so only non-zero entries need to be written).
+template <class P>
+concept OdeProblemWithJacobian = OdeProblem<P> &&
+    requires(P& p, double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+             Eigen::Ref<Eigen::MatrixXd> J) {
+  p.jacobian(t, x, J);
+};
+
+/// An OdeProblem that also provides root (event) functions g(t, x).
+///
+/// `p.num_roots()` gives the number m >= 0 of root functions (read once at construction) and
+/// `p.roots(t, x, g)` writes g(t, x) into the `Eigen::Ref<Eigen::VectorXd>` g of length m.
+/// CVODE reports a root event when some g_i changes sign (or becomes exactly zero).
+template <class P>
+concept OdeProblemWithRoots = OdeProblem<P> &&
+    requires(P& p, double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+             Eigen::Ref<Eigen::VectorXd> g) {
+  { p.num_roots() } -> std::convertible_to<int>;
+  p.roots(t, x, g);
+};
+
+// ---------------------------------------------------------------------------------------------
+// Options
+// ---------------------------------------------------------------------------------------------
+
+/// Linear multistep method used by CVODE.
+enum class CvodeMethod {
+  Bdf,    ///< Backward differentiation formulas, orders 1..5 (stiff problems). Default.
+  Adams,  ///< Adams-Moulton formulas, orders 1..12 (non-stiff problems).
+};
+
+/// Iteration solving the implicit corrector equation of each step.
+enum class CvodeIteration {
+  Newton,      ///< Newton iteration with the dense direct linear solver. Default.
+  FixedPoint,  ///< Functional (fixed-point) iteration, no Jacobian: the classical partner of
+               ///< Adams for non-stiff problems; converges only for h * |df/dx| small.
+};
+
+/// Source of the Jacobian used by the Newton iteration.
+enum class CvodeJacobian {
+  Auto,                ///< Analytic if the problem provides `jacobian()`, else DifferenceQuotient.
+  Analytic,            ///< The problem's `jacobian()`; an error if the problem has none.
+  DifferenceQuotient,  ///< CVODE's internal dense difference-quotient approximation.
+};
+
+/// Output on a uniform grid anchored at the initial time t0 (set at construction or reinit).
+///
+/// Set exactly one of `dt` and `count`:
+/// - `dt` > 0 [s]: samples at t0 + k*dt while that is before stop_time, then stop_time itself
+///   (the last interval may be shorter than dt; an interval shorter than 1e-9*dt is merged).
+/// - `count` > 0: `count` equal intervals between t0 and stop_time (count + 1 samples).
+struct CvodeGrid {
+  double dt = 0.0;  ///< Sample spacing [s]; 0 = not used.
+  long count = 0;   ///< Number of equal output intervals; 0 = not used.
+};
+
+/// Output at an explicit list of times [s]: strictly increasing, finite, within [t0, stop_time].
+/// A listed t0 is not duplicated; stop_time is appended when the list ends before it.
+struct CvodeTimes {
+  std::vector<double> times;  ///< Requested output times [s].
+};
+
+/// Output after every internal CVODE step (CV_ONE_STEP mode); the samples are the exact
+/// internal states, not interpolated values.
+struct CvodeEveryStep {};
+
+/// Output schedule: a uniform grid, an explicit list of times, or every internal step.
+/// Whatever the schedule, the initial point is the first sample, root events add samples,
+/// and the last sample of a completed integration is exactly stop_time.
+using CvodeOutput = std::variant<CvodeGrid, CvodeTimes, CvodeEveryStep>;
+
+/// Options of slosh::Cvode. An aggregate: use designated initializers, e.g.
+/// `CvodeOptions{.rtol = 1e-6, .stop_time = 10.0}`. Every field is validated at construction;
+/// a violation throws std::invalid_argument naming the field, its value and the rule.
+/// "0 = default" fields leave CVODE's own default in place.
+struct CvodeOptions {
+  /// Integration method. Default Bdf.
+  CvodeMethod method = CvodeMethod::Bdf;
+  /// Corrector iteration. Default Newton (for either method).
+  CvodeIteration iteration = CvodeIteration::Newton;
+  /// Relative tolerance (dimensionless), finite and > 0. Default 1e-8.
+  double rtol = 1e-8;
+  /// Scalar absolute tolerance, in the units of each state component, finite and >= 0.
+  /// Ignored when atol_vector is set. Default 1e-10.
+  double atol = 1e-10;
+  /// Optional per-state absolute tolerances (length n, each finite and >= 0). Default unset.
+  std::optional<Eigen::VectorXd> atol_vector{};
+  /// Maximum number of internal steps between two consecutive requested output times (this is
+  /// CVODE's per-call limit, CVodeSetMaxNumSteps). With CvodeEveryStep the only requested output
+  /// time is stop_time, so it bounds the number of steps of the whole integrate() call.
+  /// Must be > 0. Default 100000.
+  long max_steps = 100000;
+  /// Maximum method order: 0 = CVODE default (5 for Bdf, 12 for Adams); else 1..5 (Bdf) or
+  /// 1..12 (Adams). Default 0.
+  int max_order = 0;
+  /// Initial step size [s]: 0 = estimated by CVODE; else finite and > 0. Default 0.
+  double initial_step = 0.0;
+  /// Maximum step size [s]: 0 = unlimited; else finite and > 0. Default 0.
+  double max_step = 0.0;
+  /// Final time [s], finite and > t0. CVODE never steps past it (CVodeSetStopTime).
+  /// Default 660.0 s, the burn time of the thesis mission.
+  double stop_time = 660.0;
+  /// Output schedule. Default: a uniform grid of 1000 intervals between t0 and stop_time.
+  CvodeOutput output = CvodeGrid{.dt = 0.0, .count = 1000};
+  /// Jacobian source for the Newton iteration (ignored with FixedPoint). Default Auto.
+  CvodeJacobian jacobian = CvodeJacobian::Auto;
+  /// integrate(): stop at the first root event (true) or record it and continue (false).
+  /// Default true.
+  bool stop_at_root = true;
+  /// Maximum Newton iterations per step attempt: 0 = CVODE default (3); else > 0.
+  int max_nonlinear_iterations = 0;
+  /// Maximum error test failures per step: 0 = CVODE default (7); else > 0.
+  int max_error_test_failures = 0;
+  /// Maximum nonlinear convergence failures per step: 0 = CVODE default (10); else > 0.
+  int max_convergence_failures = 0;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Statistics, results, errors
+// ---------------------------------------------------------------------------------------------
+
+/// Counters of a slosh::Cvode integrator since construction or the last reinit().
+struct CvodeStats {
+  long steps = 0;                 ///< Accepted internal steps.
+  long rhs_evals = 0;             ///< RHS calls made by CVODE itself (CVodeGetNumRhsEvals).
+  long lin_rhs_evals = 0;         ///< RHS calls for the difference-quotient Jacobian.
+  long total_rhs_evals = 0;       ///< rhs_evals + lin_rhs_evals.
+  long jac_evals = 0;             ///< Jacobian evaluations (analytic or difference quotient).
+  long lin_setups = 0;            ///< Linear solver setups (matrix factorizations).
+  long error_test_failures = 0;   ///< Local error test failures.
+  long nonlinear_iterations = 0;  ///< Newton iterations.
+  long nonlinear_convergence_failures = 0;  ///< Newton convergence failures.
+  long root_fn_evals = 0;                   ///< Root function evaluations.
+  long root_events = 0;                     ///< Root events returned by CVODE.
+  long warnings = 0;                        ///< CVODE warnings (captured, not printed).
+  double last_step = 0.0;                   ///< Size of the last accepted step [s].
+  int last_order = 0;                       ///< Method order of the last accepted step.
+  double current_time = 0.0;                ///< CVODE's internal time tn [s] (may exceed time()).
+  double wall_time_seconds = 0.0;           ///< Wall-clock time spent in step_to()/integrate() [s].
+};
+
+/// One root event: its time and which root functions fired.
+struct CvodeRootEvent {
+  double t = 0.0;               ///< Event time [s].
+  std::vector<int> directions;  ///< Per root function (CVodeGetRootInfo): +1 g_i rose through
+                                ///< zero, -1 g_i fell through zero, 0 g_i did not fire.
+};
+
+/// A sampled trajectory, as returned by slosh::simulate_collect().
+struct Solution {
+  std::vector<double> t;                    ///< Sample times [s], non-decreasing.
+  std::vector<Eigen::VectorXd> x;           ///< States at the sample times (x[k] belongs to t[k]).
+  CvodeStats stats;                         ///< Integrator statistics at the end.
+  std::vector<double> root_times;           ///< Times of the root events [s] (also samples in t).
+  std::vector<CvodeRootEvent> root_events;  ///< Root events with the roots that fired.
+};
+
+/// Thrown when CVODE fails (or the problem's callbacks fail) during setup or integration.
+///
+/// Carries CVODE's return flag, its name, the time reached, the number of steps taken and a
+/// reason. what() reads e.g. "CVODE failed with CV_TOO_MUCH_WORK (-1) at t = 1.234 s after
+/// 500 steps: <reason>". When the failure was an exception thrown by the problem's callback,
+/// that exception is cause() and is also nested (std::rethrow_if_nested rethrows it).
+class IntegrationError : public std::runtime_error {
+ public:
+  /// @param flag       CVODE (or CVLS) return flag, e.g. CV_TOO_MUCH_WORK.
+  /// @param flag_name  Its name, e.g. "CV_TOO_MUCH_WORK".
+  /// @param t          Time reached [s] (last accepted state).
+  /// @param steps      Internal steps taken since construction / reinit.
+  /// @param reason     Human-readable detail (slosh's diagnosis or CVODE's message); may be empty.
+  /// @param cause      Exception thrown by a user callback, or null.
+  IntegrationError(int flag, std::string flag_name, double t, long steps, std::string reason = {},
+                   std::exception_ptr cause = nullptr)
+      : std::runtime_error(make_message(flag, flag_name, t, steps, reason)),
+        flag_(flag),
+        t_(t),
+        steps_(steps),
+        info_(std::make_shared<const Info>(Info{std::move(flag_name), std::move(reason), cause})) {}
+
+  /// CVODE return flag (negative for failures), e.g. CV_TOO_MUCH_WORK = -1.
+  [[nodiscard]] int flag() const noexcept { return flag_; }
+  /// Name of the flag, e.g. "CV_TOO_MUCH_WORK".
+  [[nodiscard]] const std::string& flag_name() const noexcept { return info_->flag_name; }
+  /// Time reached [s]: the last accepted state of the integration.
+  [[nodiscard]] double time() const noexcept { return t_; }
+  /// Number of internal steps taken since construction / reinit.
+  [[nodiscard]] long steps() const noexcept { return steps_; }
+  /// Detail of the failure (e.g. "right-hand side produced a non-finite value ..."); may be empty.
+  [[nodiscard]] const std::string& reason() const noexcept { return info_->reason; }
+  /// Exception thrown by the problem's rhs / jacobian / roots, or null.
+  [[nodiscard]] std::exception_ptr cause() const noexcept { return info_->cause; }
+
+  /// Builds the what() text.
+  static std::string make_message(int flag, std::string_view flag_name, double t, long steps,
+                                  std::string_view reason) {
+    std::ostringstream os;
+    os << std::setprecision(12) << "CVODE failed with " << flag_name << " (" << flag
+       << ") at t = " << t << " s after " << steps << " steps";
+    if (!reason.empty()) os << ": " << reason;
+    return os.str();
+  }
+
+ private:
+  struct Info {
+    std::string flag_name;
+    std::string reason;
+    std::exception_ptr cause;
+  };
+  int flag_;
+  double t_;
+  long steps_;
+  std::shared_ptr<const Info> info_;  // shared: copying the exception never throws
+};
+
+/// An IntegrationError thrown by slosh::simulate_collect(); also carries the partial solution.
+///
+/// partial() holds every output sample produced before the failure, followed by the last
+/// state reached (the last accepted internal step, generally not an output time) when that is
+/// later than the last sample. It never contains non-finite values produced by the failure.
+class IntegrationFailure : public IntegrationError {
+ public:
+  /// Wraps `error` and the partial solution collected up to the failure.
+  IntegrationFailure(const IntegrationError& error, Solution partial)
+      : IntegrationError(error), partial_(std::make_shared<const Solution>(std::move(partial))) {}
+
+  /// The trajectory up to the failure, including its statistics and root events.
+  [[nodiscard]] const Solution& partial() const noexcept { return *partial_; }
+
+ private:
+  std::shared_ptr<const Solution> partial_;
+};
+
+/// Result of Cvode::step_to().
+struct CvodeStepResult {
+  double t = 0.0;             ///< Time reached [s].
+  bool root_found = false;    ///< True when a root event stopped the step (t < t_out).
+  bool stop_reached = false;  ///< True when t == stop_time.
+};
+
+// ---------------------------------------------------------------------------------------------
+// Implementation details
+// ---------------------------------------------------------------------------------------------
+
+namespace detail {
+
+/// Name of a CVODE return flag (CVodeGetReturnFlagName mallocs the string; freed here).
+inline std::string cvode_flag_name(long flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string result = name != nullptr ? name : "UNKNOWN";
+  std::free(name);  // NOLINT(cppcoreguidelines-no-malloc): allocated by SUNDIALS with malloc
+  return result;
+}
+
+/// Name of a CVLS return flag (CVodeGetLinReturnFlagName mallocs the string; freed here).
+inline std::string cvls_flag_name(long flag) {
+  char* name = CVodeGetLinReturnFlagName(flag);
+  std::string result = name != nullptr ? name : "UNKNOWN";
+  std::free(name);  // NOLINT(cppcoreguidelines-no-malloc)
+  return result;
+}
+
+struct SunContextDeleter {
+  void operator()(SUNContext ctx) const noexcept { SUNContext_Free(&ctx); }
+};
+struct NVectorDeleter {
+  void operator()(N_Vector v) const noexcept { N_VDestroy(v); }
+};
+struct SunMatrixDeleter {
+  void operator()(SUNMatrix m) const noexcept { SUNMatDestroy(m); }
+};
+struct SunLinSolDeleter {
+  void operator()(SUNLinearSolver s) const noexcept { SUNLinSolFree(s); }
+};
+struct SunNonlinSolDeleter {
+  void operator()(SUNNonlinearSolver s) const noexcept { SUNNonlinSolFree(s); }
+};
+struct CvodeMemDeleter {
+  void operator()(void* mem) const noexcept { CVodeFree(&mem); }
+};
+
+using UniqueSunContext = std::unique_ptr<std::remove_pointer_t<SUNContext>, SunContextDeleter>;
+using UniqueNVector = std::unique_ptr<std::remove_pointer_t<N_Vector>, NVectorDeleter>;
+using UniqueSunMatrix = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, SunMatrixDeleter>;
+using UniqueSunLinSol = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SunLinSolDeleter>;
+using UniqueSunNonlinSol =
+    std::unique_ptr<std::remove_pointer_t<SUNNonlinearSolver>, SunNonlinSolDeleter>;
+using UniqueCvodeMem = std::unique_ptr<void, CvodeMemDeleter>;
+
+/// What went wrong inside a callback (recorded without allocating, formatted later).
+enum class CallbackFault { None, NonFiniteRhs, NonFiniteJacobian, NonFiniteRoot, Exception };
+
+/// State shared with the C callbacks through CVODE's user_data pointer. Heap-allocated and never
+/// moved, so the pointer handed to CVODE stays valid when the owning Cvode is moved.
+/// Member order is destruction order (reverse): cvode_mem, nonlinear solver (FixedPoint only),
+/// linear solver, matrix (Newton only), vector, context, then the Eigen state buffer wrapped
+/// by the vector.
+struct CvodeCoreBase {
+  Eigen::Index n = 0;  ///< State dimension.
+  int num_roots = 0;   ///< Number of root functions.
+  Eigen::VectorXd x;   ///< State buffer; `y` wraps its memory (N_VMake_Serial).
+
+  CallbackFault fault = CallbackFault::None;
+  double fault_t = 0.0;
+  Eigen::Index fault_index = 0;
+  double fault_value = 0.0;
+  std::exception_ptr fault_exception;
+  std::string cvode_message;  ///< Last CVODE error message (captured by the error handler).
+  long warnings = 0;
+  std::vector<int> rootsfound;  ///< Buffer for CVodeGetRootInfo (length num_roots).
+
+  UniqueSunContext ctx;
+  UniqueNVector y;
+  UniqueSunMatrix A;
+  UniqueSunLinSol LS;
+  UniqueSunNonlinSol NLS;
+  UniqueCvodeMem mem;
+
+  void clear_fault() noexcept {
+    fault = CallbackFault::None;
+    fault_exception = nullptr;
+    cvode_message.clear();
+  }
+
+  /// The diagnosis of the last callback failure, or CVODE's last error message.
+  [[nodiscard]] std::string reason() const {
+    std::ostringstream os;
+    os << std::setprecision(12);
+    switch (fault) {
+      case CallbackFault::NonFiniteRhs:
+        os << "right-hand side produced a non-finite value at t = " << fault_t << " s, component "
+           << fault_index << " (xdot[" << fault_index << "] = " << fault_value << ")";
+        break;
+      case CallbackFault::NonFiniteJacobian:
+        os << "Jacobian produced a non-finite value at t = " << fault_t << " s, entry ("
+           << (n > 0 ? fault_index % n : 0) << ", " << (n > 0 ? fault_index / n : 0)
+           << ") = " << fault_value;
+        break;
+      case CallbackFault::NonFiniteRoot:
+        os << "root function produced a non-finite value at t = " << fault_t << " s, component "
+           << fault_index << " (g[" << fault_index << "] = " << fault_value << ")";
+        break;
+      case CallbackFault::Exception: {
+        os << "a problem callback threw at t = " << fault_t << " s";
+        try {
+          std::rethrow_exception(fault_exception);
+        } catch (const std::exception& e) {
+          os << ": " << e.what();
+        } catch (...) {
+          os << ": unknown exception";
+        }
+        break;
+      }
+      case CallbackFault::None:
+        return cvode_message;
+    }
+    if (!cvode_message.empty()) os << " [CVODE: " << cvode_message << "]";
+    return os.str();
+  }
+
+  /// Records the first non-finite entry of `v`, if any; returns true when one was found.
+  bool record_non_finite(CallbackFault kind, double t, const double* v, Eigen::Index len) noexcept {
+    for (Eigen::Index i = 0; i < len; ++i) {
+      if (!std::isfinite(v[i])) {
+        fault = kind;
+        fault_t = t;
+        fault_index = i;
+        fault_value = v[i];
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void record_exception(double t) noexcept {
+    fault = CallbackFault::Exception;
+    fault_t = t;
+    fault_exception = std::current_exception();
+  }
+
+  static void error_handler(int error_code, const char* module, const char* function, char* msg,
+                            void* user_data) noexcept {
+    auto* self = static_cast<CvodeCoreBase*>(user_data);
+    if (error_code == CV_WARNING) {
+      ++self->warnings;
+      return;
+    }
+    (void)module;  // always "CVODE" (or "CVLS"); the function name is more telling
+    try {
+      self->cvode_message.assign(function != nullptr ? function : "CVODE");
+      self->cvode_message += ": ";
+      self->cvode_message += msg != nullptr ? msg : "";
+    } catch (...) {  // out of memory: keep whatever is there
+    }
+  }
+};
+
+/// Callback trampolines for problem type P.
+template <OdeProblem P>
+struct CvodeCore : CvodeCoreBase {
+  P* problem = nullptr;
+
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
+    auto* self = static_cast<CvodeCore*>(user_data);
+    double* out = N_VGetArrayPointer(ydot);
+    try {
+      const Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), self->n);
+      Eigen::Map<Eigen::VectorXd> xdot(out, self->n);
+      self->problem->rhs(t, x, xdot);
+    } catch (...) {
+      self->record_exception(t);
+      return -1;
+    }
+    return self->record_non_finite(CallbackFault::NonFiniteRhs, t, out, self->n) ? -1 : 0;
+  }
+
+  static int jacobian(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix Jac, void* user_data,
+                      N_Vector /*tmp1*/, N_Vector /*tmp2*/,
+                      N_Vector /*tmp3*/) noexcept requires OdeProblemWithJacobian<P> {
+    auto* self = static_cast<CvodeCore*>(user_data);
+    double* data = SUNDenseMatrix_Data(Jac);
+    try {
+      const Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), self->n);
+      Eigen::Map<Eigen::MatrixXd> J(data, self->n, self->n);  // column-major, like SUNDIALS
+      J.setZero();
+      self->problem->jacobian(t, x, J);
+    } catch (...) {
+      self->record_exception(t);
+      return -1;
+    }
+    return self->record_non_finite(CallbackFault::NonFiniteJacobian, t, data, self->n * self->n)
+               ? -1
+               : 0;
+  }
+
+  static int roots(sunrealtype t, N_Vector y, sunrealtype* gout,
+                   void* user_data) noexcept requires OdeProblemWithRoots<P> {
+    auto* self = static_cast<CvodeCore*>(user_data);
+    try {
+      const Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), self->n);
+      Eigen::Map<Eigen::VectorXd> g(gout, self->num_roots);
+      self->problem->roots(t, x, g);
+    } catch (...) {
+      self->record_exception(t);
+      return -1;
+    }
+    return self->record_non_finite(CallbackFault::NonFiniteRoot, t, gout, self->num_roots) ? -1 : 0;
+  }
+};
+
+/// Rethrows `error`, nesting its cause (if any) so that std::rethrow_if_nested reaches it.
+template <class E>
+[[noreturn]] void throw_integration_error(E&& error) {
+  if (std::exception_ptr cause = error.cause()) {
+    try {
+      std::rethrow_exception(cause);
+    } catch (...) {
+      std::throw_with_nested(std::forward<E>(error));
+    }
+  }
+  throw std::forward<E>(error);
+}
+
+/// Validates everything in `o` that does not depend on the problem dimension or t0.
+inline void validate_options_static(const CvodeOptions& o) {
+  require_positive("rtol", o.rtol);
+  require_non_negative("atol", o.atol);
+  if (o.max_steps <= 0) throw_invalid("max_steps", static_cast<double>(o.max_steps), "must be > 0");
+  const int max_allowed_order = o.method == CvodeMethod::Bdf ? 5 : 12;
+  if (o.max_order < 0 || o.max_order > max_allowed_order) {
+    throw_invalid("max_order", o.max_order,
+                  o.method == CvodeMethod::Bdf ? "must be 0 (default) or 1..5 for Bdf"
+                                               : "must be 0 (default) or 1..12 for Adams");
+  }
+  require_non_negative("initial_step", o.initial_step);
+  require_non_negative("max_step", o.max_step);
+  if (o.max_step > 0.0 && o.initial_step > o.max_step) {
+    throw_invalid("initial_step", o.initial_step, "must be <= max_step when max_step is set");
+  }
+  require_finite("stop_time", o.stop_time);
+  if (o.max_nonlinear_iterations < 0) {
+    throw_invalid("max_nonlinear_iterations", o.max_nonlinear_iterations,
+                  "must be >= 0 (0 = CVODE default)");
+  }
+  if (o.max_error_test_failures < 0) {
+    throw_invalid("max_error_test_failures", o.max_error_test_failures,
+                  "must be >= 0 (0 = CVODE default)");
+  }
+  if (o.max_convergence_failures < 0) {
+    throw_invalid("max_convergence_failures", o.max_convergence_failures,
+                  "must be >= 0 (0 = CVODE default)");
+  }
+  if (const auto* grid = std::get_if<CvodeGrid>(&o.output)) {
+    const bool has_dt = grid->dt != 0.0;
+    const bool has_count = grid->count != 0;
+    if (has_dt == has_count) {
+      throw_invalid("output.dt", grid->dt, "exactly one of output.dt and output.count must be set");
+    }
+    if (has_dt) require_positive("output.dt", grid->dt);
+    if (has_count && grid->count < 0) {
+      throw_invalid("output.count", static_cast<double>(grid->count), "must be > 0");
+    }
+  }
+}
+
+/// Validates the parts of `o` that depend on t0 and on the state dimension n.
+inline void validate_options_at(const CvodeOptions& o, double t0, Eigen::Index n) {
+  require_finite("t0", t0);
+  if (!(o.stop_time > t0)) {
+    throw_invalid("stop_time", o.stop_time,
+                  "must be > t0 = " + detail::format_value(t0) + " (forward integration only)");
+  }
+  if (o.atol_vector) {
+    const Eigen::VectorXd& a = *o.atol_vector;
+    if (a.size() != n) {
+      throw_invalid("atol_vector.size()", static_cast<double>(a.size()),
+                    "must equal the state dimension " + std::to_string(n));
+    }
+    for (Eigen::Index i = 0; i < n; ++i) require_non_negative(indexed("atol_vector", i), a[i]);
+  }
+  if (const auto* grid = std::get_if<CvodeGrid>(&o.output); grid != nullptr && grid->dt > 0.0) {
+    if ((o.stop_time - t0) / grid->dt > 1e12) {
+      throw_invalid("output.dt", grid->dt, "gives more than 1e12 output intervals");
+    }
+  }
+  if (const auto* list = std::get_if<CvodeTimes>(&o.output)) {
+    const std::vector<double>& ts = list->times;
+    for (std::size_t i = 0; i < ts.size(); ++i) {
+      const std::string field = indexed("output.times", static_cast<long>(i));
+      require_finite(field, ts[i]);
+      if (ts[i] < t0) throw_invalid(field, ts[i], "must be >= t0 = " + detail::format_value(t0));
+      if (ts[i] > o.stop_time) {
+        throw_invalid(field, ts[i], "must be <= stop_time = " + detail::format_value(o.stop_time));
+      }
+      if (i > 0 && !(ts[i] > ts[i - 1])) {
+        throw_invalid(field, ts[i],
+                      "must be > output.times[" + std::to_string(i - 1) +
+                          "] = " + detail::format_value(ts[i - 1]) + " (strictly increasing)");
+      }
+    }
+  }
+}
+
+/// Validates an initial state: right size, all finite.
+inline void validate_state(const Eigen::Ref<const Eigen::VectorXd>& x0, Eigen::Index n) {
+  if (x0.size() != n) {
+    throw_invalid("x0.size()", static_cast<double>(x0.size()),
+                  "must equal the state dimension " + std::to_string(n));
+  }
+  for (Eigen::Index i = 0; i < n; ++i) require_finite(indexed("x0", i), x0[i]);
+}
+
+}  // namespace detail
+
+// ---------------------------------------------------------------------------------------------
+// Cvode
+// ---------------------------------------------------------------------------------------------
+
+/// RAII, move-only CVODE integrator for an OdeProblem P (serial N_Vector; Newton iteration
+/// with a dense matrix and the dense direct linear solver, or fixed-point iteration).
+///
+/// Lifetime: the integrator keeps a pointer to `problem`; the problem must outlive the
+/// integrator (and every integrator moved from it). Temporaries are rejected.
+///
+/// Owned resources: SUNContext, N_Vector, SUNMatrix, SUNLinearSolver (or SUNNonlinearSolver
+/// for FixedPoint) and the CVODE memory, each in a std::unique_ptr with its SUNDIALS deleter,
+/// freed in the right order. Each Cvode has its
+/// own SUNContext, so distinct integrators may run on distinct threads.
+///
+/// Move: moving transfers all resources; the moved-from object is left empty: every member
+/// function except destruction, assignment and valid() throws std::logic_error.
+///
+/// Failures: every SUNDIALS return flag is checked; failures throw slosh::IntegrationError.
+/// After a failure, time(), state() and stats() describe the last accepted internal step, and
+/// the integrator may be used again (e.g. after CV_TOO_MUCH_WORK) or reinit().
+template <OdeProblem P>
+class Cvode {
+ public:
+  /// Sets up CVODE for `problem` from (t0, x0).
+  /// @param problem  The problem; held by pointer, must outlive the integrator.
+  /// @param t0       Initial time [s], finite and < options.stop_time.
+  /// @param x0       Initial state, length problem.size(), all finite.
+  /// @param options  Solver options; validated (std::invalid_argument naming the field).
+  /// @throws std::invalid_argument on invalid input; IntegrationError if SUNDIALS setup fails.
+  Cvode(P& problem, double t0, const Eigen::Ref<const Eigen::VectorXd>& x0,
+        CvodeOptions options = {})
+      : options_(std::move(options)) {
+    setup(problem, t0, x0);
+  }
+
+  /// Temporaries are not accepted: the integrator would hold a dangling pointer.
+  Cvode(P&& problem, double t0, const Eigen::Ref<const Eigen::VectorXd>& x0,
+        CvodeOptions options = {}) = delete;
+
+  Cvode(const Cvode&) = delete;             ///< Not copyable (owns SUNDIALS memory).
+  Cvode& operator=(const Cvode&) = delete;  ///< Not copyable.
+  /// Transfers all resources; `other` becomes empty (valid() == false).
+  Cvode(Cvode&& other) noexcept = default;
+  /// Frees this integrator's resources, then takes over `other`'s; `other` becomes empty.
+  Cvode& operator=(Cvode&& other) noexcept = default;
+  ~Cvode() = default;  ///< Frees CVODE memory, solver, matrix, vector, then context.
+
+  /// False for a moved-from integrator.
+  [[nodiscard]] bool valid() const noexcept { return core_ != nullptr; }
+
+  /// Current time [s]: the last output, root or failure time.
+  [[nodiscard]] double time() const {
+    require_valid();
+    return t_;
+  }
+
+  /// Current state at time() (a view of the integrator's buffer, valid until the next call).
+  [[nodiscard]] const Eigen::VectorXd& state() const {
+    require_valid();
+    return core_->x;
+  }
+
+  /// The (validated) options in use.
+  [[nodiscard]] const CvodeOptions& options() const {
+    require_valid();
+    return options_;
+  }
+
+  /// Root events since construction / reinit().
+  [[nodiscard]] const std::vector<CvodeRootEvent>& root_events() const {
+    require_valid();
+    return root_events_;
+  }
+
+  /// Advances to `t_out` (CV_NORMAL, interpolated) or to the first root event before it,
+  /// whichever comes first. Ignores stop_at_root and the output schedule.
+  /// @param t_out  Target time [s], time() <= t_out <= options().stop_time.
+  /// @throws std::invalid_argument for a bad t_out; IntegrationError when CVODE fails.
+  CvodeStepResult step_to(double t_out) {
+    require_valid();
+    require_finite("t_out", t_out);
+    if (t_out < t_)
+      throw_invalid("t_out", t_out, "must be >= time() = " + detail::format_value(t_));
+    if (t_out > options_.stop_time) {
+      throw_invalid("t_out", t_out,
+                    "must be <= stop_time = " + detail::format_value(options_.stop_time));
+    }
+    if (t_out == t_) return {t_, false, t_ == options_.stop_time};
+    const WallClock clock(wall_time_);
+    return advance(t_out, CV_NORMAL);
+  }
+
+  /// Integrates from time() to stop_time, calling `observer(t, x)` at every output sample:
+  /// first the current point (t0 for a fresh integrator), then each output time of the schedule
+  /// after time(), and each root event. Samples are delivered as soon as they are computed, so
+  /// on failure the observer has already received every accepted sample.
+  /// With stop_at_root the integration ends at the first root (its time is the last sample);
+  /// calling integrate() again continues from there.
+  /// @param observer  Callable as observer(double t, const Eigen::VectorXd& x); exceptions it
+  ///                  throws propagate unchanged.
+  /// @returns the statistics at the end.
+  /// @throws IntegrationError when CVODE fails.
+  template <class Observer>
+  requires std::invocable<Observer&, double, const Eigen::VectorXd&> CvodeStats
+  integrate(Observer&& observer) {
+    require_valid();
+    {
+      const WallClock clock(wall_time_);
+      const double stop = options_.stop_time;
+      observer(t_, core_->x);
+      if (std::holds_alternative<CvodeEveryStep>(options_.output)) {
+        const long steps_at_start = num_steps();
+        while (t_ < stop) {
+          const CvodeStepResult r = advance(stop, CV_ONE_STEP);
+          observer(r.t, core_->x);
+          if (r.root_found && options_.stop_at_root) break;
+          if (t_ < stop && num_steps() - steps_at_start >= options_.max_steps) {
+            throw IntegrationError(
+                CV_TOO_MUCH_WORK, detail::cvode_flag_name(CV_TOO_MUCH_WORK), t_, num_steps(),
+                "max_steps = " + std::to_string(options_.max_steps) +
+                    " internal steps taken before reaching stop_time (CvodeEveryStep output)");
+          }
+        }
+      } else {
+        bool stopped = false;
+        for (std::optional<double> next = next_output_after(t_); next && !stopped;
+             next = next_output_after(t_)) {
+          while (t_ < *next) {
+            const CvodeStepResult r = advance(*next, CV_NORMAL);
+            observer(r.t, core_->x);
+            if (r.root_found && options_.stop_at_root) {
+              stopped = true;
+              break;
+            }
+          }
+        }
+      }
+    }
+    return stats();
+  }
+
+  /// Restarts the integration from (t0, x0) with the same problem and options
+  /// (CVodeReInit). Statistics, root events and wall time are reset.
+  /// @throws std::invalid_argument for invalid t0 / x0 (same rules as the constructor).
+  void reinit(double t0, const Eigen::Ref<const Eigen::VectorXd>& x0) {
+    require_valid();
+    detail::validate_options_at(options_, t0, core_->n);
+    detail::validate_state(x0, core_->n);
+    core_->x = x0;
+    core_->clear_fault();
+    check(CVodeReInit(core_->mem.get(), t0, core_->y.get()), "CVodeReInit");
+    check(CVodeSetStopTime(core_->mem.get(), options_.stop_time), "CVodeSetStopTime");
+    start_at(t0);
+  }
+
+  /// Current statistics (queried from CVODE).
+  [[nodiscard]] CvodeStats stats() const {
+    require_valid();
+    void* mem = core_->mem.get();
+    CvodeStats s;
+    check(CVodeGetNumSteps(mem, &s.steps), "CVodeGetNumSteps");
+    check(CVodeGetNumRhsEvals(mem, &s.rhs_evals), "CVodeGetNumRhsEvals");
+    if (core_->LS) {  // Newton iteration: linear solver statistics
+      check_ls(CVodeGetNumLinRhsEvals(mem, &s.lin_rhs_evals), "CVodeGetNumLinRhsEvals");
+      check_ls(CVodeGetNumJacEvals(mem, &s.jac_evals), "CVodeGetNumJacEvals");
+    }
+    s.total_rhs_evals = s.rhs_evals + s.lin_rhs_evals;
+    check(CVodeGetNumLinSolvSetups(mem, &s.lin_setups), "CVodeGetNumLinSolvSetups");
+    check(CVodeGetNumErrTestFails(mem, &s.error_test_failures), "CVodeGetNumErrTestFails");
+    check(CVodeGetNumNonlinSolvIters(mem, &s.nonlinear_iterations), "CVodeGetNumNonlinSolvIters");
+    check(CVodeGetNumNonlinSolvConvFails(mem, &s.nonlinear_convergence_failures),
+          "CVodeGetNumNonlinSolvConvFails");
+    if (core_->num_roots > 0) check(CVodeGetNumGEvals(mem, &s.root_fn_evals), "CVodeGetNumGEvals");
+    check(CVodeGetLastStep(mem, &s.last_step), "CVodeGetLastStep");
+    check(CVodeGetLastOrder(mem, &s.last_order), "CVodeGetLastOrder");
+    check(CVodeGetCurrentTime(mem, &s.current_time), "CVodeGetCurrentTime");
+    s.root_events = static_cast<long>(root_events_.size());
+    s.warnings = core_->warnings;
+    s.wall_time_seconds = wall_time_;
+    return s;
+  }
+
+ private:
+  using Core = detail::CvodeCore<P>;
+
+  /// Adds the wall-clock time of a scope to an accumulator.
+  class WallClock {
+   public:
+    explicit WallClock(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+    WallClock(const WallClock&) = delete;
+    WallClock& operator=(const WallClock&) = delete;
+    ~WallClock() {
+      total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    }
+
+   private:
+    double& total_;
+    std::chrono::steady_clock::time_point start_;
+  };
+
+  void require_valid() const {
+    if (!core_) throw std::logic_error("slosh::Cvode: use of a moved-from integrator");
+  }
+
+  [[nodiscard]] long num_steps() const {
+    long n = 0;
+    check(CVodeGetNumSteps(core_->mem.get(), &n), "CVodeGetNumSteps");
+    return n;
+  }
+
+  /// Throws IntegrationError for a failed setup / query call returning a CV_* flag.
+  void check(int flag, const char* call) const {
+    if (flag < 0) fail_setup(flag, detail::cvode_flag_name(flag), call);
+  }
+  /// Same for CVLS functions (CVLS_* flags).
+  void check_ls(int flag, const char* call) const {
+    if (flag < 0) fail_setup(flag, detail::cvls_flag_name(flag), call);
+  }
+  [[noreturn]] void fail_setup(int flag, std::string name, const char* call) const {
+    std::string reason = std::string(call) + " failed";
+    if (core_ && !core_->cvode_message.empty()) reason += " (" + core_->cvode_message + ")";
+    throw IntegrationError(flag, std::move(name), t_, 0, std::move(reason));
+  }
+
+  void setup(P& problem, double t0, const Eigen::Ref<const Eigen::VectorXd>& x0) {
+    detail::validate_options_static(options_);
+    const auto n_raw = static_cast<Eigen::Index>(problem.size());
+    if (n_raw <= 0) throw_invalid("problem.size()", static_cast<double>(n_raw), "must be > 0");
+    detail::validate_options_at(options_, t0, n_raw);
+    detail::validate_state(x0, n_raw);
+
+    int num_roots = 0;
+    if constexpr (OdeProblemWithRoots<P>) {
+      num_roots = static_cast<int>(problem.num_roots());
+      if (num_roots < 0) throw_invalid("problem.num_roots()", num_roots, "must be >= 0");
+    }
+    [[maybe_unused]] bool analytic = false;
+    if constexpr (OdeProblemWithJacobian<P>) {
+      analytic = options_.jacobian != CvodeJacobian::DifferenceQuotient;
+    } else if (options_.jacobian == CvodeJacobian::Analytic) {
+      throw std::invalid_argument(
+          "jacobian = Analytic: the problem type provides no jacobian(t, x, J) member");
+    }
+
+    t_ = t0;
+    auto core = std::make_unique<Core>();
+    core->problem = &problem;
+    core->n = n_raw;
+    core->num_roots = num_roots;
+    core->x = x0;
+    core->rootsfound.assign(static_cast<std::size_t>(num_roots), 0);
+    core_ = std::move(core);  // from here on check() can report CVODE's messages
+    Core& c = *core_;
+
+    SUNContext ctx = nullptr;
+    const int ctx_flag = SUNContext_Create(nullptr, &ctx);
+    if (ctx_flag != 0 || ctx == nullptr) {
+      throw IntegrationError(ctx_flag, "SUNContext_Create", t0, 0, "SUNContext_Create failed");
+    }
+    c.ctx.reset(ctx);
+
+    c.y.reset(N_VMake_Serial(static_cast<sunindextype>(c.n), c.x.data(), ctx));
+    if (!c.y) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "N_VMake_Serial");
+
+    c.mem.reset(CVodeCreate(options_.method == CvodeMethod::Bdf ? CV_BDF : CV_ADAMS, ctx));
+    if (!c.mem) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "CVodeCreate");
+    void* mem = c.mem.get();
+    check(CVodeSetErrHandlerFn(mem, &detail::CvodeCoreBase::error_handler,
+                               static_cast<detail::CvodeCoreBase*>(&c)),
+          "CVodeSetErrHandlerFn");
+    check(CVodeSetUserData(mem, &c), "CVodeSetUserData");
+    check(CVodeInit(mem, &Core::rhs, t0, c.y.get()), "CVodeInit");
+
+    if (options_.atol_vector) {
+      Eigen::VectorXd atol = *options_.atol_vector;  // CVODE copies it (CVodeSVtolerances)
+      detail::UniqueNVector v(N_VMake_Serial(static_cast<sunindextype>(c.n), atol.data(), ctx));
+      if (!v) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "N_VMake_Serial");
+      check(CVodeSVtolerances(mem, options_.rtol, v.get()), "CVodeSVtolerances");
+    } else {
+      check(CVodeSStolerances(mem, options_.rtol, options_.atol), "CVodeSStolerances");
+    }
+
+    if (options_.iteration == CvodeIteration::Newton) {
+      const auto nn = static_cast<sunindextype>(c.n);
+      c.A.reset(SUNDenseMatrix(nn, nn, ctx));
+      if (!c.A) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNDenseMatrix");
+      c.LS.reset(SUNLinSol_Dense(c.y.get(), c.A.get(), ctx));
+      if (!c.LS) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNLinSol_Dense");
+      check_ls(CVodeSetLinearSolver(mem, c.LS.get(), c.A.get()), "CVodeSetLinearSolver");
+      if constexpr (OdeProblemWithJacobian<P>) {
+        if (analytic) check_ls(CVodeSetJacFn(mem, &Core::jacobian), "CVodeSetJacFn");
+      }
+    } else {
+      c.NLS.reset(SUNNonlinSol_FixedPoint(c.y.get(), 0, ctx));
+      if (!c.NLS) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNNonlinSol_FixedPoint");
+      check(CVodeSetNonlinearSolver(mem, c.NLS.get()), "CVodeSetNonlinearSolver");
+    }
+
+    check(CVodeSetMaxNumSteps(mem, options_.max_steps), "CVodeSetMaxNumSteps");
+    if (options_.max_order > 0) check(CVodeSetMaxOrd(mem, options_.max_order), "CVodeSetMaxOrd");
+    if (options_.initial_step > 0.0) {
+      check(CVodeSetInitStep(mem, options_.initial_step), "CVodeSetInitStep");
+    }
+    if (options_.max_step > 0.0) check(CVodeSetMaxStep(mem, options_.max_step), "CVodeSetMaxStep");
+    if (options_.max_nonlinear_iterations > 0) {
+      check(CVodeSetMaxNonlinIters(mem, options_.max_nonlinear_iterations),
+            "CVodeSetMaxNonlinIters");
+    }
+    if (options_.max_error_test_failures > 0) {
+      check(CVodeSetMaxErrTestFails(mem, options_.max_error_test_failures),
+            "CVodeSetMaxErrTestFails");
+    }
+    if (options_.max_convergence_failures > 0) {
+      check(CVodeSetMaxConvFails(mem, options_.max_convergence_failures), "CVodeSetMaxConvFails");
+    }
+    check(CVodeSetStopTime(mem, options_.stop_time), "CVodeSetStopTime");
+    if constexpr (OdeProblemWithRoots<P>) {
+      if (num_roots > 0) check(CVodeRootInit(mem, num_roots, &Core::roots), "CVodeRootInit");
+    }
+
+    start_at(t0);
+  }
+
+  /// Resets the bookkeeping for a (re)start at t0.
+  void start_at(double t0) {
+    t_ = t0;
+    origin_ = t0;
+    x_start_ = core_->x;
+    wall_time_ = 0.0;
+    root_events_.clear();
+    times_.clear();
+    if (const auto* list = std::get_if<CvodeTimes>(&options_.output)) times_ = list->times;
+    if (times_.empty() || times_.back() < options_.stop_time) times_.push_back(options_.stop_time);
+  }
+
+  /// The first output time of the schedule strictly after t (none when t >= stop_time).
+  [[nodiscard]] std::optional<double> next_output_after(double t) const {
+    const double stop = options_.stop_time;
+    if (t >= stop) return std::nullopt;
+    if (const auto* grid = std::get_if<CvodeGrid>(&options_.output)) {
+      const double span = stop - origin_;
+      long n = 0;
+      double h = 0.0;
+      if (grid->count > 0) {
+        n = grid->count;
+        h = span / static_cast<double>(n);
+      } else {
+        h = grid->dt;
+        n = std::max(1L, static_cast<long>(std::ceil(span / h - 1e-9)));
+      }
+      const auto at = [&](long k) {
+        if (k >= n) return stop;
+        return grid->count > 0 ? origin_ + span * (static_cast<double>(k) / static_cast<double>(n))
+                               : origin_ + static_cast<double>(k) * h;
+      };
+      long k = std::clamp(static_cast<long>(std::floor((t - origin_) / h)) + 1, 1L, n);
+      while (k > 1 && at(k - 1) > t) --k;
+      while (k < n && at(k) <= t) ++k;
+      return at(k);
+    }
+    if (std::holds_alternative<CvodeTimes>(options_.output)) {
+      const auto it = std::upper_bound(times_.begin(), times_.end(), t);
+      return it == times_.end() ? std::nullopt : std::optional<double>(*it);
+    }
+    return stop;  // CvodeEveryStep
+  }
+
+  /// One call to CVode(); updates t_, the state buffer and the root events; throws on failure.
+  CvodeStepResult advance(double t_out, int itask) {
+    Core& c = *core_;
+    c.clear_fault();
+    double tret = t_;
+    const int flag = CVode(c.mem.get(), t_out, c.y.get(), &tret, itask);
+    if (flag < 0) fail_integration(flag);
+    t_ = tret;
+    CvodeStepResult r{t_, false, t_ == options_.stop_time};
+    if (flag == CV_ROOT_RETURN) {
+      check(CVodeGetRootInfo(c.mem.get(), c.rootsfound.data()), "CVodeGetRootInfo");
+      root_events_.push_back(CvodeRootEvent{t_, c.rootsfound});
+      r.root_found = true;
+    }
+    return r;
+  }
+
+  /// Moves the state to the last accepted internal step and throws the IntegrationError.
+  [[noreturn]] void fail_integration(int flag) {
+    Core& c = *core_;
+    void* mem = c.mem.get();
+    long steps = 0;
+    double tn = t_;
+    if (CVodeGetNumSteps(mem, &steps) == CV_SUCCESS && steps > 0 &&
+        CVodeGetCurrentTime(mem, &tn) == CV_SUCCESS && std::isfinite(tn)) {
+      // Interpolating at tn itself returns the last accepted state zn[0] exactly.
+      if (CVodeGetDky(mem, tn, 0, c.y.get()) == CV_SUCCESS) t_ = tn;
+    } else {
+      // No step accepted yet: CVODE may have used the output vector as scratch space.
+      c.x = x_start_;
+      t_ = origin_;
+    }
+    std::string reason = c.reason();
+    std::exception_ptr cause =
+        c.fault == detail::CallbackFault::Exception ? c.fault_exception : nullptr;
+    detail::throw_integration_error(
+        IntegrationError(flag, detail::cvode_flag_name(flag), t_, steps, std::move(reason), cause));
+  }
+
+  CvodeOptions options_;
+  std::unique_ptr<Core> core_;
+  double t_ = 0.0;       // current (output) time
+  double origin_ = 0.0;  // t0 of the last construction / reinit, the grid anchor
+  double wall_time_ = 0.0;
+  Eigen::VectorXd x_start_;    // state at origin_
+  std::vector<double> times_;  // CvodeTimes schedule with stop_time appended
+  std::vector<CvodeRootEvent> root_events_;
+};
+
+/// Integrates `problem` from (t0, x0) with `options` and collects every output sample.
+/// @returns the Solution (samples, statistics, root events).
+/// @throws std::invalid_argument for invalid input; IntegrationFailure (an IntegrationError)
+///         carrying the partial Solution when the integration fails.
+template <OdeProblem P>
+Solution simulate_collect(P& problem, double t0, const Eigen::Ref<const Eigen::VectorXd>& x0,
+                          const CvodeOptions& options = {}) {
+  Cvode<P> cvode(problem, t0, x0, options);
+  Solution sol;
+  const auto finish = [&] {
+    for (const CvodeRootEvent& e : cvode.root_events()) sol.root_times.push_back(e.t);
+    sol.root_events = cvode.root_events();
+    sol.stats = cvode.stats();
+  };
+  try {
+    cvode.integrate([&](double t, const Eigen::VectorXd& x) {
+      sol.t.push_back(t);
+      sol.x.push_back(x);
+    });
+  } catch (const IntegrationError& e) {
+    const Eigen::VectorXd& last = cvode.state();
+    if ((sol.t.empty() || cvode.time() > sol.t.back()) && last.allFinite()) {
+      sol.t.push_back(cvode.time());
+      sol.x.push_back(last);
+    }
+    finish();
+    detail::throw_integration_error(IntegrationFailure(e, std::move(sol)));
+  }
+  finish();
+  return sol;
+}
+
+/// Temporaries are not accepted (same reason as for Cvode).
+template <OdeProblem P>
+requires(!std::is_lvalue_reference_v<P>) Solution
+    simulate_collect(P&& problem, double t0, const Eigen::Ref<const Eigen::VectorXd>& x0,
+                     const CvodeOptions& options = {})
+= delete;
+
+}  // namespace slosh
