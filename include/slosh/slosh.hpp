@@ -2,6 +2,7 @@
 // Umbrella header for the Eigen-only part of slosh (models, linearization).
 #pragma once
 
+#include "slosh/control/policy.hpp"
 #include "slosh/core/errors.hpp"
 #include "slosh/core/linearize.hpp"
 #include "slosh/core/state.hpp"

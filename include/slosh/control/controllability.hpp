@@ -1,0 +1,294 @@
+// SPDX-License-Identifier: MIT
+// Controllability diagnostics: Kalman rank, scaled PBH test per mode, finite-horizon Gramian.
+#pragma once
+
+#include <Eigen/Dense>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstddef>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "slosh/control/riccati.hpp"
+#include "slosh/core/errors.hpp"
+
+namespace slosh {
+
+/// Options of controllability().
+struct ControllabilityOptions {
+  /// Characteristic magnitude of each state (n entries, finite, > 0, in the state's units);
+  /// the diagnostics work on x_scaled = x ./ state_scale. Empty: all ones.
+  Eigen::VectorXd state_scale;
+  /// Characteristic magnitude of each input (m entries, finite, > 0, in the input's units);
+  /// u_scaled = u ./ input_scale. Empty: all ones.
+  Eigen::VectorXd input_scale;
+  /// A mode is `weak` when its normalized PBH value is < weak_threshold (dimensionless).
+  double weak_threshold = 1e-6;
+  /// A mode is `uncontrollable` when its normalized PBH value is < uncontrollable_threshold.
+  double uncontrollable_threshold = 1e-12;
+  /// Horizon T > 0 [time units of A] of the finite-horizon Gramian; nullopt: not computed.
+  std::optional<double> gramian_horizon;
+};
+
+/// Controllability of one eigenvalue (mode) of the scaled system.
+struct ModeControllability {
+  /// Eigenvalue lambda of A [1/time] (scaling is a similarity, so it is also one of A_s).
+  std::complex<double> eigenvalue;
+  /// sigma_min([A_s - lambda I, B_s]) of the scaled system [1/time].
+  double pbh_sigma_min = 0.0;
+  /// pbh_sigma_min / ||[A_s, B_s]||_2 (dimensionless, in [0, 1]).
+  double normalized_sigma_min = 0.0;
+  /// normalized_sigma_min < weak_threshold (true also for uncontrollable modes).
+  bool weak = false;
+  /// normalized_sigma_min < uncontrollable_threshold.
+  bool uncontrollable = false;
+  /// Unit left eigenvector w (n, scaled coordinates): w^H A_s = lambda w^H, largest entry real
+  /// positive. The mode's coordinate is z = w^H x_scaled.
+  Eigen::VectorXcd left_eigenvector;
+  /// Unit left singular vector u of [A_s - lambda I, B_s] for sigma_min (scaled coordinates):
+  /// the state combination closest to a left eigenvector that the inputs reach least. Robust
+  /// where left_eigenvector is ill-defined (repeated eigenvalues).
+  Eigen::VectorXcd pbh_direction;
+};
+
+/// Finite-horizon controllability Gramian W(T) = integral_0^T e^{A_s t} B_s B_s^T e^{A_s^T t} dt of
+/// the scaled system (n x n, symmetric positive semidefinite, dimension of x_scaled^2).
+struct GramianInfo {
+  double horizon = 0.0;             ///< T [time].
+  Eigen::MatrixXd W;                ///< W(T), symmetrized.
+  double min_eigenvalue = 0.0;      ///< Smallest eigenvalue (accurate only to ~1e-16 * max_eigenvalue).
+  double max_eigenvalue = 0.0;      ///< Largest eigenvalue.
+  double condition_number = 0.0;    ///< max / min eigenvalue; +inf if min <= 0.
+};
+
+/// Report of controllability().
+struct ControllabilityReport {
+  Eigen::Index states = 0;  ///< n.
+  Eigen::Index inputs = 0;  ///< m.
+  /// Numerical rank of the unscaled Kalman matrix [B, AB, ..., A^{n-1} B] (n x nm) by SVD with
+  /// Eigen's default threshold (max(n, nm) * eps * sigma_max). Blind to weak modes and to scaling.
+  Eigen::Index kalman_rank = 0;
+  Eigen::VectorXd kalman_singular_values;  ///< Singular values of the Kalman matrix, descending.
+  double scaled_norm = 0.0;                ///< ||[A_s, B_s]||_2, the PBH normalization.
+  std::vector<ModeControllability> modes;  ///< One entry per eigenvalue of A (n entries).
+  std::size_t weakest_mode = 0;            ///< Index in `modes` of the smallest normalized_sigma_min.
+  std::complex<double> weakest_eigenvalue;  ///< modes[weakest_mode].eigenvalue.
+  double weakest_normalized_sigma_min = 0.0;  ///< modes[weakest_mode].normalized_sigma_min.
+  /// Left eigenvector of the weakest mode in scaled coordinates (unit norm).
+  Eigen::VectorXcd weakest_left_eigenvector;
+  /// The same mode's left eigenvector in the original coordinates, diag(state_scale)^-1 w,
+  /// normalized (z = w^H x with x in original units).
+  Eigen::VectorXcd weakest_left_eigenvector_unscaled;
+  bool any_weak = false;            ///< Some mode is weak (or uncontrollable).
+  bool any_uncontrollable = false;  ///< Some mode is uncontrollable.
+  double weak_threshold = 0.0;            ///< Threshold used for `weak`.
+  double uncontrollable_threshold = 0.0;  ///< Threshold used for `uncontrollable`.
+  std::optional<GramianInfo> gramian;     ///< Present iff options.gramian_horizon was set.
+};
+
+/// Finite-horizon controllability Gramian of (A, B) over [0, T] from the matrix exponential of the
+/// Van Loan block matrix [[-A, B B^T], [0, A^T]] T = [[*, G], [0, F]]: W(T) = F^T G.
+/// @param A n x n, @param B n x m, @param horizon T > 0.
+/// @throws std::invalid_argument for shapes, non-finite entries or T not > 0.
+inline GramianInfo controllability_gramian(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double horizon);
+
+/// Controllability diagnostics of dx/dt = A x + B u: unscaled Kalman rank, and on the scaled
+/// system A_s = D_x^-1 A D_x, B_s = D_x^-1 B D_u (D = diag(scale)) the PBH smallest singular value
+/// per eigenvalue normalized by ||[A_s, B_s]||_2, weak/uncontrollable flags, the weakest mode and
+/// its left eigenvector, and optionally the finite-horizon Gramian.
+/// @param A n x n (n >= 1), @param B n x m (m >= 1), finite.
+/// @throws std::invalid_argument for wrong shapes, non-finite entries, scales of the wrong size
+///   or not finite and > 0, thresholds not > 0, horizon not > 0.
+inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                             const ControllabilityOptions& opts = {});
+
+/// Human-readable multi-line summary of a report; names the weak/uncontrollable modes and the
+/// state combination (left eigenvector entries, scaled coordinates) of the weakest one.
+inline std::string to_string(const ControllabilityReport& report);
+
+// ------------------------------------------------------------------------------------------
+// Implementation
+// ------------------------------------------------------------------------------------------
+namespace detail {
+
+/// Unit-norm copy of v rotated so that its largest-magnitude entry is real and positive.
+inline Eigen::VectorXcd normalize_phase(const Eigen::VectorXcd& v) {
+  const double nrm = v.norm();
+  if (!(nrm > 0.0)) return v;
+  Eigen::Index imax = 0;
+  v.cwiseAbs().maxCoeff(&imax);
+  const std::complex<double> phase = v(imax) / std::abs(v(imax));
+  Eigen::VectorXcd out = v / (phase * nrm);
+  out(imax) = std::abs(v(imax)) / nrm;  // exactly real
+  return out;
+}
+
+inline Eigen::VectorXd checked_scale(const char* name, const Eigen::VectorXd& scale, Eigen::Index size) {
+  if (scale.size() == 0) return Eigen::VectorXd::Ones(size);
+  if (scale.size() != size) {
+    throw std::invalid_argument(std::string("controllability: ") + name + " must have " + std::to_string(size) +
+                                " entries, got " + std::to_string(scale.size()));
+  }
+  for (Eigen::Index i = 0; i < size; ++i) require_positive(indexed(name, static_cast<long>(i)), scale(i));
+  return scale;
+}
+
+}  // namespace detail
+
+inline GramianInfo controllability_gramian(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double horizon) {
+  const Eigen::Index n = A.rows();
+  if (n == 0 || A.cols() != n || B.rows() != n) {
+    throw std::invalid_argument("controllability_gramian: A must be square and non-empty and B must have as "
+                                "many rows as A; got A " + detail::shape_text(A) + ", B " + detail::shape_text(B));
+  }
+  detail::require_finite_matrix("A", A);
+  detail::require_finite_matrix("B", B);
+  require_positive("horizon", horizon);
+  Eigen::MatrixXd M = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  M.topLeftCorner(n, n) = -A * horizon;
+  M.topRightCorner(n, n) = (B * B.transpose()) * horizon;
+  M.bottomRightCorner(n, n) = A.transpose() * horizon;
+  const Eigen::MatrixXd E = M.exp();
+  GramianInfo g;
+  g.horizon = horizon;
+  const Eigen::MatrixXd W = E.bottomRightCorner(n, n).transpose() * E.topRightCorner(n, n);
+  g.W = 0.5 * (W + W.transpose());
+  if (!g.W.allFinite()) throw NumericalError("controllability_gramian: W(T) overflowed (A unstable, T too long)");
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(g.W, Eigen::EigenvaluesOnly);
+  g.min_eigenvalue = es.eigenvalues().minCoeff();
+  g.max_eigenvalue = es.eigenvalues().maxCoeff();
+  g.condition_number =
+      g.min_eigenvalue > 0.0 ? g.max_eigenvalue / g.min_eigenvalue : std::numeric_limits<double>::infinity();
+  return g;
+}
+
+inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                             const ControllabilityOptions& opts) {
+  using Eigen::Index;
+  const Index n = A.rows();
+  const Index m = B.cols();
+  if (n == 0 || A.cols() != n) {
+    throw std::invalid_argument("controllability: A must be square and non-empty, got " + detail::shape_text(A));
+  }
+  if (B.rows() != n || m == 0) {
+    throw std::invalid_argument("controllability: B must be " + std::to_string(n) +
+                                "xm with m >= 1 (n = rows of A), got " + detail::shape_text(B));
+  }
+  detail::require_finite_matrix("A", A);
+  detail::require_finite_matrix("B", B);
+  require_positive("weak_threshold", opts.weak_threshold);
+  require_positive("uncontrollable_threshold", opts.uncontrollable_threshold);
+  const Eigen::VectorXd dx = detail::checked_scale("state_scale", opts.state_scale, n);
+  const Eigen::VectorXd du = detail::checked_scale("input_scale", opts.input_scale, m);
+
+  ControllabilityReport rep;
+  rep.states = n;
+  rep.inputs = m;
+  rep.weak_threshold = opts.weak_threshold;
+  rep.uncontrollable_threshold = opts.uncontrollable_threshold;
+
+  // ---- unscaled Kalman matrix ---------------------------------------------------------------
+  Eigen::MatrixXd kalman(n, n * m);
+  kalman.leftCols(m) = B;
+  for (Index k = 1; k < n; ++k) kalman.middleCols(k * m, m) = A * kalman.middleCols((k - 1) * m, m);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> ksvd(kalman);
+  rep.kalman_rank = ksvd.rank();
+  rep.kalman_singular_values = ksvd.singularValues();
+
+  // ---- scaled system and PBH per mode --------------------------------------------------------
+  const Eigen::MatrixXd As = dx.cwiseInverse().asDiagonal() * A * dx.asDiagonal();
+  const Eigen::MatrixXd Bs = dx.cwiseInverse().asDiagonal() * B * du.asDiagonal();
+  Eigen::MatrixXd AB(n, n + m);
+  AB << As, Bs;
+  rep.scaled_norm = detail::spectral_norm(AB);
+  const double norm = rep.scaled_norm > 0.0 ? rep.scaled_norm : 1.0;
+
+  // Right eigenvectors v of A_s^T: A_s^T v = lambda v  <=>  conj(v)^H A_s = lambda conj(v)^H.
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(As.transpose(), true);
+  if (es.info() != Eigen::Success) throw NumericalError("controllability: eigenvalue computation failed");
+  rep.modes.reserve(static_cast<std::size_t>(n));
+  for (Index i = 0; i < n; ++i) {
+    ModeControllability mode;
+    mode.eigenvalue = es.eigenvalues()(i);
+    const PbhTest pbh = pbh_test(As, Bs, mode.eigenvalue);
+    mode.pbh_sigma_min = pbh.sigma_min;
+    mode.normalized_sigma_min = pbh.sigma_min / norm;
+    mode.weak = mode.normalized_sigma_min < opts.weak_threshold;
+    mode.uncontrollable = mode.normalized_sigma_min < opts.uncontrollable_threshold;
+    mode.left_eigenvector = detail::normalize_phase(es.eigenvectors().col(i).conjugate());
+    mode.pbh_direction = detail::normalize_phase(pbh.left_vector);
+    rep.any_weak = rep.any_weak || mode.weak;
+    rep.any_uncontrollable = rep.any_uncontrollable || mode.uncontrollable;
+    rep.modes.push_back(std::move(mode));
+  }
+  // Weakest mode; within a (numerically) tied conjugate pair prefer Im >= 0.
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < rep.modes.size(); ++i) {
+    const ModeControllability& c = rep.modes[i];
+    const ModeControllability& b = rep.modes[best];
+    const bool tied = std::abs(c.normalized_sigma_min - b.normalized_sigma_min) <=
+                          1e-8 * std::max(c.normalized_sigma_min, b.normalized_sigma_min) &&
+                      std::abs(c.eigenvalue - std::conj(b.eigenvalue)) <= 1e-8 * (1.0 + std::abs(b.eigenvalue));
+    if (tied ? (c.eigenvalue.imag() > b.eigenvalue.imag()) : (c.normalized_sigma_min < b.normalized_sigma_min)) {
+      best = i;
+    }
+  }
+  rep.weakest_mode = best;
+  const ModeControllability& weakest = rep.modes[best];
+  rep.weakest_eigenvalue = weakest.eigenvalue;
+  rep.weakest_normalized_sigma_min = weakest.normalized_sigma_min;
+  rep.weakest_left_eigenvector = weakest.left_eigenvector;
+  // z = w_s^H x_s = w_s^H D_x^-1 x  =>  w = D_x^-1 w_s in original coordinates.
+  rep.weakest_left_eigenvector_unscaled =
+      detail::normalize_phase(dx.cwiseInverse().cast<std::complex<double>>().asDiagonal() * weakest.left_eigenvector);
+
+  if (opts.gramian_horizon.has_value()) rep.gramian = controllability_gramian(As, Bs, *opts.gramian_horizon);
+  return rep;
+}
+
+inline std::string to_string(const ControllabilityReport& report) {
+  std::ostringstream os;
+  os << "Controllability report (n = " << report.states << " states, m = " << report.inputs << " inputs)\n";
+  os << "  Kalman rank (unscaled, SVD default tolerance): " << report.kalman_rank << " of " << report.states
+     << (report.kalman_rank == report.states ? " (full)" : " (deficient)") << "\n";
+  os << "  PBH per mode, sigma_min([A - lambda I, B]) / ||[A, B]||_2 on the scaled system (weak < "
+     << report.weak_threshold << ", uncontrollable < " << report.uncontrollable_threshold << "):\n";
+  for (std::size_t i = 0; i < report.modes.size(); ++i) {
+    const ModeControllability& mode = report.modes[i];
+    os << "    mode " << i << ": lambda = " << detail::format_complex(mode.eigenvalue)
+       << "  normalized sigma_min = " << mode.normalized_sigma_min
+       << (mode.uncontrollable ? "  UNCONTROLLABLE" : (mode.weak ? "  WEAK" : "")) << "\n";
+  }
+  const ModeControllability& weakest = report.modes[report.weakest_mode];
+  os << "  Weakest mode: lambda = " << detail::format_complex(report.weakest_eigenvalue)
+     << " (normalized sigma_min = " << report.weakest_normalized_sigma_min << ", "
+     << (weakest.uncontrollable ? "uncontrollable" : (weakest.weak ? "weak" : "adequately controllable")) << ")\n";
+  os << "    left eigenvector (scaled states, entries >= 1e-3):";
+  for (Eigen::Index k = 0; k < report.weakest_left_eigenvector.size(); ++k) {
+    const std::complex<double> w = report.weakest_left_eigenvector(k);
+    if (std::abs(w) >= 1e-3) os << "  x[" << k << "]: " << detail::format_complex(w);
+  }
+  os << "\n";
+  if (report.any_uncontrollable) {
+    os << "  Verdict: NOT controllable (some mode is uncontrollable)\n";
+  } else if (report.any_weak) {
+    os << "  Verdict: controllable, but weakly: some mode is close to uncontrollable\n";
+  } else {
+    os << "  Verdict: controllable\n";
+  }
+  if (report.gramian.has_value()) {
+    const GramianInfo& g = *report.gramian;
+    os << "  Gramian W(T), T = " << g.horizon << ": min eigenvalue = " << g.min_eigenvalue
+       << ", max eigenvalue = " << g.max_eigenvalue << ", condition number = " << g.condition_number << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace slosh

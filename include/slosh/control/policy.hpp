@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+// Policy objects: u = policy(t, x), and what a policy reports about each sample.
+#pragma once
+
+#include <concepts>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slosh/core/state.hpp"
+
+namespace slosh {
+
+/// A control policy: a small, copyable, const callable `policy(t, x)` returning the physical
+/// inputs (gimbal angle delta [rad], pitching moment M [N m]) to apply at time t [s] in state x.
+/// Its call operator is a template over the state expression (`const Eigen::MatrixBase<D>&`),
+/// so that the same policy runs on double and on automatic-differentiation scalars (the CVODE
+/// Newton Jacobian is taken through the closed loop). It must not allocate for fixed-size
+/// states. Checked for double states:
+template <class P>
+concept Policy = std::copy_constructible<P> &&
+    requires(const P& p, double t, const Eigen::VectorXd& x) {
+  { p(t, x) } -> std::convertible_to<Inputs<double>>;
+};
+
+/// What a policy reports for one output sample (not on the hot path).
+struct PolicySample {
+  Inputs<double> applied;    ///< inputs the plant received [rad, N m]
+  Inputs<double> commanded;  ///< what the controller asked for before any limit [rad, N m]
+  bool saturated = false;    ///< a limit changed the command at this sample
+  bool infeasible = false;   ///< no real gimbal angle realizes the command at this sample
+  Eigen::VectorXd extra;     ///< controller-specific columns, named by extra_names()
+};
+
+/// A policy that can describe its samples in more detail than its inputs (limits, feasibility,
+/// controller columns such as V and V_dot).
+template <class P>
+concept ReportingPolicy = Policy<P> && requires(const P& p, double t, const Eigen::VectorXd& x) {
+  { p.report(t, x) } -> std::convertible_to<PolicySample>;
+  { p.extra_names() } -> std::convertible_to<std::vector<std::string>>;
+};
+
+/// The policy "none": constant physical inputs (default delta = 0, M = 0).
+struct FixedInputs {
+  double delta = 0.0;  ///< gimbal angle [rad]
+  double M = 0.0;      ///< pitching moment [N m]
+
+  template <class Derived>
+  Inputs<typename Derived::Scalar> operator()(double /*t*/, const Eigen::MatrixBase<Derived>& /*x*/) const {
+    using S = typename Derived::Scalar;
+    return {S(delta), S(M)};
+  }
+};
+
+/// Samples a policy: report() when it has one, else applied = commanded = policy(t, x).
+template <Policy P>
+PolicySample sample_policy(const P& policy, double t, const Eigen::VectorXd& x) {
+  if constexpr (ReportingPolicy<P>) {
+    return policy.report(t, x);
+  } else {
+    PolicySample s;
+    s.applied = policy(t, x);
+    s.commanded = s.applied;
+    return s;
+  }
+}
+
+/// Names of a policy's extra columns (empty unless it is a ReportingPolicy).
+template <Policy P>
+std::vector<std::string> policy_extra_names(const P& policy) {
+  if constexpr (ReportingPolicy<P>) {
+    return policy.extra_names();
+  } else {
+    (void)policy;
+    return {};
+  }
+}
+
+}  // namespace slosh

@@ -1,0 +1,534 @@
+// SPDX-License-Identifier: MIT
+// Continuous-time algebraic Riccati equation (CARE), Lyapunov equation and PBH tests on Eigen only.
+#pragma once
+
+// Method (see docs/control-riccati.md for the long form)
+// -------------------------------------------------------
+// The stabilizing CARE solution is computed by the Schur method (Laub 1979) on the
+// Hamiltonian H = [A, -G; -Q, -A^T], G = B R^-1 B^T, followed by Newton-Kleinman
+// refinement in defect-correction form.
+//
+// * Schur method rather than the matrix sign function: the stable invariant subspace of H
+//   is obtained with unitary transformations only (backward stable), with a fixed amount
+//   of work, and without the iteration/scaling heuristics and the explicit inversions of
+//   2n x 2n matrices that the sign iteration needs (those lose accuracy when H has
+//   eigenvalues close to the imaginary axis, i.e. for lightly damped closed loops).
+// * Eigen's RealSchur cannot be reordered, and swapping its 2x2 blocks (Bai-Demmel) is
+//   delicate. We use Eigen's *complex* Schur form instead: T is upper triangular, so the
+//   reordering that moves the n stable eigenvalues to the top consists only of swaps of
+//   adjacent 1x1 diagonal entries, each done by one exact 2x2 unitary rotation built from
+//   the eigenvector of the 2x2 block. The price, complex arithmetic, is irrelevant for the
+//   small n (<= ~20) this library targets. S = Re(U21 U11^-1) is then symmetrized.
+// * Newton-Kleinman refinement: with K = R^-1 B^T S and A_k = A - B K, the Newton step for
+//   the CARE is the Lyapunov equation A_k^T X + X A_k + Res(S) = 0, S <- S + X. It is solved
+//   by a complex Bartels-Stewart method (Schur form of A_k, triangular back-substitution).
+//   Steps are accepted only while they reduce the residual. This recovers full accuracy
+//   for badly scaled data, where the subspace computation alone can lose digits.
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "slosh/core/errors.hpp"
+
+namespace slosh {
+
+/// Tolerances and limits of care() and lqr(). All tolerances are relative (dimensionless).
+struct CareOptions {
+  /// Q and R must satisfy ||M - M^T||_F <= symmetry_tolerance * ||M||_F; they are then
+  /// symmetrized as (M + M^T) / 2 before use.
+  double symmetry_tolerance = 1e-12;
+  /// Q is accepted as positive semidefinite when its smallest eigenvalue is
+  /// >= -psd_tolerance * ||Q||_2.
+  double psd_tolerance = 1e-12;
+  /// An eigenvalue lambda of A is PBH-tested (stabilizability and detectability) when
+  /// Re(lambda) >= -stability_margin * ||A||_F, i.e. it is not clearly stable.
+  double stability_margin = 1e-9;
+  /// A tested mode is uncontrollable (unobservable) when the PBH smallest singular value
+  /// sigma_min([A - lambda I, B]) (resp. sigma_min([A - lambda I; Q^{1/2}])) is
+  /// <= pbh_tolerance * ||[A, B]||_2 (resp. ||[A; Q^{1/2}]||_2).
+  double pbh_tolerance = 1e-12;
+  /// Maximum number of Newton-Kleinman refinement steps after the Schur solution (0: none).
+  int max_refinement_steps = 10;
+};
+
+/// Result of care().
+struct CareResult {
+  /// Stabilizing solution S (n x n, symmetric positive semidefinite). With x in state units
+  /// and the cost J = integral(x^T Q x + u^T R u) dt, x0^T S x0 is the optimal cost-to-go.
+  Eigen::MatrixXd S;
+  /// ||A^T S + S A - S B R^-1 B^T S + Q||_F, in the units of Q.
+  double residual = 0.0;
+  /// residual / (||Q||_F + ||A^T S||_F + ||S A||_F + ||S B R^-1 B^T S||_F): the residual
+  /// relative to the size of the terms of the equation (dimensionless, ~1e-16 is exact).
+  double relative_residual = 0.0;
+  /// Number of accepted Newton-Kleinman refinement steps.
+  int refinement_steps = 0;
+};
+
+/// Result of pbh_test().
+struct PbhTest {
+  /// Smallest singular value of [A - lambda I, B] (n x (n+m)); zero iff lambda is an
+  /// uncontrollable eigenvalue of (A, B). Units of A (1/time) for a consistent system.
+  double sigma_min = 0.0;
+  /// Unit left singular vector u (n) belonging to sigma_min:
+  /// u^H [A - lambda I, B] = sigma_min v^H. For a (nearly) uncontrollable mode it is the
+  /// (nearly) left eigenvector of A that B cannot reach: the weakly controlled state combination.
+  Eigen::VectorXcd left_vector;
+};
+
+/// Popov-Belevitch-Hautus test of one eigenvalue: SVD of [A - lambda I, B].
+/// @param A n x n state matrix.
+/// @param B n x m input matrix (m >= 0).
+/// @param lambda Point to test, normally an eigenvalue of A.
+/// @throws std::invalid_argument if A is not square or B has a different number of rows.
+/// For observability of (A, C) call pbh_test(A^T, C^T, conj(lambda)).
+inline PbhTest pbh_test(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double> lambda);
+
+/// Solves the Lyapunov equation A^T X + X A + C = 0 for X (n x n) by a complex
+/// Bartels-Stewart method (O(n^3)).
+/// @param A n x n; the equation is uniquely solvable iff lambda_i + conj(lambda_j) != 0 for
+///          all eigenvalues of A (e.g. A Hurwitz).
+/// @param C n x n right-hand side; if C is symmetric the returned X is symmetrized.
+/// @throws std::invalid_argument on shape mismatch or non-finite entries.
+/// @throws slosh::NumericalError if the equation is (numerically) singular.
+inline Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C);
+
+/// Solves the continuous-time algebraic Riccati equation
+///   A^T S + S A - S B R^-1 B^T S + Q = 0
+/// for its unique stabilizing solution S (A - B R^-1 B^T S Hurwitz), by the ordered complex
+/// Schur method on the Hamiltonian followed by Newton-Kleinman refinement.
+/// @param A n x n state matrix (n >= 1), finite.
+/// @param B n x m input matrix (m >= 1), finite.
+/// @param Q n x n state weight, symmetric positive semidefinite, finite.
+/// @param R m x m input weight, symmetric positive definite, finite.
+/// @param opts Tolerances, see CareOptions.
+/// @throws std::invalid_argument naming the input when a shape is wrong, an entry is not finite,
+///   Q or R is not symmetric, R is not positive definite, Q is not positive semidefinite,
+///   (A, B) is not stabilizable or (A, Q^{1/2}) is not detectable (the message names the
+///   offending eigenvalue and its PBH sigma_min).
+/// @throws slosh::NumericalError if the checks pass but the problem is numerically too close to
+///   the boundary (Hamiltonian eigenvalues on the imaginary axis, singular U11, non-finite S).
+inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                       const Eigen::MatrixXd& R, const CareOptions& opts = {});
+
+/// CARE residual matrix A^T S + S A - S B R^-1 B^T S + Q (n x n) for a given S (not validated).
+inline Eigen::MatrixXd care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                     const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                                     const Eigen::MatrixXd& S);
+
+// ------------------------------------------------------------------------------------------
+// Implementation
+// ------------------------------------------------------------------------------------------
+namespace detail {
+
+/// Short "%g"-style text of a real number (6 significant digits).
+inline std::string format_short(double value) {
+  std::ostringstream os;
+  os << value;
+  return os.str();
+}
+
+/// "re+imi" / "re-imi" text of a complex number (6 significant digits each).
+inline std::string format_complex(std::complex<double> z) {
+  std::ostringstream os;
+  os << z.real() << (z.imag() < 0.0 ? '-' : '+') << std::abs(z.imag()) << 'i';
+  return os.str();
+}
+
+inline std::string shape_text(const Eigen::MatrixXd& M) {
+  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
+}
+
+/// Throws std::invalid_argument if M has a NaN or infinite entry, naming the entry (0-based).
+inline void require_finite_matrix(std::string_view name, const Eigen::MatrixXd& M) {
+  for (Eigen::Index j = 0; j < M.cols(); ++j) {
+    for (Eigen::Index i = 0; i < M.rows(); ++i) {
+      if (!std::isfinite(M(i, j))) {
+        std::string field(name);
+        field += "(" + std::to_string(i) + "," + std::to_string(j) + ")";
+        throw_invalid(field, M(i, j), "must be finite");
+      }
+    }
+  }
+}
+
+/// Throws unless M is symmetric to the relative tolerance; returns (M + M^T) / 2.
+inline Eigen::MatrixXd require_symmetric(std::string_view name, const Eigen::MatrixXd& M, double tol) {
+  const double asym = (M - M.transpose()).norm();
+  const double scale = M.norm();
+  if (asym > tol * scale) {
+    throw std::invalid_argument(std::string(name) + " is not symmetric: ||" + std::string(name) + " - " +
+                                std::string(name) + "^T||_F = " + format_short(asym) + " > " +
+                                format_short(tol) + " * ||" + std::string(name) + "||_F = " +
+                                format_short(tol * scale));
+  }
+  return 0.5 * (M + M.transpose());
+}
+
+/// Spectral norm ||M||_2 via the largest eigenvalue of M M^T (only the largest is needed).
+inline double spectral_norm(const Eigen::MatrixXd& M) {
+  if (M.size() == 0) return 0.0;
+  const Eigen::MatrixXd G = M * M.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(G, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
+}
+
+/// Swaps the adjacent diagonal entries k, k+1 of the upper triangular T by the unitary
+/// similarity T <- Z^H T Z (rows/columns k, k+1) and accumulates U <- U Z.
+/// Z's first column is the unit eigenvector of [[a, b], [0, c]] for eigenvalue c.
+inline void swap_schur_entries(Eigen::MatrixXcd& T, Eigen::MatrixXcd& U, Eigen::Index k) {
+  using C = std::complex<double>;
+  const Eigen::Index N = T.rows();
+  const C a = T(k, k);
+  const C b = T(k, k + 1);
+  const C c = T(k + 1, k + 1);
+  C x1 = b;
+  C x2 = c - a;
+  const double r = std::hypot(std::abs(x1), std::abs(x2));
+  if (r == 0.0) return;  // equal eigenvalues, already "in order"
+  x1 /= r;
+  x2 /= r;
+  // Z = [[x1, -conj(x2)], [x2, conj(x1)]], Z^H = [[conj(x1), conj(x2)], [-x2, x1]].
+  for (Eigen::Index j = k; j < N; ++j) {
+    const C tk = T(k, j);
+    const C tk1 = T(k + 1, j);
+    T(k, j) = std::conj(x1) * tk + std::conj(x2) * tk1;
+    T(k + 1, j) = -x2 * tk + x1 * tk1;
+  }
+  for (Eigen::Index i = 0; i <= k + 1; ++i) {
+    const C ti = T(i, k);
+    const C ti1 = T(i, k + 1);
+    T(i, k) = ti * x1 + ti1 * x2;
+    T(i, k + 1) = -ti * std::conj(x2) + ti1 * std::conj(x1);
+  }
+  for (Eigen::Index i = 0; i < N; ++i) {
+    const C ui = U(i, k);
+    const C ui1 = U(i, k + 1);
+    U(i, k) = ui * x1 + ui1 * x2;
+    U(i, k + 1) = -ui * std::conj(x2) + ui1 * std::conj(x1);
+  }
+  T(k, k) = c;
+  T(k + 1, k + 1) = a;
+  T(k + 1, k) = C(0.0, 0.0);
+}
+
+/// Complex Bartels-Stewart for A^T X + X A + C = 0. Returns false (X untouched) if the
+/// equation is singular, or, when require_hurwitz, if A is not Hurwitz.
+inline bool lyapunov_impl(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, bool require_hurwitz,
+                          Eigen::MatrixXd& X) {
+  using Cx = std::complex<double>;
+  const Eigen::Index n = A.rows();
+  Eigen::ComplexSchur<Eigen::MatrixXd> schur(A, true);
+  if (schur.info() != Eigen::Success) return false;
+  const Eigen::MatrixXcd T = schur.matrixT().triangularView<Eigen::Upper>();
+  const Eigen::MatrixXcd& U = schur.matrixU();
+  if (require_hurwitz && (T.diagonal().real().array() >= 0.0).any()) return false;
+  // A = U T U^H and A^T = A^H = U T^H U^H, so with Y = U^H X U: T^H Y + Y T = F := -U^H C U.
+  const Eigen::MatrixXcd F = -(U.adjoint() * C * U);
+  Eigen::MatrixXcd Y(n, n);
+  const double tnorm = std::max(T.norm(), std::numeric_limits<double>::min());
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = 0; i < n; ++i) {
+      Cx s = F(i, j);
+      for (Eigen::Index k = 0; k < i; ++k) s -= std::conj(T(k, i)) * Y(k, j);
+      for (Eigen::Index k = 0; k < j; ++k) s -= Y(i, k) * T(k, j);
+      const Cx denom = std::conj(T(i, i)) + T(j, j);
+      if (std::abs(denom) <= 8.0 * std::numeric_limits<double>::epsilon() * tnorm) return false;
+      Y(i, j) = s / denom;
+    }
+  }
+  X = (U * Y * U.adjoint()).real();
+  return true;
+}
+
+/// CARE residual A^T S + S A + Q - (W S)^T (W S) for G = W^T W (W = L^-1 B^T, R = L L^T, m x n).
+/// If scale is given, stores ||Q||_F + ||A^T S||_F + ||S A||_F + ||S G S||_F there.
+inline Eigen::MatrixXd care_residual_w(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Q,
+                                       const Eigen::MatrixXd& S, double* scale) {
+  const Eigen::MatrixXd WS = W * S;
+  const Eigen::MatrixXd AtS = A.transpose() * S;
+  const Eigen::MatrixXd SA = AtS.transpose();  // S symmetric
+  const Eigen::MatrixXd SGS = WS.transpose() * WS;
+  if (scale != nullptr) *scale = Q.norm() + AtS.norm() + SA.norm() + SGS.norm();
+  return AtS + SA + Q - SGS;
+}
+
+/// Newton-Kleinman refinement in defect-correction form of S for the CARE with G = W^T W:
+/// A_k = A - G S, solve A_k^T X + X A_k + Res(S) = 0, S <- S + X. A step is kept only if it
+/// lowers ||Res||_F; iteration stops after a step that does not at least halve it.
+/// Returns the number of accepted steps.
+inline int newton_refine(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Q,
+                         Eigen::MatrixXd& S, int max_steps) {
+  double scale = 0.0;
+  Eigen::MatrixXd res = care_residual_w(A, W, Q, S, &scale);
+  double rnorm = res.norm();
+  int accepted = 0;
+  for (int step = 0; step < max_steps; ++step) {
+    if (!(rnorm > 4.0 * std::numeric_limits<double>::epsilon() * scale)) break;
+    const Eigen::MatrixXd Ak = A - W.transpose() * (W * S);
+    Eigen::MatrixXd X;
+    if (!lyapunov_impl(Ak, res, true, X)) break;
+    Eigen::MatrixXd Snew = S + 0.5 * (X + X.transpose());
+    if (!Snew.allFinite()) break;
+    double scale_new = 0.0;
+    Eigen::MatrixXd res_new = care_residual_w(A, W, Q, Snew, &scale_new);
+    const double rnorm_new = res_new.norm();
+    if (!(rnorm_new < rnorm)) break;
+    const bool slow = rnorm_new > 0.5 * rnorm;
+    S = std::move(Snew);
+    res = std::move(res_new);
+    rnorm = rnorm_new;
+    scale = scale_new;
+    ++accepted;
+    if (slow) break;
+  }
+  return accepted;
+}
+
+/// Symplectic diagonal balancing of the Hamiltonian [A, -G; -Q, -A^T] by T = diag(D, D^-1),
+/// D = diag(2^e): a Parlett-Reinsch style sweep that, per state i, picks the power of two
+/// minimizing the 1-norms of row i plus column i of D^-1 A D, D^-1 G D^-1 and D Q D (which also
+/// balances row/column n+i). It equalizes state scaling and the overall Q-versus-G weighting
+/// (a uniform D is the scalar scaling S = alpha S~). Returns D's diagonal (exact powers of two).
+inline Eigen::VectorXd hamiltonian_balance(const Eigen::MatrixXd& A, const Eigen::MatrixXd& G,
+                                           const Eigen::MatrixXd& Q) {
+  const Eigen::Index n = A.rows();
+  Eigen::MatrixXd a = A.cwiseAbs();
+  a.diagonal().setZero();
+  Eigen::MatrixXd g = G.cwiseAbs();
+  Eigen::MatrixXd q = Q.cwiseAbs();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    bool changed = false;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double qd = q(i, i);
+      const double gd = g(i, i);
+      const double c0 = a.col(i).sum() + q.col(i).sum() - qd;  // column i of H without Q_ii
+      const double r0 = a.row(i).sum() + g.row(i).sum() - gd;  // row i of H without G_ii
+      const auto cost = [&](double f) { return f * c0 + f * f * qd + r0 / f + gd / (f * f); };
+      const double c = c0 + qd;
+      const double r = r0 + gd;
+      if (!(c > 0.0) || !(r > 0.0)) continue;
+      const int k0 = static_cast<int>(std::lround(0.5 * std::log2(r / c)));
+      double best_f = 1.0;
+      double best_cost = cost(1.0);
+      for (int k = k0 - 1; k <= k0 + 1; ++k) {
+        const double f = std::ldexp(1.0, k);
+        const double v = cost(f);
+        if (v < best_cost) {
+          best_cost = v;
+          best_f = f;
+        }
+      }
+      if (best_f == 1.0 || !(best_cost < 0.95 * cost(1.0))) continue;
+      const double f = best_f;
+      // d_i <- d_i f: A col i * f, row i / f; G row/col i / f; Q row/col i * f.
+      a.col(i) *= f;
+      a.row(i) /= f;
+      g.row(i) /= f;
+      g.col(i) /= f;
+      q.row(i) *= f;
+      q.col(i) *= f;
+      d(i) *= f;
+      changed = true;
+    }
+    if (!changed) break;
+  }
+  return d;
+}
+
+/// Throws std::invalid_argument if some mode of A with Re >= -margin is PBH-degenerate for (A, M).
+/// kind selects the wording: true = controllability of (A, B), false = observability of (A, C),
+/// in which case At = A^T and M = C^T are passed.
+inline void require_pbh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M, const Eigen::VectorXcd& eigs,
+                        double margin, double tol, bool controllability_kind) {
+  const Eigen::Index n = A.rows();
+  Eigen::MatrixXd AM(n, n + M.cols());
+  AM << A, M;
+  const double norm = spectral_norm(AM);
+  for (Eigen::Index i = 0; i < eigs.size(); ++i) {
+    const std::complex<double> lambda = controllability_kind ? eigs(i) : std::conj(eigs(i));
+    if (eigs(i).real() < -margin) continue;
+    const double smin = pbh_test(A, M, lambda).sigma_min;
+    if (smin <= tol * norm) {
+      const std::string mode = format_complex(eigs(i));
+      const std::string info = "(PBH sigma_min = " + format_short(smin) + " = " + format_short(norm > 0.0 ? smin / norm : 0.0) +
+                               " * ||" + std::string(controllability_kind ? "[A, B]" : "[A; Q^{1/2}]") +
+                               "||_2, on the balanced" + std::string(controllability_kind ? ", R-weighted" : "") +
+                               " pair)";
+      if (controllability_kind) {
+        throw std::invalid_argument("(A, B) is not stabilizable: mode lambda = " + mode +
+                                    " is uncontrollable " + info);
+      }
+      throw std::invalid_argument("(A, Q^{1/2}) is not detectable: mode lambda = " + mode +
+                                  " is unobservable through Q " + info);
+    }
+  }
+}
+
+}  // namespace detail
+
+inline PbhTest pbh_test(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double> lambda) {
+  const Eigen::Index n = A.rows();
+  if (A.cols() != n || B.rows() != n) {
+    throw std::invalid_argument("pbh_test: A must be square and B must have as many rows as A; got A " +
+                                detail::shape_text(A) + ", B " + detail::shape_text(B));
+  }
+  PbhTest out;
+  if (n == 0) return out;
+  Eigen::MatrixXcd M(n, n + B.cols());
+  M.leftCols(n) = A.cast<std::complex<double>>();
+  M.leftCols(n).diagonal().array() -= lambda;
+  M.rightCols(B.cols()) = B.cast<std::complex<double>>();
+  Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M, Eigen::ComputeFullU);
+  out.sigma_min = svd.singularValues()(n - 1);
+  out.left_vector = svd.matrixU().col(n - 1);
+  return out;
+}
+
+inline Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C) {
+  const Eigen::Index n = A.rows();
+  if (A.cols() != n || C.rows() != n || C.cols() != n) {
+    throw std::invalid_argument("solve_lyapunov: A and C must be square of equal size; got A " +
+                                detail::shape_text(A) + ", C " + detail::shape_text(C));
+  }
+  detail::require_finite_matrix("A", A);
+  detail::require_finite_matrix("C", C);
+  Eigen::MatrixXd X(n, n);
+  if (n == 0) return X;
+  if (!detail::lyapunov_impl(A, C, false, X)) {
+    throw NumericalError("solve_lyapunov: A^T X + X A + C = 0 is singular: A has eigenvalues with "
+                         "lambda_i + conj(lambda_j) = 0 (numerically)");
+  }
+  if ((C - C.transpose()).norm() <= 1e-14 * C.norm()) X = 0.5 * (X + X.transpose()).eval();
+  return X;
+}
+
+inline Eigen::MatrixXd care_residual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                     const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                                     const Eigen::MatrixXd& S) {
+  const Eigen::MatrixXd RBt = R.ldlt().solve(B.transpose() * S);  // R^-1 B^T S
+  return A.transpose() * S + S * A - S * B * RBt + Q;
+}
+
+inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
+                       const Eigen::MatrixXd& R, const CareOptions& opts) {
+  using Eigen::Index;
+  using Eigen::MatrixXd;
+  const Index n = A.rows();
+  const Index m = B.cols();
+  // ---- shapes -------------------------------------------------------------------------------
+  if (n == 0 || A.cols() != n) {
+    throw std::invalid_argument("care: A must be square and non-empty, got " + detail::shape_text(A));
+  }
+  if (B.rows() != n || m == 0) {
+    throw std::invalid_argument("care: B must be " + std::to_string(n) +
+                                "xm with m >= 1 (n = rows of A), got " + detail::shape_text(B));
+  }
+  if (Q.rows() != n || Q.cols() != n) {
+    throw std::invalid_argument("care: Q must be " + std::to_string(n) + "x" + std::to_string(n) +
+                                " (n = rows of A), got " + detail::shape_text(Q));
+  }
+  if (R.rows() != m || R.cols() != m) {
+    throw std::invalid_argument("care: R must be " + std::to_string(m) + "x" + std::to_string(m) +
+                                " (m = columns of B), got " + detail::shape_text(R));
+  }
+  // ---- values -------------------------------------------------------------------------------
+  detail::require_finite_matrix("A", A);
+  detail::require_finite_matrix("B", B);
+  detail::require_finite_matrix("Q", Q);
+  detail::require_finite_matrix("R", R);
+  const MatrixXd Qs = detail::require_symmetric("Q", Q, opts.symmetry_tolerance);
+  const MatrixXd Rs = detail::require_symmetric("R", R, opts.symmetry_tolerance);
+
+  const Eigen::LLT<MatrixXd> Rllt(Rs);
+  if (Rllt.info() != Eigen::Success) {
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(Rs, Eigen::EigenvaluesOnly);
+    throw std::invalid_argument("R is not positive definite: Cholesky factorization failed (smallest "
+                                "eigenvalue = " + detail::format_short(es.eigenvalues().minCoeff()) + ")");
+  }
+
+  Eigen::SelfAdjointEigenSolver<MatrixXd> qes(Qs, Eigen::EigenvaluesOnly);
+  const double qnorm = qes.eigenvalues().cwiseAbs().maxCoeff();
+  const double qmin = qes.eigenvalues().minCoeff();
+  if (qmin < -opts.psd_tolerance * qnorm) {
+    throw std::invalid_argument("Q is not positive semidefinite: smallest eigenvalue = " +
+                                detail::format_short(qmin) + " < -" + detail::format_short(opts.psd_tolerance) +
+                                " * ||Q||_2 = " + detail::format_short(-opts.psd_tolerance * qnorm));
+  }
+
+  // ---- symplectic balancing: solve for S~ = D S D with A~ = D^-1 A D, W~ = W D^-1, Q~ = D Q D
+  const MatrixXd W = Rllt.matrixL().solve(B.transpose());  // L^-1 B^T (m x n), G = W^T W
+  const Eigen::VectorXd d = detail::hamiltonian_balance(A, W.transpose() * W, Qs);
+  const Eigen::VectorXd dinv = d.cwiseInverse();
+  const MatrixXd Ab = dinv.asDiagonal() * A * d.asDiagonal();
+  const MatrixXd Wb = W * dinv.asDiagonal();
+  const MatrixXd Qb = d.asDiagonal() * Qs * d.asDiagonal();
+  const MatrixXd Gb = Wb.transpose() * Wb;
+
+  // ---- stabilizability and detectability (PBH on the not-clearly-stable modes) --------------
+  // Tested on the balanced pairs (A~, B~ = W~^T) and (A~, Q~^{1/2}), which are similar to (A, B R^-1/2)
+  // and (A, Q^{1/2}) up to diagonal scaling; that makes the relative PBH tolerance scale-independent.
+  Eigen::SelfAdjointEigenSolver<MatrixXd> qbes(0.5 * (Qb + Qb.transpose()));
+  const MatrixXd Chalf = qbes.eigenvectors() * qbes.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
+                         qbes.eigenvectors().transpose();
+  const Eigen::VectorXcd eigs = Eigen::EigenSolver<MatrixXd>(Ab, false).eigenvalues();
+  const double margin = opts.stability_margin * Ab.norm();
+  detail::require_pbh(Ab, Wb.transpose(), eigs, margin, opts.pbh_tolerance, true);
+  detail::require_pbh(Ab.transpose(), Chalf, eigs, margin, opts.pbh_tolerance, false);
+
+  // ---- Hamiltonian and its ordered complex Schur form ---------------------------------------
+  MatrixXd H(2 * n, 2 * n);
+  H << Ab, -Gb, -Qb, -Ab.transpose();
+  Eigen::ComplexSchur<MatrixXd> schur(H, true);
+  if (schur.info() != Eigen::Success) {
+    throw NumericalError("care: complex Schur decomposition of the Hamiltonian did not converge");
+  }
+  Eigen::MatrixXcd T = schur.matrixT().triangularView<Eigen::Upper>();
+  Eigen::MatrixXcd U = schur.matrixU();
+  Index stable = 0;
+  for (Index i = 0; i < 2 * n; ++i) {
+    if (T(i, i).real() < 0.0) {
+      for (Index k = i; k > stable; --k) detail::swap_schur_entries(T, U, k - 1);
+      ++stable;
+    }
+  }
+  if (stable != n) {
+    throw NumericalError("care: the Hamiltonian has " + std::to_string(stable) + " eigenvalues with Re < 0 "
+                         "instead of n = " + std::to_string(n) + "; it has eigenvalues on or near the "
+                         "imaginary axis ((A, B) nearly unstabilizable or (A, Q^{1/2}) nearly undetectable)");
+  }
+  // S~ U11 = U21  <=>  U11^T S~^T = U21^T.
+  const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(U.topLeftCorner(n, n).transpose());
+  if (!(lu.rcond() > 10.0 * std::numeric_limits<double>::epsilon())) {
+    throw NumericalError("care: the stable invariant subspace of the Hamiltonian is not a graph "
+                         "(U11 singular, rcond = " + detail::format_short(lu.rcond()) + ")");
+  }
+  MatrixXd Sb = lu.solve(U.bottomLeftCorner(n, n).transpose()).transpose().real();
+  Sb = 0.5 * (Sb + Sb.transpose()).eval();
+  if (!Sb.allFinite()) throw NumericalError("care: non-finite solution S");
+
+  // ---- Newton-Kleinman refinement (defect correction), balanced then original coordinates ---
+  CareResult out;
+  out.refinement_steps = detail::newton_refine(Ab, Wb, Qb, Sb, opts.max_refinement_steps);
+  MatrixXd S = dinv.asDiagonal() * Sb * dinv.asDiagonal();
+  if (out.refinement_steps < opts.max_refinement_steps) {
+    out.refinement_steps += detail::newton_refine(A, W, Qs, S, opts.max_refinement_steps - out.refinement_steps);
+  }
+  if (!S.allFinite()) throw NumericalError("care: non-finite solution S");
+  double scale = 0.0;
+  out.residual = detail::care_residual_w(A, W, Qs, S, &scale).norm();
+  out.relative_residual = scale > 0.0 ? out.residual / scale : out.residual;
+  out.S = std::move(S);
+  return out;
+}
+
+}  // namespace slosh

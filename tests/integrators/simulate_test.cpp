@@ -1,0 +1,227 @@
+// SPDX-License-Identifier: MIT
+// simulate(): accuracy against an analytic slosh mode, 660 s energy conservation, statistics,
+// AD versus difference-quotient Jacobians, failures with partial trajectories, events, CSV.
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "slosh/cvode.hpp"
+#include "support/vehicles.hpp"
+
+namespace slosh {
+namespace {
+
+// One damped mass-spring mode in a tank held fixed (prescribed zero body motion): exactly
+// m s'' + c s' + k s = 0, whose solution from (s0, 0) is known in closed form.
+struct HeldFixedMode {
+  MassSpringVehicle<1> v;
+  Eigen::Index size() const { return 6; }
+  void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xd) const {
+    const auto pm = v.prescribed_motion(x, Eigen::Vector3d::Zero());
+    xd.setZero();
+    xd(4) = x(5);
+    xd(5) = pm.eta_ddot(0);
+  }
+};
+
+double damped_solution(double m, double c, double k, double s0, double t) {
+  const double zeta_w = c / (2.0 * m), wd = std::sqrt(k / m - zeta_w * zeta_w);
+  return s0 * std::exp(-zeta_w * t) * (std::cos(wd * t) + zeta_w / wd * std::sin(wd * t));
+}
+
+TEST(Simulate, HeldFixedModeErrorTracksTolerance) {
+  auto p = presets::avum_two_mass().parameters;
+  p.modes.resize(1);
+  HeldFixedMode prob{make_vehicle<1>(p)};
+  const auto& q = p.modes[0];
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(6);
+  x0(4) = 0.15;
+  double previous = std::numeric_limits<double>::infinity();
+  for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+    CvodeOptions o{.rtol = rtol, .atol = rtol * 1e-2, .stop_time = 20.0,
+                   .output = CvodeGrid{.dt = 0.0, .count = 200}};
+    const Solution sol = simulate_collect(prob, 0.0, x0, o);
+    double err = 0.0;
+    for (std::size_t i = 0; i < sol.t.size(); ++i)
+      err = std::max(err, std::abs(sol.x[i](4) - damped_solution(q.m, q.c, q.k, 0.15, sol.t[i])));
+    EXPECT_LT(err, previous) << "rtol " << rtol;
+    // Global error of an adaptive code is a modest multiple of the local tolerance; 200x covers
+    // the ~50 periods integrated here.
+    EXPECT_LT(err / 0.15, 200.0 * rtol) << "rtol " << rtol;
+    previous = err;
+  }
+}
+
+// Without damping and thrust: BDF at rtol 1e-10 conserves energy to 1e-7 over the 660 s burn.
+template <class V>
+void expect_energy_conserved(const V& v, const Eigen::VectorXd& x0) {
+  SimulationOptions opt;
+  opt.cvode.rtol = 1e-10;
+  opt.cvode.atol = 1e-12;
+  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
+  const Trajectory tr = simulate(v, FixedInputs{}, x0, opt);
+  ASSERT_EQ(tr.t.back(), 660.0);
+  const double E0 = v.energy(x0);
+  double worst = 0.0;
+  for (const auto& x : tr.x) worst = std::max(worst, std::abs(v.energy(x) - E0) / E0);
+  EXPECT_LT(worst, 1e-7);
+  EXPECT_GT(tr.stats.steps, 100);
+}
+
+TEST(Simulate, EnergyConservedOver660sMassSpring) {
+  const auto v = make_vehicle<4>(test::four_mass(false, 0.0));
+  std::mt19937 rng(41);
+  expect_energy_conserved(v, test::random_state(4, rng, 0.2));
+}
+
+TEST(Simulate, EnergyConservedOver660sPendulum) {
+  const auto v = make_vehicle<3>(test::three_pendulums(false, 0.0));
+  std::mt19937 rng(43);
+  expect_energy_conserved(v, test::random_state(3, rng, 0.8));
+}
+
+TEST(Simulate, StatisticsConsistentAndStopTimeHit) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  SimulationOptions opt;
+  opt.cvode.stop_time = 60.0;
+  const Trajectory tr = simulate(v, FixedInputs{0.001, 5.0}, preset.x0, opt);
+  EXPECT_EQ(tr.t.front(), 0.0);
+  EXPECT_EQ(tr.t.back(), 60.0);
+  EXPECT_EQ(tr.t.size(), 1001u);  // default grid: 1000 intervals
+  EXPECT_GE(tr.stats.total_rhs_evals, tr.stats.steps);
+  EXPECT_GE(tr.stats.jac_evals, 1);
+  EXPECT_EQ(tr.stats.lin_rhs_evals, 0);  // AD Jacobian: no RHS calls spent on it
+  EXPECT_GT(tr.stats.last_step, 0.0);
+  EXPECT_GT(tr.stats.wall_time_seconds, 0.0);
+  ASSERT_EQ(tr.policy.size(), tr.t.size());
+  EXPECT_EQ(tr.policy[10].applied.delta, 0.001);
+  EXPECT_EQ(tr.policy[10].commanded.M, 5.0);
+}
+
+// AD and difference-quotient Newton Jacobians give the same trajectory within tolerance.
+TEST(Simulate, AutodiffAndDifferenceQuotientJacobiansAgree) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  SimulationOptions a, b;
+  a.cvode.stop_time = b.cvode.stop_time = 100.0;
+  a.cvode.rtol = b.cvode.rtol = 1e-9;
+  a.cvode.atol = b.cvode.atol = 1e-11;
+  b.cvode.jacobian = CvodeJacobian::DifferenceQuotient;
+  const Trajectory ta = simulate(v, FixedInputs{0.002, 0.0}, preset.x0, a);
+  const Trajectory tb = simulate(v, FixedInputs{0.002, 0.0}, preset.x0, b);
+  ASSERT_EQ(ta.size(), tb.size());
+  EXPECT_GT(tb.stats.lin_rhs_evals, 0);
+  for (std::size_t k = 0; k < ta.size(); ++k) {
+    const Eigen::VectorXd scale = ta.x[k].cwiseAbs().array() + 1e-3;
+    // Each run carries a global error of order (periods integrated) x rtol; the two differ by
+    // no more than 1e4 x rtol over these ~40 slosh periods.
+    EXPECT_LT(((ta.x[k] - tb.x[k]).array() / scale.array()).abs().maxCoeff(), 1e-5) << "t = " << ta.t[k];
+  }
+}
+
+TEST(Simulate, TooFewStepsFailsWithFlagAndKeepsPartialTrajectory) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  SimulationOptions opt;
+  opt.cvode.max_steps = 20;
+  try {
+    (void)simulate(v, FixedInputs{}, preset.x0, opt);
+    FAIL() << "expected SimulationFailure";
+  } catch (const SimulationFailure& e) {
+    EXPECT_EQ(e.flag_name(), "CV_TOO_MUCH_WORK");
+    EXPECT_NE(std::string(e.what()).find("CV_TOO_MUCH_WORK"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("at t = "), std::string::npos);
+    ASSERT_GE(e.partial().size(), 1u);
+    EXPECT_LT(e.partial().t.back(), 660.0);
+    EXPECT_NEAR(e.partial().t.back(), e.time(), 1e-12);
+    EXPECT_EQ(e.partial().x.front(), preset.x0);
+  }
+}
+
+// A policy that returns NaN after t = 1 s: the failure is reported, not propagated.
+struct NaNAfterOneSecond {
+  template <class D>
+  Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>&) const {
+    using S = typename D::Scalar;
+    return {t > 1.0 ? S(std::numeric_limits<double>::quiet_NaN()) : S(0.0), S(0.0)};
+  }
+};
+
+TEST(Simulate, NonFiniteRightHandSideIsReported) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  SimulationOptions opt;
+  opt.cvode.stop_time = 5.0;
+  try {
+    (void)simulate(v, NaNAfterOneSecond{}, preset.x0, opt);
+    FAIL() << "expected SimulationFailure";
+  } catch (const SimulationFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+    // The time reached is the last accepted step, just before the NaN appears at t > 1 s.
+    EXPECT_GT(e.time(), 0.5);
+    EXPECT_LE(e.time(), 1.0 + 1e-9);
+    EXPECT_EQ(e.partial().t.back(), e.time());
+    for (const auto& x : e.partial().x) EXPECT_TRUE(x.allFinite());
+  }
+}
+
+TEST(Simulate, EventStopsTheRun) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  SimulationOptions opt;
+  // theta grows from 5 deg under a constant pitching moment; stop when it reaches 6 deg.
+  opt.events.push_back([](double, const Eigen::Ref<const Eigen::VectorXd>& x) {
+    return x(2) - 6.0 * presets::kDeg;
+  });
+  const Trajectory tr = simulate(v, FixedInputs{0.0, 50.0}, preset.x0, opt);
+  ASSERT_EQ(tr.root_times.size(), 1u);
+  EXPECT_EQ(tr.t.back(), tr.root_times[0]);
+  EXPECT_NEAR(tr.x.back()(2), 6.0 * presets::kDeg, 1e-7);
+  EXPECT_LT(tr.t.back(), 660.0);
+}
+
+TEST(Simulate, RejectsBadInitialState) {
+  const auto v = make_vehicle<2>(presets::avum_two_mass().parameters);
+  Eigen::VectorXd x0 = presets::avum_two_mass().x0;
+  x0(1) = std::numeric_limits<double>::infinity();
+  EXPECT_THROW((void)simulate(v, FixedInputs{}, x0), std::invalid_argument);
+  EXPECT_THROW((void)simulate(v, FixedInputs{}, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+}
+
+TEST(Csv, HeaderAndStreamedRows) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  std::ostringstream os;
+  CsvWriter w(os, state_names(v));
+  EXPECT_EQ(os.str(), "t,v_x,v_z,theta,theta_dot,s_1,s_2,s_1_dot,s_2_dot,delta,M\n");
+  SimulationOptions opt;
+  opt.cvode.stop_time = 1.0;
+  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 4};
+  std::size_t rows_seen_during_run = 0;
+  const Trajectory tr = simulate(v, FixedInputs{0.01, 2.0}, preset.x0, opt,
+                                 [&](double t, const Eigen::VectorXd& x, const PolicySample& s) {
+                                   w(t, x, s);
+                                   ++rows_seen_during_run;
+                                 });
+  EXPECT_EQ(rows_seen_during_run, 5u);
+  std::istringstream is(os.str());
+  std::string line;
+  std::getline(is, line);
+  int rows = 0;
+  while (std::getline(is, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 10) << line;
+  }
+  EXPECT_EQ(rows, 5);
+  std::ostringstream os2;
+  CsvWriter w2(os2, state_names(make_vehicle<1>(presets::pendulum_table_4_1().parameters)), {"V", "V_dot"});
+  EXPECT_EQ(os2.str(), "t,v_x,v_z,theta,theta_dot,psi_1,psi_1_dot,delta,M,V,V_dot\n");
+}
+
+}  // namespace
+}  // namespace slosh
