@@ -49,15 +49,11 @@ endif()
 add_library(slosh_warnings INTERFACE)
 target_compile_options(slosh_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror)
 # GCC 12 reports false -Warray-bounds/-Wstringop-overflow positives inside inlined Eigen code
-# (GCC bugs 106247, 105593); keep every other warning fatal.
+# (GCC bugs 106247, 105593; Eigen issue 2506); keep every other warning fatal. Real
+# out-of-bounds accesses are still caught at run time by the `asan` preset.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
   target_compile_options(slosh_warnings INTERFACE -Wno-array-bounds -Wno-stringop-overflow)
 endif()
-# GCC >= 12 at -O2/-O3 reports false -Warray-bounds errors inside Eigen's vectorised
-# assignments and aligned_malloc (GCC PR 106247, Eigen issue 2506). Out-of-bounds accesses are
-# still caught at run time by the `asan` preset.
-target_compile_options(slosh_warnings INTERFACE
-  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_GREATER_EQUAL:$<CXX_COMPILER_VERSION>,12>>:-Wno-array-bounds>)
 
 # --- Install / export -------------------------------------------------------------------------
 # Two export sets: sloshTargets.cmake (slosh::slosh, needs only Eigen) and

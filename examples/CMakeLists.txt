@@ -1,0 +1,25 @@
+# Example programs (Vega AVUM reproductions, README usage example, ...).
+# Added by the top-level CMakeLists.txt when SLOSH_BUILD_EXAMPLES is ON (default: top-level only).
+#
+# Conventions for the examples added here later:
+#   * command-line parsing with CLI11 (Debian: libcli11-dev);
+#   * every reproduction program is run by the `reproduce` target (scripts/reproduce.sh) and
+#     writes its results and plots below SLOSH_RESULTS_DIR.
+
+find_package(CLI11 CONFIG QUIET)
+if(NOT CLI11_FOUND)
+  message(FATAL_ERROR
+    "SLOSH_BUILD_EXAMPLES is ON but CLI11 (CMake package CLI11) was not found.\n"
+    "Install it (Debian: apt-get install libcli11-dev) or configure with "
+    "-DSLOSH_BUILD_EXAMPLES=OFF.")
+endif()
+
+set(SLOSH_RESULTS_DIR "${PROJECT_SOURCE_DIR}/results" CACHE PATH
+    "Directory the reproduction examples write their results and plots to")
+
+# Placeholder until the reproduction examples exist: they will replace this COMMAND with one
+# that runs each of them into SLOSH_RESULTS_DIR (and add DEPENDS on their targets).
+add_custom_target(reproduce
+  COMMAND "${CMAKE_COMMAND}" -E echo "no examples yet"
+  COMMENT "Running the slosh reproduction examples into ${SLOSH_RESULTS_DIR}"
+  VERBATIM)

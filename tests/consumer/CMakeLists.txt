@@ -1,0 +1,96 @@
+# Packaging tests: the version header and the two ways a project consumes slosh.
+# Included from tests/CMakeLists.txt (after slosh_add_test is defined).
+
+# --- include/slosh/version.hpp must match project(slosh VERSION ...) ---------------------------
+slosh_add_test(slosh_version_test SOURCES version_test.cpp)
+target_compile_definitions(slosh_version_test PRIVATE
+  SLOSH_EXPECTED_VERSION_MAJOR=${slosh_VERSION_MAJOR}
+  SLOSH_EXPECTED_VERSION_MINOR=${slosh_VERSION_MINOR}
+  SLOSH_EXPECTED_VERSION_PATCH=${slosh_VERSION_PATCH}
+  SLOSH_EXPECTED_VERSION_STRING="${slosh_VERSION}")
+
+# --- Consumer projects (tests/consumer/project), driven by consumer_test.cmake -----------------
+# Each test configures, builds and runs the tiny consumer in its own build directory under
+# <build>/consumer/, so the tests can run in parallel. Label: "consumer" (ctest -LE consumer
+# skips them).
+set(_slosh_driver "${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake")
+set(_slosh_consumer_work "${slosh_BINARY_DIR}/consumer")
+set(_slosh_prefix "${slosh_BINARY_DIR}/consumer-prefix")
+set(_slosh_common
+  "-DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/project"
+  "-DGENERATOR=${CMAKE_GENERATOR}"
+  "-DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}"
+  "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}"
+  "-DCONFIG=$<CONFIG>")
+
+# slosh_consumer_test(<name> [FIXTURE] [FAIL_REGEX <regex>] ARGS <consumer cache args...>)
+function(slosh_consumer_test name)
+  cmake_parse_arguments(C "FIXTURE" "FAIL_REGEX" "ARGS" ${ARGN})
+  list(JOIN C_ARGS "|" _args)
+  add_test(NAME slosh.consumer.${name}
+           COMMAND "${CMAKE_COMMAND}" ${_slosh_common}
+                   "-DACTION=consumer"
+                   "-DCONSUMER_BINARY_DIR=${_slosh_consumer_work}/${name}"
+                   "-DCONSUMER_ARGS=${_args}"
+                   "-DEXPECT_CONFIGURE_FAILURE_REGEX=${C_FAIL_REGEX}"
+                   -P "${_slosh_driver}")
+  set_tests_properties(slosh.consumer.${name} PROPERTIES LABELS consumer TIMEOUT 600)
+  if(C_FIXTURE)
+    set_tests_properties(slosh.consumer.${name} PROPERTIES
+                         FIXTURES_REQUIRED slosh_consumer_prefix)
+  endif()
+endfunction()
+
+set(_slosh_find_common
+  "-DSLOSH_CONSUMER_MODE=find_package"
+  "-DCMAKE_PREFIX_PATH=${_slosh_prefix}"
+  "-DSLOSH_CONSUMER_PREFIX=${_slosh_prefix}"
+  "-DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF"
+  "-DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF")
+
+if(SLOSH_INSTALL)
+  # (a) cmake --install this build tree into <build>/consumer-prefix ...
+  add_test(NAME slosh.consumer.install
+           COMMAND "${CMAKE_COMMAND}" "-DACTION=install" "-DSLOSH_BINARY_DIR=${slosh_BINARY_DIR}"
+                   "-DPREFIX=${_slosh_prefix}" "-DCONFIG=$<CONFIG>" -P "${_slosh_driver}")
+  set_tests_properties(slosh.consumer.install PROPERTIES
+                       LABELS consumer TIMEOUT 300 FIXTURES_SETUP slosh_consumer_prefix)
+
+  # ... then find_package(slosh 0.1 REQUIRED COMPONENTS cvode) from that prefix.
+  if(SLOSH_WITH_CVODE)
+    slosh_consumer_test(find_package.cvode FIXTURE ARGS ${_slosh_find_common}
+                        "-DSLOSH_CONSUMER_WITH_CVODE=ON"
+                        "-DSLOSH_CONSUMER_EXPECT_VERSION=${slosh_VERSION}")
+  endif()
+  # find_package(slosh 0.1 REQUIRED) must work with SUNDIALS made unfindable.
+  slosh_consumer_test(find_package.core FIXTURE ARGS ${_slosh_find_common}
+                      "-DSLOSH_CONSUMER_WITH_CVODE=OFF"
+                      "-DSLOSH_CONSUMER_EXPECT_VERSION=${slosh_VERSION}"
+                      "-DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=ON")
+  # SameMinorVersion: a request for the next minor version must be refused.
+  math(EXPR _slosh_next_minor "${slosh_VERSION_MINOR} + 1")
+  set(_slosh_next "${slosh_VERSION_MAJOR}.${_slosh_next_minor}")
+  string(REPLACE "." "\\." _slosh_next_re "${_slosh_next}")
+  slosh_consumer_test(find_package.version_mismatch FIXTURE
+                      FAIL_REGEX "compatible with requested version \"${_slosh_next_re}\""
+                      ARGS ${_slosh_find_common}
+                      "-DSLOSH_CONSUMER_WITH_CVODE=OFF"
+                      "-DSLOSH_CONSUMER_REQUEST_VERSION=${_slosh_next}")
+  # An unknown required component must be refused with a clear message.
+  slosh_consumer_test(find_package.unknown_component FIXTURE
+                      FAIL_REGEX "unknown component 'no_such_component'"
+                      ARGS ${_slosh_find_common}
+                      "-DSLOSH_CONSUMER_WITH_CVODE=OFF"
+                      "-DSLOSH_CONSUMER_EXTRA_COMPONENTS=no_such_component")
+endif()
+
+# (b) add_subdirectory(<slosh source dir>): slosh must not build its tests, examples or
+# benchmarks, nor need GoogleTest, Google Benchmark or CLI11.
+slosh_consumer_test(add_subdirectory ARGS
+                    "-DSLOSH_CONSUMER_MODE=add_subdirectory"
+                    "-DSLOSH_SOURCE_DIR=${slosh_SOURCE_DIR}"
+                    "-DSLOSH_WITH_CVODE=${SLOSH_WITH_CVODE}"
+                    "-DSLOSH_CONSUMER_WITH_CVODE=${SLOSH_WITH_CVODE}"
+                    "-DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON"
+                    "-DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON"
+                    "-DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON")
