@@ -14,6 +14,13 @@ if(NOT CLI11_FOUND)
     "-DSLOSH_BUILD_EXAMPLES=OFF.")
 endif()
 
+# The README's usage example: compiled and run by the test suite.
+add_executable(readme_usage readme_usage.cpp)
+target_link_libraries(readme_usage PRIVATE slosh::cvode slosh_warnings)
+if(SLOSH_BUILD_TESTS)
+  add_test(NAME example.readme_usage COMMAND readme_usage)
+endif()
+
 set(SLOSH_RESULTS_DIR "${PROJECT_SOURCE_DIR}/results" CACHE PATH
     "Directory the reproduction examples write their results and plots to")
 
