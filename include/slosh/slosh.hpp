@@ -2,6 +2,8 @@
 // Umbrella header for the Eigen-only part of slosh (models, linearization).
 #pragma once
 
+#include "slosh/control/actuation.hpp"
+#include "slosh/control/lyapunov.hpp"
 #include "slosh/control/policy.hpp"
 #include "slosh/core/errors.hpp"
 #include "slosh/core/linearize.hpp"

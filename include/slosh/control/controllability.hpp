@@ -50,7 +50,8 @@ struct ModeControllability {
   /// normalized_sigma_min < uncontrollable_threshold.
   bool uncontrollable = false;
   /// Unit left eigenvector w (n, scaled coordinates): w^H A_s = lambda w^H, largest entry real
-  /// positive. The mode's coordinate is z = w^H x_scaled.
+  /// positive. The mode's coordinate is z = w^H x_scaled. Computed as the left singular vector of
+  /// A_s - lambda I for its smallest singular value (the left eigenvector for a simple eigenvalue).
   Eigen::VectorXcd left_eigenvector;
   /// Unit left singular vector u of [A_s - lambda I, B_s] for sigma_min (scaled coordinates):
   /// the state combination closest to a left eigenvector that the inputs reach least. Robust
@@ -73,7 +74,8 @@ struct ControllabilityReport {
   Eigen::Index states = 0;  ///< n.
   Eigen::Index inputs = 0;  ///< m.
   /// Numerical rank of the unscaled Kalman matrix [B, AB, ..., A^{n-1} B] (n x nm) by SVD with
-  /// Eigen's default threshold (max(n, nm) * eps * sigma_max). Blind to weak modes and to scaling.
+  /// Eigen's default threshold (min(rows, cols) * eps * sigma_max = n * eps * sigma_max). Blind to weak
+  /// modes and to scaling.
   Eigen::Index kalman_rank = 0;
   Eigen::VectorXd kalman_singular_values;  ///< Singular values of the Kalman matrix, descending.
   double scaled_norm = 0.0;                ///< ||[A_s, B_s]||_2, the PBH normalization.
@@ -198,9 +200,16 @@ inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eig
   Eigen::MatrixXd kalman(n, n * m);
   kalman.leftCols(m) = B;
   for (Index k = 1; k < n; ++k) kalman.middleCols(k * m, m) = A * kalman.middleCols((k - 1) * m, m);
-  const Eigen::JacobiSVD<Eigen::MatrixXd> ksvd(kalman);
-  rep.kalman_rank = ksvd.rank();
-  rep.kalman_singular_values = ksvd.singularValues();
+  // SVD via Householder QR of the transpose + square Jacobi SVD (complex, to share the
+  // instantiations of pbh_test); same singular values and the same default rank threshold.
+  {
+    Eigen::MatrixXcd Kt = kalman.transpose().cast<std::complex<double>>();
+    const Eigen::HouseholderQR<Eigen::MatrixXcd> qr(Kt);
+    const Eigen::MatrixXcd Rk = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
+    const Eigen::JacobiSVD<Eigen::MatrixXcd, Eigen::NoQRPreconditioner> ksvd(Rk);
+    rep.kalman_rank = ksvd.rank();
+    rep.kalman_singular_values = ksvd.singularValues();
+  }
 
   // ---- scaled system and PBH per mode --------------------------------------------------------
   const Eigen::MatrixXd As = dx.cwiseInverse().asDiagonal() * A * dx.asDiagonal();
@@ -210,9 +219,10 @@ inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eig
   rep.scaled_norm = detail::spectral_norm(AB);
   const double norm = rep.scaled_norm > 0.0 ? rep.scaled_norm : 1.0;
 
-  // Right eigenvectors v of A_s^T: A_s^T v = lambda v  <=>  conj(v)^H A_s = lambda conj(v)^H.
-  const Eigen::EigenSolver<Eigen::MatrixXd> es(As.transpose(), true);
+  // EigenSolver (real Schur) returns exact conjugate pairs.
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(As, false);
   if (es.info() != Eigen::Success) throw NumericalError("controllability: eigenvalue computation failed");
+  const Eigen::MatrixXd no_input(n, 0);
   rep.modes.reserve(static_cast<std::size_t>(n));
   for (Index i = 0; i < n; ++i) {
     ModeControllability mode;
@@ -222,7 +232,7 @@ inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eig
     mode.normalized_sigma_min = pbh.sigma_min / norm;
     mode.weak = mode.normalized_sigma_min < opts.weak_threshold;
     mode.uncontrollable = mode.normalized_sigma_min < opts.uncontrollable_threshold;
-    mode.left_eigenvector = detail::normalize_phase(es.eigenvectors().col(i).conjugate());
+    mode.left_eigenvector = detail::normalize_phase(pbh_test(As, no_input, mode.eigenvalue).left_vector);
     mode.pbh_direction = detail::normalize_phase(pbh.left_vector);
     rep.any_weak = rep.any_weak || mode.weak;
     rep.any_uncontrollable = rep.any_uncontrollable || mode.uncontrollable;

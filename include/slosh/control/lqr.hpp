@@ -54,6 +54,7 @@ inline LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
   out.relative_residual = sol.relative_residual;
 
   const Eigen::MatrixXd Acl = A - B * out.K;
+  // EigenSolver (real Schur) returns exact conjugate pairs, which keeps the ordering deterministic.
   const Eigen::VectorXcd poles = Eigen::EigenSolver<Eigen::MatrixXd>(Acl, false).eigenvalues();
   std::vector<std::complex<double>> sorted(poles.data(), poles.data() + poles.size());
   std::sort(sorted.begin(), sorted.end(), [](const std::complex<double>& a, const std::complex<double>& b) {

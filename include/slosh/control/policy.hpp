@@ -12,15 +12,21 @@
 
 namespace slosh {
 
-/// A control policy: a small, copyable, const callable `policy(t, x)` returning the physical
-/// inputs (gimbal angle delta [rad], pitching moment M [N m]) to apply at time t [s] in state x.
-/// Its call operator is a template over the state expression (`const Eigen::MatrixBase<D>&`),
-/// so that the same policy runs on double and on automatic-differentiation scalars (the CVODE
-/// Newton Jacobian is taken through the closed loop). It must not allocate for fixed-size
-/// states. Checked for double states:
+/// A control policy: a small, copyable, const callable `policy(t, x)` returning the inputs to
+/// apply at time t [s] in state x: physical inputs `Inputs` (gimbal angle delta [rad], pitching
+/// moment M [N m]) for a slosh::Vehicle, or `TransformedInputs` (u1 = a_z, u2 = theta_ddot)
+/// for the ideal transformed-input plant. Its call operator is a template over the state
+/// expression (`const Eigen::MatrixBase<D>&`), so the same policy runs on double and on
+/// automatic-differentiation scalars (the CVODE Newton Jacobian is taken through the closed
+/// loop). It must not allocate for fixed-size states.
 template <class P>
-concept Policy = std::copy_constructible<P> &&
-    requires(const P& p, double t, const Eigen::VectorXd& x) {
+concept Policy = std::copy_constructible<P> && requires(const P& p, double t, const Eigen::VectorXd& x) {
+  p(t, x);
+};
+
+/// A policy whose output is the physical inputs of a slosh::Vehicle.
+template <class P>
+concept PhysicalPolicy = Policy<P> && requires(const P& p, double t, const Eigen::VectorXd& x) {
   { p(t, x) } -> std::convertible_to<Inputs<double>>;
 };
 
@@ -59,6 +65,7 @@ PolicySample sample_policy(const P& policy, double t, const Eigen::VectorXd& x) 
   if constexpr (ReportingPolicy<P>) {
     return policy.report(t, x);
   } else {
+    static_assert(PhysicalPolicy<P>, "a policy that does not return Inputs must provide report()");
     PolicySample s;
     s.applied = policy(t, x);
     s.commanded = s.applied;

@@ -181,6 +181,14 @@ inline double spectral_norm(const Eigen::MatrixXd& M) {
   return std::sqrt(std::max(0.0, es.eigenvalues().maxCoeff()));
 }
 
+/// Eigenvalues of a real square matrix from its complex Schur form (shares the ComplexSchur
+/// instantiation with the rest of this header instead of adding EigenSolver's).
+inline Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M) {
+  Eigen::ComplexSchur<Eigen::MatrixXd> schur(M, false);
+  if (schur.info() != Eigen::Success) throw NumericalError("eigenvalue computation (complex Schur) did not converge");
+  return schur.matrixT().diagonal();
+}
+
 /// Swaps the adjacent diagonal entries k, k+1 of the upper triangular T by the unitary
 /// similarity T <- Z^H T Z (rows/columns k, k+1) and accumulates U <- U Z.
 /// Z's first column is the unit eigenvector of [[a, b], [0, c]] for eigenvalue c.
@@ -384,13 +392,17 @@ inline PbhTest pbh_test(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std:
   }
   PbhTest out;
   if (n == 0) return out;
-  Eigen::MatrixXcd M(n, n + B.cols());
-  M.leftCols(n) = A.cast<std::complex<double>>();
-  M.leftCols(n).diagonal().array() -= lambda;
-  M.rightCols(B.cols()) = B.cast<std::complex<double>>();
-  Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M, Eigen::ComputeFullU);
+  // sigma([A - lambda I, B]) = sigma(M^H) = sigma(R) with M^H = Q1 R (Householder QR, R n x n).
+  // With R = U S V^H, M = V S (Q1 U)^H, so M's left singular vectors are the columns of V.
+  Eigen::MatrixXcd Mh(n + B.cols(), n);
+  Mh.topRows(n) = A.transpose().cast<std::complex<double>>();
+  Mh.topRows(n).diagonal().array() -= std::conj(lambda);
+  Mh.bottomRows(B.cols()) = B.transpose().cast<std::complex<double>>();
+  const Eigen::HouseholderQR<Eigen::MatrixXcd> qr(Mh);
+  const Eigen::MatrixXcd Rt = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
+  const Eigen::JacobiSVD<Eigen::MatrixXcd, Eigen::NoQRPreconditioner> svd(Rt, Eigen::ComputeFullV);
   out.sigma_min = svd.singularValues()(n - 1);
-  out.left_vector = svd.matrixU().col(n - 1);
+  out.left_vector = svd.matrixV().col(n - 1);
   return out;
 }
 
@@ -480,7 +492,7 @@ inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const
   Eigen::SelfAdjointEigenSolver<MatrixXd> qbes(0.5 * (Qb + Qb.transpose()));
   const MatrixXd Chalf = qbes.eigenvectors() * qbes.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
                          qbes.eigenvectors().transpose();
-  const Eigen::VectorXcd eigs = Eigen::EigenSolver<MatrixXd>(Ab, false).eigenvalues();
+  const Eigen::VectorXcd eigs = detail::eigenvalues(Ab);
   const double margin = opts.stability_margin * Ab.norm();
   detail::require_pbh(Ab, Wb.transpose(), eigs, margin, opts.pbh_tolerance, true);
   detail::require_pbh(Ab.transpose(), Chalf, eigs, margin, opts.pbh_tolerance, false);

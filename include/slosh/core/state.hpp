@@ -49,4 +49,13 @@ struct Inputs {
   Scalar M{0};      ///< pitching moment about the body y axis [N m], e.g. from RCS thrusters
 };
 
+/// Transformed inputs of the control transformation (3.28) / (4.23): the transverse
+/// acceleration of the tank centre u1 = a_z = v_z_dot - theta_dot v_x [m/s^2] and the pitch
+/// acceleration u2 = theta_ddot [rad/s^2].
+template <class Scalar>
+struct TransformedInputs {
+  Scalar u1{0};  ///< a_z [m/s^2]
+  Scalar u2{0};  ///< theta_ddot [rad/s^2]
+};
+
 }  // namespace slosh

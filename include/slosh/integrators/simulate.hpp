@@ -2,7 +2,10 @@
 // simulate(vehicle, policy, x0, options): closed-loop CVODE runs with trajectories and failures.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -10,6 +13,7 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "slosh/control/actuation.hpp"
 #include "slosh/control/policy.hpp"
 #include "slosh/core/errors.hpp"
 #include "slosh/core/state.hpp"
@@ -25,6 +29,11 @@ using EventFunction = std::function<double(double, const Eigen::Ref<const Eigen:
 struct SimulationOptions {
   CvodeOptions cvode{};               ///< see CvodeOptions for every default
   std::vector<EventFunction> events{};  ///< root functions; see CvodeOptions::stop_at_root
+  /// Model-validity bound on every slosh coordinate, |eta_n| <= slosh_bound (m for mass-spring
+  /// s_n, rad for pendulum psi_n), e.g. a tank dimension. Samples beyond it are flagged in the
+  /// trajectory: the small-amplitude equivalent model no longer describes the fuel there.
+  /// Default: infinity (no check).
+  double slosh_bound = std::numeric_limits<double>::infinity();
 };
 
 /// Column names of the state of `vehicle`: v_x, v_z, theta, theta_dot, then eta_1..eta_N named
@@ -48,7 +57,15 @@ struct Trajectory {
   std::vector<Eigen::VectorXd> x;         ///< states at the samples
   std::vector<PolicySample> policy;       ///< applied/commanded inputs and flags per sample
   std::vector<double> root_times;         ///< event times [s]
+  std::vector<bool> slosh_out_of_bounds;  ///< per sample: some |eta_n| > slosh_bound
+  double max_abs_slosh = 0.0;             ///< largest |eta_n| over all samples
+  double first_out_of_bounds_time = std::numeric_limits<double>::quiet_NaN();  ///< NaN if never
   CvodeStats stats;                       ///< integrator statistics at the end
+
+  /// Number of samples beyond the model-validity bound.
+  std::size_t out_of_bounds_samples() const {
+    return static_cast<std::size_t>(std::count(slosh_out_of_bounds.begin(), slosh_out_of_bounds.end(), true));
+  }
 
   std::size_t size() const { return t.size(); }
 };
@@ -126,6 +143,9 @@ class ClosedLoop {
 ///         the step count) with the partial trajectory when CVODE fails, including when the
 ///         right-hand side produces a non-finite value.
 template <class V, Policy P, class Observer = std::nullptr_t>
+  requires requires(const V& v, const P& p, const Eigen::VectorXd& x, Eigen::VectorXd& xd) {
+    v.derivative(x, p(0.0, x), xd);
+  }
 Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0,
                     const SimulationOptions& options = {}, Observer&& observer = nullptr) {
   vehicle.check_state(x0, "x0");
@@ -133,9 +153,15 @@ Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0
   Trajectory traj;
   traj.names = state_names(vehicle);
   traj.extra_names = policy_extra_names(policy);
+  if (!(options.slosh_bound > 0.0))
+    throw_invalid("SimulationOptions.slosh_bound", options.slosh_bound, "must be > 0 (infinity: no check)");
   auto record = [&](double t, const Eigen::VectorXd& x) {
     traj.t.push_back(t);
     traj.x.push_back(x);
+    const double eta_max = x.segment(4, vehicle.modes()).cwiseAbs().maxCoeff();
+    traj.max_abs_slosh = std::max(traj.max_abs_slosh, eta_max);
+    traj.slosh_out_of_bounds.push_back(eta_max > options.slosh_bound);
+    if (eta_max > options.slosh_bound && std::isnan(traj.first_out_of_bounds_time)) traj.first_out_of_bounds_time = t;
     traj.policy.push_back(sample_policy(policy, t, x));
     if constexpr (!std::is_same_v<std::decay_t<Observer>, std::nullptr_t>) observer(t, x, traj.policy.back());
   };
@@ -158,6 +184,17 @@ Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0
   for (const auto& ev : cvode.root_events()) traj.root_times.push_back(ev.t);
   traj.stats = cvode.stats();
   return traj;
+}
+
+/// The thesis's way of simulating a transformed-input policy (IdealTransformedPlant with
+/// IdealMode): the plant follows (u1, u2) exactly; delta and M are computed and reported and
+/// every sample where no real gimbal angle realizes the command is flagged `infeasible`.
+/// Never the default; see Actuated for the physical plant with actuator limits.
+template <class V, TransformedPolicy TP, class Observer = std::nullptr_t>
+Trajectory simulate_ideal(const V& vehicle, const TP& policy, const Eigen::VectorXd& x0,
+                          const SimulationOptions& options = {}, Observer&& observer = nullptr) {
+  const IdealTransformedPlant<V> plant(vehicle);
+  return simulate(plant, IdealMode<V, TP>(vehicle, policy), x0, options, std::forward<Observer>(observer));
 }
 
 }  // namespace slosh

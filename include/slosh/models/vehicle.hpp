@@ -281,6 +281,32 @@ class Vehicle {
     return Eigen::Matrix<Scalar, 2, 1>(sx / fuel_mass(), sz / fuel_mass());
   }
 
+  /// Result of reduced_rigid_dynamics().
+  template <class Scalar>
+  struct ReducedDynamics {
+    Eigen::Matrix<Scalar, 3, 3> S;  ///< Schur complement of the slosh block of M (SPD)
+    Eigen::Matrix<Scalar, 3, 1> c;  ///< velocity-product and slosh spring/damper terms
+  };
+
+  /// The rigid-body rows after eliminating the slosh accelerations exactly:
+  ///   S [v_x_dot, v_z_dot, theta_ddot]^T = (F cos delta, F sin delta, M + F (h1+h2) sin delta) + c.
+  /// This generalizes the control transformation (3.26)-(3.28) and (4.19)-(4.23) (which assume
+  /// a_x = F/(m+m_f) and, for the mass-spring model, m0 L0 + sum m_n L_n = 0) to any state and
+  /// parameters; the actuator layer inverts it for (delta, M).
+  template <class DX>
+  ReducedDynamics<typename DX::Scalar> reduced_rigid_dynamics(const Eigen::MatrixBase<DX>& x) const {
+    using Scalar = typename DX::Scalar;
+    ReducedDynamics<Scalar> out;
+    rigid_terms(x, Inputs<Scalar>{}, out.S, out.c);
+    out.c(0) -= body_.F;  // remove the thrust at delta = 0 that rigid_terms added
+    for (Eigen::Index n = 0; n < modes(); ++n) {
+      const auto e = element_terms(x, n, out.S, out.c);
+      out.S.noalias() -= (e.B * e.B.transpose()) / e.D;
+      out.c.noalias() -= e.B * (e.q / e.D);
+    }
+    return out;
+  }
+
   /// Result of prescribed_motion().
   template <class Scalar>
   struct PrescribedMotion {

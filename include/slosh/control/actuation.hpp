@@ -1,0 +1,353 @@
+// SPDX-License-Identifier: MIT
+// Actuator layer: exact inversion of (u1, u2) into (delta, M), limits, and the ideal mode.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include "slosh/control/policy.hpp"
+#include "slosh/core/errors.hpp"
+#include "slosh/core/state.hpp"
+
+namespace slosh {
+
+/// Limits of the actuators. Validated by validate(); defaults impose nothing but the geometric
+/// |delta| <= 90 deg.
+struct ActuatorLimits {
+  double delta_max = std::numbers::pi / 2;                        ///< |delta| bound [rad], (0, pi/2]
+  double moment_max = std::numeric_limits<double>::infinity();  ///< |M| bound [N m], > 0
+};
+
+/// What to do when a command cannot be realized (no gimbal angle with the required sine, or
+/// beyond a limit).
+enum class OnLimit {
+  kSaturate,  ///< apply the nearest realizable input and record it (default)
+  kThrow,     ///< throw ActuatorLimitError naming the time, the command and the limit
+};
+
+/// Thrown by an actuator with OnLimit::kThrow.
+class ActuatorLimitError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline void validate(const ActuatorLimits& l) {
+  require_positive("ActuatorLimits.delta_max", l.delta_max);
+  if (l.delta_max > std::numbers::pi / 2) throw_invalid("ActuatorLimits.delta_max", l.delta_max, "must be <= pi/2");
+  if (std::isnan(l.moment_max) || !(l.moment_max > 0.0))
+    throw_invalid("ActuatorLimits.moment_max", l.moment_max, "must be > 0 (infinity: no limit)");
+}
+
+/// Exact inversion of the transformed inputs at one state.
+template <class Scalar>
+struct Inversion {
+  Inputs<Scalar> inputs;  ///< (delta, M) that realize (u1, u2) exactly when feasible
+  Scalar vx_dot{0};       ///< the axial acceleration v_x_dot that results [m/s^2]
+  Scalar required_sine{0};  ///< sin(delta - phi) needed; |.| > 1 means infeasible
+  bool feasible = true;   ///< a real gimbal angle exists
+};
+
+namespace detail {
+template <class S>
+double value_of(const S& s) {
+  if constexpr (std::is_arithmetic_v<S>) {
+    return static_cast<double>(s);
+  } else {
+    return value_of(s.value());
+  }
+}
+}  // namespace detail
+
+/// Gimbal angle and pitching moment that give the tank centre the transverse acceleration
+/// u1 = a_z and the vehicle the pitch acceleration u2 exactly, for any state and parameters.
+///
+/// With the reduced rigid-body rows S r = tau(delta, M) + c (Vehicle::reduced_rigid_dynamics),
+/// r = (v_x_dot, v_z_dot, theta_ddot), v_z_dot = u1 + theta_dot v_x and theta_ddot = u2, the
+/// first two rows give F (sin delta - rho cos delta) = rho alpha - beta with rho = S10/S00,
+/// so delta = atan(rho) + asin((rho alpha - beta) / (F sqrt(1 + rho^2))) (the root nearest
+/// zero), v_x_dot follows from row 0 and M from row 2. This generalizes (3.30)-(3.31) and
+/// (4.24)-(4.25), which take a_x = F/(m + m_f) (errata E6). When no real angle exists,
+/// `feasible` is false and delta is the angle nearest to realizing u1.
+template <class V, class DX>
+Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const Eigen::MatrixBase<DX>& x,
+                                                  const TransformedInputs<typename DX::Scalar>& u) {
+  using S = typename DX::Scalar;
+  using std::asin;
+  using std::atan2;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const auto red = vehicle.reduced_rigid_dynamics(x);
+  const double F = vehicle.body().F, arm = vehicle.body().h1 + vehicle.body().h2;
+  const S vzd = u.u1 + x(state_index::kThetaDot) * x(state_index::kVx);
+  const S thdd = u.u2;
+  const S alpha = red.c(0) - red.S(0, 1) * vzd - red.S(0, 2) * thdd;
+  const S beta = red.c(1) - red.S(1, 1) * vzd - red.S(1, 2) * thdd;
+  const S rho = red.S(1, 0) / red.S(0, 0);
+  const S phi = atan2(red.S(1, 0), red.S(0, 0));  // = atan(rho), S00 > 0
+  Inversion<S> out;
+  const S amplitude = F * sqrt(1.0 + rho * rho);
+  const double amp = detail::value_of(amplitude);
+  out.required_sine = amp > 0.0 ? S((rho * alpha - beta) / amplitude) : S(0);
+  const double rs = detail::value_of(out.required_sine);
+  out.feasible = amp > 0.0 ? std::abs(rs) <= 1.0 : detail::value_of(rho * alpha - beta) == 0.0;
+  S s_clamped = out.required_sine;
+  if (rs > 1.0) s_clamped = S(1.0);
+  if (rs < -1.0) s_clamped = S(-1.0);
+  const S delta = phi + asin(s_clamped);
+  out.inputs.delta = delta;
+  out.vx_dot = (alpha + F * cos(delta)) / red.S(0, 0);
+  out.inputs.M = red.S(2, 0) * out.vx_dot + red.S(2, 1) * vzd + red.S(2, 2) * thdd - red.c(2) - F * arm * sin(delta);
+  return out;
+}
+
+/// Pitching moment that gives theta_ddot = u2 with the gimbal at `delta` (v_x_dot and v_z_dot
+/// then follow from the first two reduced rows): used when the gimbal angle is saturated so
+/// that attitude keeps priority.
+template <class V, class DX>
+typename DX::Scalar moment_for_pitch(const V& vehicle, const Eigen::MatrixBase<DX>& x,
+                                     const typename DX::Scalar& delta, const typename DX::Scalar& u2) {
+  using S = typename DX::Scalar;
+  using std::cos;
+  using std::sin;
+  const auto red = vehicle.reduced_rigid_dynamics(x);
+  const double F = vehicle.body().F, arm = vehicle.body().h1 + vehicle.body().h2;
+  Eigen::Matrix<S, 2, 2> A;
+  A << red.S(0, 0), red.S(0, 1), red.S(1, 0), red.S(1, 1);
+  Eigen::Matrix<S, 2, 1> b;
+  b << F * cos(delta) + red.c(0) - red.S(0, 2) * u2, F * sin(delta) + red.c(1) - red.S(1, 2) * u2;
+  const Eigen::Matrix<S, 2, 1> v = A.inverse() * b;  // 2x2 SPD block: closed-form inverse
+  return red.S(2, 0) * v(0) + red.S(2, 1) * v(1) + red.S(2, 2) * u2 - red.c(2) - F * arm * sin(delta);
+}
+
+/// Result of realizing a transformed command through limited actuators.
+template <class Scalar>
+struct Realization {
+  Inversion<Scalar> exact;  ///< the unlimited inversion (the command)
+  Inputs<Scalar> applied;   ///< what the actuators deliver
+  bool saturated = false;   ///< a limit (or infeasibility) changed the command
+};
+
+/// Exact inversion followed by the limits: the gimbal angle is clamped to +-delta_max (and to
+/// the nearest realizable angle when infeasible); the moment is then recomputed so that the
+/// pitch acceleration u2 is still met, and clamped to +-moment_max.
+template <class V, class DX>
+Realization<typename DX::Scalar> realize(const V& vehicle, const Eigen::MatrixBase<DX>& x,
+                                         const TransformedInputs<typename DX::Scalar>& u,
+                                         const ActuatorLimits& limits) {
+  using S = typename DX::Scalar;
+  Realization<S> r;
+  r.exact = invert_transformed(vehicle, x, u);
+  r.applied = r.exact.inputs;
+  const double d = detail::value_of(r.exact.inputs.delta);
+  bool delta_changed = !r.exact.feasible;
+  if (d > limits.delta_max) {
+    r.applied.delta = S(limits.delta_max);
+    delta_changed = true;
+  } else if (d < -limits.delta_max) {
+    r.applied.delta = S(-limits.delta_max);
+    delta_changed = true;
+  }
+  if (delta_changed) r.applied.M = moment_for_pitch(vehicle, x, r.applied.delta, u.u2);
+  const double m = detail::value_of(r.applied.M);
+  if (m > limits.moment_max) r.applied.M = S(limits.moment_max);
+  if (m < -limits.moment_max) r.applied.M = S(-limits.moment_max);
+  r.saturated = delta_changed || std::abs(m) > limits.moment_max;
+  return r;
+}
+
+/// A transformed-input policy: callable tp(t, x) -> TransformedInputs (template over the state
+/// expression). It may also provide `extra_names()` and `extra_values(t, x, xdot)` (e.g. V and
+/// V_dot of a Lyapunov law), which the actuator wrappers report as trajectory columns.
+template <class TP>
+concept TransformedPolicy = std::copy_constructible<TP> &&
+    requires(const TP& p, double t, const Eigen::VectorXd& x) {
+  { p(t, x) } -> std::convertible_to<TransformedInputs<double>>;
+};
+
+template <class TP>
+concept HasExtraColumns = requires(const TP& p, double t, const Eigen::VectorXd& x) {
+  { p.extra_names() } -> std::convertible_to<std::vector<std::string>>;
+  { p.extra_values(t, x, x) } -> std::convertible_to<Eigen::VectorXd>;
+};
+
+/// A physical policy for a slosh::Vehicle built from a transformed-input policy: exact
+/// inversion plus limits (OnLimit::kSaturate records every saturated sample in the trajectory;
+/// OnLimit::kThrow throws ActuatorLimitError naming the time, the command and the limit).
+/// Extra columns: u1, u2 (commanded), sin_required (|.| > 1: no real angle), then the
+/// transformed policy's own columns.
+template <class V, TransformedPolicy TP>
+class Actuated {
+ public:
+  Actuated(const V& vehicle, TP policy, ActuatorLimits limits = {}, OnLimit on_limit = OnLimit::kSaturate)
+      : vehicle_(&vehicle), policy_(std::move(policy)), limits_(limits), on_limit_(on_limit) {
+    validate(limits_);
+  }
+
+  template <class D>
+  Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    const auto r = realize(*vehicle_, x, policy_(t, x), limits_);
+    if (on_limit_ == OnLimit::kThrow && r.saturated) throw_limit(t, r);
+    return r.applied;
+  }
+
+  PolicySample report(double t, const Eigen::VectorXd& x) const {
+    const TransformedInputs<double> u = policy_(t, x);
+    const auto r = realize(*vehicle_, x, u, limits_);
+    PolicySample s;
+    s.applied = r.applied;
+    s.commanded = r.exact.inputs;
+    if (!r.exact.feasible) s.commanded.delta = std::numeric_limits<double>::quiet_NaN();
+    s.saturated = r.saturated;
+    s.infeasible = !r.exact.feasible;
+    Eigen::VectorXd own;
+    if constexpr (HasExtraColumns<TP>) {
+      const Eigen::VectorXd xdot = vehicle_->derivative(x, r.applied);
+      own = policy_.extra_values(t, x, xdot);
+    }
+    s.extra.resize(3 + own.size());
+    s.extra << u.u1, u.u2, r.exact.required_sine, own;
+    return s;
+  }
+
+  std::vector<std::string> extra_names() const {
+    std::vector<std::string> n{"u1", "u2", "sin_required"};
+    if constexpr (HasExtraColumns<TP>) {
+      for (auto& e : policy_.extra_names()) n.push_back(e);
+    }
+    return n;
+  }
+
+  const TP& transformed_policy() const { return policy_; }
+  const ActuatorLimits& limits() const { return limits_; }
+
+ private:
+  template <class R>
+  void throw_limit(double t, const R& r) const {
+    std::ostringstream os;
+    os.precision(10);
+    os << "actuator limit at t = " << t << " s: commanded delta = "
+       << (r.exact.feasible ? detail::value_of(r.exact.inputs.delta) : std::numeric_limits<double>::quiet_NaN())
+       << " rad (required sine " << detail::value_of(r.exact.required_sine) << "), M = "
+       << detail::value_of(r.exact.inputs.M) << " N m; limits delta_max = " << limits_.delta_max
+       << " rad, moment_max = " << limits_.moment_max << " N m";
+    throw ActuatorLimitError(os.str());
+  }
+
+  const V* vehicle_;
+  TP policy_;
+  ActuatorLimits limits_;
+  OnLimit on_limit_;
+};
+
+/// The thesis's way of simulating (sections 3.2, 4.2): the plant follows the transformed inputs
+/// exactly, v_z_dot = u1 + theta_dot v_x and theta_ddot = u2, and the slosh coordinates respond
+/// to that motion. The axial acceleration is the one the exact inversion gives when a real
+/// gimbal angle exists, else the thesis's a_x = F/(m + m_f) (Eq. (3.20)). Never the default:
+/// it ignores what the actuators can do. Use with IdealMode (or simulate_ideal()).
+template <class V>
+class IdealTransformedPlant {
+ public:
+  using ElementKind = typename V::ElementKind;
+  static constexpr int kModes = V::kModes;
+
+  explicit IdealTransformedPlant(const V& vehicle) : vehicle_(&vehicle) {}
+
+  Eigen::Index modes() const { return vehicle_->modes(); }
+  Eigen::Index state_size() const { return vehicle_->state_size(); }
+  template <class D>
+  void check_state(const Eigen::MatrixBase<D>& x, std::string_view what = "state") const {
+    vehicle_->check_state(x, what);
+  }
+  const V& vehicle() const { return *vehicle_; }
+
+  template <class DX, class DXd>
+  void derivative(const Eigen::MatrixBase<DX>& x, const TransformedInputs<typename DX::Scalar>& u,
+                  const Eigen::MatrixBase<DXd>& xdot_out) const {
+    using S = typename DX::Scalar;
+    auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);
+    const Eigen::Index nm = modes();
+    const auto inv = invert_transformed(*vehicle_, x, u);
+    const S w = x(state_index::kThetaDot);
+    const S vx_dot = inv.feasible ? inv.vx_dot
+                                  : S(vehicle_->nominal_axial_acceleration() - w * x(state_index::kVz));
+    Eigen::Matrix<S, 3, 1> r;
+    r << vx_dot, u.u1 + w * x(state_index::kVx), u.u2;
+    const auto pm = vehicle_->prescribed_motion(x, r);
+    xdot(state_index::kVx) = r(0);
+    xdot(state_index::kVz) = r(1);
+    xdot(state_index::kTheta) = w;
+    xdot(state_index::kThetaDot) = r(2);
+    for (Eigen::Index n = 0; n < nm; ++n) {
+      xdot(state_index::eta(n)) = x(state_index::eta_dot(nm, n));
+      xdot(state_index::eta_dot(nm, n)) = pm.eta_ddot(n);
+    }
+  }
+
+ private:
+  const V* vehicle_;
+};
+
+/// Policy wrapper for IdealTransformedPlant: passes the transformed inputs through and reports
+/// the (delta, M) that would realize them. `infeasible` flags every sample where no real
+/// gimbal angle exists; delta is then the nearest angle (+-90 deg about atan(rho)) and M is the
+/// moment of (3.31)/(4.25) evaluated with the required (impossible) sine, as the thesis did.
+/// Extra columns: u1, u2, sin_required, then the policy's own.
+template <class V, TransformedPolicy TP>
+class IdealMode {
+ public:
+  IdealMode(const V& vehicle, TP policy) : vehicle_(&vehicle), policy_(std::move(policy)) {}
+
+  template <class D>
+  TransformedInputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    return policy_(t, x);
+  }
+
+  PolicySample report(double t, const Eigen::VectorXd& x) const {
+    const TransformedInputs<double> u = policy_(t, x);
+    const auto inv = invert_transformed(*vehicle_, x, u);
+    PolicySample s;
+    s.applied = inv.inputs;
+    s.infeasible = !inv.feasible;
+    if (!inv.feasible) {
+      const auto& b = vehicle_->body();
+      // (3.31) with sin(delta) replaced by the required value (no real angle has it); exact
+      // when rho = S10/S00 = 0, as at every state with the slosh masses on the axis.
+      s.applied.M = inv.inputs.M + b.F * (b.h1 + b.h2) * (std::sin(inv.inputs.delta) - inv.required_sine);
+    }
+    s.commanded = s.applied;
+    Eigen::VectorXd own;
+    if constexpr (HasExtraColumns<TP>) {
+      Eigen::VectorXd xdot(x.size());
+      IdealTransformedPlant<V>(*vehicle_).derivative(x, u, xdot);
+      own = policy_.extra_values(t, x, xdot);
+    }
+    s.extra.resize(3 + own.size());
+    s.extra << u.u1, u.u2, inv.required_sine, own;
+    return s;
+  }
+
+  std::vector<std::string> extra_names() const {
+    std::vector<std::string> n{"u1", "u2", "sin_required"};
+    if constexpr (HasExtraColumns<TP>) {
+      for (auto& e : policy_.extra_names()) n.push_back(e);
+    }
+    return n;
+  }
+
+ private:
+  const V* vehicle_;
+  TP policy_;
+};
+
+}  // namespace slosh

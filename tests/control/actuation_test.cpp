@@ -1,0 +1,137 @@
+// SPDX-License-Identifier: MIT
+// Exact actuator inversion (u1, u2) -> (delta, M): round trip through the plant, agreement with
+// the printed (3.30)-(3.31) and (4.24)-(4.25) where those hold, limits and their errors.
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "slosh/slosh.hpp"
+#include "support/vehicles.hpp"
+
+namespace slosh {
+namespace {
+
+template <class V>
+void expect_round_trip(const V& v, double eta_scale, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int feasible = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd x = test::random_state(v.modes(), rng, eta_scale);
+    x(0) = 3000.0 * (1.0 + u(rng));
+    const TransformedInputs<double> cmd{0.3 * u(rng), 0.05 * u(rng)};
+    const auto inv = invert_transformed(v, x, cmd);
+    if (!inv.feasible) continue;
+    ++feasible;
+    const Eigen::VectorXd xd = v.derivative(x, inv.inputs);
+    EXPECT_NEAR(xd(1) - x(3) * x(0), cmd.u1, 1e-9) << "a_z, trial " << trial;
+    EXPECT_NEAR(xd(3), cmd.u2, 1e-11) << "theta_ddot, trial " << trial;
+    EXPECT_NEAR(xd(0), inv.vx_dot, 1e-9);
+    EXPECT_LT(std::abs(inv.inputs.delta), std::numbers::pi / 2);
+  }
+  EXPECT_GT(feasible, 10);
+}
+
+TEST(Actuation, ExactInversionRoundTripMassSpring) {
+  expect_round_trip(make_vehicle<4>(test::four_mass(true, 2450.0)), 0.3, 1);
+}
+
+TEST(Actuation, ExactInversionRoundTripPendulums) {
+  expect_round_trip(make_vehicle<3>(test::three_pendulums(true, 2300.0)), 0.8, 2);
+}
+
+// Where the printed transformation holds exactly (fuel centred, slosh at rest, no rotation:
+// N = 0 and a_x plays no part), the exact inversion equals (3.30)-(3.31).
+TEST(Actuation, AgreesWithPrinted330And331WhereTheyHold) {
+  auto p = presets::avum_two_mass().parameters;
+  p.fixed.L0 = -(p.modes[0].m * p.modes[0].L + p.modes[1].m * p.modes[1].L) / p.fixed.m0;
+  const auto v = make_vehicle<2>(p);
+  const double m = p.body.m, m0 = p.fixed.m0, L0 = p.fixed.L0, h1 = p.body.h1, F = p.body.F;
+  double IT = p.body.I + p.fixed.I0 + m * h1 * h1 + m0 * L0 * L0, sumL2 = 0;
+  for (const auto& q : p.modes) {
+    IT += q.m * q.L * q.L + q.I;
+    sumL2 += q.m * q.L * q.L;
+  }
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(8);
+  x(0) = 3000.0;
+  x(1) = 150.0;
+  x(2) = 0.08;
+  for (const auto& cmd : {TransformedInputs<double>{0.5, 0.01}, TransformedInputs<double>{-1.2, -0.03}}) {
+    const double delta = std::asin(((m + m0) * cmd.u1 + (m * h1 - m0 * L0) * cmd.u2) / F);
+    const double M = (m * h1 - m0 * L0) * cmd.u1 + (IT - sumL2) * cmd.u2 - F * (h1 + p.body.h2) * std::sin(delta);
+    const auto inv = invert_transformed(v, x, cmd);
+    ASSERT_TRUE(inv.feasible);
+    EXPECT_NEAR(inv.inputs.delta, delta, 1e-12);
+    EXPECT_NEAR(inv.inputs.M, M, 1e-9);
+  }
+}
+
+// The same for the pendulum: (4.24)-(4.25) with psi = psi_dot = 0, psi_ddot from (4.26).
+TEST(Actuation, AgreesWithPrinted424And425WhereTheyHold) {
+  const auto p = presets::pendulum_table_4_1().parameters;
+  const auto v = make_vehicle<1>(p);
+  const double m = p.body.m, I = p.body.I, F = p.body.F, h1 = p.body.h1, h2 = p.body.h2;
+  const double mf = p.pendulums[0].m, If = p.pendulums[0].I, a = p.pendulums[0].a;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(6);
+  x(0) = 10000.0;
+  x(1) = 350.0;
+  for (const auto& cmd : {TransformedInputs<double>{-0.035, -0.7}, TransformedInputs<double>{0.4, 0.05}}) {
+    const double psidd = -cmd.u2 - mf * a / (If + mf * a * a) * cmd.u1;  // (4.26), psi = 0
+    const double delta = std::asin(((m + mf) * cmd.u1 + (mf * a + m * h1) * cmd.u2 + mf * a * psidd) / F);
+    const double M = m * h1 * cmd.u1 + (I + m * h1 * h1) * cmd.u2 - F * (h1 + h2) * std::sin(delta);
+    const auto inv = invert_transformed(v, x, cmd);
+    ASSERT_TRUE(inv.feasible);
+    EXPECT_NEAR(inv.inputs.delta, delta, 1e-12);
+    EXPECT_NEAR(inv.inputs.M, M, 1e-9);
+  }
+}
+
+TEST(Actuation, InfeasibleCommandIsFlaggedAndSaturated) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  // The thesis gains at t = 0: u1 = -1e4 * 150 m/s^2, far beyond F/(m + m0) ~ 2 m/s^2.
+  const TransformedInputs<double> cmd{-1.5e6, 0.0};
+  const auto inv = invert_transformed(v, preset.x0, cmd);
+  EXPECT_FALSE(inv.feasible);
+  EXPECT_LT(inv.required_sine, -1e5);
+  const ActuatorLimits lim{5.0 * presets::kDeg, 200.0};
+  const auto r = realize(v, preset.x0, cmd, lim);
+  EXPECT_TRUE(r.saturated);
+  EXPECT_NEAR(r.applied.delta, -5.0 * presets::kDeg, 1e-15);
+  EXPECT_LE(std::abs(r.applied.M), 200.0);
+  // With the angle saturated, the recomputed moment still gives the commanded pitch
+  // acceleration when the moment limit allows it.
+  const ActuatorLimits lim2{5.0 * presets::kDeg};
+  const auto r2 = realize(v, preset.x0, TransformedInputs<double>{-1.5e6, 0.01}, lim2);
+  EXPECT_NEAR(v.derivative(preset.x0, r2.applied)(3), 0.01, 1e-12);
+}
+
+struct Constant {
+  TransformedInputs<double> u;
+  template <class D>
+  TransformedInputs<typename D::Scalar> operator()(double, const Eigen::MatrixBase<D>&) const {
+    return {typename D::Scalar(u.u1), typename D::Scalar(u.u2)};
+  }
+};
+
+TEST(Actuation, ThrowModeNamesTimeCommandAndLimit) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const Actuated<decltype(v), Constant> act(v, Constant{{-1.5e6, 0.0}}, ActuatorLimits{0.1}, OnLimit::kThrow);
+  try {
+    (void)act(12.5, preset.x0);
+    FAIL() << "expected ActuatorLimitError";
+  } catch (const ActuatorLimitError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("t = 12.5 s"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("required sine"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("delta_max = 0.1"), std::string::npos) << msg;
+  }
+  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{-1.0})), std::invalid_argument);
+  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{2.0})), std::invalid_argument);
+  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{0.1, 0.0})), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace slosh

@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: MIT
+// Lyapunov laws in closed loop: V_dot <= 0 and V decreasing along unsaturated trajectories, the
+// printed mass-spring law destabilizes, and limits hold on the physical plant.
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "slosh/cvode.hpp"
+
+namespace slosh {
+namespace {
+
+// Checks V_dot <= tol * scale at every sample and V non-increasing (to tol) and falling.
+void expect_lyapunov_decrease(const Trajectory& tr, double tol) {
+  ASSERT_EQ(tr.extra_names.size(), 5u);  // u1, u2, sin_required, V, V_dot
+  const double V0 = tr.policy.front().extra(3);
+  double worst_vdot = -1e300, worst_rise = -1e300;
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    const double V = tr.policy[k].extra(3), Vdot = tr.policy[k].extra(4);
+    worst_vdot = std::max(worst_vdot, Vdot / V0);
+    if (k > 0) worst_rise = std::max(worst_rise, (V - tr.policy[k - 1].extra(3)) / V0);
+  }
+  EXPECT_LE(worst_vdot, tol);
+  EXPECT_LE(worst_rise, tol);
+  EXPECT_LT(tr.policy.back().extra(3), 0.5 * V0);
+}
+
+TEST(Lyapunov, MassSpringCorrectedLawIdealModeThesisGains) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const MassSpringLyapunov law(thesis_mass_spring_gains());
+  SimulationOptions opt;
+  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
+  opt.slosh_bound = 1.0;  // m: the AVUM tank is of order a metre
+  const Trajectory tr = simulate_ideal(v, law, preset.x0, opt);
+  ASSERT_EQ(tr.t.back(), 660.0);
+  expect_lyapunov_decrease(tr, 1e-9);
+  // The guaranteed rate holds exactly in the transformed-input loop.
+  for (std::size_t k = 0; k < tr.size(); k += 50)
+    EXPECT_NEAR(tr.policy[k].extra(4), law.V_dot_guaranteed(tr.x[k]), 1e-9 * law.V(preset.x0));
+  // What the thesis gains cost: infeasible at t = 0 (no gimbal angle), and slosh amplitudes far
+  // outside the small-amplitude model, which the validity check flags.
+  EXPECT_TRUE(tr.policy.front().infeasible);
+  EXPECT_LT(tr.policy.front().extra(2), -1e4);  // required sine
+  EXPECT_GT(tr.max_abs_slosh, 1.0);
+  EXPECT_GT(tr.out_of_bounds_samples(), 0u);
+  EXPECT_FALSE(std::isnan(tr.first_out_of_bounds_time));
+  EXPECT_LT(std::abs(tr.x.back()(1)), 1e-3);  // v_z driven to zero
+}
+
+TEST(Lyapunov, PrintedMassSpringLawIsDestabilizing) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const MassSpringLyapunov printed(thesis_mass_spring_gains(), MassSpringLaw::kPrinted);
+  SimulationOptions opt;
+  opt.cvode.stop_time = 0.5;
+  const Trajectory tr = simulate_ideal(v, printed, preset.x0, opt);
+  // theta_ddot = 5 theta + 20 theta_dot: an eigenvalue near +20.2 1/s.
+  EXPECT_GT(std::abs(tr.x.back()(2)), 100.0 * std::abs(preset.x0(2)));
+  EXPECT_GT(tr.policy.back().extra(3), 100.0 * tr.policy.front().extra(3));
+}
+
+TEST(Lyapunov, PendulumLawReproducesPrintedCoefficients) {
+  const auto v = make_vehicle<1>(presets::pendulum_table_4_1().parameters);
+  const PendulumLyapunov law(v);
+  const auto g = thesis_pendulum_gains();
+  EXPECT_NEAR(g.T1 * g.q3 * law.k(), 2.128, 5e-4);          // u1 coefficient, section 4.2.2
+  EXPECT_NEAR(g.q3 * law.k_ax(), 6.991e-3, 5e-7);            // u2: sin(psi) coefficient
+  EXPECT_NEAR(g.q3 * law.eps_over_J(), 2.0213e-5, 5e-9);     // u2: psi_dot coefficient
+}
+
+template <class Run>
+void pendulum_closed_loop(Run&& run) {
+  const auto preset = presets::pendulum_table_4_1();
+  const auto v = make_vehicle<1>(preset.parameters);
+  const PendulumLyapunov law(v);
+  SimulationOptions opt;
+  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
+  const Trajectory tr = run(v, law, preset.x0, opt);
+  ASSERT_EQ(tr.t.back(), 660.0);
+  // The law's a_x is the nominal F/(m+m_f); the plant's differs slightly when the gimbal works,
+  // which bounds V_dot by a small positive amount relative to V(0).
+  expect_lyapunov_decrease(tr, 1e-6);
+  for (const auto& s : tr.policy) EXPECT_FALSE(s.infeasible);
+  EXPECT_LT(std::abs(tr.x.back()(2)), 1e-3);  // theta
+  EXPECT_LT(std::abs(tr.x.back()(4)), 1e-2);  // psi
+}
+
+TEST(Lyapunov, PendulumCorrectedLawIdealMode) {
+  pendulum_closed_loop([](const auto& v, const auto& law, const auto& x0, const auto& opt) {
+    return simulate_ideal(v, law, x0, opt);
+  });
+}
+
+TEST(Lyapunov, PendulumCorrectedLawPhysicalPlant) {
+  pendulum_closed_loop([](const auto& v, const auto& law, const auto& x0, const auto& opt) {
+    return simulate(v, Actuated(v, law), x0, opt);
+  });
+}
+
+// On the physical plant with a gimbal limit, the applied angle never exceeds it and the
+// saturation is recorded.
+TEST(Lyapunov, GimbalLimitHoldsOnThePhysicalPlant) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const double limit = 5.0 * presets::kDeg;
+  const Actuated act(v, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
+  SimulationOptions opt;
+  opt.cvode.stop_time = 60.0;
+  const Trajectory tr = simulate(v, act, preset.x0, opt);
+  ASSERT_EQ(tr.t.back(), 60.0);
+  std::size_t saturated = 0;
+  for (const auto& s : tr.policy) {
+    EXPECT_LE(std::abs(s.applied.delta), limit + 1e-15);
+    saturated += s.saturated ? 1 : 0;
+  }
+  EXPECT_GT(saturated, tr.size() / 2);
+  EXPECT_TRUE(tr.policy.front().saturated);
+}
+
+TEST(Lyapunov, InvalidGainsAndVehiclesThrow) {
+  EXPECT_THROW(MassSpringLyapunov(MassSpringLyapunovGains{0.0, 1, 1, 1, 1}), std::invalid_argument);
+  auto p = presets::pendulum_table_4_1().parameters;
+  p.pendulums[0].b = 0.1;
+  const auto v = make_vehicle<1>(p);
+  EXPECT_THROW(PendulumLyapunov{v}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace slosh
