@@ -25,3 +25,7 @@ slosh_add_test(simulate_test SOURCES integrators/simulate_test.cpp LIBS slosh::c
 slosh_add_test(no_malloc_test SOURCES integrators/no_malloc_test.cpp LIBS slosh::cvode)
 slosh_add_test(actuation_test SOURCES control/actuation_test.cpp)
 slosh_add_test(lyapunov_test SOURCES control/lyapunov_test.cpp LIBS slosh::cvode)
+slosh_add_test(lqr_policy_test SOURCES control/lqr_policy_test.cpp LIBS slosh::cvode)
+slosh_add_test(excitation_validation_test SOURCES excitation/validation_test.cpp LIBS slosh::cvode)
+slosh_add_test(excitation_frequency_response_test SOURCES excitation/frequency_response_test.cpp LIBS slosh::cvode)
+slosh_add_test(excitation_time_domain_test SOURCES excitation/time_domain_test.cpp LIBS slosh::cvode)

@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: MIT
+// LQR on the vehicle models: section 4.2.1 (pendulum) reproduced and flown on the nonlinear
+// plant; the thesis's mass-spring LQR state (3.33) is uncontrollable; the proper mass-spring
+// linearization has a weak mode; gain scheduling over v_x.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "slosh/control/lqr_policy.hpp"
+#include "slosh/cvode.hpp"
+
+namespace slosh {
+namespace {
+
+const std::array<Eigen::Index, 4> kPendulumStates{2, 3, 4, 5};  // theta, theta_dot, psi, psi_dot
+const std::array<Input, 2> kBothInputs{Input::kDelta, Input::kMoment};
+
+LqrDesign pendulum_design() {
+  const auto v = make_vehicle<1>(presets::pendulum_table_4_1().parameters);
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(6);
+  x0(0) = 10000.0;
+  Eigen::Matrix2d R;
+  R << 10.0, 0.0, 0.0, 0.01;
+  return design_lqr(v, x0, Inputs<double>{}, kPendulumStates, kBothInputs, Eigen::Matrix4d::Identity(), R);
+}
+
+// Section 4.2.1 with Q = I, R = diag(10, 0.01) on our (unrounded) A and B. The closed-loop
+// eigenvalues are the printed ones to their rounding. The delta row of K is the printed one to
+// its rounding; the M row differs by ~2 %, because the thesis solved the Riccati equation with
+// B rounded to 4 decimals (B(2,2) printed 0.0014 for 0.0013747) and that row is 100 B(:,2)^T S.
+TEST(LqrPolicy, PendulumSection421) {
+  const auto d = pendulum_design();
+  Eigen::Matrix<double, 2, 4> K_printed;
+  K_printed << 0.3153, 1.2211, -0.3495, -0.2697, 0.7801, 2.8642, -0.6581, 0.0878;
+  for (int j = 0; j < 4; ++j) EXPECT_NEAR(d.lqr.K(0, j), K_printed(0, j), 5e-4) << j;
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(d.lqr.K(1, j), K_printed(1, j), 0.03 * std::abs(K_printed(1, j))) << j;
+  const std::array<std::complex<double>, 4> poles_printed{
+      std::complex<double>(-0.3312, 0.8233), std::complex<double>(-0.3312, -0.8233),
+      std::complex<double>(-0.3298, 0.3295), std::complex<double>(-0.3298, -0.3295)};
+  for (const auto& p : poles_printed) {
+    double best = 1e9;
+    for (Eigen::Index i = 0; i < 4; ++i) best = std::min(best, std::abs(d.lqr.closed_loop_poles(i) - p));
+    EXPECT_LT(best, 1e-4) << p;
+  }
+  EXPECT_LT(d.lqr.relative_residual, 1e-12);
+  EXPECT_FALSE(d.controllability.any_weak);
+}
+
+// The LQR flown on the nonlinear pendulum plant from the thesis initial conditions settles
+// theta and psi. v_z is not a design state: it ends near the inertial transverse velocity the
+// vehicle started with (about 0.8 m/s here, since v_z0 = 350 m/s at theta_0 = 2 deg and
+// v_x0 = 1e4 m/s is almost along the inertial axis), not at a regulated value.
+TEST(LqrPolicy, PendulumClosedLoopSettles) {
+  const auto preset = presets::pendulum_table_4_1();
+  const auto v = make_vehicle<1>(preset.parameters);
+  const LqrPolicy policy(pendulum_design());
+  SimulationOptions opt;
+  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
+  const Trajectory tr = simulate(v, policy, preset.x0, opt);
+  ASSERT_EQ(tr.t.back(), 660.0);
+  // Slowest pole -0.33 1/s: after 60 s the transient is down by exp(-20).
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    if (tr.t[k] < 60.0) continue;
+    EXPECT_LT(std::abs(tr.x[k](2)), 1e-6) << "theta at t = " << tr.t[k];
+    EXPECT_LT(std::abs(tr.x[k](4)), 1e-6) << "psi at t = " << tr.t[k];
+  }
+  const double th0 = preset.x0(2), Z0 = -std::sin(th0) * preset.x0(0) + std::cos(th0) * preset.x0(1);
+  EXPECT_NEAR(tr.x.back()(1), Z0, 0.2);
+}
+
+// The thesis's state (3.33) carries v_z_dot as a state with no dynamics (its row of A and B is
+// zero, section 3.2.1): the pair is uncontrollable by construction and LQR must refuse it,
+// naming the mode, rather than "chaos".
+TEST(LqrPolicy, ThesisMassSpringStateIsUncontrollable) {
+  const double vx = 3000.0;
+  Eigen::MatrixXd A(6, 6), B(6, 2);
+  A << 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0.8704, 0, -0.8704 * vx, -0.3826, 0, 0, 0, 0,
+      0, 0, 1, 0, -4.4731, 0, 4.4731 * vx, -0.2296, 0;
+  B << 0, 0, 0, 0, 0, 0, -3.6527, -0.0011, 0, 0, -7.1777, 0.0032;
+  const auto rep = controllability(A, B);
+  EXPECT_TRUE(rep.any_uncontrollable);
+  EXPECT_LT(rep.kalman_rank, 6);
+  Eigen::Matrix2d R;
+  R << 10.0, 0.0, 0.0, 0.1;
+  try {
+    (void)lqr(A, B, Eigen::MatrixXd::Identity(6, 6), R);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stabilizable"), std::string::npos) << e.what();
+  }
+}
+
+// The proper linearization [v_z, theta, theta_dot, s_1, s_1_dot] at frozen v_x is controllable
+// in exact arithmetic, but the unscaled PBH test flags a mode at lambda ~ 0 (the direction
+// theta - v_z / v_x of the velocity vector) as weak, and LQR with Q = I leaves it with a time
+// constant of order 1e6 s, far beyond the 660 s burn.
+TEST(LqrPolicy, ProperMassSpringLinearizationHasAWeakMode) {
+  auto p = presets::avum_two_mass().parameters;
+  p.modes.resize(1);
+  const auto v = make_vehicle<1>(p);
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(6);
+  x0(0) = 3000.0;
+  const std::array<Eigen::Index, 5> states{1, 2, 3, 4, 5};
+  Eigen::Matrix2d R;
+  R << 10.0, 0.0, 0.0, 0.1;
+  const auto d = design_lqr(v, x0, Inputs<double>{}, states, kBothInputs, Eigen::MatrixXd::Identity(5, 5), R);
+  EXPECT_TRUE(d.controllability.any_weak);
+  EXPECT_FALSE(d.controllability.any_uncontrollable);
+  EXPECT_LT(std::abs(d.controllability.weakest_eigenvalue), 1e-9);
+  // The weak direction, in original units, is theta - v_z / v_x.
+  const Eigen::VectorXcd w = d.controllability.weakest_left_eigenvector_unscaled;
+  EXPECT_NEAR(std::abs(w(0) / w(1)), 1.0 / 3000.0, 1e-2 / 3000.0);
+  double slowest = -1e9;
+  for (Eigen::Index i = 0; i < 5; ++i) slowest = std::max(slowest, d.lqr.closed_loop_poles(i).real());
+  EXPECT_LT(slowest, 0.0);
+  EXPECT_GT(-1.0 / slowest, 1e5);  // time constant [s]
+}
+
+// A schedule over v_x interpolates K linearly between the designs.
+TEST(LqrPolicy, ScheduleInterpolatesBetweenDesigns) {
+  auto p = presets::avum_two_mass().parameters;
+  const auto v = make_vehicle<2>(p);
+  const std::array<Eigen::Index, 3> states{2, 3, 1};
+  const std::array<Input, 1> inputs{Input::kMoment};
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(3, 3), R = Eigen::MatrixXd::Identity(1, 1);
+  Q(2, 2) = 0.0;  // v_z unweighted (it is not stabilizable by M alone)
+  std::vector<LqrDesign> designs;
+  std::vector<double> speeds{2000.0, 4000.0};
+  for (double s : speeds) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(8);
+    x(0) = s;
+    const std::array<Eigen::Index, 2> pitch{2, 3};
+    designs.push_back(design_lqr(v, x, Inputs<double>{}, pitch, inputs, Eigen::Matrix2d::Identity(), R));
+  }
+  const LqrPolicy policy(designs, speeds);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(8);
+  x(2) = 0.01;
+  x(0) = 3000.0;
+  const double K_mid = 0.5 * (designs[0].lqr.K(0, 0) + designs[1].lqr.K(0, 0));
+  EXPECT_NEAR(policy(0.0, x).M, -K_mid * 0.01, 1e-12);
+  x(0) = 1000.0;  // held below the first speed
+  EXPECT_NEAR(policy(0.0, x).M, -designs[0].lqr.K(0, 0) * 0.01, 1e-12);
+  EXPECT_THROW(LqrPolicy(designs, std::vector<double>{4000.0, 2000.0}), std::invalid_argument);
+  (void)states;
+  (void)Q;
+}
+
+}  // namespace
+}  // namespace slosh
