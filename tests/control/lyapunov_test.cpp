@@ -119,6 +119,32 @@ TEST(Lyapunov, GimbalLimitHoldsOnThePhysicalPlant) {
   EXPECT_TRUE(tr.policy.front().saturated);
 }
 
+// With a gimbal rate limit the gimbal angle is a state: it never moves faster than the limit
+// and never leaves the angle limit, whatever the controller commands.
+TEST(Lyapunov, GimbalRateLimitHolds) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const double limit = 5.0 * presets::kDeg, rate = 2.0 * presets::kDeg;  // 2 deg/s
+  const GimbalServo servo(v, rate, 0.05);
+  const Actuated act(v, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
+  Eigen::VectorXd x0(9);
+  x0 << preset.x0, 0.0;
+  SimulationOptions opt;
+  opt.cvode.stop_time = 20.0;
+  opt.cvode.output = CvodeGrid{.dt = 0.01, .count = 0};
+  const Trajectory tr = simulate(servo, act, x0, opt);
+  ASSERT_EQ(tr.t.back(), 20.0);
+  EXPECT_EQ(tr.names.back(), "gimbal_angle");
+  double fastest = 0.0;
+  for (std::size_t k = 1; k < tr.size(); ++k) {
+    fastest = std::max(fastest, std::abs(tr.x[k](8) - tr.x[k - 1](8)) / (tr.t[k] - tr.t[k - 1]));
+    EXPECT_LE(std::abs(tr.x[k](8)), limit + 1e-9);
+  }
+  EXPECT_LE(fastest, rate * (1.0 + 1e-6));
+  EXPECT_GT(fastest, 0.9 * rate);  // the limit is active: the command asks for more
+  EXPECT_THROW(GimbalServo(v, 0.0), std::invalid_argument);
+}
+
 TEST(Lyapunov, InvalidGainsAndVehiclesThrow) {
   EXPECT_THROW(MassSpringLyapunov(MassSpringLyapunovGains{0.0, 1, 1, 1, 1}), std::invalid_argument);
   auto p = presets::pendulum_table_4_1().parameters;

@@ -212,8 +212,9 @@ class Actuated {
     s.infeasible = !r.exact.feasible;
     Eigen::VectorXd own;
     if constexpr (HasExtraColumns<TP>) {
-      const Eigen::VectorXd xdot = vehicle_->derivative(x, r.applied);
-      own = policy_.extra_values(t, x, xdot);
+      const Eigen::VectorXd xv = x.head(vehicle_->state_size());
+      const Eigen::VectorXd xdot = vehicle_->derivative(xv, r.applied);
+      own = policy_.extra_values(t, xv, xdot);
     }
     s.extra.resize(3 + own.size());
     s.extra << u.u1, u.u2, r.exact.required_sine, own;
@@ -260,6 +261,7 @@ class IdealTransformedPlant {
  public:
   using ElementKind = typename V::ElementKind;
   static constexpr int kModes = V::kModes;
+  static constexpr int kStates = V::kStates;
 
   explicit IdealTransformedPlant(const V& vehicle) : vehicle_(&vehicle) {}
 
@@ -348,6 +350,60 @@ class IdealMode {
  private:
   const V* vehicle_;
   TP policy_;
+};
+
+/// A gimbal with a rate limit: the gimbal angle becomes a state. The plant's state is the
+/// vehicle's followed by the actual gimbal angle delta_g [rad]; the policy's delta is the servo
+/// command. The servo is first order with time constant tau and its rate is clamped:
+///   delta_g_dot = clamp((delta_cmd - delta_g) / tau, -rate_max, +rate_max),
+/// and the vehicle sees (delta_g, M). CSV files gain the column `gimbal_angle` after the
+/// vehicle states; their `delta` column is then the command.
+template <class V>
+class GimbalServo {
+ public:
+  using ElementKind = typename V::ElementKind;
+  static constexpr int kModes = V::kModes;
+  static constexpr int kStates = V::kStates == Eigen::Dynamic ? Eigen::Dynamic : V::kStates + 1;
+
+  /// @param rate_max gimbal rate limit [rad/s], > 0; @param tau servo time constant [s], > 0.
+  GimbalServo(const V& vehicle, double rate_max, double tau = 0.05)
+      : vehicle_(&vehicle), rate_max_(rate_max), tau_(tau) {
+    require_positive("GimbalServo.rate_max", rate_max);
+    require_positive("GimbalServo.tau", tau);
+  }
+
+  Eigen::Index modes() const { return vehicle_->modes(); }
+  Eigen::Index state_size() const { return vehicle_->state_size() + 1; }
+  const V& vehicle() const { return *vehicle_; }
+  double rate_max() const { return rate_max_; }
+
+  template <class D>
+  void check_state(const Eigen::MatrixBase<D>& x, std::string_view what = "state") const {
+    if (x.size() != state_size()) {
+      throw_invalid(std::string(what) + ".size()", static_cast<double>(x.size()),
+                    "must equal 5 + 2N = " + std::to_string(state_size()) + " (vehicle state + gimbal angle)");
+    }
+    vehicle_->check_state(x.head(vehicle_->state_size()), what);
+    require_finite(std::string(what) + "[gimbal_angle]", detail::value_of(x(state_size() - 1)));
+  }
+
+  template <class DX, class DXd>
+  void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<typename DX::Scalar>& cmd,
+                  const Eigen::MatrixBase<DXd>& xdot_out) const {
+    using S = typename DX::Scalar;
+    auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);
+    const Eigen::Index n = vehicle_->state_size();
+    const S dg = x(n);
+    S rate = (cmd.delta - dg) / tau_;
+    if (detail::value_of(rate) > rate_max_) rate = S(rate_max_);
+    if (detail::value_of(rate) < -rate_max_) rate = S(-rate_max_);
+    vehicle_->derivative(x.head(n), Inputs<S>{dg, cmd.M}, xdot.head(n));
+    xdot(n) = rate;
+  }
+
+ private:
+  const V* vehicle_;
+  double rate_max_, tau_;
 };
 
 }  // namespace slosh

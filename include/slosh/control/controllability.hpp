@@ -135,8 +135,8 @@ inline Eigen::VectorXcd normalize_phase(const Eigen::VectorXcd& v) {
 inline Eigen::VectorXd checked_scale(const char* name, const Eigen::VectorXd& scale, Eigen::Index size) {
   if (scale.size() == 0) return Eigen::VectorXd::Ones(size);
   if (scale.size() != size) {
-    throw std::invalid_argument(std::string("controllability: ") + name + " must have " + std::to_string(size) +
-                                " entries, got " + std::to_string(scale.size()));
+    throw std::invalid_argument(concat({"controllability: ", name, " must have ", std::to_string(size),
+                                        " entries, got ", std::to_string(scale.size())}));
   }
   for (Eigen::Index i = 0; i < size; ++i) require_positive(indexed(name, static_cast<long>(i)), scale(i));
   return scale;
@@ -147,8 +147,9 @@ inline Eigen::VectorXd checked_scale(const char* name, const Eigen::VectorXd& sc
 inline GramianInfo controllability_gramian(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double horizon) {
   const Eigen::Index n = A.rows();
   if (n == 0 || A.cols() != n || B.rows() != n) {
-    throw std::invalid_argument("controllability_gramian: A must be square and non-empty and B must have as "
-                                "many rows as A; got A " + detail::shape_text(A) + ", B " + detail::shape_text(B));
+    throw std::invalid_argument(detail::concat({"controllability_gramian: A must be square and non-empty and B must "
+                                                "have as many rows as A; got A ",
+                                                detail::shape_text(A), ", B ", detail::shape_text(B)}));
   }
   detail::require_finite_matrix("A", A);
   detail::require_finite_matrix("B", B);
@@ -177,11 +178,12 @@ inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eig
   const Index n = A.rows();
   const Index m = B.cols();
   if (n == 0 || A.cols() != n) {
-    throw std::invalid_argument("controllability: A must be square and non-empty, got " + detail::shape_text(A));
+    throw std::invalid_argument(
+        detail::concat({"controllability: A must be square and non-empty, got ", detail::shape_text(A)}));
   }
   if (B.rows() != n || m == 0) {
-    throw std::invalid_argument("controllability: B must be " + std::to_string(n) +
-                                "xm with m >= 1 (n = rows of A), got " + detail::shape_text(B));
+    throw std::invalid_argument(detail::concat({"controllability: B must be ", std::to_string(n),
+                                                "xm with m >= 1 (n = rows of A), got ", detail::shape_text(B)}));
   }
   detail::require_finite_matrix("A", A);
   detail::require_finite_matrix("B", B);

@@ -24,17 +24,25 @@
 //   by a complex Bartels-Stewart method (Schur form of A_k, triangular back-substitution).
 //   Steps are accepted only while they reduce the residual. This recovers full accuracy
 //   for badly scaled data, where the subspace computation alone can lose digits.
+// * Before the Schur step H is balanced by a symplectic diagonal similarity diag(D, D^-1)
+//   (powers of two, Parlett-Reinsch style sweeps), i.e. the CARE is solved for D S D with
+//   D^-1 A D, D^-1 B, D Q D. This equalizes state units and, through a uniform part of D,
+//   the Q-versus-B R^-1 B^T weighting (the classical scalar scaling S = alpha S~). Refinement
+//   runs in the balanced coordinates first and then in the caller's.
 
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstddef>
+#include <initializer_list>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "slosh/core/errors.hpp"
 
@@ -49,11 +57,14 @@ struct CareOptions {
   /// >= -psd_tolerance * ||Q||_2.
   double psd_tolerance = 1e-12;
   /// An eigenvalue lambda of A is PBH-tested (stabilizability and detectability) when
-  /// Re(lambda) >= -stability_margin * ||A||_F, i.e. it is not clearly stable.
+  /// Re(lambda) >= -stability_margin * ||A~||_F, i.e. it is not clearly stable
+  /// (A~ = D^-1 A D is the balanced A, see the method notes above).
   double stability_margin = 1e-9;
   /// A tested mode is uncontrollable (unobservable) when the PBH smallest singular value
-  /// sigma_min([A - lambda I, B]) (resp. sigma_min([A - lambda I; Q^{1/2}])) is
-  /// <= pbh_tolerance * ||[A, B]||_2 (resp. ||[A; Q^{1/2}]||_2).
+  /// sigma_min([A~ - lambda I, B~]) (resp. sigma_min([A~ - lambda I; Q~^{1/2}])) is
+  /// <= pbh_tolerance * ||[A~, B~]||_2 (resp. ||[A~; Q~^{1/2}]||_2), on the balanced data
+  /// A~ = D^-1 A D, B~ = D^-1 B R^-1/2 (R^-1/2: inverse Cholesky factor), Q~ = D Q D. The
+  /// balancing makes the test independent of state units and of the overall size of Q and R.
   double pbh_tolerance = 1e-12;
   /// Maximum number of Newton-Kleinman refinement steps after the Schur solution (0: none).
   int max_refinement_steps = 10;
@@ -113,7 +124,7 @@ inline Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::Mat
 /// @throws std::invalid_argument naming the input when a shape is wrong, an entry is not finite,
 ///   Q or R is not symmetric, R is not positive definite, Q is not positive semidefinite,
 ///   (A, B) is not stabilizable or (A, Q^{1/2}) is not detectable (the message names the
-///   offending eigenvalue and its PBH sigma_min).
+///   offending eigenvalue and its PBH sigma_min), or an option in opts is negative.
 /// @throws slosh::NumericalError if the checks pass but the problem is numerically too close to
 ///   the boundary (Hamiltonian eigenvalues on the imaginary axis, singular U11, non-finite S).
 inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
@@ -143,8 +154,19 @@ inline std::string format_complex(std::complex<double> z) {
   return os.str();
 }
 
+/// Concatenation by append (avoids `"literal" + std::string&&`, which trips GCC 12's false
+/// -Wrestrict positive at -O3 under -Werror).
+inline std::string concat(std::initializer_list<std::string_view> parts) {
+  std::size_t size = 0;
+  for (std::string_view p : parts) size += p.size();
+  std::string out;
+  out.reserve(size);
+  for (std::string_view p : parts) out.append(p.data(), p.size());
+  return out;
+}
+
 inline std::string shape_text(const Eigen::MatrixXd& M) {
-  return std::to_string(M.rows()) + "x" + std::to_string(M.cols());
+  return concat({std::to_string(M.rows()), "x", std::to_string(M.cols())});
 }
 
 /// Throws std::invalid_argument if M has a NaN or infinite entry, naming the entry (0-based).
@@ -152,9 +174,7 @@ inline void require_finite_matrix(std::string_view name, const Eigen::MatrixXd& 
   for (Eigen::Index j = 0; j < M.cols(); ++j) {
     for (Eigen::Index i = 0; i < M.rows(); ++i) {
       if (!std::isfinite(M(i, j))) {
-        std::string field(name);
-        field += "(" + std::to_string(i) + "," + std::to_string(j) + ")";
-        throw_invalid(field, M(i, j), "must be finite");
+        throw_invalid(concat({name, "(", std::to_string(i), ",", std::to_string(j), ")"}), M(i, j), "must be finite");
       }
     }
   }
@@ -165,10 +185,9 @@ inline Eigen::MatrixXd require_symmetric(std::string_view name, const Eigen::Mat
   const double asym = (M - M.transpose()).norm();
   const double scale = M.norm();
   if (asym > tol * scale) {
-    throw std::invalid_argument(std::string(name) + " is not symmetric: ||" + std::string(name) + " - " +
-                                std::string(name) + "^T||_F = " + format_short(asym) + " > " +
-                                format_short(tol) + " * ||" + std::string(name) + "||_F = " +
-                                format_short(tol * scale));
+    throw std::invalid_argument(concat({name, " is not symmetric: ||", name, " - ", name,
+                                        "^T||_F = ", format_short(asym), " > ", format_short(tol), " * ||", name,
+                                        "||_F = ", format_short(tol * scale)}));
   }
   return 0.5 * (M + M.transpose());
 }
@@ -314,6 +333,7 @@ inline Eigen::VectorXd hamiltonian_balance(const Eigen::MatrixXd& A, const Eigen
   Eigen::MatrixXd g = G.cwiseAbs();
   Eigen::MatrixXd q = Q.cwiseAbs();
   Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  Eigen::VectorXi e = Eigen::VectorXi::Zero(n);  // d = 2^e, |e| <= 256 keeps everything finite
   for (int sweep = 0; sweep < 100; ++sweep) {
     bool changed = false;
     for (Eigen::Index i = 0; i < n; ++i) {
@@ -325,19 +345,20 @@ inline Eigen::VectorXd hamiltonian_balance(const Eigen::MatrixXd& A, const Eigen
       const double c = c0 + qd;
       const double r = r0 + gd;
       if (!(c > 0.0) || !(r > 0.0)) continue;
-      const int k0 = static_cast<int>(std::lround(0.5 * std::log2(r / c)));
-      double best_f = 1.0;
+      const int k0 = static_cast<int>(std::lround(std::clamp(0.5 * std::log2(r / c), -64.0, 64.0)));
+      int best_k = 0;
       double best_cost = cost(1.0);
       for (int k = k0 - 1; k <= k0 + 1; ++k) {
-        const double f = std::ldexp(1.0, k);
-        const double v = cost(f);
+        if (k == 0 || std::abs(e(i) + k) > 256) continue;
+        const double v = cost(std::ldexp(1.0, k));
         if (v < best_cost) {
           best_cost = v;
-          best_f = f;
+          best_k = k;
         }
       }
-      if (best_f == 1.0 || !(best_cost < 0.95 * cost(1.0))) continue;
-      const double f = best_f;
+      if (best_k == 0 || !(best_cost < 0.95 * cost(1.0))) continue;
+      const double f = std::ldexp(1.0, best_k);
+      e(i) += best_k;
       // d_i <- d_i f: A col i * f, row i / f; G row/col i / f; Q row/col i * f.
       a.col(i) *= f;
       a.row(i) /= f;
@@ -353,6 +374,9 @@ inline Eigen::VectorXd hamiltonian_balance(const Eigen::MatrixXd& A, const Eigen
   return d;
 }
 
+inline PbhTest pbh_impl(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double> lambda,
+                        bool want_vector);
+
 /// Throws std::invalid_argument if some mode of A with Re >= -margin is PBH-degenerate for (A, M).
 /// kind selects the wording: true = controllability of (A, B), false = observability of (A, C),
 /// in which case At = A^T and M = C^T are passed.
@@ -365,30 +389,34 @@ inline void require_pbh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M, cons
   for (Eigen::Index i = 0; i < eigs.size(); ++i) {
     const std::complex<double> lambda = controllability_kind ? eigs(i) : std::conj(eigs(i));
     if (eigs(i).real() < -margin) continue;
-    const double smin = pbh_test(A, M, lambda).sigma_min;
+    const double smin = pbh_impl(A, M, lambda, false).sigma_min;
     if (smin <= tol * norm) {
       const std::string mode = format_complex(eigs(i));
-      const std::string info = "(PBH sigma_min = " + format_short(smin) + " = " + format_short(norm > 0.0 ? smin / norm : 0.0) +
-                               " * ||" + std::string(controllability_kind ? "[A, B]" : "[A; Q^{1/2}]") +
-                               "||_2, on the balanced" + std::string(controllability_kind ? ", R-weighted" : "") +
-                               " pair)";
+      const std::string info =
+          concat({"(PBH sigma_min = ", format_short(smin), " = ", format_short(norm > 0.0 ? smin / norm : 0.0),
+                  controllability_kind ? " * ||[A, B]||_2, on the balanced, R-weighted pair)"
+                                       : " * ||[A; Q^{1/2}]||_2, on the balanced pair)"});
       if (controllability_kind) {
-        throw std::invalid_argument("(A, B) is not stabilizable: mode lambda = " + mode +
-                                    " is uncontrollable " + info);
+        throw std::invalid_argument(
+            concat({"(A, B) is not stabilizable: mode lambda = ", mode, " is uncontrollable ", info}));
       }
-      throw std::invalid_argument("(A, Q^{1/2}) is not detectable: mode lambda = " + mode +
-                                  " is unobservable through Q " + info);
+      throw std::invalid_argument(
+          concat({"(A, Q^{1/2}) is not detectable: mode lambda = ", mode, " is unobservable through Q ", info}));
     }
   }
 }
 
 }  // namespace detail
 
-inline PbhTest pbh_test(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double> lambda) {
+namespace detail {
+
+/// PBH core; the singular vector is computed only if want_vector (about half the cost otherwise).
+inline PbhTest pbh_impl(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double> lambda,
+                        bool want_vector) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || B.rows() != n) {
-    throw std::invalid_argument("pbh_test: A must be square and B must have as many rows as A; got A " +
-                                detail::shape_text(A) + ", B " + detail::shape_text(B));
+    throw std::invalid_argument(concat({"pbh_test: A must be square and B must have as many rows as A; got A ",
+                                        shape_text(A), ", B ", shape_text(B)}));
   }
   PbhTest out;
   if (n == 0) return out;
@@ -400,17 +428,24 @@ inline PbhTest pbh_test(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std:
   Mh.bottomRows(B.cols()) = B.transpose().cast<std::complex<double>>();
   const Eigen::HouseholderQR<Eigen::MatrixXcd> qr(Mh);
   const Eigen::MatrixXcd Rt = qr.matrixQR().topRows(n).triangularView<Eigen::Upper>();
-  const Eigen::JacobiSVD<Eigen::MatrixXcd, Eigen::NoQRPreconditioner> svd(Rt, Eigen::ComputeFullV);
+  const Eigen::JacobiSVD<Eigen::MatrixXcd, Eigen::NoQRPreconditioner> svd(
+      Rt, want_vector ? static_cast<unsigned>(Eigen::ComputeFullV) : 0u);
   out.sigma_min = svd.singularValues()(n - 1);
-  out.left_vector = svd.matrixV().col(n - 1);
+  if (want_vector) out.left_vector = svd.matrixV().col(n - 1);
   return out;
+}
+
+}  // namespace detail
+
+inline PbhTest pbh_test(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double> lambda) {
+  return detail::pbh_impl(A, B, lambda, true);
 }
 
 inline Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || C.rows() != n || C.cols() != n) {
-    throw std::invalid_argument("solve_lyapunov: A and C must be square of equal size; got A " +
-                                detail::shape_text(A) + ", C " + detail::shape_text(C));
+    throw std::invalid_argument(detail::concat({"solve_lyapunov: A and C must be square of equal size; got A ",
+                                                detail::shape_text(A), ", C ", detail::shape_text(C)}));
   }
   detail::require_finite_matrix("A", A);
   detail::require_finite_matrix("C", C);
@@ -439,20 +474,25 @@ inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const
   const Index m = B.cols();
   // ---- shapes -------------------------------------------------------------------------------
   if (n == 0 || A.cols() != n) {
-    throw std::invalid_argument("care: A must be square and non-empty, got " + detail::shape_text(A));
+    throw std::invalid_argument(detail::concat({"care: A must be square and non-empty, got ", detail::shape_text(A)}));
   }
   if (B.rows() != n || m == 0) {
-    throw std::invalid_argument("care: B must be " + std::to_string(n) +
-                                "xm with m >= 1 (n = rows of A), got " + detail::shape_text(B));
+    throw std::invalid_argument(detail::concat({"care: B must be ", std::to_string(n),
+                                                "xm with m >= 1 (n = rows of A), got ", detail::shape_text(B)}));
   }
   if (Q.rows() != n || Q.cols() != n) {
-    throw std::invalid_argument("care: Q must be " + std::to_string(n) + "x" + std::to_string(n) +
-                                " (n = rows of A), got " + detail::shape_text(Q));
+    throw std::invalid_argument(detail::concat({"care: Q must be ", std::to_string(n), "x", std::to_string(n),
+                                                " (n = rows of A), got ", detail::shape_text(Q)}));
   }
   if (R.rows() != m || R.cols() != m) {
-    throw std::invalid_argument("care: R must be " + std::to_string(m) + "x" + std::to_string(m) +
-                                " (m = columns of B), got " + detail::shape_text(R));
+    throw std::invalid_argument(detail::concat({"care: R must be ", std::to_string(m), "x", std::to_string(m),
+                                                " (m = columns of B), got ", detail::shape_text(R)}));
   }
+  require_non_negative("CareOptions::symmetry_tolerance", opts.symmetry_tolerance);
+  require_non_negative("CareOptions::psd_tolerance", opts.psd_tolerance);
+  require_non_negative("CareOptions::stability_margin", opts.stability_margin);
+  require_non_negative("CareOptions::pbh_tolerance", opts.pbh_tolerance);
+  require_non_negative("CareOptions::max_refinement_steps", opts.max_refinement_steps);
   // ---- values -------------------------------------------------------------------------------
   detail::require_finite_matrix("A", A);
   detail::require_finite_matrix("B", B);
@@ -464,17 +504,18 @@ inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const
   const Eigen::LLT<MatrixXd> Rllt(Rs);
   if (Rllt.info() != Eigen::Success) {
     Eigen::SelfAdjointEigenSolver<MatrixXd> es(Rs, Eigen::EigenvaluesOnly);
-    throw std::invalid_argument("R is not positive definite: Cholesky factorization failed (smallest "
-                                "eigenvalue = " + detail::format_short(es.eigenvalues().minCoeff()) + ")");
+    throw std::invalid_argument(detail::concat({"R is not positive definite: Cholesky factorization failed (smallest "
+                                                "eigenvalue = ",
+                                                detail::format_short(es.eigenvalues().minCoeff()), ")"}));
   }
 
   Eigen::SelfAdjointEigenSolver<MatrixXd> qes(Qs, Eigen::EigenvaluesOnly);
   const double qnorm = qes.eigenvalues().cwiseAbs().maxCoeff();
   const double qmin = qes.eigenvalues().minCoeff();
   if (qmin < -opts.psd_tolerance * qnorm) {
-    throw std::invalid_argument("Q is not positive semidefinite: smallest eigenvalue = " +
-                                detail::format_short(qmin) + " < -" + detail::format_short(opts.psd_tolerance) +
-                                " * ||Q||_2 = " + detail::format_short(-opts.psd_tolerance * qnorm));
+    throw std::invalid_argument(detail::concat({"Q is not positive semidefinite: smallest eigenvalue = ",
+                                                detail::format_short(qmin), " < -", detail::format_short(opts.psd_tolerance),
+                                                " * ||Q||_2 = ", detail::format_short(-opts.psd_tolerance * qnorm)}));
   }
 
   // ---- symplectic balancing: solve for S~ = D S D with A~ = D^-1 A D, W~ = W D^-1, Q~ = D Q D
@@ -514,15 +555,17 @@ inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const
     }
   }
   if (stable != n) {
-    throw NumericalError("care: the Hamiltonian has " + std::to_string(stable) + " eigenvalues with Re < 0 "
-                         "instead of n = " + std::to_string(n) + "; it has eigenvalues on or near the "
-                         "imaginary axis ((A, B) nearly unstabilizable or (A, Q^{1/2}) nearly undetectable)");
+    throw NumericalError(detail::concat({"care: the Hamiltonian has ", std::to_string(stable),
+                                         " eigenvalues with Re < 0 instead of n = ", std::to_string(n),
+                                         "; it has eigenvalues on or near the imaginary axis ((A, B) nearly "
+                                         "unstabilizable or (A, Q^{1/2}) nearly undetectable)"}));
   }
   // S~ U11 = U21  <=>  U11^T S~^T = U21^T.
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(U.topLeftCorner(n, n).transpose());
   if (!(lu.rcond() > 10.0 * std::numeric_limits<double>::epsilon())) {
-    throw NumericalError("care: the stable invariant subspace of the Hamiltonian is not a graph "
-                         "(U11 singular, rcond = " + detail::format_short(lu.rcond()) + ")");
+    throw NumericalError(detail::concat({"care: the stable invariant subspace of the Hamiltonian is not a graph "
+                                         "(U11 singular, rcond = ",
+                                         detail::format_short(lu.rcond()), ")"}));
   }
   MatrixXd Sb = lu.solve(U.bottomLeftCorner(n, n).transpose()).transpose().real();
   Sb = 0.5 * (Sb + Sb.transpose()).eval();

@@ -44,6 +44,7 @@ std::vector<std::string> state_names(const V& vehicle) {
   const std::string base(V::ElementKind::kName);
   for (Eigen::Index n = 1; n <= vehicle.modes(); ++n) names.push_back(base + "_" + std::to_string(n));
   for (Eigen::Index n = 1; n <= vehicle.modes(); ++n) names.push_back(base + "_" + std::to_string(n) + "_dot");
+  if (vehicle.state_size() == 4 + 2 * vehicle.modes() + 1) names.push_back("gimbal_angle");  // GimbalServo
   return names;
 }
 
@@ -89,7 +90,7 @@ class SimulationFailure : public IntegrationError {
 template <class V, class P>
 class ClosedLoop {
  public:
-  static constexpr int kN = kStateSize<V::kModes>;
+  static constexpr int kN = V::kStates;
   using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kN, 1>>;
 
   ClosedLoop(const V& vehicle, const P& policy, std::vector<EventFunction> events = {})

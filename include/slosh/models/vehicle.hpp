@@ -53,6 +53,8 @@ class Vehicle {
   using ElementKind = Element;
   using Mode = typename Element::Mode;
   static constexpr int kModes = N;
+  /// Compile-time number of states, 4 + 2N (Eigen::Dynamic when N is).
+  static constexpr int kStates = kStateSize<N>;
   template <class Scalar>
   using State = StateVector<Scalar, N>;
 
