@@ -66,7 +66,8 @@ struct PendulumTankMode {
 };
 
 /// Multi-pendulum tank of thesis section 2.2 (Eqs. (2.21)-(2.26)), with the potential energy
-/// made consistent with the kinetic energy (2.21) (see docs/excitation.md, errata X-P1).
+/// made consistent with the kinetic energy (2.21) (see docs/excitation.md, errata X11):
+/// U = m0 g (h/2 - L0) cos psi + sum m_n g [(h/2 - L_n) cos psi - a_n cos(psi_n - psi)].
 ///
 /// Geometry: positions are measured down from the tank mid-height, which lies h/2 above the
 /// pitch axis O: the fixed mass m0 is at height h/2 - L0 above O, hinge n at h/2 - L_n.
@@ -223,7 +224,9 @@ struct TankTraits<PendulumElement> {
 template <class Element>
 class Tank {
  public:
+  /// The slosh element kind (MassSpringElement or PendulumElement).
   using ElementKind = Element;
+  /// MassSpringTankParameters or PendulumTankParameters.
   using Parameters = typename detail::TankTraits<Element>::Parameters;
 
   /// Builds and validates a tank; throws std::invalid_argument naming the offending field.

@@ -41,6 +41,8 @@ class TankProblem {
  public:
   /// Holds `tank` by pointer (it must outlive the problem) and copies `motion`.
   TankProblem(const Tank<Element>& tank, BaseMotion motion) : tank_(&tank), motion_(std::move(motion)) {}
+  /// Temporaries are rejected: the problem would hold a dangling pointer.
+  TankProblem(Tank<Element>&& tank, BaseMotion motion) = delete;
 
   /// State dimension 2 nq.
   Eigen::Index size() const { return tank_->state_size(); }
@@ -59,7 +61,9 @@ class TankProblem {
     return tank_->respond(x.head(nq), x.tail(nq), motion_.at(t));
   }
 
+  /// The tank.
   const Tank<Element>& tank() const { return *tank_; }
+  /// The prescribed base motion.
   const BaseMotion& motion() const { return motion_; }
 
  private:
@@ -79,8 +83,9 @@ struct TankTimeResponse {
   std::vector<double> M_y;                    ///< pitching moment [N m], sign of (2.7)
   CvodeStats stats;                           ///< integrator statistics
 
+  /// Number of samples.
   std::size_t size() const { return t.size(); }
-  /// Coordinate k at every sample.
+  /// Coordinate k at every sample [m or rad].
   std::vector<double> coordinate(Eigen::Index k) const {
     std::vector<double> v;
     v.reserve(q.size());

@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: MIT
+// Frequency sweep of the chapter-2 tanks (mass-spring and pendulum) under lateral and pitch excitation.
+//
+// Writes four CSV files into --out (columns: see kColumns below and docs/excitation.md):
+//   mass_spring_lateral.csv, mass_spring_pitch.csv, pendulum_lateral.csv, pendulum_pitch.csv
+// and, unless --no-plots or when gnuplot is missing, excitation_lateral.png and
+// excitation_pitch.png made by examples/plots/excitation.gp.
+//
+// Parameter set: thesis Table 3.1 (Vega AVUM, two modes) mapped onto chapter 2 with
+// g = 9.81 m/s^2 (slosh::excitation::avum_mass_spring_tank) and its pendulum equivalent
+// (avum_pendulum_tank). Responses are per unit amplitude: X0 = 1 m, psi0 = 1 rad.
+//
+// Nothing is half-written: everything is computed first, every file is written under a
+// temporary name and renamed only when all of them are complete.
+#include <cmath>
+#include <complex>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "slosh/excitation/frequency_response.hpp"
+#include "slosh/excitation/tank.hpp"
+
+#ifndef SLOSH_EXCITATION_GP
+#define SLOSH_EXCITATION_GP "examples/plots/excitation.gp"
+#endif
+#ifndef SLOSH_EXCITATION_DEFAULT_OUT
+#define SLOSH_EXCITATION_DEFAULT_OUT "results/excitation"
+#endif
+
+namespace fs = std::filesystem;
+using namespace slosh::excitation;
+
+namespace {
+
+// CSV columns. Units per unit excitation amplitude (X0 = 1 m lateral, psi0 = 1 rad pitch):
+//   omega            excitation frequency Omega [rad/s]
+//   omega_ratio      Omega / omega_1 (omega_1 = first natural frequency, 2.4537 rad/s)
+//   Fx_abs           |F_x| [N/m or N/rad]              Fx_phase_deg  arg F_x [deg]
+//   Fx_norm          |F_x| / (m_f X0 Omega^2) (lateral; for pitch |F_x| / (m_f psi0 Omega^2 * 1 m))
+//   My_abs           |M_y| [N m/m or N m/rad]          My_phase_deg  arg M_y [deg]
+//   Fx_undamped      undamped closed form of F_x (signed) [N/m or N/rad]
+//   My_undamped      undamped closed form of M_y (signed) [N m/m or N m/rad]
+//   q1_abs, q1_phase_deg, q2_abs, q2_phase_deg   slosh coordinates s_n [m/m, m/rad] or
+//                                                psi_n [rad/m, rad/rad] and their phases
+// Phases are relative to the excitation sin(Omega t), in (-180, 180].
+const char* const kColumns =
+    "omega,omega_ratio,Fx_abs,Fx_phase_deg,Fx_norm,My_abs,My_phase_deg,Fx_undamped,My_undamped,"
+    "q1_abs,q1_phase_deg,q2_abs,q2_phase_deg";
+
+double deg(std::complex<double> z) { return std::arg(z) * 180.0 / std::numbers::pi; }
+
+template <class Params>
+std::string sweep_csv(const Params& params, Axis axis, const std::vector<double>& omegas, double w1) {
+  const LinearTankModel m = linear_model(Tank<std::conditional_t<
+      std::is_same_v<Params, MassSpringTankParameters>, slosh::MassSpringElement,
+      slosh::PendulumElement>>(params));
+  std::ostringstream os;
+  os.precision(10);
+  os << kColumns << '\n';
+  for (const double w : omegas) {
+    const FrequencyResponse fr = frequency_response(m, axis, w);
+    double fx0 = std::nan(""), my0 = std::nan("");
+    try {
+      const auto cf = closed_form::undamped(params, axis, w);
+      fx0 = cf.F_x;
+      my0 = cf.M_y;
+    } catch (const std::invalid_argument&) {
+      // exactly at an undamped natural frequency: no closed form, leave NaN
+    }
+    os << w << ',' << w / w1 << ',' << std::abs(fr.F_x) << ',' << deg(fr.F_x) << ','
+       << std::abs(fr.F_x) / (m.fuel_mass * w * w) << ',' << std::abs(fr.M_y) << ',' << deg(fr.M_y)
+       << ',' << fx0 << ',' << my0;
+    for (Eigen::Index k = 0; k < 2; ++k) os << ',' << std::abs(fr.q(k)) << ',' << deg(fr.q(k));
+    os << '\n';
+  }
+  return os.str();
+}
+
+// Writes `content` to `path` + ".tmp"; returns the temporary path.
+fs::path write_tmp(const fs::path& path, const std::string& content) {
+  fs::path tmp = path;
+  tmp += ".tmp";
+  std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+  f << content;
+  f.close();
+  if (!f) throw std::runtime_error("cannot write " + tmp.string());
+  return tmp;
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Frequency sweep of the thesis chapter-2 tanks (multi-mass-spring and multi-pendulum, AVUM "
+      "parameters of Table 3.1 with g = 9.81 m/s^2) under lateral and pitching excitation.\n"
+      "Writes mass_spring_{lateral,pitch}.csv, pendulum_{lateral,pitch}.csv and, with gnuplot, "
+      "excitation_{lateral,pitch}.png."};
+  std::string out = SLOSH_EXCITATION_DEFAULT_OUT;
+  int points = 400;
+  double damping_scale = 1.0;
+  bool no_plots = false;
+  app.add_option("--out", out, "output directory (created if missing)")->capture_default_str();
+  app.add_option("--points", points, "number of frequencies, geometric from 0.02 to 3 omega_1")
+      ->check(CLI::Range(2, 1000000))
+      ->capture_default_str();
+  app.add_option("--damping-scale", damping_scale,
+                 "factor on every damping coefficient (1 = Table 3.1 values, 0 = undamped is "
+                 "rejected: the sweep would cross the resonances)")
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double v = 0.0;
+            std::istringstream is(text);
+            if (!(is >> v) || !(is >> std::ws).eof() || !std::isfinite(v) || !(v > 0.0)) {
+              return "must be a finite number > 0, got '" + text + "'";
+            }
+            return {};
+          },
+          "FLOAT > 0"))
+      ->capture_default_str();
+  app.add_flag("--no-plots", no_plots, "write the CSV files only");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    const MassSpringTankParameters ms = avum_mass_spring_tank(damping_scale);
+    const PendulumTankParameters pp = avum_pendulum_tank(damping_scale);
+    const Eigen::VectorXd wn = natural_frequencies(linear_model(MassSpringTank(ms)));
+    const double w1 = wn(0);
+    std::vector<double> omegas;
+    const double lo = 0.02, hi = 3.0;
+    for (int k = 0; k < points; ++k) {
+      omegas.push_back(w1 * lo * std::pow(hi / lo, static_cast<double>(k) / (points - 1)));
+    }
+    struct File {
+      std::string name, content;
+    };
+    const std::vector<File> files = {
+        {"mass_spring_lateral.csv", sweep_csv(ms, Axis::kLateral, omegas, w1)},
+        {"mass_spring_pitch.csv", sweep_csv(ms, Axis::kPitch, omegas, w1)},
+        {"pendulum_lateral.csv", sweep_csv(pp, Axis::kLateral, omegas, w1)},
+        {"pendulum_pitch.csv", sweep_csv(pp, Axis::kPitch, omegas, w1)},
+    };
+
+    const fs::path dir(out);
+    fs::create_directories(dir);
+    std::vector<std::pair<fs::path, fs::path>> renames;
+    try {
+      for (const File& f : files) renames.emplace_back(write_tmp(dir / f.name, f.content), dir / f.name);
+    } catch (...) {
+      for (const auto& r : renames) fs::remove(r.first);
+      throw;
+    }
+    for (const auto& [tmp, final_path] : renames) fs::rename(tmp, final_path);
+    std::cout << "natural frequencies: omega_1 = " << wn(0) << " rad/s, omega_2 = " << wn(1)
+              << " rad/s; fuel mass m_f = " << ms.m0 + ms.modes[0].m + ms.modes[1].m << " kg\n";
+    for (const File& f : files) std::cout << "wrote " << (dir / f.name).string() << '\n';
+
+    if (no_plots) return 0;
+    if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+      std::cout << "gnuplot not found: plots skipped\n";
+      return 0;
+    }
+    const fs::path script(SLOSH_EXCITATION_GP);
+    if (!fs::exists(script)) {
+      std::cerr << "error: gnuplot script " << script << " not found\n";
+      return 1;
+    }
+    const fs::path tmpdir = dir / ".excitation_sweep.tmp";
+    fs::remove_all(tmpdir);
+    fs::create_directories(tmpdir);
+    const std::string cmd = "gnuplot -e " +
+                            shell_quote("datadir='" + dir.string() + "'; outdir='" + tmpdir.string() +
+                                        "'; ratio2=" + std::to_string(wn(1) / w1)) +
+                            " " + shell_quote(script.string());
+    const int rc = std::system(cmd.c_str());
+    const std::vector<std::string> pngs = {"excitation_lateral.png", "excitation_pitch.png"};
+    bool ok = rc == 0;
+    for (const auto& p : pngs) ok = ok && fs::exists(tmpdir / p) && fs::file_size(tmpdir / p) > 0;
+    if (!ok) {
+      fs::remove_all(tmpdir);
+      std::cerr << "error: gnuplot failed (exit status " << rc << "); the CSV files are complete\n";
+      return 1;
+    }
+    for (const auto& p : pngs) {
+      fs::rename(tmpdir / p, dir / p);
+      std::cout << "wrote " << (dir / p).string() << '\n';
+    }
+    fs::remove_all(tmpdir);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return 1;
+  }
+}
