@@ -18,8 +18,8 @@ int main() {
   // Simulate 60 s with the gimbal held at 0.1 deg (BDF, automatic-differentiation Jacobian).
   slosh::SimulationOptions options;
   options.cvode.stop_time = 60.0;
-  const slosh::Trajectory traj =
-      slosh::simulate(vehicle, slosh::FixedInputs{0.1 * slosh::presets::kDeg, 0.0}, preset.x0, options);
+  const slosh::Trajectory traj = slosh::simulate(
+      vehicle, slosh::FixedInputs{0.1 * slosh::presets::kDeg, 0.0}, preset.x0, options);
   std::cout << "theta(60 s) = " << traj.x.back()(slosh::state_index::kTheta) << " rad after "
             << traj.stats.steps << " steps and " << traj.stats.total_rhs_evals << " RHS calls\n";
   return traj.t.back() == 60.0 ? 0 : 1;

@@ -57,9 +57,11 @@ TEST(Actuation, AgreesWithPrinted330And331WhereTheyHold) {
   x(0) = 3000.0;
   x(1) = 150.0;
   x(2) = 0.08;
-  for (const auto& cmd : {TransformedInputs<double>{0.5, 0.01}, TransformedInputs<double>{-1.2, -0.03}}) {
+  for (const auto& cmd :
+       {TransformedInputs<double>{0.5, 0.01}, TransformedInputs<double>{-1.2, -0.03}}) {
     const double delta = std::asin(((m + m0) * cmd.u1 + (m * h1 - m0 * L0) * cmd.u2) / F);
-    const double M = (m * h1 - m0 * L0) * cmd.u1 + (IT - sumL2) * cmd.u2 - F * (h1 + p.body.h2) * std::sin(delta);
+    const double M = (m * h1 - m0 * L0) * cmd.u1 + (IT - sumL2) * cmd.u2 -
+                     F * (h1 + p.body.h2) * std::sin(delta);
     const auto inv = invert_transformed(v, x, cmd);
     ASSERT_TRUE(inv.feasible);
     EXPECT_NEAR(inv.inputs.delta, delta, 1e-12);
@@ -76,9 +78,11 @@ TEST(Actuation, AgreesWithPrinted424And425WhereTheyHold) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(6);
   x(0) = 10000.0;
   x(1) = 350.0;
-  for (const auto& cmd : {TransformedInputs<double>{-0.035, -0.7}, TransformedInputs<double>{0.4, 0.05}}) {
+  for (const auto& cmd :
+       {TransformedInputs<double>{-0.035, -0.7}, TransformedInputs<double>{0.4, 0.05}}) {
     const double psidd = -cmd.u2 - mf * a / (If + mf * a * a) * cmd.u1;  // (4.26), psi = 0
-    const double delta = std::asin(((m + mf) * cmd.u1 + (mf * a + m * h1) * cmd.u2 + mf * a * psidd) / F);
+    const double delta =
+        std::asin(((m + mf) * cmd.u1 + (mf * a + m * h1) * cmd.u2 + mf * a * psidd) / F);
     const double M = m * h1 * cmd.u1 + (I + m * h1 * h1) * cmd.u2 - F * (h1 + h2) * std::sin(delta);
     const auto inv = invert_transformed(v, x, cmd);
     ASSERT_TRUE(inv.feasible);
@@ -118,7 +122,8 @@ struct Constant {
 TEST(Actuation, ThrowModeNamesTimeCommandAndLimit) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
-  const Actuated<decltype(v), Constant> act(v, Constant{{-1.5e6, 0.0}}, ActuatorLimits{0.1}, OnLimit::kThrow);
+  const Actuated<decltype(v), Constant> act(v, Constant{{-1.5e6, 0.0}}, ActuatorLimits{0.1},
+                                            OnLimit::kThrow);
   try {
     (void)act(12.5, preset.x0);
     FAIL() << "expected ActuatorLimitError";
@@ -128,9 +133,12 @@ TEST(Actuation, ThrowModeNamesTimeCommandAndLimit) {
     EXPECT_NE(msg.find("required sine"), std::string::npos) << msg;
     EXPECT_NE(msg.find("delta_max = 0.1"), std::string::npos) << msg;
   }
-  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{-1.0})), std::invalid_argument);
-  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{2.0})), std::invalid_argument);
-  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{0.1, 0.0})), std::invalid_argument);
+  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{-1.0})),
+               std::invalid_argument);
+  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{2.0})),
+               std::invalid_argument);
+  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{0.1, 0.0})),
+               std::invalid_argument);
 }
 
 }  // namespace

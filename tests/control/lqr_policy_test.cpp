@@ -21,7 +21,8 @@ LqrDesign pendulum_design() {
   x0(0) = 10000.0;
   Eigen::Matrix2d R;
   R << 10.0, 0.0, 0.0, 0.01;
-  return design_lqr(v, x0, Inputs<double>{}, kPendulumStates, kBothInputs, Eigen::Matrix4d::Identity(), R);
+  return design_lqr(v, x0, Inputs<double>{}, kPendulumStates, kBothInputs,
+                    Eigen::Matrix4d::Identity(), R);
 }
 
 // Section 4.2.1 with Q = I, R = diag(10, 0.01) on our (unrounded) A and B. The closed-loop
@@ -33,13 +34,15 @@ TEST(LqrPolicy, PendulumSection421) {
   Eigen::Matrix<double, 2, 4> K_printed;
   K_printed << 0.3153, 1.2211, -0.3495, -0.2697, 0.7801, 2.8642, -0.6581, 0.0878;
   for (int j = 0; j < 4; ++j) EXPECT_NEAR(d.lqr.K(0, j), K_printed(0, j), 5e-4) << j;
-  for (int j = 0; j < 3; ++j) EXPECT_NEAR(d.lqr.K(1, j), K_printed(1, j), 0.03 * std::abs(K_printed(1, j))) << j;
+  for (int j = 0; j < 3; ++j)
+    EXPECT_NEAR(d.lqr.K(1, j), K_printed(1, j), 0.03 * std::abs(K_printed(1, j))) << j;
   const std::array<std::complex<double>, 4> poles_printed{
       std::complex<double>(-0.3312, 0.8233), std::complex<double>(-0.3312, -0.8233),
       std::complex<double>(-0.3298, 0.3295), std::complex<double>(-0.3298, -0.3295)};
   for (const auto& p : poles_printed) {
     double best = 1e9;
-    for (Eigen::Index i = 0; i < 4; ++i) best = std::min(best, std::abs(d.lqr.closed_loop_poles(i) - p));
+    for (Eigen::Index i = 0; i < 4; ++i)
+      best = std::min(best, std::abs(d.lqr.closed_loop_poles(i) - p));
     EXPECT_LT(best, 1e-4) << p;
   }
   EXPECT_LT(d.lqr.relative_residual, 1e-12);
@@ -64,7 +67,8 @@ TEST(LqrPolicy, PendulumClosedLoopSettles) {
     EXPECT_LT(std::abs(tr.x[k](2)), 1e-6) << "theta at t = " << tr.t[k];
     EXPECT_LT(std::abs(tr.x[k](4)), 1e-6) << "psi at t = " << tr.t[k];
   }
-  const double th0 = preset.x0(2), Z0 = -std::sin(th0) * preset.x0(0) + std::cos(th0) * preset.x0(1);
+  const double th0 = preset.x0(2),
+               Z0 = -std::sin(th0) * preset.x0(0) + std::cos(th0) * preset.x0(1);
   EXPECT_NEAR(tr.x.back()(1), Z0, 0.2);
 }
 
@@ -74,8 +78,8 @@ TEST(LqrPolicy, PendulumClosedLoopSettles) {
 TEST(LqrPolicy, ThesisMassSpringStateIsUncontrollable) {
   const double vx = 3000.0;
   Eigen::MatrixXd A(6, 6), B(6, 2);
-  A << 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0.8704, 0, -0.8704 * vx, -0.3826, 0, 0, 0, 0,
-      0, 0, 1, 0, -4.4731, 0, 4.4731 * vx, -0.2296, 0;
+  A << 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0.8704, 0, -0.8704 * vx, -0.3826, 0,
+      0, 0, 0, 0, 0, 1, 0, -4.4731, 0, 4.4731 * vx, -0.2296, 0;
   B << 0, 0, 0, 0, 0, 0, -3.6527, -0.0011, 0, 0, -7.1777, 0.0032;
   const auto rep = controllability(A, B);
   EXPECT_TRUE(rep.any_uncontrollable);
@@ -103,7 +107,8 @@ TEST(LqrPolicy, ProperMassSpringLinearizationHasAWeakMode) {
   const std::array<Eigen::Index, 5> states{1, 2, 3, 4, 5};
   Eigen::Matrix2d R;
   R << 10.0, 0.0, 0.0, 0.1;
-  const auto d = design_lqr(v, x0, Inputs<double>{}, states, kBothInputs, Eigen::MatrixXd::Identity(5, 5), R);
+  const auto d =
+      design_lqr(v, x0, Inputs<double>{}, states, kBothInputs, Eigen::MatrixXd::Identity(5, 5), R);
   EXPECT_TRUE(d.controllability.any_weak);
   EXPECT_FALSE(d.controllability.any_uncontrollable);
   EXPECT_LT(std::abs(d.controllability.weakest_eigenvalue), 1e-9);
@@ -111,7 +116,8 @@ TEST(LqrPolicy, ProperMassSpringLinearizationHasAWeakMode) {
   const Eigen::VectorXcd w = d.controllability.weakest_left_eigenvector_unscaled;
   EXPECT_NEAR(std::abs(w(0) / w(1)), 1.0 / 3000.0, 1e-2 / 3000.0);
   double slowest = -1e9;
-  for (Eigen::Index i = 0; i < 5; ++i) slowest = std::max(slowest, d.lqr.closed_loop_poles(i).real());
+  for (Eigen::Index i = 0; i < 5; ++i)
+    slowest = std::max(slowest, d.lqr.closed_loop_poles(i).real());
   EXPECT_LT(slowest, 0.0);
   EXPECT_GT(-1.0 / slowest, 1e5);  // time constant [s]
 }
@@ -130,7 +136,8 @@ TEST(LqrPolicy, ScheduleInterpolatesBetweenDesigns) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(8);
     x(0) = s;
     const std::array<Eigen::Index, 2> pitch{2, 3};
-    designs.push_back(design_lqr(v, x, Inputs<double>{}, pitch, inputs, Eigen::Matrix2d::Identity(), R));
+    designs.push_back(
+        design_lqr(v, x, Inputs<double>{}, pitch, inputs, Eigen::Matrix2d::Identity(), R));
   }
   const LqrPolicy policy(designs, speeds);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(8);

@@ -65,9 +65,9 @@ TEST(Lyapunov, PendulumLawReproducesPrintedCoefficients) {
   const auto v = make_vehicle<1>(presets::pendulum_table_4_1().parameters);
   const PendulumLyapunov law(v);
   const auto g = thesis_pendulum_gains();
-  EXPECT_NEAR(g.T1 * g.q3 * law.k(), 2.128, 5e-4);          // u1 coefficient, section 4.2.2
-  EXPECT_NEAR(g.q3 * law.k_ax(), 6.991e-3, 5e-7);            // u2: sin(psi) coefficient
-  EXPECT_NEAR(g.q3 * law.eps_over_J(), 2.0213e-5, 5e-9);     // u2: psi_dot coefficient
+  EXPECT_NEAR(g.T1 * g.q3 * law.k(), 2.128, 5e-4);        // u1 coefficient, section 4.2.2
+  EXPECT_NEAR(g.q3 * law.k_ax(), 6.991e-3, 5e-7);         // u2: sin(psi) coefficient
+  EXPECT_NEAR(g.q3 * law.eps_over_J(), 2.0213e-5, 5e-9);  // u2: psi_dot coefficient
 }
 
 template <class Run>

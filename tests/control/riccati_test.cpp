@@ -70,7 +70,7 @@ TEST(riccati, ScalarClosedForm) {
 
 TEST(riccati, RandomStabilizableSystems) {
   for (unsigned seed = 1; seed <= 40; ++seed) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
+    SCOPED_TRACE(testing::Message() << "seed " << seed);
     std::mt19937 gen(seed);
     const Eigen::Index n = 1 + static_cast<Eigen::Index>(seed % 10);
     const Eigen::Index m = 1 + static_cast<Eigen::Index>(seed % 3);
@@ -100,7 +100,7 @@ TEST(riccati, TwentyStates) {
 TEST(riccati, IllScaledSystemsMatchTheUnscaledSolution) {
   // A' = D^-1 A D, B' = D^-1 B E, Q' = D Q D, R' = E R E has the solution S' = D S D.
   for (unsigned seed = 100; seed < 112; ++seed) {
-    SCOPED_TRACE("seed " + std::to_string(seed));
+    SCOPED_TRACE(testing::Message() << "seed " << seed);
     std::mt19937 gen(seed);
     const Eigen::Index n = 3 + static_cast<Eigen::Index>(seed % 5);
     const Eigen::Index m = 1 + static_cast<Eigen::Index>(seed % 2);
@@ -133,7 +133,7 @@ TEST(riccati, WeightsOfVeryDifferentMagnitude) {
   const MatrixXd B = random_matrix(gen, 4, 2);
   for (double q : {1e-6, 1.0, 1e6}) {
     for (double r : {1e-6, 1.0, 1e6}) {
-      SCOPED_TRACE("q = " + std::to_string(q) + ", r = " + std::to_string(r));
+      SCOPED_TRACE(testing::Message() << "q = " << q << ", r = " << r);
       const MatrixXd Q = q * MatrixXd::Identity(4, 4);
       const MatrixXd R = r * MatrixXd::Identity(2, 2);
       expect_valid_solution(A, B, R, slosh::care(A, B, Q, R));

@@ -16,7 +16,12 @@ namespace {
 
 TEST(NoMalloc, GuardIsLive) {
   Eigen::internal::set_is_malloc_allowed(false);
-  EXPECT_THROW({ Eigen::VectorXd v(1000); (void)v; }, std::logic_error);
+  EXPECT_THROW(
+      {
+        Eigen::VectorXd v(1000);
+        (void)v;
+      },
+      std::logic_error);
   Eigen::internal::set_is_malloc_allowed(true);
 }
 

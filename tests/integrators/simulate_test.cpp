@@ -20,7 +20,8 @@ namespace {
 struct HeldFixedMode {
   MassSpringVehicle<1> v;
   Eigen::Index size() const { return 6; }
-  void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xd) const {
+  void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& x,
+           Eigen::Ref<Eigen::VectorXd> xd) const {
     const auto pm = v.prescribed_motion(x, Eigen::Vector3d::Zero());
     xd.setZero();
     xd(4) = x(5);
@@ -42,7 +43,9 @@ TEST(Simulate, HeldFixedModeErrorTracksTolerance) {
   x0(4) = 0.15;
   double previous = std::numeric_limits<double>::infinity();
   for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
-    CvodeOptions o{.rtol = rtol, .atol = rtol * 1e-2, .stop_time = 20.0,
+    CvodeOptions o{.rtol = rtol,
+                   .atol = rtol * 1e-2,
+                   .stop_time = 20.0,
                    .output = CvodeGrid{.dt = 0.0, .count = 200}};
     const Solution sol = simulate_collect(prob, 0.0, x0, o);
     double err = 0.0;
@@ -120,7 +123,8 @@ TEST(Simulate, AutodiffAndDifferenceQuotientJacobiansAgree) {
     const Eigen::VectorXd scale = ta.x[k].cwiseAbs().array() + 1e-3;
     // Each run carries a global error of order (periods integrated) x rtol; the two differ by
     // no more than 1e4 x rtol over these ~40 slosh periods.
-    EXPECT_LT(((ta.x[k] - tb.x[k]).array() / scale.array()).abs().maxCoeff(), 1e-5) << "t = " << ta.t[k];
+    EXPECT_LT(((ta.x[k] - tb.x[k]).array() / scale.array()).abs().maxCoeff(), 1e-5)
+        << "t = " << ta.t[k];
   }
 }
 
@@ -219,7 +223,8 @@ TEST(Csv, HeaderAndStreamedRows) {
   }
   EXPECT_EQ(rows, 5);
   std::ostringstream os2;
-  CsvWriter w2(os2, state_names(make_vehicle<1>(presets::pendulum_table_4_1().parameters)), {"V", "V_dot"});
+  CsvWriter w2(os2, state_names(make_vehicle<1>(presets::pendulum_table_4_1().parameters)),
+               {"V", "V_dot"});
   EXPECT_EQ(os2.str(), "t,v_x,v_z,theta,theta_dot,psi_1,psi_1_dot,delta,M,V,V_dot\n");
 }
 

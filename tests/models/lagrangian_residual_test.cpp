@@ -6,8 +6,8 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
 #include "support/vehicles.hpp"
@@ -26,7 +26,8 @@ S kinetic_mass_spring(const MassSpringParameters& p, const S& vx, const S& vz, c
                       const std::vector<S>& s, const std::vector<S>& sd) {
   const double m = p.body.m, h1 = p.body.h1, m0 = p.fixed.m0, L0 = p.fixed.L0;
   S T = 0.5 * m * (vx * vx + (vz + h1 * w) * (vz + h1 * w)) +
-        0.5 * m0 * (vx * vx + (vz - L0 * w) * (vz - L0 * w)) + 0.5 * (p.body.I + p.fixed.I0) * w * w;
+        0.5 * m0 * (vx * vx + (vz - L0 * w) * (vz - L0 * w)) +
+        0.5 * (p.body.I + p.fixed.I0) * w * w;
   for (std::size_t n = 0; n < s.size(); ++n) {
     const auto& q = p.modes[n];
     const S ux = vx + s[n] * w, uz = vz - q.L * w + sd[n];
@@ -43,7 +44,8 @@ S kinetic_pendulum(const PendulumParameters& p, const S& vx, const S& vz, const 
   using std::sin;
   const double m = p.body.m, h1 = p.body.h1, m0 = p.fixed.m0, L0 = p.fixed.L0;
   S T = 0.5 * m * (vx * vx + (vz + h1 * w) * (vz + h1 * w)) +
-        0.5 * m0 * (vx * vx + (vz - L0 * w) * (vz - L0 * w)) + 0.5 * (p.body.I + p.fixed.I0) * w * w;
+        0.5 * m0 * (vx * vx + (vz - L0 * w) * (vz - L0 * w)) +
+        0.5 * (p.body.I + p.fixed.I0) * w * w;
   for (std::size_t n = 0; n < psi.size(); ++n) {
     const auto& q = p.pendulums[n];
     const S ux = vx + q.a * (w + psid[n]) * sin(psi[n]);
@@ -63,7 +65,8 @@ Eigen::VectorXd residual(KineticFn&& T_of, const RigidBody& body, const Eigen::V
   // Variable i with value and time derivative, seeded as the i-th gradient direction.
   auto var = [&](Eigen::Index i, double value, double rate) {
     Eigen::Matrix<Dt, Eigen::Dynamic, 1> d(nv);
-    for (Eigen::Index j = 0; j < nv; ++j) d(j) = Dt(j == i ? 1.0 : 0.0, Eigen::Matrix<double, 1, 1>::Zero());
+    for (Eigen::Index j = 0; j < nv; ++j)
+      d(j) = Dt(j == i ? 1.0 : 0.0, Eigen::Matrix<double, 1, 1>::Zero());
     Eigen::Matrix<double, 1, 1> r;
     r << rate;
     return Grad(Dt(value, r), d);
@@ -75,7 +78,7 @@ Eigen::VectorXd residual(KineticFn&& T_of, const RigidBody& body, const Eigen::V
     etad.push_back(var(3 + N + n, x(4 + N + n), xd(4 + N + n)));
   }
   const Grad T = T_of(vx, vz, w, eta, etad);
-  auto dT = [&](Eigen::Index i) { return T.derivatives()(i).value(); };       // dT/dq_i
+  auto dT = [&](Eigen::Index i) { return T.derivatives()(i).value(); };            // dT/dq_i
   auto ddt = [&](Eigen::Index i) { return T.derivatives()(i).derivatives()(0); };  // d/dt dT/dq_i
   Eigen::VectorXd r(3 + N);
   const double F = body.F, thd = x(3);

@@ -5,8 +5,8 @@
 #include <complex>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "slosh/core/linearize.hpp"
 #include "support/vehicles.hpp"
@@ -68,7 +68,8 @@ TEST(LinearModes, PendulumOnHeavyVehicleGivesPendulumFrequencies) {
   const auto poles = oscillatory_poles(v, 3000.0);
   ASSERT_EQ(poles.size(), 3u);
   std::vector<std::complex<double>> expected;
-  for (const auto& q : p.pendulums) expected.push_back(damped_root(q.I + q.m * q.a * q.a, q.epsilon, q.m * q.a * ax));
+  for (const auto& q : p.pendulums)
+    expected.push_back(damped_root(q.I + q.m * q.a * q.a, q.epsilon, q.m * q.a * ax));
   std::sort(expected.begin(), expected.end(), [](auto a, auto b) { return a.imag() < b.imag(); });
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_NEAR(poles[i].real(), expected[i].real(), 1e-5 * std::abs(expected[i]));

@@ -22,12 +22,14 @@ Accelerations body_accelerations(const Eigen::VectorXd& x, const Eigen::VectorXd
 }
 
 // Residuals of the printed Eqs. (3.16)-(3.19) (left side minus right side).
-Eigen::VectorXd printed_mass_spring_residuals(const MassSpringParameters& p, const Eigen::VectorXd& x,
-                                              const Eigen::VectorXd& xd, const Inputs<double>& u) {
+Eigen::VectorXd printed_mass_spring_residuals(const MassSpringParameters& p,
+                                              const Eigen::VectorXd& x, const Eigen::VectorXd& xd,
+                                              const Inputs<double>& u) {
   const auto N = static_cast<Eigen::Index>(p.modes.size());
   const auto [ax, az, thdd] = body_accelerations(x, xd);
   const double m = p.body.m, h1 = p.body.h1, F = p.body.F, thd = x(3);
-  double mf = p.fixed.m0, IT = p.body.I + p.fixed.I0 + m * h1 * h1 + p.fixed.m0 * p.fixed.L0 * p.fixed.L0;
+  double mf = p.fixed.m0,
+         IT = p.body.I + p.fixed.I0 + m * h1 * h1 + p.fixed.m0 * p.fixed.L0 * p.fixed.L0;
   for (Eigen::Index n = 0; n < N; ++n) {
     const auto& q = p.modes[static_cast<std::size_t>(n)];
     mf += q.m;
@@ -111,14 +113,14 @@ TEST(ThesisEquations, PendulumReducesToPrintedEquations) {
     const auto [ax, az, thdd] = body_accelerations(x, xd);
     const double psi = x(4), psid = x(5), psidd = xd(5), thd = x(3);
     const double w2 = (thd + psid) * (thd + psid);
-    const double r411 = (m + mf) * ax + mf * a * (thdd + psidd) * std::sin(psi) + m * h1 * thd * thd +
-                        mf * a * w2 * std::cos(psi) - F * std::cos(u.delta);
+    const double r411 = (m + mf) * ax + mf * a * (thdd + psidd) * std::sin(psi) +
+                        m * h1 * thd * thd + mf * a * w2 * std::cos(psi) - F * std::cos(u.delta);
     const double r412 = (m + mf) * az + mf * a * (thdd + psidd) * std::cos(psi) + m * h1 * thdd -
                         mf * a * w2 * std::sin(psi) - F * std::sin(u.delta);
     const double r413 = (I + m * h1 * h1) * thdd + m * h1 * az - eps * psid - u.M -
                         F * (h1 + h2) * std::sin(u.delta);
-    const double r414 =
-        (If + mf * a * a) * (thdd + psidd) + mf * a * (ax * std::sin(psi) + az * std::cos(psi)) + eps * psid;
+    const double r414 = (If + mf * a * a) * (thdd + psidd) +
+                        mf * a * (ax * std::sin(psi) + az * std::cos(psi)) + eps * psid;
     EXPECT_NEAR(r411, 0.0, 1e-9 * F);
     EXPECT_NEAR(r412, 0.0, 1e-9 * F);
     EXPECT_NEAR(r413, 0.0, 1e-9 * F);
@@ -146,7 +148,8 @@ TEST(ThesisEquations, PendulumLinearizationMatchesSection421) {
     Eigen::Matrix4d A_tol = Eigen::Matrix4d::Constant(5e-5);
     A_tol(1, 3) = 5e-6;
     for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c) EXPECT_NEAR(lm.A(r, c), A_printed(r, c), A_tol(r, c)) << r << "," << c;
+      for (int c = 0; c < 4; ++c)
+        EXPECT_NEAR(lm.A(r, c), A_printed(r, c), A_tol(r, c)) << r << "," << c;
       for (int c = 0; c < 2; ++c) EXPECT_NEAR(lm.B(r, c), B_printed(r, c), 5e-5) << r << "," << c;
     }
     EXPECT_GT(lm.A(1, 3), 0.0) << "the printed sign of A(2,4) is negative; the derivation gives +";

@@ -63,7 +63,8 @@ TEST(Validation, MassSpringParameters) {
 
 TEST(Validation, FixedSizeMustMatchTheData) {
   const auto p = presets::avum_four_mass().parameters;
-  expect_invalid([&] { (void)make_vehicle<2>(p); }, "modes.size() = 4: must equal the template parameter N = 2");
+  expect_invalid([&] { (void)make_vehicle<2>(p); },
+                 "modes.size() = 4: must equal the template parameter N = 2");
 }
 
 TEST(Validation, PendulumParameters) {
@@ -72,7 +73,8 @@ TEST(Validation, PendulumParameters) {
       {[](auto& p) { p.pendulums[0].a = 0.0; }, "pendulums[1].a = 0: must be > 0"},
       {[](auto& p) { p.pendulums[0].I = -2.0; }, "pendulums[1].I = -2: must be >= 0"},
       {[](auto& p) { p.pendulums[0].b = kNaN; }, "pendulums[1].b = nan: must be finite"},
-      {[](auto& p) { p.pendulums[0].epsilon = -0.19; }, "pendulums[1].epsilon = -0.19: must be >= 0"},
+      {[](auto& p) { p.pendulums[0].epsilon = -0.19; },
+       "pendulums[1].epsilon = -0.19: must be >= 0"},
       {[](auto& p) { p.fixed.m0 = -1.0; }, "FixedMass.m0 = -1: must be >= 0"},
       {[](auto& p) { p.body.I = 0.0; }, "RigidBody.I = 0: must be > 0"},
   };
@@ -90,12 +92,16 @@ TEST(Validation, NonFiniteStatesAreRejectedAtThePublicApi) {
   Eigen::VectorXd x = presets::avum_two_mass().x0;
   x(5) = kNaN;
   expect_invalid([&] { v.check_state(x, "x0"); }, "x0[5] = nan: must be finite");
-  expect_invalid([&] { v.check_state(Eigen::VectorXd::Zero(6), "x0"); }, "x0.size() = 6: must equal 4 + 2N = 8");
+  expect_invalid([&] { v.check_state(Eigen::VectorXd::Zero(6), "x0"); },
+                 "x0.size() = 6: must equal 4 + 2N = 8");
   const std::array<Eigen::Index, 1> s{1};
   const std::array<Input, 1> in{Input::kDelta};
   expect_invalid([&] { (void)linearize(v, x, Inputs<double>{}, s, in); }, "x0[5] = nan");
-  expect_invalid([&] { (void)linearize(v, presets::avum_two_mass().x0, Inputs<double>{kInf, 0.0}, s, in); },
-                 "u0.delta = inf: must be finite");
+  expect_invalid(
+      [&] {
+        (void)linearize(v, presets::avum_two_mass().x0, Inputs<double>{kInf, 0.0}, s, in);
+      },
+      "u0.delta = inf: must be finite");
   // The double right-hand side refuses to return a NaN.
   EXPECT_THROW((void)v.derivative(x, Inputs<double>{}), NumericalError);
 }

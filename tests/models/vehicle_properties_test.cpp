@@ -4,8 +4,8 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include "slosh/core/linearize.hpp"
 #include "support/finite_difference.hpp"
@@ -60,13 +60,15 @@ struct PendulumThesis {
 
 template <class C>
 class VehicleProperties : public ::testing::Test {};
-using Configs =
-    ::testing::Types<MassSpring4, MassSpringDyn, MassSpringTwo, Pendulum3, PendulumDyn, PendulumThesis>;
+using Configs = ::testing::Types<MassSpring4, MassSpringDyn, MassSpringTwo, Pendulum3, PendulumDyn,
+                                 PendulumThesis>;
 TYPED_TEST_SUITE(VehicleProperties, Configs);
 
 template <class V>
 auto free_rhs(const V& v) {
-  return [&v](const Eigen::VectorXd& x) -> Eigen::VectorXd { return v.derivative(x, Inputs<double>{}); };
+  return [&v](const Eigen::VectorXd& x) -> Eigen::VectorXd {
+    return v.derivative(x, Inputs<double>{});
+  };
 }
 
 // Without thrust, moment and damping the energy T + U is conserved: relative drift below 1e-8
@@ -183,7 +185,8 @@ TYPED_TEST(VehicleProperties, AutodiffJacobianMatchesFiniteDifferences) {
     const Eigen::MatrixXd tol = 1e-6 * (1.0 + Jad.array().abs()).matrix();
     for (Eigen::Index r = 0; r < Jad.rows(); ++r)
       for (Eigen::Index c = 0; c < Jad.cols(); ++c)
-        EXPECT_NEAR(Jad(r, c), Jfd(r, c), tol(r, c)) << "trial " << trial << " entry " << r << "," << c;
+        EXPECT_NEAR(Jad(r, c), Jfd(r, c), tol(r, c))
+            << "trial " << trial << " entry " << r << "," << c;
   }
 }
 

@@ -24,7 +24,7 @@ namespace slosh {
 /// Limits of the actuators. Validated by validate(); defaults impose nothing but the geometric
 /// |delta| <= 90 deg.
 struct ActuatorLimits {
-  double delta_max = std::numbers::pi / 2;                        ///< |delta| bound [rad], (0, pi/2]
+  double delta_max = std::numbers::pi / 2;                      ///< |delta| bound [rad], (0, pi/2]
   double moment_max = std::numeric_limits<double>::infinity();  ///< |M| bound [N m], > 0
 };
 
@@ -43,7 +43,8 @@ class ActuatorLimitError : public std::runtime_error {
 
 inline void validate(const ActuatorLimits& l) {
   require_positive("ActuatorLimits.delta_max", l.delta_max);
-  if (l.delta_max > std::numbers::pi / 2) throw_invalid("ActuatorLimits.delta_max", l.delta_max, "must be <= pi/2");
+  if (l.delta_max > std::numbers::pi / 2)
+    throw_invalid("ActuatorLimits.delta_max", l.delta_max, "must be <= pi/2");
   if (std::isnan(l.moment_max) || !(l.moment_max > 0.0))
     throw_invalid("ActuatorLimits.moment_max", l.moment_max, "must be > 0 (infinity: no limit)");
 }
@@ -51,10 +52,10 @@ inline void validate(const ActuatorLimits& l) {
 /// Exact inversion of the transformed inputs at one state.
 template <class Scalar>
 struct Inversion {
-  Inputs<Scalar> inputs;  ///< (delta, M) that realize (u1, u2) exactly when feasible
-  Scalar vx_dot{0};       ///< the axial acceleration v_x_dot that results [m/s^2]
+  Inputs<Scalar> inputs;    ///< (delta, M) that realize (u1, u2) exactly when feasible
+  Scalar vx_dot{0};         ///< the axial acceleration v_x_dot that results [m/s^2]
   Scalar required_sine{0};  ///< sin(delta - phi) needed; |.| > 1 means infeasible
-  bool feasible = true;   ///< a real gimbal angle exists
+  bool feasible = true;     ///< a real gimbal angle exists
 };
 
 namespace detail {
@@ -107,7 +108,8 @@ Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const Eigen:
   const S delta = phi + asin(s_clamped);
   out.inputs.delta = delta;
   out.vx_dot = (alpha + F * cos(delta)) / red.S(0, 0);
-  out.inputs.M = red.S(2, 0) * out.vx_dot + red.S(2, 1) * vzd + red.S(2, 2) * thdd - red.c(2) - F * arm * sin(delta);
+  out.inputs.M = red.S(2, 0) * out.vx_dot + red.S(2, 1) * vzd + red.S(2, 2) * thdd - red.c(2) -
+                 F * arm * sin(delta);
   return out;
 }
 
@@ -116,7 +118,8 @@ Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const Eigen:
 /// that attitude keeps priority.
 template <class V, class DX>
 typename DX::Scalar moment_for_pitch(const V& vehicle, const Eigen::MatrixBase<DX>& x,
-                                     const typename DX::Scalar& delta, const typename DX::Scalar& u2) {
+                                     const typename DX::Scalar& delta,
+                                     const typename DX::Scalar& u2) {
   using S = typename DX::Scalar;
   using std::cos;
   using std::sin;
@@ -127,7 +130,8 @@ typename DX::Scalar moment_for_pitch(const V& vehicle, const Eigen::MatrixBase<D
   Eigen::Matrix<S, 2, 1> b;
   b << F * cos(delta) + red.c(0) - red.S(0, 2) * u2, F * sin(delta) + red.c(1) - red.S(1, 2) * u2;
   const Eigen::Matrix<S, 2, 1> v = A.inverse() * b;  // 2x2 SPD block: closed-form inverse
-  return red.S(2, 0) * v(0) + red.S(2, 1) * v(1) + red.S(2, 2) * u2 - red.c(2) - F * arm * sin(delta);
+  return red.S(2, 0) * v(0) + red.S(2, 1) * v(1) + red.S(2, 2) * u2 - red.c(2) -
+         F * arm * sin(delta);
 }
 
 /// Result of realizing a transformed command through limited actuators.
@@ -189,7 +193,8 @@ concept HasExtraColumns = requires(const TP& p, double t, const Eigen::VectorXd&
 template <class V, TransformedPolicy TP>
 class Actuated {
  public:
-  Actuated(const V& vehicle, TP policy, ActuatorLimits limits = {}, OnLimit on_limit = OnLimit::kSaturate)
+  Actuated(const V& vehicle, TP policy, ActuatorLimits limits = {},
+           OnLimit on_limit = OnLimit::kSaturate)
       : vehicle_(&vehicle), policy_(std::move(policy)), limits_(limits), on_limit_(on_limit) {
     validate(limits_);
   }
@@ -238,9 +243,11 @@ class Actuated {
     std::ostringstream os;
     os.precision(10);
     os << "actuator limit at t = " << t << " s: commanded delta = "
-       << (r.exact.feasible ? detail::value_of(r.exact.inputs.delta) : std::numeric_limits<double>::quiet_NaN())
-       << " rad (required sine " << detail::value_of(r.exact.required_sine) << "), M = "
-       << detail::value_of(r.exact.inputs.M) << " N m; limits delta_max = " << limits_.delta_max
+       << (r.exact.feasible ? detail::value_of(r.exact.inputs.delta)
+                            : std::numeric_limits<double>::quiet_NaN())
+       << " rad (required sine " << detail::value_of(r.exact.required_sine)
+       << "), M = " << detail::value_of(r.exact.inputs.M)
+       << " N m; limits delta_max = " << limits_.delta_max
        << " rad, moment_max = " << limits_.moment_max << " N m";
     throw ActuatorLimitError(os.str());
   }
@@ -281,8 +288,9 @@ class IdealTransformedPlant {
     const Eigen::Index nm = modes();
     const auto inv = invert_transformed(*vehicle_, x, u);
     const S w = x(state_index::kThetaDot);
-    const S vx_dot = inv.feasible ? inv.vx_dot
-                                  : S(vehicle_->nominal_axial_acceleration() - w * x(state_index::kVz));
+    const S vx_dot = inv.feasible
+                         ? inv.vx_dot
+                         : S(vehicle_->nominal_axial_acceleration() - w * x(state_index::kVz));
     Eigen::Matrix<S, 3, 1> r;
     r << vx_dot, u.u1 + w * x(state_index::kVx), u.u2;
     const auto pm = vehicle_->prescribed_motion(x, r);
@@ -325,7 +333,8 @@ class IdealMode {
       const auto& b = vehicle_->body();
       // (3.31) with sin(delta) replaced by the required value (no real angle has it); exact
       // when rho = S10/S00 = 0, as at every state with the slosh masses on the axis.
-      s.applied.M = inv.inputs.M + b.F * (b.h1 + b.h2) * (std::sin(inv.inputs.delta) - inv.required_sine);
+      s.applied.M =
+          inv.inputs.M + b.F * (b.h1 + b.h2) * (std::sin(inv.inputs.delta) - inv.required_sine);
     }
     s.commanded = s.applied;
     Eigen::VectorXd own;
@@ -381,7 +390,8 @@ class GimbalServo {
   void check_state(const Eigen::MatrixBase<D>& x, std::string_view what = "state") const {
     if (x.size() != state_size()) {
       throw_invalid(std::string(what) + ".size()", static_cast<double>(x.size()),
-                    "must equal 5 + 2N = " + std::to_string(state_size()) + " (vehicle state + gimbal angle)");
+                    "must equal 5 + 2N = " + std::to_string(state_size()) +
+                        " (vehicle state + gimbal angle)");
     }
     vehicle_->check_state(x.head(vehicle_->state_size()), what);
     require_finite(std::string(what) + "[gimbal_angle]", detail::value_of(x(state_size() - 1)));

@@ -20,11 +20,11 @@ namespace slosh {
 /// An LQR design at one operating point: the linearization, the LQR result and a scaled
 /// controllability report of (A, B).
 struct LqrDesign {
-  LinearModel model;                    ///< (A, B) over the chosen states and inputs
-  LqrResult lqr;                        ///< K, S, closed-loop poles, residual
+  LinearModel model;                      ///< (A, B) over the chosen states and inputs
+  LqrResult lqr;                          ///< K, S, closed-loop poles, residual
   ControllabilityReport controllability;  ///< weak or uncontrollable modes of (A, B)
-  Eigen::VectorXd x_ref;                ///< full reference state (the operating point)
-  Inputs<double> u_ref;                 ///< reference inputs
+  Eigen::VectorXd x_ref;                  ///< full reference state (the operating point)
+  Inputs<double> u_ref;                   ///< reference inputs
 };
 
 /// Linearizes `vehicle` at (x_ref, u_ref) by automatic differentiation over `states` and
@@ -57,14 +57,17 @@ class LqrPolicy {
 
   /// A gain-scheduled policy: designs[i] holds at axial speed v_x = speeds[i] (strictly
   /// increasing [m/s]); all designs must share states, inputs and reference.
-  LqrPolicy(const std::vector<LqrDesign>& designs, std::vector<double> speeds) : speeds_(std::move(speeds)) {
+  LqrPolicy(const std::vector<LqrDesign>& designs, std::vector<double> speeds)
+      : speeds_(std::move(speeds)) {
     if (designs.empty()) throw_invalid("designs.size()", 0.0, "at least one design is required");
     if (speeds_.size() != designs.size()) {
       throw_invalid("speeds.size()", static_cast<double>(speeds_.size()),
                     "must equal designs.size() = " + std::to_string(designs.size()));
     }
     for (std::size_t i = 1; i < speeds_.size(); ++i)
-      if (!(speeds_[i] > speeds_[i - 1])) throw_invalid(indexed("speeds", static_cast<long>(i)), speeds_[i], "must be strictly increasing");
+      if (!(speeds_[i] > speeds_[i - 1]))
+        throw_invalid(indexed("speeds", static_cast<long>(i)), speeds_[i],
+                      "must be strictly increasing");
     states_ = designs.front().model.states;
     inputs_ = designs.front().model.inputs;
     x_ref_ = designs.front().x_ref;
@@ -90,7 +93,9 @@ class LqrPolicy {
         i = speeds_.size() - 2;
         w = S(1);
       } else {
-        i = static_cast<std::size_t>(std::upper_bound(speeds_.begin(), speeds_.end(), vx) - speeds_.begin()) - 1;
+        i = static_cast<std::size_t>(std::upper_bound(speeds_.begin(), speeds_.end(), vx) -
+                                     speeds_.begin()) -
+            1;
         w = (x(state_index::kVx) - speeds_[i]) / (speeds_[i + 1] - speeds_[i]);
       }
     }

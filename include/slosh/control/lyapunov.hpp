@@ -24,7 +24,9 @@ struct MassSpringLyapunovGains {
 };
 
 /// The printed thesis values of Table 3.3.
-inline MassSpringLyapunovGains thesis_mass_spring_gains() { return {8e-7, 2500.0, 500.0, 1e4, 1e4}; }
+inline MassSpringLyapunovGains thesis_mass_spring_gains() {
+  return {8e-7, 2500.0, 500.0, 1e4, 1e4};
+}
 
 inline void validate(const MassSpringLyapunovGains& g) {
   require_positive("MassSpringLyapunovGains.p1", g.p1);
@@ -55,7 +57,8 @@ class MassSpringLyapunov {
   }
 
   template <class D>
-  TransformedInputs<typename D::Scalar> operator()(double /*t*/, const Eigen::MatrixBase<D>& x) const {
+  TransformedInputs<typename D::Scalar> operator()(double /*t*/,
+                                                   const Eigen::MatrixBase<D>& x) const {
     using S = typename D::Scalar;
     const S vx = x(state_index::kVx), vz = x(state_index::kVz), th = x(state_index::kTheta),
             w = x(state_index::kThetaDot);
@@ -84,7 +87,8 @@ class MassSpringLyapunov {
   }
 
   std::vector<std::string> extra_names() const { return {"V", "V_dot"}; }
-  Eigen::VectorXd extra_values(double, const Eigen::VectorXd& x, const Eigen::VectorXd& xdot) const {
+  Eigen::VectorXd extra_values(double, const Eigen::VectorXd& x,
+                               const Eigen::VectorXd& xdot) const {
     return Eigen::Vector2d(V(x), V_dot(x, xdot));
   }
   const MassSpringLyapunovGains& gains() const { return g_; }
@@ -124,7 +128,8 @@ inline void validate(const PendulumLyapunovGains& g) {
 class PendulumLyapunov {
  public:
   template <int N>
-  PendulumLyapunov(const PendulumVehicle<N>& vehicle, PendulumLyapunovGains gains = thesis_pendulum_gains())
+  PendulumLyapunov(const PendulumVehicle<N>& vehicle,
+                   PendulumLyapunovGains gains = thesis_pendulum_gains())
       : g_(gains) {
     validate(g_);
     if (vehicle.modes() != 1) {
@@ -132,7 +137,8 @@ class PendulumLyapunov {
                     "the pendulum Lyapunov law needs exactly one pendulum");
     }
     const auto& p = vehicle.mode(0);
-    if (p.b != 0.0) throw_invalid("pendulums[1].b", p.b, "the law assumes the hinge at the tank centre (b = 0)");
+    if (p.b != 0.0)
+      throw_invalid("pendulums[1].b", p.b, "the law assumes the hinge at the tank centre (b = 0)");
     const double J = p.I + p.m * p.a * p.a;
     k_ = p.m * p.a / J;
     eps_ = p.epsilon / J;
@@ -140,14 +146,16 @@ class PendulumLyapunov {
   }
 
   template <class D>
-  TransformedInputs<typename D::Scalar> operator()(double /*t*/, const Eigen::MatrixBase<D>& x) const {
+  TransformedInputs<typename D::Scalar> operator()(double /*t*/,
+                                                   const Eigen::MatrixBase<D>& x) const {
     using S = typename D::Scalar;
     using std::cos;
     using std::sin;
     const S vx = x(0), vz = x(1), th = x(2), w = x(3), psi = x(4), psid = x(5);
     TransformedInputs<S> u;
     u.u1 = -g_.T1 * (g_.q1 * vz - g_.q3 * k_ * (w + psid) * cos(psi));
-    u.u2 = -g_.T2 * w - (g_.q1 * vz * vx + g_.q2 * th - g_.q3 * k_ * ax_ * sin(psi) - g_.q3 * eps_ * psid);
+    u.u2 = -g_.T2 * w -
+           (g_.q1 * vz * vx + g_.q2 * th - g_.q3 * k_ * ax_ * sin(psi) - g_.q3 * eps_ * psid);
     return u;
   }
 
@@ -167,7 +175,8 @@ class PendulumLyapunov {
     return -g_.T1 * b * b - g_.T2 * x(3) * x(3) - g_.q3 * eps_ * x(5) * x(5);
   }
   std::vector<std::string> extra_names() const { return {"V", "V_dot"}; }
-  Eigen::VectorXd extra_values(double, const Eigen::VectorXd& x, const Eigen::VectorXd& xdot) const {
+  Eigen::VectorXd extra_values(double, const Eigen::VectorXd& x,
+                               const Eigen::VectorXd& xdot) const {
     return Eigen::Vector2d(V(x), V_dot(x, xdot));
   }
   /// k a_x and eps/(I_f + m_f a^2): the printed numbers 6.991e-3 and 2.0213e-5 for Table 4.1

@@ -20,7 +20,8 @@ namespace slosh {
 /// automatic-differentiation scalars (the CVODE Newton Jacobian is taken through the closed
 /// loop). It must not allocate for fixed-size states.
 template <class P>
-concept Policy = std::copy_constructible<P> && requires(const P& p, double t, const Eigen::VectorXd& x) {
+concept Policy = std::copy_constructible<P> &&
+    requires(const P& p, double t, const Eigen::VectorXd& x) {
   p(t, x);
 };
 
@@ -53,7 +54,8 @@ struct FixedInputs {
   double M = 0.0;      ///< pitching moment [N m]
 
   template <class Derived>
-  Inputs<typename Derived::Scalar> operator()(double /*t*/, const Eigen::MatrixBase<Derived>& /*x*/) const {
+  Inputs<typename Derived::Scalar> operator()(double /*t*/,
+                                              const Eigen::MatrixBase<Derived>& /*x*/) const {
     using S = typename Derived::Scalar;
     return {S(delta), S(M)};
   }

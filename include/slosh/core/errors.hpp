@@ -39,7 +39,8 @@ inline std::string invalid_message(std::string_view field, double value, std::st
 }  // namespace detail
 
 /// Throws std::invalid_argument naming the field, its value and the rule it breaks.
-[[noreturn]] inline void throw_invalid(std::string_view field, double value, std::string_view rule) {
+[[noreturn]] inline void throw_invalid(std::string_view field, double value,
+                                       std::string_view rule) {
   throw std::invalid_argument(detail::invalid_message(field, value, rule));
 }
 

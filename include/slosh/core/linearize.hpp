@@ -41,11 +41,11 @@ enum class Input { kDelta = 0, kMoment = 1 };
 
 /// A linearization x_dot ~= A (x - x0) + B (u - u0) + f(x0, u0) over chosen states and inputs.
 struct LinearModel {
-  Eigen::MatrixXd A;                    ///< d f_i / d x_j over the chosen states
-  Eigen::MatrixXd B;                    ///< d f_i / d u_k over the chosen inputs
-  Eigen::VectorXd f0;                   ///< f(x0, u0) over the chosen states
-  std::vector<Eigen::Index> states;     ///< chosen state indices (state_index layout)
-  std::vector<Input> inputs;            ///< chosen inputs
+  Eigen::MatrixXd A;                 ///< d f_i / d x_j over the chosen states
+  Eigen::MatrixXd B;                 ///< d f_i / d u_k over the chosen inputs
+  Eigen::VectorXd f0;                ///< f(x0, u0) over the chosen states
+  std::vector<Eigen::Index> states;  ///< chosen state indices (state_index layout)
+  std::vector<Input> inputs;         ///< chosen inputs
 };
 
 /// Linearizes a model with `derivative(x, Inputs, xdot)` (e.g. slosh::Vehicle) at (x0, u0) by
@@ -72,7 +72,8 @@ LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Input
     z(ns + k) = inputs[static_cast<std::size_t>(k)] == Input::kDelta ? u0.delta : u0.M;
   auto f = [&](const Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>& za) {
     Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1> xa(x0.size());
-    for (Eigen::Index i = 0; i < x0.size(); ++i) xa(i) = AutoDiff(x0(i), Eigen::VectorXd::Zero(ns + ni));
+    for (Eigen::Index i = 0; i < x0.size(); ++i)
+      xa(i) = AutoDiff(x0(i), Eigen::VectorXd::Zero(ns + ni));
     for (Eigen::Index i = 0; i < ns; ++i) xa(states[static_cast<std::size_t>(i)]) = za(i);
     Inputs<AutoDiff> ua{AutoDiff(u0.delta, Eigen::VectorXd::Zero(ns + ni)),
                         AutoDiff(u0.M, Eigen::VectorXd::Zero(ns + ni))};

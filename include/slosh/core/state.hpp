@@ -45,8 +45,9 @@ constexpr Eigen::Index eta_dot(Eigen::Index modes, Eigen::Index n) { return 4 + 
 /// Physical inputs of the vehicle.
 template <class Scalar>
 struct Inputs {
-  Scalar delta{0};  ///< gimbal deflection angle [rad]; thrust in body axes is F (cos delta, sin delta)
-  Scalar M{0};      ///< pitching moment about the body y axis [N m], e.g. from RCS thrusters
+  Scalar delta{
+      0};       ///< gimbal deflection angle [rad]; thrust in body axes is F (cos delta, sin delta)
+  Scalar M{0};  ///< pitching moment about the body y axis [N m], e.g. from RCS thrusters
 };
 
 /// Transformed inputs of the control transformation (3.28) / (4.23): the transverse

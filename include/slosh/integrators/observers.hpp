@@ -38,7 +38,8 @@ class CsvWriter {
 
   /// Appends the row for one sample and flushes it.
   void operator()(double t, const Eigen::VectorXd& x, const PolicySample& s) {
-    if (static_cast<std::size_t>(x.size()) + 3 + static_cast<std::size_t>(s.extra.size()) != columns_) {
+    if (static_cast<std::size_t>(x.size()) + 3 + static_cast<std::size_t>(s.extra.size()) !=
+        columns_) {
       throw std::invalid_argument("CsvWriter: row has " +
                                   std::to_string(x.size() + 3 + s.extra.size()) +
                                   " columns, header has " + std::to_string(columns_));

@@ -27,7 +27,7 @@ using EventFunction = std::function<double(double, const Eigen::Ref<const Eigen:
 /// Options of simulate(): the integrator options (stop time default 660 s, the burn time) and
 /// optional events.
 struct SimulationOptions {
-  CvodeOptions cvode{};               ///< see CvodeOptions for every default
+  CvodeOptions cvode{};                 ///< see CvodeOptions for every default
   std::vector<EventFunction> events{};  ///< root functions; see CvodeOptions::stop_at_root
   /// Model-validity bound on every slosh coordinate, |eta_n| <= slosh_bound (m for mass-spring
   /// s_n, rad for pendulum psi_n), e.g. a tank dimension. Samples beyond it are flagged in the
@@ -42,9 +42,12 @@ template <class V>
 std::vector<std::string> state_names(const V& vehicle) {
   std::vector<std::string> names{"v_x", "v_z", "theta", "theta_dot"};
   const std::string base(V::ElementKind::kName);
-  for (Eigen::Index n = 1; n <= vehicle.modes(); ++n) names.push_back(base + "_" + std::to_string(n));
-  for (Eigen::Index n = 1; n <= vehicle.modes(); ++n) names.push_back(base + "_" + std::to_string(n) + "_dot");
-  if (vehicle.state_size() == 4 + 2 * vehicle.modes() + 1) names.push_back("gimbal_angle");  // GimbalServo
+  for (Eigen::Index n = 1; n <= vehicle.modes(); ++n)
+    names.push_back(base + "_" + std::to_string(n));
+  for (Eigen::Index n = 1; n <= vehicle.modes(); ++n)
+    names.push_back(base + "_" + std::to_string(n) + "_dot");
+  if (vehicle.state_size() == 4 + 2 * vehicle.modes() + 1)
+    names.push_back("gimbal_angle");  // GimbalServo
   return names;
 }
 
@@ -61,11 +64,12 @@ struct Trajectory {
   std::vector<bool> slosh_out_of_bounds;  ///< per sample: some |eta_n| > slosh_bound
   double max_abs_slosh = 0.0;             ///< largest |eta_n| over all samples
   double first_out_of_bounds_time = std::numeric_limits<double>::quiet_NaN();  ///< NaN if never
-  CvodeStats stats;                       ///< integrator statistics at the end
+  CvodeStats stats;  ///< integrator statistics at the end
 
   /// Number of samples beyond the model-validity bound.
   std::size_t out_of_bounds_samples() const {
-    return static_cast<std::size_t>(std::count(slosh_out_of_bounds.begin(), slosh_out_of_bounds.end(), true));
+    return static_cast<std::size_t>(
+        std::count(slosh_out_of_bounds.begin(), slosh_out_of_bounds.end(), true));
   }
 
   std::size_t size() const { return t.size(); }
@@ -98,11 +102,13 @@ class ClosedLoop {
 
   Eigen::Index size() const { return vehicle_->state_size(); }
 
-  void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) const {
+  void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+           Eigen::Ref<Eigen::VectorXd> xdot) const {
     vehicle_->derivative(x, policy_(t, x), xdot);
   }
 
-  void jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> J) const {
+  void jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                Eigen::Ref<Eigen::MatrixXd> J) const {
     const Eigen::Index n = size();
     Eigen::Matrix<AD, kN, 1> xa(n), xd(n);
     xd.setConstant(AD(0.0));
@@ -121,8 +127,10 @@ class ClosedLoop {
   }
 
   int num_roots() const { return static_cast<int>(events_.size()); }
-  void roots(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> g) const {
-    for (std::size_t i = 0; i < events_.size(); ++i) g(static_cast<Eigen::Index>(i)) = events_[i](t, x);
+  void roots(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+             Eigen::Ref<Eigen::VectorXd> g) const {
+    for (std::size_t i = 0; i < events_.size(); ++i)
+      g(static_cast<Eigen::Index>(i)) = events_[i](t, x);
   }
 
   const P& policy() const { return policy_; }
@@ -144,9 +152,9 @@ class ClosedLoop {
 ///         the step count) with the partial trajectory when CVODE fails, including when the
 ///         right-hand side produces a non-finite value.
 template <class V, Policy P, class Observer = std::nullptr_t>
-  requires requires(const V& v, const P& p, const Eigen::VectorXd& x, Eigen::VectorXd& xd) {
-    v.derivative(x, p(0.0, x), xd);
-  }
+requires requires(const V& v, const P& p, const Eigen::VectorXd& x, Eigen::VectorXd& xd) {
+  v.derivative(x, p(0.0, x), xd);
+}
 Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0,
                     const SimulationOptions& options = {}, Observer&& observer = nullptr) {
   vehicle.check_state(x0, "x0");
@@ -155,16 +163,19 @@ Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0
   traj.names = state_names(vehicle);
   traj.extra_names = policy_extra_names(policy);
   if (!(options.slosh_bound > 0.0))
-    throw_invalid("SimulationOptions.slosh_bound", options.slosh_bound, "must be > 0 (infinity: no check)");
+    throw_invalid("SimulationOptions.slosh_bound", options.slosh_bound,
+                  "must be > 0 (infinity: no check)");
   auto record = [&](double t, const Eigen::VectorXd& x) {
     traj.t.push_back(t);
     traj.x.push_back(x);
     const double eta_max = x.segment(4, vehicle.modes()).cwiseAbs().maxCoeff();
     traj.max_abs_slosh = std::max(traj.max_abs_slosh, eta_max);
     traj.slosh_out_of_bounds.push_back(eta_max > options.slosh_bound);
-    if (eta_max > options.slosh_bound && std::isnan(traj.first_out_of_bounds_time)) traj.first_out_of_bounds_time = t;
+    if (eta_max > options.slosh_bound && std::isnan(traj.first_out_of_bounds_time))
+      traj.first_out_of_bounds_time = t;
     traj.policy.push_back(sample_policy(policy, t, x));
-    if constexpr (!std::is_same_v<std::decay_t<Observer>, std::nullptr_t>) observer(t, x, traj.policy.back());
+    if constexpr (!std::is_same_v<std::decay_t<Observer>, std::nullptr_t>)
+      observer(t, x, traj.policy.back());
   };
   Cvode<ClosedLoop<V, P>> cvode(loop, 0.0, x0, options.cvode);
   try {
@@ -195,7 +206,8 @@ template <class V, TransformedPolicy TP, class Observer = std::nullptr_t>
 Trajectory simulate_ideal(const V& vehicle, const TP& policy, const Eigen::VectorXd& x0,
                           const SimulationOptions& options = {}, Observer&& observer = nullptr) {
   const IdealTransformedPlant<V> plant(vehicle);
-  return simulate(plant, IdealMode<V, TP>(vehicle, policy), x0, options, std::forward<Observer>(observer));
+  return simulate(plant, IdealMode<V, TP>(vehicle, policy), x0, options,
+                  std::forward<Observer>(observer));
 }
 
 }  // namespace slosh

@@ -14,8 +14,8 @@ using MassSpringVehicle = Vehicle<MassSpringElement, N>;
 
 /// Parameters of a mass-spring vehicle (thesis Tables 3.1, 3.2 notation).
 struct MassSpringParameters {
-  RigidBody body;                    ///< m, I, F, h1, h2
-  FixedMass fixed;                   ///< m0 > 0, I0, L0
+  RigidBody body;                     ///< m, I, F, h1, h2
+  FixedMass fixed;                    ///< m0 > 0, I0, L0
   std::vector<MassSpringMode> modes;  ///< m_n, k_n, c_n, L_n, I_n
 };
 

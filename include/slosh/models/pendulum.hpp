@@ -15,8 +15,8 @@ using PendulumVehicle = Vehicle<PendulumElement, N>;
 
 /// Parameters of a pendulum vehicle (thesis Table 4.1 notation, generalized to N pendulums).
 struct PendulumParameters {
-  RigidBody body;                      ///< m, I, F, h1, h2
-  FixedMass fixed;                     ///< optional: m0 = 0 means no fixed mass
+  RigidBody body;                       ///< m, I, F, h1, h2
+  FixedMass fixed;                      ///< optional: m0 = 0 means no fixed mass
   std::vector<PendulumMode> pendulums;  ///< m_n, I_n, a_n, b_n, epsilon_n
 };
 

@@ -18,9 +18,9 @@ inline constexpr double kDeg = std::numbers::pi / 180.0;  ///< one degree [rad]
 template <class Parameters>
 struct Preset {
   Parameters parameters;
-  Eigen::VectorXd x0;          ///< initial state, layout of StateVector
-  double burn_time = 660.0;    ///< fuel burn time t_b [s] (section 3.2, ref. [21] of the thesis)
-  std::string_view source;     ///< where the numbers come from
+  Eigen::VectorXd x0;        ///< initial state, layout of StateVector
+  double burn_time = 660.0;  ///< fuel burn time t_b [s] (section 3.2, ref. [21] of the thesis)
+  std::string_view source;   ///< where the numbers come from
 };
 
 /// Two inner masses, thesis Table 3.1; initial conditions of section 3.2:

@@ -10,8 +10,8 @@
 #include <type_traits>
 #include <vector>
 
-#include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Core>
 
 #include "slosh/core/errors.hpp"
 #include "slosh/core/state.hpp"
@@ -25,7 +25,7 @@ template <class Scalar>
 struct Momentum {
   Eigen::Matrix<Scalar, 2, 1> body;      ///< linear momentum in body axes (x, z) [kg m/s]
   Eigen::Matrix<Scalar, 2, 1> inertial;  ///< linear momentum in inertial axes (X, Z) [kg m/s]
-  Scalar angular_about_com;              ///< angular momentum about the system mass centre [kg m^2/s]
+  Scalar angular_about_com;  ///< angular momentum about the system mass centre [kg m^2/s]
 };
 
 /// A rigid vehicle (RigidBody), an optional fixed fuel mass (FixedMass) and N slosh elements
@@ -75,7 +75,8 @@ class Vehicle {
         throw_invalid("modes.size()", static_cast<double>(count),
                       "must equal the template parameter N = " + std::to_string(N));
       }
-      for (long n = 0; n < N; ++n) modes_[static_cast<std::size_t>(n)] = modes[static_cast<std::size_t>(n)];
+      for (long n = 0; n < N; ++n)
+        modes_[static_cast<std::size_t>(n)] = modes[static_cast<std::size_t>(n)];
     } else {
       modes_.assign(modes.begin(), modes.end());
     }
@@ -124,7 +125,8 @@ class Vehicle {
     }
     for (Eigen::Index i = 0; i < x.size(); ++i) {
       const double v = value_of(x(i));
-      if (!std::isfinite(v)) throw_invalid(indexed(what, static_cast<long>(i)), v, "must be finite");
+      if (!std::isfinite(v))
+        throw_invalid(indexed(what, static_cast<long>(i)), v, "must be finite");
     }
   }
 
@@ -169,11 +171,13 @@ class Vehicle {
       }
       write_rigid(x, r, xdot);
     }
-    for (Eigen::Index n = 0; n < nm; ++n) xdot(state_index::eta(n)) = x(state_index::eta_dot(nm, n));
+    for (Eigen::Index n = 0; n < nm; ++n)
+      xdot(state_index::eta(n)) = x(state_index::eta_dot(nm, n));
     if constexpr (std::is_same_v<Scalar, double>) {
       if (!xdot.allFinite()) {
-        throw NumericalError("Vehicle::derivative produced a non-finite state derivative "
-                             "(non-finite state or input?)");
+        throw NumericalError(
+            "Vehicle::derivative produced a non-finite state derivative "
+            "(non-finite state or input?)");
       }
     }
   }
@@ -223,7 +227,8 @@ class Vehicle {
   template <class DX>
   typename DX::Scalar potential_energy(const Eigen::MatrixBase<DX>& x) const {
     typename DX::Scalar U(0);
-    for (Eigen::Index n = 0; n < modes(); ++n) U += Element::potential(mode(n), x(state_index::eta(n)));
+    for (Eigen::Index n = 0; n < modes(); ++n)
+      U += Element::potential(mode(n), x(state_index::eta(n)));
     return U;
   }
 
@@ -238,7 +243,8 @@ class Vehicle {
   typename DX::Scalar dissipation_power(const Eigen::MatrixBase<DX>& x) const {
     typename DX::Scalar P(0);
     const Eigen::Index nm = modes();
-    for (Eigen::Index n = 0; n < nm; ++n) P += Element::dissipation(mode(n), x(state_index::eta_dot(nm, n)));
+    for (Eigen::Index n = 0; n < nm; ++n)
+      P += Element::dissipation(mode(n), x(state_index::eta_dot(nm, n)));
     return P;
   }
 
@@ -291,12 +297,14 @@ class Vehicle {
   };
 
   /// The rigid-body rows after eliminating the slosh accelerations exactly:
-  ///   S [v_x_dot, v_z_dot, theta_ddot]^T = (F cos delta, F sin delta, M + F (h1+h2) sin delta) + c.
+  ///   S [v_x_dot, v_z_dot, theta_ddot]^T = (F cos delta, F sin delta, M + F (h1+h2) sin delta) +
+  ///   c.
   /// This generalizes the control transformation (3.26)-(3.28) and (4.19)-(4.23) (which assume
   /// a_x = F/(m+m_f) and, for the mass-spring model, m0 L0 + sum m_n L_n = 0) to any state and
   /// parameters; the actuator layer inverts it for (delta, M).
   template <class DX>
-  ReducedDynamics<typename DX::Scalar> reduced_rigid_dynamics(const Eigen::MatrixBase<DX>& x) const {
+  ReducedDynamics<typename DX::Scalar> reduced_rigid_dynamics(
+      const Eigen::MatrixBase<DX>& x) const {
     using Scalar = typename DX::Scalar;
     ReducedDynamics<Scalar> out;
     rigid_terms(x, Inputs<Scalar>{}, out.S, out.c);
@@ -312,10 +320,10 @@ class Vehicle {
   /// Result of prescribed_motion().
   template <class Scalar>
   struct PrescribedMotion {
-    Eigen::Matrix<Scalar, N, 1> eta_ddot;       ///< slosh accelerations [m/s^2 or rad/s^2]
-    Eigen::Matrix<Scalar, 3, 1> fuel_force;     ///< force (x, z) [N] and moment about the tank
-                                                ///< centre [N m], body axes, that the tank exerts
-                                                ///< on the fuel (fixed mass and slosh elements)
+    Eigen::Matrix<Scalar, N, 1> eta_ddot;    ///< slosh accelerations [m/s^2 or rad/s^2]
+    Eigen::Matrix<Scalar, 3, 1> fuel_force;  ///< force (x, z) [N] and moment about the tank
+                                             ///< centre [N m], body axes, that the tank exerts
+                                             ///< on the fuel (fixed mass and slosh elements)
   };
 
   /// Slosh response to a prescribed motion of the vehicle body: given the state x and the
@@ -349,9 +357,10 @@ class Vehicle {
  private:
   template <class Scalar>
   struct ElementTerms {
-    Eigen::Matrix<Scalar, 3, 1> B;  ///< coupling row of M between eta_dot_n and (v_x, v_z, theta_dot)
-    Scalar D;                       ///< diagonal entry of M for eta_dot_n
-    Scalar q;                       ///< generalized force minus velocity-product terms on eta_n
+    Eigen::Matrix<Scalar, 3, 1>
+        B;     ///< coupling row of M between eta_dot_n and (v_x, v_z, theta_dot)
+    Scalar D;  ///< diagonal entry of M for eta_dot_n
+    Scalar q;  ///< generalized force minus velocity-product terms on eta_n
   };
 
   template <class S>
