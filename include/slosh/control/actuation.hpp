@@ -58,17 +58,6 @@ struct Inversion {
   bool feasible = true;     ///< a real gimbal angle exists
 };
 
-namespace detail {
-template <class S>
-double value_of(const S& s) {
-  if constexpr (std::is_arithmetic_v<S>) {
-    return static_cast<double>(s);
-  } else {
-    return value_of(s.value());
-  }
-}
-}  // namespace detail
-
 /// Gimbal angle and pitching moment that give the tank centre the transverse acceleration
 /// u1 = a_z and the vehicle the pitch acceleration u2 exactly, for any state and parameters.
 ///
@@ -98,10 +87,10 @@ Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const Eigen:
   const S phi = atan2(red.S(1, 0), red.S(0, 0));  // = atan(rho), S00 > 0
   Inversion<S> out;
   const S amplitude = F * sqrt(1.0 + rho * rho);
-  const double amp = detail::value_of(amplitude);
+  const double amp = scalar_value(amplitude);
   out.required_sine = amp > 0.0 ? S((rho * alpha - beta) / amplitude) : S(0);
-  const double rs = detail::value_of(out.required_sine);
-  out.feasible = amp > 0.0 ? std::abs(rs) <= 1.0 : detail::value_of(rho * alpha - beta) == 0.0;
+  const double rs = scalar_value(out.required_sine);
+  out.feasible = amp > 0.0 ? std::abs(rs) <= 1.0 : scalar_value(rho * alpha - beta) == 0.0;
   S s_clamped = out.required_sine;
   if (rs > 1.0) s_clamped = S(1.0);
   if (rs < -1.0) s_clamped = S(-1.0);
@@ -153,7 +142,7 @@ Realization<typename DX::Scalar> realize(const V& vehicle, const Eigen::MatrixBa
   Realization<S> r;
   r.exact = invert_transformed(vehicle, x, u);
   r.applied = r.exact.inputs;
-  const double d = detail::value_of(r.exact.inputs.delta);
+  const double d = scalar_value(r.exact.inputs.delta);
   bool delta_changed = !r.exact.feasible;
   if (d > limits.delta_max) {
     r.applied.delta = S(limits.delta_max);
@@ -163,7 +152,7 @@ Realization<typename DX::Scalar> realize(const V& vehicle, const Eigen::MatrixBa
     delta_changed = true;
   }
   if (delta_changed) r.applied.M = moment_for_pitch(vehicle, x, r.applied.delta, u.u2);
-  const double m = detail::value_of(r.applied.M);
+  const double m = scalar_value(r.applied.M);
   if (m > limits.moment_max) r.applied.M = S(limits.moment_max);
   if (m < -limits.moment_max) r.applied.M = S(-limits.moment_max);
   r.saturated = delta_changed || std::abs(m) > limits.moment_max;
@@ -184,6 +173,17 @@ concept HasExtraColumns = requires(const TP& p, double t, const Eigen::VectorXd&
   { p.extra_names() } -> std::convertible_to<std::vector<std::string>>;
   { p.extra_values(t, x, x) } -> std::convertible_to<Eigen::VectorXd>;
 };
+
+/// Extra trajectory columns of the actuator wrappers: u1, u2, sin_required, then the
+/// transformed policy's own.
+template <class TP>
+std::vector<std::string> transformed_extra_names(const TP& policy) {
+  std::vector<std::string> n{"u1", "u2", "sin_required"};
+  if constexpr (HasExtraColumns<TP>) {
+    for (auto& e : policy.extra_names()) n.push_back(e);
+  }
+  return n;
+}
 
 /// A physical policy for a slosh::Vehicle built from a transformed-input policy: exact
 /// inversion plus limits (OnLimit::kSaturate records every saturated sample in the trajectory;
@@ -226,13 +226,7 @@ class Actuated {
     return s;
   }
 
-  std::vector<std::string> extra_names() const {
-    std::vector<std::string> n{"u1", "u2", "sin_required"};
-    if constexpr (HasExtraColumns<TP>) {
-      for (auto& e : policy_.extra_names()) n.push_back(e);
-    }
-    return n;
-  }
+  std::vector<std::string> extra_names() const { return transformed_extra_names(policy_); }
 
   const TP& transformed_policy() const { return policy_; }
   const ActuatorLimits& limits() const { return limits_; }
@@ -243,10 +237,10 @@ class Actuated {
     std::ostringstream os;
     os.precision(10);
     os << "actuator limit at t = " << t << " s: commanded delta = "
-       << (r.exact.feasible ? detail::value_of(r.exact.inputs.delta)
+       << (r.exact.feasible ? scalar_value(r.exact.inputs.delta)
                             : std::numeric_limits<double>::quiet_NaN())
-       << " rad (required sine " << detail::value_of(r.exact.required_sine)
-       << "), M = " << detail::value_of(r.exact.inputs.M)
+       << " rad (required sine " << scalar_value(r.exact.required_sine)
+       << "), M = " << scalar_value(r.exact.inputs.M)
        << " N m; limits delta_max = " << limits_.delta_max
        << " rad, moment_max = " << limits_.moment_max << " N m";
     throw ActuatorLimitError(os.str());
@@ -348,13 +342,7 @@ class IdealMode {
     return s;
   }
 
-  std::vector<std::string> extra_names() const {
-    std::vector<std::string> n{"u1", "u2", "sin_required"};
-    if constexpr (HasExtraColumns<TP>) {
-      for (auto& e : policy_.extra_names()) n.push_back(e);
-    }
-    return n;
-  }
+  std::vector<std::string> extra_names() const { return transformed_extra_names(policy_); }
 
  private:
   const V* vehicle_;
@@ -394,7 +382,7 @@ class GimbalServo {
                         " (vehicle state + gimbal angle)");
     }
     vehicle_->check_state(x.head(vehicle_->state_size()), what);
-    require_finite(std::string(what) + "[gimbal_angle]", detail::value_of(x(state_size() - 1)));
+    require_finite(std::string(what) + "[gimbal_angle]", scalar_value(x(state_size() - 1)));
   }
 
   template <class DX, class DXd>
@@ -405,8 +393,8 @@ class GimbalServo {
     const Eigen::Index n = vehicle_->state_size();
     const S dg = x(n);
     S rate = (cmd.delta - dg) / tau_;
-    if (detail::value_of(rate) > rate_max_) rate = S(rate_max_);
-    if (detail::value_of(rate) < -rate_max_) rate = S(-rate_max_);
+    if (scalar_value(rate) > rate_max_) rate = S(rate_max_);
+    if (scalar_value(rate) < -rate_max_) rate = S(-rate_max_);
     vehicle_->derivative(x.head(n), Inputs<S>{dg, cmd.M}, xdot.head(n));
     xdot(n) = rate;
   }

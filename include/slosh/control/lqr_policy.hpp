@@ -85,7 +85,7 @@ class LqrPolicy {
     // Bracket of the schedule and interpolation weight (held beyond the ends).
     std::size_t i = 0;
     S w(0);
-    const double vx = value_of(x(state_index::kVx));
+    const double vx = scalar_value(x(state_index::kVx));
     if (speeds_.size() > 1) {
       if (vx <= speeds_.front()) {
         i = 0;
@@ -120,15 +120,6 @@ class LqrPolicy {
   const std::vector<Eigen::MatrixXd>& gains() const { return gains_; }
 
  private:
-  template <class S>
-  static double value_of(const S& s) {
-    if constexpr (std::is_arithmetic_v<S>) {
-      return static_cast<double>(s);
-    } else {
-      return value_of(s.value());
-    }
-  }
-
   std::vector<double> speeds_;
   std::vector<Eigen::Index> states_;
   std::vector<Input> inputs_;

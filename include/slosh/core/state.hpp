@@ -2,9 +2,23 @@
 // State and generalized-velocity layout shared by every rigid-body-plus-slosh model.
 #pragma once
 
+#include <type_traits>
+
 #include <Eigen/Core>
 
 namespace slosh {
+
+/// The plain double value of a scalar: the value itself for arithmetic types, the (innermost)
+/// value of an Eigen::AutoDiffScalar. Used where a decision (a branch, a limit, a check) must
+/// not depend on the derivative part.
+template <class S>
+double scalar_value(const S& s) {
+  if constexpr (std::is_arithmetic_v<S>) {
+    return static_cast<double>(s);
+  } else {
+    return scalar_value(s.value());
+  }
+}
 
 /// Number of states for N slosh coordinates: [v_x, v_z, theta, theta_dot, eta_1..eta_N,
 /// eta_dot_1..eta_dot_N], i.e. 4 + 2N (Eigen::Dynamic when N is).

@@ -124,7 +124,7 @@ class Vehicle {
                     "must equal 4 + 2N = " + std::to_string(state_size()));
     }
     for (Eigen::Index i = 0; i < x.size(); ++i) {
-      const double v = value_of(x(i));
+      const double v = scalar_value(x(i));
       if (!std::isfinite(v))
         throw_invalid(indexed(what, static_cast<long>(i)), v, "must be finite");
     }
@@ -362,15 +362,6 @@ class Vehicle {
     Scalar D;  ///< diagonal entry of M for eta_dot_n
     Scalar q;  ///< generalized force minus velocity-product terms on eta_n
   };
-
-  template <class S>
-  static double value_of(const S& s) {
-    if constexpr (std::is_arithmetic_v<S>) {
-      return static_cast<double>(s);
-    } else {
-      return value_of(s.value());
-    }
-  }
 
   /// Adds a body fixed at (px, 0) with mass mu and inertia J to the rigid block A and its
   /// velocity products (w x V) to rhs.
