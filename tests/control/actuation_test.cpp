@@ -41,32 +41,45 @@ TEST(Actuation, ExactInversionRoundTripPendulums) {
   expect_round_trip(make_vehicle<3>(test::three_pendulums(true, 2300.0)), 0.8, 2);
 }
 
-// Where the printed transformation holds exactly (fuel centred, slosh at rest, no rotation:
-// N = 0 and a_x plays no part), the exact inversion equals (3.30)-(3.31).
-TEST(Actuation, AgreesWithPrinted330And331WhereTheyHold) {
-  auto p = presets::avum_two_mass().parameters;
-  p.fixed.L0 = -(p.modes[0].m * p.modes[0].L + p.modes[1].m * p.modes[1].L) / p.fixed.m0;
+// The printed transformation (3.26)-(3.31) is exact for any parameters and state once a_x is
+// the true axial acceleration: eliminating s_ddot cancels the fuel first moment S_f (errata E4).
+// So (3.30) gives the library's delta at random states of the printed Table 3.1 (S_f != 0), and
+// (3.31) its M when N(s, s_dot, theta_dot) uses the actual a_x = v_x_dot + theta_dot v_z.
+TEST(Actuation, AgreesWithPrinted330And331) {
+  const auto p = presets::avum_two_mass().parameters;
   const auto v = make_vehicle<2>(p);
+  ASSERT_GT(std::abs(v.fuel_first_moment_at_rest()), 0.3);
   const double m = p.body.m, m0 = p.fixed.m0, L0 = p.fixed.L0, h1 = p.body.h1, F = p.body.F;
-  double IT = p.body.I + p.fixed.I0 + m * h1 * h1 + m0 * L0 * L0, sumL2 = 0;
-  for (const auto& q : p.modes) {
-    IT += q.m * q.L * q.L + q.I;
-    sumL2 += q.m * q.L * q.L;
-  }
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(8);
-  x(0) = 3000.0;
-  x(1) = 150.0;
-  x(2) = 0.08;
-  for (const auto& cmd :
-       {TransformedInputs<double>{0.5, 0.01}, TransformedInputs<double>{-1.2, -0.03}}) {
-    const double delta = std::asin(((m + m0) * cmd.u1 + (m * h1 - m0 * L0) * cmd.u2) / F);
-    const double M = (m * h1 - m0 * L0) * cmd.u1 + (IT - sumL2) * cmd.u2 -
-                     F * (h1 + p.body.h2) * std::sin(delta);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  int checked = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd x = test::random_state(2, rng, 0.3);
+    x(0) = 3000.0;
+    const TransformedInputs<double> cmd{0.5 * uni(rng), 0.02 * uni(rng)};
     const auto inv = invert_transformed(v, x, cmd);
-    ASSERT_TRUE(inv.feasible);
-    EXPECT_NEAR(inv.inputs.delta, delta, 1e-12);
-    EXPECT_NEAR(inv.inputs.M, M, 1e-9);
+    if (!inv.feasible) continue;
+    ++checked;
+    double IT = p.body.I + p.fixed.I0 + m * h1 * h1 + m0 * L0 * L0, sumL2 = 0, springs = 0,
+           Nterm = 0;
+    const double ax = inv.vx_dot + x(3) * x(1), thd = x(3);
+    for (int n = 0; n < 2; ++n) {
+      const auto& q = p.modes[static_cast<std::size_t>(n)];
+      const double s = x(4 + n), sd = x(6 + n);
+      IT += q.m * (q.L * q.L + s * s) + q.I;
+      sumL2 += q.m * q.L * q.L;
+      springs += q.k * s + q.c * sd;
+      Nterm += (q.m * ax + q.k * q.L) * s + q.L * q.c * sd + 2.0 * q.m * s * sd * thd -
+               q.m * q.L * s * thd * thd;
+    }
+    const double sin_delta =
+        ((m + m0) * cmd.u1 + (m * h1 - m0 * L0) * cmd.u2 - springs) / F;  // (3.30)
+    const double M = (m * h1 - m0 * L0) * cmd.u1 + (IT - sumL2) * cmd.u2 + Nterm -
+                     F * (h1 + p.body.h2) * sin_delta;  // (3.31)
+    EXPECT_NEAR(std::sin(inv.inputs.delta), sin_delta, 1e-12) << "trial " << trial;
+    EXPECT_NEAR(inv.inputs.M, M, 1e-9) << "trial " << trial;
   }
+  EXPECT_GT(checked, 10);
 }
 
 // The same for the pendulum: (4.24)-(4.25) with psi = psi_dot = 0, psi_ddot from (4.26).

@@ -122,34 +122,38 @@ TEST(LqrPolicy, ProperMassSpringLinearizationHasAWeakMode) {
   EXPECT_GT(-1.0 / slowest, 1e5);  // time constant [s]
 }
 
-// A schedule over v_x interpolates K linearly between the designs.
+// A schedule over v_x interpolates K linearly between the designs. The designs over
+// [v_z, theta, theta_dot] differ because v_x enters A through a_z = v_z_dot - theta_dot v_x.
 TEST(LqrPolicy, ScheduleInterpolatesBetweenDesigns) {
-  auto p = presets::avum_two_mass().parameters;
-  const auto v = make_vehicle<2>(p);
-  const std::array<Eigen::Index, 3> states{2, 3, 1};
-  const std::array<Input, 1> inputs{Input::kMoment};
-  Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(3, 3), R = Eigen::MatrixXd::Identity(1, 1);
-  Q(2, 2) = 0.0;  // v_z unweighted (it is not stabilizable by M alone)
+  const auto v = make_vehicle<2>(presets::avum_two_mass().parameters);
+  const std::array<Eigen::Index, 3> states{1, 2, 3};
+  Eigen::Matrix2d R;
+  R << 10.0, 0.0, 0.0, 0.1;
   std::vector<LqrDesign> designs;
-  std::vector<double> speeds{2000.0, 4000.0};
+  const std::vector<double> speeds{2000.0, 4000.0};
   for (double s : speeds) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(8);
     x(0) = s;
-    const std::array<Eigen::Index, 2> pitch{2, 3};
     designs.push_back(
-        design_lqr(v, x, Inputs<double>{}, pitch, inputs, Eigen::Matrix2d::Identity(), R));
+        design_lqr(v, x, Inputs<double>{}, states, kBothInputs, Eigen::Matrix3d::Identity(), R));
   }
+  ASSERT_GT((designs[0].lqr.K - designs[1].lqr.K).norm(), 1e-3 * designs[0].lqr.K.norm());
   const LqrPolicy policy(designs, speeds);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(8);
-  x(2) = 0.01;
+  x(1) = 2.0;   // v_z
+  x(2) = 0.01;  // theta
+  auto expected = [&](const Eigen::MatrixXd& K) -> Eigen::Vector2d {
+    return -K * Eigen::Vector3d(2.0, 0.01, 0.0);
+  };
   x(0) = 3000.0;
-  const double K_mid = 0.5 * (designs[0].lqr.K(0, 0) + designs[1].lqr.K(0, 0));
-  EXPECT_NEAR(policy(0.0, x).M, -K_mid * 0.01, 1e-12);
+  const Eigen::Vector2d mid = 0.5 * (expected(designs[0].lqr.K) + expected(designs[1].lqr.K));
+  EXPECT_NEAR(policy(0.0, x).delta, mid(0), 1e-12);
+  EXPECT_NEAR(policy(0.0, x).M, mid(1), 1e-12);
   x(0) = 1000.0;  // held below the first speed
-  EXPECT_NEAR(policy(0.0, x).M, -designs[0].lqr.K(0, 0) * 0.01, 1e-12);
+  EXPECT_NEAR(policy(0.0, x).M, expected(designs[0].lqr.K)(1), 1e-12);
+  x(0) = 9000.0;  // held above the last
+  EXPECT_NEAR(policy(0.0, x).delta, expected(designs[1].lqr.K)(0), 1e-12);
   EXPECT_THROW(LqrPolicy(designs, std::vector<double>{4000.0, 2000.0}), std::invalid_argument);
-  (void)states;
-  (void)Q;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // printed mass-spring law destabilizes, and limits hold on the physical plant.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -143,6 +144,24 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   EXPECT_LE(fastest, rate * (1.0 + 1e-6));
   EXPECT_GT(fastest, 0.9 * rate);  // the limit is active: the command asks for more
   EXPECT_THROW(GimbalServo(v, 0.0), std::invalid_argument);
+}
+
+// With the default limits (|delta| <= 90 deg) an infeasible command puts the gimbal at the
+// nearest angle; the AD Newton Jacobian must stay finite there (no asin(+-1)).
+TEST(Lyapunov, InfeasibleCommandsKeepTheJacobianFinite) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const Actuated act(v, MassSpringLyapunov(thesis_mass_spring_gains()));
+  SimulationOptions opt;
+  opt.cvode.stop_time = 5.0;
+  const Trajectory tr = simulate(v, act, preset.x0, opt);
+  ASSERT_EQ(tr.t.back(), 5.0);
+  EXPECT_TRUE(tr.policy.front().infeasible);
+  EXPECT_NEAR(std::abs(tr.policy.front().applied.delta), std::numbers::pi / 2, 1e-9);
+  ClosedLoop<decltype(v), decltype(act)> loop(v, act);
+  Eigen::MatrixXd J(8, 8);
+  loop.jacobian(0.0, preset.x0, J);
+  EXPECT_TRUE(J.allFinite());
 }
 
 TEST(Lyapunov, InvalidGainsAndVehiclesThrow) {

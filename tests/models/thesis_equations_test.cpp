@@ -153,6 +153,16 @@ TEST(ThesisEquations, PendulumLinearizationMatchesSection421) {
       for (int c = 0; c < 2; ++c) EXPECT_NEAR(lm.B(r, c), B_printed(r, c), 5e-5) << r << "," << c;
     }
     EXPECT_GT(lm.A(1, 3), 0.0) << "the printed sign of A(2,4) is negative; the derivation gives +";
+    // Unrounded values; an independent plain linear solve of (4.11)-(4.14) by a reviewer gave
+    // the same digits (docs/theory.md section 8).
+    EXPECT_NEAR(lm.A(1, 2), -0.004972704, 1e-8);
+    EXPECT_NEAR(lm.A(1, 3), 0.0002468155, 1e-9);
+    EXPECT_NEAR(lm.A(3, 2), -0.6986649, 1e-6);
+    EXPECT_NEAR(lm.A(3, 3), -0.002266868, 1e-8);
+    EXPECT_NEAR(lm.B(1, 0), 0.7628957, 1e-6);
+    EXPECT_NEAR(lm.B(1, 1), 0.0013747, 1e-7);
+    EXPECT_NEAR(lm.B(3, 0), -1.424265, 1e-6);
+    EXPECT_NEAR(lm.B(3, 1), -0.001299029, 1e-8);
   }
 }
 

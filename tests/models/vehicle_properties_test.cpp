@@ -144,6 +144,49 @@ TYPED_TEST(VehicleProperties, EnergyRateEqualsMinusDissipation) {
   }
 }
 
+// With thrust and moment, the power and impulse balances of the whole vehicle hold at random
+// states: dE/dt = F cos(delta) v_x + F sin(delta) (v_z + (h1 + h2) theta_dot) + M theta_dot - P
+// (thrust applied at the thruster, x = -(h1 + h2)), d/dt P_inertial = R(theta) F (cos, sin),
+// and dH_com/dt = the moment of the thrust about the mass centre + M. These pin the thrust's
+// moment arm independently of the equations' own generalized forces.
+TYPED_TEST(VehicleProperties, PowerAndImpulseOfThrustAndMoment) {
+  const auto v = TypeParam::make(true, 2400.0);
+  const auto& b = v.body();
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  using ADVec = Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>;
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::VectorXd x = test::random_state(v.modes(), rng, TypeParam::kEta);
+    const Inputs<double> u{0.3 * uni(rng), 80.0 * uni(rng)};
+    const Eigen::VectorXd xd = v.derivative(x, u);
+    const Eigen::MatrixXd g = ad_jacobian(
+        [&](const ADVec& xa) {
+          ADVec out(4);
+          const auto mom = v.momentum(xa);
+          out << v.energy(xa), mom.inertial(0), mom.inertial(1), mom.angular_about_com;
+          return out;
+        },
+        x);
+    const Eigen::Vector4d rates = g * xd;
+    const double Fx = b.F * std::cos(u.delta), Fz = b.F * std::sin(u.delta), th = x(2);
+    const double power =
+        Fx * x(0) + Fz * (x(1) + (b.h1 + b.h2) * x(3)) + u.M * x(3) - v.dissipation_power(x);
+    EXPECT_NEAR(rates(0), power, 1e-9 * (std::abs(power) + b.F));
+    EXPECT_NEAR(rates(1), std::cos(th) * Fx + std::sin(th) * Fz, 1e-9 * b.F);
+    EXPECT_NEAR(rates(2), -std::sin(th) * Fx + std::cos(th) * Fz, 1e-9 * b.F);
+    // Mass centre of the whole vehicle in body axes.
+    double mass = b.m + v.fixed().m0, sx = -b.m * b.h1 + v.fixed().m0 * v.fixed().L0, sz = 0.0;
+    const Eigen::Vector2d rf = v.fuel_mass_centre(x);
+    const double mslosh = v.fuel_mass() - v.fixed().m0;
+    sx += v.fuel_mass() * rf(0) - v.fixed().m0 * v.fixed().L0;
+    sz += v.fuel_mass() * rf(1);
+    mass += mslosh;
+    const double xc = sx / mass, zc = sz / mass, xt = -(b.h1 + b.h2);
+    const double torque = (0.0 - zc) * Fx - (xt - xc) * Fz + u.M;
+    EXPECT_NEAR(rates(3), torque, 1e-9 * (std::abs(torque) + b.F));
+  }
+}
+
 // The mass matrix is symmetric positive definite and T = nu^T M nu / 2.
 TYPED_TEST(VehicleProperties, MassMatrixSymmetricPositiveDefinite) {
   const auto v = TypeParam::make(true, 1000.0);

@@ -91,10 +91,10 @@ Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const Eigen:
   out.required_sine = amp > 0.0 ? S((rho * alpha - beta) / amplitude) : S(0);
   const double rs = scalar_value(out.required_sine);
   out.feasible = amp > 0.0 ? std::abs(rs) <= 1.0 : scalar_value(rho * alpha - beta) == 0.0;
-  S s_clamped = out.required_sine;
-  if (rs > 1.0) s_clamped = S(1.0);
-  if (rs < -1.0) s_clamped = S(-1.0);
-  const S delta = phi + asin(s_clamped);
+  // Infeasible: the nearest angle, phi +- 90 deg, without asin(+-1) (whose derivative is
+  // infinite and would put NaN into the AD Jacobian).
+  const S delta = out.feasible ? S(phi + asin(out.required_sine))
+                               : S(phi + std::copysign(std::numbers::pi / 2, rs));
   out.inputs.delta = delta;
   out.vx_dot = (alpha + F * cos(delta)) / red.S(0, 0);
   out.inputs.M = red.S(2, 0) * out.vx_dot + red.S(2, 1) * vzd + red.S(2, 2) * thdd - red.c(2) -
@@ -199,16 +199,19 @@ class Actuated {
     validate(limits_);
   }
 
+  /// Temporaries are not accepted: the policy keeps a pointer to the vehicle.
+  Actuated(const V&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate) = delete;
+
   template <class D>
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
-    const auto r = realize(*vehicle_, x, policy_(t, x), limits_);
+    const auto r = realize_at(x, policy_(t, x));
     if (on_limit_ == OnLimit::kThrow && r.saturated) throw_limit(t, r);
     return r.applied;
   }
 
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     const TransformedInputs<double> u = policy_(t, x);
-    const auto r = realize(*vehicle_, x, u, limits_);
+    const auto r = realize_at(x, u);
     PolicySample s;
     s.applied = r.applied;
     s.commanded = r.exact.inputs;
@@ -217,8 +220,11 @@ class Actuated {
     s.infeasible = !r.exact.feasible;
     Eigen::VectorXd own;
     if constexpr (HasExtraColumns<TP>) {
-      const Eigen::VectorXd xv = x.head(vehicle_->state_size());
-      const Eigen::VectorXd xdot = vehicle_->derivative(xv, r.applied);
+      const Eigen::Index n = vehicle_->state_size();
+      const Eigen::VectorXd xv = x.head(n);
+      Inputs<double> seen = r.applied;
+      if (x.size() == n + 1) seen.delta = x(n);  // behind a GimbalServo the vehicle sees its state
+      const Eigen::VectorXd xdot = vehicle_->derivative(xv, seen);
       own = policy_.extra_values(t, xv, xdot);
     }
     s.extra.resize(3 + own.size());
@@ -232,6 +238,23 @@ class Actuated {
   const ActuatorLimits& limits() const { return limits_; }
 
  private:
+  // realize(); behind a GimbalServo (one extra state, the actual gimbal angle) the moment is
+  // recomputed for the angle the vehicle actually has, so that theta_ddot = u2 still holds.
+  template <class D>
+  Realization<typename D::Scalar> realize_at(const Eigen::MatrixBase<D>& x,
+                                             const TransformedInputs<typename D::Scalar>& u) const {
+    using S = typename D::Scalar;
+    auto r = realize(*vehicle_, x, u, limits_);
+    const Eigen::Index n = vehicle_->state_size();
+    if (x.size() == n + 1) {
+      S M = moment_for_pitch(*vehicle_, x, S(x(n)), u.u2);
+      if (scalar_value(M) > limits_.moment_max) M = S(limits_.moment_max);
+      if (scalar_value(M) < -limits_.moment_max) M = S(-limits_.moment_max);
+      r.applied.M = M;
+    }
+    return r;
+  }
+
   template <class R>
   void throw_limit(double t, const R& r) const {
     std::ostringstream os;
@@ -265,6 +288,7 @@ class IdealTransformedPlant {
   static constexpr int kStates = V::kStates;
 
   explicit IdealTransformedPlant(const V& vehicle) : vehicle_(&vehicle) {}
+  explicit IdealTransformedPlant(const V&&) = delete;  ///< keeps a pointer: no temporaries
 
   Eigen::Index modes() const { return vehicle_->modes(); }
   Eigen::Index state_size() const { return vehicle_->state_size(); }
@@ -311,6 +335,7 @@ template <class V, TransformedPolicy TP>
 class IdealMode {
  public:
   IdealMode(const V& vehicle, TP policy) : vehicle_(&vehicle), policy_(std::move(policy)) {}
+  IdealMode(const V&&, TP) = delete;  ///< keeps a pointer: no temporaries
 
   template <class D>
   TransformedInputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
@@ -324,11 +349,14 @@ class IdealMode {
     s.applied = inv.inputs;
     s.infeasible = !inv.feasible;
     if (!inv.feasible) {
+      // (3.31) with sin(delta) replaced by the required value (no real angle has it; exact
+      // when rho = S10/S00 = 0, as at every state with the slosh masses on the axis) and with
+      // the axial acceleration the ideal plant integrates, F/(m + m_f) - theta_dot v_z (3.20).
       const auto& b = vehicle_->body();
-      // (3.31) with sin(delta) replaced by the required value (no real angle has it); exact
-      // when rho = S10/S00 = 0, as at every state with the slosh masses on the axis.
-      s.applied.M =
-          inv.inputs.M + b.F * (b.h1 + b.h2) * (std::sin(inv.inputs.delta) - inv.required_sine);
+      const double S20 = vehicle_->reduced_rigid_dynamics(x).S(2, 0);
+      const double vx_dot = vehicle_->nominal_axial_acceleration() - x(3) * x(1);
+      s.applied.M = inv.inputs.M + S20 * (vx_dot - inv.vx_dot) +
+                    b.F * (b.h1 + b.h2) * (std::sin(inv.inputs.delta) - inv.required_sine);
     }
     s.commanded = s.applied;
     Eigen::VectorXd own;
@@ -368,6 +396,7 @@ class GimbalServo {
     require_positive("GimbalServo.rate_max", rate_max);
     require_positive("GimbalServo.tau", tau);
   }
+  GimbalServo(const V&&, double, double = 0.05) = delete;  ///< keeps a pointer: no temporaries
 
   Eigen::Index modes() const { return vehicle_->modes(); }
   Eigen::Index state_size() const { return vehicle_->state_size() + 1; }

@@ -99,6 +99,7 @@ class ClosedLoop {
 
   ClosedLoop(const V& vehicle, const P& policy, std::vector<EventFunction> events = {})
       : vehicle_(&vehicle), policy_(policy), events_(std::move(events)) {}
+  ClosedLoop(const V&&, const P&, std::vector<EventFunction> = {}) = delete;  ///< no temporaries
 
   Eigen::Index size() const { return vehicle_->state_size(); }
 
