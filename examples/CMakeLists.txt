@@ -30,3 +30,16 @@ add_custom_target(reproduce
   COMMAND "${CMAKE_COMMAND}" -E echo "no examples yet"
   COMMENT "Running the slosh reproduction examples into ${SLOSH_RESULTS_DIR}"
   VERBATIM)
+
+# Chapter-2 frequency sweep (tanks under lateral and pitching excitation): CSV + gnuplot PNGs.
+add_executable(excitation_sweep excitation_sweep.cpp)
+target_link_libraries(excitation_sweep PRIVATE slosh::cvode slosh_warnings CLI11::CLI11)
+target_compile_definitions(excitation_sweep PRIVATE
+  SLOSH_EXCITATION_GP="${CMAKE_CURRENT_SOURCE_DIR}/plots/excitation.gp"
+  SLOSH_EXCITATION_DEFAULT_OUT="${SLOSH_RESULTS_DIR}/excitation")
+if(SLOSH_BUILD_TESTS)
+  add_test(NAME example.excitation_sweep
+           COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:excitation_sweep>
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/excitation_sweep_check
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/excitation_sweep_check.cmake")
+endif()
