@@ -8,7 +8,57 @@ if(NOT benchmark_FOUND)
     "Install it (Debian: apt-get install libbenchmark-dev) or configure with "
     "-DSLOSH_BUILD_BENCHMARKS=OFF.")
 endif()
+find_package(Threads REQUIRED)
 
-# No benchmarks yet. Add them as e.g.
-#   add_executable(bench_foo bench_foo.cpp)
-#   target_link_libraries(bench_foo PRIVATE slosh::slosh slosh_warnings benchmark::benchmark_main)
+# Right-hand-side throughput (Eigen only). One translation unit per element kind so that the
+# two compile in parallel.
+add_executable(bench_rhs bench_rhs_mass_spring.cpp bench_rhs_pendulum.cpp)
+target_include_directories(bench_rhs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bench_rhs PRIVATE slosh::slosh slosh_warnings benchmark::benchmark_main)
+
+# Shared support: the library cases (one translation unit each, they are the expensive ones to
+# compile), the plain-SUNDIALS baseline, the reference runs.
+add_library(slosh_bench_support STATIC
+  support/cases.cpp support/case_mass_spring.cpp support/case_pendulum.cpp
+  support/accuracy.cpp support/baseline_two_mass.cpp)
+target_include_directories(slosh_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(slosh_bench_support PUBLIC slosh::cvode PRIVATE slosh_warnings)
+
+# Whole 660 s burns, the baseline, variants and options.
+add_executable(bench_burn bench_burn.cpp)
+target_link_libraries(bench_burn PRIVATE slosh_bench_support slosh::cvode slosh_warnings
+                      benchmark::benchmark_main)
+
+# Ensembles over all cores (std::thread).
+add_executable(bench_ensemble bench_ensemble.cpp)
+target_link_libraries(bench_ensemble PRIVATE slosh_bench_support slosh::cvode slosh_warnings
+                      benchmark::benchmark_main Threads::Threads)
+
+# Work-precision data (CSV) and its plot: `cmake --build --preset release --target work_precision_plot`
+# writes docs/img/work_precision.csv and docs/img/work_precision.png (needs gnuplot).
+add_executable(work_precision work_precision.cpp)
+target_link_libraries(work_precision PRIVATE slosh_bench_support slosh::cvode slosh_warnings)
+add_custom_target(work_precision_plot
+  COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/work_precision.sh" "$<TARGET_FILE:work_precision>"
+  DEPENDS work_precision
+  WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+  COMMENT "Work-precision data and plot into docs/img/"
+  VERBATIM)
+
+# A plain driver for profilers (callgrind, perf); see docs/benchmarks.md.
+add_executable(profile_burn profile_burn.cpp)
+target_link_libraries(profile_burn PRIVATE slosh_bench_support slosh::cvode slosh_warnings)
+
+# Smoke tests: every benchmark program runs (a few quick benchmarks each, no timing claims).
+if(SLOSH_BUILD_TESTS)
+  add_test(NAME bench.smoke.rhs
+           COMMAND bench_rhs --benchmark_filter=N:2$ --benchmark_min_time=0.001)
+  add_test(NAME bench.smoke.burn
+           COMMAND bench_burn "--benchmark_filter=^(burn/pendulum_lqr/library|kernel/two_mass/.*/initial)$"
+                   --benchmark_min_time=0.001)
+  add_test(NAME bench.smoke.ensemble
+           COMMAND bench_ensemble --benchmark_filter=pendulum_lqr --benchmark_min_time=0.001)
+endif()
+
+# Everything above: `cmake --build --preset release --target benchmarks`.
+add_custom_target(benchmarks DEPENDS bench_rhs bench_burn bench_ensemble work_precision profile_burn)

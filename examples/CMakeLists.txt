@@ -24,12 +24,50 @@ endif()
 set(SLOSH_RESULTS_DIR "${PROJECT_SOURCE_DIR}/results" CACHE PATH
     "Directory the reproduction examples write their results and plots to")
 
-# Placeholder until the reproduction examples exist: they will replace this COMMAND with one
-# that runs each of them into SLOSH_RESULTS_DIR (and add DEPENDS on their targets).
-add_custom_target(reproduce
-  COMMAND "${CMAKE_COMMAND}" -E echo "no examples yet"
-  COMMENT "Running the slosh reproduction examples into ${SLOSH_RESULTS_DIR}"
-  VERBATIM)
+# --- Vega AVUM reproductions (thesis chapters 3 and 4), see docs/reproduction.md ------------
+# Each program writes <run>.csv, summary_<program>.csv and (with gnuplot) PNGs made by
+# plots/<case>.gp into --out; common.hpp holds the shared options, output and summary code.
+set(SLOSH_REPRODUCTION_PROGRAMS
+    two_mass_lyapunov four_mass_lyapunov mass_spring_lqr pendulum_lqr pendulum_lyapunov)
+foreach(prog IN LISTS SLOSH_REPRODUCTION_PROGRAMS)
+  add_executable(${prog} ${prog}.cpp)
+  target_link_libraries(${prog} PRIVATE slosh::cvode CLI11::CLI11 slosh_warnings)
+  target_compile_definitions(${prog} PRIVATE SLOSH_EXAMPLES_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
+endforeach()
+
+# Collects every summary_*.csv of a results directory into one table (summary.md, summary.csv).
+add_executable(reproduce_summary reproduce_summary.cpp)
+target_link_libraries(reproduce_summary PRIVATE CLI11::CLI11 slosh_warnings)
+
+# The `reproduce` target (scripts/reproduce.sh): every reproduction program into
+# SLOSH_RESULTS_DIR, then the summary table. Defined at the end of this directory (deferred) so
+# that it also runs programs appended below, such as excitation_sweep, when they exist.
+function(slosh_define_reproduce_target)
+  set(commands)
+  foreach(prog IN LISTS SLOSH_REPRODUCTION_PROGRAMS)
+    list(APPEND commands COMMAND $<TARGET_FILE:${prog}> --out "${SLOSH_RESULTS_DIR}")
+  endforeach()
+  set(deps ${SLOSH_REPRODUCTION_PROGRAMS} reproduce_summary)
+  if(TARGET excitation_sweep)
+    list(APPEND commands COMMAND $<TARGET_FILE:excitation_sweep> --out "${SLOSH_RESULTS_DIR}/excitation")
+    list(APPEND deps excitation_sweep)
+  endif()
+  add_custom_target(reproduce
+    COMMAND "${CMAKE_COMMAND}" -E make_directory "${SLOSH_RESULTS_DIR}"
+    ${commands}
+    COMMAND $<TARGET_FILE:reproduce_summary> "${SLOSH_RESULTS_DIR}"
+    DEPENDS ${deps}
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+    COMMENT "Running the slosh reproduction examples into ${SLOSH_RESULTS_DIR}"
+    USES_TERMINAL
+    VERBATIM)
+endfunction()
+cmake_language(DEFER CALL slosh_define_reproduce_target)
+
+# ctest cases of the reproduction programs: examples/tests.cmake (checker: example_check).
+if(SLOSH_BUILD_TESTS)
+  include(tests.cmake)
+endif()
 
 # Chapter-2 frequency sweep (tanks under lateral and pitching excitation): CSV + gnuplot PNGs.
 add_executable(excitation_sweep excitation_sweep.cpp)

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Frequency sweep of the chapter-2 tanks (mass-spring and pendulum) under lateral and pitch excitation.
+// Frequency sweep of the chapter-2 tanks (mass-spring and pendulum) under lateral and pitch
+// excitation.
 //
 // Writes four CSV files into --out (columns: see kColumns below and docs/excitation.md):
 //   mass_spring_lateral.csv, mass_spring_pitch.csv, pendulum_lateral.csv, pendulum_pitch.csv
@@ -60,10 +61,11 @@ const char* const kColumns =
 double deg(std::complex<double> z) { return std::arg(z) * 180.0 / std::numbers::pi; }
 
 template <class Params>
-std::string sweep_csv(const Params& params, Axis axis, const std::vector<double>& omegas, double w1) {
-  const LinearTankModel m = linear_model(Tank<std::conditional_t<
-      std::is_same_v<Params, MassSpringTankParameters>, slosh::MassSpringElement,
-      slosh::PendulumElement>>(params));
+std::string sweep_csv(const Params& params, Axis axis, const std::vector<double>& omegas,
+                      double w1) {
+  const LinearTankModel m = linear_model(
+      Tank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
+                              slosh::MassSpringElement, slosh::PendulumElement>>(params));
   std::ostringstream os;
   os.precision(10);
   os << kColumns << '\n';
@@ -166,7 +168,8 @@ int main(int argc, char** argv) {
     fs::create_directories(dir);
     std::vector<std::pair<fs::path, fs::path>> renames;
     try {
-      for (const File& f : files) renames.emplace_back(write_tmp(dir / f.name, f.content), dir / f.name);
+      for (const File& f : files)
+        renames.emplace_back(write_tmp(dir / f.name, f.content), dir / f.name);
     } catch (...) {
       for (const auto& r : renames) fs::remove(r.first);
       throw;
@@ -189,10 +192,11 @@ int main(int argc, char** argv) {
     const fs::path tmpdir = dir / ".excitation_sweep.tmp";
     fs::remove_all(tmpdir);
     fs::create_directories(tmpdir);
-    const std::string cmd = "gnuplot -e " +
-                            shell_quote("datadir='" + dir.string() + "'; outdir='" + tmpdir.string() +
-                                        "'; ratio2=" + std::to_string(wn(1) / w1)) +
-                            " " + shell_quote(script.string());
+    const std::string cmd =
+        "gnuplot -e " +
+        shell_quote("datadir='" + dir.string() + "'; outdir='" + tmpdir.string() +
+                    "'; ratio2=" + std::to_string(wn(1) / w1)) +
+        " " + shell_quote(script.string());
     const int rc = std::system(cmd.c_str());
     const std::vector<std::string> pngs = {"excitation_lateral.png", "excitation_pitch.png"};
     bool ok = rc == 0;

@@ -1,13 +1,52 @@
 #!/usr/bin/env bash
-# The main command of the README: installs missing Debian packages, builds the examples in
-# Release (preset `release`, build/release) and runs the `reproduce` target, which runs every
-# reproduction example (Vega AVUM) and writes its results and plots below results/.
-# Idempotent: re-running reuses build/release and overwrites results/.
+# The main command of the README: installs missing Debian packages (scripts/install-deps.sh),
+# configures the `release` preset (build/release), builds the reproduction examples and runs the
+# `reproduce` target: every Vega AVUM case of the thesis (chapters 3 and 4, examples/*.cpp) and
+# the chapter-2 excitation sweep write their CSV files, PNG plots and summaries into
+# $SLOSH_RESULTS_DIR (default: results/), and the collected summary table is printed at the end
+# (also in results/summary.md). See docs/reproduction.md.
+# Options: --update-docs  also copy the report's plots into docs/img/
+# Idempotent: re-running reuses build/release and overwrites the results.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
+update_docs=0
+for arg in "$@"; do
+  case "$arg" in
+    --update-docs) update_docs=1 ;;
+    -h | --help)
+      sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'
+      exit 0
+      ;;
+    *)
+      echo "reproduce: unknown option '$arg' (try --help)" >&2
+      exit 2
+      ;;
+  esac
+done
+
+results="${SLOSH_RESULTS_DIR:-results}"
+case "$results" in
+  /*) ;;
+  *) results="$(pwd)/$results" ;;
+esac
+
+start=$(date +%s)
 bash scripts/install-deps.sh
-cmake --preset release
-mkdir -p results
+cmake --preset release -DSLOSH_RESULTS_DIR="$results"
+mkdir -p "$results"
 cmake --build --preset release --target reproduce
-echo "reproduce: results are in $(pwd)/results"
+
+if [ "$update_docs" -eq 1 ]; then
+  mkdir -p docs/img
+  copied=0
+  for prefix in two_mass_lyapunov four_mass_lyapunov two_mass_lqr_ours pendulum_lqr pendulum_lyapunov; do
+    for png in "$results/${prefix}"_*.png; do
+      [ -e "$png" ] || continue
+      cp "$png" docs/img/
+      copied=$((copied + 1))
+    done
+  done
+  echo "reproduce: copied $copied plots into docs/img/"
+fi
+echo "reproduce: results are in $results ($(($(date +%s) - start)) s in total)"

@@ -154,5 +154,61 @@ TEST(Actuation, ThrowModeNamesTimeCommandAndLimit) {
                std::invalid_argument);
 }
 
+// The ideal plant evaluates each element once (Vehicle::reduced_then_slosh) and the axial
+// acceleration without trigonometric functions. Independent checks: where a real gimbal angle
+// exists its derivative is the physical plant's at the inverted (delta, M); where none exists
+// it is the thesis's a_x with the slosh response of prescribed_motion().
+template <class V>
+void expect_ideal_plant_matches(const V& v, double eta_scale, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const IdealTransformedPlant<V> plant(v);
+  int feasible = 0, infeasible = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Eigen::VectorXd x = test::random_state(v.modes(), rng, eta_scale);
+    x(0) = 3000.0 * (1.0 + u(rng));
+    // Half the commands are far beyond what the thrust can give (infeasible).
+    const double scale = trial % 2 == 0 ? 0.3 : 30.0;
+    const TransformedInputs<double> cmd{scale * u(rng), 0.05 * u(rng)};
+    Eigen::VectorXd xd(x.size());
+    plant.derivative(x, cmd, xd);
+    const auto inv = invert_transformed(v, x, cmd);
+    Eigen::VectorXd expected(x.size());
+    if (inv.feasible) {
+      ++feasible;
+      expected = v.derivative(x, inv.inputs);
+    } else {
+      ++infeasible;
+      const double w = x(state_index::kThetaDot);
+      Eigen::Vector3d r(v.nominal_axial_acceleration() - w * x(state_index::kVz),
+                        cmd.u1 + w * x(state_index::kVx), cmd.u2);
+      const auto pm = v.prescribed_motion(x, r);
+      const Eigen::Index nm = v.modes();
+      expected.setZero();
+      expected(state_index::kVx) = r(0);
+      expected(state_index::kVz) = r(1);
+      expected(state_index::kTheta) = w;
+      expected(state_index::kThetaDot) = r(2);
+      for (Eigen::Index n = 0; n < nm; ++n) {
+        expected(state_index::eta(n)) = x(state_index::eta_dot(nm, n));
+        expected(state_index::eta_dot(nm, n)) = pm.eta_ddot(n);
+      }
+    }
+    for (Eigen::Index i = 0; i < x.size(); ++i)
+      EXPECT_NEAR(xd(i), expected(i), 1e-9 * (1.0 + std::abs(expected(i))))
+          << "component " << i << ", trial " << trial << (inv.feasible ? "" : " (infeasible)");
+  }
+  EXPECT_GT(feasible, 10);
+  EXPECT_GT(infeasible, 5);
+}
+
+TEST(Actuation, IdealPlantMatchesPhysicalPlantAndPrescribedMotion) {
+  expect_ideal_plant_matches(make_vehicle<4>(test::four_mass(true, 2450.0)), 0.3, 11);
+  expect_ideal_plant_matches(make_vehicle<Eigen::Dynamic>(test::four_mass(true, 2450.0)), 0.3, 12);
+  expect_ideal_plant_matches(make_vehicle<3>(test::three_pendulums(true, 2450.0)), 0.3, 13);
+  expect_ideal_plant_matches(make_vehicle<Eigen::Dynamic>(test::three_pendulums(true, 2450.0)), 0.3,
+                             14);
+}
+
 }  // namespace
 }  // namespace slosh

@@ -24,7 +24,8 @@ MatrixXd rotation() {
   return R1 * R2;
 }
 
-const slosh::ModeControllability& mode_near(const slosh::ControllabilityReport& rep, std::complex<double> lambda) {
+const slosh::ModeControllability& mode_near(const slosh::ControllabilityReport& rep,
+                                            std::complex<double> lambda) {
   for (const auto& m : rep.modes)
     if (std::abs(m.eigenvalue - lambda) < 1e-9) return m;
   throw std::runtime_error("mode not found");
@@ -61,8 +62,12 @@ TEST(controllability, ExactlyUncontrollableModeInRotatedCoordinates) {
 }
 
 // Mode 0.5 is reached only by the second input column, scaled by 1e-9.
-MatrixXd weak_A() { return rotation() * Eigen::Vector3d(-1.0, -2.0, 0.5).asDiagonal() * rotation().transpose(); }
-MatrixXd weak_B() { return rotation() * (MatrixXd(3, 2) << 1.0, 0.0, 1.0, 0.0, 0.0, 1e-9).finished(); }
+MatrixXd weak_A() {
+  return rotation() * Eigen::Vector3d(-1.0, -2.0, 0.5).asDiagonal() * rotation().transpose();
+}
+MatrixXd weak_B() {
+  return rotation() * (MatrixXd(3, 2) << 1.0, 0.0, 1.0, 0.0, 0.0, 1e-9).finished();
+}
 
 TEST(controllability, WeaklyControllableModeIsFlaggedWeak) {
   slosh::ControllabilityOptions opts;
@@ -79,7 +84,9 @@ TEST(controllability, WeaklyControllableModeIsFlaggedWeak) {
   EXPECT_LT(m.normalized_sigma_min, 1e-9);
   EXPECT_NEAR(rep.weakest_eigenvalue.real(), 0.5, 1e-12);
   EXPECT_NEAR(rep.weakest_eigenvalue.imag(), 0.0, 1e-12);
-  EXPECT_NEAR(std::abs(rotation().col(2).cast<std::complex<double>>().dot(rep.weakest_left_eigenvector)), 1.0, 1e-10);
+  EXPECT_NEAR(
+      std::abs(rotation().col(2).cast<std::complex<double>>().dot(rep.weakest_left_eigenvector)),
+      1.0, 1e-10);
   EXPECT_FALSE(mode_near(rep, {-1.0, 0.0}).weak);
   EXPECT_FALSE(mode_near(rep, {-2.0, 0.0}).weak);
   // Gramian: the weak direction gets ~1e-18 (e^{2 * 0.5} - 1) of energy, i.e. numerically nothing.
@@ -141,7 +148,8 @@ TEST(controllability, GramianMatchesClosedFormAndLyapunov) {
   const MatrixXd Wlyap = Winf - E * Winf * E.transpose();
   EXPECT_LE((gT.W - Wlyap).norm(), 1e-13 * Wlyap.norm());
   EXPECT_GT(gT.min_eigenvalue, 0.0);
-  EXPECT_NEAR(gT.condition_number, gT.max_eigenvalue / gT.min_eigenvalue, 1e-9 * gT.condition_number);
+  EXPECT_NEAR(gT.condition_number, gT.max_eigenvalue / gT.min_eigenvalue,
+              1e-9 * gT.condition_number);
 }
 
 TEST(controllability, ControllableSystemReport) {
@@ -157,7 +165,9 @@ TEST(controllability, ControllableSystemReport) {
   EXPECT_LE((rep.gramian->W - expected).norm(), 1e-14);
   const std::string text = slosh::to_string(rep);
   EXPECT_NE(text.find("Verdict: controllable\n"), std::string::npos) << text;
-  EXPECT_NE(text.find("Kalman rank (unscaled, SVD default tolerance): 2 of 2 (full)"), std::string::npos) << text;
+  EXPECT_NE(text.find("Kalman rank (unscaled, SVD default tolerance): 2 of 2 (full)"),
+            std::string::npos)
+      << text;
 }
 
 TEST(controllability, InvalidInputsThrow) {

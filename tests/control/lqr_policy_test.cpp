@@ -3,6 +3,7 @@
 // plant; the thesis's mass-spring LQR state (3.33) is uncontrollable; the proper mass-spring
 // linearization has a weak mode; gain scheduling over v_x.
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -154,6 +155,43 @@ TEST(LqrPolicy, ScheduleInterpolatesBetweenDesigns) {
   x(0) = 9000.0;  // held above the last
   EXPECT_NEAR(policy(0.0, x).delta, expected(designs[1].lqr.K)(0), 1e-12);
   EXPECT_THROW(LqrPolicy(designs, std::vector<double>{4000.0, 2000.0}), std::invalid_argument);
+
+  // A schedule shares one reference over the design states and inputs: a design linearized
+  // about another v_z, or another u_ref, is refused with the field named.
+  auto other = designs;
+  other[1].x_ref(1) = 5.0;
+  try {
+    const LqrPolicy bad(other, speeds);
+    ADD_FAILURE() << "a differing x_ref was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("designs[1].x_ref(1) = 5"), std::string::npos) << e.what();
+  }
+  other = designs;
+  other[1].u_ref.M = 1.0;
+  try {
+    const LqrPolicy bad(other, speeds);
+    ADD_FAILURE() << "a differing u_ref was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("designs[1].u_ref.M = 1"), std::string::npos) << e.what();
+  }
+  // v_x is not a design state here, so the designs' differing x_ref(0) is fine (above).
+}
+
+TEST(LqrPolicy, LinearizeRefusesRepeatedStatesAndInputs) {
+  const auto v = make_vehicle<2>(presets::avum_two_mass().parameters);
+  const Eigen::VectorXd x = presets::avum_two_mass().x0;
+  const std::array<Eigen::Index, 3> repeated{1, 2, 1};
+  try {
+    (void)linearize(v, x, Inputs<double>{}, repeated, kBothInputs);
+    ADD_FAILURE() << "a repeated state index was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("states[2] = 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("states[0]"), std::string::npos) << e.what();
+  }
+  const std::array<Input, 2> twice{Input::kMoment, Input::kMoment};
+  const std::array<Eigen::Index, 2> fine{1, 2};
+  EXPECT_THROW((void)linearize(v, x, Inputs<double>{}, fine, twice), std::invalid_argument);
+  EXPECT_NO_THROW((void)linearize(v, x, Inputs<double>{}, fine, kBothInputs));
 }
 
 }  // namespace

@@ -16,9 +16,9 @@ using Eigen::MatrixXd;
 
 MatrixXd pendulum_A(double a24) {
   MatrixXd A(4, 4);
-  A << 0.0, 1.0, 0.0, 0.0,  //
+  A << 0.0, 1.0, 0.0, 0.0,     //
       0.0, 0.0, -0.0050, a24,  //
-      0.0, 0.0, 0.0, 1.0,  //
+      0.0, 0.0, 0.0, 1.0,      //
       0.0, 0.0, -0.6987, -0.0023;
   return A;
 }
@@ -57,7 +57,8 @@ int k_mismatches(const MatrixXd& K) {
 }
 
 TEST(lqr, ThesisPendulumReproducesPrintedGainAndPoles) {
-  const slosh::LqrResult r = slosh::lqr(pendulum_A(+0.00025), pendulum_B(), pendulum_Q(), pendulum_R());
+  const slosh::LqrResult r =
+      slosh::lqr(pendulum_A(+0.00025), pendulum_B(), pendulum_Q(), pendulum_R());
   const MatrixXd Kp = printed_K();
   for (Eigen::Index i = 0; i < 2; ++i)
     for (Eigen::Index j = 0; j < 4; ++j)
@@ -66,7 +67,8 @@ TEST(lqr, ThesisPendulumReproducesPrintedGainAndPoles) {
   // rounding, so only the 4-decimal print rounding (5e-5) plus a margin applies.
   const double pole_tol = 6e-5;
   ASSERT_EQ(r.closed_loop_poles.size(), 4);
-  const std::complex<double> expected[] = {{-0.3312, 0.8233}, {-0.3312, -0.8233}, {-0.3298, 0.3295}, {-0.3298, -0.3295}};
+  const std::complex<double> expected[] = {
+      {-0.3312, 0.8233}, {-0.3312, -0.8233}, {-0.3298, 0.3295}, {-0.3298, -0.3295}};
   for (int i = 0; i < 4; ++i) {
     EXPECT_NEAR(r.closed_loop_poles(i).real(), expected[i].real(), pole_tol) << "pole " << i;
     EXPECT_NEAR(r.closed_loop_poles(i).imag(), expected[i].imag(), pole_tol) << "pole " << i;
@@ -77,9 +79,12 @@ TEST(lqr, ThesisPendulumReproducesPrintedGainAndPoles) {
 TEST(lqr, ThesisPendulumPrintedSignDoesNotReproduceK) {
   // The printed A(2,4) = -0.00025 gives the same poles (to 4 decimals) but a K that misses the
   // printed one by up to ~9e-3 relative in 3 entries: the printed sign is a typo.
-  const slosh::LqrResult r = slosh::lqr(pendulum_A(-0.00025), pendulum_B(), pendulum_Q(), pendulum_R());
+  const slosh::LqrResult r =
+      slosh::lqr(pendulum_A(-0.00025), pendulum_B(), pendulum_Q(), pendulum_R());
   EXPECT_GE(k_mismatches(r.K), 3);
-  EXPECT_EQ(k_mismatches(slosh::lqr(pendulum_A(+0.00025), pendulum_B(), pendulum_Q(), pendulum_R()).K), 0);
+  EXPECT_EQ(
+      k_mismatches(slosh::lqr(pendulum_A(+0.00025), pendulum_B(), pendulum_Q(), pendulum_R()).K),
+      0);
 }
 
 TEST(lqr, GainAndPolesAreConsistent) {
@@ -100,7 +105,8 @@ TEST(lqr, GainAndPolesAreConsistent) {
       EXPECT_LE(r.closed_loop_poles(i - 1).real(), r.closed_loop_poles(i).real());
     }
     // sigma_min(A - B K - pole I) = 0 (pbh_test with no input columns).
-    EXPECT_LT(slosh::pbh_test(A - B * r.K, MatrixXd(6, 0), r.closed_loop_poles(i)).sigma_min, 1e-10);
+    EXPECT_LT(slosh::pbh_test(A - B * r.K, MatrixXd(6, 0), r.closed_loop_poles(i)).sigma_min,
+              1e-10);
   }
   // Optimal cost: x0^T S x0 equals the integral of x^T (Q + K^T R K) x along the closed loop,
   // i.e. S solves the closed-loop Lyapunov equation.
@@ -114,7 +120,8 @@ TEST(lqr, DoubleIntegratorClosedForm) {
   const MatrixXd A = (MatrixXd(2, 2) << 0.0, 1.0, 0.0, 0.0).finished();
   const MatrixXd B = (MatrixXd(2, 1) << 0.0, 1.0).finished();
   const double q1 = 4.0, q2 = 1.0, r = 0.25;
-  const slosh::LqrResult res = slosh::lqr(A, B, Eigen::Vector2d(q1, q2).asDiagonal(), MatrixXd::Constant(1, 1, r));
+  const slosh::LqrResult res =
+      slosh::lqr(A, B, Eigen::Vector2d(q1, q2).asDiagonal(), MatrixXd::Constant(1, 1, r));
   const double k1 = std::sqrt(q1 / r);
   const double k2 = std::sqrt(q2 / r + 2.0 * k1);
   EXPECT_NEAR(res.K(0, 0), k1, 1e-12 * k1);
@@ -124,9 +131,11 @@ TEST(lqr, DoubleIntegratorClosedForm) {
 TEST(lqr, PropagatesInvalidArgument) {
   const MatrixXd A = (MatrixXd(2, 2) << 1.0, 0.0, 0.0, -1.0).finished();
   const MatrixXd B = (MatrixXd(2, 1) << 0.0, 1.0).finished();
-  EXPECT_THROW(slosh::lqr(A, B, MatrixXd::Identity(2, 2), MatrixXd::Identity(1, 1)), std::invalid_argument);
-  EXPECT_THROW(slosh::lqr(A, MatrixXd::Identity(2, 2), MatrixXd::Identity(2, 2), -MatrixXd::Identity(2, 2)),
+  EXPECT_THROW(slosh::lqr(A, B, MatrixXd::Identity(2, 2), MatrixXd::Identity(1, 1)),
                std::invalid_argument);
+  EXPECT_THROW(
+      slosh::lqr(A, MatrixXd::Identity(2, 2), MatrixXd::Identity(2, 2), -MatrixXd::Identity(2, 2)),
+      std::invalid_argument);
 }
 
 }  // namespace

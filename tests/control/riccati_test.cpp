@@ -21,7 +21,9 @@ using Eigen::VectorXd;
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 /// Eigenvalues via the complex Schur form (the decomposition riccati.hpp instantiates anyway).
-Eigen::VectorXcd eigenvalues(const MatrixXd& M) { return Eigen::ComplexSchur<MatrixXd>(M, false).matrixT().diagonal(); }
+Eigen::VectorXcd eigenvalues(const MatrixXd& M) {
+  return Eigen::ComplexSchur<MatrixXd>(M, false).matrixT().diagonal();
+}
 
 MatrixXd random_matrix(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) {
   std::normal_distribution<double> dist(0.0, 1.0);
@@ -32,15 +34,16 @@ MatrixXd random_matrix(std::mt19937& gen, Eigen::Index rows, Eigen::Index cols) 
 }
 
 /// The properties every stabilizing CARE solution must have.
-void expect_valid_solution(const MatrixXd& A, const MatrixXd& B, const MatrixXd& R, const slosh::CareResult& sol,
-                           double tol = 1e-10) {
+void expect_valid_solution(const MatrixXd& A, const MatrixXd& B, const MatrixXd& R,
+                           const slosh::CareResult& sol, double tol = 1e-10) {
   const MatrixXd& S = sol.S;
   ASSERT_EQ(S.rows(), A.rows());
   ASSERT_EQ(S.cols(), A.rows());
   EXPECT_TRUE(S.allFinite());
   EXPECT_LT(sol.relative_residual, tol);
   EXPECT_LE((S - S.transpose()).norm(), tol * S.norm());
-  const double smin = Eigen::SelfAdjointEigenSolver<MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+  const double smin =
+      Eigen::SelfAdjointEigenSolver<MatrixXd>(S, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
   EXPECT_GE(smin, -tol * S.norm());
   const MatrixXd K = R.llt().solve(B.transpose() * S);
   const Eigen::VectorXcd poles = eigenvalues(A - B * K);
@@ -48,21 +51,24 @@ void expect_valid_solution(const MatrixXd& A, const MatrixXd& B, const MatrixXd&
 }
 
 /// Runs fn, expects std::invalid_argument whose message contains every one of the substrings.
-void expect_invalid(const std::function<void()>& fn, std::initializer_list<const char*> substrings) {
+void expect_invalid(const std::function<void()>& fn,
+                    std::initializer_list<const char*> substrings) {
   try {
     fn();
     ADD_FAILURE() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    for (const char* s : substrings) EXPECT_NE(what.find(s), std::string::npos) << "'" << s << "' not in: " << what;
+    for (const char* s : substrings)
+      EXPECT_NE(what.find(s), std::string::npos) << "'" << s << "' not in: " << what;
   }
 }
 
 TEST(riccati, ScalarClosedForm) {
   // a s + s a - s^2 b^2 / r + q = 0  =>  s = r (a + sqrt(a^2 + b^2 q / r)) / b^2.
   const double a = 0.7, b = 2.0, q = 3.0, r = 0.5;
-  const slosh::CareResult sol = slosh::care(MatrixXd::Constant(1, 1, a), MatrixXd::Constant(1, 1, b),
-                                            MatrixXd::Constant(1, 1, q), MatrixXd::Constant(1, 1, r));
+  const slosh::CareResult sol =
+      slosh::care(MatrixXd::Constant(1, 1, a), MatrixXd::Constant(1, 1, b),
+                  MatrixXd::Constant(1, 1, q), MatrixXd::Constant(1, 1, r));
   const double expected = r * (a + std::sqrt(a * a + b * b * q / r)) / (b * b);
   EXPECT_NEAR(sol.S(0, 0), expected, 1e-14 * expected);
   EXPECT_LT(sol.relative_residual, 1e-15);
@@ -74,7 +80,8 @@ TEST(riccati, RandomStabilizableSystems) {
     std::mt19937 gen(seed);
     const Eigen::Index n = 1 + static_cast<Eigen::Index>(seed % 10);
     const Eigen::Index m = 1 + static_cast<Eigen::Index>(seed % 3);
-    const Eigen::Index p = 1 + static_cast<Eigen::Index>(seed % static_cast<unsigned>(n));  // rank of Q
+    const Eigen::Index p =
+        1 + static_cast<Eigen::Index>(seed % static_cast<unsigned>(n));  // rank of Q
     const MatrixXd A = random_matrix(gen, n, n);
     const MatrixXd B = random_matrix(gen, n, m);
     const MatrixXd C = random_matrix(gen, p, n);
@@ -200,7 +207,8 @@ TEST(riccati, MatchesScipyReference) {
             << "S(" << i << "," << j << ")";
     for (int i = 0; i < c.m; ++i)
       for (int j = 0; j < c.n; ++j)
-        EXPECT_LE(std::abs(K(i, j) - Kref(i, j)), tol * std::sqrt(Sref(j, j) / R(i, i))) << "K(" << i << "," << j << ")";
+        EXPECT_LE(std::abs(K(i, j) - Kref(i, j)), tol * std::sqrt(Sref(j, j) / R(i, i)))
+            << "K(" << i << "," << j << ")";
   }
 }
 
@@ -211,7 +219,8 @@ TEST(riccati, ResidualHelperAgrees) {
   const MatrixXd Q = MatrixXd::Identity(5, 5);
   const MatrixXd R = MatrixXd::Identity(2, 2);
   const slosh::CareResult sol = slosh::care(A, B, Q, R);
-  EXPECT_NEAR(slosh::care_residual(A, B, Q, R, sol.S).norm(), sol.residual, 1e-12 * sol.S.norm() * A.norm());
+  EXPECT_NEAR(slosh::care_residual(A, B, Q, R, sol.S).norm(), sol.residual,
+              1e-12 * sol.S.norm() * A.norm());
 }
 
 TEST(riccatiLyapunov, RandomHurwitz) {
@@ -224,7 +233,8 @@ TEST(riccatiLyapunov, RandomHurwitz) {
     const MatrixXd F = random_matrix(gen, n, n);
     const MatrixXd C = F * F.transpose();
     const MatrixXd X = slosh::solve_lyapunov(A, C);
-    EXPECT_LE((A.transpose() * X + X * A + C).norm(), 1e-13 * (C.norm() + 2.0 * (A.transpose() * X).norm()));
+    EXPECT_LE((A.transpose() * X + X * A + C).norm(),
+              1e-13 * (C.norm() + 2.0 * (A.transpose() * X).norm()));
     EXPECT_EQ((X - X.transpose()).norm(), 0.0);
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatrixXd>(X).eigenvalues().minCoeff(), 0.0);
   }
@@ -271,8 +281,9 @@ TEST(riccatiInvalid, UnstabilizableNamesTheMode) {
   MatrixXd A(2, 2);
   A << 0.3, 0.0, 0.0, -1.0;
   const MatrixXd B = (MatrixXd(2, 1) << 0.0, 1.0).finished();
-  expect_invalid([&] { slosh::care(A, B, MatrixXd::Identity(2, 2), MatrixXd::Identity(1, 1)); },
-                 {"(A, B) is not stabilizable", "lambda = 0.3+0i", "uncontrollable", "PBH sigma_min"});
+  expect_invalid(
+      [&] { slosh::care(A, B, MatrixXd::Identity(2, 2), MatrixXd::Identity(1, 1)); },
+      {"(A, B) is not stabilizable", "lambda = 0.3+0i", "uncontrollable", "PBH sigma_min"});
 }
 
 TEST(riccatiInvalid, UncontrollableIntegratorIsUnstabilizable) {
@@ -297,26 +308,34 @@ TEST(riccatiInvalid, UndetectableComplexPair) {
   // Undamped oscillator invisible in Q = 0.
   MatrixXd A(2, 2);
   A << 0.0, 1.0, -4.0, 0.0;
-  expect_invalid([&] { slosh::care(A, MatrixXd::Identity(2, 2), MatrixXd::Zero(2, 2), MatrixXd::Identity(2, 2)); },
-                 {"not detectable", "+2i is unobservable"});
+  expect_invalid(
+      [&] {
+        slosh::care(A, MatrixXd::Identity(2, 2), MatrixXd::Zero(2, 2), MatrixXd::Identity(2, 2));
+      },
+      {"not detectable", "+2i is unobservable"});
 }
 
 TEST(riccatiInvalid, RNotPositiveDefinite) {
   const Problem p = good_problem();
   const MatrixXd B = MatrixXd::Identity(2, 2);
-  expect_invalid([&] { slosh::care(p.A, B, p.Q, (MatrixXd(2, 2) << 1.0, 2.0, 2.0, 1.0).finished()); },
+  expect_invalid(
+      [&] { slosh::care(p.A, B, p.Q, (MatrixXd(2, 2) << 1.0, 2.0, 2.0, 1.0).finished()); },
+      {"R is not positive definite"});
+  expect_invalid([&] { slosh::care(p.A, p.B, p.Q, MatrixXd::Zero(1, 1)); },
                  {"R is not positive definite"});
-  expect_invalid([&] { slosh::care(p.A, p.B, p.Q, MatrixXd::Zero(1, 1)); }, {"R is not positive definite"});
-  expect_invalid([&] { slosh::care(p.A, B, p.Q, (MatrixXd(2, 2) << 1.0, 0.5, 0.0, 1.0).finished()); },
-                 {"R is not symmetric"});
+  expect_invalid(
+      [&] { slosh::care(p.A, B, p.Q, (MatrixXd(2, 2) << 1.0, 0.5, 0.0, 1.0).finished()); },
+      {"R is not symmetric"});
 }
 
 TEST(riccatiInvalid, QIndefiniteOrAsymmetric) {
   const Problem p = good_problem();
-  expect_invalid([&] { slosh::care(p.A, p.B, (VectorXd(2) << 1.0, -0.01).finished().asDiagonal(), p.R); },
-                 {"Q is not positive semidefinite", "smallest eigenvalue = -0.01"});
-  expect_invalid([&] { slosh::care(p.A, p.B, (MatrixXd(2, 2) << 1.0, 0.1, 0.0, 1.0).finished(), p.R); },
-                 {"Q is not symmetric"});
+  expect_invalid(
+      [&] { slosh::care(p.A, p.B, (VectorXd(2) << 1.0, -0.01).finished().asDiagonal(), p.R); },
+      {"Q is not positive semidefinite", "smallest eigenvalue = -0.01"});
+  expect_invalid(
+      [&] { slosh::care(p.A, p.B, (MatrixXd(2, 2) << 1.0, 0.1, 0.0, 1.0).finished(), p.R); },
+      {"Q is not symmetric"});
 }
 
 TEST(riccatiInvalid, NonFiniteEntries) {
@@ -339,11 +358,15 @@ TEST(riccatiInvalid, NonFiniteEntries) {
 TEST(riccatiInvalid, MismatchedShapes) {
   const Problem p = good_problem();
   expect_invalid([&] { slosh::care(MatrixXd::Zero(2, 3), p.B, p.Q, p.R); }, {"A must be square"});
-  expect_invalid([&] { slosh::care(MatrixXd(0, 0), MatrixXd(0, 1), MatrixXd(0, 0), p.R); }, {"A must be square"});
-  expect_invalid([&] { slosh::care(p.A, MatrixXd::Ones(3, 1), p.Q, p.R); }, {"B must be 2xm", "got 3x1"});
+  expect_invalid([&] { slosh::care(MatrixXd(0, 0), MatrixXd(0, 1), MatrixXd(0, 0), p.R); },
+                 {"A must be square"});
+  expect_invalid([&] { slosh::care(p.A, MatrixXd::Ones(3, 1), p.Q, p.R); },
+                 {"B must be 2xm", "got 3x1"});
   expect_invalid([&] { slosh::care(p.A, MatrixXd(2, 0), p.Q, MatrixXd(0, 0)); }, {"B must be 2xm"});
-  expect_invalid([&] { slosh::care(p.A, p.B, MatrixXd::Identity(3, 3), p.R); }, {"Q must be 2x2", "got 3x3"});
-  expect_invalid([&] { slosh::care(p.A, p.B, p.Q, MatrixXd::Identity(2, 2)); }, {"R must be 1x1", "got 2x2"});
+  expect_invalid([&] { slosh::care(p.A, p.B, MatrixXd::Identity(3, 3), p.R); },
+                 {"Q must be 2x2", "got 3x3"});
+  expect_invalid([&] { slosh::care(p.A, p.B, p.Q, MatrixXd::Identity(2, 2)); },
+                 {"R must be 1x1", "got 2x2"});
 }
 
 }  // namespace

@@ -3,13 +3,13 @@
 // equations and closed forms, the zero-damping and low-frequency limits, resonance peaks,
 // reciprocity, the mass-spring/pendulum equivalence, and the printed misprints.
 #include <cmath>
-#include <cstdio>
 #include <complex>
+#include <cstdio>
 #include <random>
 #include <vector>
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 
 #include "excitation/tanks.hpp"
 #include "slosh/excitation/frequency_response.hpp"
@@ -61,9 +61,9 @@ TEST(ExcitationLinearModel, MassSpringMatchesCorrectedLagrangeEquations) {
     EXPECT_NEAR(m.M(n, n), md.m, 1e-12);
     EXPECT_NEAR(m.C(n, n), md.c, 1e-12);
     EXPECT_NEAR(m.K(n, n), md.k, 1e-9);
-    EXPECT_NEAR(m.F0(n, 1), md.m * g, 1e-9);          // + m_n g psi
-    EXPECT_NEAR(m.F2(n, 0), -md.m, 1e-12);            // - m_n x_ddot
-    EXPECT_NEAR(m.F2(n, 1), -md.m * md.L, 1e-12);     // - m_n L_n psi_ddot
+    EXPECT_NEAR(m.F0(n, 1), md.m * g, 1e-9);       // + m_n g psi
+    EXPECT_NEAR(m.F2(n, 0), -md.m, 1e-12);         // - m_n x_ddot
+    EXPECT_NEAR(m.F2(n, 1), -md.m * md.L, 1e-12);  // - m_n L_n psi_ddot
   }
   EXPECT_NEAR(m.M(2, 2), p.disc.I_d, 1e-12);
   EXPECT_NEAR(m.C(2, 2), p.disc.c_d, 1e-12);
@@ -103,7 +103,8 @@ TEST(ExcitationLinearModel, PendulumMatchesCorrectedLagrangeEquations) {
     EXPECT_NEAR(m.M(n, n), pd.m * pd.a * pd.a, 1e-12);
     EXPECT_NEAR(m.C(n, n), pd.epsilon, 1e-12);
     EXPECT_NEAR(m.K(n, n), pd.m * g * pd.a, 1e-9);
-    EXPECT_NEAR(m.F0(n, 1), pd.m * g * pd.a, 1e-9);  // + m_n g a_n psi: (psi_n - psi), not (psi + psi_n)
+    EXPECT_NEAR(m.F0(n, 1), pd.m * g * pd.a,
+                1e-9);  // + m_n g a_n psi: (psi_n - psi), not (psi + psi_n)
     EXPECT_NEAR(m.F2(n, 0), -pd.m * pd.a, 1e-12);
     EXPECT_NEAR(m.F2(n, 1), -pd.m * pd.a * zn, 1e-12);
   }
@@ -146,8 +147,9 @@ TEST(ExcitationLinearModel, NaturalFrequencies) {
 
 template <class Params>
 void expect_closed_forms_match(const Params& p) {
-  const LinearTankModel m = linear_model(Tank<std::conditional_t<
-      std::is_same_v<Params, MassSpringTankParameters>, MassSpringElement, PendulumElement>>(p));
+  const LinearTankModel m =
+      linear_model(Tank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
+                                           MassSpringElement, PendulumElement>>(p));
   const Eigen::VectorXd wn = natural_frequencies(m);
   std::vector<double> omegas;
   for (double r : {0.05, 0.3, 0.7, 0.93, 1.08, 1.4, 2.1, 3.3}) omegas.push_back(r * wn(0));
@@ -158,7 +160,8 @@ void expect_closed_forms_match(const Params& p) {
       const closed_form::UndampedResponse cf = closed_form::undamped(p, axis, w);
       ASSERT_EQ(cf.q.size(), fr.q.size());
       for (Eigen::Index k = 0; k < cf.q.size(); ++k) {
-        EXPECT_LT(rel_err(fr.q(k), cf.q(k)), 1e-10) << "axis " << int(axis) << " Omega " << w << " q" << k;
+        EXPECT_LT(rel_err(fr.q(k), cf.q(k)), 1e-10)
+            << "axis " << int(axis) << " Omega " << w << " q" << k;
       }
       EXPECT_LT(rel_err(fr.F_x, cf.F_x), 1e-10) << "axis " << int(axis) << " Omega " << w;
       EXPECT_LT(rel_err(fr.M_y, cf.M_y), 1e-10) << "axis " << int(axis) << " Omega " << w;
@@ -192,7 +195,8 @@ void expect_zero_damping_limit(Make make) {
       std::vector<double> err;
       const std::vector<double> scales = {1e-1, 1e-2, 1e-3, 1e-4};
       for (double s : scales) {
-        const FrequencyResponse fr = frequency_response(linear_model(Tank<Element>(make(s))), axis, w);
+        const FrequencyResponse fr =
+            frequency_response(linear_model(Tank<Element>(make(s))), axis, w);
         double e = std::max(rel_err(fr.F_x, cf.F_x), rel_err(fr.M_y, cf.M_y));
         for (Eigen::Index k = 0; k < cf.q.size(); ++k) e = std::max(e, rel_err(fr.q(k), cf.q(k)));
         err.push_back(e);
@@ -200,11 +204,14 @@ void expect_zero_damping_limit(Make make) {
       for (std::size_t k = 1; k < err.size(); ++k) {
         // error / damping is constant to first order: successive ratios of 10 (+-10 %)
         EXPECT_NEAR(err[k - 1] / err[k], 10.0, 1.0)
-            << "axis " << int(axis) << " Omega " << w << " scales " << scales[k - 1] << ", " << scales[k];
+            << "axis " << int(axis) << " Omega " << w << " scales " << scales[k - 1] << ", "
+            << scales[k];
       }
       EXPECT_LT(err.back(), 5e-3) << "axis " << int(axis) << " Omega " << w;
-      std::printf("[ measured ] axis %d Omega %.4f: error at damping scales 1e-1..1e-4 = %.3e %.3e %.3e %.3e\n",
-                  int(axis), w, err[0], err[1], err[2], err[3]);
+      std::printf(
+          "[ measured ] axis %d Omega %.4f: error at damping scales 1e-1..1e-4 = %.3e %.3e %.3e "
+          "%.3e\n",
+          int(axis), w, err[0], err[1], err[2], err[3]);
     }
   }
 }
@@ -212,7 +219,8 @@ void expect_zero_damping_limit(Make make) {
 TEST(ExcitationClosedForms, DampedTendsToUndampedLinearlyInDamping) {
   expect_zero_damping_limit<MassSpringTankParameters>(
       [](double s) { return test::mass_spring_with_disc(s); });
-  expect_zero_damping_limit<PendulumTankParameters>([](double s) { return test::three_pendulums(s); });
+  expect_zero_damping_limit<PendulumTankParameters>(
+      [](double s) { return test::three_pendulums(s); });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -299,7 +307,8 @@ TEST(ExcitationEquivalence, MassSpringAndPendulumAgree) {
   ms.L0 = -(0.5 * pp.h - pp.L0);  // m0 at height h/2 - L0 above O, thesis L0 counts downwards
   ms.g = pp.g;
   for (const auto& pd : pp.pendulums) {
-    ms.modes.push_back({pd.m, pd.m * pp.g / pd.a, pd.epsilon / (pd.a * pd.a), 0.5 * pp.h - pd.L - pd.a});
+    ms.modes.push_back(
+        {pd.m, pd.m * pp.g / pd.a, pd.epsilon / (pd.a * pd.a), 0.5 * pp.h - pd.L - pd.a});
   }
   // ... and with the library conversion for the AVUM set at a nonzero tank height.
   const MassSpringTankParameters avum = avum_mass_spring_tank();
@@ -316,7 +325,8 @@ TEST(ExcitationEquivalence, MassSpringAndPendulumAgree) {
         EXPECT_LT(rel_err(ra.M_y, rb.M_y), 1e-10) << "axis " << int(axis) << " Omega " << w;
         for (Eigen::Index n = 0; n < ra.q.size(); ++n) {
           const double an = p_params.pendulums[static_cast<std::size_t>(n)].a;
-          EXPECT_LT(rel_err(ra.q(n), an * rb.q(n)), 1e-10) << "axis " << int(axis) << " Omega " << w;
+          EXPECT_LT(rel_err(ra.q(n), an * rb.q(n)), 1e-10)
+              << "axis " << int(axis) << " Omega " << w;
         }
       }
     }
@@ -340,15 +350,17 @@ TEST(ExcitationErrata, PrintedFormsThatHold) {
     for (std::size_t n = 0; n < ms.modes.size(); ++n) {
       const auto& md = ms.modes[n];
       const double w2 = md.k / md.m;
-      fx212 += md.m + md.m * w * w / (w2 - w * w);                                  // (2.12)
-      EXPECT_LT(rel_err(mp.q(static_cast<Eigen::Index>(n)), (w * w * md.L + ms.g) / (w2 - w * w)), 1e-10);  // (2.16)
+      fx212 += md.m + md.m * w * w / (w2 - w * w);  // (2.12)
+      EXPECT_LT(rel_err(mp.q(static_cast<Eigen::Index>(n)), (w * w * md.L + ms.g) / (w2 - w * w)),
+                1e-10);  // (2.16)
     }
     EXPECT_LT(rel_err(ml.F_x, w * w * fx212), 1e-10);
     for (const auto& pd : pp.pendulums) mf += pd.m;
     for (std::size_t n = 0; n < pp.pendulums.size(); ++n) {
       const auto& pd = pp.pendulums[n];
       const double w2 = pp.g / pd.a;
-      EXPECT_LT(rel_err(pl.q(static_cast<Eigen::Index>(n)), w * w / (w2 - w * w) / pd.a), 1e-10);  // (2.28)
+      EXPECT_LT(rel_err(pl.q(static_cast<Eigen::Index>(n)), w * w / (w2 - w * w) / pd.a),
+                1e-10);  // (2.28)
       fx230 += pd.m / mf * w * w / (w2 - w * w);
     }
     EXPECT_LT(rel_err(pl.F_x, mf * w * w * (1.0 + fx230)), 1e-10);  // (2.30)
@@ -385,7 +397,8 @@ TEST(ExcitationErrata, PrintedFormsThatAreMisprinted) {
     const auto pl = frequency_response(lp, Axis::kLateral, w);
     const auto pq = frequency_response(lp, Axis::kPitch, w);
     const double z0 = 0.5 * pp.h - pp.L0;
-    double my232 = pp.m0 * z0, fx236 = pp.m0 * pp.L0, my238 = pp.m0 * z0 * z0 + pp.I0 - pp.m0 * g * pp.L0 / W2;
+    double my232 = pp.m0 * z0, fx236 = pp.m0 * pp.L0,
+           my238 = pp.m0 * z0 * z0 + pp.I0 - pp.m0 * g * pp.L0 / W2;
     for (std::size_t n = 0; n < pp.pendulums.size(); ++n) {
       const auto& pd = pp.pendulums[n];
       const double w2 = pp.g / pd.a, zn = 0.5 * pp.h - pd.L - pd.a;
@@ -398,9 +411,9 @@ TEST(ExcitationErrata, PrintedFormsThatAreMisprinted) {
       my238 += pd.m * pd.a * zn + pd.m * pd.a * pd.a * (zn / pd.a - w2 / W2) * W2 / (w2 - W2) -
                pd.m * pd.a * (pd.L + pd.a) * w2 / W2;
     }
-    EXPECT_GT(rel_err(pl.M_y, -W2 * my232), 1e-2) << w;   // (2.32)
-    EXPECT_GT(rel_err(pq.F_x, W2 * fx236), 1e-2) << w;    // (2.36)
-    EXPECT_GT(rel_err(pq.M_y, -W2 * my238), 1e-2) << w;   // (2.38)
+    EXPECT_GT(rel_err(pl.M_y, -W2 * my232), 1e-2) << w;  // (2.32)
+    EXPECT_GT(rel_err(pq.F_x, W2 * fx236), 1e-2) << w;   // (2.36)
+    EXPECT_GT(rel_err(pq.M_y, -W2 * my238), 1e-2) << w;  // (2.38)
   }
 }
 

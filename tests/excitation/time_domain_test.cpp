@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <gtest/gtest.h>
+#include <Eigen/Core>
 
 #include "excitation/tanks.hpp"
 #include "slosh/excitation/frequency_response.hpp"
@@ -46,16 +46,17 @@ double steady_state_error(const Tank<Element>& tank, const Case& c, int periods 
   const double amp = c.axis == Axis::kLateral ? kX0 : kPsi0;
   BaseMotion motion;
   (c.axis == Axis::kLateral ? motion.lateral : motion.pitch) = Excitation::sinusoid(amp, c.omega);
-  const TankTimeResponse r = simulate_tank(
-      tank, motion,
-      CvodeOptions{.rtol = 1e-10, .atol = 1e-11 * amp, .stop_time = t_end,
-                   .output = CvodeGrid{.dt = period / 48.0}});
+  const TankTimeResponse r = simulate_tank(tank, motion,
+                                           CvodeOptions{.rtol = 1e-10,
+                                                        .atol = 1e-11 * amp,
+                                                        .stop_time = t_end,
+                                                        .output = CvodeGrid{.dt = period / 48.0}});
   const FrequencyResponse fr = frequency_response(lm, c.axis, c.omega);
   const double tb = t_fit - 1e-9 * period;
   double worst = 0.0;
   std::string what;
-  auto check = [&](const std::vector<double>& y, std::complex<double> expected, const std::string& name,
-                   double floor) {
+  auto check = [&](const std::vector<double>& y, std::complex<double> expected,
+                   const std::string& name, double floor) {
     const std::complex<double> got = fit_harmonic(r.t, y, c.omega, tb, t_end) / amp;
     const double e = rel_err(got, expected, floor);
     if (e > worst) {
@@ -69,14 +70,16 @@ double steady_state_error(const Tank<Element>& tank, const Case& c, int periods 
   }
   check(r.F_x, fr.F_x, "F_x", 1e-9);
   check(r.M_y, fr.M_y, "M_y", 1e-9);
-  std::printf("[ measured ] %-34s Omega %.4f rad/s: t_end %.1f s, %ld steps, worst rel. error %.2e (%s)\n",
-              c.name.c_str(), c.omega, t_end, r.stats.steps, worst, what.c_str());
+  std::printf(
+      "[ measured ] %-34s Omega %.4f rad/s: t_end %.1f s, %ld steps, worst rel. error %.2e (%s)\n",
+      c.name.c_str(), c.omega, t_end, r.stats.steps, worst, what.c_str());
   return worst;
 }
 
 std::vector<Case> cases(const LinearTankModel& lm, const std::string& model) {
   const Eigen::VectorXd wn = natural_frequencies(lm);
-  const double below = 0.5 * wn(0), between = 0.5 * (wn(0) + wn(1)), above = 1.5 * wn(wn.size() - 1);
+  const double below = 0.5 * wn(0), between = 0.5 * (wn(0) + wn(1)),
+               above = 1.5 * wn(wn.size() - 1);
   std::vector<Case> out;
   for (Axis a : {Axis::kLateral, Axis::kPitch}) {
     const std::string ax = a == Axis::kLateral ? " lateral" : " pitch";
@@ -110,8 +113,10 @@ TEST(ExcitationTimeDomain, PendulumSteadyStateMatchesFrequencyResponse) {
   // The AVUM-equivalent pendulum tank as well, one frequency per axis.
   const PendulumTank avum(avum_pendulum_tank());
   const double w1 = natural_frequencies(linear_model(avum))(0);
-  worst = std::max(worst, steady_state_error(avum, {"AVUM pendulum lateral", Axis::kLateral, 1.3 * w1}));
-  worst = std::max(worst, steady_state_error(avum, {"AVUM pendulum pitch", Axis::kPitch, 1.3 * w1}));
+  worst = std::max(worst,
+                   steady_state_error(avum, {"AVUM pendulum lateral", Axis::kLateral, 1.3 * w1}));
+  worst =
+      std::max(worst, steady_state_error(avum, {"AVUM pendulum pitch", Axis::kPitch, 1.3 * w1}));
   std::printf("[ measured ] pendulum: worst relative error %.2e\n", worst);
 }
 
@@ -126,9 +131,11 @@ TEST(ExcitationTimeDomain, SumOfSinusoidsIsSuperposition) {
   motion.pitch = Excitation::sinusoid(kPsi0, wb, 0.7);
   const double period = 2.0 * kPi / wa;
   const double t_end = std::ceil(std::log(1e6) / slowest_decay_rate(lm) / period + 8.0) * period;
-  const TankTimeResponse r = simulate_tank(
-      tank, motion,
-      CvodeOptions{.rtol = 1e-10, .atol = 1e-14, .stop_time = t_end, .output = CvodeGrid{.dt = period / 64.0}});
+  const TankTimeResponse r = simulate_tank(tank, motion,
+                                           CvodeOptions{.rtol = 1e-10,
+                                                        .atol = 1e-14,
+                                                        .stop_time = t_end,
+                                                        .output = CvodeGrid{.dt = period / 64.0}});
   const auto la = frequency_response(lm, Axis::kLateral, wa);
   const auto lb = frequency_response(lm, Axis::kLateral, wb);
   const auto pb = frequency_response(lm, Axis::kPitch, wb);
@@ -156,9 +163,13 @@ TEST(ExcitationTimeDomain, SumOfSinusoidsIsSuperposition) {
 TEST(ExcitationTimeDomain, StaticTiltSettlesWhereGravityPutsIt) {
   const double psi0 = 1e-3;
   BaseMotion motion;
-  motion.pitch = Excitation::custom([psi0](double) { return MotionSample{psi0, 0.0, 0.0}; }, "tilt");
-  const auto opts = CvodeOptions{.rtol = 1e-10, .atol = 1e-14, .stop_time = 400.0,
-                                 .output = CvodeGrid{.count = 10}};
+  motion.pitch = Excitation::custom(
+      [psi0](double) {
+        return MotionSample{psi0, 0.0, 0.0};
+      },
+      "tilt");
+  const auto opts = CvodeOptions{
+      .rtol = 1e-10, .atol = 1e-14, .stop_time = 400.0, .output = CvodeGrid{.count = 10}};
   const MassSpringTankParameters mp = avum_mass_spring_tank(2.0);
   const TankTimeResponse ms = simulate_tank(MassSpringTank(mp), motion, opts);
   double my = mp.g * psi0 * mp.m0 * mp.L0;
@@ -194,8 +205,8 @@ TEST(ExcitationTimeDomain, CustomAndChirpExcitations) {
     return MotionSample{kX0 * std::sin(w * t + 0.2), kX0 * w * std::cos(w * t + 0.2),
                         -kX0 * w * w * std::sin(w * t + 0.2)};
   });
-  const auto opts = CvodeOptions{.rtol = 1e-10, .atol = 1e-14, .stop_time = 20.0,
-                                 .output = CvodeGrid{.count = 200}};
+  const auto opts = CvodeOptions{
+      .rtol = 1e-10, .atol = 1e-14, .stop_time = 20.0, .output = CvodeGrid{.count = 200}};
   const TankTimeResponse ra = simulate_tank(tank, a, opts);
   const TankTimeResponse rb = simulate_tank(tank, b, opts);
   ASSERT_EQ(ra.size(), rb.size());
@@ -207,7 +218,9 @@ TEST(ExcitationTimeDomain, CustomAndChirpExcitations) {
   BaseMotion c;
   c.pitch = Excitation::chirp(kPsi0, 1.0, 12.0, 60.0);
   const TankTimeResponse rc = simulate_tank(
-      tank, c, CvodeOptions{.rtol = 1e-8, .atol = 1e-14, .stop_time = 70.0, .output = CvodeGrid{.count = 700}});
+      tank, c,
+      CvodeOptions{
+          .rtol = 1e-8, .atol = 1e-14, .stop_time = 70.0, .output = CvodeGrid{.count = 700}});
   ASSERT_EQ(rc.size(), 701u);
   double peak = 0.0;
   for (std::size_t k = 0; k < rc.size(); ++k) {

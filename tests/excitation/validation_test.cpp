@@ -30,20 +30,25 @@ void expect_invalid(const std::function<void()>& f, const std::string& fragment)
 }
 
 TEST(ExcitationValidation, MassSpringTank) {
-  const std::vector<std::pair<std::function<void(MassSpringTankParameters&)>, std::string>> cases = {
-      {[](auto& p) { p.m0 = -1.0; }, "MassSpringTank.m0 = -1: must be >= 0"},
-      {[](auto& p) { p.I0 = kNaN; }, "MassSpringTank.I0 = nan: must be finite"},
-      {[](auto& p) { p.L0 = kInf; }, "MassSpringTank.L0 = inf: must be finite"},
-      {[](auto& p) { p.modes.clear(); }, "MassSpringTank.modes.size() = 0: at least one slosh mode"},
-      {[](auto& p) { p.modes[0].m = 0.0; }, "MassSpringTank.modes[1].m = 0: must be > 0"},
-      {[](auto& p) { p.modes[1].k = -120.0; }, "MassSpringTank.modes[2].k = -120: must be > 0"},
-      {[](auto& p) { p.modes[1].c = -1.0; }, "MassSpringTank.modes[2].c = -1: must be >= 0"},
-      {[](auto& p) { p.modes[0].L = kNaN; }, "MassSpringTank.modes[1].L = nan: must be finite"},
-      {[](auto& p) { p.disc.I_d = -5.0; }, "MassSpringTank.disc.I_d = -5: must be >= 0"},
-      {[](auto& p) { p.disc.c_d = -2.0; }, "MassSpringTank.disc.c_d = -2: must be >= 0"},
-      {[](auto& p) { p.disc = {0.0, 3.0}; }, "MassSpringTank.disc.c_d = 3: must be 0 when disc.I_d = 0"},
-      {[](auto& p) { p.g = -9.81; }, "MassSpringTank.g = -9.8100000000000005: must be >= 0"},
-  };
+  const std::vector<std::pair<std::function<void(MassSpringTankParameters&)>, std::string>> cases =
+      {
+          {[](auto& p) { p.m0 = -1.0; }, "MassSpringTank.m0 = -1: must be >= 0"},
+          {[](auto& p) { p.I0 = kNaN; }, "MassSpringTank.I0 = nan: must be finite"},
+          {[](auto& p) { p.L0 = kInf; }, "MassSpringTank.L0 = inf: must be finite"},
+          {[](auto& p) { p.modes.clear(); },
+           "MassSpringTank.modes.size() = 0: at least one slosh mode"},
+          {[](auto& p) { p.modes[0].m = 0.0; }, "MassSpringTank.modes[1].m = 0: must be > 0"},
+          {[](auto& p) { p.modes[1].k = -120.0; }, "MassSpringTank.modes[2].k = -120: must be > 0"},
+          {[](auto& p) { p.modes[1].c = -1.0; }, "MassSpringTank.modes[2].c = -1: must be >= 0"},
+          {[](auto& p) { p.modes[0].L = kNaN; }, "MassSpringTank.modes[1].L = nan: must be finite"},
+          {[](auto& p) { p.disc.I_d = -5.0; }, "MassSpringTank.disc.I_d = -5: must be >= 0"},
+          {[](auto& p) { p.disc.c_d = -2.0; }, "MassSpringTank.disc.c_d = -2: must be >= 0"},
+          {[](auto& p) {
+             p.disc = {0.0, 3.0};
+           },
+           "MassSpringTank.disc.c_d = 3: must be 0 when disc.I_d = 0"},
+          {[](auto& p) { p.g = -9.81; }, "MassSpringTank.g = -9.8100000000000005: must be >= 0"},
+      };
   for (const auto& [edit, message] : cases) {
     MassSpringTankParameters p = test::mass_spring_with_disc();
     edit(p);
@@ -64,11 +69,14 @@ TEST(ExcitationValidation, PendulumTank) {
       {[](auto& p) { p.I0 = -1.0; }, "PendulumTank.I0 = -1: must be >= 0"},
       {[](auto& p) { p.L0 = kNaN; }, "PendulumTank.L0 = nan: must be finite"},
       {[](auto& p) { p.h = -1.0; }, "PendulumTank.h = -1: must be >= 0"},
-      {[](auto& p) { p.pendulums.clear(); }, "PendulumTank.pendulums.size() = 0: at least one pendulum"},
+      {[](auto& p) { p.pendulums.clear(); },
+       "PendulumTank.pendulums.size() = 0: at least one pendulum"},
       {[](auto& p) { p.pendulums[2].m = 0.0; }, "PendulumTank.pendulums[3].m = 0: must be > 0"},
       {[](auto& p) { p.pendulums[0].a = 0.0; }, "PendulumTank.pendulums[1].a = 0: must be > 0"},
-      {[](auto& p) { p.pendulums[1].L = kInf; }, "PendulumTank.pendulums[2].L = inf: must be finite"},
-      {[](auto& p) { p.pendulums[1].epsilon = -0.5; }, "PendulumTank.pendulums[2].epsilon = -0.5: must be >= 0"},
+      {[](auto& p) { p.pendulums[1].L = kInf; },
+       "PendulumTank.pendulums[2].L = inf: must be finite"},
+      {[](auto& p) { p.pendulums[1].epsilon = -0.5; },
+       "PendulumTank.pendulums[2].epsilon = -0.5: must be >= 0"},
       {[](auto& p) { p.g = 0.0; }, "PendulumTank.g = 0: must be > 0"},
   };
   for (const auto& [edit, message] : cases) {
@@ -82,24 +90,40 @@ TEST(ExcitationValidation, PendulumTank) {
   ms.disc = {};
   expect_invalid([&] { (void)equivalent_pendulum_tank(ms, -1.0); }, "h = -1: must be >= 0");
   ms.g = 0.0;
-  expect_invalid([&] { (void)equivalent_pendulum_tank(ms, 1.0); }, "MassSpringTank.g (pendulum equivalent) = 0");
+  expect_invalid([&] { (void)equivalent_pendulum_tank(ms, 1.0); },
+                 "MassSpringTank.g (pendulum equivalent) = 0");
 }
 
 TEST(ExcitationValidation, Excitations) {
-  expect_invalid([] { (void)Excitation::sinusoid(-1.0, 2.0); }, "sinusoid.amplitude = -1: must be >= 0");
+  expect_invalid([] { (void)Excitation::sinusoid(-1.0, 2.0); },
+                 "sinusoid.amplitude = -1: must be >= 0");
   expect_invalid([] { (void)Excitation::sinusoid(1.0, 0.0); }, "sinusoid.omega = 0: must be > 0");
-  expect_invalid([] { (void)Excitation::sinusoid(1.0, kInf); }, "sinusoid.omega = inf: must be finite");
-  expect_invalid([] { (void)Excitation::sinusoid(kNaN, 1.0); }, "sinusoid.amplitude = nan: must be finite");
-  expect_invalid([] { (void)Excitation::sinusoid(1.0, 1.0, kNaN); }, "sinusoid.phase = nan: must be finite");
-  expect_invalid([] { (void)Excitation::sum_of_sinusoids({}); }, "sum_of_sinusoids.terms.size() = 0");
-  expect_invalid([] { (void)Excitation::sum_of_sinusoids({{1.0, 1.0, 0.0}, {1.0, -2.0, 0.0}}); },
-                 "sum_of_sinusoids.terms[2].omega = -2: must be > 0");
+  expect_invalid([] { (void)Excitation::sinusoid(1.0, kInf); },
+                 "sinusoid.omega = inf: must be finite");
+  expect_invalid([] { (void)Excitation::sinusoid(kNaN, 1.0); },
+                 "sinusoid.amplitude = nan: must be finite");
+  expect_invalid([] { (void)Excitation::sinusoid(1.0, 1.0, kNaN); },
+                 "sinusoid.phase = nan: must be finite");
+  expect_invalid([] { (void)Excitation::sum_of_sinusoids({}); },
+                 "sum_of_sinusoids.terms.size() = 0");
+  expect_invalid(
+      [] {
+        (void)Excitation::sum_of_sinusoids({{1.0, 1.0, 0.0}, {1.0, -2.0, 0.0}});
+      },
+      "sum_of_sinusoids.terms[2].omega = -2: must be > 0");
   expect_invalid([] { (void)Excitation::chirp(-1.0, 1.0, 2.0, 10.0); }, "chirp.amplitude = -1");
-  expect_invalid([] { (void)Excitation::chirp(1.0, 0.0, 2.0, 10.0); }, "chirp.omega_start = 0: must be > 0");
+  expect_invalid([] { (void)Excitation::chirp(1.0, 0.0, 2.0, 10.0); },
+                 "chirp.omega_start = 0: must be > 0");
   expect_invalid([] { (void)Excitation::chirp(1.0, 1.0, kNaN, 10.0); }, "chirp.omega_end = nan");
-  expect_invalid([] { (void)Excitation::chirp(1.0, 1.0, 2.0, 0.0); }, "chirp.duration = 0: must be > 0");
-  expect_invalid([] { (void)Excitation::custom({}, "my_motion"); }, "my_motion: the callable is empty");
-  const Excitation bad = Excitation::custom([](double) { return MotionSample{kNaN, 0.0, 0.0}; }, "bad_motion");
+  expect_invalid([] { (void)Excitation::chirp(1.0, 1.0, 2.0, 0.0); },
+                 "chirp.duration = 0: must be > 0");
+  expect_invalid([] { (void)Excitation::custom({}, "my_motion"); },
+                 "my_motion: the callable is empty");
+  const Excitation bad = Excitation::custom(
+      [](double) {
+        return MotionSample{kNaN, 0.0, 0.0};
+      },
+      "bad_motion");
   EXPECT_THROW((void)bad(1.0), NumericalError);
   // ... and inside a simulation it surfaces as an integration failure caused by that error.
   const PendulumTank tank(test::three_pendulums());
@@ -115,8 +139,10 @@ TEST(ExcitationValidation, Excitations) {
 
 TEST(ExcitationValidation, FrequencyResponseArguments) {
   const LinearTankModel m = linear_model(PendulumTank(test::three_pendulums()));
-  expect_invalid([&] { (void)frequency_response(m, Axis::kLateral, 0.0); }, "Omega = 0: must be > 0");
-  expect_invalid([&] { (void)frequency_response(m, Axis::kPitch, kNaN); }, "Omega = nan: must be finite");
+  expect_invalid([&] { (void)frequency_response(m, Axis::kLateral, 0.0); },
+                 "Omega = 0: must be > 0");
+  expect_invalid([&] { (void)frequency_response(m, Axis::kPitch, kNaN); },
+                 "Omega = nan: must be finite");
   const std::vector<double> w = {1.0, -2.0};
   expect_invalid([&] { (void)frequency_sweep(m, Axis::kPitch, w); }, "omegas[1] = -2");
   const PendulumTankParameters p = test::three_pendulums(0.0);
@@ -127,8 +153,10 @@ TEST(ExcitationValidation, FrequencyResponseArguments) {
   EXPECT_THROW((void)frequency_response(u, Axis::kLateral, std::sqrt(p.g / 0.9)), NumericalError);
   const std::vector<double> t = {0.0, 1.0, 2.0}, y = {1.0, 2.0};
   const std::vector<double> om = {1.0};
-  expect_invalid([&] { (void)fit_sinusoids(t, y, om, 0.0, 2.0); }, "y.size() = 2: must equal t.size() = 3");
-  expect_invalid([&] { (void)fit_sinusoids(t, t, om, 5.0, 6.0); }, "samples in [t_begin, t_end] = 0");
+  expect_invalid([&] { (void)fit_sinusoids(t, y, om, 0.0, 2.0); },
+                 "y.size() = 2: must equal t.size() = 3");
+  expect_invalid([&] { (void)fit_sinusoids(t, t, om, 5.0, 6.0); },
+                 "samples in [t_begin, t_end] = 0");
 }
 
 // value, rate and acceleration of every built-in excitation are consistent (central differences).

@@ -58,6 +58,40 @@ struct Inversion {
   bool feasible = true;     ///< a real gimbal angle exists
 };
 
+namespace detail {
+/// The axial acceleration of the exact inversion (invert_transformed) from the reduced rows,
+/// without trigonometric functions: with s = sin(delta - phi) the required sine and
+/// phi = atan2(S10, S00), cos(delta) = (S00 sqrt(1 - s^2) - S10 s) / hypot(S00, S10). Same
+/// feasibility test as invert_transformed.
+template <class S>
+struct IdealAxial {
+  S vx_dot{0};
+  bool feasible = true;
+};
+
+template <class S, class R, class DX>
+IdealAxial<S> ideal_axial(const R& red, double F, const Eigen::MatrixBase<DX>& x,
+                          const TransformedInputs<S>& u) {
+  using std::sqrt;
+  const S vzd = u.u1 + x(state_index::kThetaDot) * x(state_index::kVx);
+  const S alpha = red.c(0) - red.S(0, 1) * vzd - red.S(0, 2) * u.u2;
+  const S beta = red.c(1) - red.S(1, 1) * vzd - red.S(1, 2) * u.u2;
+  const S rho = red.S(1, 0) / red.S(0, 0);
+  const S amplitude = F * sqrt(1.0 + rho * rho);
+  const double amp = scalar_value(amplitude);
+  IdealAxial<S> out;
+  const S sine = amp > 0.0 ? S((rho * alpha - beta) / amplitude) : S(0);
+  const double rs = scalar_value(sine);
+  out.feasible = amp > 0.0 ? std::abs(rs) <= 1.0 : scalar_value(rho * alpha - beta) == 0.0;
+  if (out.feasible) {
+    const S hyp = sqrt(red.S(0, 0) * red.S(0, 0) + red.S(1, 0) * red.S(1, 0));
+    const S cos_delta = (red.S(0, 0) * sqrt(1.0 - sine * sine) - red.S(1, 0) * sine) / hyp;
+    out.vx_dot = (alpha + F * cos_delta) / red.S(0, 0);
+  }
+  return out;
+}
+}  // namespace detail
+
 /// Gimbal angle and pitching moment that give the tank centre the transverse acceleration
 /// u1 = a_z and the vehicle the pitch acceleration u2 exactly, for any state and parameters.
 ///
@@ -287,7 +321,8 @@ class IdealTransformedPlant {
   static constexpr int kModes = V::kModes;
   static constexpr int kStates = V::kStates;
 
-  explicit IdealTransformedPlant(const V& vehicle) : vehicle_(&vehicle) {}
+  explicit IdealTransformedPlant(const V& vehicle)
+      : vehicle_(&vehicle), nominal_ax_(vehicle.nominal_axial_acceleration()) {}
   explicit IdealTransformedPlant(const V&&) = delete;  ///< keeps a pointer: no temporaries
 
   Eigen::Index modes() const { return vehicle_->modes(); }
@@ -304,26 +339,31 @@ class IdealTransformedPlant {
     using S = typename DX::Scalar;
     auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);
     const Eigen::Index nm = modes();
-    const auto inv = invert_transformed(*vehicle_, x, u);
     const S w = x(state_index::kThetaDot);
-    const S vx_dot = inv.feasible
-                         ? inv.vx_dot
-                         : S(vehicle_->nominal_axial_acceleration() - w * x(state_index::kVz));
-    Eigen::Matrix<S, 3, 1> r;
-    r << vx_dot, u.u1 + w * x(state_index::kVx), u.u2;
-    const auto pm = vehicle_->prescribed_motion(x, r);
+    const double F = vehicle_->body().F;
+    // One pass over the elements: reduced rows, v_x_dot of the exact inversion (or the thesis's
+    // a_x when no real gimbal angle exists), then the slosh response to that motion.
+    const Eigen::Matrix<S, 3, 1> r = vehicle_->reduced_then_slosh(
+        x,
+        [&](const auto& red) {
+          const auto a = detail::ideal_axial(red, F, x, u);
+          Eigen::Matrix<S, 3, 1> acc;
+          acc << (a.feasible ? a.vx_dot : S(nominal_ax_ - w * x(state_index::kVz))),
+              u.u1 + w * x(state_index::kVx), u.u2;
+          return acc;
+        },
+        [&](Eigen::Index n, const S& eta_ddot) { xdot(state_index::eta_dot(nm, n)) = eta_ddot; });
     xdot(state_index::kVx) = r(0);
     xdot(state_index::kVz) = r(1);
     xdot(state_index::kTheta) = w;
     xdot(state_index::kThetaDot) = r(2);
-    for (Eigen::Index n = 0; n < nm; ++n) {
+    for (Eigen::Index n = 0; n < nm; ++n)
       xdot(state_index::eta(n)) = x(state_index::eta_dot(nm, n));
-      xdot(state_index::eta_dot(nm, n)) = pm.eta_ddot(n);
-    }
   }
 
  private:
   const V* vehicle_;
+  double nominal_ax_;  // F / (m + m_f), computed once
 };
 
 /// Policy wrapper for IdealTransformedPlant: passes the transformed inputs through and reports

@@ -62,11 +62,11 @@ struct ModeControllability {
 /// Finite-horizon controllability Gramian W(T) = integral_0^T e^{A_s t} B_s B_s^T e^{A_s^T t} dt of
 /// the scaled system (n x n, symmetric positive semidefinite, dimension of x_scaled^2).
 struct GramianInfo {
-  double horizon = 0.0;             ///< T [time].
-  Eigen::MatrixXd W;                ///< W(T), symmetrized.
-  double min_eigenvalue = 0.0;      ///< Smallest eigenvalue (accurate only to ~1e-16 * max_eigenvalue).
-  double max_eigenvalue = 0.0;      ///< Largest eigenvalue.
-  double condition_number = 0.0;    ///< max / min eigenvalue; +inf if min <= 0.
+  double horizon = 0.0;         ///< T [time].
+  Eigen::MatrixXd W;            ///< W(T), symmetrized.
+  double min_eigenvalue = 0.0;  ///< Smallest eigenvalue (accurate only to ~1e-16 * max_eigenvalue).
+  double max_eigenvalue = 0.0;  ///< Largest eigenvalue.
+  double condition_number = 0.0;  ///< max / min eigenvalue; +inf if min <= 0.
 };
 
 /// Report of controllability().
@@ -74,22 +74,22 @@ struct ControllabilityReport {
   Eigen::Index states = 0;  ///< n.
   Eigen::Index inputs = 0;  ///< m.
   /// Numerical rank of the unscaled Kalman matrix [B, AB, ..., A^{n-1} B] (n x nm) by SVD with
-  /// Eigen's default threshold (min(rows, cols) * eps * sigma_max = n * eps * sigma_max). Blind to weak
-  /// modes and to scaling.
+  /// Eigen's default threshold (min(rows, cols) * eps * sigma_max = n * eps * sigma_max). Blind to
+  /// weak modes and to scaling.
   Eigen::Index kalman_rank = 0;
   Eigen::VectorXd kalman_singular_values;  ///< Singular values of the Kalman matrix, descending.
   double scaled_norm = 0.0;                ///< ||[A_s, B_s]||_2, the PBH normalization.
   std::vector<ModeControllability> modes;  ///< One entry per eigenvalue of A (n entries).
-  std::size_t weakest_mode = 0;            ///< Index in `modes` of the smallest normalized_sigma_min.
-  std::complex<double> weakest_eigenvalue;  ///< modes[weakest_mode].eigenvalue.
+  std::size_t weakest_mode = 0;  ///< Index in `modes` of the smallest normalized_sigma_min.
+  std::complex<double> weakest_eigenvalue;    ///< modes[weakest_mode].eigenvalue.
   double weakest_normalized_sigma_min = 0.0;  ///< modes[weakest_mode].normalized_sigma_min.
   /// Left eigenvector of the weakest mode in scaled coordinates (unit norm).
   Eigen::VectorXcd weakest_left_eigenvector;
   /// The same mode's left eigenvector in the original coordinates, diag(state_scale)^-1 w,
   /// normalized (z = w^H x with x in original units).
   Eigen::VectorXcd weakest_left_eigenvector_unscaled;
-  bool any_weak = false;            ///< Some mode is weak (or uncontrollable).
-  bool any_uncontrollable = false;  ///< Some mode is uncontrollable.
+  bool any_weak = false;                  ///< Some mode is weak (or uncontrollable).
+  bool any_uncontrollable = false;        ///< Some mode is uncontrollable.
   double weak_threshold = 0.0;            ///< Threshold used for `weak`.
   double uncontrollable_threshold = 0.0;  ///< Threshold used for `uncontrollable`.
   std::optional<GramianInfo> gramian;     ///< Present iff options.gramian_horizon was set.
@@ -99,7 +99,8 @@ struct ControllabilityReport {
 /// Van Loan block matrix [[-A, B B^T], [0, A^T]] T = [[*, G], [0, F]]: W(T) = F^T G.
 /// @param A n x n, @param B n x m, @param horizon T > 0.
 /// @throws std::invalid_argument for shapes, non-finite entries or T not > 0.
-inline GramianInfo controllability_gramian(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double horizon);
+inline GramianInfo controllability_gramian(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                           double horizon);
 
 /// Controllability diagnostics of dx/dt = A x + B u: unscaled Kalman rank, and on the scaled
 /// system A_s = D_x^-1 A D_x, B_s = D_x^-1 B D_u (D = diag(scale)) the PBH smallest singular value
@@ -132,24 +133,29 @@ inline Eigen::VectorXcd normalize_phase(const Eigen::VectorXcd& v) {
   return out;
 }
 
-inline Eigen::VectorXd checked_scale(const char* name, const Eigen::VectorXd& scale, Eigen::Index size) {
+inline Eigen::VectorXd checked_scale(const char* name, const Eigen::VectorXd& scale,
+                                     Eigen::Index size) {
   if (scale.size() == 0) return Eigen::VectorXd::Ones(size);
   if (scale.size() != size) {
-    throw std::invalid_argument(concat({"controllability: ", name, " must have ", std::to_string(size),
-                                        " entries, got ", std::to_string(scale.size())}));
+    throw std::invalid_argument(
+        concat({"controllability: ", name, " must have ", std::to_string(size), " entries, got ",
+                std::to_string(scale.size())}));
   }
-  for (Eigen::Index i = 0; i < size; ++i) require_positive(indexed(name, static_cast<long>(i)), scale(i));
+  for (Eigen::Index i = 0; i < size; ++i)
+    require_positive(indexed(name, static_cast<long>(i)), scale(i));
   return scale;
 }
 
 }  // namespace detail
 
-inline GramianInfo controllability_gramian(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, double horizon) {
+inline GramianInfo controllability_gramian(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                           double horizon) {
   const Eigen::Index n = A.rows();
   if (n == 0 || A.cols() != n || B.rows() != n) {
-    throw std::invalid_argument(detail::concat({"controllability_gramian: A must be square and non-empty and B must "
-                                                "have as many rows as A; got A ",
-                                                detail::shape_text(A), ", B ", detail::shape_text(B)}));
+    throw std::invalid_argument(
+        detail::concat({"controllability_gramian: A must be square and non-empty and B must "
+                        "have as many rows as A; got A ",
+                        detail::shape_text(A), ", B ", detail::shape_text(B)}));
   }
   detail::require_finite_matrix("A", A);
   detail::require_finite_matrix("B", B);
@@ -163,12 +169,13 @@ inline GramianInfo controllability_gramian(const Eigen::MatrixXd& A, const Eigen
   g.horizon = horizon;
   const Eigen::MatrixXd W = E.bottomRightCorner(n, n).transpose() * E.topRightCorner(n, n);
   g.W = 0.5 * (W + W.transpose());
-  if (!g.W.allFinite()) throw NumericalError("controllability_gramian: W(T) overflowed (A unstable, T too long)");
+  if (!g.W.allFinite())
+    throw NumericalError("controllability_gramian: W(T) overflowed (A unstable, T too long)");
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(g.W, Eigen::EigenvaluesOnly);
   g.min_eigenvalue = es.eigenvalues().minCoeff();
   g.max_eigenvalue = es.eigenvalues().maxCoeff();
-  g.condition_number =
-      g.min_eigenvalue > 0.0 ? g.max_eigenvalue / g.min_eigenvalue : std::numeric_limits<double>::infinity();
+  g.condition_number = g.min_eigenvalue > 0.0 ? g.max_eigenvalue / g.min_eigenvalue
+                                              : std::numeric_limits<double>::infinity();
   return g;
 }
 
@@ -178,12 +185,13 @@ inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eig
   const Index n = A.rows();
   const Index m = B.cols();
   if (n == 0 || A.cols() != n) {
-    throw std::invalid_argument(
-        detail::concat({"controllability: A must be square and non-empty, got ", detail::shape_text(A)}));
+    throw std::invalid_argument(detail::concat(
+        {"controllability: A must be square and non-empty, got ", detail::shape_text(A)}));
   }
   if (B.rows() != n || m == 0) {
-    throw std::invalid_argument(detail::concat({"controllability: B must be ", std::to_string(n),
-                                                "xm with m >= 1 (n = rows of A), got ", detail::shape_text(B)}));
+    throw std::invalid_argument(
+        detail::concat({"controllability: B must be ", std::to_string(n),
+                        "xm with m >= 1 (n = rows of A), got ", detail::shape_text(B)}));
   }
   detail::require_finite_matrix("A", A);
   detail::require_finite_matrix("B", B);
@@ -223,7 +231,8 @@ inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eig
 
   // EigenSolver (real Schur) returns exact conjugate pairs.
   const Eigen::EigenSolver<Eigen::MatrixXd> es(As, false);
-  if (es.info() != Eigen::Success) throw NumericalError("controllability: eigenvalue computation failed");
+  if (es.info() != Eigen::Success)
+    throw NumericalError("controllability: eigenvalue computation failed");
   const Eigen::MatrixXd no_input(n, 0);
   rep.modes.reserve(static_cast<std::size_t>(n));
   for (Index i = 0; i < n; ++i) {
@@ -234,7 +243,8 @@ inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eig
     mode.normalized_sigma_min = pbh.sigma_min / norm;
     mode.weak = mode.normalized_sigma_min < opts.weak_threshold;
     mode.uncontrollable = mode.normalized_sigma_min < opts.uncontrollable_threshold;
-    mode.left_eigenvector = detail::normalize_phase(pbh_test(As, no_input, mode.eigenvalue).left_vector);
+    mode.left_eigenvector =
+        detail::normalize_phase(pbh_test(As, no_input, mode.eigenvalue).left_vector);
     mode.pbh_direction = detail::normalize_phase(pbh.left_vector);
     rep.any_weak = rep.any_weak || mode.weak;
     rep.any_uncontrollable = rep.any_uncontrollable || mode.uncontrollable;
@@ -245,10 +255,12 @@ inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eig
   for (std::size_t i = 1; i < rep.modes.size(); ++i) {
     const ModeControllability& c = rep.modes[i];
     const ModeControllability& b = rep.modes[best];
-    const bool tied = std::abs(c.normalized_sigma_min - b.normalized_sigma_min) <=
-                          1e-8 * std::max(c.normalized_sigma_min, b.normalized_sigma_min) &&
-                      std::abs(c.eigenvalue - std::conj(b.eigenvalue)) <= 1e-8 * (1.0 + std::abs(b.eigenvalue));
-    if (tied ? (c.eigenvalue.imag() > b.eigenvalue.imag()) : (c.normalized_sigma_min < b.normalized_sigma_min)) {
+    const bool tied =
+        std::abs(c.normalized_sigma_min - b.normalized_sigma_min) <=
+            1e-8 * std::max(c.normalized_sigma_min, b.normalized_sigma_min) &&
+        std::abs(c.eigenvalue - std::conj(b.eigenvalue)) <= 1e-8 * (1.0 + std::abs(b.eigenvalue));
+    if (tied ? (c.eigenvalue.imag() > b.eigenvalue.imag())
+             : (c.normalized_sigma_min < b.normalized_sigma_min)) {
       best = i;
     }
   }
@@ -258,18 +270,20 @@ inline ControllabilityReport controllability(const Eigen::MatrixXd& A, const Eig
   rep.weakest_normalized_sigma_min = weakest.normalized_sigma_min;
   rep.weakest_left_eigenvector = weakest.left_eigenvector;
   // z = w_s^H x_s = w_s^H D_x^-1 x  =>  w = D_x^-1 w_s in original coordinates.
-  rep.weakest_left_eigenvector_unscaled =
-      detail::normalize_phase(dx.cwiseInverse().cast<std::complex<double>>().asDiagonal() * weakest.left_eigenvector);
+  rep.weakest_left_eigenvector_unscaled = detail::normalize_phase(
+      dx.cwiseInverse().cast<std::complex<double>>().asDiagonal() * weakest.left_eigenvector);
 
-  if (opts.gramian_horizon.has_value()) rep.gramian = controllability_gramian(As, Bs, *opts.gramian_horizon);
+  if (opts.gramian_horizon.has_value())
+    rep.gramian = controllability_gramian(As, Bs, *opts.gramian_horizon);
   return rep;
 }
 
 inline std::string to_string(const ControllabilityReport& report) {
   std::ostringstream os;
-  os << "Controllability report (n = " << report.states << " states, m = " << report.inputs << " inputs)\n";
-  os << "  Kalman rank (unscaled, SVD default tolerance): " << report.kalman_rank << " of " << report.states
-     << (report.kalman_rank == report.states ? " (full)" : " (deficient)") << "\n";
+  os << "Controllability report (n = " << report.states << " states, m = " << report.inputs
+     << " inputs)\n";
+  os << "  Kalman rank (unscaled, SVD default tolerance): " << report.kalman_rank << " of "
+     << report.states << (report.kalman_rank == report.states ? " (full)" : " (deficient)") << "\n";
   os << "  PBH per mode, sigma_min([A - lambda I, B]) / ||[A, B]||_2 on the scaled system (weak < "
      << report.weak_threshold << ", uncontrollable < " << report.uncontrollable_threshold << "):\n";
   for (std::size_t i = 0; i < report.modes.size(); ++i) {
@@ -281,7 +295,9 @@ inline std::string to_string(const ControllabilityReport& report) {
   const ModeControllability& weakest = report.modes[report.weakest_mode];
   os << "  Weakest mode: lambda = " << detail::format_complex(report.weakest_eigenvalue)
      << " (normalized sigma_min = " << report.weakest_normalized_sigma_min << ", "
-     << (weakest.uncontrollable ? "uncontrollable" : (weakest.weak ? "weak" : "adequately controllable")) << ")\n";
+     << (weakest.uncontrollable ? "uncontrollable"
+                                : (weakest.weak ? "weak" : "adequately controllable"))
+     << ")\n";
   os << "    left eigenvector (scaled states, entries >= 1e-3):";
   for (Eigen::Index k = 0; k < report.weakest_left_eigenvector.size(); ++k) {
     const std::complex<double> w = report.weakest_left_eigenvector(k);
@@ -298,7 +314,8 @@ inline std::string to_string(const ControllabilityReport& report) {
   if (report.gramian.has_value()) {
     const GramianInfo& g = *report.gramian;
     os << "  Gramian W(T), T = " << g.horizon << ": min eigenvalue = " << g.min_eigenvalue
-       << ", max eigenvalue = " << g.max_eigenvalue << ", condition number = " << g.condition_number << "\n";
+       << ", max eigenvalue = " << g.max_eigenvalue << ", condition number = " << g.condition_number
+       << "\n";
   }
   return os.str();
 }

@@ -57,11 +57,13 @@ inline LqrResult lqr(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const E
   // EigenSolver (real Schur) returns exact conjugate pairs, which keeps the ordering deterministic.
   const Eigen::VectorXcd poles = Eigen::EigenSolver<Eigen::MatrixXd>(Acl, false).eigenvalues();
   std::vector<std::complex<double>> sorted(poles.data(), poles.data() + poles.size());
-  std::sort(sorted.begin(), sorted.end(), [](const std::complex<double>& a, const std::complex<double>& b) {
-    if (a.real() != b.real()) return a.real() < b.real();
-    return a.imag() > b.imag();
-  });
-  out.closed_loop_poles = Eigen::Map<const Eigen::VectorXcd>(sorted.data(), static_cast<Eigen::Index>(sorted.size()));
+  std::sort(sorted.begin(), sorted.end(),
+            [](const std::complex<double>& a, const std::complex<double>& b) {
+              if (a.real() != b.real()) return a.real() < b.real();
+              return a.imag() > b.imag();
+            });
+  out.closed_loop_poles =
+      Eigen::Map<const Eigen::VectorXcd>(sorted.data(), static_cast<Eigen::Index>(sorted.size()));
   return out;
 }
 

@@ -72,9 +72,26 @@ class LqrPolicy {
     inputs_ = designs.front().model.inputs;
     x_ref_ = designs.front().x_ref;
     u_ref_ = designs.front().u_ref;
-    for (const auto& d : designs) {
+    for (std::size_t i = 0; i < designs.size(); ++i) {
+      const auto& d = designs[i];
       if (d.model.states != states_ || d.model.inputs != inputs_)
         throw std::invalid_argument("LqrPolicy: every design must use the same states and inputs");
+      // One reference for the whole schedule: over the design states and for the inputs.
+      const std::string where = "designs[" + std::to_string(i) + "]";
+      for (const Eigen::Index s : states_) {
+        if (d.x_ref(s) != x_ref_(s)) {
+          throw_invalid(where + ".x_ref(" + std::to_string(s) + ")", d.x_ref(s),
+                        "must equal designs[0].x_ref(" + std::to_string(s) +
+                            ") = " + detail::format_value(x_ref_(s)) +
+                            " (a schedule shares one reference over the design states)");
+        }
+      }
+      if (d.u_ref.delta != u_ref_.delta)
+        throw_invalid(where + ".u_ref.delta", d.u_ref.delta,
+                      "must equal designs[0].u_ref.delta = " + detail::format_value(u_ref_.delta));
+      if (d.u_ref.M != u_ref_.M)
+        throw_invalid(where + ".u_ref.M", d.u_ref.M,
+                      "must equal designs[0].u_ref.M = " + detail::format_value(u_ref_.M));
       gains_.push_back(d.lqr.K);
     }
   }

@@ -101,7 +101,8 @@ struct PbhTest {
 /// @param lambda Point to test, normally an eigenvalue of A.
 /// @throws std::invalid_argument if A is not square or B has a different number of rows.
 /// For observability of (A, C) call pbh_test(A^T, C^T, conj(lambda)).
-inline PbhTest pbh_test(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double> lambda);
+inline PbhTest pbh_test(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        std::complex<double> lambda);
 
 /// Solves the Lyapunov equation A^T X + X A + C = 0 for X (n x n) by a complex
 /// Bartels-Stewart method (O(n^3)).
@@ -174,20 +175,22 @@ inline void require_finite_matrix(std::string_view name, const Eigen::MatrixXd& 
   for (Eigen::Index j = 0; j < M.cols(); ++j) {
     for (Eigen::Index i = 0; i < M.rows(); ++i) {
       if (!std::isfinite(M(i, j))) {
-        throw_invalid(concat({name, "(", std::to_string(i), ",", std::to_string(j), ")"}), M(i, j), "must be finite");
+        throw_invalid(concat({name, "(", std::to_string(i), ",", std::to_string(j), ")"}), M(i, j),
+                      "must be finite");
       }
     }
   }
 }
 
 /// Throws unless M is symmetric to the relative tolerance; returns (M + M^T) / 2.
-inline Eigen::MatrixXd require_symmetric(std::string_view name, const Eigen::MatrixXd& M, double tol) {
+inline Eigen::MatrixXd require_symmetric(std::string_view name, const Eigen::MatrixXd& M,
+                                         double tol) {
   const double asym = (M - M.transpose()).norm();
   const double scale = M.norm();
   if (asym > tol * scale) {
-    throw std::invalid_argument(concat({name, " is not symmetric: ||", name, " - ", name,
-                                        "^T||_F = ", format_short(asym), " > ", format_short(tol), " * ||", name,
-                                        "||_F = ", format_short(tol * scale)}));
+    throw std::invalid_argument(
+        concat({name, " is not symmetric: ||", name, " - ", name, "^T||_F = ", format_short(asym),
+                " > ", format_short(tol), " * ||", name, "||_F = ", format_short(tol * scale)}));
   }
   return 0.5 * (M + M.transpose());
 }
@@ -204,7 +207,8 @@ inline double spectral_norm(const Eigen::MatrixXd& M) {
 /// instantiation with the rest of this header instead of adding EigenSolver's).
 inline Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& M) {
   Eigen::ComplexSchur<Eigen::MatrixXd> schur(M, false);
-  if (schur.info() != Eigen::Success) throw NumericalError("eigenvalue computation (complex Schur) did not converge");
+  if (schur.info() != Eigen::Success)
+    throw NumericalError("eigenvalue computation (complex Schur) did not converge");
   return schur.matrixT().diagonal();
 }
 
@@ -278,8 +282,9 @@ inline bool lyapunov_impl(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C, bo
 
 /// CARE residual A^T S + S A + Q - (W S)^T (W S) for G = W^T W (W = L^-1 B^T, R = L L^T, m x n).
 /// If scale is given, stores ||Q||_F + ||A^T S||_F + ||S A||_F + ||S G S||_F there.
-inline Eigen::MatrixXd care_residual_w(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Q,
-                                       const Eigen::MatrixXd& S, double* scale) {
+inline Eigen::MatrixXd care_residual_w(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W,
+                                       const Eigen::MatrixXd& Q, const Eigen::MatrixXd& S,
+                                       double* scale) {
   const Eigen::MatrixXd WS = W * S;
   const Eigen::MatrixXd AtS = A.transpose() * S;
   const Eigen::MatrixXd SA = AtS.transpose();  // S symmetric
@@ -292,8 +297,8 @@ inline Eigen::MatrixXd care_residual_w(const Eigen::MatrixXd& A, const Eigen::Ma
 /// A_k = A - G S, solve A_k^T X + X A_k + Res(S) = 0, S <- S + X. A step is kept only if it
 /// lowers ||Res||_F; iteration stops after a step that does not at least halve it.
 /// Returns the number of accepted steps.
-inline int newton_refine(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W, const Eigen::MatrixXd& Q,
-                         Eigen::MatrixXd& S, int max_steps) {
+inline int newton_refine(const Eigen::MatrixXd& A, const Eigen::MatrixXd& W,
+                         const Eigen::MatrixXd& Q, Eigen::MatrixXd& S, int max_steps) {
   double scale = 0.0;
   Eigen::MatrixXd res = care_residual_w(A, W, Q, S, &scale);
   double rnorm = res.norm();
@@ -374,14 +379,15 @@ inline Eigen::VectorXd hamiltonian_balance(const Eigen::MatrixXd& A, const Eigen
   return d;
 }
 
-inline PbhTest pbh_impl(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double> lambda,
-                        bool want_vector);
+inline PbhTest pbh_impl(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        std::complex<double> lambda, bool want_vector);
 
 /// Throws std::invalid_argument if some mode of A with Re >= -margin is PBH-degenerate for (A, M).
 /// kind selects the wording: true = controllability of (A, B), false = observability of (A, C),
 /// in which case At = A^T and M = C^T are passed.
-inline void require_pbh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M, const Eigen::VectorXcd& eigs,
-                        double margin, double tol, bool controllability_kind) {
+inline void require_pbh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M,
+                        const Eigen::VectorXcd& eigs, double margin, double tol,
+                        bool controllability_kind) {
   const Eigen::Index n = A.rows();
   Eigen::MatrixXd AM(n, n + M.cols());
   AM << A, M;
@@ -393,15 +399,16 @@ inline void require_pbh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M, cons
     if (smin <= tol * norm) {
       const std::string mode = format_complex(eigs(i));
       const std::string info =
-          concat({"(PBH sigma_min = ", format_short(smin), " = ", format_short(norm > 0.0 ? smin / norm : 0.0),
+          concat({"(PBH sigma_min = ", format_short(smin), " = ",
+                  format_short(norm > 0.0 ? smin / norm : 0.0),
                   controllability_kind ? " * ||[A, B]||_2, on the balanced, R-weighted pair)"
                                        : " * ||[A; Q^{1/2}]||_2, on the balanced pair)"});
       if (controllability_kind) {
-        throw std::invalid_argument(
-            concat({"(A, B) is not stabilizable: mode lambda = ", mode, " is uncontrollable ", info}));
+        throw std::invalid_argument(concat(
+            {"(A, B) is not stabilizable: mode lambda = ", mode, " is uncontrollable ", info}));
       }
-      throw std::invalid_argument(
-          concat({"(A, Q^{1/2}) is not detectable: mode lambda = ", mode, " is unobservable through Q ", info}));
+      throw std::invalid_argument(concat({"(A, Q^{1/2}) is not detectable: mode lambda = ", mode,
+                                          " is unobservable through Q ", info}));
     }
   }
 }
@@ -411,12 +418,13 @@ inline void require_pbh(const Eigen::MatrixXd& A, const Eigen::MatrixXd& M, cons
 namespace detail {
 
 /// PBH core; the singular vector is computed only if want_vector (about half the cost otherwise).
-inline PbhTest pbh_impl(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double> lambda,
-                        bool want_vector) {
+inline PbhTest pbh_impl(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        std::complex<double> lambda, bool want_vector) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || B.rows() != n) {
-    throw std::invalid_argument(concat({"pbh_test: A must be square and B must have as many rows as A; got A ",
-                                        shape_text(A), ", B ", shape_text(B)}));
+    throw std::invalid_argument(
+        concat({"pbh_test: A must be square and B must have as many rows as A; got A ",
+                shape_text(A), ", B ", shape_text(B)}));
   }
   PbhTest out;
   if (n == 0) return out;
@@ -437,23 +445,26 @@ inline PbhTest pbh_impl(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std:
 
 }  // namespace detail
 
-inline PbhTest pbh_test(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, std::complex<double> lambda) {
+inline PbhTest pbh_test(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                        std::complex<double> lambda) {
   return detail::pbh_impl(A, B, lambda, true);
 }
 
 inline Eigen::MatrixXd solve_lyapunov(const Eigen::MatrixXd& A, const Eigen::MatrixXd& C) {
   const Eigen::Index n = A.rows();
   if (A.cols() != n || C.rows() != n || C.cols() != n) {
-    throw std::invalid_argument(detail::concat({"solve_lyapunov: A and C must be square of equal size; got A ",
-                                                detail::shape_text(A), ", C ", detail::shape_text(C)}));
+    throw std::invalid_argument(
+        detail::concat({"solve_lyapunov: A and C must be square of equal size; got A ",
+                        detail::shape_text(A), ", C ", detail::shape_text(C)}));
   }
   detail::require_finite_matrix("A", A);
   detail::require_finite_matrix("C", C);
   Eigen::MatrixXd X(n, n);
   if (n == 0) return X;
   if (!detail::lyapunov_impl(A, C, false, X)) {
-    throw NumericalError("solve_lyapunov: A^T X + X A + C = 0 is singular: A has eigenvalues with "
-                         "lambda_i + conj(lambda_j) = 0 (numerically)");
+    throw NumericalError(
+        "solve_lyapunov: A^T X + X A + C = 0 is singular: A has eigenvalues with "
+        "lambda_i + conj(lambda_j) = 0 (numerically)");
   }
   if ((C - C.transpose()).norm() <= 1e-14 * C.norm()) X = 0.5 * (X + X.transpose()).eval();
   return X;
@@ -474,19 +485,23 @@ inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const
   const Index m = B.cols();
   // ---- shapes -------------------------------------------------------------------------------
   if (n == 0 || A.cols() != n) {
-    throw std::invalid_argument(detail::concat({"care: A must be square and non-empty, got ", detail::shape_text(A)}));
+    throw std::invalid_argument(
+        detail::concat({"care: A must be square and non-empty, got ", detail::shape_text(A)}));
   }
   if (B.rows() != n || m == 0) {
-    throw std::invalid_argument(detail::concat({"care: B must be ", std::to_string(n),
-                                                "xm with m >= 1 (n = rows of A), got ", detail::shape_text(B)}));
+    throw std::invalid_argument(
+        detail::concat({"care: B must be ", std::to_string(n),
+                        "xm with m >= 1 (n = rows of A), got ", detail::shape_text(B)}));
   }
   if (Q.rows() != n || Q.cols() != n) {
-    throw std::invalid_argument(detail::concat({"care: Q must be ", std::to_string(n), "x", std::to_string(n),
-                                                " (n = rows of A), got ", detail::shape_text(Q)}));
+    throw std::invalid_argument(
+        detail::concat({"care: Q must be ", std::to_string(n), "x", std::to_string(n),
+                        " (n = rows of A), got ", detail::shape_text(Q)}));
   }
   if (R.rows() != m || R.cols() != m) {
-    throw std::invalid_argument(detail::concat({"care: R must be ", std::to_string(m), "x", std::to_string(m),
-                                                " (m = columns of B), got ", detail::shape_text(R)}));
+    throw std::invalid_argument(
+        detail::concat({"care: R must be ", std::to_string(m), "x", std::to_string(m),
+                        " (m = columns of B), got ", detail::shape_text(R)}));
   }
   require_non_negative("CareOptions::symmetry_tolerance", opts.symmetry_tolerance);
   require_non_negative("CareOptions::psd_tolerance", opts.psd_tolerance);
@@ -504,18 +519,20 @@ inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const
   const Eigen::LLT<MatrixXd> Rllt(Rs);
   if (Rllt.info() != Eigen::Success) {
     Eigen::SelfAdjointEigenSolver<MatrixXd> es(Rs, Eigen::EigenvaluesOnly);
-    throw std::invalid_argument(detail::concat({"R is not positive definite: Cholesky factorization failed (smallest "
-                                                "eigenvalue = ",
-                                                detail::format_short(es.eigenvalues().minCoeff()), ")"}));
+    throw std::invalid_argument(
+        detail::concat({"R is not positive definite: Cholesky factorization failed (smallest "
+                        "eigenvalue = ",
+                        detail::format_short(es.eigenvalues().minCoeff()), ")"}));
   }
 
   Eigen::SelfAdjointEigenSolver<MatrixXd> qes(Qs, Eigen::EigenvaluesOnly);
   const double qnorm = qes.eigenvalues().cwiseAbs().maxCoeff();
   const double qmin = qes.eigenvalues().minCoeff();
   if (qmin < -opts.psd_tolerance * qnorm) {
-    throw std::invalid_argument(detail::concat({"Q is not positive semidefinite: smallest eigenvalue = ",
-                                                detail::format_short(qmin), " < -", detail::format_short(opts.psd_tolerance),
-                                                " * ||Q||_2 = ", detail::format_short(-opts.psd_tolerance * qnorm)}));
+    throw std::invalid_argument(detail::concat(
+        {"Q is not positive semidefinite: smallest eigenvalue = ", detail::format_short(qmin),
+         " < -", detail::format_short(opts.psd_tolerance),
+         " * ||Q||_2 = ", detail::format_short(-opts.psd_tolerance * qnorm)}));
   }
 
   // ---- symplectic balancing: solve for S~ = D S D with A~ = D^-1 A D, W~ = W D^-1, Q~ = D Q D
@@ -528,10 +545,12 @@ inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const
   const MatrixXd Gb = Wb.transpose() * Wb;
 
   // ---- stabilizability and detectability (PBH on the not-clearly-stable modes) --------------
-  // Tested on the balanced pairs (A~, B~ = W~^T) and (A~, Q~^{1/2}), which are similar to (A, B R^-1/2)
-  // and (A, Q^{1/2}) up to diagonal scaling; that makes the relative PBH tolerance scale-independent.
+  // Tested on the balanced pairs (A~, B~ = W~^T) and (A~, Q~^{1/2}), which are similar to (A, B
+  // R^-1/2) and (A, Q^{1/2}) up to diagonal scaling; that makes the relative PBH tolerance
+  // scale-independent.
   Eigen::SelfAdjointEigenSolver<MatrixXd> qbes(0.5 * (Qb + Qb.transpose()));
-  const MatrixXd Chalf = qbes.eigenvectors() * qbes.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
+  const MatrixXd Chalf = qbes.eigenvectors() *
+                         qbes.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() *
                          qbes.eigenvectors().transpose();
   const Eigen::VectorXcd eigs = detail::eigenvalues(Ab);
   const double margin = opts.stability_margin * Ab.norm();
@@ -555,17 +574,19 @@ inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const
     }
   }
   if (stable != n) {
-    throw NumericalError(detail::concat({"care: the Hamiltonian has ", std::to_string(stable),
-                                         " eigenvalues with Re < 0 instead of n = ", std::to_string(n),
-                                         "; it has eigenvalues on or near the imaginary axis ((A, B) nearly "
-                                         "unstabilizable or (A, Q^{1/2}) nearly undetectable)"}));
+    throw NumericalError(
+        detail::concat({"care: the Hamiltonian has ", std::to_string(stable),
+                        " eigenvalues with Re < 0 instead of n = ", std::to_string(n),
+                        "; it has eigenvalues on or near the imaginary axis ((A, B) nearly "
+                        "unstabilizable or (A, Q^{1/2}) nearly undetectable)"}));
   }
   // S~ U11 = U21  <=>  U11^T S~^T = U21^T.
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(U.topLeftCorner(n, n).transpose());
   if (!(lu.rcond() > 10.0 * std::numeric_limits<double>::epsilon())) {
-    throw NumericalError(detail::concat({"care: the stable invariant subspace of the Hamiltonian is not a graph "
-                                         "(U11 singular, rcond = ",
-                                         detail::format_short(lu.rcond()), ")"}));
+    throw NumericalError(
+        detail::concat({"care: the stable invariant subspace of the Hamiltonian is not a graph "
+                        "(U11 singular, rcond = ",
+                        detail::format_short(lu.rcond()), ")"}));
   }
   MatrixXd Sb = lu.solve(U.bottomLeftCorner(n, n).transpose()).transpose().real();
   Sb = 0.5 * (Sb + Sb.transpose()).eval();
@@ -576,7 +597,8 @@ inline CareResult care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const
   out.refinement_steps = detail::newton_refine(Ab, Wb, Qb, Sb, opts.max_refinement_steps);
   MatrixXd S = dinv.asDiagonal() * Sb * dinv.asDiagonal();
   if (out.refinement_steps < opts.max_refinement_steps) {
-    out.refinement_steps += detail::newton_refine(A, W, Qs, S, opts.max_refinement_steps - out.refinement_steps);
+    out.refinement_steps +=
+        detail::newton_refine(A, W, Qs, S, opts.max_refinement_steps - out.refinement_steps);
   }
   if (!S.allFinite()) throw NumericalError("care: non-finite solution S");
   double scale = 0.0;

@@ -63,6 +63,21 @@ LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Input
       throw_invalid(indexed("states", static_cast<long>(i)), static_cast<double>(states[i]),
                     "must be a state index in [0, " + std::to_string(x0.size()) + ")");
     }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (states[j] == states[i]) {
+        throw_invalid(indexed("states", static_cast<long>(i)), static_cast<double>(states[i]),
+                      "must not repeat states[" + std::to_string(j) + "]");
+      }
+    }
+  }
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (inputs[j] == inputs[i]) {
+        throw_invalid(indexed("inputs", static_cast<long>(i)),
+                      inputs[i] == Input::kDelta ? 0.0 : 1.0,
+                      "must not repeat inputs[" + std::to_string(j) + "] (0 = delta, 1 = M)");
+      }
+    }
   }
   const auto ns = static_cast<Eigen::Index>(states.size());
   const auto ni = static_cast<Eigen::Index>(inputs.size());

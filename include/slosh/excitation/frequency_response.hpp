@@ -29,19 +29,21 @@ enum class Axis {
 /// The tank equations linearized about rest, u = [x, psi] (base motion), q the coordinates:
 ///
 ///   M q_ddot + C q_dot + K q = F0 u + F1 u_dot + F2 u_ddot           (cf. (2.6), (2.8), (2.26))
-///   [F_x, M_y]^T = Gq q + Gv q_dot + G0 u + G1 u_dot + G2 u_ddot     (cf. (2.5), (2.7), (2.24), (2.25))
+///   [F_x, M_y]^T = Gq q + Gv q_dot + G0 u + G1 u_dot + G2 u_ddot     (cf. (2.5), (2.7), (2.24),
+///   (2.25))
 ///
 /// obtained by automatic differentiation of Tank::respond() (no hand-typed equations): with
 /// q_ddot = f(q, q_dot, u, u_dot, u_ddot) from the model and M the coordinate mass matrix,
 /// K = -M df/dq, C = -M df/dq_dot, F_k = M df/du^(k). Units: SI, q in m (s_n) or rad
-/// (psi_n, gamma); columns of F*, G0..G2 are [x (m), psi (rad)]; rows of G* are [F_x (N), M_y (N m)].
+/// (psi_n, gamma); columns of F*, G0..G2 are [x (m), psi (rad)]; rows of G* are [F_x (N), M_y (N
+/// m)].
 struct LinearTankModel {
-  Eigen::MatrixXd M, C, K;             ///< nq x nq mass, damping, stiffness
-  Eigen::MatrixXd F0, F1, F2;          ///< nq x 2 forcing by u, u_dot, u_ddot
-  Eigen::MatrixXd Gq, Gv;              ///< 2 x nq output by q, q_dot
-  Eigen::MatrixXd G0, G1, G2;          ///< 2 x 2 output by u, u_dot, u_ddot
+  Eigen::MatrixXd M, C, K;                    ///< nq x nq mass, damping, stiffness
+  Eigen::MatrixXd F0, F1, F2;                 ///< nq x 2 forcing by u, u_dot, u_ddot
+  Eigen::MatrixXd Gq, Gv;                     ///< 2 x nq output by q, q_dot
+  Eigen::MatrixXd G0, G1, G2;                 ///< 2 x 2 output by u, u_dot, u_ddot
   std::vector<std::string> coordinate_names;  ///< names of q (Tank::coordinate_names())
-  double fuel_mass = 0.0;              ///< m_f [kg]
+  double fuel_mass = 0.0;                     ///< m_f [kg]
 
   /// Number of coordinates nq.
   Eigen::Index coordinates() const { return M.rows(); }
@@ -94,12 +96,12 @@ LinearTankModel linear_model(const Tank<Element>& tank) {
 /// u = A sin(Omega t + phi) is A |H| sin(Omega t + phi + arg H), i.e. Im(H A e^{i(Omega t + phi)}).
 /// For an undamped tank H is real and equals the bracketed factors of the closed forms.
 struct FrequencyResponse {
-  double omega = 0.0;         ///< excitation frequency Omega [rad/s]
+  double omega = 0.0;          ///< excitation frequency Omega [rad/s]
   Axis axis = Axis::kLateral;  ///< excited axis
-  Eigen::VectorXcd q;         ///< coordinates per unit excitation [m/m, rad/m, m/rad or rad/rad]
-  Eigen::VectorXcd q_dot;     ///< their rates, i Omega q [per second]
-  std::complex<double> F_x;   ///< lateral force [N/m or N/rad], sign of (2.5)
-  std::complex<double> M_y;   ///< pitching moment [N m/m or N m/rad], sign of (2.7)
+  Eigen::VectorXcd q;          ///< coordinates per unit excitation [m/m, rad/m, m/rad or rad/rad]
+  Eigen::VectorXcd q_dot;      ///< their rates, i Omega q [per second]
+  std::complex<double> F_x;    ///< lateral force [N/m or N/rad], sign of (2.5)
+  std::complex<double> M_y;    ///< pitching moment [N m/m or N m/rad], sign of (2.7)
 };
 
 /// Solves (K - Omega^2 M + i Omega C) q = (F0 + i Omega F1 - Omega^2 F2) e_axis and evaluates
@@ -113,8 +115,8 @@ inline FrequencyResponse frequency_response(const LinearTankModel& m, Axis axis,
   const double w2 = omega * omega;
   const Eigen::Index j = static_cast<Eigen::Index>(axis);
   const Eigen::MatrixXcd A = m.K.cast<cd>() - w2 * m.M.cast<cd>() + iw * m.C.cast<cd>();
-  const Eigen::VectorXcd rhs = m.F0.col(j).cast<cd>() + iw * m.F1.col(j).cast<cd>() -
-                               w2 * m.F2.col(j).cast<cd>();
+  const Eigen::VectorXcd rhs =
+      m.F0.col(j).cast<cd>() + iw * m.F1.col(j).cast<cd>() - w2 * m.F2.col(j).cast<cd>();
   const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(A);
   FrequencyResponse r;
   r.omega = omega;
@@ -223,8 +225,8 @@ inline void check_omega(double omega, double omega_n, long n) {
 /// Mass-spring tank, lateral x = X0 sin(Omega t), psi = 0, omega_n^2 = k_n/m_n:
 ///   s_n = Omega^2/(omega_n^2 - Omega^2)                                    (2.10) corrected
 ///   F_x = Omega^2 [m_f + sum m_n Omega^2/(omega_n^2 - Omega^2)]            (2.12)
-///   M_y = -Omega^2 [-m0 L0 + sum m_n (L_n + g/omega_n^2) omega_n^2/(omega_n^2 - Omega^2)]  (2.14) corrected
-///   gamma = 0.
+///   M_y = -Omega^2 [-m0 L0 + sum m_n (L_n + g/omega_n^2) omega_n^2/(omega_n^2 - Omega^2)]  (2.14)
+///   corrected gamma = 0.
 inline UndampedResponse mass_spring_lateral(const MassSpringTankParameters& p, double omega) {
   validate(p);
   const double W2 = omega * omega;
@@ -248,9 +250,10 @@ inline UndampedResponse mass_spring_lateral(const MassSpringTankParameters& p, d
 
 /// Mass-spring tank, pitch psi = psi0 sin(Omega t), x = 0:
 ///   s_n = (Omega^2 L_n + g)/(omega_n^2 - Omega^2)                                   (2.16)
-///   F_x = Omega^2 [-m0 L0 + sum m_n (L_n omega_n^2 + g)/(omega_n^2 - Omega^2)]       (2.18) corrected
-///   M_y = -Omega^2 [I0 + m0 L0^2 - g m0 L0/Omega^2
-///                   + sum m_n (L_n Omega^2 + g)(L_n omega_n^2 + g)/(Omega^2 (omega_n^2 - Omega^2))]  (2.20) corrected
+///   F_x = Omega^2 [-m0 L0 + sum m_n (L_n omega_n^2 + g)/(omega_n^2 - Omega^2)]       (2.18)
+///   corrected M_y = -Omega^2 [I0 + m0 L0^2 - g m0 L0/Omega^2
+///                   + sum m_n (L_n Omega^2 + g)(L_n omega_n^2 + g)/(Omega^2 (omega_n^2 -
+///                   Omega^2))]  (2.20) corrected
 ///   gamma = -1 (an undamped disc keeps its inertial attitude and adds nothing to M_y).
 inline UndampedResponse mass_spring_pitch(const MassSpringTankParameters& p, double omega) {
   validate(p);
@@ -278,7 +281,8 @@ inline UndampedResponse mass_spring_pitch(const MassSpringTankParameters& p, dou
 /// height above O), zeta_0 = h/2 - L0:
 ///   psi_n = Omega^2/(omega_n^2 - Omega^2) / a_n                                      (2.28)
 ///   F_x = Omega^2 m_f [1 + sum (m_n/m_f) Omega^2/(omega_n^2 - Omega^2)]              (2.30)
-///   M_y = -Omega^2 [m0 zeta_0 + sum m_n H_n omega_n^2/(omega_n^2 - Omega^2)]          (2.32) corrected
+///   M_y = -Omega^2 [m0 zeta_0 + sum m_n H_n omega_n^2/(omega_n^2 - Omega^2)]          (2.32)
+///   corrected
 inline UndampedResponse pendulum_lateral(const PendulumTankParameters& p, double omega) {
   validate(p);
   const double W2 = omega * omega;
@@ -301,10 +305,11 @@ inline UndampedResponse pendulum_lateral(const PendulumTankParameters& p, double
 }
 
 /// Pendulum tank, pitch psi = psi0 sin(Omega t), zeta_n = h/2 - L_n - a_n (bob at rest):
-///   psi_n = (zeta_n Omega^2/a_n + omega_n^2)/(omega_n^2 - Omega^2)                    (2.34) corrected
-///   F_x = Omega^2 [m0 zeta_0 + sum m_n H_n omega_n^2/(omega_n^2 - Omega^2)]            (2.36) corrected
-///   M_y = -Omega^2 [I0 + m0 zeta_0^2 + g m0 zeta_0/Omega^2
-///                   + sum m_n (zeta_n Omega^2 + g)(zeta_n omega_n^2 + g)/(Omega^2 (omega_n^2 - Omega^2))]  (2.38) corrected
+///   psi_n = (zeta_n Omega^2/a_n + omega_n^2)/(omega_n^2 - Omega^2)                    (2.34)
+///   corrected F_x = Omega^2 [m0 zeta_0 + sum m_n H_n omega_n^2/(omega_n^2 - Omega^2)] (2.36)
+///   corrected M_y = -Omega^2 [I0 + m0 zeta_0^2 + g m0 zeta_0/Omega^2
+///                   + sum m_n (zeta_n Omega^2 + g)(zeta_n omega_n^2 + g)/(Omega^2 (omega_n^2 -
+///                   Omega^2))]  (2.38) corrected
 inline UndampedResponse pendulum_pitch(const PendulumTankParameters& p, double omega) {
   validate(p);
   const double W2 = omega * omega;

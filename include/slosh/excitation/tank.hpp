@@ -46,12 +46,12 @@ struct DampedDisc {
 /// x_dot - L0 psi_dot), mode n a distance L_n *above* O (x_dot + L_n psi_dot + s_n_dot).
 /// Gravity g acts along the tank axis, downwards (from +L_n towards -L0).
 struct MassSpringTankParameters {
-  double m0 = 0.0;                       ///< fixed (non-sloshing) mass [kg], >= 0
-  double I0 = 0.0;                       ///< its inertia about its own centre [kg m^2], >= 0
-  double L0 = 0.0;                       ///< depth of m0 below O [m], finite
+  double m0 = 0.0;                        ///< fixed (non-sloshing) mass [kg], >= 0
+  double I0 = 0.0;                        ///< its inertia about its own centre [kg m^2], >= 0
+  double L0 = 0.0;                        ///< depth of m0 below O [m], finite
   std::vector<MassSpringTankMode> modes;  ///< at least one mode
-  DampedDisc disc{};                     ///< optional damped disc (Eq. (2.8))
-  double g = 9.81;                       ///< gravity along the tank axis [m/s^2], >= 0
+  DampedDisc disc{};                      ///< optional damped disc (Eq. (2.8))
+  double g = 9.81;                        ///< gravity along the tank axis [m/s^2], >= 0
 };
 
 /// One pendulum of the multi-pendulum tank (Fig. 2.4, Eq. (2.21)): a massless rod of length
@@ -73,12 +73,12 @@ struct PendulumTankMode {
 /// pitch axis O: the fixed mass m0 is at height h/2 - L0 above O, hinge n at h/2 - L_n.
 /// Gravity g acts along the tank axis, downwards.
 struct PendulumTankParameters {
-  double m0 = 0.0;                       ///< fixed mass [kg], >= 0
-  double I0 = 0.0;                       ///< its inertia about its own centre [kg m^2], >= 0
-  double L0 = 0.0;                       ///< depth of m0 below the mid-height [m], finite
-  double h = 0.0;                        ///< tank (liquid) height h [m], finite, >= 0
+  double m0 = 0.0;                          ///< fixed mass [kg], >= 0
+  double I0 = 0.0;                          ///< its inertia about its own centre [kg m^2], >= 0
+  double L0 = 0.0;                          ///< depth of m0 below the mid-height [m], finite
+  double h = 0.0;                           ///< tank (liquid) height h [m], finite, >= 0
   std::vector<PendulumTankMode> pendulums;  ///< at least one pendulum
-  double g = 9.81;                       ///< gravity along the tank axis [m/s^2], > 0
+  double g = 9.81;                          ///< gravity along the tank axis [m/s^2], > 0
 };
 
 /// Validates a mass-spring tank; throws std::invalid_argument naming the field, its value and
@@ -100,8 +100,7 @@ inline void validate(const MassSpringTankParameters& p) {
   require_non_negative("MassSpringTank.disc.I_d", p.disc.I_d);
   require_non_negative("MassSpringTank.disc.c_d", p.disc.c_d);
   if (p.disc.I_d == 0.0 && p.disc.c_d != 0.0) {
-    throw_invalid("MassSpringTank.disc.c_d", p.disc.c_d,
-                  "must be 0 when disc.I_d = 0 (no disc)");
+    throw_invalid("MassSpringTank.disc.c_d", p.disc.c_d, "must be 0 when disc.I_d = 0 (no disc)");
   }
   require_non_negative("MassSpringTank.g", p.g);
 }
@@ -131,7 +130,8 @@ inline void validate(const PendulumTankParameters& p) {
 /// (h/2 - L_n^p - a_n = L_n^ms), fixed mass at the same place (h/2 - L0^p = -L0^ms).
 /// Throws std::invalid_argument if `ms` is invalid, g = 0 (no pendulum analogue), a disc is
 /// present (the pendulum tank has none) or h < 0.
-inline PendulumTankParameters equivalent_pendulum_tank(const MassSpringTankParameters& ms, double h) {
+inline PendulumTankParameters equivalent_pendulum_tank(const MassSpringTankParameters& ms,
+                                                       double h) {
   validate(ms);
   require_positive("MassSpringTank.g (pendulum equivalent)", ms.g);
   require_non_negative("h", h);

@@ -40,7 +40,8 @@ template <class Element>
 class TankProblem {
  public:
   /// Holds `tank` by pointer (it must outlive the problem) and copies `motion`.
-  TankProblem(const Tank<Element>& tank, BaseMotion motion) : tank_(&tank), motion_(std::move(motion)) {}
+  TankProblem(const Tank<Element>& tank, BaseMotion motion)
+      : tank_(&tank), motion_(std::move(motion)) {}
   /// Temporaries are rejected: the problem would hold a dangling pointer.
   TankProblem(Tank<Element>&& tank, BaseMotion motion) = delete;
 
@@ -48,7 +49,8 @@ class TankProblem {
   Eigen::Index size() const { return tank_->state_size(); }
 
   /// x_dot = [q_dot, q_ddot(t, q, q_dot)].
-  void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) const {
+  void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+           Eigen::Ref<Eigen::VectorXd> xdot) const {
     const Eigen::Index nq = tank_->coordinates();
     const auto r = tank_->respond(x.head(nq), x.tail(nq), motion_.at(t));
     xdot.head(nq) = x.tail(nq);

@@ -317,6 +317,48 @@ class Vehicle {
     return out;
   }
 
+  /// reduced_rigid_dynamics() and the slosh response of prescribed_motion() in one pass:
+  /// r = choose(reduced) gives the body accelerations (v_x_dot, v_z_dot, theta_ddot) from the
+  /// reduced rows, then slosh(n, eta_ddot_n) receives eta_ddot_n = (q_n - B_n . r) / D_n. For
+  /// fixed N each element's terms are computed once (cached on the stack); for dynamic N twice,
+  /// so that nothing is allocated. Returns r.
+  template <class DX, class Choose, class Slosh>
+  Eigen::Matrix<typename DX::Scalar, 3, 1> reduced_then_slosh(const Eigen::MatrixBase<DX>& x,
+                                                              Choose&& choose,
+                                                              Slosh&& slosh) const {
+    using Scalar = typename DX::Scalar;
+    const Eigen::Index nm = modes();
+    ReducedDynamics<Scalar> red;
+    rigid_block(x, red.S, red.c);
+    auto fold = [&](const ElementTerms<Scalar>& e) {
+      red.S.noalias() -= (e.B * e.B.transpose()) / e.D;
+      red.c.noalias() -= e.B * (e.q / e.D);
+    };
+    Eigen::Matrix<Scalar, 3, 1> r;
+    if constexpr (N != Eigen::Dynamic) {
+      std::array<ElementTerms<Scalar>, static_cast<std::size_t>(N)> cache;
+      for (Eigen::Index n = 0; n < nm; ++n) {
+        cache[static_cast<std::size_t>(n)] = element_terms(x, n, red.S, red.c);
+        fold(cache[static_cast<std::size_t>(n)]);
+      }
+      r = choose(static_cast<const ReducedDynamics<Scalar>&>(red));
+      for (Eigen::Index n = 0; n < nm; ++n) {
+        const auto& e = cache[static_cast<std::size_t>(n)];
+        slosh(n, Scalar((e.q - e.B.dot(r)) / e.D));
+      }
+    } else {
+      for (Eigen::Index n = 0; n < nm; ++n) fold(element_terms(x, n, red.S, red.c));
+      r = choose(static_cast<const ReducedDynamics<Scalar>&>(red));
+      Eigen::Matrix<Scalar, 3, 3> unused_s = Eigen::Matrix<Scalar, 3, 3>::Zero();
+      Eigen::Matrix<Scalar, 3, 1> unused_r = Eigen::Matrix<Scalar, 3, 1>::Zero();
+      for (Eigen::Index n = 0; n < nm; ++n) {
+        const auto e = element_terms(x, n, unused_s, unused_r);
+        slosh(n, Scalar((e.q - e.B.dot(r)) / e.D));
+      }
+    }
+    return r;
+  }
+
   /// Result of prescribed_motion().
   template <class Scalar>
   struct PrescribedMotion {
@@ -393,6 +435,17 @@ class Vehicle {
     const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
     const Scalar sd = sin(u.delta);
     rhs << body_.F * cos(u.delta), body_.F * sd, u.M + body_.F * (body_.h1 + body_.h2) * sd;
+    A.setZero();
+    add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, A, rhs);
+    add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, vx, vz, w, A, rhs);
+  }
+
+  /// rigid_terms() without the inputs: no thrust, no moment, no sin/cos of delta.
+  template <class DX, class Scalar>
+  void rigid_block(const Eigen::MatrixBase<DX>& x, Eigen::Matrix<Scalar, 3, 3>& A,
+                   Eigen::Matrix<Scalar, 3, 1>& rhs) const {
+    const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
+    rhs.setZero();
     A.setZero();
     add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, A, rhs);
     add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, vx, vz, w, A, rhs);

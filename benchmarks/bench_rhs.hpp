@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// Right-hand-side throughput of Vehicle::derivative: N slosh modes, fixed or dynamic N,
+// double or forward-mode AD (one AD evaluation = the value and the full Jacobian df/dx).
+#pragma once
+
+#include <string>
+
+#include <benchmark/benchmark.h>
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "slosh/models/mass_spring.hpp"
+#include "slosh/models/pendulum.hpp"
+#include "support/parameters.hpp"
+
+namespace slosh::bench {
+
+template <class Element>
+auto parameters_for(int n) {
+  if constexpr (std::is_same_v<Element, MassSpringElement>) {
+    return mass_spring_parameters(n);
+  } else {
+    return pendulum_parameters(n);
+  }
+}
+
+/// Inputs used throughout: delta = 0.01 rad, M = 10 N m.
+inline constexpr double kDelta = 0.01;
+inline constexpr double kMoment = 10.0;
+
+/// double: the state is passed as CVODE's callback passes it (Eigen::Map over a VectorXd
+/// buffer, i.e. Eigen::Ref<const VectorXd>), so this is the cost of one CVODE RHS call minus the
+/// trampoline.
+template <class Element, int N, bool Fixed>
+void rhs_double(benchmark::State& st) {
+  constexpr int NV = Fixed ? N : Eigen::Dynamic;
+  const auto v = make_vehicle<NV>(parameters_for<Element>(N));
+  const Eigen::VectorXd x = representative_state(N);
+  Eigen::VectorXd xd(x.size());
+  const Eigen::Ref<const Eigen::VectorXd> xr(x);
+  Eigen::Ref<Eigen::VectorXd> xdr(xd);
+  const Inputs<double> u{kDelta, kMoment};
+  benchmark::DoNotOptimize(x.data());
+  for (auto _ : st) {
+    v.derivative(xr, u, xdr);
+    benchmark::DoNotOptimize(xd.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(st.iterations());
+  st.counters["states"] = static_cast<double>(x.size());
+}
+
+/// AD: Eigen::AutoDiffScalar seeded with the identity. Fixed N: derivative vector
+/// Eigen::Matrix<double, 4+2N, 1> (on the stack, no allocation; what ClosedLoop::jacobian
+/// uses). Dynamic N: Eigen::VectorXd derivatives (heap; what slosh::linearize uses).
+template <class Element, int N, bool Fixed>
+void rhs_ad(benchmark::State& st) {
+  constexpr int NV = Fixed ? N : Eigen::Dynamic;
+  constexpr int NS = kStateSize<NV>;
+  using Der = Eigen::Matrix<double, NS, 1>;
+  using AD = Eigen::AutoDiffScalar<Der>;
+  const auto v = make_vehicle<NV>(parameters_for<Element>(N));
+  const Eigen::VectorXd x = representative_state(N);
+  const Eigen::Index n = x.size();
+  Eigen::Matrix<AD, NS, 1> xa(n), xd(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    xa(i).value() = x(i);
+    xa(i).derivatives() = Der::Unit(n, i);
+  }
+  const Inputs<AD> u{AD(kDelta), AD(kMoment)};
+  benchmark::DoNotOptimize(xa.data());
+  for (auto _ : st) {
+    v.derivative(xa, u, xd);
+    benchmark::DoNotOptimize(xd.data());
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(st.iterations());
+  st.counters["states"] = static_cast<double>(n);
+}
+
+template <class Element, int N>
+void register_rhs(const std::string& kind) {
+  const std::string tail = "/N:" + std::to_string(N);
+  benchmark::RegisterBenchmark(("rhs/" + kind + "/double/fixed" + tail).c_str(),
+                               rhs_double<Element, N, true>);
+  benchmark::RegisterBenchmark(("rhs/" + kind + "/double/dynamic" + tail).c_str(),
+                               rhs_double<Element, N, false>);
+  benchmark::RegisterBenchmark(("rhs/" + kind + "/ad/fixed" + tail).c_str(),
+                               rhs_ad<Element, N, true>);
+  benchmark::RegisterBenchmark(("rhs/" + kind + "/ad/dynamic" + tail).c_str(),
+                               rhs_ad<Element, N, false>);
+}
+
+template <class Element, int... Ns>
+int register_rhs_all(const std::string& kind) {
+  (register_rhs<Element, Ns>(kind), ...);
+  return 0;
+}
+
+}  // namespace slosh::bench

@@ -1,0 +1,8 @@
+// SPDX-License-Identifier: MIT
+// RHS throughput, mass-spring vehicles (see bench_rhs.hpp and docs/benchmarks.md).
+#include "bench_rhs.hpp"
+
+namespace {
+[[maybe_unused]] const int registered =
+    slosh::bench::register_rhs_all<slosh::MassSpringElement, 1, 2, 4, 8, 16, 32>("mass_spring");
+}  // namespace

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: MIT
+// A plain driver for profilers (valgrind --tool=callgrind, perf): runs `count` two-mass burns
+// (case (a), rtol 1e-8, atol 1e-10, 10 output intervals) with one implementation and prints the
+// mean wall time. No reference run, no Google Benchmark machinery in the profile.
+//
+// Usage: profile_burn library|library_dq|baseline|baseline_fused [count]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "support/baseline_two_mass.hpp"
+#include "support/cases.hpp"
+
+int main(int argc, char** argv) {
+  using namespace slosh::bench;
+  const char* impl = argc > 1 ? argv[1] : "library";
+  const int count = argc > 2 ? std::max(1, std::atoi(argv[2])) : 10;
+  double total = 0.0, vx = 0.0;
+  long steps = 0;
+  for (int k = 0; k < count; ++k) {
+    if (std::strncmp(impl, "baseline", 8) == 0) {
+      double x0[8];
+      baseline_initial_state(x0);
+      BaselineConfig config;
+      config.fused_ops = std::strcmp(impl, "baseline_fused") == 0;
+      const auto start = std::chrono::steady_clock::now();
+      const BaselineResult r = run_two_mass_baseline(config, x0);
+      total += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      vx = r.x[0];
+      steps = r.steps;
+    } else {
+      slosh::CvodeOptions o = burn_options();
+      if (std::strcmp(impl, "library_dq") == 0)
+        o.jacobian = slosh::CvodeJacobian::DifferenceQuotient;
+      const LibraryRun r = run_library(Case::kTwoMass, o);
+      total += r.seconds;
+      vx = r.x(0);
+      steps = r.stats.steps;
+    }
+  }
+  std::printf("%s: %d burns, %.3f ms each, %ld steps, v_x(660 s) = %.10f m/s\n", impl, count,
+              1e3 * total / count, steps, vx);
+  return 0;
+}

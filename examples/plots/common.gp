@@ -1,0 +1,93 @@
+# SPDX-License-Identifier: MIT
+# Shared part of the reproduction plots: style, axis labels and units per CSV column, one PNG per quantity.
+#
+# Loaded by the case scripts (two_mass.gp, four_mass.gp, mass_spring_lqr.gp, pendulum_lqr.gp,
+# pendulum_lyapunov.gp), which set before loading it:
+#   runs        space-separated run names (the CSV stems in dir), one panel each, side by side
+#   prefix      PNG name prefix: dir/<prefix>_<quantity>.png
+#   quantities  space-separated CSV columns to plot against t (V, the Lyapunov function, on a log axis)
+#   title(r)    panel title of run r;  logx(r) 1 for a logarithmic time axis;  limited(r) 1 when
+#               the run has actuator limits (drawn as dashed lines on delta and M)
+# and may receive from the command line (gnuplot -e "..."):
+#   dir (default "results"), gimbal [deg] (default 5), moment [N m] (default 300),
+#   bound: slosh model-validity bound, m or deg (default 0.5), drawn on the slosh panels;
+#   xmin_log: left end of a logarithmic time axis [s] (default 1e-4).
+# Columns are SI (angles in rad); angles are plotted in degrees.
+
+if (!exists("dir")) dir = "results"
+if (!exists("gimbal")) gimbal = 5
+if (!exists("moment")) moment = 300
+if (!exists("bound")) bound = 0.5
+if (!exists("xmin_log")) xmin_log = 1e-4
+
+set datafile separator ","
+set datafile columnheaders
+n_runs = words(runs)
+eval sprintf("set terminal pngcairo size %d,380 font 'sans,10' enhanced", 60 + 520 * n_runs)
+set grid
+set key off
+set format y "%g"
+set lmargin 11
+set offsets 0, 0, graph 0.05, graph 0.05
+
+is_angle(q) = (q eq "theta" || q eq "theta_dot" || q eq "delta" || q eq "delta_cmd" || q[1:3] eq "psi")
+scale(q) = is_angle(q) ? 180.0 / pi : 1.0
+is_slosh(q) = (q[1:2] eq "s_" && strstrt(q, "dot") == 0) || (q[1:4] eq "psi_" && strstrt(q, "dot") == 0)
+label(q) = q eq "theta" ? "attitude θ [deg]" : \
+           q eq "theta_dot" ? "pitch rate dθ/dt [deg/s]" : \
+           q eq "v_x" ? "axial velocity v_x [m/s]" : \
+           q eq "v_z" ? "transverse velocity v_z [m/s]" : \
+           q eq "delta" ? "gimbal angle δ [deg]" : \
+           q eq "M" ? "pitching moment M [N m]" : \
+           q eq "V" ? "Lyapunov function V (log scale)" : \
+           q[1:4] eq "psi_" ? sprintf("pendulum angle ψ_%s [deg]", q[5:5]) : \
+           q[1:2] eq "s_" ? sprintf("slosh displacement s_%s [m]", q[3:3]) : q
+
+# has_column(f, q): does the CSV header of file f name column q?
+has_column(f, q) = strstrt(",".system(sprintf("head -n 1 '%s'", f)).",", ",".q.",") > 0
+
+do for [qi = 1:words(quantities)] {
+  q = word(quantities, qi)
+  set output sprintf("%s/%s_%s.png", dir, prefix, q)
+  set multiplot layout 1, n_runs
+  do for [i = 1:n_runs] {
+    r = word(runs, i)
+    f = sprintf("%s/%s.csv", dir, r)
+    set title title(r) noenhanced
+    if (logx(r)) {
+      set logscale x
+      set xrange [xmin_log:*]
+      set format x "10^{%T}"
+      set xlabel "time t [s] (logarithmic)"
+    } else {
+      unset logscale x
+      set xrange [0:*]
+      set format x "%g"
+      set xlabel "time t [s]"
+    }
+    set ylabel label(q)
+    if (!has_column(f, q)) {
+      # e.g. V of an open-loop run: an empty panel that says so
+      set label 10 sprintf("no column %s in this run", q) at graph 0.5, graph 0.5 center noenhanced
+      set yrange [0:1]
+      unset logscale y
+      set format y "%g"
+      plot 2 notitle
+      unset label 10
+      continue
+    }
+    if (q eq "V") { set logscale y; set format y "10^{%T}"; set yrange [1e-12:*] } else { unset logscale y; set format y "%g"; set yrange [*:*] }
+    # Limits (red dashed: actuator limit of a limited run; grey dotted: slosh model-validity bound),
+    # drawn when they are within a factor 3 of the data so that they never squash the curve.
+    stats f using (column(q) * scale(q)) nooutput
+    amax = (abs(STATS_min) > abs(STATS_max)) ? abs(STATS_min) : abs(STATS_max)
+    if (amax == 0 && q ne "V") { set yrange [-1:1] }  # a quantity that stays zero (open-loop delta, M)
+    lim = (limited(r) && q eq "delta") ? gimbal : \
+          (limited(r) && q eq "M" && moment <= 3 * amax) ? moment : NaN
+    blim = (is_slosh(q) && bound <= 3 * amax) ? bound : NaN
+    plot f using "t":(column(q) * scale(q)) with lines lw 1.5 lc rgb "#1f4e9a", \
+         lim with lines dt 2 lc rgb "red", -lim with lines dt 2 lc rgb "red", \
+         blim with lines dt 3 lc rgb "gray30", -blim with lines dt 3 lc rgb "gray30"
+  }
+  unset multiplot
+}

@@ -1,0 +1,134 @@
+# SPDX-License-Identifier: MIT
+# ctest cases of the reproduction programs; included by examples/CMakeLists.txt when SLOSH_BUILD_TESTS.
+#
+# Each program runs once into a fresh directory (test example.<prog>.run, a fixture), then
+# example_check reads its CSV files (tests example.<prog>.check.*). Bad command lines must fail
+# with a message and create nothing (example.<prog>.bad.*). All runs use the default 660 s
+# horizon: every run takes well under a second, so the checks see the whole burn.
+
+add_executable(example_check tests/example_check.cpp)
+target_link_libraries(example_check PRIVATE CLI11::CLI11 slosh_warnings)
+
+set(SLOSH_EXAMPLE_TEST_DIR "${CMAKE_CURRENT_BINARY_DIR}/example-tests")
+set(_gimbal_rad 0.0872664626)  # 5 deg plus 3e-12
+set(_ms_cols "t,v_x,v_z,theta,theta_dot")
+set(_flags "delta_cmd,M_cmd,saturated,infeasible,slosh_out_of_bounds")
+
+# slosh_example_run(<prog> [ARGS ...] [EXPECT files...]): fixture example.<prog>.
+function(slosh_example_run prog)
+  cmake_parse_arguments(R "" "PATTERN" "ARGS;EXPECT" ${ARGN})
+  add_test(NAME example.${prog}.run
+           COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:${prog}> -DOUT=${SLOSH_EXAMPLE_TEST_DIR}/${prog}
+                   "-DARGS=${R_ARGS}" "-DEXPECT=${R_EXPECT}" "-DPATTERN=${R_PATTERN}"
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/tests/run_example.cmake")
+  set_tests_properties(example.${prog}.run PROPERTIES FIXTURES_SETUP example.${prog} TIMEOUT 120)
+endfunction()
+
+# slosh_example_check(<prog> <name> <csv> checker-args...): needs the fixture.
+function(slosh_example_check prog name csv)
+  add_test(NAME example.${prog}.check.${name}
+           COMMAND example_check "${SLOSH_EXAMPLE_TEST_DIR}/${prog}/${csv}" ${ARGN})
+  set_tests_properties(example.${prog}.check.${name} PROPERTIES FIXTURES_REQUIRED example.${prog})
+endfunction()
+
+# slosh_example_bad(<prog> <name> <regex> args...): the command line must be rejected cleanly.
+function(slosh_example_bad prog name pattern)
+  add_test(NAME example.${prog}.bad.${name}
+           COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:${prog}>
+                   -DOUT=${SLOSH_EXAMPLE_TEST_DIR}/bad-${prog}-${name} "-DARGS=${ARGN}" "-DPATTERN=${pattern}"
+                   -P "${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_failure.cmake")
+endfunction()
+
+# --- two inner masses: thesis gains (ideal), limited tuning, printed law -----------------------
+slosh_example_run(two_mass_lyapunov ARGS --no-plots
+                  EXPECT two_mass_lyapunov_thesis.csv two_mass_lyapunov_limited.csv
+                         two_mass_lyapunov_printed.csv summary_two_mass_lyapunov.csv
+                  PATTERN "What each run achieves")
+slosh_example_check(two_mass_lyapunov thesis two_mass_lyapunov_thesis.csv
+  --columns "${_ms_cols},s_1,s_2,s_1_dot,s_2_dot,delta,M,u1,u2,sin_required,V,V_dot,${_flags}"
+  --final-near t=660:1e-9 --final-abs v_z=1e-6 --final-abs theta=1e-6
+  --peak-min infeasible=1 --peak-min s_1=1 --peak-min slosh_out_of_bounds=1 --max V_dot=1e-8)
+slosh_example_check(two_mass_lyapunov limited two_mass_lyapunov_limited.csv
+  --columns "${_ms_cols},s_1,s_2,s_1_dot,s_2_dot,delta,M,u1,u2,sin_required,V,V_dot,${_flags}"
+  --final-near t=660:1e-9 --max-abs delta=${_gimbal_rad} --max-abs M=300.000001
+  --max-abs s_1=0.5 --max-abs s_2=0.5 --max infeasible=0 --max slosh_out_of_bounds=0
+  # the physics of the limited gimbal: theta is brought back, v_z is not removed within the burn
+  --final-abs theta=0.005 --final-min-abs v_z=10)
+slosh_example_check(two_mass_lyapunov printed two_mass_lyapunov_printed.csv
+  --final-near theta=1.5707963268:1e-6 --max t=1)
+slosh_example_check(two_mass_lyapunov summary summary_two_mass_lyapunov.csv
+  --where run=two_mass_lyapunov_limited --max saturated_s=10 --max infeasible_s=0 --max peak_delta_deg=5.0000001)
+slosh_example_bad(two_mass_lyapunov unknown_option "no-such-option" --no-such-option)
+slosh_example_bad(two_mass_lyapunov t_end_not_a_number "t-end" --t-end abc)
+slosh_example_bad(two_mass_lyapunov t_end_negative "t-end" --t-end -1)
+slosh_example_bad(two_mass_lyapunov gimbal_zero "gimbal-limit" --gimbal-limit 0)
+slosh_example_bad(two_mass_lyapunov bad_controller "controller" --controller lqr)
+slosh_example_bad(two_mass_lyapunov bad_tuning "tuning" --tuning thesis,fast)
+slosh_example_bad(two_mass_lyapunov gains_count "limited-gains" --limited-gains 1,2,3)
+slosh_example_bad(two_mass_lyapunov dt_beyond_t_end "dt" --t-end 1 --dt 2)
+add_test(NAME example.two_mass_lyapunov.help COMMAND two_mass_lyapunov --help)
+set_tests_properties(example.two_mass_lyapunov.help PROPERTIES PASS_REGULAR_EXPRESSION "--gimbal-limit")
+
+# --- four inner masses ---------------------------------------------------------------------------
+slosh_example_run(four_mass_lyapunov ARGS --no-plots --tuning thesis,limited
+                  EXPECT four_mass_lyapunov_thesis.csv four_mass_lyapunov_limited.csv)
+slosh_example_check(four_mass_lyapunov thesis four_mass_lyapunov_thesis.csv
+  --columns "${_ms_cols},s_1,s_2,s_3,s_4,s_1_dot,s_2_dot,s_3_dot,s_4_dot,delta,M,u1,u2,sin_required,V,V_dot,${_flags}"
+  --final-abs v_z=1e-6 --final-abs theta=1e-6 --peak-min infeasible=1 --peak-min slosh_out_of_bounds=1)
+slosh_example_check(four_mass_lyapunov limited four_mass_lyapunov_limited.csv
+  --max-abs delta=${_gimbal_rad} --max-abs M=300.000001 --max infeasible=0 --max slosh_out_of_bounds=0
+  --final-abs theta=0.005)
+slosh_example_bad(four_mass_lyapunov rtol_zero "rtol" --rtol 0)
+
+# --- mass-spring LQR: thesis (3.33) uncontrollable, weak mode, our design flown ------------------
+slosh_example_run(mass_spring_lqr ARGS --no-plots
+                  EXPECT two_mass_lqr_ours.csv two_mass_lqr_ours_design.csv summary_mass_spring_lqr.csv
+                  PATTERN "fails, as in the thesis")
+slosh_example_check(mass_spring_lqr design two_mass_lqr_ours_design.csv
+  --key-near thesis_lqr_failed=1:0 --key-near thesis_uncontrollable=1:0 --key-max thesis_kalman_rank=5
+  --key-near proper1_weak=1:0 --key-min proper1_slowest_time_constant_s=1e5
+  --key-max ours_slowest_pole_0=-0.0015 --key-max ours_slowest_pole_3=-0.0015)
+slosh_example_check(mass_spring_lqr flown two_mass_lqr_ours.csv
+  --columns "${_ms_cols},s_1,s_2,s_1_dot,s_2_dot,delta,M,${_flags}"
+  --final-near t=660:1e-9 --max-abs delta=${_gimbal_rad} --max-abs M=300.000001
+  --max-abs s_1=0.5 --max-abs s_2=0.5 --final-abs v_z=5 --final-abs theta=1e-3 --max infeasible=0)
+slosh_example_bad(mass_spring_lqr bad_controller "controller" --controller lyapunov)
+slosh_example_bad(mass_spring_lqr moment_negative "moment-limit" --moment-limit -5)
+
+# --- pendulum LQR (section 4.2.1) ---------------------------------------------------------------
+set(_pend_expect pendulum_lqr_thesis.csv pendulum_lqr_thesis_design.csv)
+set(_pend_args "")
+find_program(SLOSH_GNUPLOT gnuplot)
+if(SLOSH_GNUPLOT)  # the plots are part of this run when gnuplot is installed
+  list(APPEND _pend_expect pendulum_lqr_theta.png pendulum_lqr_psi_1.png pendulum_lqr_delta.png)
+else()
+  set(_pend_args --no-plots)
+endif()
+slosh_example_run(pendulum_lqr ARGS ${_pend_args} EXPECT ${_pend_expect})
+slosh_example_check(pendulum_lqr design pendulum_lqr_thesis_design.csv
+  --key-max pole_max_diff_to_printed=1e-4 --key-max K_rounded_max_diff_to_printed=5e-4
+  --key-near K_1_1=0.3153:5e-4 --key-near K_1_2=1.2211:5e-4 --key-near K_1_3=-0.3495:5e-4
+  --key-near K_1_4=-0.2697:5e-4 --key-near A_2_4=0.0002468:1e-7 --key-near B_2_1=0.7629:1e-4
+  --key-max settling_theta_s=30 --key-max settling_psi_s=30 --key-max care_relative_residual=1e-12)
+slosh_example_check(pendulum_lqr flown pendulum_lqr_thesis.csv
+  --columns "${_ms_cols},psi_1,psi_1_dot,delta,M,${_flags}"
+  --final-near t=660:1e-9 --max-abs theta@60=1e-6 --max-abs psi_1@60=1e-6
+  --max-abs delta=${_gimbal_rad} --max saturated=0 --final-near v_z=0.8:0.2)
+slosh_example_bad(pendulum_lqr slosh_bound_nan "slosh-bound" --slosh-bound nan)
+
+# --- pendulum Lyapunov (section 4.2.2) ----------------------------------------------------------
+slosh_example_run(pendulum_lyapunov ARGS --no-plots
+                  EXPECT pendulum_lyapunov_thesis_ideal.csv pendulum_lyapunov_thesis_limited.csv)
+slosh_example_check(pendulum_lyapunov ideal pendulum_lyapunov_thesis_ideal.csv
+  --columns "${_ms_cols},psi_1,psi_1_dot,delta,M,u1,u2,sin_required,V,V_dot,${_flags}"
+  --max V_dot=1e-8 --final-abs theta=1e-3 --final-abs psi_1=1e-2 --max infeasible=0)
+slosh_example_check(pendulum_lyapunov limited pendulum_lyapunov_thesis_limited.csv
+  --max-abs delta=${_gimbal_rad} --max-abs M=300.000001 --final-abs theta=1e-3 --final-abs psi_1=1e-2
+  --max infeasible=0 --max slosh_out_of_bounds=0)
+slosh_example_bad(pendulum_lyapunov bad_plant "plant" --plant real)
+
+# --- the collected summary ----------------------------------------------------------------------
+add_test(NAME example.reproduce_summary
+         COMMAND reproduce_summary "${SLOSH_EXAMPLE_TEST_DIR}/two_mass_lyapunov")
+set_tests_properties(example.reproduce_summary PROPERTIES
+  FIXTURES_REQUIRED example.two_mass_lyapunov PASS_REGULAR_EXPRESSION "two_mass_lyapunov_limited")
