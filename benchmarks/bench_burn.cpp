@@ -24,6 +24,7 @@ namespace {
 using slosh::CvodeIteration;
 using slosh::CvodeJacobian;
 using slosh::CvodeMethod;
+using slosh::CvodeLinearSolver;
 using slosh::CvodeOptions;
 using namespace slosh::bench;
 
@@ -279,6 +280,10 @@ int register_all() {
     add(p + "bdf_ad", library_burn, c, with(base, CvodeMethod::Bdf, CvodeJacobian::Auto));
     add(p + "bdf_dq", library_burn, c,
         with(base, CvodeMethod::Bdf, CvodeJacobian::DifferenceQuotient));
+    // The linear algebra: SUNDIALS' own dense LU instead of the default Eigen LU.
+    CvodeOptions sundials_dense = base;
+    sundials_dense.linear_solver = CvodeLinearSolver::SundialsDense;
+    add(p + "bdf_ad_sundials_dense", library_burn, c, sundials_dense);
     if (c == Case::kFourMass) continue;
     add(p + "adams_ad", library_burn, c, with(base, CvodeMethod::Adams, CvodeJacobian::Auto));
     add(p + "adams_dq", library_burn, c,

@@ -3,7 +3,7 @@
 // (case (a), rtol 1e-8, atol 1e-10, 10 output intervals) with one implementation and prints the
 // mean wall time. No reference run, no Google Benchmark machinery in the profile.
 //
-// Usage: profile_burn library|library_dq|baseline|baseline_fused [count]
+// Usage: profile_burn library|library_dq|library_sundials_dense|baseline|baseline_fused [count]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
       slosh::CvodeOptions o = burn_options();
       if (std::strcmp(impl, "library_dq") == 0)
         o.jacobian = slosh::CvodeJacobian::DifferenceQuotient;
+      if (std::strcmp(impl, "library_sundials_dense") == 0)
+        o.linear_solver = slosh::CvodeLinearSolver::SundialsDense;
       const LibraryRun r = run_library(Case::kTwoMass, o);
       total += r.seconds;
       vx = r.x(0);

@@ -638,4 +638,118 @@ TEST(cvode, AllocationInRhsIsDetected) {
                IntegrationError);
 }
 
+// --- Linear solvers ---------------------------------------------------------------------------
+
+/// StiffLinear with a compile-time size: the integrator then uses the fixed-size Eigen LU.
+struct StiffLinearFixed : StiffLinear {
+  static constexpr int kFixedSize = 2;
+};
+
+// Both dense linear solvers factor I - gamma J with partial pivoting; on the stiff linear problem
+// (exact solution known) both meet the tolerance, with the fixed-size and the dynamic Eigen LU,
+// the analytic and the difference-quotient Jacobian.
+TEST(cvode, EigenLuAndSundialsDenseAgree) {
+  Vec x0(2);
+  x0 << 1.0, 2.0;
+  const double slow = 1.5 * std::exp(-10.0);  // see StiffProblemBdfTakesFarFewerStepsThanAdams
+  for (const CvodeJacobian jac : {CvodeJacobian::Analytic, CvodeJacobian::DifferenceQuotient}) {
+    CvodeOptions opts{
+        .rtol = 1e-8, .atol = 1e-12, .stop_time = 10.0, .output = CvodeGrid{.count = 10}};
+    opts.jacobian = jac;
+    opts.linear_solver = slosh::CvodeLinearSolver::SundialsDense;
+    const StiffLinear plain;
+    const StiffLinearFixed fixed_size;
+    const slosh::Solution dense = slosh::simulate_collect(plain, 0.0, x0, opts);
+    opts.linear_solver = slosh::CvodeLinearSolver::EigenLu;
+    const slosh::Solution dyn = slosh::simulate_collect(plain, 0.0, x0, opts);
+    const slosh::Solution fixed = slosh::simulate_collect(fixed_size, 0.0, x0, opts);
+    for (const auto* s : {&dense, &dyn, &fixed}) {
+      EXPECT_NEAR(s->x.back()[0], slow, 1e-9);
+      EXPECT_NEAR(s->x.back()[1], slow, 1e-9);
+      EXPECT_GT(s->stats.lin_setups, 0);
+    }
+    // The same factorization up to rounding: the step sequences agree within a few steps.
+    EXPECT_NEAR(static_cast<double>(fixed.stats.steps), static_cast<double>(dense.stats.steps),
+                0.05 * static_cast<double>(dense.stats.steps) + 2.0);
+    EXPECT_NEAR(fixed.x.back()[0], dense.x.back()[0], 1e-10);
+  }
+}
+
+/// Owns a SUNContext, an n x n SUNDenseMatrix and the Eigen LU solver for one direct test.
+template <int K>
+struct DirectLu {
+  SUNContext ctx = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  N_Vector x = nullptr, b = nullptr;
+  explicit DirectLu(Eigen::Index n) {
+    if (SUNContext_Create(nullptr, &ctx) != 0) throw std::runtime_error("SUNContext_Create");
+    A = SUNDenseMatrix(n, n, ctx);
+    x = N_VNew_Serial(n, ctx);
+    b = N_VNew_Serial(n, ctx);
+    LS = slosh::detail::make_eigen_lu_solver<K>(n, ctx);
+    if (!A || !x || !b || !LS) throw std::runtime_error("SUNDIALS allocation");
+  }
+  DirectLu(const DirectLu&) = delete;
+  DirectLu& operator=(const DirectLu&) = delete;
+  ~DirectLu() {
+    SUNLinSolFree(LS);
+    N_VDestroy(b);
+    N_VDestroy(x);
+    SUNMatDestroy(A);
+    SUNContext_Free(&ctx);
+  }
+  Eigen::Map<Eigen::MatrixXd> matrix() {
+    return {SUNDenseMatrix_Data(A), SUNDenseMatrix_Rows(A), SUNDenseMatrix_Columns(A)};
+  }
+};
+
+template <int K>
+void expect_direct_solve(Eigen::Index n) {
+  DirectLu<K> d(n);
+  EXPECT_EQ(SUNLinSolGetType(d.LS), SUNLINEARSOLVER_DIRECT);
+  EXPECT_EQ(SUNLinSolGetID(d.LS), SUNLINEARSOLVER_CUSTOM);
+  EXPECT_EQ(SUNLinSolInitialize(d.LS), SUNLS_SUCCESS);
+  // A matrix that needs pivoting: a zero leading entry.
+  Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n) + 3.0 * Eigen::MatrixXd::Identity(n, n);
+  a(0, 0) = 0.0;
+  const Vec rhs = Vec::LinSpaced(n, -1.0, 2.0);
+  d.matrix() = a;
+  Eigen::Map<Vec>(N_VGetArrayPointer(d.b), n) = rhs;
+  {
+    const NoEigenMalloc guard;  // setup and solve reuse the storage made at construction
+    EXPECT_EQ(SUNLinSolSetup(d.LS, d.A), SUNLS_SUCCESS);
+    EXPECT_EQ(SUNLinSolSolve(d.LS, d.A, d.x, d.b, 0.0), SUNLS_SUCCESS);
+  }
+  const Vec expected = a.fullPivLu().solve(rhs);
+  const Eigen::Map<const Vec> got(N_VGetArrayPointer(d.x), n);
+  EXPECT_LT((got - expected).norm(), 1e-12 * expected.norm()) << "n = " << n;
+  // The solution may overwrite the right-hand side (x and b the same vector).
+  EXPECT_EQ(SUNLinSolSolve(d.LS, d.A, d.b, d.b, 0.0), SUNLS_SUCCESS);
+  EXPECT_LT((Eigen::Map<const Vec>(N_VGetArrayPointer(d.b), n) - expected).norm(),
+            1e-12 * expected.norm());
+  // A singular matrix (column 3 zero) is a recoverable failure naming the column, as with
+  // SUNLinSol_Dense, so that CVODE retries with a smaller step.
+  a.col(2).setZero();
+  d.matrix() = a;
+  EXPECT_EQ(SUNLinSolSetup(d.LS, d.A), SUNLS_LUFACT_FAIL);
+  EXPECT_GT(SUNLinSolLastFlag(d.LS), 0);
+  EXPECT_LE(SUNLinSolLastFlag(d.LS), n);
+  // A matrix of the wrong size is refused.
+  SUNMatrix wrong = SUNDenseMatrix(n + 1, n + 1, d.ctx);
+  EXPECT_EQ(SUNLinSolSetup(d.LS, wrong), SUNLS_ILL_INPUT);
+  SUNMatDestroy(wrong);
+}
+
+TEST(cvode, EigenLuSolverSolvesPivotsAndFlagsSingularMatrices) {
+  expect_direct_solve<6>(6);
+  expect_direct_solve<Eigen::Dynamic>(6);
+  expect_direct_solve<Eigen::Dynamic>(13);
+  // The fixed-size solver refuses another size.
+  SUNContext ctx = nullptr;
+  ASSERT_EQ(SUNContext_Create(nullptr, &ctx), 0);
+  EXPECT_EQ(slosh::detail::make_eigen_lu_solver<6>(5, ctx), nullptr);
+  SUNContext_Free(&ctx);
+}
+
 }  // namespace

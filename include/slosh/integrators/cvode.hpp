@@ -33,6 +33,7 @@
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "slosh/core/errors.hpp"
+#include "slosh/integrators/eigen_linear_solver.hpp"
 
 #if !defined(SUNDIALS_VERSION_MAJOR) || SUNDIALS_VERSION_MAJOR != 6
 #error "slosh/integrators/cvode.hpp targets the SUNDIALS 6.x API (tested with 6.4.1)"
@@ -115,6 +116,14 @@ enum class CvodeJacobian {
   DifferenceQuotient,  ///< CVODE's internal dense difference-quotient approximation.
 };
 
+/// Dense linear solver of the Newton iteration (ignored with FixedPoint).
+enum class CvodeLinearSolver {
+  EigenLu,        ///< Eigen's partial-pivoting LU behind a custom SUNLinearSolver; fixed-size
+                  ///< (stack, unrolled) when the problem declares `static constexpr int
+                  ///< kFixedSize` equal to its size(), e.g. ClosedLoop for fixed N. Default.
+  SundialsDense,  ///< SUNDIALS' own SUNLinSol_Dense (LAPACK-style GETRF/GETRS in C).
+};
+
 /// Output on a uniform grid anchored at the initial time t0 (set at construction or reinit).
 ///
 /// Set exactly one of `dt` and `count`:
@@ -176,6 +185,9 @@ struct CvodeOptions {
   CvodeOutput output = CvodeGrid{.dt = 0.0, .count = 1000};
   /// Jacobian source for the Newton iteration (ignored with FixedPoint). Default Auto.
   CvodeJacobian jacobian = CvodeJacobian::Auto;
+  /// Dense linear solver of the Newton iteration (ignored with FixedPoint). Default EigenLu;
+  /// both factor the same matrix I - gamma J with partial pivoting (docs/benchmarks.md).
+  CvodeLinearSolver linear_solver = CvodeLinearSolver::EigenLu;
   /// integrate(): stop at the first root event (true) or record it and continue (false).
   /// Default true.
   bool stop_at_root = true;
@@ -465,6 +477,17 @@ struct CvodeCoreBase {
     }
   }
 };
+
+/// The problem's compile-time state dimension: P::kFixedSize when it declares one (> 0), else
+/// Eigen::Dynamic.
+template <class P>
+constexpr int fixed_problem_size() {
+  if constexpr (requires { P::kFixedSize; }) {
+    return P::kFixedSize > 0 ? static_cast<int>(P::kFixedSize) : Eigen::Dynamic;
+  } else {
+    return Eigen::Dynamic;
+  }
+}
 
 /// Callback trampolines for problem type P.
 template <OdeProblem P>
@@ -910,8 +933,17 @@ class Cvode {
       const auto nn = static_cast<sunindextype>(c.n);
       c.A.reset(SUNDenseMatrix(nn, nn, ctx));
       if (!c.A) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNDenseMatrix");
-      c.LS.reset(SUNLinSol_Dense(c.y.get(), c.A.get(), ctx));
-      if (!c.LS) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNLinSol_Dense");
+      if (options_.linear_solver == CvodeLinearSolver::SundialsDense) {
+        c.LS.reset(SUNLinSol_Dense(c.y.get(), c.A.get(), ctx));
+        if (!c.LS) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNLinSol_Dense");
+      } else {
+        constexpr int k = detail::fixed_problem_size<P>();
+        if constexpr (k != Eigen::Dynamic) {
+          if (k == c.n) c.LS.reset(detail::make_eigen_lu_solver<k>(c.n, ctx));
+        }
+        if (!c.LS) c.LS.reset(detail::make_eigen_lu_solver<Eigen::Dynamic>(c.n, ctx));
+        if (!c.LS) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "make_eigen_lu_solver");
+      }
       check_ls(CVodeSetLinearSolver(mem, c.LS.get(), c.A.get()), "CVodeSetLinearSolver");
       if constexpr (OdeProblemWithJacobian<P>) {
         if (analytic) check_ls(CVodeSetJacFn(mem, &Core::jacobian), "CVodeSetJacFn");

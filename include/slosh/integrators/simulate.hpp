@@ -95,6 +95,8 @@ template <class V, class P>
 class ClosedLoop {
  public:
   static constexpr int kN = V::kStates;
+  /// Compile-time state dimension for the integrator's fixed-size linear algebra (or Dynamic).
+  static constexpr int kFixedSize = kN;
   using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kN, 1>>;
 
   ClosedLoop(const V& vehicle, const P& policy, std::vector<EventFunction> events = {})

@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: MIT
+// A SUNDIALS 6.4 direct linear solver backed by Eigen's partial-pivoting LU, for CVODE's Newton
+// iteration on small dense systems (the slosh models have 4 + 2N states).
+#pragma once
+
+#include <cmath>
+#include <new>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+namespace slosh::detail {
+
+/// Content of the Eigen LU linear solver. K is the compile-time dimension (Eigen::Dynamic when
+/// the size is known only at run time). The factorization object is created with its final size
+/// at construction, so setup() and solve() do not allocate for fixed K, and for dynamic K they
+/// reuse the storage made at construction.
+template <int K>
+struct EigenLuContent {
+  using Matrix = Eigen::Matrix<double, K, K>;
+  using Vector = Eigen::Matrix<double, K, 1>;
+
+  explicit EigenLuContent(Eigen::Index size) : n(size), lu(size), work(size) {}
+
+  Eigen::Index n;
+  Eigen::PartialPivLU<Matrix> lu;
+  Vector work;  ///< Solution buffer (the right-hand side and solution vectors may alias).
+  sunindextype last_flag = SUNLS_SUCCESS;
+};
+
+template <int K>
+EigenLuContent<K>* eigen_lu_content(SUNLinearSolver s) noexcept {
+  return static_cast<EigenLuContent<K>*>(s->content);
+}
+
+template <int K>
+int eigen_lu_setup(SUNLinearSolver s, SUNMatrix A) noexcept {
+  auto* c = eigen_lu_content<K>(s);
+  if (A == nullptr || SUNMatGetID(A) != SUNMATRIX_DENSE ||
+      SUNDenseMatrix_Rows(A) != static_cast<sunindextype>(c->n) ||
+      SUNDenseMatrix_Columns(A) != static_cast<sunindextype>(c->n)) {
+    c->last_flag = SUNLS_ILL_INPUT;
+    return SUNLS_ILL_INPUT;
+  }
+  // SUNDIALS dense matrices are column-major and contiguous, like Eigen's default storage.
+  const Eigen::Map<const Eigen::Matrix<double, K, K>> a(SUNDenseMatrix_Data(A), c->n, c->n);
+  c->lu.compute(a);
+  // Like SUNLinSol_Dense: a zero (or non-finite) pivot is a recoverable failure, reported with
+  // the 1-based column, so that CVODE retries with a smaller step.
+  const auto diag = c->lu.matrixLU().diagonal();
+  for (Eigen::Index j = 0; j < c->n; ++j) {
+    if (!(std::abs(diag(j)) > 0.0) || !std::isfinite(diag(j))) {
+      c->last_flag = static_cast<sunindextype>(j + 1);
+      return SUNLS_LUFACT_FAIL;
+    }
+  }
+  c->last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+
+template <int K>
+int eigen_lu_solve(SUNLinearSolver s, SUNMatrix /*A*/, N_Vector x, N_Vector b,
+                   sunrealtype /*tol*/) noexcept {
+  auto* c = eigen_lu_content<K>(s);
+  const Eigen::Map<const Eigen::Matrix<double, K, 1>> rhs(N_VGetArrayPointer(b), c->n);
+  Eigen::Map<Eigen::Matrix<double, K, 1>> sol(N_VGetArrayPointer(x), c->n);
+  c->work.noalias() = c->lu.solve(rhs);
+  sol = c->work;
+  c->last_flag = SUNLS_SUCCESS;
+  return SUNLS_SUCCESS;
+}
+
+template <int K>
+int eigen_lu_free(SUNLinearSolver s) noexcept {
+  if (s == nullptr) return SUNLS_SUCCESS;
+  delete eigen_lu_content<K>(s);
+  s->content = nullptr;
+  SUNLinSolFreeEmpty(s);
+  return SUNLS_SUCCESS;
+}
+
+/// Creates the Eigen LU direct linear solver for n x n dense systems (the SUNMatrix given to
+/// CVodeSetLinearSolver must be a SUNDenseMatrix of that size). K is n at compile time, or
+/// Eigen::Dynamic. Returns nullptr when out of memory. Free it with SUNLinSolFree.
+template <int K>
+SUNLinearSolver make_eigen_lu_solver(Eigen::Index n, SUNContext ctx) {
+  static_assert(K == Eigen::Dynamic || K > 0, "K must be positive or Eigen::Dynamic");
+  if (K != Eigen::Dynamic && n != K) return nullptr;
+  SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
+  if (s == nullptr) return nullptr;
+  s->content = new (std::nothrow) EigenLuContent<K>(n);
+  if (s->content == nullptr) {
+    SUNLinSolFreeEmpty(s);
+    return nullptr;
+  }
+  s->ops->gettype = [](SUNLinearSolver) noexcept { return SUNLINEARSOLVER_DIRECT; };
+  s->ops->getid = [](SUNLinearSolver) noexcept { return SUNLINEARSOLVER_CUSTOM; };
+  s->ops->initialize = [](SUNLinearSolver ls) noexcept {
+    eigen_lu_content<K>(ls)->last_flag = SUNLS_SUCCESS;
+    return SUNLS_SUCCESS;
+  };
+  s->ops->setup = &eigen_lu_setup<K>;
+  s->ops->solve = &eigen_lu_solve<K>;
+  s->ops->lastflag = [](SUNLinearSolver ls) noexcept { return eigen_lu_content<K>(ls)->last_flag; };
+  s->ops->free = &eigen_lu_free<K>;
+  return s;
+}
+
+}  // namespace slosh::detail
