@@ -202,6 +202,47 @@ void expect_ideal_plant_matches(const V& v, double eta_scale, unsigned seed) {
   EXPECT_GT(infeasible, 5);
 }
 
+// The AD Jacobian of the fused ideal plant (what CVODE's Newton iteration uses) equals central
+// finite differences, with the commands fixed, at feasible and infeasible states.
+template <class V>
+void expect_ideal_plant_jacobian(const V& v, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const IdealTransformedPlant<V> plant(v);
+  for (int trial = 0; trial < 6; ++trial) {
+    Eigen::VectorXd x = test::random_state(v.modes(), rng, 0.3);
+    x(0) = 3000.0 * (1.0 + u(rng));
+    const double scale = trial % 2 == 0 ? 0.3 : 30.0;
+    const TransformedInputs<double> cmd{scale * u(rng), 0.05 * u(rng)};
+    const auto f = [&](const auto& xs) {
+      using S = typename std::decay_t<decltype(xs)>::Scalar;
+      Eigen::Matrix<S, Eigen::Dynamic, 1> out(xs.size());
+      plant.derivative(xs, TransformedInputs<S>{S(cmd.u1), S(cmd.u2)}, out);
+      return out;
+    };
+    const Eigen::MatrixXd J = ad_jacobian(f, x);
+    for (Eigen::Index j = 0; j < x.size(); ++j) {
+      const double h = 1e-6 * (1.0 + std::abs(x(j)));
+      Eigen::VectorXd xp = x, xm = x;
+      xp(j) += h;
+      xm(j) -= h;
+      const Eigen::VectorXd fd = (f(xp) - f(xm)) / (2.0 * h);
+      const bool feasible_here = invert_transformed(v, x, cmd).feasible;
+      if (invert_transformed(v, xp, cmd).feasible != feasible_here ||
+          invert_transformed(v, xm, cmd).feasible != feasible_here)
+        continue;  // the difference straddles the feasibility boundary
+      for (Eigen::Index i = 0; i < x.size(); ++i)
+        EXPECT_NEAR(J(i, j), fd(i), 1e-5 * (1.0 + std::abs(fd(i))))
+            << "d f_" << i << " / d x_" << j << ", trial " << trial;
+    }
+  }
+}
+
+TEST(Actuation, IdealPlantAdJacobianMatchesFiniteDifferences) {
+  expect_ideal_plant_jacobian(make_vehicle<4>(test::four_mass(true, 2450.0)), 21);
+  expect_ideal_plant_jacobian(make_vehicle<3>(test::three_pendulums(true, 2450.0)), 22);
+}
+
 TEST(Actuation, IdealPlantMatchesPhysicalPlantAndPrescribedMotion) {
   expect_ideal_plant_matches(make_vehicle<4>(test::four_mass(true, 2450.0)), 0.3, 11);
   expect_ideal_plant_matches(make_vehicle<Eigen::Dynamic>(test::four_mass(true, 2450.0)), 0.3, 12);

@@ -192,6 +192,8 @@ TEST(LqrPolicy, LinearizeRefusesRepeatedStatesAndInputs) {
   const std::array<Eigen::Index, 2> fine{1, 2};
   EXPECT_THROW((void)linearize(v, x, Inputs<double>{}, fine, twice), std::invalid_argument);
   EXPECT_NO_THROW((void)linearize(v, x, Inputs<double>{}, fine, kBothInputs));
+  const std::array<Input, 1> bogus{static_cast<Input>(2)};
+  EXPECT_THROW((void)linearize(v, x, Inputs<double>{}, fine, bogus), std::invalid_argument);
 }
 
 }  // namespace

@@ -22,8 +22,11 @@ struct EigenAssertion : std::logic_error {
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -644,6 +647,18 @@ TEST(cvode, AllocationInRhsIsDetected) {
 struct StiffLinearFixed : StiffLinear {
   static constexpr int kFixedSize = 2;
 };
+static_assert(slosh::detail::fixed_problem_size<StiffLinearFixed>() == 2);
+static_assert(slosh::detail::fixed_problem_size<StiffLinear>() == Eigen::Dynamic);
+
+/// A non-symmetric stiff linear system (eigenvalues -1, -1e3, -1e4) with a fixed size.
+struct NonSymmetricStiff {
+  static constexpr int kFixedSize = 3;
+  Eigen::Matrix3d A;
+  NonSymmetricStiff() { A << -1.0, 100.0, 0.0, 0.0, -1e3, 50.0, 3.0, 0.0, -1e4; }
+  [[nodiscard]] Eigen::Index size() const { return 3; }
+  void rhs(double /*t*/, ConstRef x, OutRef xdot) const { xdot.noalias() = A * x; }
+  void jacobian(double /*t*/, ConstRef /*x*/, Eigen::Ref<Eigen::MatrixXd> J) const { J = A; }
+};
 
 // Both dense linear solvers factor I - gamma J with partial pivoting; on the stiff linear problem
 // (exact solution known) both meet the tolerance, with the fixed-size and the dynamic Eigen LU,
@@ -672,6 +687,26 @@ TEST(cvode, EigenLuAndSundialsDenseAgree) {
     EXPECT_NEAR(static_cast<double>(fixed.stats.steps), static_cast<double>(dense.stats.steps),
                 0.05 * static_cast<double>(dense.stats.steps) + 2.0);
     EXPECT_NEAR(fixed.x.back()[0], dense.x.back()[0], 1e-10);
+  }
+  // Non-symmetric: a transposed factorization would change the Newton iteration and the result.
+  const NonSymmetricStiff ns;
+  Vec y0(3);
+  y0 << 1.0, -2.0, 3.0;
+  CvodeOptions opts{
+      .rtol = 1e-10, .atol = 1e-14, .stop_time = 2.0, .output = CvodeGrid{.count = 4}};
+  opts.linear_solver = slosh::CvodeLinearSolver::SundialsDense;
+  const slosh::Solution dense = slosh::simulate_collect(ns, 0.0, y0, opts);
+  opts.linear_solver = slosh::CvodeLinearSolver::EigenLu;
+  const slosh::Solution eigen = slosh::simulate_collect(ns, 0.0, y0, opts);
+  // Exact: x(2) = exp(2 A) x0 by the eigen-decomposition of A.
+  const Eigen::EigenSolver<Eigen::Matrix3d> es(ns.A);
+  const Eigen::Vector3cd lam = es.eigenvalues();
+  const Eigen::Matrix3cd V = es.eigenvectors();
+  const Eigen::Vector3cd c = V.lu().solve(y0.cast<std::complex<double>>());
+  const Eigen::Vector3d exact = (V * (c.array() * (2.0 * lam.array()).exp()).matrix()).real();
+  for (Eigen::Index i = 0; i < 3; ++i) {
+    EXPECT_NEAR(eigen.x.back()[i], exact(i), 1e-8 * (1.0 + std::abs(exact(i)))) << i;
+    EXPECT_NEAR(dense.x.back()[i], exact(i), 1e-8 * (1.0 + std::abs(exact(i)))) << i;
   }
 }
 
@@ -710,6 +745,10 @@ void expect_direct_solve(Eigen::Index n) {
   EXPECT_EQ(SUNLinSolGetType(d.LS), SUNLINEARSOLVER_DIRECT);
   EXPECT_EQ(SUNLinSolGetID(d.LS), SUNLINEARSOLVER_CUSTOM);
   EXPECT_EQ(SUNLinSolInitialize(d.LS), SUNLS_SUCCESS);
+  EXPECT_EQ(SUNLinSolSolve(d.LS, d.A, d.x, d.b, 0.0), SUNLS_ILL_INPUT);  // no setup yet
+  long lenrw = 0, leniw = 0;
+  EXPECT_EQ(SUNLinSolSpace(d.LS, &lenrw, &leniw), SUNLS_SUCCESS);
+  EXPECT_EQ(lenrw, static_cast<long>(n * n + n));
   // A matrix that needs pivoting: a zero leading entry.
   Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n) + 3.0 * Eigen::MatrixXd::Identity(n, n);
   a(0, 0) = 0.0;
@@ -733,8 +772,8 @@ void expect_direct_solve(Eigen::Index n) {
   a.col(2).setZero();
   d.matrix() = a;
   EXPECT_EQ(SUNLinSolSetup(d.LS, d.A), SUNLS_LUFACT_FAIL);
-  EXPECT_GT(SUNLinSolLastFlag(d.LS), 0);
-  EXPECT_LE(SUNLinSolLastFlag(d.LS), n);
+  EXPECT_EQ(SUNLinSolLastFlag(d.LS), 3);  // the 1-based column of the first zero pivot
+  EXPECT_EQ(SUNLinSolSolve(d.LS, d.A, d.x, d.b, 0.0), SUNLS_ILL_INPUT);  // not factored
   // A matrix of the wrong size is refused.
   SUNMatrix wrong = SUNDenseMatrix(n + 1, n + 1, d.ctx);
   EXPECT_EQ(SUNLinSolSetup(d.LS, wrong), SUNLS_ILL_INPUT);
@@ -745,6 +784,7 @@ TEST(cvode, EigenLuSolverSolvesPivotsAndFlagsSingularMatrices) {
   expect_direct_solve<6>(6);
   expect_direct_solve<Eigen::Dynamic>(6);
   expect_direct_solve<Eigen::Dynamic>(13);
+  expect_direct_solve<Eigen::Dynamic>(40);  // Eigen's blocked LU (n > 16)
   // The fixed-size solver refuses another size.
   SUNContext ctx = nullptr;
   ASSERT_EQ(SUNContext_Create(nullptr, &ctx), 0);

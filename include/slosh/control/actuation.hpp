@@ -85,7 +85,11 @@ IdealAxial<S> ideal_axial(const R& red, double F, const Eigen::MatrixBase<DX>& x
   out.feasible = amp > 0.0 ? std::abs(rs) <= 1.0 : scalar_value(rho * alpha - beta) == 0.0;
   if (out.feasible) {
     const S hyp = sqrt(red.S(0, 0) * red.S(0, 0) + red.S(1, 0) * red.S(1, 0));
-    const S cos_delta = (red.S(0, 0) * sqrt(1.0 - sine * sine) - red.S(1, 0) * sine) / hyp;
+    // cos(asin(s)) = sqrt((1 - s)(1 + s)): accurate near |s| = 1, and 0 (not an infinite AD
+    // derivative) where s rounds to exactly +-1.
+    const S c2 = (1.0 - sine) * (1.0 + sine);
+    const S root = scalar_value(c2) > 0.0 ? S(sqrt(c2)) : S(0);
+    const S cos_delta = (red.S(0, 0) * root - red.S(1, 0) * sine) / hyp;
     out.vx_dot = (alpha + F * cos_delta) / red.S(0, 0);
   }
   return out;
@@ -321,8 +325,7 @@ class IdealTransformedPlant {
   static constexpr int kModes = V::kModes;
   static constexpr int kStates = V::kStates;
 
-  explicit IdealTransformedPlant(const V& vehicle)
-      : vehicle_(&vehicle), nominal_ax_(vehicle.nominal_axial_acceleration()) {}
+  explicit IdealTransformedPlant(const V& vehicle) : vehicle_(&vehicle) {}
   explicit IdealTransformedPlant(const V&&) = delete;  ///< keeps a pointer: no temporaries
 
   Eigen::Index modes() const { return vehicle_->modes(); }
@@ -333,6 +336,7 @@ class IdealTransformedPlant {
   }
   const V& vehicle() const { return *vehicle_; }
 
+  /// State derivative under the transformed inputs into `xdot` (which must not alias x).
   template <class DX, class DXd>
   void derivative(const Eigen::MatrixBase<DX>& x, const TransformedInputs<typename DX::Scalar>& u,
                   const Eigen::MatrixBase<DXd>& xdot_out) const {
@@ -348,7 +352,8 @@ class IdealTransformedPlant {
         [&](const auto& red) {
           const auto a = detail::ideal_axial(red, F, x, u);
           Eigen::Matrix<S, 3, 1> acc;
-          acc << (a.feasible ? a.vx_dot : S(nominal_ax_ - w * x(state_index::kVz))),
+          acc << (a.feasible ? a.vx_dot
+                             : S(vehicle_->nominal_axial_acceleration() - w * x(state_index::kVz))),
               u.u1 + w * x(state_index::kVx), u.u2;
           return acc;
         },
@@ -363,7 +368,6 @@ class IdealTransformedPlant {
 
  private:
   const V* vehicle_;
-  double nominal_ax_;  // F / (m + m_f), computed once
 };
 
 /// Policy wrapper for IdealTransformedPlant: passes the transformed inputs through and reports

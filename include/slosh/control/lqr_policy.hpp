@@ -76,8 +76,26 @@ class LqrPolicy {
       const auto& d = designs[i];
       if (d.model.states != states_ || d.model.inputs != inputs_)
         throw std::invalid_argument("LqrPolicy: every design must use the same states and inputs");
-      // One reference for the whole schedule: over the design states and for the inputs.
       const std::string where = "designs[" + std::to_string(i) + "]";
+      const auto ns = static_cast<Eigen::Index>(states_.size());
+      const auto ni = static_cast<Eigen::Index>(inputs_.size());
+      if (d.lqr.K.rows() != ni || d.lqr.K.cols() != ns) {
+        throw_invalid(where + ".lqr.K.rows()", static_cast<double>(d.lqr.K.rows()),
+                      "K must be inputs x states = " + std::to_string(ni) + " x " +
+                          std::to_string(ns) + " (it is " + std::to_string(d.lqr.K.rows()) + " x " +
+                          std::to_string(d.lqr.K.cols()) + ")");
+      }
+      for (const Eigen::Index s : states_) {
+        if (s < 0 || s >= d.x_ref.size()) {
+          throw_invalid(where + ".x_ref.size()", static_cast<double>(d.x_ref.size()),
+                        "must cover design state index " + std::to_string(s));
+        }
+      }
+      if (i == 0) {
+        gains_.push_back(d.lqr.K);
+        continue;
+      }
+      // One reference for the whole schedule: over the design states and for the inputs.
       for (const Eigen::Index s : states_) {
         if (d.x_ref(s) != x_ref_(s)) {
           throw_invalid(where + ".x_ref(" + std::to_string(s) + ")", d.x_ref(s),

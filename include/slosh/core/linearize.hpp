@@ -71,10 +71,13 @@ LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Input
     }
   }
   for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (inputs[i] != Input::kDelta && inputs[i] != Input::kMoment) {
+      throw_invalid(indexed("inputs", static_cast<long>(i)), static_cast<int>(inputs[i]),
+                    "must be Input::kDelta (0) or Input::kMoment (1)");
+    }
     for (std::size_t j = 0; j < i; ++j) {
       if (inputs[j] == inputs[i]) {
-        throw_invalid(indexed("inputs", static_cast<long>(i)),
-                      inputs[i] == Input::kDelta ? 0.0 : 1.0,
+        throw_invalid(indexed("inputs", static_cast<long>(i)), static_cast<int>(inputs[i]),
                       "must not repeat inputs[" + std::to_string(j) + "] (0 = delta, 1 = M)");
       }
     }

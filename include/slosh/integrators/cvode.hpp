@@ -478,12 +478,14 @@ struct CvodeCoreBase {
   }
 };
 
-/// The problem's compile-time state dimension: P::kFixedSize when it declares one (> 0), else
-/// Eigen::Dynamic.
+/// The problem's compile-time state dimension for the fixed-size LU: P::kFixedSize when it
+/// declares one in 1..32 (beyond that fixed-size matrices gain nothing and strain the stack),
+/// else Eigen::Dynamic.
 template <class P>
 constexpr int fixed_problem_size() {
   if constexpr (requires { P::kFixedSize; }) {
-    return P::kFixedSize > 0 ? static_cast<int>(P::kFixedSize) : Eigen::Dynamic;
+    return P::kFixedSize > 0 && P::kFixedSize <= 32 ? static_cast<int>(P::kFixedSize)
+                                                    : Eigen::Dynamic;
   } else {
     return Eigen::Dynamic;
   }
@@ -938,7 +940,7 @@ class Cvode {
         if (!c.LS) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNLinSol_Dense");
       } else {
         constexpr int k = detail::fixed_problem_size<P>();
-        if constexpr (k != Eigen::Dynamic) {
+        if constexpr (k != Eigen::Dynamic) {  // a size() other than kFixedSize: dynamic LU
           if (k == c.n) c.LS.reset(detail::make_eigen_lu_solver<k>(c.n, ctx));
         }
         if (!c.LS) c.LS.reset(detail::make_eigen_lu_solver<Eigen::Dynamic>(c.n, ctx));

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cmath>
-#include <new>
 
 #include <Eigen/Core>
 #include <Eigen/LU>
@@ -31,6 +30,7 @@ struct EigenLuContent {
   Eigen::PartialPivLU<Matrix> lu;
   Vector work;  ///< Solution buffer (the right-hand side and solution vectors may alias).
   sunindextype last_flag = SUNLS_SUCCESS;
+  bool factored = false;  ///< a setup() has succeeded since the last failed one
 };
 
 template <int K>
@@ -38,18 +38,30 @@ EigenLuContent<K>* eigen_lu_content(SUNLinearSolver s) noexcept {
   return static_cast<EigenLuContent<K>*>(s->content);
 }
 
+/// Records and returns a failure code.
+template <int K>
+int eigen_lu_fail(EigenLuContent<K>* c, int code) noexcept {
+  c->last_flag = code;
+  c->factored = false;
+  return code;
+}
+
 template <int K>
 int eigen_lu_setup(SUNLinearSolver s, SUNMatrix A) noexcept {
   auto* c = eigen_lu_content<K>(s);
+  c->factored = false;
   if (A == nullptr || SUNMatGetID(A) != SUNMATRIX_DENSE ||
       SUNDenseMatrix_Rows(A) != static_cast<sunindextype>(c->n) ||
       SUNDenseMatrix_Columns(A) != static_cast<sunindextype>(c->n)) {
-    c->last_flag = SUNLS_ILL_INPUT;
-    return SUNLS_ILL_INPUT;
+    return eigen_lu_fail(c, SUNLS_ILL_INPUT);
   }
-  // SUNDIALS dense matrices are column-major and contiguous, like Eigen's default storage.
-  const Eigen::Map<const Eigen::Matrix<double, K, K>> a(SUNDenseMatrix_Data(A), c->n, c->n);
-  c->lu.compute(a);
+  try {  // nothing below throws in normal use; a throwing eigen_assert must not escape noexcept
+    // SUNDIALS dense matrices are column-major and contiguous, like Eigen's default storage.
+    const Eigen::Map<const Eigen::Matrix<double, K, K>> a(SUNDenseMatrix_Data(A), c->n, c->n);
+    c->lu.compute(a);
+  } catch (...) {
+    return eigen_lu_fail(c, SUNLS_PACKAGE_FAIL_UNREC);
+  }
   // Like SUNLinSol_Dense: a zero (or non-finite) pivot is a recoverable failure, reported with
   // the 1-based column, so that CVODE retries with a smaller step.
   const auto diag = c->lu.matrixLU().diagonal();
@@ -60,6 +72,7 @@ int eigen_lu_setup(SUNLinearSolver s, SUNMatrix A) noexcept {
     }
   }
   c->last_flag = SUNLS_SUCCESS;
+  c->factored = true;
   return SUNLS_SUCCESS;
 }
 
@@ -67,10 +80,22 @@ template <int K>
 int eigen_lu_solve(SUNLinearSolver s, SUNMatrix /*A*/, N_Vector x, N_Vector b,
                    sunrealtype /*tol*/) noexcept {
   auto* c = eigen_lu_content<K>(s);
-  const Eigen::Map<const Eigen::Matrix<double, K, 1>> rhs(N_VGetArrayPointer(b), c->n);
-  Eigen::Map<Eigen::Matrix<double, K, 1>> sol(N_VGetArrayPointer(x), c->n);
-  c->work.noalias() = c->lu.solve(rhs);
-  sol = c->work;
+  if (!c->factored) return eigen_lu_fail(c, SUNLS_ILL_INPUT);  // no successful setup()
+  double* const bp = N_VGetArrayPointer(b);
+  double* const xp = N_VGetArrayPointer(x);
+  if (bp == nullptr || xp == nullptr) return eigen_lu_fail(c, SUNLS_MEM_NULL);
+  if (N_VGetLength(b) != static_cast<sunindextype>(c->n) ||
+      N_VGetLength(x) != static_cast<sunindextype>(c->n)) {
+    return eigen_lu_fail(c, SUNLS_ILL_INPUT);
+  }
+  try {
+    const Eigen::Map<const Eigen::Matrix<double, K, 1>> rhs(bp, c->n);
+    Eigen::Map<Eigen::Matrix<double, K, 1>> sol(xp, c->n);
+    c->work.noalias() = c->lu.solve(rhs);
+    sol = c->work;
+  } catch (...) {
+    return eigen_lu_fail(c, SUNLS_PACKAGE_FAIL_UNREC);
+  }
   c->last_flag = SUNLS_SUCCESS;
   return SUNLS_SUCCESS;
 }
@@ -88,13 +113,14 @@ int eigen_lu_free(SUNLinearSolver s) noexcept {
 /// CVodeSetLinearSolver must be a SUNDenseMatrix of that size). K is n at compile time, or
 /// Eigen::Dynamic. Returns nullptr when out of memory. Free it with SUNLinSolFree.
 template <int K>
-SUNLinearSolver make_eigen_lu_solver(Eigen::Index n, SUNContext ctx) {
+SUNLinearSolver make_eigen_lu_solver(Eigen::Index n, SUNContext ctx) noexcept {
   static_assert(K == Eigen::Dynamic || K > 0, "K must be positive or Eigen::Dynamic");
-  if (K != Eigen::Dynamic && n != K) return nullptr;
+  if (n <= 0 || (K != Eigen::Dynamic && n != K)) return nullptr;
   SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
   if (s == nullptr) return nullptr;
-  s->content = new (std::nothrow) EigenLuContent<K>(n);
-  if (s->content == nullptr) {
+  try {
+    s->content = new EigenLuContent<K>(n);  // for dynamic K, Eigen's allocations may throw
+  } catch (...) {
     SUNLinSolFreeEmpty(s);
     return nullptr;
   }
@@ -107,6 +133,12 @@ SUNLinearSolver make_eigen_lu_solver(Eigen::Index n, SUNContext ctx) {
   s->ops->setup = &eigen_lu_setup<K>;
   s->ops->solve = &eigen_lu_solve<K>;
   s->ops->lastflag = [](SUNLinearSolver ls) noexcept { return eigen_lu_content<K>(ls)->last_flag; };
+  s->ops->space = [](SUNLinearSolver ls, long* lenrw, long* leniw) noexcept {
+    const long size = static_cast<long>(eigen_lu_content<K>(ls)->n);
+    *lenrw = size * size + size;  // LU factors and the solution buffer
+    *leniw = 2 * size;            // permutation and transpositions
+    return SUNLS_SUCCESS;
+  };
   s->ops->free = &eigen_lu_free<K>;
   return s;
 }
