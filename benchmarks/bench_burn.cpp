@@ -23,8 +23,8 @@ namespace {
 
 using slosh::CvodeIteration;
 using slosh::CvodeJacobian;
-using slosh::CvodeMethod;
 using slosh::CvodeLinearSolver;
+using slosh::CvodeMethod;
 using slosh::CvodeOptions;
 using namespace slosh::bench;
 

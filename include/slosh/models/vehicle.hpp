@@ -432,20 +432,25 @@ class Vehicle {
                    Eigen::Matrix<Scalar, 3, 3>& A, Eigen::Matrix<Scalar, 3, 1>& rhs) const {
     using std::cos;
     using std::sin;
-    const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
     const Scalar sd = sin(u.delta);
     rhs << body_.F * cos(u.delta), body_.F * sd, u.M + body_.F * (body_.h1 + body_.h2) * sd;
-    A.setZero();
-    add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, A, rhs);
-    add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, vx, vz, w, A, rhs);
+    add_rigid_bodies(x, A, rhs);
   }
 
   /// rigid_terms() without the inputs: no thrust, no moment, no sin/cos of delta.
   template <class DX, class Scalar>
   void rigid_block(const Eigen::MatrixBase<DX>& x, Eigen::Matrix<Scalar, 3, 3>& A,
                    Eigen::Matrix<Scalar, 3, 1>& rhs) const {
-    const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
     rhs.setZero();
+    add_rigid_bodies(x, A, rhs);
+  }
+
+  /// Sets A to the rigid block of the body and the fixed mass and subtracts their velocity
+  /// products from rhs (shared by rigid_terms and rigid_block).
+  template <class DX, class Scalar>
+  void add_rigid_bodies(const Eigen::MatrixBase<DX>& x, Eigen::Matrix<Scalar, 3, 3>& A,
+                        Eigen::Matrix<Scalar, 3, 1>& rhs) const {
+    const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
     A.setZero();
     add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, A, rhs);
     add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, vx, vz, w, A, rhs);
