@@ -22,7 +22,7 @@ add_library(slosh_bench_support STATIC
   support/cases.cpp support/case_mass_spring.cpp support/case_pendulum.cpp
   support/accuracy.cpp support/baseline_two_mass.cpp)
 target_include_directories(slosh_bench_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(slosh_bench_support PUBLIC slosh::cvode PRIVATE slosh_warnings)
+target_link_libraries(slosh_bench_support PUBLIC slosh_instances PRIVATE slosh_warnings)
 
 # Whole 660 s burns, the baseline, variants and options.
 add_executable(bench_burn bench_burn.cpp)

@@ -11,16 +11,16 @@
 
 #include "slosh/models/mass_spring.hpp"
 #include "slosh/models/pendulum.hpp"
-#include "support/parameters.hpp"
+#include "slosh/sample_models.hpp"
 
 namespace slosh::bench {
 
 template <class Element>
 auto parameters_for(int n) {
   if constexpr (std::is_same_v<Element, MassSpringElement>) {
-    return mass_spring_parameters(n);
+    return samples::mass_spring_n_modes(n);
   } else {
-    return pendulum_parameters(n);
+    return samples::pendulum_n_modes(n);
   }
 }
 
@@ -35,7 +35,7 @@ template <class Element, int N, bool Fixed>
 void rhs_double(benchmark::State& st) {
   constexpr int NV = Fixed ? N : Eigen::Dynamic;
   const auto v = make_vehicle<NV>(parameters_for<Element>(N));
-  const Eigen::VectorXd x = representative_state(N);
+  const Eigen::VectorXd x = samples::representative_state(N);
   Eigen::VectorXd xd(x.size());
   const Eigen::Ref<const Eigen::VectorXd> xr(x);
   Eigen::Ref<Eigen::VectorXd> xdr(xd);
@@ -60,7 +60,7 @@ void rhs_ad(benchmark::State& st) {
   using Der = Eigen::Matrix<double, NS, 1>;
   using AD = Eigen::AutoDiffScalar<Der>;
   const auto v = make_vehicle<NV>(parameters_for<Element>(N));
-  const Eigen::VectorXd x = representative_state(N);
+  const Eigen::VectorXd x = samples::representative_state(N);
   const Eigen::Index n = x.size();
   Eigen::Matrix<AD, NS, 1> xa(n), xd(n);
   for (Eigen::Index i = 0; i < n; ++i) {

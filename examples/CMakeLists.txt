@@ -14,7 +14,8 @@ if(NOT CLI11_FOUND)
     "-DSLOSH_BUILD_EXAMPLES=OFF.")
 endif()
 
-# The README's usage example: compiled and run by the test suite.
+# The README's usage example: compiled and run by the test suite, in header-only mode (the
+# mode users get by default; everything else here links slosh::compiled / slosh_instances).
 add_executable(readme_usage readme_usage.cpp)
 target_link_libraries(readme_usage PRIVATE slosh::cvode slosh_warnings)
 if(SLOSH_BUILD_TESTS)
@@ -31,7 +32,7 @@ set(SLOSH_REPRODUCTION_PROGRAMS
     two_mass_lyapunov four_mass_lyapunov mass_spring_lqr pendulum_lqr pendulum_lyapunov)
 foreach(prog IN LISTS SLOSH_REPRODUCTION_PROGRAMS)
   add_executable(${prog} ${prog}.cpp)
-  target_link_libraries(${prog} PRIVATE slosh::cvode CLI11::CLI11 slosh_warnings)
+  target_link_libraries(${prog} PRIVATE slosh_instances CLI11::CLI11 slosh_warnings)
   target_compile_definitions(${prog} PRIVATE SLOSH_EXAMPLES_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
 endforeach()
 
@@ -71,7 +72,7 @@ endif()
 
 # Chapter-2 frequency sweep (tanks under lateral and pitching excitation): CSV + gnuplot PNGs.
 add_executable(excitation_sweep excitation_sweep.cpp)
-target_link_libraries(excitation_sweep PRIVATE slosh::cvode slosh_warnings CLI11::CLI11)
+target_link_libraries(excitation_sweep PRIVATE slosh::compiled slosh::cvode slosh_warnings CLI11::CLI11)
 target_compile_definitions(excitation_sweep PRIVATE
   SLOSH_EXCITATION_GP="${CMAKE_CURRENT_SOURCE_DIR}/plots/excitation.gp"
   SLOSH_EXCITATION_DEFAULT_OUT="${SLOSH_RESULTS_DIR}/excitation")

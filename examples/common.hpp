@@ -41,6 +41,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "instances/closed_loops.hpp"  // build-time device: shared instantiations
 #include "slosh/cvode.hpp"
 #include "summary.hpp"
 
@@ -494,7 +495,7 @@ inline void make_out_dir(const CommonOptions& o) {
 inline int guarded(const std::function<int()>& body) {
   try {
     return body();
-  } catch (const SimulationFailure& e) {
+  } catch (const IntegrationFailure& e) {
     std::cerr << "error: simulation failed: " << e.what() << " (partial trajectory up to t = "
               << (e.partial().t.empty() ? 0.0 : e.partial().t.back())
               << " s; no file written for this run)\n";

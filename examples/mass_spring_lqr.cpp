@@ -26,6 +26,7 @@
 
 #include "common.hpp"
 #include "slosh/control/lqr_policy.hpp"
+#include "slosh/sample_models.hpp"
 
 namespace se = slosh::examples;
 using namespace slosh;
@@ -42,7 +43,7 @@ struct OurWeights {
   double moment = 50.0;     ///< M [N m]; delta's size is the gimbal limit
 };
 
-const std::array<Input, 2> kInputs{Input::kDelta, Input::kMoment};
+const std::array<InputChannel, 2> kInputs{InputChannel::kDelta, InputChannel::kMoment};
 const std::vector<double> kSpeeds{3000.0, 3500.0, 4000.0, 4500.0};  // design speeds [m/s]
 
 /// Our design at speed V: the vehicle's linearization at (v_x = V, rest) transformed to
@@ -152,14 +153,8 @@ int main(int argc, char** argv) {
                  "s1_dot], "
                  "A and B as printed at v_x = 3000 m/s ===\n";
     const double vx = 3000.0;
-    Eigen::MatrixXd At(6, 6), Bt(6, 2);
-    At << 0, 1, 0, 0, 0, 0,                      //
-        0, 0, 0, 0, 0, 0,                        //
-        0, 0, 0, 1, 0, 0,                        //
-        0, 0.8704, 0, -0.8704 * vx, -0.3826, 0,  //
-        0, 0, 0, 0, 0, 1,                        //
-        0, -4.4731, 0, 4.4731 * vx, -0.2296, 0;
-    Bt << 0, 0, 0, 0, 0, 0, -3.6527, -0.0011, 0, 0, -7.1777, 0.0032;
+    const Eigen::MatrixXd At = samples::printed_mass_spring_lqr_A(vx);  // sample_models.hpp
+    const Eigen::MatrixXd Bt = samples::printed_mass_spring_lqr_B();
     se::print_matrix(std::cout, "A (printed, v_x = 3000 m/s):", At);
     se::print_matrix(std::cout, "B (printed):", Bt);
     const ControllabilityReport thesis_rep = controllability(At, Bt);
@@ -168,8 +163,7 @@ int main(int argc, char** argv) {
         << "Row 2 (the derivative of v_z_dot) is zero in A and in B: v_z_dot is carried as a state "
            "without dynamics, so the pair is uncontrollable by construction (docs/reproduction.md, "
            "section 3.2.1).\n";
-    Eigen::Matrix2d Rt;
-    Rt << 10.0, 0.0, 0.0, 0.1;
+    const Eigen::Matrix2d Rt = samples::mass_spring_lqr_R();
     bool thesis_failed = false;
     try {
       (void)lqr(At, Bt, Eigen::MatrixXd::Identity(6, 6), Rt);
@@ -213,8 +207,7 @@ int main(int argc, char** argv) {
       Eigen::VectorXd x = Eigen::VectorXd::Zero(8);
       x(0) = vx;
       const std::array<Eigen::Index, 7> st{1, 2, 3, 4, 5, 6, 7};
-      Eigen::Matrix2d R2;
-      R2 << 10.0, 0.0, 0.0, 0.1;
+      const Eigen::Matrix2d R2 = samples::mass_spring_lqr_R();
       const LqrDesign d = design_lqr(vehicle, x, Inputs<double>{}, st, kInputs,
                                      Eigen::MatrixXd::Identity(7, 7), R2);
       std::cout << "\nTwo inner masses (the plant flown below):\n" << to_string(d.controllability);

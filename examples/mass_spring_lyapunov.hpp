@@ -5,8 +5,9 @@
 // Runs (file stem <case>_<controller>[_<tuning>]):
 //   <case>_lyapunov_thesis   thesis gains (Table 3.3), corrected law (3.43), ideal
 //   transformed-input
-//                            plant as the thesis simulated it (simulate_ideal): delta and M are
-//                            computed and reported, samples with no real gimbal angle flagged.
+//                            plant as the thesis simulated it (simulate_commanded_acceleration):
+//                            delta and M are computed and reported, samples with no real gimbal
+//                            angle flagged.
 //   <case>_lyapunov_limited  our tuning (kLimitedGains) on the physical plant with the gimbal and
 //                            moment limits applied (Actuated, OnLimit::kSaturate).
 //   <case>_lyapunov_printed  the printed law u2 = (p2 theta + M2 theta_dot)/p3 (ideal plant),
@@ -125,7 +126,7 @@ int mass_spring_lyapunov_main(int argc, char** argv, const std::string& case_nam
       Run r{case_name + "_lyapunov_thesis", "ideal",
             "thesis gains, corrected law, ideal transformed-input plant (delta, M computed, not "
             "limited)",
-            simulate_ideal(vehicle, law, preset.x0, sim), ""};
+            simulate_commanded_acceleration(vehicle, law, preset.x0, sim), ""};
       rep.add(r);
       plotted.push_back(r.name);
     }
@@ -148,7 +149,7 @@ int mass_spring_lyapunov_main(int argc, char** argv, const std::string& case_nam
       Run r{case_name + "_lyapunov_printed", "ideal",
             "thesis gains, law (3.43) as printed (u2 = 5 theta + 20 theta_dot), ideal plant, "
             "stopped at |theta| = 90 deg",
-            simulate_ideal(vehicle, law, preset.x0, s), ""};
+            simulate_commanded_acceleration(vehicle, law, preset.x0, s), ""};
       if (!r.traj.root_times.empty())
         r.stop_note = "|theta| reached 90 deg: the printed law diverges";
       rep.add(r);  // not plotted: it lasts a fraction of a second

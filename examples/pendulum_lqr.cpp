@@ -14,6 +14,7 @@
 
 #include "common.hpp"
 #include "slosh/control/lqr_policy.hpp"
+#include "slosh/sample_models.hpp"
 
 namespace se = slosh::examples;
 using namespace slosh;
@@ -49,25 +50,15 @@ int main(int argc, char** argv) {
     validate(limits);
     const SimulationOptions sim = se::simulation_options(o, se::kDeg);
 
-    Eigen::VectorXd xr = Eigen::VectorXd::Zero(6);
-    xr(0) = preset.x0(0);
-    const std::array<Eigen::Index, 4> states{2, 3, 4, 5};
-    const std::array<Input, 2> inputs{Input::kDelta, Input::kMoment};
-    Eigen::Matrix2d R;
-    R << 10.0, 0.0, 0.0, 0.01;
-    const LqrDesign d =
-        design_lqr(vehicle, xr, Inputs<double>{}, states, inputs, Eigen::Matrix4d::Identity(), R);
+    // Section 4.2.1 (states, inputs, Q, R; designed at rest with v_x = 10000 m/s, the section 4.2
+    // initial v_x) and its printed matrices: slosh/sample_models.hpp.
+    const LqrDesign d = samples::pendulum_lqr_design(vehicle);
 
-    Eigen::Matrix4d A_pr;
-    A_pr << 0, 1, 0, 0, 0, 0, -0.0050, -0.00025, 0, 0, 0, 1, 0, 0, -0.6987, -0.0023;
-    Eigen::Matrix<double, 4, 2> B_pr;
-    B_pr << 0, 0, 0.7629, 0.0014, 0, 0, -1.4243, -0.0013;
-    Eigen::Matrix<double, 2, 4> K_pr;
-    K_pr << 0.3153, 1.2211, -0.3495, -0.2697, 0.7801, 2.8642, -0.6581, 0.0878;
+    const Eigen::Matrix4d A_pr = samples::printed_pendulum_lqr_A();
+    const Eigen::Matrix<double, 4, 2> B_pr = samples::printed_pendulum_lqr_B();
+    const Eigen::Matrix<double, 2, 4> K_pr = samples::printed_pendulum_lqr_K();
     std::vector<std::pair<std::string, double>> kv, kv_rounded;
-    const std::array<std::complex<double>, 4> poles_pr{
-        std::complex<double>(-0.3312, 0.8233), std::complex<double>(-0.3312, -0.8233),
-        std::complex<double>(-0.3298, 0.3295), std::complex<double>(-0.3298, -0.3295)};
+    const std::array<std::complex<double>, 4> poles_pr = samples::printed_pendulum_lqr_poles();
 
     std::cout << "=== Section 4.2.1: pendulum (Table 4.1), state [theta, theta_dot, psi, psi_dot], "
                  "inputs "
@@ -91,7 +82,8 @@ int main(int argc, char** argv) {
       // The thesis's own numbers: LQR on the printed (rounded) A and B, with A(2,4) = +0.00025.
       Eigen::Matrix4d A_fixed = A_pr;
       A_fixed(1, 3) = +0.00025;
-      const LqrResult rounded = lqr(A_fixed, B_pr, Eigen::Matrix4d::Identity(), R);
+      const LqrResult rounded =
+          lqr(A_fixed, B_pr, samples::pendulum_lqr_Q(), samples::pendulum_lqr_R());
       se::print_matrix(
           std::cout, "K from the printed (rounded) A and B with A(2,4) = +0.00025:", rounded.K, 6);
       const double dr = (rounded.K - K_pr).cwiseAbs().maxCoeff();

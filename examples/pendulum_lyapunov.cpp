@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
       se::Run r{"pendulum_lyapunov_thesis_ideal", "ideal",
                 "thesis gains, corrected V, ideal transformed-input plant (delta, M computed, not "
                 "limited)",
-                simulate_ideal(vehicle, law, preset.x0, sim), ""};
+                simulate_commanded_acceleration(vehicle, law, preset.x0, sim), ""};
       rep.add(r);
       plotted.push_back(r.name);
     }

@@ -7,6 +7,7 @@ packages=(
   cmake g++ make
   libeigen3-dev libsundials-dev libgtest-dev libbenchmark-dev
   gnuplot-nox libcli11-dev nlohmann-json3-dev
+  ninja-build ccache
 )
 
 missing=()

@@ -33,7 +33,7 @@ esac
 
 start=$(date +%s)
 bash scripts/install-deps.sh
-cmake --preset release -DSLOSH_RESULTS_DIR="$results"
+bash scripts/configure.sh release -DSLOSH_RESULTS_DIR="$results"
 mkdir -p "$results"
 cmake --build --preset release --target reproduce
 

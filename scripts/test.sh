@@ -6,6 +6,6 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 bash scripts/install-deps.sh
-cmake --preset release
+bash scripts/configure.sh release
 cmake --build --preset release
 ctest --preset release

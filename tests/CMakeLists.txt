@@ -2,10 +2,13 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # slosh_add_test(<name> SOURCES <files...> [LIBS <targets...>])
+# Every test links slosh::compiled (the CARE/LQR numerics compiled once, see
+# slosh/core/config.hpp); tests that simulate the shared closed loops add LIBS slosh_instances.
+# The header-only mode is covered by the consumer tests and by the examples' readme_usage.
 function(slosh_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE slosh::slosh slosh_warnings GTest::gtest_main ${T_LIBS})
+  target_link_libraries(${name} PRIVATE slosh::compiled slosh_warnings GTest::gtest_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -21,11 +24,34 @@ slosh_add_test(lqr_test SOURCES control/lqr_test.cpp)
 slosh_add_test(controllability_test SOURCES control/controllability_test.cpp)
 slosh_add_test(linear_modes_test SOURCES models/linear_modes_test.cpp)
 slosh_add_test(validation_test SOURCES models/validation_test.cpp)
-slosh_add_test(simulate_test SOURCES integrators/simulate_test.cpp LIBS slosh::cvode)
+slosh_add_test(simulate_test SOURCES integrators/simulate_test.cpp LIBS slosh_instances)
 slosh_add_test(no_malloc_test SOURCES integrators/no_malloc_test.cpp LIBS slosh::cvode)
 slosh_add_test(actuation_test SOURCES control/actuation_test.cpp)
-slosh_add_test(lyapunov_test SOURCES control/lyapunov_test.cpp LIBS slosh::cvode)
-slosh_add_test(lqr_policy_test SOURCES control/lqr_policy_test.cpp LIBS slosh::cvode)
+slosh_add_test(lyapunov_test SOURCES control/lyapunov_test.cpp LIBS slosh_instances)
+slosh_add_test(lqr_policy_test SOURCES control/lqr_policy_test.cpp LIBS slosh_instances)
 slosh_add_test(excitation_validation_test SOURCES excitation/validation_test.cpp LIBS slosh::cvode)
 slosh_add_test(excitation_frequency_response_test SOURCES excitation/frequency_response_test.cpp LIBS slosh::cvode)
 slosh_add_test(excitation_time_domain_test SOURCES excitation/time_domain_test.cpp LIBS slosh::cvode)
+slosh_add_test(eigen_assertions_test SOURCES support/eigen_assertions_test.cpp)
+slosh_add_test(closed_loop_test SOURCES core/closed_loop_test.cpp)
+# The element contract: a new element defined in its test file alone (custom_element_test), and
+# the readable message for an element that lacks a piece (bad_element.cpp must not compile).
+slosh_add_test(custom_element_test SOURCES models/custom_element_test.cpp LIBS slosh::cvode)
+get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+add_test(NAME element_contract.message
+         COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"
+                 "-I${_slosh_eigen_inc}" "${CMAKE_CURRENT_SOURCE_DIR}/models/bad_element.cpp")
+set_tests_properties(element_contract.message PROPERTIES
+  PASS_REGULAR_EXPRESSION "slosh element: missing `template <class S> static PointKinematics<S> kinematics")
+# A double-only policy under the AD Jacobian: one readable line (bad_policy.cpp must not compile).
+get_target_property(_slosh_sundials_inc SUNDIALS::cvode INTERFACE_INCLUDE_DIRECTORIES)
+set(_slosh_policy_inc)
+foreach(_d IN LISTS _slosh_sundials_inc)
+  list(APPEND _slosh_policy_inc "-I${_d}")
+endforeach()
+add_test(NAME policy_contract.message
+         COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"
+                 "-I${_slosh_eigen_inc}" ${_slosh_policy_inc}
+                 "${CMAKE_CURRENT_SOURCE_DIR}/models/bad_policy.cpp")
+set_tests_properties(policy_contract.message PROPERTIES
+  PASS_REGULAR_EXPRESSION "slosh: this policy cannot be differentiated")

@@ -3,7 +3,7 @@
 // ideal-mode equations and the plain SUNDIALS 6.4 C API (serial N_Vector, SUNDenseMatrix,
 // SUNLinSol_Dense, CVODE's difference-quotient Jacobian). No Eigen, no slosh headers.
 //
-// Equations (docs/theory.md section 4, the actuation header's IdealTransformedPlant), state
+// Equations (docs/theory.md section 4, the actuation header's CommandedAccelerationPlant), state
 // x = [v_x, v_z, theta, theta_dot, s_1, s_2, s_1_dot, s_2_dot], a_x = v_x_dot + theta_dot v_z:
 //   corrected Lyapunov law  u1 = -M1 v_z,  u2 = -(p1 v_x v_z + p2 theta + M2 theta_dot) / p3
 //   v_z_dot = u1 + theta_dot v_x,  theta_ddot = u2

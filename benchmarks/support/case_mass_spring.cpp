@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Cases (a) and (b): corrected Lyapunov law with the thesis gains, ideal transformed-input mode.
+#include "instances/closed_loops.hpp"  // build-time device: shared instantiations
 #include "slosh/cvode.hpp"
 #include "support/cases_impl.hpp"
 
@@ -17,14 +18,14 @@ LibraryRun run_two_mass(const CvodeOptions& options, const Eigen::VectorXd& x0) 
   static const auto vehicle = make_vehicle<2>(presets::avum_two_mass().parameters);
   SimulationOptions opt;
   opt.cvode = options;
-  return timed([&] { return simulate_ideal(vehicle, law(), x0, opt); });
+  return timed([&] { return simulate_commanded_acceleration(vehicle, law(), x0, opt); });
 }
 
 LibraryRun run_four_mass(const CvodeOptions& options, const Eigen::VectorXd& x0) {
   static const auto vehicle = make_vehicle<4>(presets::avum_four_mass().parameters);
   SimulationOptions opt;
   opt.cvode = options;
-  return timed([&] { return simulate_ideal(vehicle, law(), x0, opt); });
+  return timed([&] { return simulate_commanded_acceleration(vehicle, law(), x0, opt); });
 }
 
 }  // namespace slosh::bench::detail
@@ -33,14 +34,14 @@ namespace slosh::bench {
 namespace {
 
 using TwoMassVehicle = MassSpringVehicle<2>;
-using TwoMassLoop = ClosedLoop<IdealTransformedPlant<TwoMassVehicle>,
-                               IdealMode<TwoMassVehicle, MassSpringLyapunov>>;
+using TwoMassLoop = ClosedLoop<CommandedAccelerationPlant<TwoMassVehicle>,
+                               CommandedAcceleration<TwoMassVehicle, MassSpringLyapunov>>;
 
 const TwoMassLoop& two_mass_loop() {
   static const TwoMassVehicle vehicle = make_vehicle<2>(presets::avum_two_mass().parameters);
-  static const IdealTransformedPlant<TwoMassVehicle> plant(vehicle);
+  static const CommandedAccelerationPlant<TwoMassVehicle> plant(vehicle);
   static const TwoMassLoop loop(
-      plant, IdealMode<TwoMassVehicle, MassSpringLyapunov>(vehicle, detail::law()));
+      plant, CommandedAcceleration<TwoMassVehicle, MassSpringLyapunov>(vehicle, detail::law()));
   return loop;
 }
 

@@ -12,8 +12,9 @@
 namespace slosh::bench {
 
 enum class Case {
-  kTwoMass,      ///< Table 3.1, corrected Lyapunov law, thesis gains, simulate_ideal (stiff)
-  kFourMass,     ///< Table 3.2, same law and mode
+  kTwoMass,   ///< Table 3.1, corrected Lyapunov law, thesis gains, simulate_commanded_acceleration
+              ///< (stiff)
+  kFourMass,  ///< Table 3.2, same law and mode
   kPendulumLqr,  ///< Table 4.1, section 4.2.1 LQR on the physical plant, simulate
 };
 
@@ -30,7 +31,7 @@ CvodeOptions burn_options();
 struct LibraryRun {
   Eigen::VectorXd x;   ///< state at stop_time
   CvodeStats stats;    ///< integrator statistics (total_rhs_evals includes Jacobian RHS calls)
-  double seconds = 0;  ///< wall time of the simulate() / simulate_ideal() call
+  double seconds = 0;  ///< wall time of the simulate() / simulate_commanded_acceleration() call
 };
 
 /// One simulation of the case with the given options from x0. The vehicle and the policy are

@@ -12,7 +12,8 @@ LibraryRun run_two_mass(const CvodeOptions& options, const Eigen::VectorXd& x0);
 LibraryRun run_four_mass(const CvodeOptions& options, const Eigen::VectorXd& x0);
 LibraryRun run_pendulum_lqr(const CvodeOptions& options, const Eigen::VectorXd& x0);
 
-/// Times one simulate()/simulate_ideal() call and keeps its final state and statistics.
+/// Times one simulate()/simulate_commanded_acceleration() call and keeps its final state and
+/// statistics.
 template <class Run>
 LibraryRun timed(Run&& run) {
   const auto start = std::chrono::steady_clock::now();

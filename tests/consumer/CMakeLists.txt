@@ -62,9 +62,14 @@ if(SLOSH_INSTALL)
                         "-DSLOSH_CONSUMER_WITH_CVODE=ON"
                         "-DSLOSH_CONSUMER_EXPECT_VERSION=${slosh_VERSION}")
   endif()
-  # find_package(slosh 0.1 REQUIRED) must work with SUNDIALS made unfindable.
-  slosh_consumer_test(find_package.core FIXTURE ARGS ${_slosh_find_common}
+  # Separate compilation from an installed slosh: SLOSH_SEPARATE_COMPILATION + <slosh/src.hpp>.
+  slosh_consumer_test(find_package.separate FIXTURE ARGS ${_slosh_find_common}
                       "-DSLOSH_CONSUMER_WITH_CVODE=OFF"
+                      "-DSLOSH_CONSUMER_LQR=ON" "-DSLOSH_CONSUMER_SEPARATE=ON")
+  # find_package(slosh 0.1 REQUIRED) must work with SUNDIALS made unfindable; the LQR numerics
+  # are used header-only here.
+  slosh_consumer_test(find_package.core FIXTURE ARGS ${_slosh_find_common}
+                      "-DSLOSH_CONSUMER_WITH_CVODE=OFF" "-DSLOSH_CONSUMER_LQR=ON"
                       "-DSLOSH_CONSUMER_EXPECT_VERSION=${slosh_VERSION}"
                       "-DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=ON")
   # SameMinorVersion: a request for the next minor version must be refused.
@@ -91,6 +96,18 @@ slosh_consumer_test(add_subdirectory ARGS
                     "-DSLOSH_SOURCE_DIR=${slosh_SOURCE_DIR}"
                     "-DSLOSH_WITH_CVODE=${SLOSH_WITH_CVODE}"
                     "-DSLOSH_CONSUMER_WITH_CVODE=${SLOSH_WITH_CVODE}"
+                    "-DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON"
+                    "-DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON"
+                    "-DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON")
+
+# (c) add_subdirectory with SLOSH_COMPILED_LIBRARY=ON: slosh::compiled links and runs.
+slosh_consumer_test(add_subdirectory.compiled ARGS
+                    "-DSLOSH_CONSUMER_MODE=add_subdirectory"
+                    "-DSLOSH_SOURCE_DIR=${slosh_SOURCE_DIR}"
+                    "-DSLOSH_WITH_CVODE=OFF"
+                    "-DSLOSH_CONSUMER_WITH_CVODE=OFF"
+                    "-DSLOSH_COMPILED_LIBRARY=ON"
+                    "-DSLOSH_CONSUMER_LQR=ON" "-DSLOSH_CONSUMER_SEPARATE=ON"
                     "-DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON"
                     "-DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON"
                     "-DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON")

@@ -6,8 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include "slosh/sample_models.hpp"
 #include "slosh/slosh.hpp"
-#include "support/vehicles.hpp"
+#include "support/eigen_assertions.hpp"
 
 namespace slosh {
 namespace {
@@ -18,7 +19,7 @@ void expect_round_trip(const V& v, double eta_scale, unsigned seed) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int feasible = 0;
   for (int trial = 0; trial < 20; ++trial) {
-    Eigen::VectorXd x = test::random_state(v.modes(), rng, eta_scale);
+    Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, eta_scale);
     x(0) = 3000.0 * (1.0 + u(rng));
     const TransformedInputs<double> cmd{0.3 * u(rng), 0.05 * u(rng)};
     const auto inv = invert_transformed(v, x, cmd);
@@ -34,11 +35,11 @@ void expect_round_trip(const V& v, double eta_scale, unsigned seed) {
 }
 
 TEST(Actuation, ExactInversionRoundTripMassSpring) {
-  expect_round_trip(make_vehicle<4>(test::four_mass(true, 2450.0)), 0.3, 1);
+  expect_round_trip(make_vehicle<4>(samples::four_mass(true, 2450.0)), 0.3, 1);
 }
 
 TEST(Actuation, ExactInversionRoundTripPendulums) {
-  expect_round_trip(make_vehicle<3>(test::three_pendulums(true, 2300.0)), 0.8, 2);
+  expect_round_trip(make_vehicle<3>(samples::three_pendulums(true, 2300.0)), 0.8, 2);
 }
 
 // The printed transformation (3.26)-(3.31) is exact for any parameters and state once a_x is
@@ -54,7 +55,7 @@ TEST(Actuation, AgreesWithPrinted330And331) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   int checked = 0;
   for (int trial = 0; trial < 20; ++trial) {
-    Eigen::VectorXd x = test::random_state(2, rng, 0.3);
+    Eigen::VectorXd x = samples::random_state(2, rng, 0.3);
     x(0) = 3000.0;
     const TransformedInputs<double> cmd{0.5 * uni(rng), 0.02 * uni(rng)};
     const auto inv = invert_transformed(v, x, cmd);
@@ -157,15 +158,15 @@ TEST(Actuation, ThrowModeNamesTimeCommandAndLimit) {
 // The ideal plant evaluates each element once (Vehicle::reduced_then_slosh) and the axial
 // acceleration without trigonometric functions. Independent checks: where a real gimbal angle
 // exists its derivative is the physical plant's at the inverted (delta, M); where none exists
-// it is the thesis's a_x with the slosh response of prescribed_motion().
+// it is the thesis's a_x with the slosh response of fuel_response().
 template <class V>
 void expect_ideal_plant_matches(const V& v, double eta_scale, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const IdealTransformedPlant<V> plant(v);
+  const CommandedAccelerationPlant<V> plant(v);
   int feasible = 0, infeasible = 0;
   for (int trial = 0; trial < 40; ++trial) {
-    Eigen::VectorXd x = test::random_state(v.modes(), rng, eta_scale);
+    Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, eta_scale);
     x(0) = 3000.0 * (1.0 + u(rng));
     // Half the commands are far beyond what the thrust can give (infeasible).
     const double scale = trial % 2 == 0 ? 0.3 : 30.0;
@@ -182,8 +183,8 @@ void expect_ideal_plant_matches(const V& v, double eta_scale, unsigned seed) {
       const double w = x(state_index::kThetaDot);
       Eigen::Vector3d r(v.nominal_axial_acceleration() - w * x(state_index::kVz),
                         cmd.u1 + w * x(state_index::kVx), cmd.u2);
-      const auto pm = v.prescribed_motion(x, r);
-      const Eigen::Index nm = v.modes();
+      const auto pm = v.fuel_response(x, r);
+      const Eigen::Index nm = v.mode_count();
       expected.setZero();
       expected(state_index::kVx) = r(0);
       expected(state_index::kVz) = r(1);
@@ -194,9 +195,9 @@ void expect_ideal_plant_matches(const V& v, double eta_scale, unsigned seed) {
         expected(state_index::eta_dot(nm, n)) = pm.eta_ddot(n);
       }
     }
-    for (Eigen::Index i = 0; i < x.size(); ++i)
-      EXPECT_NEAR(xd(i), expected(i), 1e-9 * (1.0 + std::abs(expected(i))))
-          << "component " << i << ", trial " << trial << (inv.feasible ? "" : " (infeasible)");
+    const Eigen::VectorXd tol = 1e-9 * (1.0 + expected.array().abs()).matrix();
+    EXPECT_EIGEN_NEAR(xd, expected, tol)
+        << "trial " << trial << (inv.feasible ? "" : " (infeasible)");
   }
   EXPECT_GT(feasible, 10);
   EXPECT_GT(infeasible, 5);
@@ -208,9 +209,9 @@ template <class V>
 void expect_ideal_plant_jacobian(const V& v, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const IdealTransformedPlant<V> plant(v);
+  const CommandedAccelerationPlant<V> plant(v);
   for (int trial = 0; trial < 6; ++trial) {
-    Eigen::VectorXd x = test::random_state(v.modes(), rng, 0.3);
+    Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, 0.3);
     x(0) = 3000.0 * (1.0 + u(rng));
     const double scale = trial % 2 == 0 ? 0.3 : 30.0;
     const TransformedInputs<double> cmd{scale * u(rng), 0.05 * u(rng)};
@@ -231,24 +232,24 @@ void expect_ideal_plant_jacobian(const V& v, unsigned seed) {
       if (invert_transformed(v, xp, cmd).feasible != feasible_here ||
           invert_transformed(v, xm, cmd).feasible != feasible_here)
         continue;  // the difference straddles the feasibility boundary
-      for (Eigen::Index i = 0; i < x.size(); ++i)
-        EXPECT_NEAR(J(i, j), fd(i), 1e-5 * (1.0 + std::abs(fd(i))))
-            << "d f_" << i << " / d x_" << j << ", trial " << trial;
+      const Eigen::VectorXd tol = 1e-5 * (1.0 + fd.array().abs()).matrix();
+      EXPECT_EIGEN_NEAR(J.col(j), fd, tol) << "column d f / d x_" << j << ", trial " << trial;
     }
   }
 }
 
 TEST(Actuation, IdealPlantAdJacobianMatchesFiniteDifferences) {
-  expect_ideal_plant_jacobian(make_vehicle<4>(test::four_mass(true, 2450.0)), 21);
-  expect_ideal_plant_jacobian(make_vehicle<3>(test::three_pendulums(true, 2450.0)), 22);
+  expect_ideal_plant_jacobian(make_vehicle<4>(samples::four_mass(true, 2450.0)), 21);
+  expect_ideal_plant_jacobian(make_vehicle<3>(samples::three_pendulums(true, 2450.0)), 22);
 }
 
 TEST(Actuation, IdealPlantMatchesPhysicalPlantAndPrescribedMotion) {
-  expect_ideal_plant_matches(make_vehicle<4>(test::four_mass(true, 2450.0)), 0.3, 11);
-  expect_ideal_plant_matches(make_vehicle<Eigen::Dynamic>(test::four_mass(true, 2450.0)), 0.3, 12);
-  expect_ideal_plant_matches(make_vehicle<3>(test::three_pendulums(true, 2450.0)), 0.3, 13);
-  expect_ideal_plant_matches(make_vehicle<Eigen::Dynamic>(test::three_pendulums(true, 2450.0)), 0.3,
-                             14);
+  expect_ideal_plant_matches(make_vehicle<4>(samples::four_mass(true, 2450.0)), 0.3, 11);
+  expect_ideal_plant_matches(make_vehicle<Eigen::Dynamic>(samples::four_mass(true, 2450.0)), 0.3,
+                             12);
+  expect_ideal_plant_matches(make_vehicle<3>(samples::three_pendulums(true, 2450.0)), 0.3, 13);
+  expect_ideal_plant_matches(make_vehicle<Eigen::Dynamic>(samples::three_pendulums(true, 2450.0)),
+                             0.3, 14);
 }
 
 }  // namespace

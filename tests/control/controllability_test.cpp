@@ -10,6 +10,10 @@
 #include <stdexcept>
 #include <string>
 
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "support/eigen_assertions.hpp"
+
 namespace {
 
 using Eigen::MatrixXd;
@@ -146,7 +150,7 @@ TEST(controllability, GramianMatchesClosedFormAndLyapunov) {
   const MatrixXd Winf = slosh::solve_lyapunov(A.transpose(), B * B.transpose());
   const MatrixXd E = (A * horizon).exp();
   const MatrixXd Wlyap = Winf - E * Winf * E.transpose();
-  EXPECT_LE((gT.W - Wlyap).norm(), 1e-13 * Wlyap.norm());
+  EXPECT_EIGEN_REL_NEAR(gT.W, Wlyap, 1e-13);
   EXPECT_GT(gT.min_eigenvalue, 0.0);
   EXPECT_NEAR(gT.condition_number, gT.max_eigenvalue / gT.min_eigenvalue,
               1e-9 * gT.condition_number);

@@ -9,22 +9,17 @@
 
 #include "slosh/control/lqr_policy.hpp"
 #include "slosh/cvode.hpp"
+#include "slosh/sample_models.hpp"
+#include "support/eigen_assertions.hpp"
+#include "support/instances/closed_loops.hpp"  // build-time device: shared instantiations
 
 namespace slosh {
 namespace {
 
-const std::array<Eigen::Index, 4> kPendulumStates{2, 3, 4, 5};  // theta, theta_dot, psi, psi_dot
-const std::array<Input, 2> kBothInputs{Input::kDelta, Input::kMoment};
+const std::array<InputChannel, 2> kBothInputs{InputChannel::kDelta, InputChannel::kMoment};
 
-LqrDesign pendulum_design() {
-  const auto v = make_vehicle<1>(presets::pendulum_table_4_1().parameters);
-  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(6);
-  x0(0) = 10000.0;
-  Eigen::Matrix2d R;
-  R << 10.0, 0.0, 0.0, 0.01;
-  return design_lqr(v, x0, Inputs<double>{}, kPendulumStates, kBothInputs,
-                    Eigen::Matrix4d::Identity(), R);
-}
+/// Section 4.2.1 (states, inputs, Q, R, operating point): slosh/sample_models.hpp.
+LqrDesign pendulum_design() { return samples::pendulum_lqr_design(); }
 
 // Section 4.2.1 with Q = I, R = diag(10, 0.01) on our (unrounded) A and B. The closed-loop
 // eigenvalues are the printed ones to their rounding. The delta row of K is the printed one to
@@ -32,14 +27,12 @@ LqrDesign pendulum_design() {
 // B rounded to 4 decimals (B(2,2) printed 0.0014 for 0.0013747) and that row is 100 B(:,2)^T S.
 TEST(LqrPolicy, PendulumSection421) {
   const auto d = pendulum_design();
-  Eigen::Matrix<double, 2, 4> K_printed;
-  K_printed << 0.3153, 1.2211, -0.3495, -0.2697, 0.7801, 2.8642, -0.6581, 0.0878;
-  for (int j = 0; j < 4; ++j) EXPECT_NEAR(d.lqr.K(0, j), K_printed(0, j), 5e-4) << j;
-  for (int j = 0; j < 3; ++j)
-    EXPECT_NEAR(d.lqr.K(1, j), K_printed(1, j), 0.03 * std::abs(K_printed(1, j))) << j;
-  const std::array<std::complex<double>, 4> poles_printed{
-      std::complex<double>(-0.3312, 0.8233), std::complex<double>(-0.3312, -0.8233),
-      std::complex<double>(-0.3298, 0.3295), std::complex<double>(-0.3298, -0.3295)};
+  const Eigen::Matrix<double, 2, 4> K_printed = samples::printed_pendulum_lqr_K();
+  EXPECT_EIGEN_NEAR(d.lqr.K.row(0), K_printed.row(0), 5e-4);
+  // M row: its first three entries to 3 % of the printed values.
+  const Eigen::RowVector3d m_row_tol = 0.03 * K_printed.row(1).head<3>().cwiseAbs();
+  EXPECT_EIGEN_NEAR(d.lqr.K.row(1).head<3>(), K_printed.row(1).head<3>(), m_row_tol);
+  const auto poles_printed = samples::printed_pendulum_lqr_poles();
   for (const auto& p : poles_printed) {
     double best = 1e9;
     for (Eigen::Index i = 0; i < 4; ++i)
@@ -59,6 +52,7 @@ TEST(LqrPolicy, PendulumClosedLoopSettles) {
   const auto v = make_vehicle<1>(preset.parameters);
   const LqrPolicy policy(pendulum_design());
   SimulationOptions opt;
+  opt.cvode.stop_time = preset.burn_time;
   opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
   const Trajectory tr = simulate(v, policy, preset.x0, opt);
   ASSERT_EQ(tr.t.back(), 660.0);
@@ -78,15 +72,12 @@ TEST(LqrPolicy, PendulumClosedLoopSettles) {
 // naming the mode, rather than "chaos".
 TEST(LqrPolicy, ThesisMassSpringStateIsUncontrollable) {
   const double vx = 3000.0;
-  Eigen::MatrixXd A(6, 6), B(6, 2);
-  A << 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0.8704, 0, -0.8704 * vx, -0.3826, 0,
-      0, 0, 0, 0, 0, 1, 0, -4.4731, 0, 4.4731 * vx, -0.2296, 0;
-  B << 0, 0, 0, 0, 0, 0, -3.6527, -0.0011, 0, 0, -7.1777, 0.0032;
+  const Eigen::MatrixXd A = samples::printed_mass_spring_lqr_A(vx);
+  const Eigen::MatrixXd B = samples::printed_mass_spring_lqr_B();
   const auto rep = controllability(A, B);
   EXPECT_TRUE(rep.any_uncontrollable);
   EXPECT_LT(rep.kalman_rank, 6);
-  Eigen::Matrix2d R;
-  R << 10.0, 0.0, 0.0, 0.1;
+  const Eigen::Matrix2d R = samples::mass_spring_lqr_R();
   try {
     (void)lqr(A, B, Eigen::MatrixXd::Identity(6, 6), R);
     FAIL() << "expected std::invalid_argument";
@@ -106,8 +97,7 @@ TEST(LqrPolicy, ProperMassSpringLinearizationHasAWeakMode) {
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(6);
   x0(0) = 3000.0;
   const std::array<Eigen::Index, 5> states{1, 2, 3, 4, 5};
-  Eigen::Matrix2d R;
-  R << 10.0, 0.0, 0.0, 0.1;
+  const Eigen::Matrix2d R = samples::mass_spring_lqr_R();
   const auto d =
       design_lqr(v, x0, Inputs<double>{}, states, kBothInputs, Eigen::MatrixXd::Identity(5, 5), R);
   EXPECT_TRUE(d.controllability.any_weak);
@@ -128,8 +118,7 @@ TEST(LqrPolicy, ProperMassSpringLinearizationHasAWeakMode) {
 TEST(LqrPolicy, ScheduleInterpolatesBetweenDesigns) {
   const auto v = make_vehicle<2>(presets::avum_two_mass().parameters);
   const std::array<Eigen::Index, 3> states{1, 2, 3};
-  Eigen::Matrix2d R;
-  R << 10.0, 0.0, 0.0, 0.1;
+  const Eigen::Matrix2d R = samples::mass_spring_lqr_R();
   std::vector<LqrDesign> designs;
   const std::vector<double> speeds{2000.0, 4000.0};
   for (double s : speeds) {
@@ -188,11 +177,11 @@ TEST(LqrPolicy, LinearizeRefusesRepeatedStatesAndInputs) {
     EXPECT_NE(std::string(e.what()).find("states[2] = 1"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("states[0]"), std::string::npos) << e.what();
   }
-  const std::array<Input, 2> twice{Input::kMoment, Input::kMoment};
+  const std::array<InputChannel, 2> twice{InputChannel::kMoment, InputChannel::kMoment};
   const std::array<Eigen::Index, 2> fine{1, 2};
   EXPECT_THROW((void)linearize(v, x, Inputs<double>{}, fine, twice), std::invalid_argument);
   EXPECT_NO_THROW((void)linearize(v, x, Inputs<double>{}, fine, kBothInputs));
-  const std::array<Input, 1> bogus{static_cast<Input>(2)};
+  const std::array<InputChannel, 1> bogus{static_cast<InputChannel>(2)};
   EXPECT_THROW((void)linearize(v, x, Inputs<double>{}, fine, bogus), std::invalid_argument);
 }
 

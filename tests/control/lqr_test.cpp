@@ -10,35 +10,27 @@
 #include <stdexcept>
 #include <string>
 
+#include "slosh/sample_models.hpp"
+#include "support/eigen_assertions.hpp"
+
 namespace {
 
 using Eigen::MatrixXd;
 
+// Section 4.2.1 as printed (slosh/sample_models.hpp), with A(2,4) = a24 (printed -0.00025).
 MatrixXd pendulum_A(double a24) {
-  MatrixXd A(4, 4);
-  A << 0.0, 1.0, 0.0, 0.0,     //
-      0.0, 0.0, -0.0050, a24,  //
-      0.0, 0.0, 0.0, 1.0,      //
-      0.0, 0.0, -0.6987, -0.0023;
+  MatrixXd A = slosh::samples::printed_pendulum_lqr_A();
+  A(1, 3) = a24;
   return A;
 }
 
-MatrixXd pendulum_B() {
-  MatrixXd B(4, 2);
-  B << 0.0, 0.0, 0.7629, 0.0014, 0.0, 0.0, -1.4243, -0.0013;
-  return B;
-}
+MatrixXd pendulum_B() { return slosh::samples::printed_pendulum_lqr_B(); }
 
-MatrixXd pendulum_Q() { return MatrixXd::Identity(4, 4); }
+MatrixXd pendulum_Q() { return slosh::samples::pendulum_lqr_Q(); }
 
-MatrixXd pendulum_R() { return Eigen::Vector2d(10.0, 0.01).asDiagonal(); }
+MatrixXd pendulum_R() { return slosh::samples::pendulum_lqr_R(); }
 
-MatrixXd printed_K() {
-  MatrixXd K(2, 4);
-  K << 0.3153, 1.2211, -0.3495, -0.2697,  //
-      0.7801, 2.8642, -0.6581, 0.0878;
-  return K;
-}
+MatrixXd printed_K() { return slosh::samples::printed_pendulum_lqr_K(); }
 
 // Tolerance for comparing with the thesis' printed gains, per entry:
 //   5e-5 (the print rounds to 4 decimals) + 1e-3 |K_printed| (the printed model data A, B are
@@ -60,19 +52,16 @@ TEST(lqr, ThesisPendulumReproducesPrintedGainAndPoles) {
   const slosh::LqrResult r =
       slosh::lqr(pendulum_A(+0.00025), pendulum_B(), pendulum_Q(), pendulum_R());
   const MatrixXd Kp = printed_K();
-  for (Eigen::Index i = 0; i < 2; ++i)
-    for (Eigen::Index j = 0; j < 4; ++j)
-      EXPECT_NEAR(r.K(i, j), Kp(i, j), k_tolerance(Kp(i, j))) << "K(" << i << "," << j << ")";
+  const MatrixXd K_tol = Kp.unaryExpr([](double p) { return k_tolerance(p); });
+  EXPECT_EIGEN_NEAR(r.K, Kp, K_tol);
   // Printed poles -0.3312 +- 0.8233i, -0.3298 +- 0.3295i: the poles are insensitive to the data
   // rounding, so only the 4-decimal print rounding (5e-5) plus a margin applies.
   const double pole_tol = 6e-5;
   ASSERT_EQ(r.closed_loop_poles.size(), 4);
-  const std::complex<double> expected[] = {
-      {-0.3312, 0.8233}, {-0.3312, -0.8233}, {-0.3298, 0.3295}, {-0.3298, -0.3295}};
-  for (int i = 0; i < 4; ++i) {
-    EXPECT_NEAR(r.closed_loop_poles(i).real(), expected[i].real(), pole_tol) << "pole " << i;
-    EXPECT_NEAR(r.closed_loop_poles(i).imag(), expected[i].imag(), pole_tol) << "pole " << i;
-  }
+  const auto printed = slosh::samples::printed_pendulum_lqr_poles();
+  const Eigen::Vector4cd expected = Eigen::Map<const Eigen::Vector4cd>(printed.data());
+  EXPECT_EIGEN_NEAR(r.closed_loop_poles.real(), expected.real(), pole_tol);
+  EXPECT_EIGEN_NEAR(r.closed_loop_poles.imag(), expected.imag(), pole_tol);
   EXPECT_LT(r.relative_residual, 1e-13);
 }
 
@@ -112,7 +101,7 @@ TEST(lqr, GainAndPolesAreConsistent) {
   // i.e. S solves the closed-loop Lyapunov equation.
   const MatrixXd Acl = A - B * r.K;
   const MatrixXd Slyap = slosh::solve_lyapunov(Acl, Q + r.K.transpose() * R * r.K);
-  EXPECT_LE((Slyap - r.S).norm(), 1e-10 * r.S.norm());
+  EXPECT_EIGEN_REL_NEAR(Slyap, r.S, 1e-10);
 }
 
 TEST(lqr, DoubleIntegratorClosedForm) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "slosh/cvode.hpp"
+#include "support/instances/closed_loops.hpp"  // build-time device: shared instantiations
 
 namespace slosh {
 namespace {
@@ -32,9 +33,10 @@ TEST(Lyapunov, MassSpringCorrectedLawIdealModeThesisGains) {
   const auto v = make_vehicle<2>(preset.parameters);
   const MassSpringLyapunov law(thesis_mass_spring_gains());
   SimulationOptions opt;
+  opt.cvode.stop_time = preset.burn_time;
   opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
   opt.slosh_bound = 1.0;  // m: the AVUM tank is of order a metre
-  const Trajectory tr = simulate_ideal(v, law, preset.x0, opt);
+  const Trajectory tr = simulate_commanded_acceleration(v, law, preset.x0, opt);
   ASSERT_EQ(tr.t.back(), 660.0);
   expect_lyapunov_decrease(tr, 1e-9);
   // The guaranteed rate holds exactly in the transformed-input loop.
@@ -56,7 +58,7 @@ TEST(Lyapunov, PrintedMassSpringLawIsDestabilizing) {
   const MassSpringLyapunov printed(thesis_mass_spring_gains(), MassSpringLaw::kPrinted);
   SimulationOptions opt;
   opt.cvode.stop_time = 0.5;
-  const Trajectory tr = simulate_ideal(v, printed, preset.x0, opt);
+  const Trajectory tr = simulate_commanded_acceleration(v, printed, preset.x0, opt);
   // theta_ddot = 5 theta + 20 theta_dot: an eigenvalue near +20.2 1/s.
   EXPECT_GT(std::abs(tr.x.back()(2)), 100.0 * std::abs(preset.x0(2)));
   EXPECT_GT(tr.policy.back().extra(3), 100.0 * tr.policy.front().extra(3));
@@ -77,6 +79,7 @@ void pendulum_closed_loop(Run&& run) {
   const auto v = make_vehicle<1>(preset.parameters);
   const PendulumLyapunov law(v);
   SimulationOptions opt;
+  opt.cvode.stop_time = preset.burn_time;
   opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
   const Trajectory tr = run(v, law, preset.x0, opt);
   ASSERT_EQ(tr.t.back(), 660.0);
@@ -90,7 +93,7 @@ void pendulum_closed_loop(Run&& run) {
 
 TEST(Lyapunov, PendulumCorrectedLawIdealMode) {
   pendulum_closed_loop([](const auto& v, const auto& law, const auto& x0, const auto& opt) {
-    return simulate_ideal(v, law, x0, opt);
+    return simulate_commanded_acceleration(v, law, x0, opt);
   });
 }
 
@@ -126,7 +129,7 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
   const double limit = 5.0 * presets::kDeg, rate = 2.0 * presets::kDeg;  // 2 deg/s
-  const GimbalServo servo(v, rate, 0.05);
+  const RateLimitedGimbal servo(v, rate, 0.05);
   const Actuated act(v, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
   Eigen::VectorXd x0(9);
   x0 << preset.x0, 0.0;
@@ -143,7 +146,7 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   }
   EXPECT_LE(fastest, rate * (1.0 + 1e-6));
   EXPECT_GT(fastest, 0.9 * rate);  // the limit is active: the command asks for more
-  EXPECT_THROW(GimbalServo(v, 0.0), std::invalid_argument);
+  EXPECT_THROW(RateLimitedGimbal(v, 0.0), std::invalid_argument);
 }
 
 // With the default limits (|delta| <= 90 deg) an infeasible command puts the gimbal at the

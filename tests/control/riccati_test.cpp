@@ -13,6 +13,7 @@
 #include <string>
 
 #include "reference/care_reference.hpp"
+#include "support/eigen_assertions.hpp"
 
 namespace {
 
@@ -128,7 +129,7 @@ TEST(riccati, IllScaledSystemsMatchTheUnscaledSolution) {
     const slosh::CareResult sol = slosh::care(As, Bs, Qs, Rs);
     expect_valid_solution(As, Bs, Rs, sol);
     const MatrixXd back = d.cwiseInverse().asDiagonal() * sol.S * d.cwiseInverse().asDiagonal();
-    EXPECT_LE((back - ref.S).norm(), 1e-8 * ref.S.norm());
+    EXPECT_EIGEN_REL_NEAR(back, ref.S, 1e-8);
   }
 }
 

@@ -11,13 +11,14 @@
 #include <gtest/gtest.h>
 #include <Eigen/Core>
 
-#include "excitation/tanks.hpp"
 #include "slosh/excitation/frequency_response.hpp"
+#include "slosh/sample_models.hpp"
+#include "support/eigen_assertions.hpp"
 
 namespace slosh::excitation {
 namespace {
 
-using test::rel_err;
+using slosh::test::rel_err;
 
 constexpr Axis kAxes[] = {Axis::kLateral, Axis::kPitch};
 
@@ -51,7 +52,7 @@ LinearPoint random_point(const LinearTankModel& m, std::mt19937& rng) {
 // ---------------------------------------------------------------------------------------------
 
 TEST(ExcitationLinearModel, MassSpringMatchesCorrectedLagrangeEquations) {
-  const MassSpringTankParameters p = test::mass_spring_with_disc();
+  const MassSpringTankParameters p = samples::mass_spring_tank_with_disc();
   const LinearTankModel m = linear_model(MassSpringTank(p));
   ASSERT_EQ(m.coordinates(), 3);
   const double g = p.g;
@@ -93,7 +94,7 @@ TEST(ExcitationLinearModel, MassSpringMatchesCorrectedLagrangeEquations) {
 }
 
 TEST(ExcitationLinearModel, PendulumMatchesCorrectedLagrangeEquations) {
-  const PendulumTankParameters p = test::three_pendulums();
+  const PendulumTankParameters p = samples::three_pendulum_tank();
   const LinearTankModel m = linear_model(PendulumTank(p));
   ASSERT_EQ(m.coordinates(), 3);
   const double g = p.g, z0 = 0.5 * p.h - p.L0;
@@ -128,12 +129,12 @@ TEST(ExcitationLinearModel, PendulumMatchesCorrectedLagrangeEquations) {
 }
 
 TEST(ExcitationLinearModel, NaturalFrequencies) {
-  const MassSpringTankParameters ms = test::mass_spring_with_disc();
+  const MassSpringTankParameters ms = samples::mass_spring_tank_with_disc();
   const Eigen::VectorXd wm = natural_frequencies(linear_model(MassSpringTank(ms)));
   ASSERT_EQ(wm.size(), 2);  // the free disc angle has no natural frequency
   EXPECT_NEAR(wm(0), std::sqrt(1174.0 / 195.0), 1e-12);
   EXPECT_NEAR(wm(1), std::sqrt(120.0 / 6.5), 1e-12);
-  const PendulumTankParameters pp = test::three_pendulums();
+  const PendulumTankParameters pp = samples::three_pendulum_tank();
   const Eigen::VectorXd wp = natural_frequencies(linear_model(PendulumTank(pp)));
   ASSERT_EQ(wp.size(), 3);
   EXPECT_NEAR(wp(0), std::sqrt(9.81 / 0.9), 1e-12);
@@ -171,12 +172,12 @@ void expect_closed_forms_match(const Params& p) {
 }
 
 TEST(ExcitationClosedForms, UndampedMassSpringMatchesLinearModel) {
-  expect_closed_forms_match(test::mass_spring_with_disc(0.0));
+  expect_closed_forms_match(samples::mass_spring_tank_with_disc(0.0));
   expect_closed_forms_match(avum_mass_spring_tank(0.0));
 }
 
 TEST(ExcitationClosedForms, UndampedPendulumMatchesLinearModel) {
-  expect_closed_forms_match(test::three_pendulums(0.0));
+  expect_closed_forms_match(samples::three_pendulum_tank(0.0));
   expect_closed_forms_match(avum_pendulum_tank(0.0));
 }
 
@@ -218,9 +219,9 @@ void expect_zero_damping_limit(Make make) {
 
 TEST(ExcitationClosedForms, DampedTendsToUndampedLinearlyInDamping) {
   expect_zero_damping_limit<MassSpringTankParameters>(
-      [](double s) { return test::mass_spring_with_disc(s); });
+      [](double s) { return samples::mass_spring_tank_with_disc(s); });
   expect_zero_damping_limit<PendulumTankParameters>(
-      [](double s) { return test::three_pendulums(s); });
+      [](double s) { return samples::three_pendulum_tank(s); });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -228,8 +229,8 @@ TEST(ExcitationClosedForms, DampedTendsToUndampedLinearlyInDamping) {
 // ---------------------------------------------------------------------------------------------
 
 TEST(ExcitationLimits, LowFrequencyLateralForceIsRigidFuelMass) {
-  const MassSpringTank ms(test::mass_spring_with_disc());
-  const PendulumTank pt(test::three_pendulums());
+  const MassSpringTank ms(samples::mass_spring_tank_with_disc());
+  const PendulumTank pt(samples::three_pendulum_tank());
   for (const LinearTankModel& m : {linear_model(ms), linear_model(pt)}) {
     const double w1 = natural_frequencies(m)(0);
     double prev = 0.0;
@@ -249,8 +250,8 @@ TEST(ExcitationLimits, LowFrequencyLateralForceIsRigidFuelMass) {
 // The peaks of |F_x| (lateral) and |M_y| (pitch) of a lightly damped tank sit at the natural
 // frequencies (they move by O(zeta^2)).
 TEST(ExcitationLimits, ResonancePeaksAtNaturalFrequencies) {
-  const MassSpringTank ms(test::mass_spring_with_disc(0.002));
-  const PendulumTank pt(test::three_pendulums(0.002));
+  const MassSpringTank ms(samples::mass_spring_tank_with_disc(0.002));
+  const PendulumTank pt(samples::three_pendulum_tank(0.002));
   for (const LinearTankModel& m : {linear_model(ms), linear_model(pt)}) {
     const Eigen::VectorXd wn = natural_frequencies(m);
     for (Axis axis : kAxes) {
@@ -284,8 +285,8 @@ TEST(ExcitationLimits, ResonancePeaksAtNaturalFrequencies) {
 // Maxwell-Betti reciprocity: the generalized forces (Q_x, Q_psi) = (-F_x, M_y) follow from a
 // symmetric dynamic stiffness, so M_y per unit x equals -F_x per unit psi.
 TEST(ExcitationLimits, Reciprocity) {
-  const MassSpringTank ms(test::mass_spring_with_disc());
-  const PendulumTank pt(test::three_pendulums());
+  const MassSpringTank ms(samples::mass_spring_tank_with_disc());
+  const PendulumTank pt(samples::three_pendulum_tank());
   for (const LinearTankModel& m : {linear_model(ms), linear_model(pt)}) {
     for (double w : {0.4, 2.0, 3.1, 4.4, 9.0}) {
       const auto lat = frequency_response(m, Axis::kLateral, w);
@@ -300,7 +301,7 @@ TEST(ExcitationLimits, Reciprocity) {
 // have identical linear responses, with s_n = a_n psi_n.
 TEST(ExcitationEquivalence, MassSpringAndPendulumAgree) {
   // Written out by hand here (not with equivalent_pendulum_tank) for one pendulum tank ...
-  const PendulumTankParameters pp = test::three_pendulums();
+  const PendulumTankParameters pp = samples::three_pendulum_tank();
   MassSpringTankParameters ms;
   ms.m0 = pp.m0;
   ms.I0 = pp.I0;
@@ -339,7 +340,7 @@ TEST(ExcitationEquivalence, MassSpringAndPendulumAgree) {
 
 TEST(ExcitationErrata, PrintedFormsThatHold) {
   const MassSpringTankParameters ms = avum_mass_spring_tank(0.0);
-  const PendulumTankParameters pp = test::three_pendulums(0.0);
+  const PendulumTankParameters pp = samples::three_pendulum_tank(0.0);
   const LinearTankModel lm = linear_model(MassSpringTank(ms));
   const LinearTankModel lp = linear_model(PendulumTank(pp));
   for (double w : {0.8, 3.0, 7.0}) {
@@ -369,7 +370,7 @@ TEST(ExcitationErrata, PrintedFormsThatHold) {
 
 TEST(ExcitationErrata, PrintedFormsThatAreMisprinted) {
   const MassSpringTankParameters ms = avum_mass_spring_tank(0.0);
-  const PendulumTankParameters pp = test::three_pendulums(0.0);
+  const PendulumTankParameters pp = samples::three_pendulum_tank(0.0);
   const LinearTankModel lm = linear_model(MassSpringTank(ms));
   const LinearTankModel lp = linear_model(PendulumTank(pp));
   const double g = ms.g;

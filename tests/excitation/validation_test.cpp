@@ -9,9 +9,10 @@
 
 #include <gtest/gtest.h>
 
-#include "excitation/tanks.hpp"
 #include "slosh/excitation/frequency_response.hpp"
 #include "slosh/excitation/time_response.hpp"
+#include "slosh/sample_models.hpp"
+#include "support/eigen_assertions.hpp"
 
 namespace slosh::excitation {
 namespace {
@@ -50,7 +51,7 @@ TEST(ExcitationValidation, MassSpringTank) {
           {[](auto& p) { p.g = -9.81; }, "MassSpringTank.g = -9.8100000000000005: must be >= 0"},
       };
   for (const auto& [edit, message] : cases) {
-    MassSpringTankParameters p = test::mass_spring_with_disc();
+    MassSpringTankParameters p = samples::mass_spring_tank_with_disc();
     edit(p);
     expect_invalid([&] { (void)MassSpringTank(p); }, message);
     expect_invalid([&] { (void)closed_form::mass_spring_lateral(p, 1.0); }, message);
@@ -80,12 +81,12 @@ TEST(ExcitationValidation, PendulumTank) {
       {[](auto& p) { p.g = 0.0; }, "PendulumTank.g = 0: must be > 0"},
   };
   for (const auto& [edit, message] : cases) {
-    PendulumTankParameters p = test::three_pendulums();
+    PendulumTankParameters p = samples::three_pendulum_tank();
     edit(p);
     expect_invalid([&] { (void)PendulumTank(p); }, message);
     expect_invalid([&] { (void)closed_form::pendulum_pitch(p, 1.0); }, message);
   }
-  MassSpringTankParameters ms = test::mass_spring_with_disc();
+  MassSpringTankParameters ms = samples::mass_spring_tank_with_disc();
   expect_invalid([&] { (void)equivalent_pendulum_tank(ms, 1.0); }, "MassSpringTank.disc.I_d = 5");
   ms.disc = {};
   expect_invalid([&] { (void)equivalent_pendulum_tank(ms, -1.0); }, "h = -1: must be >= 0");
@@ -126,7 +127,7 @@ TEST(ExcitationValidation, Excitations) {
       "bad_motion");
   EXPECT_THROW((void)bad(1.0), NumericalError);
   // ... and inside a simulation it surfaces as an integration failure caused by that error.
-  const PendulumTank tank(test::three_pendulums());
+  const PendulumTank tank(samples::three_pendulum_tank());
   BaseMotion m;
   m.lateral = bad;
   try {
@@ -138,14 +139,14 @@ TEST(ExcitationValidation, Excitations) {
 }
 
 TEST(ExcitationValidation, FrequencyResponseArguments) {
-  const LinearTankModel m = linear_model(PendulumTank(test::three_pendulums()));
+  const LinearTankModel m = linear_model(PendulumTank(samples::three_pendulum_tank()));
   expect_invalid([&] { (void)frequency_response(m, Axis::kLateral, 0.0); },
                  "Omega = 0: must be > 0");
   expect_invalid([&] { (void)frequency_response(m, Axis::kPitch, kNaN); },
                  "Omega = nan: must be finite");
   const std::vector<double> w = {1.0, -2.0};
   expect_invalid([&] { (void)frequency_sweep(m, Axis::kPitch, w); }, "omegas[1] = -2");
-  const PendulumTankParameters p = test::three_pendulums(0.0);
+  const PendulumTankParameters p = samples::three_pendulum_tank(0.0);
   expect_invalid([&] { (void)closed_form::pendulum_lateral(p, std::sqrt(p.g / 0.35)); },
                  "must differ from the undamped natural frequency omega_2");
   // An undamped tank excited exactly at resonance: singular, reported as a numerical error.

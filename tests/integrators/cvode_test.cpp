@@ -2,21 +2,8 @@
 // Test suites are named cvode* so that `ctest -R cvode` selects them.
 // Tests of slosh::Cvode: accuracy, statistics, failures, partial trajectories, roots, moves.
 
-// Eigen's run-time allocation check: with EIGEN_RUNTIME_NO_MALLOC, every Eigen heap allocation
-// calls eigen_assert(is_malloc_allowed()). The tests build in Release (NDEBUG), where Eigen's
-// own eigen_assert is a no-op, so this file routes eigen_assert to an exception. Thrown inside a
-// problem callback, it is caught by the RHS trampoline and surfaces as an IntegrationError.
-#define EIGEN_RUNTIME_NO_MALLOC
-#include <stdexcept>
-namespace slosh_test {
-struct EigenAssertion : std::logic_error {
-  using std::logic_error::logic_error;
-};
-}  // namespace slosh_test
-#define eigen_assert(x)                                                          \
-  do {                                                                           \
-    if (!(x)) throw ::slosh_test::EigenAssertion("Eigen assertion failed: " #x); \
-  } while (false)
+// Must come first: routes Eigen allocations to slosh::test::EigenAssertion (no_alloc.hpp).
+#include "support/no_alloc.hpp"
 
 #include "slosh/integrators/cvode.hpp"
 
@@ -27,6 +14,7 @@ struct EigenAssertion : std::logic_error {
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -144,7 +132,7 @@ TEST_P(cvodeAccuracy, GlobalErrorFollowsTolerance) {
                             .atol = 1e-3 * rtol,
                             .stop_time = 10.0,
                             .output = CvodeGrid{.count = 10}};
-    const slosh::Solution sol = slosh::simulate_collect(p, 0.0, initial(), opts);
+    const slosh::Trajectory sol = slosh::simulate_collect(p, 0.0, initial(), opts);
     ASSERT_EQ(sol.t.back(), 10.0);
     double err = 0.0;
     for (std::size_t k = 0; k < sol.t.size(); ++k) {
@@ -170,12 +158,12 @@ TEST(cvode, AnalyticAndDifferenceQuotientJacobiansAgree) {
   const Oscillator p;
   CvodeOptions opts{.rtol = 1e-9, .atol = 1e-12, .stop_time = 10.0, .output = CvodeGrid{.dt = 0.5}};
   opts.jacobian = CvodeJacobian::Analytic;
-  const slosh::Solution a = slosh::simulate_collect(p, 0.0, initial(), opts);
+  const slosh::Trajectory a = slosh::simulate_collect(p, 0.0, initial(), opts);
   opts.jacobian = CvodeJacobian::DifferenceQuotient;
-  const slosh::Solution d = slosh::simulate_collect(p, 0.0, initial(), opts);
+  const slosh::Trajectory d = slosh::simulate_collect(p, 0.0, initial(), opts);
   const OscillatorNoJac q;
   opts.jacobian = CvodeJacobian::Auto;  // falls back to the difference quotient
-  const slosh::Solution n = slosh::simulate_collect(q, 0.0, initial(), opts);
+  const slosh::Trajectory n = slosh::simulate_collect(q, 0.0, initial(), opts);
 
   ASSERT_EQ(a.t.size(), 21U);
   ASSERT_EQ(d.t, a.t);
@@ -192,7 +180,7 @@ TEST(cvode, AnalyticAndDifferenceQuotientJacobiansAgree) {
 
 TEST(cvode, AnalyticJacobianRequiredButMissingIsRejected) {
   const OscillatorNoJac q;
-  const CvodeOptions opts{.jacobian = CvodeJacobian::Analytic};
+  const CvodeOptions opts{.stop_time = 1.0, .jacobian = CvodeJacobian::Analytic};
   EXPECT_THROW(Cvode(q, 0.0, initial(), opts), std::invalid_argument);
 }
 
@@ -203,10 +191,10 @@ TEST(cvode, StiffProblemBdfTakesFarFewerStepsThanAdams) {
   CvodeOptions opts{
       .rtol = 1e-6, .atol = 1e-9, .stop_time = 10.0, .output = CvodeGrid{.count = 10}};
   opts.method = CvodeMethod::Bdf;
-  const slosh::Solution bdf = slosh::simulate_collect(p, 0.0, x0, opts);
+  const slosh::Trajectory bdf = slosh::simulate_collect(p, 0.0, x0, opts);
   opts.method = CvodeMethod::Adams;
   opts.iteration = slosh::CvodeIteration::FixedPoint;  // the classical non-stiff configuration
-  const slosh::Solution adams = slosh::simulate_collect(p, 0.0, x0, opts);
+  const slosh::Trajectory adams = slosh::simulate_collect(p, 0.0, x0, opts);
   // Fixed-point Adams is stability-limited to h ~ 1/|lambda_fast| = 1e-4 s: O(1e4..1e5) steps
   // over 10 s, against O(100) for BDF, whose step follows the slow mode once the fast one decayed.
   EXPECT_LT(50 * bdf.stats.steps, adams.stats.steps)
@@ -215,7 +203,7 @@ TEST(cvode, StiffProblemBdfTakesFarFewerStepsThanAdams) {
   // With Newton iteration, Adams orders 1-2 are A-stable, so it copes, but restricted to those
   // low orders it still needs several times more steps than BDF.
   opts.iteration = slosh::CvodeIteration::Newton;
-  const slosh::Solution adams_newton = slosh::simulate_collect(p, 0.0, x0, opts);
+  const slosh::Trajectory adams_newton = slosh::simulate_collect(p, 0.0, x0, opts);
   EXPECT_LT(3 * bdf.stats.steps, adams_newton.stats.steps)
       << "bdf " << bdf.stats.steps << " adams/newton " << adams_newton.stats.steps;
   // Exact: the slow mode (eigenvector (1,1)/sqrt2, eigenvalue -1) carries 1.5 e^{-t} per component.
@@ -264,7 +252,7 @@ TEST(cvode, TooFewMaxStepsThrowsWithPartialSolution) {
     EXPECT_NE(what.find("CVODE failed with CV_TOO_MUCH_WORK (-1) at t = "), std::string::npos)
         << what;
     EXPECT_NE(what.find(" steps"), std::string::npos) << what;
-    const slosh::Solution& partial = e.partial();
+    const slosh::Trajectory& partial = e.partial();
     ASSERT_GE(partial.t.size(), 2U);  // t0 plus at least the last state reached
     EXPECT_EQ(partial.t.front(), 0.0);
     EXPECT_LT(partial.t.back(), 100.0);
@@ -308,7 +296,7 @@ TEST(cvode, NonFiniteRhsThrowsNamingValueAndTime) {
         << what;
     EXPECT_NE(what.find("component 1"), std::string::npos) << what;
     EXPECT_EQ(e.cause(), nullptr);
-    const slosh::Solution& partial = e.partial();
+    const slosh::Trajectory& partial = e.partial();
     ASSERT_FALSE(partial.t.empty());
     EXPECT_LE(partial.t.back(), 1.0 + 1e-12);
     EXPECT_GE(partial.t.back(), 0.9);
@@ -372,7 +360,7 @@ TEST(cvode, RootStopsAtQuarterPeriod) {
   const OscillatorWithRoot p;  // x = cos(3 t): first zero at pi / 6
   const CvodeOptions opts{
       .rtol = 1e-10, .atol = 1e-12, .stop_time = 10.0, .output = CvodeGrid{.dt = 0.1}};
-  const slosh::Solution sol = slosh::simulate_collect(p, 0.0, initial(), opts);
+  const slosh::Trajectory sol = slosh::simulate_collect(p, 0.0, initial(), opts);
   const double expected = std::numbers::pi / (2.0 * p.o.omega);
   ASSERT_EQ(sol.root_times.size(), 1U);
   EXPECT_NEAR(sol.root_times[0], expected, 1e-8);
@@ -396,7 +384,7 @@ TEST(cvode, RootsRecordedWhenContinuing) {
                           .stop_time = 3.0,
                           .output = CvodeGrid{.dt = 0.25},
                           .stop_at_root = false};
-  const slosh::Solution sol = slosh::simulate_collect(p, 0.0, initial(), opts);
+  const slosh::Trajectory sol = slosh::simulate_collect(p, 0.0, initial(), opts);
   // Zeros of cos(3 t) in (0, 3]: pi/6, pi/2, 5 pi/6 (and 7 pi/6 > 3? 3.665 > 3, yes).
   ASSERT_EQ(sol.root_times.size(), 3U);
   const int expected_direction[] = {-1, +1, -1};
@@ -537,7 +525,12 @@ void expect_invalid(F&& f, const std::string& field) {
 TEST(cvode, InvalidInputIsRejectedNamingTheField) {
   const Oscillator p;
   const Vec x0 = initial();
-  const auto make = [&](const CvodeOptions& o) { return [&p, &x0, o] { Cvode c(p, 0.0, x0, o); }; };
+  // Every case but the stop_time ones sets a valid stop time, so that the field under test is
+  // the one reported.
+  const auto make = [&](CvodeOptions o) {
+    if (std::isnan(o.stop_time)) o.stop_time = 10.0;
+    return [&p, &x0, o] { Cvode c(p, 0.0, x0, o); };
+  };
   expect_invalid(make(CvodeOptions{.rtol = 0.0}), "rtol");
   expect_invalid(make(CvodeOptions{.rtol = -1e-6}), "rtol");
   expect_invalid(make(CvodeOptions{.rtol = std::nan("")}), "rtol");
@@ -565,25 +558,100 @@ TEST(cvode, InvalidInputIsRejectedNamingTheField) {
 
   Vec bad = x0;
   bad[1] = std::nan("");
-  expect_invalid([&] { Cvode c(p, 0.0, bad, CvodeOptions{}); }, "x0[1]");
-  expect_invalid([&] { Cvode c(p, 0.0, Vec::Zero(3), CvodeOptions{}); }, "x0.size()");
-  expect_invalid([&] { Cvode c(p, std::nan(""), x0, CvodeOptions{}); }, "t0");
+  expect_invalid([&] { Cvode c(p, 0.0, bad, CvodeOptions{.stop_time = 1.0}); }, "x0[1]");
+  expect_invalid([&] { Cvode c(p, 0.0, Vec::Zero(3), CvodeOptions{.stop_time = 1.0}); },
+                 "x0.size()");
+  expect_invalid([&] { Cvode c(p, std::nan(""), x0, CvodeOptions{.stop_time = 1.0}); }, "t0");
 
   Cvode ok(p, 0.0, x0, CvodeOptions{.stop_time = 1.0});
   expect_invalid([&] { ok.reinit(2.0, x0); }, "stop_time");
   expect_invalid([&] { ok.reinit(0.0, bad); }, "x0[1]");
 }
 
+// The generic integrator has no mission default: an unset stop time (NaN) is refused, naming
+// the field, the value and the rule, by Cvode and by simulate_collect().
+TEST(cvode, StopTimeHasNoDefault) {
+  const Oscillator p;
+  EXPECT_TRUE(std::isnan(CvodeOptions{}.stop_time));
+  for (const auto& run : std::vector<std::function<void()>>{
+           [&] { Cvode c(p, 0.0, initial(), CvodeOptions{}); }, [&] { Cvode c(p, 0.0, initial()); },
+           [&] { (void)slosh::simulate_collect(p, 0.0, initial()); },
+           [&] { (void)slosh::simulate_collect(p, 0.0, initial(), CvodeOptions{.rtol = 1e-6}); }}) {
+    try {
+      run();
+      ADD_FAILURE() << "expected std::invalid_argument for stop_time";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("stop_time = nan: must be set", 0), 0U) << e.what();
+      EXPECT_NE(std::string(e.what()).find("> t0"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// integrate_times() drives the stepper from outside: any schedule over the same integrator,
+// with the same samples as integrate() (which uses the options' schedule).
+TEST(cvode, IntegrateTimesDrivesTheStepperOverAnySchedule) {
+  const Oscillator p;
+  const CvodeOptions opts{.rtol = 1e-10, .atol = 1e-12, .stop_time = 2.0};  // default grid
+  Cvode own(p, 0.0, initial(), opts);
+  std::vector<double> via_member;
+  own.integrate([&](double t, const Vec&) { via_member.push_back(t); });
+  Cvode other(p, 0.0, initial(), opts);
+  std::vector<double> via_free;
+  (void)slosh::integrate_times(other, [&](double t, const Vec&) { via_free.push_back(t); });
+  EXPECT_EQ(via_free, via_member);
+  EXPECT_EQ(via_free.size(), 1001U);
+
+  // An explicit list instead of the options' grid, on a fresh integrator.
+  Cvode listed(p, 0.0, initial(), opts);
+  std::vector<double> times;
+  std::vector<Vec> states;
+  const slosh::CvodeStats s =
+      slosh::integrate_times(listed, slosh::CvodeTimes{{0.5, 1.25}}, [&](double t, const Vec& x) {
+        times.push_back(t);
+        states.push_back(x);
+      });
+  EXPECT_EQ(times, (std::vector<double>{0.0, 0.5, 1.25, 2.0}));
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    EXPECT_LT(max_abs_error(states[k], p.exact(times[k])), 1e-8) << times[k];
+  }
+  EXPECT_EQ(s.steps, listed.steps());
+  EXPECT_EQ(listed.time(), 2.0);
+  // The schedule is validated against start_time() and stop_time.
+  Cvode fresh(p, 0.0, initial(), opts);
+  expect_invalid(
+      [&] { slosh::integrate_times(fresh, slosh::CvodeTimes{{3.0}}, [](double, const Vec&) {}); },
+      "output.times[0]");
+  expect_invalid(
+      [&] { slosh::integrate_times(fresh, slosh::CvodeGrid{}, [](double, const Vec&) {}); },
+      "output.dt");
+}
+
+// step() takes exactly one internal step and returns the exact internal state; start_time()
+// and steps() are what integrate_times() reads.
+TEST(cvode, StepTakesOneInternalStep) {
+  const Oscillator p;
+  Cvode cvode(p, 0.5, p.exact(0.5), CvodeOptions{.rtol = 1e-10, .atol = 1e-12, .stop_time = 1.0});
+  EXPECT_EQ(cvode.start_time(), 0.5);
+  EXPECT_EQ(cvode.steps(), 0);
+  double previous = cvode.time();
+  long taken = 0;
+  while (!cvode.step().stop_reached) {
+    ++taken;
+    EXPECT_EQ(cvode.steps(), taken);
+    EXPECT_GT(cvode.time(), previous);
+    EXPECT_EQ(cvode.stats().current_time, cvode.time());  // not interpolated: CVODE's own tn
+    EXPECT_LT(max_abs_error(cvode.state(), p.exact(cvode.time())), 1e-8);
+    previous = cvode.time();
+  }
+  EXPECT_EQ(cvode.time(), 1.0);
+  EXPECT_EQ(cvode.steps(), taken + 1);
+  EXPECT_TRUE(cvode.step().stop_reached);  // at stop_time: nothing more to do
+  EXPECT_EQ(cvode.steps(), taken + 1);
+  EXPECT_EQ(cvode.start_time(), 0.5);
+}
+
 // ---------------------------------------------------------------------------------------------
 // No Eigen heap allocation in the RHS / Jacobian path.
-
-/// Disallows Eigen heap allocations for its lifetime (restores them even when unwinding).
-struct NoEigenMalloc {
-  NoEigenMalloc() { Eigen::internal::set_is_malloc_allowed(false); }
-  NoEigenMalloc(const NoEigenMalloc&) = delete;
-  NoEigenMalloc& operator=(const NoEigenMalloc&) = delete;
-  ~NoEigenMalloc() { Eigen::internal::set_is_malloc_allowed(true); }
-};
 
 struct GuardedStiff {
   StiffLinear s;
@@ -591,20 +659,20 @@ struct GuardedStiff {
   mutable long jac_calls = 0;
   [[nodiscard]] Eigen::Index size() const { return 2; }
   void rhs(double t, ConstRef x, OutRef xdot) const {
-    const NoEigenMalloc guard;
+    const slosh::test::NoEigenAlloc guard;
     s.rhs(t, x, xdot);
     ++rhs_calls;
   }
   void jacobian(double t, ConstRef x, Eigen::Ref<Eigen::MatrixXd> J) const {
-    const NoEigenMalloc guard;
+    const slosh::test::NoEigenAlloc guard;
     s.jacobian(t, x, J);
     ++jac_calls;
   }
 };
 
 TEST(cvode, EigenMallocGuardIsLive) {
-  const NoEigenMalloc guard;
-  EXPECT_THROW(Vec(16), slosh_test::EigenAssertion);
+  const slosh::test::NoEigenAlloc guard;
+  EXPECT_THROW(Vec(16), slosh::test::EigenAssertion);
 }
 
 TEST(cvode, NoEigenAllocationInRhsOrJacobian) {
@@ -629,7 +697,7 @@ TEST(cvode, NoEigenAllocationInRhsOrJacobian) {
 struct AllocatingRhs {
   [[nodiscard]] Eigen::Index size() const { return 2; }
   void rhs(double /*t*/, ConstRef x, OutRef xdot) const {
-    const NoEigenMalloc guard;
+    const slosh::test::NoEigenAlloc guard;
     const Vec copy = x;  // heap allocation
     xdot = -copy;
   }
@@ -674,10 +742,10 @@ TEST(cvode, EigenLuAndSundialsDenseAgree) {
     opts.linear_solver = slosh::CvodeLinearSolver::SundialsDense;
     const StiffLinear plain;
     const StiffLinearFixed fixed_size;
-    const slosh::Solution dense = slosh::simulate_collect(plain, 0.0, x0, opts);
+    const slosh::Trajectory dense = slosh::simulate_collect(plain, 0.0, x0, opts);
     opts.linear_solver = slosh::CvodeLinearSolver::EigenLu;
-    const slosh::Solution dyn = slosh::simulate_collect(plain, 0.0, x0, opts);
-    const slosh::Solution fixed = slosh::simulate_collect(fixed_size, 0.0, x0, opts);
+    const slosh::Trajectory dyn = slosh::simulate_collect(plain, 0.0, x0, opts);
+    const slosh::Trajectory fixed = slosh::simulate_collect(fixed_size, 0.0, x0, opts);
     for (const auto* s : {&dense, &dyn, &fixed}) {
       EXPECT_NEAR(s->x.back()[0], slow, 1e-9);
       EXPECT_NEAR(s->x.back()[1], slow, 1e-9);
@@ -695,9 +763,9 @@ TEST(cvode, EigenLuAndSundialsDenseAgree) {
   CvodeOptions opts{
       .rtol = 1e-10, .atol = 1e-14, .stop_time = 2.0, .output = CvodeGrid{.count = 4}};
   opts.linear_solver = slosh::CvodeLinearSolver::SundialsDense;
-  const slosh::Solution dense = slosh::simulate_collect(ns, 0.0, y0, opts);
+  const slosh::Trajectory dense = slosh::simulate_collect(ns, 0.0, y0, opts);
   opts.linear_solver = slosh::CvodeLinearSolver::EigenLu;
-  const slosh::Solution eigen = slosh::simulate_collect(ns, 0.0, y0, opts);
+  const slosh::Trajectory eigen = slosh::simulate_collect(ns, 0.0, y0, opts);
   // Exact: x(2) = exp(2 A) x0 by the eigen-decomposition of A.
   const Eigen::EigenSolver<Eigen::Matrix3d> es(ns.A);
   const Eigen::Vector3cd lam = es.eigenvalues();
@@ -756,7 +824,8 @@ void expect_direct_solve(Eigen::Index n) {
   d.matrix() = a;
   Eigen::Map<Vec>(N_VGetArrayPointer(d.b), n) = rhs;
   {
-    const NoEigenMalloc guard;  // setup and solve reuse the storage made at construction
+    const slosh::test::NoEigenAlloc
+        guard;  // setup and solve reuse the storage made at construction
     EXPECT_EQ(SUNLinSolSetup(d.LS, d.A), SUNLS_SUCCESS);
     EXPECT_EQ(SUNLinSolSolve(d.LS, d.A, d.x, d.b, 0.0), SUNLS_SUCCESS);
   }

@@ -1,28 +1,30 @@
 // SPDX-License-Identifier: MIT
 // The closed-loop right-hand side and its AD Jacobian allocate nothing for fixed N.
+#include "support/no_alloc.hpp"  // first: arms Eigen's allocation check before any Eigen header
+
 #include <stdexcept>
-#define EIGEN_RUNTIME_NO_MALLOC
-// Release builds define NDEBUG, which would silence Eigen's malloc guard: make it throw.
-#define eigen_assert(x) \
-  if (!(x)) throw std::logic_error("Eigen assertion failed: " #x)
 
 #include <gtest/gtest.h>
 
 #include "slosh/cvode.hpp"
-#include "support/vehicles.hpp"
 
 namespace slosh {
 namespace {
 
 TEST(NoMalloc, GuardIsLive) {
-  Eigen::internal::set_is_malloc_allowed(false);
-  EXPECT_THROW(
-      {
-        Eigen::VectorXd v(1000);
-        (void)v;
-      },
-      std::logic_error);
-  Eigen::internal::set_is_malloc_allowed(true);
+  {
+    const test::NoEigenAlloc guard;
+    EXPECT_THROW(
+        {
+          Eigen::VectorXd v(1000);
+          (void)v;
+        },
+        std::logic_error);
+  }
+  EXPECT_NO_THROW({
+    Eigen::VectorXd v(1000);  // allowed again once the guard is gone
+    (void)v;
+  });
 }
 
 template <class V>
@@ -30,10 +32,11 @@ void expect_no_allocation(const V& v, const Eigen::VectorXd& x0) {
   ClosedLoop<V, FixedInputs> loop(v, FixedInputs{0.01, 3.0});
   Eigen::VectorXd xd(v.state_size());
   Eigen::MatrixXd J(v.state_size(), v.state_size());
-  Eigen::internal::set_is_malloc_allowed(false);
-  EXPECT_NO_THROW(loop.rhs(0.0, x0, xd));
-  EXPECT_NO_THROW(loop.jacobian(0.0, x0, J));
-  Eigen::internal::set_is_malloc_allowed(true);
+  {
+    const test::NoEigenAlloc guard;
+    EXPECT_NO_THROW(loop.rhs(0.0, x0, xd));
+    EXPECT_NO_THROW(loop.jacobian(0.0, x0, J));
+  }
   EXPECT_TRUE(xd.allFinite());
   EXPECT_TRUE(J.allFinite());
 }

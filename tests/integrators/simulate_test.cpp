@@ -6,11 +6,13 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 
 #include "slosh/cvode.hpp"
-#include "support/vehicles.hpp"
+#include "slosh/sample_models.hpp"
+#include "support/instances/closed_loops.hpp"  // build-time device: shared instantiations
 
 namespace slosh {
 namespace {
@@ -22,7 +24,7 @@ struct HeldFixedMode {
   Eigen::Index size() const { return 6; }
   void rhs(double, const Eigen::Ref<const Eigen::VectorXd>& x,
            Eigen::Ref<Eigen::VectorXd> xd) const {
-    const auto pm = v.prescribed_motion(x, Eigen::Vector3d::Zero());
+    const auto pm = v.fuel_response(x, Eigen::Vector3d::Zero());
     xd.setZero();
     xd(4) = x(5);
     xd(5) = pm.eta_ddot(0);
@@ -47,7 +49,7 @@ TEST(Simulate, HeldFixedModeErrorTracksTolerance) {
                    .atol = rtol * 1e-2,
                    .stop_time = 20.0,
                    .output = CvodeGrid{.dt = 0.0, .count = 200}};
-    const Solution sol = simulate_collect(prob, 0.0, x0, o);
+    const Trajectory sol = simulate_collect(prob, 0.0, x0, o);
     double err = 0.0;
     for (std::size_t i = 0; i < sol.t.size(); ++i)
       err = std::max(err, std::abs(sol.x[i](4) - damped_solution(q.m, q.c, q.k, 0.15, sol.t[i])));
@@ -65,6 +67,7 @@ void expect_energy_conserved(const V& v, const Eigen::VectorXd& x0) {
   SimulationOptions opt;
   opt.cvode.rtol = 1e-10;
   opt.cvode.atol = 1e-12;
+  opt.cvode.stop_time = 660.0;
   opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
   const Trajectory tr = simulate(v, FixedInputs{}, x0, opt);
   ASSERT_EQ(tr.t.back(), 660.0);
@@ -76,15 +79,15 @@ void expect_energy_conserved(const V& v, const Eigen::VectorXd& x0) {
 }
 
 TEST(Simulate, EnergyConservedOver660sMassSpring) {
-  const auto v = make_vehicle<4>(test::four_mass(false, 0.0));
+  const auto v = make_vehicle<4>(samples::four_mass(false, 0.0));
   std::mt19937 rng(41);
-  expect_energy_conserved(v, test::random_state(4, rng, 0.2));
+  expect_energy_conserved(v, samples::random_state(4, rng, 0.2));
 }
 
 TEST(Simulate, EnergyConservedOver660sPendulum) {
-  const auto v = make_vehicle<3>(test::three_pendulums(false, 0.0));
+  const auto v = make_vehicle<3>(samples::three_pendulums(false, 0.0));
   std::mt19937 rng(43);
-  expect_energy_conserved(v, test::random_state(3, rng, 0.8));
+  expect_energy_conserved(v, samples::random_state(3, rng, 0.8));
 }
 
 TEST(Simulate, StatisticsConsistentAndStopTimeHit) {
@@ -132,11 +135,12 @@ TEST(Simulate, TooFewStepsFailsWithFlagAndKeepsPartialTrajectory) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
   SimulationOptions opt;
+  opt.cvode.stop_time = preset.burn_time;
   opt.cvode.max_steps = 20;
   try {
     (void)simulate(v, FixedInputs{}, preset.x0, opt);
-    FAIL() << "expected SimulationFailure";
-  } catch (const SimulationFailure& e) {
+    FAIL() << "expected IntegrationFailure";
+  } catch (const IntegrationFailure& e) {
     EXPECT_EQ(e.flag_name(), "CV_TOO_MUCH_WORK");
     EXPECT_NE(std::string(e.what()).find("CV_TOO_MUCH_WORK"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("at t = "), std::string::npos);
@@ -163,14 +167,47 @@ TEST(Simulate, NonFiniteRightHandSideIsReported) {
   opt.cvode.stop_time = 5.0;
   try {
     (void)simulate(v, NaNAfterOneSecond{}, preset.x0, opt);
-    FAIL() << "expected SimulationFailure";
-  } catch (const SimulationFailure& e) {
+    FAIL() << "expected IntegrationFailure";
+  } catch (const IntegrationFailure& e) {
     EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
     // The time reached is the last accepted step, just before the NaN appears at t > 1 s.
     EXPECT_GT(e.time(), 0.5);
     EXPECT_LE(e.time(), 1.0 + 1e-9);
     EXPECT_EQ(e.partial().t.back(), e.time());
     for (const auto& x : e.partial().x) EXPECT_TRUE(x.allFinite());
+    EXPECT_EQ(e.partial().policy.size(), e.partial().size());
+  }
+}
+
+// A policy that throws after t = 1 s: the failure carries the partial trajectory (with a
+// policy sample for every state) and nests the policy's exception.
+struct ThrowsAfterOneSecond {
+  template <class D>
+  Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>&) const {
+    if (t > 1.0) throw std::domain_error("policy left its domain");
+    return {typename D::Scalar(0.0), typename D::Scalar(0.0)};
+  }
+};
+
+TEST(Simulate, PolicyExceptionIsNestedInTheFailure) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  SimulationOptions opt;
+  opt.cvode.stop_time = 5.0;
+  try {
+    (void)simulate(v, ThrowsAfterOneSecond{}, preset.x0, opt);
+    FAIL() << "expected IntegrationFailure";
+  } catch (const IntegrationFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("policy left its domain"), std::string::npos) << e.what();
+    EXPECT_NE(e.cause(), nullptr);
+    EXPECT_THROW(std::rethrow_if_nested(e), std::domain_error);
+    const Trajectory& partial = e.partial();
+    ASSERT_FALSE(partial.t.empty());
+    EXPECT_LE(partial.t.back(), 1.0 + 1e-12);
+    EXPECT_EQ(partial.x.size(), partial.size());
+    EXPECT_EQ(partial.policy.size(), partial.size());
+    EXPECT_EQ(partial.names, state_names(v));
+    EXPECT_GT(partial.stats.steps, 0);
   }
 }
 
@@ -178,6 +215,7 @@ TEST(Simulate, EventStopsTheRun) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
   SimulationOptions opt;
+  opt.cvode.stop_time = preset.burn_time;
   // theta grows from 5 deg under a constant pitching moment; stop when it reaches 6 deg.
   opt.events.push_back([](double, const Eigen::Ref<const Eigen::VectorXd>& x) {
     return x(2) - 6.0 * presets::kDeg;
@@ -193,8 +231,46 @@ TEST(Simulate, RejectsBadInitialState) {
   const auto v = make_vehicle<2>(presets::avum_two_mass().parameters);
   Eigen::VectorXd x0 = presets::avum_two_mass().x0;
   x0(1) = std::numeric_limits<double>::infinity();
-  EXPECT_THROW((void)simulate(v, FixedInputs{}, x0), std::invalid_argument);
-  EXPECT_THROW((void)simulate(v, FixedInputs{}, Eigen::VectorXd::Zero(3)), std::invalid_argument);
+  SimulationOptions opt;
+  opt.cvode.stop_time = 1.0;
+  EXPECT_THROW((void)simulate(v, FixedInputs{}, x0, opt), std::invalid_argument);
+  EXPECT_THROW((void)simulate(v, FixedInputs{}, Eigen::VectorXd::Zero(3), opt),
+               std::invalid_argument);
+}
+
+// No mission default in the integrator: without a stop time the run is refused, naming it.
+TEST(Simulate, RejectsUnsetStopTime) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  try {
+    (void)simulate(v, FixedInputs{}, preset.x0);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("stop_time = nan: must be set", 0), 0U) << e.what();
+  }
+  SimulationOptions opt;
+  opt.cvode.stop_time = preset.burn_time;  // the burn time belongs to the preset
+  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 4};
+  opt.cvode.rtol = 1e-6;
+  EXPECT_EQ(simulate(v, FixedInputs{}, preset.x0, opt).t.back(), 660.0);
+}
+
+// Columns of the common result by name: states (and outputs, see the tank responses).
+TEST(Simulate, TrajectoryColumnsByName) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  SimulationOptions opt;
+  opt.cvode.stop_time = 1.0;
+  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 4};
+  const Trajectory tr = simulate(v, FixedInputs{0.01, 2.0}, preset.x0, opt);
+  const std::vector<double> theta = tr.column("theta");
+  ASSERT_EQ(theta.size(), tr.size());
+  for (std::size_t k = 0; k < tr.size(); ++k) EXPECT_EQ(theta[k], tr.x[k](2));
+  EXPECT_EQ(tr.column("s_2_dot"), tr.state_column(7));
+  EXPECT_THROW((void)tr.column("F_x"), std::invalid_argument);
+  EXPECT_THROW((void)tr.state_column(8), std::invalid_argument);
+  EXPECT_TRUE(tr.output_names.empty());
+  EXPECT_TRUE(tr.root_events.empty());
 }
 
 TEST(Csv, HeaderAndStreamedRows) {
@@ -226,6 +302,10 @@ TEST(Csv, HeaderAndStreamedRows) {
   CsvWriter w2(os2, state_names(make_vehicle<1>(presets::pendulum_table_4_1().parameters)),
                {"V", "V_dot"});
   EXPECT_EQ(os2.str(), "t,v_x,v_z,theta,theta_dot,psi_1,psi_1_dot,delta,M,V,V_dot\n");
+  // write_csv() writes simulate() trajectories only: one without policy samples is refused.
+  Trajectory no_policy = tr;
+  no_policy.policy.clear();
+  EXPECT_THROW(write_csv("/nonexistent/never_written.csv", no_policy), std::invalid_argument);
 }
 
 }  // namespace

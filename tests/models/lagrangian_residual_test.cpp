@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "support/vehicles.hpp"
+#include "slosh/sample_models.hpp"
 
 namespace slosh {
 namespace {
@@ -90,12 +90,12 @@ Eigen::VectorXd residual(KineticFn&& T_of, const RigidBody& body, const Eigen::V
 }
 
 TEST(LagrangianResidual, MassSpringFourModes) {
-  const auto p = test::four_mass(true, 2450.0);
+  const auto p = samples::four_mass(true, 2450.0);
   const auto v = make_vehicle(p);
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   for (int trial = 0; trial < 10; ++trial) {
-    const Eigen::VectorXd x = test::random_state(v.modes(), rng, 0.4);
+    const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, 0.4);
     const Inputs<double> u{0.3 * uni(rng), 100.0 * uni(rng)};
     const Eigen::VectorXd xd = v.derivative(x, u);
     Eigen::VectorXd Q(4);
@@ -107,12 +107,12 @@ TEST(LagrangianResidual, MassSpringFourModes) {
 }
 
 TEST(LagrangianResidual, PendulumsOffCentreWithFixedMass) {
-  const auto p = test::three_pendulums(true, 2300.0);
+  const auto p = samples::three_pendulums(true, 2300.0);
   const auto v = make_vehicle(p);
   std::mt19937 rng(29);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   for (int trial = 0; trial < 10; ++trial) {
-    const Eigen::VectorXd x = test::random_state(v.modes(), rng, 1.5);
+    const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, 1.5);
     const Inputs<double> u{0.3 * uni(rng), 100.0 * uni(rng)};
     const Eigen::VectorXd xd = v.derivative(x, u);
     Eigen::VectorXd Q(3);
@@ -125,10 +125,10 @@ TEST(LagrangianResidual, PendulumsOffCentreWithFixedMass) {
 
 // The residual is sensitive: a wrong acceleration is caught.
 TEST(LagrangianResidual, DetectsAWrongAcceleration) {
-  const auto p = test::four_mass(true, 2450.0);
+  const auto p = samples::four_mass(true, 2450.0);
   const auto v = make_vehicle(p);
   std::mt19937 rng(31);
-  const Eigen::VectorXd x = test::random_state(v.modes(), rng, 0.4);
+  const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, 0.4);
   Eigen::VectorXd xd = v.derivative(x, Inputs<double>{});
   xd(3) += 1e-3;  // perturb theta_ddot
   Eigen::VectorXd Q(4);

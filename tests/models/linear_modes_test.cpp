@@ -9,7 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "slosh/core/linearize.hpp"
-#include "support/vehicles.hpp"
+#include "slosh/sample_models.hpp"
 
 namespace slosh {
 namespace {
@@ -22,7 +22,7 @@ std::vector<std::complex<double>> oscillatory_poles(const V& v, double vx) {
   x0(0) = vx;
   std::vector<Eigen::Index> states;
   for (Eigen::Index i = 1; i < v.state_size(); ++i) states.push_back(i);
-  const auto lm = linearize(v, x0, Inputs<double>{}, states, std::span<const Input>{});
+  const auto lm = linearize(v, x0, Inputs<double>{}, states, std::span<const InputChannel>{});
   Eigen::EigenSolver<Eigen::MatrixXd> es(lm.A);
   std::vector<std::complex<double>> out;
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i)
@@ -40,7 +40,7 @@ std::complex<double> damped_root(double J, double c, double k) {
 // slosh elements as if fixed: mass-spring roots of m s'' + c s' + k s = 0, i.e.
 // omega_n^2 = k_n / m_n.
 TEST(LinearModes, MassSpringOnHeavyVehicleGivesSpringFrequencies) {
-  auto p = test::four_mass(true, 2450.0);
+  auto p = samples::four_mass(true, 2450.0);
   p.body.m *= 1e8;
   p.body.I *= 1e8;
   p.body.F *= 1e8;
@@ -59,7 +59,7 @@ TEST(LinearModes, MassSpringOnHeavyVehicleGivesSpringFrequencies) {
 // The same limit for pendulums: (I_n + m_n a_n^2) psi'' + eps psi' + m_n a_n a_x psi = 0,
 // omega_n^2 = m_n a_n a_x / (I_n + m_n a_n^2), a_x = F / (m + m_f), whatever the hinge b_n.
 TEST(LinearModes, PendulumOnHeavyVehicleGivesPendulumFrequencies) {
-  auto p = test::three_pendulums(true, 2300.0);
+  auto p = samples::three_pendulums(true, 2300.0);
   p.body.m *= 1e8;
   p.body.I *= 1e8;
   p.body.F *= 1e8;

@@ -7,7 +7,8 @@
 #include <gtest/gtest.h>
 
 #include "slosh/core/linearize.hpp"
-#include "support/vehicles.hpp"
+#include "slosh/sample_models.hpp"
+#include "support/eigen_assertions.hpp"
 
 namespace slosh {
 namespace {
@@ -66,7 +67,7 @@ TEST(ThesisEquations, MassSpringReducesToPrintedEquationsWhenFuelCentred) {
   ASSERT_NEAR(v.fuel_first_moment_at_rest(), 0.0, 1e-12);
   std::mt19937 rng(3);
   for (int trial = 0; trial < 10; ++trial) {
-    const Eigen::VectorXd x = test::random_state(v.modes(), rng, 0.3);
+    const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, 0.3);
     const auto u = random_inputs(rng);
     const Eigen::VectorXd xd = v.derivative(x, u);
     const Eigen::VectorXd r = printed_mass_spring_residuals(p, x, xd, u);
@@ -85,7 +86,7 @@ TEST(ThesisEquations, MassSpringPrintedEquationsMissTheOffsetTerms) {
   EXPECT_NEAR(off, -0.37, 0.005);
   std::mt19937 rng(5);
   for (int trial = 0; trial < 10; ++trial) {
-    const Eigen::VectorXd x = test::random_state(v.modes(), rng, 0.3);
+    const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, 0.3);
     const auto u = random_inputs(rng);
     const Eigen::VectorXd xd = v.derivative(x, u);
     const Eigen::VectorXd r = printed_mass_spring_residuals(p, x, xd, u);
@@ -107,7 +108,7 @@ TEST(ThesisEquations, PendulumReducesToPrintedEquations) {
                eps = p.pendulums[0].epsilon;
   std::mt19937 rng(9);
   for (int trial = 0; trial < 10; ++trial) {
-    const Eigen::VectorXd x = test::random_state(1, rng, 1.2);
+    const Eigen::VectorXd x = samples::random_state(1, rng, 1.2);
     const auto u = random_inputs(rng);
     const Eigen::VectorXd xd = v.derivative(x, u);
     const auto [ax, az, thdd] = body_accelerations(x, xd);
@@ -134,24 +135,19 @@ TEST(ThesisEquations, PendulumReducesToPrintedEquations) {
 TEST(ThesisEquations, PendulumLinearizationMatchesSection421) {
   const auto preset = presets::pendulum_table_4_1();
   const auto v = make_vehicle<1>(preset.parameters);
-  const std::array<Eigen::Index, 4> states{2, 3, 4, 5};
-  const std::array<Input, 2> inputs{Input::kDelta, Input::kMoment};
   for (double vx : {0.0, 3000.0, 10000.0}) {  // v_x does not enter the pitch/slosh block
     Eigen::VectorXd x0 = Eigen::VectorXd::Zero(6);
     x0(0) = vx;
-    const auto lm = linearize(v, x0, Inputs<double>{}, states, inputs);
-    Eigen::Matrix4d A_printed;
-    A_printed << 0, 1, 0, 0, 0, 0, -0.0050, +0.00025, 0, 0, 0, 1, 0, 0, -0.6987, -0.0023;
-    Eigen::Matrix<double, 4, 2> B_printed;
-    B_printed << 0, 0, 0.7629, 0.0014, 0, 0, -1.4243, -0.0013;
+    const auto lm = linearize(v, x0, Inputs<double>{}, samples::kPendulumLqrStates,
+                              samples::kPendulumLqrInputs);
+    Eigen::Matrix4d A_printed = samples::printed_pendulum_lqr_A();
+    A_printed(1, 3) = +0.00025;  // the sign the derivation gives (errata E5)
+    const Eigen::Matrix<double, 4, 2> B_printed = samples::printed_pendulum_lqr_B();
     // Half a unit in the last printed digit (A(2,4) is printed to 5 decimals, the rest to 4).
     Eigen::Matrix4d A_tol = Eigen::Matrix4d::Constant(5e-5);
     A_tol(1, 3) = 5e-6;
-    for (int r = 0; r < 4; ++r) {
-      for (int c = 0; c < 4; ++c)
-        EXPECT_NEAR(lm.A(r, c), A_printed(r, c), A_tol(r, c)) << r << "," << c;
-      for (int c = 0; c < 2; ++c) EXPECT_NEAR(lm.B(r, c), B_printed(r, c), 5e-5) << r << "," << c;
-    }
+    EXPECT_EIGEN_NEAR(lm.A, A_printed, A_tol) << "v_x = " << vx;
+    EXPECT_EIGEN_NEAR(lm.B, B_printed, 5e-5) << "v_x = " << vx;
     EXPECT_GT(lm.A(1, 3), 0.0) << "the printed sign of A(2,4) is negative; the derivation gives +";
     // Unrounded values; an independent plain linear solve of (4.11)-(4.14) by a reviewer gave
     // the same digits (docs/theory.md section 8).

@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include "slosh/core/linearize.hpp"
-#include "support/vehicles.hpp"
+#include "slosh/models/mass_spring.hpp"
+#include "slosh/models/pendulum.hpp"
+#include "slosh/models/presets.hpp"
 
 namespace slosh {
 namespace {
@@ -95,7 +97,7 @@ TEST(Validation, NonFiniteStatesAreRejectedAtThePublicApi) {
   expect_invalid([&] { v.check_state(Eigen::VectorXd::Zero(6), "x0"); },
                  "x0.size() = 6: must equal 4 + 2N = 8");
   const std::array<Eigen::Index, 1> s{1};
-  const std::array<Input, 1> in{Input::kDelta};
+  const std::array<InputChannel, 1> in{InputChannel::kDelta};
   expect_invalid([&] { (void)linearize(v, x, Inputs<double>{}, s, in); }, "x0[5] = nan");
   expect_invalid(
       [&] {

@@ -8,9 +8,10 @@
 #include <Eigen/Eigenvalues>
 
 #include "slosh/core/linearize.hpp"
+#include "slosh/sample_models.hpp"
+#include "support/eigen_assertions.hpp"
 #include "support/finite_difference.hpp"
 #include "support/rk4.hpp"
-#include "support/vehicles.hpp"
 
 namespace slosh {
 namespace {
@@ -18,12 +19,12 @@ namespace {
 // Each configuration names a vehicle type and how to build it (undamped/damped, thrust F).
 struct MassSpring4 {
   using V = MassSpringVehicle<4>;
-  static V make(bool damped, double F) { return make_vehicle<4>(test::four_mass(damped, F)); }
+  static V make(bool damped, double F) { return make_vehicle<4>(samples::four_mass(damped, F)); }
   static constexpr double kEta = 0.2;  // m
 };
 struct MassSpringDyn {
   using V = MassSpringVehicle<>;
-  static V make(bool damped, double F) { return make_vehicle(test::four_mass(damped, F)); }
+  static V make(bool damped, double F) { return make_vehicle(samples::four_mass(damped, F)); }
   static constexpr double kEta = 0.2;
 };
 struct MassSpringTwo {
@@ -39,12 +40,14 @@ struct MassSpringTwo {
 };
 struct Pendulum3 {
   using V = PendulumVehicle<3>;
-  static V make(bool damped, double F) { return make_vehicle<3>(test::three_pendulums(damped, F)); }
+  static V make(bool damped, double F) {
+    return make_vehicle<3>(samples::three_pendulums(damped, F));
+  }
   static constexpr double kEta = 0.8;  // rad
 };
 struct PendulumDyn {
   using V = PendulumVehicle<>;
-  static V make(bool damped, double F) { return make_vehicle(test::three_pendulums(damped, F)); }
+  static V make(bool damped, double F) { return make_vehicle(samples::three_pendulums(damped, F)); }
   static constexpr double kEta = 0.8;
 };
 struct PendulumThesis {
@@ -78,7 +81,7 @@ TYPED_TEST(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping) 
   const auto v = TypeParam::make(false, 0.0);
   std::mt19937 rng(7);
   for (int trial = 0; trial < 2; ++trial) {
-    const Eigen::VectorXd x0 = test::random_state(v.modes(), rng, TypeParam::kEta);
+    const Eigen::VectorXd x0 = samples::random_state(v.mode_count(), rng, TypeParam::kEta);
     const double E0 = v.energy(x0);
     const auto P0 = v.momentum(x0);
     const double Pscale = P0.inertial.norm();
@@ -102,7 +105,7 @@ TYPED_TEST(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping) 
 TYPED_TEST(VehicleProperties, DampingRemovesEnergyMonotonically) {
   const auto v = TypeParam::make(true, 0.0);
   std::mt19937 rng(11);
-  const Eigen::VectorXd x0 = test::random_state(v.modes(), rng, TypeParam::kEta);
+  const Eigen::VectorXd x0 = samples::random_state(v.mode_count(), rng, TypeParam::kEta);
   const double E0 = v.energy(x0), h = 1e-3;
   double prev = E0, worst_rise = 0.0, dissipated = 0.0, prev_power = v.dissipation_power(x0);
   const Eigen::VectorXd x_end =
@@ -128,7 +131,7 @@ TYPED_TEST(VehicleProperties, EnergyRateEqualsMinusDissipation) {
   const auto v = TypeParam::make(true, 0.0);
   std::mt19937 rng(13);
   for (int trial = 0; trial < 5; ++trial) {
-    const Eigen::VectorXd x = test::random_state(v.modes(), rng, TypeParam::kEta);
+    const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, TypeParam::kEta);
     const Eigen::VectorXd xd = v.derivative(x, Inputs<double>{});
     const Eigen::MatrixXd g = ad_jacobian(
         [&](const Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>& xa) {
@@ -156,7 +159,7 @@ TYPED_TEST(VehicleProperties, PowerAndImpulseOfThrustAndMoment) {
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   using ADVec = Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>;
   for (int trial = 0; trial < 5; ++trial) {
-    const Eigen::VectorXd x = test::random_state(v.modes(), rng, TypeParam::kEta);
+    const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, TypeParam::kEta);
     const Inputs<double> u{0.3 * uni(rng), 80.0 * uni(rng)};
     const Eigen::VectorXd xd = v.derivative(x, u);
     const Eigen::MatrixXd g = ad_jacobian(
@@ -192,14 +195,14 @@ TYPED_TEST(VehicleProperties, MassMatrixSymmetricPositiveDefinite) {
   const auto v = TypeParam::make(true, 1000.0);
   std::mt19937 rng(17);
   for (int trial = 0; trial < 20; ++trial) {
-    const Eigen::VectorXd x = test::random_state(v.modes(), rng, 3.0 * TypeParam::kEta);
+    const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, 3.0 * TypeParam::kEta);
     const Eigen::MatrixXd M = v.mass_matrix(x);
-    ASSERT_EQ(M.rows(), 3 + v.modes());
+    ASSERT_EQ(M.rows(), 3 + v.mode_count());
     EXPECT_LE((M - M.transpose()).norm(), 1e-14 * M.norm());
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
     EXPECT_GT(es.eigenvalues().minCoeff(), 0.0) << "trial " << trial;
-    Eigen::VectorXd nu(3 + v.modes());
-    nu << x(0), x(1), x(3), x.tail(v.modes());
+    Eigen::VectorXd nu(3 + v.mode_count());
+    nu << x(0), x(1), x(3), x.tail(v.mode_count());
     EXPECT_NEAR(0.5 * nu.dot(M * nu), v.kinetic_energy(x), 1e-12 * v.kinetic_energy(x));
   }
 }
@@ -212,7 +215,7 @@ TYPED_TEST(VehicleProperties, AutodiffJacobianMatchesFiniteDifferences) {
   const Eigen::Index n = v.state_size();
   for (int trial = 0; trial < 4; ++trial) {
     Eigen::VectorXd z(n + 2);
-    z.head(n) = test::random_state(v.modes(), rng, TypeParam::kEta);
+    z.head(n) = samples::random_state(v.mode_count(), rng, TypeParam::kEta);
     z(n) = 0.2 * u(rng);
     z(n + 1) = 50.0 * u(rng);
     auto f_ad = [&](const Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>& za) {
@@ -226,10 +229,7 @@ TYPED_TEST(VehicleProperties, AutodiffJacobianMatchesFiniteDifferences) {
     const Eigen::MatrixXd Jad = ad_jacobian(f_ad, z);
     const Eigen::MatrixXd Jfd = test::central_difference(f_d, z, 1e-6, 1e-2);
     const Eigen::MatrixXd tol = 1e-6 * (1.0 + Jad.array().abs()).matrix();
-    for (Eigen::Index r = 0; r < Jad.rows(); ++r)
-      for (Eigen::Index c = 0; c < Jad.cols(); ++c)
-        EXPECT_NEAR(Jad(r, c), Jfd(r, c), tol(r, c))
-            << "trial " << trial << " entry " << r << "," << c;
+    EXPECT_EIGEN_NEAR(Jad, Jfd, tol) << "trial " << trial;
   }
 }
 

@@ -18,6 +18,9 @@
 #include "slosh/control/policy.hpp"
 #include "slosh/core/errors.hpp"
 #include "slosh/core/state.hpp"
+#include "slosh/models/plants/commanded_acceleration.hpp"
+#include "slosh/models/plants/rate_limited_gimbal.hpp"
+#include "slosh/models/vehicle.hpp"
 
 namespace slosh {
 
@@ -58,44 +61,6 @@ struct Inversion {
   bool feasible = true;     ///< a real gimbal angle exists
 };
 
-namespace detail {
-/// The axial acceleration of the exact inversion (invert_transformed) from the reduced rows,
-/// without trigonometric functions: with s = sin(delta - phi) the required sine and
-/// phi = atan2(S10, S00), cos(delta) = (S00 sqrt(1 - s^2) - S10 s) / hypot(S00, S10). Same
-/// feasibility test as invert_transformed.
-template <class S>
-struct IdealAxial {
-  S vx_dot{0};
-  bool feasible = true;
-};
-
-template <class S, class R, class DX>
-IdealAxial<S> ideal_axial(const R& red, double F, const Eigen::MatrixBase<DX>& x,
-                          const TransformedInputs<S>& u) {
-  using std::sqrt;
-  const S vzd = u.u1 + x(state_index::kThetaDot) * x(state_index::kVx);
-  const S alpha = red.c(0) - red.S(0, 1) * vzd - red.S(0, 2) * u.u2;
-  const S beta = red.c(1) - red.S(1, 1) * vzd - red.S(1, 2) * u.u2;
-  const S rho = red.S(1, 0) / red.S(0, 0);
-  const S amplitude = F * sqrt(1.0 + rho * rho);
-  const double amp = scalar_value(amplitude);
-  IdealAxial<S> out;
-  const S sine = amp > 0.0 ? S((rho * alpha - beta) / amplitude) : S(0);
-  const double rs = scalar_value(sine);
-  out.feasible = amp > 0.0 ? std::abs(rs) <= 1.0 : scalar_value(rho * alpha - beta) == 0.0;
-  if (out.feasible) {
-    const S hyp = sqrt(red.S(0, 0) * red.S(0, 0) + red.S(1, 0) * red.S(1, 0));
-    // cos(asin(s)) = sqrt((1 - s)(1 + s)): accurate near |s| = 1, and 0 (not an infinite AD
-    // derivative) where s rounds to exactly +-1.
-    const S c2 = (1.0 - sine) * (1.0 + sine);
-    const S root = scalar_value(c2) > 0.0 ? S(sqrt(c2)) : S(0);
-    const S cos_delta = (red.S(0, 0) * root - red.S(1, 0) * sine) / hyp;
-    out.vx_dot = (alpha + F * cos_delta) / red.S(0, 0);
-  }
-  return out;
-}
-}  // namespace detail
-
 /// Gimbal angle and pitching moment that give the tank centre the transverse acceleration
 /// u1 = a_z and the vehicle the pitch acceleration u2 exactly, for any state and parameters.
 ///
@@ -106,8 +71,13 @@ IdealAxial<S> ideal_axial(const R& red, double F, const Eigen::MatrixBase<DX>& x
 /// zero), v_x_dot follows from row 0 and M from row 2. This generalizes (3.30)-(3.31) and
 /// (4.24)-(4.25), which take a_x = F/(m + m_f) (errata E6). When no real angle exists,
 /// `feasible` is false and delta is the angle nearest to realizing u1.
-template <class V, class DX>
-Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const Eigen::MatrixBase<DX>& x,
+///
+/// `red` holds the reduced rows (members S and c: Vehicle::ReducedDynamics or the VehicleTerms
+/// of Vehicle::compute() at x), so that one evaluation of the elements serves the inversion,
+/// the limits and the state derivative.
+template <class V, class R, class DX>
+Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const R& red,
+                                                  const Eigen::MatrixBase<DX>& x,
                                                   const TransformedInputs<typename DX::Scalar>& u) {
   using S = typename DX::Scalar;
   using std::asin;
@@ -115,7 +85,6 @@ Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const Eigen:
   using std::cos;
   using std::sin;
   using std::sqrt;
-  const auto red = vehicle.reduced_rigid_dynamics(x);
   const double F = vehicle.body().F, arm = vehicle.body().h1 + vehicle.body().h2;
   const S vzd = u.u1 + x(state_index::kThetaDot) * x(state_index::kVx);
   const S thdd = u.u2;
@@ -140,17 +109,25 @@ Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const Eigen:
   return out;
 }
 
+/// invert_transformed() at state x (evaluates the vehicle's terms).
+template <class V, class DX>
+Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const Eigen::MatrixBase<DX>& x,
+                                                  const TransformedInputs<typename DX::Scalar>& u) {
+  return invert_transformed(vehicle, vehicle.reduced_rigid_dynamics(x), x, u);
+}
+
 /// Pitching moment that gives theta_ddot = u2 with the gimbal at `delta` (v_x_dot and v_z_dot
 /// then follow from the first two reduced rows): used when the gimbal angle is saturated so
 /// that attitude keeps priority.
-template <class V, class DX>
-typename DX::Scalar moment_for_pitch(const V& vehicle, const Eigen::MatrixBase<DX>& x,
-                                     const typename DX::Scalar& delta,
-                                     const typename DX::Scalar& u2) {
-  using S = typename DX::Scalar;
+/// `red`: the reduced rows at x, as for invert_transformed().
+template <class V, class R, class S>
+requires requires(const R& r) {
+  r.S;
+  r.c;
+}
+S moment_for_pitch(const V& vehicle, const R& red, const S& delta, const S& u2) {
   using std::cos;
   using std::sin;
-  const auto red = vehicle.reduced_rigid_dynamics(x);
   const double F = vehicle.body().F, arm = vehicle.body().h1 + vehicle.body().h2;
   Eigen::Matrix<S, 2, 2> A;
   A << red.S(0, 0), red.S(0, 1), red.S(1, 0), red.S(1, 1);
@@ -159,6 +136,14 @@ typename DX::Scalar moment_for_pitch(const V& vehicle, const Eigen::MatrixBase<D
   const Eigen::Matrix<S, 2, 1> v = A.inverse() * b;  // 2x2 SPD block: closed-form inverse
   return red.S(2, 0) * v(0) + red.S(2, 1) * v(1) + red.S(2, 2) * u2 - red.c(2) -
          F * arm * sin(delta);
+}
+
+/// moment_for_pitch() at state x (evaluates the vehicle's terms).
+template <class V, class DX>
+typename DX::Scalar moment_for_pitch(const V& vehicle, const Eigen::MatrixBase<DX>& x,
+                                     const typename DX::Scalar& delta,
+                                     const typename DX::Scalar& u2) {
+  return moment_for_pitch(vehicle, vehicle.reduced_rigid_dynamics(x), delta, u2);
 }
 
 /// Result of realizing a transformed command through limited actuators.
@@ -172,13 +157,15 @@ struct Realization {
 /// Exact inversion followed by the limits: the gimbal angle is clamped to +-delta_max (and to
 /// the nearest realizable angle when infeasible); the moment is then recomputed so that the
 /// pitch acceleration u2 is still met, and clamped to +-moment_max.
-template <class V, class DX>
-Realization<typename DX::Scalar> realize(const V& vehicle, const Eigen::MatrixBase<DX>& x,
+/// `red`: the reduced rows at x, as for invert_transformed().
+template <class V, class R, class DX>
+Realization<typename DX::Scalar> realize(const V& vehicle, const R& red,
+                                         const Eigen::MatrixBase<DX>& x,
                                          const TransformedInputs<typename DX::Scalar>& u,
                                          const ActuatorLimits& limits) {
   using S = typename DX::Scalar;
   Realization<S> r;
-  r.exact = invert_transformed(vehicle, x, u);
+  r.exact = invert_transformed(vehicle, red, x, u);
   r.applied = r.exact.inputs;
   const double d = scalar_value(r.exact.inputs.delta);
   bool delta_changed = !r.exact.feasible;
@@ -189,12 +176,20 @@ Realization<typename DX::Scalar> realize(const V& vehicle, const Eigen::MatrixBa
     r.applied.delta = S(-limits.delta_max);
     delta_changed = true;
   }
-  if (delta_changed) r.applied.M = moment_for_pitch(vehicle, x, r.applied.delta, u.u2);
+  if (delta_changed) r.applied.M = moment_for_pitch(vehicle, red, r.applied.delta, u.u2);
   const double m = scalar_value(r.applied.M);
   if (m > limits.moment_max) r.applied.M = S(limits.moment_max);
   if (m < -limits.moment_max) r.applied.M = S(-limits.moment_max);
   r.saturated = delta_changed || std::abs(m) > limits.moment_max;
   return r;
+}
+
+/// realize() at state x (evaluates the vehicle's terms).
+template <class V, class DX>
+Realization<typename DX::Scalar> realize(const V& vehicle, const Eigen::MatrixBase<DX>& x,
+                                         const TransformedInputs<typename DX::Scalar>& u,
+                                         const ActuatorLimits& limits) {
+  return realize(vehicle, vehicle.reduced_rigid_dynamics(x), x, u, limits);
 }
 
 /// A transformed-input policy: callable tp(t, x) -> TransformedInputs (template over the state
@@ -242,14 +237,27 @@ class Actuated {
 
   template <class D>
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
-    const auto r = realize_at(x, policy_(t, x));
+    VehicleTerms<typename D::Scalar, V::kModes> terms;
+    vehicle_->compute(x.head(vehicle_->state_size()), terms);
+    return (*this)(t, x, terms);
+  }
+
+  /// The same from the vehicle's terms at x (Vehicle::compute() of the vehicle's part of x):
+  /// the closed loop evaluates the elements once and shares them with the plant.
+  template <class D>
+  Inputs<typename D::Scalar> operator()(
+      double t, const Eigen::MatrixBase<D>& x,
+      const VehicleTerms<typename D::Scalar, V::kModes>& terms) const {
+    const auto r = realize_at(terms, x, policy_(t, x));
     if (on_limit_ == OnLimit::kThrow && r.saturated) throw_limit(t, r);
     return r.applied;
   }
 
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     const TransformedInputs<double> u = policy_(t, x);
-    const auto r = realize_at(x, u);
+    VehicleTerms<double, V::kModes> terms;
+    vehicle_->compute(x.head(vehicle_->state_size()), terms);
+    const auto r = realize_at(terms, x, u);
     PolicySample s;
     s.applied = r.applied;
     s.commanded = r.exact.inputs;
@@ -261,7 +269,8 @@ class Actuated {
       const Eigen::Index n = vehicle_->state_size();
       const Eigen::VectorXd xv = x.head(n);
       Inputs<double> seen = r.applied;
-      if (x.size() == n + 1) seen.delta = x(n);  // behind a GimbalServo the vehicle sees its state
+      if (x.size() == n + 1)
+        seen.delta = x(n);  // behind a RateLimitedGimbal the vehicle sees its state
       const Eigen::VectorXd xdot = vehicle_->derivative(xv, seen);
       own = policy_.extra_values(t, xv, xdot);
     }
@@ -276,16 +285,17 @@ class Actuated {
   const ActuatorLimits& limits() const { return limits_; }
 
  private:
-  // realize(); behind a GimbalServo (one extra state, the actual gimbal angle) the moment is
+  // realize(); behind a RateLimitedGimbal (one extra state, the actual gimbal angle) the moment is
   // recomputed for the angle the vehicle actually has, so that theta_ddot = u2 still holds.
   template <class D>
-  Realization<typename D::Scalar> realize_at(const Eigen::MatrixBase<D>& x,
-                                             const TransformedInputs<typename D::Scalar>& u) const {
+  Realization<typename D::Scalar> realize_at(
+      const VehicleTerms<typename D::Scalar, V::kModes>& terms, const Eigen::MatrixBase<D>& x,
+      const TransformedInputs<typename D::Scalar>& u) const {
     using S = typename D::Scalar;
-    auto r = realize(*vehicle_, x, u, limits_);
+    auto r = realize(*vehicle_, terms, x, u, limits_);
     const Eigen::Index n = vehicle_->state_size();
     if (x.size() == n + 1) {
-      S M = moment_for_pitch(*vehicle_, x, S(x(n)), u.u2);
+      S M = moment_for_pitch(*vehicle_, terms, S(x(n)), u.u2);
       if (scalar_value(M) > limits_.moment_max) M = S(limits_.moment_max);
       if (scalar_value(M) < -limits_.moment_max) M = S(-limits_.moment_max);
       r.applied.M = M;
@@ -313,73 +323,17 @@ class Actuated {
   OnLimit on_limit_;
 };
 
-/// The thesis's way of simulating (sections 3.2, 4.2): the plant follows the transformed inputs
-/// exactly, v_z_dot = u1 + theta_dot v_x and theta_ddot = u2, and the slosh coordinates respond
-/// to that motion. The axial acceleration is the one the exact inversion gives when a real
-/// gimbal angle exists, else the thesis's a_x = F/(m + m_f) (Eq. (3.20)). Never the default:
-/// it ignores what the actuators can do. Use with IdealMode (or simulate_ideal()).
-template <class V>
-class IdealTransformedPlant {
- public:
-  using ElementKind = typename V::ElementKind;
-  static constexpr int kModes = V::kModes;
-  static constexpr int kStates = V::kStates;
-
-  explicit IdealTransformedPlant(const V& vehicle) : vehicle_(&vehicle) {}
-  explicit IdealTransformedPlant(const V&&) = delete;  ///< keeps a pointer: no temporaries
-
-  Eigen::Index modes() const { return vehicle_->modes(); }
-  Eigen::Index state_size() const { return vehicle_->state_size(); }
-  template <class D>
-  void check_state(const Eigen::MatrixBase<D>& x, std::string_view what = "state") const {
-    vehicle_->check_state(x, what);
-  }
-  const V& vehicle() const { return *vehicle_; }
-
-  /// State derivative under the transformed inputs into `xdot` (which must not alias x).
-  template <class DX, class DXd>
-  void derivative(const Eigen::MatrixBase<DX>& x, const TransformedInputs<typename DX::Scalar>& u,
-                  const Eigen::MatrixBase<DXd>& xdot_out) const {
-    using S = typename DX::Scalar;
-    auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);
-    const Eigen::Index nm = modes();
-    const S w = x(state_index::kThetaDot);
-    const double F = vehicle_->body().F;
-    // One pass over the elements: reduced rows, v_x_dot of the exact inversion (or the thesis's
-    // a_x when no real gimbal angle exists), then the slosh response to that motion.
-    const Eigen::Matrix<S, 3, 1> r = vehicle_->reduced_then_slosh(
-        x,
-        [&](const auto& red) {
-          const auto a = detail::ideal_axial(red, F, x, u);
-          Eigen::Matrix<S, 3, 1> acc;
-          acc << (a.feasible ? a.vx_dot
-                             : S(vehicle_->nominal_axial_acceleration() - w * x(state_index::kVz))),
-              u.u1 + w * x(state_index::kVx), u.u2;
-          return acc;
-        },
-        [&](Eigen::Index n, const S& eta_ddot) { xdot(state_index::eta_dot(nm, n)) = eta_ddot; });
-    xdot(state_index::kVx) = r(0);
-    xdot(state_index::kVz) = r(1);
-    xdot(state_index::kTheta) = w;
-    xdot(state_index::kThetaDot) = r(2);
-    for (Eigen::Index n = 0; n < nm; ++n)
-      xdot(state_index::eta(n)) = x(state_index::eta_dot(nm, n));
-  }
-
- private:
-  const V* vehicle_;
-};
-
-/// Policy wrapper for IdealTransformedPlant: passes the transformed inputs through and reports
+/// Policy wrapper for CommandedAccelerationPlant: passes the transformed inputs through and reports
 /// the (delta, M) that would realize them. `infeasible` flags every sample where no real
 /// gimbal angle exists; delta is then the nearest angle (+-90 deg about atan(rho)) and M is the
 /// moment of (3.31)/(4.25) evaluated with the required (impossible) sine, as the thesis did.
 /// Extra columns: u1, u2, sin_required, then the policy's own.
 template <class V, TransformedPolicy TP>
-class IdealMode {
+class CommandedAcceleration {
  public:
-  IdealMode(const V& vehicle, TP policy) : vehicle_(&vehicle), policy_(std::move(policy)) {}
-  IdealMode(const V&&, TP) = delete;  ///< keeps a pointer: no temporaries
+  CommandedAcceleration(const V& vehicle, TP policy)
+      : vehicle_(&vehicle), policy_(std::move(policy)) {}
+  CommandedAcceleration(const V&&, TP) = delete;  ///< keeps a pointer: no temporaries
 
   template <class D>
   TransformedInputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
@@ -406,7 +360,7 @@ class IdealMode {
     Eigen::VectorXd own;
     if constexpr (HasExtraColumns<TP>) {
       Eigen::VectorXd xdot(x.size());
-      IdealTransformedPlant<V>(*vehicle_).derivative(x, u, xdot);
+      CommandedAccelerationPlant<V>(*vehicle_).derivative(x, u, xdot);
       own = policy_.extra_values(t, x, xdot);
     }
     s.extra.resize(3 + own.size());
@@ -421,60 +375,15 @@ class IdealMode {
   TP policy_;
 };
 
-/// A gimbal with a rate limit: the gimbal angle becomes a state. The plant's state is the
-/// vehicle's followed by the actual gimbal angle delta_g [rad]; the policy's delta is the servo
-/// command. The servo is first order with time constant tau and its rate is clamped:
-///   delta_g_dot = clamp((delta_cmd - delta_g) / tau, -rate_max, +rate_max),
-/// and the vehicle sees (delta_g, M). CSV files gain the column `gimbal_angle` after the
-/// vehicle states; their `delta` column is then the command.
+/// Former name of CommandedAccelerationPlant (models/plants/commanded_acceleration.hpp).
 template <class V>
-class GimbalServo {
- public:
-  using ElementKind = typename V::ElementKind;
-  static constexpr int kModes = V::kModes;
-  static constexpr int kStates = V::kStates == Eigen::Dynamic ? Eigen::Dynamic : V::kStates + 1;
-
-  /// @param rate_max gimbal rate limit [rad/s], > 0; @param tau servo time constant [s], > 0.
-  GimbalServo(const V& vehicle, double rate_max, double tau = 0.05)
-      : vehicle_(&vehicle), rate_max_(rate_max), tau_(tau) {
-    require_positive("GimbalServo.rate_max", rate_max);
-    require_positive("GimbalServo.tau", tau);
-  }
-  GimbalServo(const V&&, double, double = 0.05) = delete;  ///< keeps a pointer: no temporaries
-
-  Eigen::Index modes() const { return vehicle_->modes(); }
-  Eigen::Index state_size() const { return vehicle_->state_size() + 1; }
-  const V& vehicle() const { return *vehicle_; }
-  double rate_max() const { return rate_max_; }
-
-  template <class D>
-  void check_state(const Eigen::MatrixBase<D>& x, std::string_view what = "state") const {
-    if (x.size() != state_size()) {
-      throw_invalid(std::string(what) + ".size()", static_cast<double>(x.size()),
-                    "must equal 5 + 2N = " + std::to_string(state_size()) +
-                        " (vehicle state + gimbal angle)");
-    }
-    vehicle_->check_state(x.head(vehicle_->state_size()), what);
-    require_finite(std::string(what) + "[gimbal_angle]", scalar_value(x(state_size() - 1)));
-  }
-
-  template <class DX, class DXd>
-  void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<typename DX::Scalar>& cmd,
-                  const Eigen::MatrixBase<DXd>& xdot_out) const {
-    using S = typename DX::Scalar;
-    auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);
-    const Eigen::Index n = vehicle_->state_size();
-    const S dg = x(n);
-    S rate = (cmd.delta - dg) / tau_;
-    if (scalar_value(rate) > rate_max_) rate = S(rate_max_);
-    if (scalar_value(rate) < -rate_max_) rate = S(-rate_max_);
-    vehicle_->derivative(x.head(n), Inputs<S>{dg, cmd.M}, xdot.head(n));
-    xdot(n) = rate;
-  }
-
- private:
-  const V* vehicle_;
-  double rate_max_, tau_;
-};
+using IdealTransformedPlant [[deprecated("use CommandedAccelerationPlant")]] =
+    CommandedAccelerationPlant<V>;
+/// Former name of CommandedAcceleration.
+template <class V, class TP>
+using IdealMode [[deprecated("use CommandedAcceleration")]] = CommandedAcceleration<V, TP>;
+/// Former name of RateLimitedGimbal (models/plants/rate_limited_gimbal.hpp).
+template <class V>
+using GimbalServo [[deprecated("use RateLimitedGimbal")]] = RateLimitedGimbal<V>;
 
 }  // namespace slosh

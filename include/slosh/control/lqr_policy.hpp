@@ -34,7 +34,7 @@ struct LqrDesign {
 ///         detectable, or the weights are invalid; the message names the mode.
 template <class V>
 LqrDesign design_lqr(const V& vehicle, const Eigen::VectorXd& x_ref, const Inputs<double>& u_ref,
-                     std::span<const Eigen::Index> states, std::span<const Input> inputs,
+                     std::span<const Eigen::Index> states, std::span<const InputChannel> inputs,
                      const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
                      const ControllabilityOptions& copts = {}) {
   LqrDesign d;
@@ -143,7 +143,7 @@ class LqrPolicy {
         if (speeds_.size() > 1) gain = gain + w * (gains_[i + 1](kk, jj) - gains_[i](kk, jj));
         acc += gain * (x(states_[j]) - x_ref_(states_[j]));
       }
-      if (inputs_[k] == Input::kDelta) {
+      if (inputs_[k] == InputChannel::kDelta) {
         u.delta -= acc;
       } else {
         u.M -= acc;
@@ -157,7 +157,7 @@ class LqrPolicy {
  private:
   std::vector<double> speeds_;
   std::vector<Eigen::Index> states_;
-  std::vector<Input> inputs_;
+  std::vector<InputChannel> inputs_;
   Eigen::VectorXd x_ref_;
   Inputs<double> u_ref_;
   std::vector<Eigen::MatrixXd> gains_;

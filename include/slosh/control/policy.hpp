@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
 
 #include "slosh/core/state.hpp"
 
@@ -23,6 +24,21 @@ template <class P>
 concept Policy = std::copy_constructible<P> &&
     requires(const P& p, double t, const Eigen::VectorXd& x) {
   p(t, x);
+};
+
+namespace detail {
+using PolicyAD = Eigen::AutoDiffScalar<Eigen::VectorXd>;  ///< the AD scalar the concept tries
+}  // namespace detail
+
+/// A policy that supports automatic differentiation: its call operator also accepts a state of
+/// Eigen::AutoDiffScalar (it is a template over the state expression), so the Newton Jacobian
+/// of the closed loop can be taken through it. A policy written for double states only (a
+/// lookup table, a std::function) is still a Policy, but not a DifferentiablePolicy.
+template <class P>
+concept DifferentiablePolicy = Policy<P> &&
+    requires(const P& p, double t, const Eigen::Matrix<detail::PolicyAD, Eigen::Dynamic, 1>& x) {
+  requires std::convertible_to<decltype(p(t, x)), Inputs<detail::PolicyAD>> ||
+      std::convertible_to<decltype(p(t, x)), TransformedInputs<detail::PolicyAD>>;
 };
 
 /// A policy whose output is the physical inputs of a slosh::Vehicle.
@@ -85,5 +101,7 @@ std::vector<std::string> policy_extra_names(const P& policy) {
     return {};
   }
 }
+
+static_assert(DifferentiablePolicy<FixedInputs>);
 
 }  // namespace slosh

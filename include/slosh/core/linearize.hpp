@@ -37,7 +37,9 @@ Eigen::MatrixXd ad_jacobian(F&& f, const Eigen::VectorXd& x) {
 }
 
 /// Which input enters the linearization: the gimbal angle delta [rad] or the moment M [N m].
-enum class Input { kDelta = 0, kMoment = 1 };
+enum class InputChannel { kDelta = 0, kMoment = 1 };
+/// Former name of InputChannel (too close to the input values, Inputs).
+using Input [[deprecated("use InputChannel")]] = InputChannel;
 
 /// A linearization x_dot ~= A (x - x0) + B (u - u0) + f(x0, u0) over chosen states and inputs.
 struct LinearModel {
@@ -45,7 +47,7 @@ struct LinearModel {
   Eigen::MatrixXd B;                 ///< d f_i / d u_k over the chosen inputs
   Eigen::VectorXd f0;                ///< f(x0, u0) over the chosen states
   std::vector<Eigen::Index> states;  ///< chosen state indices (state_index layout)
-  std::vector<Input> inputs;         ///< chosen inputs
+  std::vector<InputChannel> inputs;  ///< chosen inputs
 };
 
 /// Linearizes a model with `derivative(x, Inputs, xdot)` (e.g. slosh::Vehicle) at (x0, u0) by
@@ -54,7 +56,7 @@ struct LinearModel {
 /// non-finite or wrongly sized x0, a non-finite u0 or an out-of-range index.
 template <class Model>
 LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Inputs<double>& u0,
-                      std::span<const Eigen::Index> states, std::span<const Input> inputs) {
+                      std::span<const Eigen::Index> states, std::span<const InputChannel> inputs) {
   model.check_state(x0, "x0");
   require_finite("u0.delta", u0.delta);
   require_finite("u0.M", u0.M);
@@ -71,9 +73,9 @@ LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Input
     }
   }
   for (std::size_t i = 0; i < inputs.size(); ++i) {
-    if (inputs[i] != Input::kDelta && inputs[i] != Input::kMoment) {
+    if (inputs[i] != InputChannel::kDelta && inputs[i] != InputChannel::kMoment) {
       throw_invalid(indexed("inputs", static_cast<long>(i)), static_cast<int>(inputs[i]),
-                    "must be Input::kDelta (0) or Input::kMoment (1)");
+                    "must be InputChannel::kDelta (0) or InputChannel::kMoment (1)");
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (inputs[j] == inputs[i]) {
@@ -87,7 +89,7 @@ LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Input
   Eigen::VectorXd z(ns + ni);
   for (Eigen::Index i = 0; i < ns; ++i) z(i) = x0(states[static_cast<std::size_t>(i)]);
   for (Eigen::Index k = 0; k < ni; ++k)
-    z(ns + k) = inputs[static_cast<std::size_t>(k)] == Input::kDelta ? u0.delta : u0.M;
+    z(ns + k) = inputs[static_cast<std::size_t>(k)] == InputChannel::kDelta ? u0.delta : u0.M;
   auto f = [&](const Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>& za) {
     Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1> xa(x0.size());
     for (Eigen::Index i = 0; i < x0.size(); ++i)
@@ -96,7 +98,7 @@ LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Input
     Inputs<AutoDiff> ua{AutoDiff(u0.delta, Eigen::VectorXd::Zero(ns + ni)),
                         AutoDiff(u0.M, Eigen::VectorXd::Zero(ns + ni))};
     for (Eigen::Index k = 0; k < ni; ++k) {
-      if (inputs[static_cast<std::size_t>(k)] == Input::kDelta) {
+      if (inputs[static_cast<std::size_t>(k)] == InputChannel::kDelta) {
         ua.delta = za(ns + k);
       } else {
         ua.M = za(ns + k);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Tanks under prescribed lateral and pitching motion (thesis chapter 2), built on Vehicle.
+// Tanks under prescribed lateral and pitching motion (thesis chapter 2), built on Fuel.
 #pragma once
 
 #include <cmath>
@@ -13,8 +13,8 @@
 #include "slosh/core/errors.hpp"
 #include "slosh/core/state.hpp"
 #include "slosh/models/elements.hpp"
+#include "slosh/models/fuel.hpp"
 #include "slosh/models/parameters.hpp"
-#include "slosh/models/vehicle.hpp"
 
 namespace slosh::excitation {
 
@@ -201,23 +201,23 @@ struct TankTraits<PendulumElement> {
 /// fixed mass and N slosh elements of one kind (mass-spring modes or pendulums) and, for the
 /// mass-spring tank, an optional damped disc. Thesis chapter 2, Eqs. (2.1)-(2.8), (2.21)-(2.26).
 ///
-/// The slosh physics is the library's Vehicle (exact planar rigid-body kinematics, element
-/// kinematics of chapters 3-4) through Vehicle::prescribed_motion(); only the disc (2.8) is
-/// added here. The Vehicle's dry RigidBody is a dummy: it never enters the fuel force.
+/// The slosh physics is the library's Fuel (a FixedMass and the slosh elements, with the exact
+/// planar rigid-body kinematics of chapters 3-4) through Fuel::response(); only the disc (2.8)
+/// is added here. No dry vehicle body is involved.
 ///
 /// Mapping onto the library's body frame (origin = pitch axis O, x along the tank axis
 /// pointing up, i.e. against gravity; z along the thesis' lateral x at psi = 0):
 /// - pitch theta = -psi (the thesis' psi tilts the tank axis towards +x);
 /// - tank position: inertial (X, Z) = (0, x(t)) with gravity (-g, 0), so the body velocities
 ///   are v_x = -sin(theta) x_dot, v_z = cos(theta) x_dot, and gravity enters
-///   prescribed_motion as the body acceleration (g cos theta, g sin theta) added to
+///   Fuel::response as the body acceleration (g cos theta, g sin theta) added to
 ///   (v_x_dot, v_z_dot) (equivalence principle);
 /// - mass-spring tank: fixed mass at body x = -L0, mode n at (L_n, s_n);
 /// - pendulum tank: fixed mass at body x = h/2 - L0, pendulum n hinged at
 ///   b_n = h/2 - L_n with length a_n, library angle psi_n (bob at (b_n - a_n cos psi_n,
 ///   a_n sin psi_n): psi_n > 0 swings the bob towards +x lateral, as in (2.21));
 /// - F_x = sin(theta) F_bx - cos(theta) F_bz and M_y = -M_b from the body-axis force
-///   (F_bx, F_bz) and moment M_b about O that prescribed_motion returns; the disc adds
+///   (F_bx, F_bz) and moment M_b about O that Fuel::response returns; the disc adds
 ///   I_d (psi_ddot + gamma_ddot) = -c_d gamma_dot to M_y.
 ///
 /// @tparam Element MassSpringElement or PendulumElement.
@@ -230,14 +230,14 @@ class Tank {
   using Parameters = typename detail::TankTraits<Element>::Parameters;
 
   /// Builds and validates a tank; throws std::invalid_argument naming the offending field.
-  explicit Tank(const Parameters& p) : p_(p), vehicle_(make(p)) {}
+  explicit Tank(const Parameters& p) : p_(p), fuel_(make(p)) {}
 
   /// The parameters in thesis notation.
   const Parameters& parameters() const { return p_; }
-  /// The library vehicle carrying the fuel (dry body a dummy), in the body-frame mapping above.
-  const Vehicle<Element>& vehicle() const { return vehicle_; }
+  /// The fuel (fixed mass and slosh elements) in the body-frame mapping above.
+  const Fuel<Element>& fuel() const { return fuel_; }
   /// Number of slosh elements N.
-  Eigen::Index slosh_modes() const { return vehicle_.modes(); }
+  Eigen::Index slosh_modes() const { return fuel_.mode_count(); }
   /// True when the tank has a damped disc (mass-spring tank with I_d > 0).
   bool has_disc() const {
     if constexpr (std::is_same_v<Element, MassSpringElement>) {
@@ -251,7 +251,7 @@ class Tank {
   /// Number of first-order states [q, q_dot]: 2 * coordinates().
   Eigen::Index state_size() const { return 2 * coordinates(); }
   /// Fuel mass m_f = m0 + sum m_n [kg] (the disc has inertia only).
-  double fuel_mass() const { return vehicle_.fuel_mass(); }
+  double fuel_mass() const { return fuel_.mass(); }
   /// Gravity along the tank axis [m/s^2].
   double gravity() const { return p_.g; }
 
@@ -266,12 +266,15 @@ class Tank {
   }
 
   /// Mass matrix of the coordinates q at rest [kg or kg m^2]: the slosh block of
-  /// Vehicle::mass_matrix (m_n, or m_n a_n^2 for pendulums), then I_d.
+  /// mass matrix (m_n, or m_n a_n^2 for pendulums; the elements do not couple to each other),
+  /// then I_d.
   Eigen::MatrixXd mass_matrix() const {
     const Eigen::Index nm = slosh_modes(), nq = coordinates();
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(nq, nq);
-    const Eigen::VectorXd x0 = vehicle_.zero_state();
-    M.topLeftCorner(nm, nm) = vehicle_.mass_matrix(x0).bottomRightCorner(nm, nm);
+    const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(4 + 2 * nm);
+    Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
+    for (Eigen::Index n = 0; n < nm; ++n) M(n, n) = fuel_.element_terms(x0, n, A, rhs).D;
     if (has_disc()) M(nm, nm) = disc().I_d;
     return M;
   }
@@ -302,7 +305,7 @@ class Tank {
     r(0) = -ct * theta_dot * base.x_dot - st * base.x_ddot + p_.g * ct;
     r(1) = -st * theta_dot * base.x_dot + ct * base.x_ddot + p_.g * st;
     r(2) = theta_ddot;
-    const auto pm = vehicle_.prescribed_motion(xv, r);
+    const auto pm = fuel_.response(xv, r);
     TankResponse<Scalar> out;
     out.q_ddot.resize(nq);
     for (Eigen::Index n = 0; n < nm; ++n) out.q_ddot(n) = pm.eta_ddot(n);
@@ -329,10 +332,9 @@ class Tank {
     }
   }
 
-  static Vehicle<Element> make(const Parameters& p) {
+  static Fuel<Element> make(const Parameters& p) {
     validate(p);
-    const RigidBody dummy{1.0, 1.0, 0.0, 0.0, 0.0};  // never enters prescribed_motion
-    std::vector<typename Element::Mode> modes;
+    std::vector<typename Element::Parameters> modes;
     FixedMass fixed;
     if constexpr (std::is_same_v<Element, MassSpringElement>) {
       fixed = {p.m0, p.I0, -p.L0};
@@ -343,12 +345,12 @@ class Tank {
         modes.push_back({m.m, 0.0, m.a, 0.5 * p.h - m.L, m.epsilon});
       }
     }
-    return Vehicle<Element>(dummy, fixed, std::span<const typename Element::Mode>(modes),
-                            /*fixed_required=*/false);
+    return Fuel<Element>(fixed, std::span<const typename Element::Parameters>(modes),
+                         /*fixed_required=*/false);
   }
 
   Parameters p_;
-  Vehicle<Element> vehicle_;
+  Fuel<Element> fuel_;
 };
 
 /// Multi-mass-spring tank (thesis section 2.1).

@@ -17,6 +17,8 @@
 #include "slosh/excitation/base_motion.hpp"
 #include "slosh/excitation/tank.hpp"
 #include "slosh/integrators/cvode.hpp"
+#include "slosh/integrators/output_schedule.hpp"
+#include "slosh/integrators/result.hpp"
 
 namespace slosh::excitation {
 
@@ -73,56 +75,65 @@ class TankProblem {
   BaseMotion motion_;
 };
 
-/// A simulated tank response, one entry per output sample.
-struct TankTimeResponse {
-  std::vector<std::string> coordinate_names;  ///< names of q
-  std::vector<double> t;                      ///< sample times [s]
-  std::vector<Eigen::VectorXd> q;             ///< coordinates [m or rad]
-  std::vector<Eigen::VectorXd> q_dot;         ///< their rates [m/s or rad/s]
-  std::vector<double> x;                      ///< prescribed lateral displacement [m]
-  std::vector<double> psi;                    ///< prescribed pitch [rad]
-  std::vector<double> F_x;                    ///< lateral force on the tank [N], sign of (2.5)
-  std::vector<double> M_y;                    ///< pitching moment [N m], sign of (2.7)
-  CvodeStats stats;                           ///< integrator statistics
+/// Names of the per-sample outputs of simulate_tank(), in Trajectory::output_names order:
+/// the prescribed lateral displacement x [m] and pitch psi [rad], the lateral force on the tank
+/// F_x [N] (sign of (2.5)) and the pitching moment M_y [N m] (sign of (2.7)).
+inline std::vector<std::string> tank_output_names() { return {"x", "psi", "F_x", "M_y"}; }
 
-  /// Number of samples.
-  std::size_t size() const { return t.size(); }
-  /// Coordinate k at every sample [m or rad].
-  std::vector<double> coordinate(Eigen::Index k) const {
-    std::vector<double> v;
-    v.reserve(q.size());
-    for (const auto& s : q) v.push_back(s(k));
-    return v;
-  }
-};
+/// Former result type of simulate_tank(), which now returns the common slosh::Trajectory.
+using TankTimeResponse
+    [[deprecated("simulate_tank() returns slosh::Trajectory: q and q_dot are state_column(k) and "
+                 "state_column(nq + k), x, psi, F_x, M_y are column(\"F_x\") etc.")]] = Trajectory;
 
-/// Simulates `tank` under `motion` with CVODE from t0 [s] to options.stop_time [s], starting
-/// from `x0` = [q, q_dot] (default: at rest relative to the tank). Output samples follow
-/// options.output. Throws std::invalid_argument for invalid options or x0 and
-/// slosh::IntegrationFailure when CVODE fails.
+/// Simulates `tank` under `motion` with CVODE from t0 [s] to options.stop_time [s] (which
+/// must be set), starting from `x0` = [q, q_dot] (default: at rest relative to the tank).
+/// Output samples follow options.output.
+/// @returns the Trajectory: `names` are Tank::coordinate_names() and then "<name>_dot", `x`
+///          the states [q, q_dot] [m or rad, m/s or rad/s]; the `outputs` at each sample are
+///          tank_output_names(): x [m], psi [rad], F_x [N], M_y [N m] (e.g. column("F_x")),
+///          evaluated once the integration is done.
+/// @throws std::invalid_argument for invalid options or x0; slosh::IntegrationFailure
+///         carrying the partial Trajectory when CVODE fails (including when the motion or the
+///         tank fails inside the right-hand side; that exception is nested). Its outputs are
+///         those of the partial samples, or empty when they cannot be evaluated there.
 template <class Element>
-TankTimeResponse simulate_tank(const Tank<Element>& tank, const BaseMotion& motion,
-                               const CvodeOptions& options, double t0 = 0.0,
-                               const std::optional<Eigen::VectorXd>& x0 = std::nullopt) {
+Trajectory simulate_tank(const Tank<Element>& tank, const BaseMotion& motion,
+                         const CvodeOptions& options, double t0 = 0.0,
+                         const std::optional<Eigen::VectorXd>& x0 = std::nullopt) {
   TankProblem<Element> problem(tank, motion);
   const Eigen::VectorXd start = x0 ? *x0 : Eigen::VectorXd::Zero(tank.state_size());
-  const Solution sol = simulate_collect(problem, t0, start, options);
-  const Eigen::Index nq = tank.coordinates();
-  TankTimeResponse out;
-  out.coordinate_names = tank.coordinate_names();
-  out.stats = sol.stats;
-  out.t = sol.t;
-  for (std::size_t k = 0; k < sol.t.size(); ++k) {
-    const auto r = problem.outputs(sol.t[k], sol.x[k]);
-    const BaseState<double> b = motion.at(sol.t[k]);
-    out.q.push_back(sol.x[k].head(nq));
-    out.q_dot.push_back(sol.x[k].tail(nq));
-    out.x.push_back(b.x);
-    out.psi.push_back(b.psi);
-    out.F_x.push_back(r.F_x);
-    out.M_y.push_back(r.M_y);
+  Cvode<TankProblem<Element>> cvode(problem, t0, start, options);
+  Trajectory traj;
+  traj.names = tank.coordinate_names();
+  for (const std::string& name : tank.coordinate_names()) traj.names.push_back(name + "_dot");
+  traj.output_names = tank_output_names();
+  const auto add_outputs = [&problem, &motion](Trajectory& tr) {
+    tr.outputs.clear();
+    tr.outputs.reserve(tr.size());
+    for (std::size_t k = 0; k < tr.size(); ++k) {
+      const auto r = problem.outputs(tr.t[k], tr.x[k]);
+      const BaseState<double> b = motion.at(tr.t[k]);
+      Eigen::VectorXd out(4);
+      out << b.x, b.psi, r.F_x, r.M_y;
+      tr.outputs.push_back(std::move(out));
+    }
+  };
+  try {
+    slosh::detail::integrate_into(cvode, traj, [&traj](double t, const Eigen::VectorXd& x) {
+      traj.t.push_back(t);
+      traj.x.push_back(x);
+    });
+  } catch (const IntegrationFailure& e) {
+    Trajectory partial = e.partial();
+    try {
+      add_outputs(partial);
+    } catch (...) {
+      partial.outputs.clear();  // e.g. the motion that failed inside the RHS fails here too
+    }
+    slosh::detail::throw_integration_error(IntegrationFailure(e, std::move(partial)));
   }
-  return out;
+  add_outputs(traj);
+  return traj;
 }
 
 /// Result of fit_sinusoids().

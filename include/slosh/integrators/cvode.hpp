@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Generic RAII, move-only wrapper around the SUNDIALS 6.4 CVODE integrator (serial, dense).
+// Generic RAII, move-only wrapper around the SUNDIALS 6.4 CVODE integrator (serial, dense):
+// problem concepts, options, the Cvode class and its C callbacks, simulate_collect(). The
+// linear solvers, output schedules and results are in linear_solvers.hpp, output_schedule.hpp
+// and result.hpp (all included here).
 #pragma once
 
 #include <algorithm>
@@ -28,12 +31,13 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_types.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include "slosh/core/errors.hpp"
-#include "slosh/integrators/eigen_linear_solver.hpp"
+#include "slosh/integrators/linear_solvers.hpp"
+#include "slosh/integrators/output_schedule.hpp"
+#include "slosh/integrators/result.hpp"
 
 #if !defined(SUNDIALS_VERSION_MAJOR) || SUNDIALS_VERSION_MAJOR != 6
 #error "slosh/integrators/cvode.hpp targets the SUNDIALS 6.x API (tested with 6.4.1)"
@@ -116,44 +120,11 @@ enum class CvodeJacobian {
   DifferenceQuotient,  ///< CVODE's internal dense difference-quotient approximation.
 };
 
-/// Dense linear solver of the Newton iteration (ignored with FixedPoint).
-enum class CvodeLinearSolver {
-  EigenLu,        ///< Eigen's partial-pivoting LU behind a custom SUNLinearSolver; fixed-size
-                  ///< (stack, unrolled) when the problem declares `static constexpr int
-                  ///< kFixedSize` equal to its size(), e.g. ClosedLoop for fixed N. Default.
-  SundialsDense,  ///< SUNDIALS' own SUNLinSol_Dense (LAPACK-style GETRF/GETRS in C).
-};
-
-/// Output on a uniform grid anchored at the initial time t0 (set at construction or reinit).
-///
-/// Set exactly one of `dt` and `count`:
-/// - `dt` > 0 [s]: samples at t0 + k*dt while that is before stop_time, then stop_time itself
-///   (the last interval may be shorter than dt; an interval shorter than 1e-9*dt is merged).
-/// - `count` > 0: `count` equal intervals between t0 and stop_time (count + 1 samples).
-struct CvodeGrid {
-  double dt = 0.0;  ///< Sample spacing [s]; 0 = not used.
-  long count = 0;   ///< Number of equal output intervals; 0 = not used.
-};
-
-/// Output at an explicit list of times [s]: strictly increasing, finite, within [t0, stop_time].
-/// A listed t0 is not duplicated; stop_time is appended when the list ends before it.
-struct CvodeTimes {
-  std::vector<double> times;  ///< Requested output times [s].
-};
-
-/// Output after every internal CVODE step (CV_ONE_STEP mode); the samples are the exact
-/// internal states, not interpolated values.
-struct CvodeEveryStep {};
-
-/// Output schedule: a uniform grid, an explicit list of times, or every internal step.
-/// Whatever the schedule, the initial point is the first sample, root events add samples,
-/// and the last sample of a completed integration is exactly stop_time.
-using CvodeOutput = std::variant<CvodeGrid, CvodeTimes, CvodeEveryStep>;
-
 /// Options of slosh::Cvode. An aggregate: use designated initializers, e.g.
 /// `CvodeOptions{.rtol = 1e-6, .stop_time = 10.0}`. Every field is validated at construction;
 /// a violation throws std::invalid_argument naming the field, its value and the rule.
-/// "0 = default" fields leave CVODE's own default in place.
+/// "0 = default" fields leave CVODE's own default in place. `stop_time` has no default and
+/// must always be set (e.g. to Preset::burn_time for a mission burn).
 struct CvodeOptions {
   /// Integration method. Default Bdf.
   CvodeMethod method = CvodeMethod::Bdf;
@@ -179,8 +150,9 @@ struct CvodeOptions {
   /// Maximum step size [s]: 0 = unlimited; else finite and > 0. Default 0.
   double max_step = 0.0;
   /// Final time [s], finite and > t0. CVODE never steps past it (CVodeSetStopTime).
-  /// Default 660.0 s, the burn time of the thesis mission.
-  double stop_time = 660.0;
+  /// No default: NaN means "not set" and is refused by the validation, so every caller states
+  /// the end of its integration (a mission's burn time is Preset::burn_time).
+  double stop_time = std::numeric_limits<double>::quiet_NaN();
   /// Output schedule. Default: a uniform grid of 1000 intervals between t0 and stop_time.
   CvodeOutput output = CvodeGrid{.dt = 0.0, .count = 1000};
   /// Jacobian source for the Newton iteration (ignored with FixedPoint). Default Auto.
@@ -200,124 +172,13 @@ struct CvodeOptions {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Statistics, results, errors
+// Step results
 // ---------------------------------------------------------------------------------------------
 
-/// Counters of a slosh::Cvode integrator since construction or the last reinit().
-struct CvodeStats {
-  long steps = 0;                 ///< Accepted internal steps.
-  long rhs_evals = 0;             ///< RHS calls made by CVODE itself (CVodeGetNumRhsEvals).
-  long lin_rhs_evals = 0;         ///< RHS calls for the difference-quotient Jacobian.
-  long total_rhs_evals = 0;       ///< rhs_evals + lin_rhs_evals.
-  long jac_evals = 0;             ///< Jacobian evaluations (analytic or difference quotient).
-  long lin_setups = 0;            ///< Linear solver setups (matrix factorizations).
-  long error_test_failures = 0;   ///< Local error test failures.
-  long nonlinear_iterations = 0;  ///< Newton iterations.
-  long nonlinear_convergence_failures = 0;  ///< Newton convergence failures.
-  long root_fn_evals = 0;                   ///< Root function evaluations.
-  long root_events = 0;                     ///< Root events returned by CVODE.
-  long warnings = 0;                        ///< CVODE warnings (captured, not printed).
-  double last_step = 0.0;                   ///< Size of the last accepted step [s].
-  int last_order = 0;                       ///< Method order of the last accepted step.
-  double current_time = 0.0;                ///< CVODE's internal time tn [s] (may exceed time()).
-  double wall_time_seconds = 0.0;           ///< Wall-clock time spent in step_to()/integrate() [s].
-};
-
-/// One root event: its time and which root functions fired.
-struct CvodeRootEvent {
-  double t = 0.0;               ///< Event time [s].
-  std::vector<int> directions;  ///< Per root function (CVodeGetRootInfo): +1 g_i rose through
-                                ///< zero, -1 g_i fell through zero, 0 g_i did not fire.
-};
-
-/// A sampled trajectory, as returned by slosh::simulate_collect().
-struct Solution {
-  std::vector<double> t;                    ///< Sample times [s], non-decreasing.
-  std::vector<Eigen::VectorXd> x;           ///< States at the sample times (x[k] belongs to t[k]).
-  CvodeStats stats;                         ///< Integrator statistics at the end.
-  std::vector<double> root_times;           ///< Times of the root events [s] (also samples in t).
-  std::vector<CvodeRootEvent> root_events;  ///< Root events with the roots that fired.
-};
-
-/// Thrown when CVODE fails (or the problem's callbacks fail) during setup or integration.
-///
-/// Carries CVODE's return flag, its name, the time reached, the number of steps taken and a
-/// reason. what() reads e.g. "CVODE failed with CV_TOO_MUCH_WORK (-1) at t = 1.234 s after
-/// 500 steps: <reason>". When the failure was an exception thrown by the problem's callback,
-/// that exception is cause() and is also nested (std::rethrow_if_nested rethrows it).
-class IntegrationError : public std::runtime_error {
- public:
-  /// @param flag       CVODE (or CVLS) return flag, e.g. CV_TOO_MUCH_WORK.
-  /// @param flag_name  Its name, e.g. "CV_TOO_MUCH_WORK".
-  /// @param t          Time reached [s] (last accepted state).
-  /// @param steps      Internal steps taken since construction / reinit.
-  /// @param reason     Human-readable detail (slosh's diagnosis or CVODE's message); may be empty.
-  /// @param cause      Exception thrown by a user callback, or null.
-  IntegrationError(int flag, std::string flag_name, double t, long steps, std::string reason = {},
-                   std::exception_ptr cause = nullptr)
-      : std::runtime_error(make_message(flag, flag_name, t, steps, reason)),
-        flag_(flag),
-        t_(t),
-        steps_(steps),
-        info_(std::make_shared<const Info>(Info{std::move(flag_name), std::move(reason), cause})) {}
-
-  /// CVODE return flag (negative for failures), e.g. CV_TOO_MUCH_WORK = -1.
-  [[nodiscard]] int flag() const noexcept { return flag_; }
-  /// Name of the flag, e.g. "CV_TOO_MUCH_WORK".
-  [[nodiscard]] const std::string& flag_name() const noexcept { return info_->flag_name; }
-  /// Time reached [s]: the last accepted state of the integration.
-  [[nodiscard]] double time() const noexcept { return t_; }
-  /// Number of internal steps taken since construction / reinit.
-  [[nodiscard]] long steps() const noexcept { return steps_; }
-  /// Detail of the failure (e.g. "right-hand side produced a non-finite value ..."); may be empty.
-  [[nodiscard]] const std::string& reason() const noexcept { return info_->reason; }
-  /// Exception thrown by the problem's rhs / jacobian / roots, or null.
-  [[nodiscard]] std::exception_ptr cause() const noexcept { return info_->cause; }
-
-  /// Builds the what() text.
-  static std::string make_message(int flag, std::string_view flag_name, double t, long steps,
-                                  std::string_view reason) {
-    std::ostringstream os;
-    os << std::setprecision(12) << "CVODE failed with " << flag_name << " (" << flag
-       << ") at t = " << t << " s after " << steps << " steps";
-    if (!reason.empty()) os << ": " << reason;
-    return os.str();
-  }
-
- private:
-  struct Info {
-    std::string flag_name;
-    std::string reason;
-    std::exception_ptr cause;
-  };
-  int flag_;
-  double t_;
-  long steps_;
-  std::shared_ptr<const Info> info_;  // shared: copying the exception never throws
-};
-
-/// An IntegrationError thrown by slosh::simulate_collect(); also carries the partial solution.
-///
-/// partial() holds every output sample produced before the failure, followed by the last
-/// state reached (the last accepted internal step, generally not an output time) when that is
-/// later than the last sample. It never contains non-finite values produced by the failure.
-class IntegrationFailure : public IntegrationError {
- public:
-  /// Wraps `error` and the partial solution collected up to the failure.
-  IntegrationFailure(const IntegrationError& error, Solution partial)
-      : IntegrationError(error), partial_(std::make_shared<const Solution>(std::move(partial))) {}
-
-  /// The trajectory up to the failure, including its statistics and root events.
-  [[nodiscard]] const Solution& partial() const noexcept { return *partial_; }
-
- private:
-  std::shared_ptr<const Solution> partial_;
-};
-
-/// Result of Cvode::step_to().
+/// Result of Cvode::step_to() and Cvode::step().
 struct CvodeStepResult {
   double t = 0.0;             ///< Time reached [s].
-  bool root_found = false;    ///< True when a root event stopped the step (t < t_out).
+  bool root_found = false;    ///< True when a root event stopped the step (before t_out).
   bool stop_reached = false;  ///< True when t == stop_time.
 };
 
@@ -478,19 +339,6 @@ struct CvodeCoreBase {
   }
 };
 
-/// The problem's compile-time state dimension for the fixed-size LU: P::kFixedSize when it
-/// declares one in 1..32 (beyond that fixed-size matrices gain nothing and strain the stack),
-/// else Eigen::Dynamic.
-template <class P>
-constexpr int fixed_problem_size() {
-  if constexpr (requires { P::kFixedSize; }) {
-    return P::kFixedSize > 0 && P::kFixedSize <= 32 ? static_cast<int>(P::kFixedSize)
-                                                    : Eigen::Dynamic;
-  } else {
-    return Eigen::Dynamic;
-  }
-}
-
 /// Callback trampolines for problem type P.
 template <OdeProblem P>
 struct CvodeCore : CvodeCoreBase {
@@ -544,19 +392,6 @@ struct CvodeCore : CvodeCoreBase {
   }
 };
 
-/// Rethrows `error`, nesting its cause (if any) so that std::rethrow_if_nested reaches it.
-template <class E>
-[[noreturn]] void throw_integration_error(E&& error) {
-  if (std::exception_ptr cause = error.cause()) {
-    try {
-      std::rethrow_exception(cause);
-    } catch (...) {
-      std::throw_with_nested(std::forward<E>(error));
-    }
-  }
-  throw std::forward<E>(error);
-}
-
 /// Validates everything in `o` that does not depend on the problem dimension or t0.
 inline void validate_options_static(const CvodeOptions& o) {
   require_positive("rtol", o.rtol);
@@ -573,6 +408,11 @@ inline void validate_options_static(const CvodeOptions& o) {
   if (o.max_step > 0.0 && o.initial_step > o.max_step) {
     throw_invalid("initial_step", o.initial_step, "must be <= max_step when max_step is set");
   }
+  if (std::isnan(o.stop_time)) {
+    throw_invalid("stop_time", o.stop_time,
+                  "must be set: there is no default end time (finite, > t0; a mission's burn "
+                  "time is Preset::burn_time)");
+  }
   require_finite("stop_time", o.stop_time);
   if (o.max_nonlinear_iterations < 0) {
     throw_invalid("max_nonlinear_iterations", o.max_nonlinear_iterations,
@@ -586,17 +426,7 @@ inline void validate_options_static(const CvodeOptions& o) {
     throw_invalid("max_convergence_failures", o.max_convergence_failures,
                   "must be >= 0 (0 = CVODE default)");
   }
-  if (const auto* grid = std::get_if<CvodeGrid>(&o.output)) {
-    const bool has_dt = grid->dt != 0.0;
-    const bool has_count = grid->count != 0;
-    if (has_dt == has_count) {
-      throw_invalid("output.dt", grid->dt, "exactly one of output.dt and output.count must be set");
-    }
-    if (has_dt) require_positive("output.dt", grid->dt);
-    if (has_count && grid->count < 0) {
-      throw_invalid("output.count", static_cast<double>(grid->count), "must be > 0");
-    }
-  }
+  validate_output(o.output);
 }
 
 /// Validates the parts of `o` that depend on t0 and on the state dimension n.
@@ -614,27 +444,7 @@ inline void validate_options_at(const CvodeOptions& o, double t0, Eigen::Index n
     }
     for (Eigen::Index i = 0; i < n; ++i) require_non_negative(indexed("atol_vector", i), a[i]);
   }
-  if (const auto* grid = std::get_if<CvodeGrid>(&o.output); grid != nullptr && grid->dt > 0.0) {
-    if ((o.stop_time - t0) / grid->dt > 1e12) {
-      throw_invalid("output.dt", grid->dt, "gives more than 1e12 output intervals");
-    }
-  }
-  if (const auto* list = std::get_if<CvodeTimes>(&o.output)) {
-    const std::vector<double>& ts = list->times;
-    for (std::size_t i = 0; i < ts.size(); ++i) {
-      const std::string field = indexed("output.times", static_cast<long>(i));
-      require_finite(field, ts[i]);
-      if (ts[i] < t0) throw_invalid(field, ts[i], "must be >= t0 = " + detail::format_value(t0));
-      if (ts[i] > o.stop_time) {
-        throw_invalid(field, ts[i], "must be <= stop_time = " + detail::format_value(o.stop_time));
-      }
-      if (i > 0 && !(ts[i] > ts[i - 1])) {
-        throw_invalid(field, ts[i],
-                      "must be > output.times[" + std::to_string(i - 1) +
-                          "] = " + detail::format_value(ts[i - 1]) + " (strictly increasing)");
-      }
-    }
-  }
+  validate_output_at(o.output, t0, o.stop_time);
 }
 
 /// Validates an initial state: right size, all finite.
@@ -669,6 +479,11 @@ inline void validate_state(const Eigen::Ref<const Eigen::VectorXd>& x0, Eigen::I
 /// Failures: every SUNDIALS return flag is checked; failures throw slosh::IntegrationError.
 /// After a failure, time(), state() and stats() describe the last accepted internal step, and
 /// the integrator may be used again (e.g. after CV_TOO_MUCH_WORK) or reinit().
+///
+/// Stepping: the integrator offers step_to() (to a given time) and step() (one internal step);
+/// the loop over an output schedule is the free function integrate_times()
+/// (output_schedule.hpp), of which integrate() is the shorthand. Cvode models
+/// ScheduledStepper.
 template <OdeProblem P>
 class Cvode {
  public:
@@ -703,6 +518,20 @@ class Cvode {
   [[nodiscard]] double time() const {
     require_valid();
     return t_;
+  }
+
+  /// Initial time t0 [s] of the construction or of the last reinit(): the anchor of a
+  /// uniform output grid.
+  [[nodiscard]] double start_time() const {
+    require_valid();
+    return origin_;
+  }
+
+  /// Internal steps taken since construction / reinit() (CVodeGetNumSteps; cheaper than
+  /// stats()).
+  [[nodiscard]] long steps() const {
+    require_valid();
+    return num_steps();
   }
 
   /// Current state at time() (a view of the integrator's buffer, valid until the next call).
@@ -741,12 +570,21 @@ class Cvode {
     return advance(t_out, CV_NORMAL);
   }
 
-  /// Integrates from time() to stop_time, calling `observer(t, x)` at every output sample:
-  /// first the current point (t0 for a fresh integrator), then each output time of the schedule
-  /// after time(), and each root event. Samples are delivered as soon as they are computed, so
-  /// on failure the observer has already received every accepted sample.
-  /// With stop_at_root the integration ends at the first root (its time is the last sample);
-  /// calling integrate() again continues from there.
+  /// Takes one internal step towards stop_time (CV_ONE_STEP), or stops at a root event inside
+  /// it; the state is the exact internal state, not an interpolated one. Ignores stop_at_root
+  /// and the output schedule; a call at stop_time does nothing.
+  /// @throws IntegrationError when CVODE fails.
+  CvodeStepResult step() {
+    require_valid();
+    if (t_ >= options_.stop_time) return {t_, false, true};
+    const WallClock clock(wall_time_);
+    return advance(options_.stop_time, CV_ONE_STEP);
+  }
+
+  /// integrate_times(*this, options().output, observer): integrates from time() to stop_time
+  /// over the options' output schedule, calling `observer(t, x)` at every sample (the current
+  /// point first, then each output time, each root event); with stop_at_root it ends at the
+  /// first root, and calling it again continues from there. See integrate_times().
   /// @param observer  Callable as observer(double t, const Eigen::VectorXd& x); exceptions it
   ///                  throws propagate unchanged.
   /// @returns the statistics at the end.
@@ -755,39 +593,7 @@ class Cvode {
   requires std::invocable<Observer&, double, const Eigen::VectorXd&> CvodeStats
   integrate(Observer&& observer) {
     require_valid();
-    {
-      const WallClock clock(wall_time_);
-      const double stop = options_.stop_time;
-      observer(t_, core_->x);
-      if (std::holds_alternative<CvodeEveryStep>(options_.output)) {
-        const long steps_at_start = num_steps();
-        while (t_ < stop) {
-          const CvodeStepResult r = advance(stop, CV_ONE_STEP);
-          observer(r.t, core_->x);
-          if (r.root_found && options_.stop_at_root) break;
-          if (t_ < stop && num_steps() - steps_at_start >= options_.max_steps) {
-            throw IntegrationError(
-                CV_TOO_MUCH_WORK, detail::cvode_flag_name(CV_TOO_MUCH_WORK), t_, num_steps(),
-                "max_steps = " + std::to_string(options_.max_steps) +
-                    " internal steps taken before reaching stop_time (CvodeEveryStep output)");
-          }
-        }
-      } else {
-        bool stopped = false;
-        for (std::optional<double> next = next_output_after(t_); next && !stopped;
-             next = next_output_after(t_)) {
-          while (t_ < *next) {
-            const CvodeStepResult r = advance(*next, CV_NORMAL);
-            observer(r.t, core_->x);
-            if (r.root_found && options_.stop_at_root) {
-              stopped = true;
-              break;
-            }
-          }
-        }
-      }
-    }
-    return stats();
+    return integrate_times(*this, options_.output, observer);
   }
 
   /// Restarts the integration from (t0, x0) with the same problem and options
@@ -935,16 +741,13 @@ class Cvode {
       const auto nn = static_cast<sunindextype>(c.n);
       c.A.reset(SUNDenseMatrix(nn, nn, ctx));
       if (!c.A) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNDenseMatrix");
-      if (options_.linear_solver == CvodeLinearSolver::SundialsDense) {
-        c.LS.reset(SUNLinSol_Dense(c.y.get(), c.A.get(), ctx));
-        if (!c.LS) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNLinSol_Dense");
-      } else {
-        constexpr int k = detail::fixed_problem_size<P>();
-        if constexpr (k != Eigen::Dynamic) {  // a size() other than kFixedSize: dynamic LU
-          if (k == c.n) c.LS.reset(detail::make_eigen_lu_solver<k>(c.n, ctx));
-        }
-        if (!c.LS) c.LS.reset(detail::make_eigen_lu_solver<Eigen::Dynamic>(c.n, ctx));
-        if (!c.LS) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "make_eigen_lu_solver");
+      c.LS.reset(
+          detail::make_linear_solver<P>(options_.linear_solver, c.n, c.y.get(), c.A.get(), ctx));
+      if (!c.LS) {
+        fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL",
+                   options_.linear_solver == CvodeLinearSolver::SundialsDense
+                       ? "SUNLinSol_Dense"
+                       : "make_eigen_lu_solver");
       }
       check_ls(CVodeSetLinearSolver(mem, c.LS.get(), c.A.get()), "CVodeSetLinearSolver");
       if constexpr (OdeProblemWithJacobian<P>) {
@@ -988,41 +791,6 @@ class Cvode {
     x_start_ = core_->x;
     wall_time_ = 0.0;
     root_events_.clear();
-    times_.clear();
-    if (const auto* list = std::get_if<CvodeTimes>(&options_.output)) times_ = list->times;
-    if (times_.empty() || times_.back() < options_.stop_time) times_.push_back(options_.stop_time);
-  }
-
-  /// The first output time of the schedule strictly after t (none when t >= stop_time).
-  [[nodiscard]] std::optional<double> next_output_after(double t) const {
-    const double stop = options_.stop_time;
-    if (t >= stop) return std::nullopt;
-    if (const auto* grid = std::get_if<CvodeGrid>(&options_.output)) {
-      const double span = stop - origin_;
-      long n = 0;
-      double h = 0.0;
-      if (grid->count > 0) {
-        n = grid->count;
-        h = span / static_cast<double>(n);
-      } else {
-        h = grid->dt;
-        n = std::max(1L, static_cast<long>(std::ceil(span / h - 1e-9)));
-      }
-      const auto at = [&](long k) {
-        if (k >= n) return stop;
-        return grid->count > 0 ? origin_ + span * (static_cast<double>(k) / static_cast<double>(n))
-                               : origin_ + static_cast<double>(k) * h;
-      };
-      long k = std::clamp(static_cast<long>(std::floor((t - origin_) / h)) + 1, 1L, n);
-      while (k > 1 && at(k - 1) > t) --k;
-      while (k < n && at(k) <= t) ++k;
-      return at(k);
-    }
-    if (std::holds_alternative<CvodeTimes>(options_.output)) {
-      const auto it = std::upper_bound(times_.begin(), times_.end(), t);
-      return it == times_.end() ? std::nullopt : std::optional<double>(*it);
-    }
-    return stop;  // CvodeEveryStep
   }
 
   /// One call to CVode(); updates t_, the state buffer and the root events; throws on failure.
@@ -1069,46 +837,34 @@ class Cvode {
   double t_ = 0.0;       // current (output) time
   double origin_ = 0.0;  // t0 of the last construction / reinit, the grid anchor
   double wall_time_ = 0.0;
-  Eigen::VectorXd x_start_;    // state at origin_
-  std::vector<double> times_;  // CvodeTimes schedule with stop_time appended
+  Eigen::VectorXd x_start_;  // state at origin_
   std::vector<CvodeRootEvent> root_events_;
 };
 
 /// Integrates `problem` from (t0, x0) with `options` and collects every output sample.
-/// @returns the Solution (samples, statistics, root events).
+/// @param problem  The problem (see Cvode); must outlive the call.
+/// @param t0       Initial time [s].
+/// @param x0       Initial state, length problem.size().
+/// @param options  Solver options; `stop_time` must be set.
+/// @returns the Trajectory: samples `t`, `x`, statistics, root times and events (`names` and
+///          the policy, output and slosh-bound members stay empty).
 /// @throws std::invalid_argument for invalid input; IntegrationFailure (an IntegrationError)
-///         carrying the partial Solution when the integration fails.
+///         carrying the partial Trajectory when the integration fails.
 template <OdeProblem P>
-Solution simulate_collect(P& problem, double t0, const Eigen::Ref<const Eigen::VectorXd>& x0,
-                          const CvodeOptions& options = {}) {
+Trajectory simulate_collect(P& problem, double t0, const Eigen::Ref<const Eigen::VectorXd>& x0,
+                            const CvodeOptions& options = {}) {
   Cvode<P> cvode(problem, t0, x0, options);
-  Solution sol;
-  const auto finish = [&] {
-    for (const CvodeRootEvent& e : cvode.root_events()) sol.root_times.push_back(e.t);
-    sol.root_events = cvode.root_events();
-    sol.stats = cvode.stats();
-  };
-  try {
-    cvode.integrate([&](double t, const Eigen::VectorXd& x) {
-      sol.t.push_back(t);
-      sol.x.push_back(x);
-    });
-  } catch (const IntegrationError& e) {
-    const Eigen::VectorXd& last = cvode.state();
-    if ((sol.t.empty() || cvode.time() > sol.t.back()) && last.allFinite()) {
-      sol.t.push_back(cvode.time());
-      sol.x.push_back(last);
-    }
-    finish();
-    detail::throw_integration_error(IntegrationFailure(e, std::move(sol)));
-  }
-  finish();
-  return sol;
+  Trajectory traj;
+  detail::integrate_into(cvode, traj, [&traj](double t, const Eigen::VectorXd& x) {
+    traj.t.push_back(t);
+    traj.x.push_back(x);
+  });
+  return traj;
 }
 
 /// Temporaries are not accepted (same reason as for Cvode).
 template <OdeProblem P>
-requires(!std::is_lvalue_reference_v<P>) Solution
+requires(!std::is_lvalue_reference_v<P>) Trajectory
     simulate_collect(P&& problem, double t0, const Eigen::Ref<const Eigen::VectorXd>& x0,
                      const CvodeOptions& options = {})
 = delete;

@@ -60,10 +60,17 @@ class CsvWriter {
   std::size_t columns_;
 };
 
-/// Writes a complete trajectory to a CSV file (same format as CsvWriter).
-/// @throws std::runtime_error naming the path when it cannot be opened or written.
+/// Writes a complete trajectory of simulate() to a CSV file (same format as CsvWriter).
+/// @throws std::invalid_argument when the trajectory has no policy sample per state sample
+///         (e.g. one of simulate_collect() or simulate_tank()); std::runtime_error naming the
+///         path when it cannot be opened or written.
 template <class Traj>
 void write_csv(const std::string& path, const Traj& traj) {
+  if (traj.policy.size() != traj.size() || traj.x.size() != traj.size()) {
+    throw std::invalid_argument("write_csv: the trajectory has " + std::to_string(traj.size()) +
+                                " samples but " + std::to_string(traj.policy.size()) +
+                                " policy samples (only simulate() trajectories are written)");
+  }
   std::ofstream f(path);
   if (!f) throw std::runtime_error("cannot open '" + path + "' for writing");
   CsvWriter w(f, traj.names, traj.extra_names);

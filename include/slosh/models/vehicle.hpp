@@ -16,7 +16,9 @@
 #include "slosh/core/errors.hpp"
 #include "slosh/core/state.hpp"
 #include "slosh/models/elements.hpp"
+#include "slosh/models/fuel.hpp"
 #include "slosh/models/parameters.hpp"
+#include "slosh/models/plants/plant.hpp"
 
 namespace slosh {
 
@@ -26,6 +28,20 @@ struct Momentum {
   Eigen::Matrix<Scalar, 2, 1> body;      ///< linear momentum in body axes (x, z) [kg m/s]
   Eigen::Matrix<Scalar, 2, 1> inertial;  ///< linear momentum in inertial axes (X, Z) [kg m/s]
   Scalar angular_about_com;  ///< angular momentum about the system mass centre [kg m^2/s]
+};
+
+/// A vehicle's terms at one state (the "Data" of Pinocchio's Model/Data split, the Vehicle
+/// being the Model): the fuel's terms plus the reduced rigid rows
+///   S r = c + tau(delta, M),  r = (v_x_dot, v_z_dot, theta_ddot),
+/// tau = (F cos delta, F sin delta, M + F (h1 + h2) sin delta), obtained by eliminating the slosh
+/// accelerations from the arrowhead mass matrix. Computed once per evaluation by
+/// Vehicle::compute() and shared by derivative(), the actuator layer (exact inversion, limits)
+/// and the ideal plant; the inputs enter only afterwards.
+template <class Scalar, int N>
+struct VehicleTerms : FuelTerms<Scalar, N> {
+  Eigen::Matrix<Scalar, 3, 3>
+      S;  ///< Schur complement of the slosh block of M (SPD) [kg, kg m, kg m^2]
+  Eigen::Matrix<Scalar, 3, 1> c;  ///< reduced velocity-product and element forces (no inputs)
 };
 
 /// A rigid vehicle (RigidBody), an optional fixed fuel mass (FixedMass) and N slosh elements
@@ -49,14 +65,23 @@ struct Momentum {
 /// AutoDiffScalar for derivatives); parameters are double.
 template <class Element, int N = Eigen::Dynamic>
 class Vehicle {
+  static_assert(check_slosh_element<Element>());  // readable message per missing piece
+  static_assert(N == Eigen::Dynamic || N >= 1,
+                "Vehicle<Element, N>: N must be >= 1 or Eigen::Dynamic");
+
  public:
   using ElementKind = Element;
-  using Mode = typename Element::Mode;
+  /// The element's parameter type (one per element; e.g. MassSpringMode, PendulumMode).
+  using Parameters = typename Element::Parameters;
+  using Mode = Parameters;  ///< former name of Parameters
   static constexpr int kModes = N;
   /// Compile-time number of states, 4 + 2N (Eigen::Dynamic when N is).
   static constexpr int kStates = kStateSize<N>;
   template <class Scalar>
   using State = StateVector<Scalar, N>;
+  /// The per-evaluation workspace of this vehicle (compute()).
+  template <class Scalar>
+  using Terms = VehicleTerms<Scalar, N>;
 
   /// Builds and validates a vehicle. Throws std::invalid_argument naming the offending field,
   /// its value and the rule (every parameter finite, masses > 0, stiffness > 0, damping >= 0,
@@ -65,38 +90,25 @@ class Vehicle {
   ///        models may set m0 = 0 (no fixed mass).
   Vehicle(const RigidBody& body, const FixedMass& fixed, std::span<const Mode> modes,
           bool fixed_required)
-      : body_(body), fixed_(fixed) {
-    validate(body_);
-    validate(fixed_, fixed_required);
-    const auto count = static_cast<long>(modes.size());
-    if (count < 1) throw_invalid("modes.size()", 0.0, "at least one slosh mode is required");
-    if constexpr (N != Eigen::Dynamic) {
-      if (count != N) {
-        throw_invalid("modes.size()", static_cast<double>(count),
-                      "must equal the template parameter N = " + std::to_string(N));
-      }
-      for (long n = 0; n < N; ++n)
-        modes_[static_cast<std::size_t>(n)] = modes[static_cast<std::size_t>(n)];
-    } else {
-      modes_.assign(modes.begin(), modes.end());
-    }
-    for (long n = 0; n < count; ++n) Element::validate(mode(n), n);
-  }
+      : body_(checked(body)), fuel_(fixed, modes, fixed_required) {}
+  /// A vehicle from its dry body and its fuel (validated when the Fuel was built).
+  Vehicle(const RigidBody& body, const Fuel<Element, N>& fuel)
+      : body_(checked(body)), fuel_(fuel) {}
 
   /// Number of slosh coordinates.
-  Eigen::Index modes() const { return static_cast<Eigen::Index>(modes_.size()); }
+  Eigen::Index mode_count() const { return fuel_.mode_count(); }
+  /// Former name of mode_count().
+  [[deprecated("use mode_count()")]] Eigen::Index modes() const { return mode_count(); }
   /// Number of states, 4 + 2N.
-  Eigen::Index state_size() const { return 4 + 2 * modes(); }
+  Eigen::Index state_size() const { return 4 + 2 * mode_count(); }
   const RigidBody& body() const { return body_; }
-  const FixedMass& fixed() const { return fixed_; }
-  const Mode& mode(Eigen::Index n) const { return modes_[static_cast<std::size_t>(n)]; }
+  const FixedMass& fixed() const { return fuel_.fixed(); }
+  const Mode& mode(Eigen::Index n) const { return fuel_.mode(n); }
+  /// The fuel: fixed mass and slosh elements.
+  const Fuel<Element, N>& fuel() const { return fuel_; }
 
   /// Fuel mass m_f = m0 + sum m_n [kg] (Eq. (3.4)).
-  double fuel_mass() const {
-    double mf = fixed_.m0;
-    for (const auto& p : modes_) mf += Element::mass(p);
-    return mf;
-  }
+  double fuel_mass() const { return fuel_.mass(); }
   /// Total mass m + m_f [kg].
   double total_mass() const { return body_.m + fuel_mass(); }
   /// Axial acceleration at rest with delta = 0: F / (m + m_f) [m/s^2] (Eq. (3.20)).
@@ -104,10 +116,18 @@ class Vehicle {
   /// First moment of the fuel about the tank centre with every slosh coordinate at rest,
   /// m0 L0 + sum m_n x_n(0) [kg m]. The printed equations (3.16)-(3.19) hold only when it is
   /// zero (Eq. (3.5), errata E1); this library does not need it to be.
-  double fuel_first_moment_at_rest() const {
-    double s = fixed_.m0 * fixed_.L0;
-    for (const auto& p : modes_) s += Element::mass(p) * Element::rest_x(p);
-    return s;
+  double fuel_first_moment_at_rest() const { return fuel_.first_moment_at_rest(); }
+
+  /// Column names of the state: v_x, v_z, theta, theta_dot, then eta_1..eta_N named by the
+  /// element kind (e.g. s_n or psi_n), then their rates (s_n_dot or psi_n_dot).
+  std::vector<std::string> state_names() const {
+    std::vector<std::string> names{"v_x", "v_z", "theta", "theta_dot"};
+    const std::string base(Element::kName);
+    for (Eigen::Index n = 1; n <= mode_count(); ++n)
+      names.push_back(base + "_" + std::to_string(n));
+    for (Eigen::Index n = 1; n <= mode_count(); ++n)
+      names.push_back(base + "_" + std::to_string(n) + "_dot");
+    return names;
   }
 
   /// A zero state of the right size.
@@ -130,50 +150,93 @@ class Vehicle {
     }
   }
 
+  /// The per-evaluation terms at state x into `t` (every element evaluated once). Reuse one
+  /// VehicleTerms across calls for dynamic N to avoid allocating.
+  template <class DX, class Scalar>
+  void compute(const Eigen::MatrixBase<DX>& x, VehicleTerms<Scalar, N>& t) const {
+    eigen_assert(x.size() == state_size());
+    fuel_.compute(x, t);
+    const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
+    t.S = t.A;
+    t.c = t.b;
+    Fuel<Element, N>::add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, t.S, t.c);
+    // Fold every element into the 3x3 Schur complement of the arrowhead mass matrix.
+    for (Eigen::Index n = 0; n < mode_count(); ++n) {
+      const Eigen::Matrix<Scalar, 3, 1> Bn = t.B.col(n);
+      t.S.noalias() -= (Bn * Bn.transpose()) / t.D(n);
+      t.c.noalias() -= Bn * (t.q(n) / t.D(n));
+    }
+  }
+
+  /// Generalized input forces tau(delta, M) on the rigid rows [N, N, N m].
+  template <class Scalar>
+  Eigen::Matrix<Scalar, 3, 1> input_forces(const Inputs<Scalar>& u) const {
+    using std::cos;
+    using std::sin;
+    const Scalar sd = sin(u.delta);
+    Eigen::Matrix<Scalar, 3, 1> tau;
+    tau << body_.F * cos(u.delta), body_.F * sd, u.M + body_.F * (body_.h1 + body_.h2) * sd;
+    return tau;
+  }
+
+  /// State derivative from precomputed terms (compute(x, t) at the same x) for body
+  /// accelerations r = (v_x_dot, v_z_dot, theta_ddot): the slosh accelerations follow from the
+  /// element rows, eta_ddot_n = (q_n - B_n . r) / D_n. Used by every plant.
+  template <class DX, class Scalar, class DXd>
+  void derivative_for_accelerations(const VehicleTerms<Scalar, N>& t,
+                                    const Eigen::MatrixBase<DX>& x,
+                                    const Eigen::Matrix<Scalar, 3, 1>& r,
+                                    const Eigen::MatrixBase<DXd>& xdot_out) const {
+    auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);  // Eigen's documented idiom
+    const Eigen::Index nm = mode_count();
+    eigen_assert(xdot.size() == state_size());
+    for (Eigen::Index n = 0; n < nm; ++n) {
+      xdot(state_index::eta(n)) = x(state_index::eta_dot(nm, n));
+      xdot(state_index::eta_dot(nm, n)) = (t.q(n) - t.B.col(n).dot(r)) / t.D(n);
+    }
+    write_rigid(x, r, xdot);
+  }
+
+  /// State derivative x_dot = f(x, u) from precomputed terms (compute(x, t) at the same x).
+  template <class DX, class Scalar, class DXd>
+  void derivative(const VehicleTerms<Scalar, N>& t, const Eigen::MatrixBase<DX>& x,
+                  const Inputs<Scalar>& u, const Eigen::MatrixBase<DXd>& xdot_out) const {
+    const Eigen::Matrix<Scalar, 3, 1> r = t.S.llt().solve(t.c + input_forces(u));
+    derivative_for_accelerations(t, x, r, xdot_out);
+    check_finite(xdot_out);
+  }
+
   /// State derivative x_dot = f(x, u) into `xdot` (which must not alias x).
   /// Allocation-free for fixed N; for double states it throws slosh::NumericalError if the
   /// result is not finite (e.g. a non-finite state was passed).
   template <class DX, class DXd>
   void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<typename DX::Scalar>& u,
                   const Eigen::MatrixBase<DXd>& xdot_out) const {
-    using Scalar = typename DX::Scalar;
-    auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);  // Eigen's documented idiom
-    const Eigen::Index nm = modes();
-    eigen_assert(x.size() == state_size() && xdot.size() == state_size());
-    Eigen::Matrix<Scalar, 3, 1> rhs;
-    Eigen::Matrix<Scalar, 3, 3> schur;
-    rigid_terms(x, u, schur, rhs);
-    // Pass 1: fold every element into the 3x3 Schur complement of the arrowhead mass matrix.
-    auto fold = [&](const ElementTerms<Scalar>& e) {
-      schur.noalias() -= (e.B * e.B.transpose()) / e.D;
-      rhs.noalias() -= e.B * (e.q / e.D);
-    };
-    if constexpr (N != Eigen::Dynamic) {
-      std::array<ElementTerms<Scalar>, static_cast<std::size_t>(N)> cache;
-      for (Eigen::Index n = 0; n < nm; ++n) {
-        cache[static_cast<std::size_t>(n)] = element_terms(x, n, schur, rhs);
-        fold(cache[static_cast<std::size_t>(n)]);
-      }
-      const Eigen::Matrix<Scalar, 3, 1> r = schur.llt().solve(rhs);
-      for (Eigen::Index n = 0; n < nm; ++n) {
-        const auto& e = cache[static_cast<std::size_t>(n)];
-        xdot(state_index::eta_dot(nm, n)) = (e.q - e.B.dot(r)) / e.D;
-      }
-      write_rigid(x, r, xdot);
+    if constexpr (N == Eigen::Dynamic) {
+      auto& t = scratch_terms<typename DX::Scalar>();
+      compute(x, t);
+      derivative(t, x, u, xdot_out);
     } else {
-      for (Eigen::Index n = 0; n < nm; ++n) fold(element_terms(x, n, schur, rhs));
-      const Eigen::Matrix<Scalar, 3, 1> r = schur.llt().solve(rhs);
-      Eigen::Matrix<Scalar, 3, 3> unused_s = Eigen::Matrix<Scalar, 3, 3>::Zero();
-      Eigen::Matrix<Scalar, 3, 1> unused_r = Eigen::Matrix<Scalar, 3, 1>::Zero();
-      for (Eigen::Index n = 0; n < nm; ++n) {
-        const auto e = element_terms(x, n, unused_s, unused_r);
-        xdot(state_index::eta_dot(nm, n)) = (e.q - e.B.dot(r)) / e.D;
-      }
-      write_rigid(x, r, xdot);
+      VehicleTerms<typename DX::Scalar, N> t;
+      compute(x, t);
+      derivative(t, x, u, xdot_out);
     }
-    for (Eigen::Index n = 0; n < nm; ++n)
-      xdot(state_index::eta(n)) = x(state_index::eta_dot(nm, n));
-    if constexpr (std::is_same_v<Scalar, double>) {
+  }
+
+  /// Dynamic N: a per-thread workspace reused by the convenience entry points, so that they
+  /// allocate only when N grows (fixed N keeps its workspace on the stack). The functions
+  /// that use it do not call each other while it is in use.
+  template <class Scalar>
+  static VehicleTerms<Scalar, N>& scratch_terms() {
+    static_assert(N == Eigen::Dynamic);
+    thread_local VehicleTerms<Scalar, N> t;
+    return t;
+  }
+
+  /// Throws slosh::NumericalError if a double state derivative is not finite (no-op for AD).
+  template <class DXd>
+  static void check_finite(const Eigen::MatrixBase<DXd>& xdot) {
+    if constexpr (std::is_same_v<typename DXd::Scalar, double>) {
       if (!xdot.allFinite()) {
         throw NumericalError(
             "Vehicle::derivative produced a non-finite state derivative "
@@ -196,16 +259,19 @@ class Vehicle {
   template <class DX>
   DofMatrix<typename DX::Scalar, N> mass_matrix(const Eigen::MatrixBase<DX>& x) const {
     using Scalar = typename DX::Scalar;
-    const Eigen::Index nm = modes();
+    const Eigen::Index nm = mode_count();
     DofMatrix<Scalar, N> Mm = DofMatrix<Scalar, N>::Zero(3 + nm, 3 + nm);
-    Eigen::Matrix<Scalar, 3, 3> A;
-    Eigen::Matrix<Scalar, 3, 1> unused;
-    rigid_terms(x, Inputs<Scalar>{}, A, unused);
+    VehicleTerms<Scalar, N> t;
+    fuel_.compute(x, t);
+    Eigen::Matrix<Scalar, 3, 1> unused = t.b;
+    Eigen::Matrix<Scalar, 3, 3> A = t.A;
+    Fuel<Element, N>::add_fixed_point(body_.m, body_.I, -body_.h1, Scalar(x(state_index::kVx)),
+                                      Scalar(x(state_index::kVz)),
+                                      Scalar(x(state_index::kThetaDot)), A, unused);
     for (Eigen::Index n = 0; n < nm; ++n) {
-      const auto e = element_terms(x, n, A, unused);
-      Mm.template block<3, 1>(0, 3 + n) = e.B;
-      Mm.template block<1, 3>(3 + n, 0) = e.B.transpose();
-      Mm(3 + n, 3 + n) = e.D;
+      Mm.template block<3, 1>(0, 3 + n) = t.B.col(n);
+      Mm.template block<1, 3>(3 + n, 0) = t.B.col(n).transpose();
+      Mm(3 + n, 3 + n) = t.D(n);
     }
     Mm.template topLeftCorner<3, 3>() = A;
     return Mm;
@@ -226,10 +292,7 @@ class Vehicle {
   /// Potential energy U of the slosh springs [J] (Eq. (3.13); zero for pendulums).
   template <class DX>
   typename DX::Scalar potential_energy(const Eigen::MatrixBase<DX>& x) const {
-    typename DX::Scalar U(0);
-    for (Eigen::Index n = 0; n < modes(); ++n)
-      U += Element::potential(mode(n), x(state_index::eta(n)));
-    return U;
+    return fuel_.potential_energy(x);
   }
 
   /// Total mechanical energy T + U [J].
@@ -241,11 +304,7 @@ class Vehicle {
   /// Power removed by the slosh dampers [W], >= 0. With F = 0 and M = 0, dE/dt = -this.
   template <class DX>
   typename DX::Scalar dissipation_power(const Eigen::MatrixBase<DX>& x) const {
-    typename DX::Scalar P(0);
-    const Eigen::Index nm = modes();
-    for (Eigen::Index n = 0; n < nm; ++n)
-      P += Element::dissipation(mode(n), x(state_index::eta_dot(nm, n)));
-    return P;
+    return fuel_.dissipation_power(x);
   }
 
   /// Linear momentum (body and inertial axes, the latter using theta) and angular momentum
@@ -279,14 +338,7 @@ class Vehicle {
   /// Fuel mass centre (m0 and every slosh mass) in body axes relative to the tank centre [m].
   template <class DX>
   Eigen::Matrix<typename DX::Scalar, 2, 1> fuel_mass_centre(const Eigen::MatrixBase<DX>& x) const {
-    using Scalar = typename DX::Scalar;
-    Scalar sx(fixed_.m0 * fixed_.L0), sz(0);
-    for (Eigen::Index n = 0; n < modes(); ++n) {
-      const auto k = Element::kinematics(mode(n), Scalar(x(state_index::eta(n))));
-      sx += Element::mass(mode(n)) * k.x;
-      sz += Element::mass(mode(n)) * k.z;
-    }
-    return Eigen::Matrix<Scalar, 2, 1>(sx / fuel_mass(), sz / fuel_mass());
+    return fuel_.mass_centre(x);
   }
 
   /// Result of reduced_rigid_dynamics().
@@ -305,189 +357,41 @@ class Vehicle {
   template <class DX>
   ReducedDynamics<typename DX::Scalar> reduced_rigid_dynamics(
       const Eigen::MatrixBase<DX>& x) const {
-    using Scalar = typename DX::Scalar;
-    ReducedDynamics<Scalar> out;
-    rigid_terms(x, Inputs<Scalar>{}, out.S, out.c);
-    out.c(0) -= body_.F;  // remove the thrust at delta = 0 that rigid_terms added
-    for (Eigen::Index n = 0; n < modes(); ++n) {
-      const auto e = element_terms(x, n, out.S, out.c);
-      out.S.noalias() -= (e.B * e.B.transpose()) / e.D;
-      out.c.noalias() -= e.B * (e.q / e.D);
-    }
-    return out;
-  }
-
-  /// reduced_rigid_dynamics() and the slosh response of prescribed_motion() in one pass:
-  /// r = choose(reduced) gives the body accelerations (v_x_dot, v_z_dot, theta_ddot) from the
-  /// reduced rows, then slosh(n, eta_ddot_n) receives eta_ddot_n = (q_n - B_n . r) / D_n. For
-  /// fixed N each element's terms are computed once (cached on the stack); for dynamic N twice,
-  /// so that nothing is allocated. Returns r.
-  template <class DX, class Choose, class Slosh>
-  Eigen::Matrix<typename DX::Scalar, 3, 1> reduced_then_slosh(const Eigen::MatrixBase<DX>& x,
-                                                              Choose&& choose,
-                                                              Slosh&& slosh) const {
-    using Scalar = typename DX::Scalar;
-    const Eigen::Index nm = modes();
-    ReducedDynamics<Scalar> red;
-    rigid_block(x, red.S, red.c);
-    auto fold = [&](const ElementTerms<Scalar>& e) {
-      red.S.noalias() -= (e.B * e.B.transpose()) / e.D;
-      red.c.noalias() -= e.B * (e.q / e.D);
-    };
-    Eigen::Matrix<Scalar, 3, 1> r;
-    if constexpr (N != Eigen::Dynamic) {
-      std::array<ElementTerms<Scalar>, static_cast<std::size_t>(N)> cache;
-      for (Eigen::Index n = 0; n < nm; ++n) {
-        cache[static_cast<std::size_t>(n)] = element_terms(x, n, red.S, red.c);
-        fold(cache[static_cast<std::size_t>(n)]);
-      }
-      r = choose(static_cast<const ReducedDynamics<Scalar>&>(red));
-      for (Eigen::Index n = 0; n < nm; ++n) {
-        const auto& e = cache[static_cast<std::size_t>(n)];
-        slosh(n, Scalar((e.q - e.B.dot(r)) / e.D));
-      }
+    if constexpr (N == Eigen::Dynamic) {
+      auto& t = scratch_terms<typename DX::Scalar>();
+      compute(x, t);
+      return {t.S, t.c};
     } else {
-      for (Eigen::Index n = 0; n < nm; ++n) fold(element_terms(x, n, red.S, red.c));
-      r = choose(static_cast<const ReducedDynamics<Scalar>&>(red));
-      Eigen::Matrix<Scalar, 3, 3> unused_s = Eigen::Matrix<Scalar, 3, 3>::Zero();
-      Eigen::Matrix<Scalar, 3, 1> unused_r = Eigen::Matrix<Scalar, 3, 1>::Zero();
-      for (Eigen::Index n = 0; n < nm; ++n) {
-        const auto e = element_terms(x, n, unused_s, unused_r);
-        slosh(n, Scalar((e.q - e.B.dot(r)) / e.D));
-      }
+      VehicleTerms<typename DX::Scalar, N> t;
+      compute(x, t);
+      return {t.S, t.c};
     }
-    return r;
   }
 
-  /// Result of prescribed_motion().
+  /// Result of fuel_response(): FuelResponse<Scalar, N> (models/fuel.hpp).
   template <class Scalar>
-  struct PrescribedMotion {
-    Eigen::Matrix<Scalar, N, 1> eta_ddot;    ///< slosh accelerations [m/s^2 or rad/s^2]
-    Eigen::Matrix<Scalar, 3, 1> fuel_force;  ///< force (x, z) [N] and moment about the tank
-                                             ///< centre [N m], body axes, that the tank exerts
-                                             ///< on the fuel (fixed mass and slosh elements)
-  };
+  using PrescribedMotion = slosh::FuelResponse<Scalar, N>;
 
-  /// Slosh response to a prescribed motion of the vehicle body: given the state x and the
-  /// body accelerations r = (v_x_dot, v_z_dot, theta_ddot), the slosh accelerations from the
-  /// element rows of M nu_dot = Q - b, and the force the tank must exert on the fuel. A uniform
-  /// gravity field g enters by subtracting its body-axis components from (v_x_dot, v_z_dot)
-  /// (equivalence principle); thrust, moment and the dry body play no part. This is the
-  /// building block of the tank-excitation models (thesis chapter 2).
+  /// Slosh response to a prescribed motion of the vehicle body: Fuel::response() of fuel();
+  /// thrust, moment and the dry body play no part.
   template <class DX>
-  PrescribedMotion<typename DX::Scalar> prescribed_motion(
+  slosh::FuelResponse<typename DX::Scalar, N> fuel_response(
       const Eigen::MatrixBase<DX>& x, const Eigen::Matrix<typename DX::Scalar, 3, 1>& r) const {
-    using Scalar = typename DX::Scalar;
-    const Eigen::Index nm = modes();
-    PrescribedMotion<Scalar> out;
-    out.eta_ddot.resize(nm);
-    Eigen::Matrix<Scalar, 3, 3> A = Eigen::Matrix<Scalar, 3, 3>::Zero();
-    Eigen::Matrix<Scalar, 3, 1> rhs = Eigen::Matrix<Scalar, 3, 1>::Zero();
-    add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, Scalar(x(state_index::kVx)),
-                    Scalar(x(state_index::kVz)), Scalar(x(state_index::kThetaDot)), A, rhs);
-    Eigen::Matrix<Scalar, 3, 1> coupling = Eigen::Matrix<Scalar, 3, 1>::Zero();
-    for (Eigen::Index n = 0; n < nm; ++n) {
-      const auto e = element_terms(x, n, A, rhs);
-      out.eta_ddot(n) = (e.q - e.B.dot(r)) / e.D;
-      coupling += e.B * out.eta_ddot(n);
-    }
-    // Rigid rows restricted to the fuel: M_fuel r + sum B_n eta_ddot_n + velocity products.
-    out.fuel_force = A * r + coupling - rhs;
-    return out;
+    return fuel_.response(x, r);
+  }
+
+  /// Former name of fuel_response().
+  template <class DX>
+  [[deprecated("use fuel_response()")]] slosh::FuelResponse<typename DX::Scalar, N>
+  prescribed_motion(const Eigen::MatrixBase<DX>& x,
+                    const Eigen::Matrix<typename DX::Scalar, 3, 1>& r) const {
+    return fuel_.response(x, r);
   }
 
  private:
-  template <class Scalar>
-  struct ElementTerms {
-    Eigen::Matrix<Scalar, 3, 1>
-        B;     ///< coupling row of M between eta_dot_n and (v_x, v_z, theta_dot)
-    Scalar D;  ///< diagonal entry of M for eta_dot_n
-    Scalar q;  ///< generalized force minus velocity-product terms on eta_n
-  };
-
-  /// Adds a body fixed at (px, 0) with mass mu and inertia J to the rigid block A and its
-  /// velocity products (w x V) to rhs.
-  template <class Scalar>
-  static void add_fixed_point(double mu, double J, double px, const Scalar& vx, const Scalar& vz,
-                              const Scalar& w, Eigen::Matrix<Scalar, 3, 3>& A,
-                              Eigen::Matrix<Scalar, 3, 1>& rhs) {
-    A(2, 2) += J;
-    if (mu == 0.0) return;
-    const Scalar Vz = vz - w * px;
-    const Scalar bx = w * Vz, bz = -w * vx;
-    A(0, 0) += mu;
-    A(1, 1) += mu;
-    A(1, 2) -= mu * px;
-    A(2, 1) -= mu * px;
-    A(2, 2) += mu * px * px;
-    rhs(0) -= mu * bx;
-    rhs(1) -= mu * bz;
-    rhs(2) -= mu * (-px * bz);
-  }
-
-  /// Rigid-body block of M and right-hand side (thrust, moment, velocity products) for the
-  /// vehicle body at (-h1, 0) and the fixed mass at (L0, 0).
-  template <class DX, class Scalar>
-  void rigid_terms(const Eigen::MatrixBase<DX>& x, const Inputs<Scalar>& u,
-                   Eigen::Matrix<Scalar, 3, 3>& A, Eigen::Matrix<Scalar, 3, 1>& rhs) const {
-    using std::cos;
-    using std::sin;
-    const Scalar sd = sin(u.delta);
-    rhs << body_.F * cos(u.delta), body_.F * sd, u.M + body_.F * (body_.h1 + body_.h2) * sd;
-    add_rigid_bodies(x, A, rhs);
-  }
-
-  /// rigid_terms() without the inputs: no thrust, no moment, no sin/cos of delta.
-  template <class DX, class Scalar>
-  void rigid_block(const Eigen::MatrixBase<DX>& x, Eigen::Matrix<Scalar, 3, 3>& A,
-                   Eigen::Matrix<Scalar, 3, 1>& rhs) const {
-    rhs.setZero();
-    add_rigid_bodies(x, A, rhs);
-  }
-
-  /// Sets A to the rigid block of the body and the fixed mass and subtracts their velocity
-  /// products from rhs (shared by rigid_terms and rigid_block).
-  template <class DX, class Scalar>
-  void add_rigid_bodies(const Eigen::MatrixBase<DX>& x, Eigen::Matrix<Scalar, 3, 3>& A,
-                        Eigen::Matrix<Scalar, 3, 1>& rhs) const {
-    const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
-    A.setZero();
-    add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, A, rhs);
-    add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, vx, vz, w, A, rhs);
-  }
-
-  /// Element n's coupling row, diagonal entry and generalized force; adds its rigid-body block
-  /// to A and its velocity-product force to rhs.
-  template <class DX, class Scalar>
-  ElementTerms<Scalar> element_terms(const Eigen::MatrixBase<DX>& x, Eigen::Index n,
-                                     Eigen::Matrix<Scalar, 3, 3>& A,
-                                     Eigen::Matrix<Scalar, 3, 1>& rhs) const {
-    const Eigen::Index nm = modes();
-    const Mode& p = mode(n);
-    const double mu = Element::mass(p), J = Element::inertia(p), kappa = Element::kKappa;
-    const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
-    const Scalar eta = x(state_index::eta(n)), ed = x(state_index::eta_dot(nm, n));
-    const auto k = Element::kinematics(p, eta);
-    const Scalar Vx = vx + w * k.z + k.dx * ed;
-    const Scalar Vz = vz - w * k.x + k.dz * ed;
-    // Velocity-product part of the inertial acceleration of the point: J_dot nu + w x V.
-    const Scalar bx = w * k.dz * ed + k.ddx * ed * ed + w * Vz;
-    const Scalar bz = -w * k.dx * ed + k.ddz * ed * ed - w * Vx;
-    A(0, 0) += mu;
-    A(1, 1) += mu;
-    A(0, 2) += mu * k.z;
-    A(2, 0) += mu * k.z;
-    A(1, 2) -= mu * k.x;
-    A(2, 1) -= mu * k.x;
-    A(2, 2) += mu * (k.x * k.x + k.z * k.z) + J;
-    rhs(0) -= mu * bx;
-    rhs(1) -= mu * bz;
-    rhs(2) -= mu * (k.z * bx - k.x * bz);
-    ElementTerms<Scalar> e;
-    e.B << mu * k.dx, mu * k.dz, mu * (k.z * k.dx - k.x * k.dz) + J * kappa;
-    e.D = mu * (k.dx * k.dx + k.dz * k.dz) + J * kappa * kappa;
-    e.q = Element::generalized_force(p, eta, ed) - mu * (k.dx * bx + k.dz * bz);
-    return e;
+  static const RigidBody& checked(const RigidBody& body) {
+    validate(body);
+    return body;
   }
 
   template <class DX, class Scalar, class DXd>
@@ -503,12 +407,13 @@ class Vehicle {
   template <class DX, class Fn>
   void for_each_body(const Eigen::MatrixBase<DX>& x, Fn&& f) const {
     using Scalar = typename DX::Scalar;
-    const Eigen::Index nm = modes();
+    const Eigen::Index nm = mode_count();
     const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
     const Scalar zero(0);
     f(body_.m, body_.I, w, Scalar(-body_.h1), zero, vx, Scalar(vz + w * body_.h1));
-    if (fixed_.m0 > 0.0 || fixed_.I0 > 0.0) {
-      f(fixed_.m0, fixed_.I0, w, Scalar(fixed_.L0), zero, vx, Scalar(vz - w * fixed_.L0));
+    const FixedMass& fm = fuel_.fixed();
+    if (fm.m0 > 0.0 || fm.I0 > 0.0) {
+      f(fm.m0, fm.I0, w, Scalar(fm.L0), zero, vx, Scalar(vz - w * fm.L0));
     }
     for (Eigen::Index n = 0; n < nm; ++n) {
       const Mode& p = mode(n);
@@ -520,10 +425,10 @@ class Vehicle {
   }
 
   RigidBody body_;
-  FixedMass fixed_;
-  std::conditional_t<N == Eigen::Dynamic, std::vector<Mode>,
-                     std::array<Mode, static_cast<std::size_t>(N == Eigen::Dynamic ? 1 : N)>>
-      modes_{};
+  Fuel<Element, N> fuel_;
 };
+
+static_assert(Plant<Vehicle<MassSpringElement, 2>>);
+static_assert(Plant<Vehicle<PendulumElement>>);
 
 }  // namespace slosh

@@ -7,6 +7,11 @@
 #include <slosh/version.hpp>
 #include <stdexcept>
 
+#ifdef SLOSH_CONSUMER_LQR
+#include <cmath>
+#include <slosh/control/lqr.hpp>
+#endif
+
 #ifdef SLOSH_CONSUMER_WITH_CVODE
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -50,6 +55,19 @@ int main() {
     threw = true;
   }
   if (!threw) return 2;
+
+#ifdef SLOSH_CONSUMER_LQR
+  // x' = u, J = int x^2 + u^2: S = 1, K = 1 (closed form). Exercises the numerics that are
+  // inline (header-only) or compiled once (SLOSH_SEPARATE_COMPILATION).
+  const Eigen::MatrixXd one = Eigen::MatrixXd::Identity(1, 1);
+  const slosh::LqrResult r = slosh::lqr(Eigen::MatrixXd::Zero(1, 1), one, one, one);
+  if (std::abs(r.K(0, 0) - 1.0) > 1e-12) return 4;
+#ifdef SLOSH_SEPARATE_COMPILATION
+  std::printf("lqr OK (separately compiled)\n");
+#else
+  std::printf("lqr OK (header-only)\n");
+#endif
+#endif
 
 #ifdef SLOSH_CONSUMER_WITH_CVODE
   if (!exercise_sundials()) return 3;

@@ -1,0 +1,174 @@
+// SPDX-License-Identifier: MIT
+// The closed loop x_dot = f(x, policy(t, x)) of a plant and a policy, with its Jacobian by
+// forward automatic differentiation. Eigen only (no SUNDIALS): usable with any integrator.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <unsupported/Eigen/AutoDiff>
+
+namespace slosh {
+
+/// A user event g(t, x) (t [s], x the state): its zero crossings are root events of the
+/// closed loop (slosh::simulate() records them and by default stops at the first).
+using EventFunction = std::function<double(double, const Eigen::Ref<const Eigen::VectorXd>&)>;
+
+/// The closed loop x_dot = f(x, policy(t, x)) of a plant V (a Vehicle, a RateLimitedGimbal, the
+/// ideal transformed-input plant, ...) and a policy P, as an initial-value problem: size(),
+/// rhs(), the Jacobian df/dx by forward automatic differentiation through the policy and the
+/// plant, and optional event functions (num_roots(), roots()). It satisfies
+/// slosh::OdeProblemWithJacobian and OdeProblemWithRoots (integrators/cvode.hpp) but needs no
+/// SUNDIALS: any integrator can call rhs() and jacobian().
+///
+/// Requirements: `V::kStates` (compile-time state dimension, or Eigen::Dynamic),
+/// `v.state_size()`, and `v.derivative(x, u, xdot)` templated on the state's scalar (double and
+/// Eigen::AutoDiffScalar); P callable as `policy(t, x)` returning the plant's inputs for double
+/// and AutoDiff states. For fixed V::kStates the derivative vectors are fixed-size, so neither
+/// rhs() nor jacobian() allocates (provided the plant and the policy do not).
+///
+/// Lifetime: the plant is held by pointer (it must outlive the loop; temporaries are rejected);
+/// the policy and the events are copied.
+namespace detail {
+/// A plant whose per-evaluation terms (`V::Terms<S>`, filled by `v.compute(x, terms)`) a policy
+/// accepts as `p(t, x, terms)`: the closed loop then evaluates the plant's elements once per
+/// call and shares them (e.g. Actuated's exact inversion and the vehicle's derivative).
+template <class V, class P, class S>
+concept SharesTerms = requires(const V& v, const P& p, double t,
+                               const Eigen::Matrix<S, Eigen::Dynamic, 1>& x,
+                               typename V::template Terms<S>& terms) {
+  v.compute(x, terms);
+  v.derivative(terms, x, p(t, x, std::as_const(terms)), x);
+};
+}  // namespace detail
+
+template <class V, class P>
+class ClosedLoop {
+ public:
+  /// Compile-time state dimension of the plant (or Eigen::Dynamic).
+  static constexpr int kN = V::kStates;
+  /// Compile-time state dimension for an integrator's fixed-size linear algebra (or Dynamic).
+  static constexpr int kFixedSize = kN;
+  /// Forward-mode AD scalar with one derivative per state.
+  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kN, 1>>;
+
+  /// @param vehicle  The plant; held by pointer, must outlive the loop.
+  /// @param policy   The policy (copied).
+  /// @param events   Event functions g_i(t, x) (copied); their zero crossings are roots.
+  ClosedLoop(const V& vehicle, const P& policy, std::vector<EventFunction> events = {})
+      : vehicle_(&vehicle), policy_(policy), events_(std::move(events)) {}
+  /// Temporaries are rejected: the loop would hold a dangling pointer.
+  ClosedLoop(const V&&, const P&, std::vector<EventFunction> = {}) = delete;
+
+  /// State dimension n (the plant's state_size()).
+  Eigen::Index size() const { return vehicle_->state_size(); }
+
+  /// xdot = f(x, policy(t, x)) at time t [s] (SI units of the plant's state).
+  void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+           Eigen::Ref<Eigen::VectorXd> xdot) const {
+    if constexpr (detail::SharesTerms<V, P, double>) {
+      typename V::template Terms<double> local;
+      auto& terms = workspace<double>(local);
+      vehicle_->compute(x, terms);
+      vehicle_->derivative(terms, x, policy_(t, x, std::as_const(terms)), xdot);
+    } else {
+      vehicle_->derivative(x, policy_(t, x), xdot);
+    }
+  }
+
+  /// J = d rhs / dx at (t [s], x) by forward automatic differentiation (n x n, written whole).
+  void jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                Eigen::Ref<Eigen::MatrixXd> J) const {
+    // The policy must return the plant's inputs in AD scalars for an AD state.
+    constexpr bool kDifferentiable = requires(
+        const V& v, const P& p, const Eigen::Matrix<AD, kN, 1>& xa, Eigen::Matrix<AD, kN, 1>& xd) {
+      v.derivative(xa, p(0.0, xa), xd);
+    };
+    static_assert(kDifferentiable,
+                  "slosh: this policy cannot be differentiated: its call operator must be a "
+                  "template over the state, `template <class D> Inputs<typename D::Scalar> "
+                  "operator()(double t, const Eigen::MatrixBase<D>& x) const`, so that the closed "
+                  "loop's AD Jacobian can go through it");
+    if constexpr (kDifferentiable) {
+      const Eigen::Index n = size();
+      Eigen::Matrix<AD, kN, 1> xa(n), xd(n);
+      xd.setConstant(AD(0.0));
+      for (Eigen::Index i = 0; i < n; ++i) {
+        xa(i).value() = x(i);
+        xa(i).derivatives() = Eigen::Matrix<double, kN, 1>::Unit(n, i);
+      }
+      if constexpr (detail::SharesTerms<V, P, AD>) {
+        typename V::template Terms<AD> local;
+        auto& terms = workspace<AD>(local);
+        vehicle_->compute(xa, terms);
+        auto u = policy_(t, xa, std::as_const(terms));
+        if constexpr (kN == Eigen::Dynamic) make_coherent(u, n);
+        vehicle_->derivative(terms, xa, u, xd);
+      } else {
+        auto u = policy_(t, xa);
+        if constexpr (kN == Eigen::Dynamic) make_coherent(u, n);
+        vehicle_->derivative(xa, u, xd);
+      }
+      for (Eigen::Index r = 0; r < n; ++r) {
+        if (xd(r).derivatives().size() == n) {
+          J.row(r) = xd(r).derivatives().transpose();
+        } else {
+          J.row(r).setZero();  // an output that did not depend on any input (e.g. a constant)
+        }
+      }
+    }
+  }
+
+  /// Number of event functions.
+  int num_roots() const { return static_cast<int>(events_.size()); }
+  /// g_i = events[i](t, x) for every event function (g has length num_roots()).
+  void roots(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+             Eigen::Ref<Eigen::VectorXd> g) const {
+    for (std::size_t i = 0; i < events_.size(); ++i)
+      g(static_cast<Eigen::Index>(i)) = events_[i](t, x);
+  }
+
+  /// The plant.
+  const V& vehicle() const { return *vehicle_; }
+  /// The policy (the loop's copy).
+  const P& policy() const { return policy_; }
+
+ private:
+  /// The plant's workspace for one evaluation: `local` on the stack for a fixed-size plant; for
+  /// a dynamic-size one a per-thread workspace reused across calls (no allocation once sized).
+  template <class S>
+  static typename V::template Terms<S>& workspace(typename V::template Terms<S>& local) {
+    if constexpr (kN == Eigen::Dynamic) {
+      thread_local typename V::template Terms<S> reused;
+      return reused;
+    } else {
+      return local;
+    }
+  }
+
+  /// Dynamic-size AD only: gives an input that does not depend on x (empty derivative vector,
+  /// e.g. a constant delta next to a state-feedback moment) explicit zero derivatives of length
+  /// n, so that sums with state-dependent inputs inside the plant have matching sizes. (For
+  /// fixed kN every derivative vector has length n already.)
+  template <class U>
+  static void make_coherent(U& u, Eigen::Index n) {
+    if constexpr (requires {
+                    u.delta.derivatives().setZero(n);
+                    u.M.derivatives().setZero(n);
+                  }) {
+      for (auto* a : {&u.delta, &u.M}) {
+        if (a->derivatives().size() == 0) a->derivatives().setZero(n);
+      }
+    }
+  }
+
+  const V* vehicle_;
+  P policy_;
+  std::vector<EventFunction> events_;
+};
+
+}  // namespace slosh

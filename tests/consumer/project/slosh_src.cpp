@@ -1,0 +1,3 @@
+// SPDX-License-Identifier: MIT
+// The consumer's one translation unit that compiles slosh's separately compiled numerics.
+#include <slosh/src.hpp>
