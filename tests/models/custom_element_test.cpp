@@ -149,7 +149,7 @@ TEST(CustomElement, LinearModesMatchTheLibraryElement) {
   x0(0) = 3000.0;
   std::vector<Eigen::Index> states;
   for (Eigen::Index i = 1; i < x0.size(); ++i) states.push_back(i);
-  const slosh::Input inputs[] = {slosh::InputChannel::kDelta};
+  const slosh::InputChannel inputs[] = {slosh::InputChannel::kDelta};
   auto poles = [&](const auto& v) {
     const auto lm = slosh::linearize(v, x0, slosh::Inputs<double>{}, states, inputs);
     const Eigen::VectorXcd e = Eigen::EigenSolver<Eigen::MatrixXd>(lm.A).eigenvalues();
