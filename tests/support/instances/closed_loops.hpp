@@ -68,14 +68,14 @@ using TwoMassServo = RateLimitedGimbal<TwoMass>;
   slosh::simulate_commanded_acceleration<V, P, std::nullptr_t>(                      \
       const V&, const P&, const Eigen::VectorXd&, const ::slosh::SimulationOptions&, \
       std::nullptr_t&&);
-#define SLOSH_INSTANTIATE_LINEARIZE(EXTERN, V)                                                \
-  EXTERN template ::slosh::LinearModel slosh::linearize<V>(                                   \
-      const V&, const Eigen::VectorXd&, const ::slosh::Inputs<double>&,                       \
-      std::span<const Eigen::Index>, std::span<const ::slosh::InputChannel>);                        \
-  EXTERN template ::slosh::LqrDesign slosh::design_lqr<V>(                                    \
-      const V&, const Eigen::VectorXd&, const ::slosh::Inputs<double>&,                       \
-      std::span<const Eigen::Index>, std::span<const ::slosh::InputChannel>, const Eigen::MatrixXd&, \
-      const Eigen::MatrixXd&, const ::slosh::ControllabilityOptions&);
+#define SLOSH_INSTANTIATE_LINEARIZE(EXTERN, V)                                \
+  EXTERN template ::slosh::LinearModel slosh::linearize<V>(                   \
+      const V&, const Eigen::VectorXd&, const ::slosh::Inputs<double>&,       \
+      std::span<const Eigen::Index>, std::span<const ::slosh::InputChannel>); \
+  EXTERN template ::slosh::LqrDesign slosh::design_lqr<V>(                    \
+      const V&, const Eigen::VectorXd&, const ::slosh::Inputs<double>&,       \
+      std::span<const Eigen::Index>, std::span<const ::slosh::InputChannel>,  \
+      const Eigen::MatrixXd&, const Eigen::MatrixXd&, const ::slosh::ControllabilityOptions&);
 
 #define SLOSH_EXTERN_SIMULATE(V, P) SLOSH_INSTANTIATE_SIMULATE(extern, V, P)
 #define SLOSH_EXTERN_SIMULATE_IDEAL(V, P) SLOSH_INSTANTIATE_SIMULATE_IDEAL(extern, V, P)

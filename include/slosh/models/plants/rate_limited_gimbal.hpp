@@ -67,18 +67,13 @@ class RateLimitedGimbal {
     require_finite(std::string(what) + "[gimbal_angle]", scalar_value(x(state_size() - 1)));
   }
 
+  /// State derivative: the vehicle's under (delta_g, M), then the clamped servo rate.
   template <class DX, class DXd>
   void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<typename DX::Scalar>& cmd,
                   const Eigen::MatrixBase<DXd>& xdot_out) const {
-    using S = typename DX::Scalar;
-    auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);
-    const Eigen::Index n = vehicle_->state_size();
-    const S dg = x(n);
-    S rate = (cmd.delta - dg) / tau_;
-    if (scalar_value(rate) > rate_max_) rate = S(rate_max_);
-    if (scalar_value(rate) < -rate_max_) rate = S(-rate_max_);
-    vehicle_->derivative(x.head(n), Inputs<S>{dg, cmd.M}, xdot.head(n));
-    xdot(n) = rate;
+    VehicleTerms<typename DX::Scalar, V::kModes> terms;
+    compute(x, terms);
+    derivative(terms, x, cmd, xdot_out);
   }
 
   /// The vehicle's terms at the vehicle part of x (the plant's workspace).
