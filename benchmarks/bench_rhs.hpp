@@ -4,11 +4,13 @@
 #pragma once
 
 #include <string>
+#include <type_traits>
 
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "slosh/core/dual.hpp"
 #include "slosh/models/mass_spring.hpp"
 #include "slosh/models/pendulum.hpp"
 #include "slosh/sample_models.hpp"
@@ -50,22 +52,25 @@ void rhs_double(benchmark::State& st) {
   st.counters["states"] = static_cast<double>(x.size());
 }
 
-/// AD: Eigen::AutoDiffScalar seeded with the identity. Fixed N: derivative vector
-/// Eigen::Matrix<double, 4+2N, 1> (on the stack, no allocation; what ClosedLoop::jacobian
-/// uses). Dynamic N: Eigen::VectorXd derivatives (heap; what slosh::linearize uses).
+/// AD seeded with the identity. Fixed N: slosh::Dual<4+2N> (derivatives on the stack, no
+/// allocation; what ClosedLoop::jacobian uses). Dynamic N: Eigen::AutoDiffScalar with
+/// Eigen::VectorXd derivatives (heap; what slosh::linearize uses).
 template <class Element, int N, bool Fixed>
 void rhs_ad(benchmark::State& st) {
   constexpr int NV = Fixed ? N : Eigen::Dynamic;
   constexpr int NS = kStateSize<NV>;
-  using Der = Eigen::Matrix<double, NS, 1>;
-  using AD = Eigen::AutoDiffScalar<Der>;
+  using AD = std::conditional_t<Fixed, Dual<kStateSize<N>>, Eigen::AutoDiffScalar<Eigen::VectorXd>>;
   const auto v = make_vehicle<NV>(parameters_for<Element>(N));
   const Eigen::VectorXd x = samples::representative_state(N);
   const Eigen::Index n = x.size();
   Eigen::Matrix<AD, NS, 1> xa(n), xd(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    xa(i).value() = x(i);
-    xa(i).derivatives() = Der::Unit(n, i);
+    if constexpr (Fixed) {
+      xa(i) = AD::variable(x(i), static_cast<int>(i));
+    } else {
+      xa(i).value() = x(i);
+      xa(i).derivatives() = Eigen::VectorXd::Unit(n, i);
+    }
   }
   const Inputs<AD> u{AD(kDelta), AD(kMoment)};
   benchmark::DoNotOptimize(xa.data());

@@ -34,6 +34,7 @@ slosh_add_test(excitation_frequency_response_test SOURCES excitation/frequency_r
 slosh_add_test(excitation_time_domain_test SOURCES excitation/time_domain_test.cpp LIBS slosh::cvode)
 slosh_add_test(eigen_assertions_test SOURCES support/eigen_assertions_test.cpp)
 slosh_add_test(closed_loop_test SOURCES core/closed_loop_test.cpp)
+slosh_add_test(dual_test SOURCES core/dual_test.cpp)
 # The element contract: a new element defined in its test file alone (custom_element_test), and
 # the readable message for an element that lacks a piece (bad_element.cpp must not compile).
 slosh_add_test(custom_element_test SOURCES models/custom_element_test.cpp LIBS slosh::cvode)

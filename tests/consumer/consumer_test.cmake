@@ -67,9 +67,10 @@ endif()
 if(CXX_COMPILER)
   list(APPEND configure_cmd "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}")
 endif()
-if(NOT "${CONFIG}" STREQUAL "")
-  list(APPEND configure_cmd "-DCMAKE_BUILD_TYPE=${CONFIG}")
-endif()
+# The consumer checks packaging (headers found, targets link, the program runs), not numerics:
+# it is built unoptimised (build type None: no -O flags), which keeps these tests a few
+# seconds each instead of a minute of -O3 compilation of the LQR numerics per consumer.
+list(APPEND configure_cmd "-DCMAKE_BUILD_TYPE=None")
 list(APPEND configure_cmd ${consumer_args})
 
 file(REMOVE_RECURSE "${CONSUMER_BINARY_DIR}")

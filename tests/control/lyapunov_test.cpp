@@ -144,7 +144,11 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
     fastest = std::max(fastest, std::abs(tr.x[k](8) - tr.x[k - 1](8)) / (tr.t[k] - tr.t[k - 1]));
     EXPECT_LE(std::abs(tr.x[k](8)), limit + 1e-9);
   }
-  EXPECT_LE(fastest, rate * (1.0 + 1e-6));
+  // The exact state derivative is clamped to the rate; the sampled difference quotient also
+  // carries the integration error of the two samples it differences (CVODE controls the
+  // local error to atol + rtol |delta_g|; allow ten times that, accumulated, per sample).
+  const double sample_error = 2.0 * 10.0 * (opt.cvode.atol + opt.cvode.rtol * limit) / 0.01;
+  EXPECT_LE(fastest, rate + sample_error);
   EXPECT_GT(fastest, 0.9 * rate);  // the limit is active: the command asks for more
   EXPECT_THROW(RateLimitedGimbal(v, 0.0), std::invalid_argument);
 }

@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "slosh/core/dual.hpp"
+
 namespace slosh {
 
 /// A user event g(t, x) (t [s], x the state): its zero crossings are root events of the
@@ -53,8 +55,10 @@ class ClosedLoop {
   static constexpr int kN = V::kStates;
   /// Compile-time state dimension for an integrator's fixed-size linear algebra (or Dynamic).
   static constexpr int kFixedSize = kN;
-  /// Forward-mode AD scalar with one derivative per state.
-  using AD = Eigen::AutoDiffScalar<Eigen::Matrix<double, kN, 1>>;
+  /// Forward-mode AD scalar with one derivative per state: slosh::Dual<kN> for a fixed-size
+  /// plant, Eigen::AutoDiffScalar with a dynamic derivative vector otherwise.
+  using AD = std::conditional_t<kN == Eigen::Dynamic, Eigen::AutoDiffScalar<Eigen::VectorXd>,
+                                Dual<(kN > 0 ? kN : 1)>>;
 
   /// @param vehicle  The plant; held by pointer, must outlive the loop.
   /// @param policy   The policy (copied).
@@ -98,8 +102,12 @@ class ClosedLoop {
       Eigen::Matrix<AD, kN, 1> xa(n), xd(n);
       xd.setConstant(AD(0.0));
       for (Eigen::Index i = 0; i < n; ++i) {
-        xa(i).value() = x(i);
-        xa(i).derivatives() = Eigen::Matrix<double, kN, 1>::Unit(n, i);
+        if constexpr (kN == Eigen::Dynamic) {
+          xa(i).value() = x(i);
+          xa(i).derivatives() = Eigen::VectorXd::Unit(n, i);
+        } else {
+          xa(i) = AD::variable(x(i), static_cast<int>(i));
+        }
       }
       if constexpr (detail::SharesTerms<V, P, AD>) {
         typename V::template Terms<AD> local;
@@ -114,7 +122,7 @@ class ClosedLoop {
         vehicle_->derivative(xa, u, xd);
       }
       for (Eigen::Index r = 0; r < n; ++r) {
-        if (xd(r).derivatives().size() == n) {
+        if (kN != Eigen::Dynamic || xd(r).derivatives().size() == n) {
           J.row(r) = xd(r).derivatives().transpose();
         } else {
           J.row(r).setZero();  // an output that did not depend on any input (e.g. a constant)

@@ -22,6 +22,30 @@
 
 namespace slosh {
 
+namespace detail {
+/// x = S^-1 b for a symmetric positive definite 3x3 S, by an unrolled square-root-free
+/// Cholesky (LDL^T) factorization: stable without pivoting for SPD matrices, and written out
+/// so that a Scalar of automatic differentiation compiles to straight-line code (Eigen's
+/// LLT instantiates its blocked kernels for every scalar type). Only the lower triangle of S
+/// is read.
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 1> solve_spd3(const Eigen::Matrix<Scalar, 3, 3>& S,
+                                       const Eigen::Matrix<Scalar, 3, 1>& b) {
+  const Scalar d0 = S(0, 0);
+  const Scalar l10 = S(1, 0) / d0, l20 = S(2, 0) / d0;
+  const Scalar d1 = S(1, 1) - l10 * S(1, 0);
+  const Scalar l21 = (S(2, 1) - l20 * S(1, 0)) / d1;
+  const Scalar d2 = S(2, 2) - l20 * S(2, 0) - l21 * (l21 * d1);
+  const Scalar y1 = b(1) - l10 * b(0);
+  const Scalar y2 = b(2) - l20 * b(0) - l21 * y1;
+  Eigen::Matrix<Scalar, 3, 1> x;
+  x(2) = y2 / d2;
+  x(1) = y1 / d1 - l21 * x(2);
+  x(0) = b(0) / d0 - l10 * x(1) - l20 * x(2);
+  return x;
+}
+}  // namespace detail
+
 /// Momenta of the whole vehicle (rigid body, fixed fuel and slosh elements).
 template <class Scalar>
 struct Momentum {
@@ -201,7 +225,7 @@ class Vehicle {
   template <class DX, class Scalar, class DXd>
   void derivative(const VehicleTerms<Scalar, N>& t, const Eigen::MatrixBase<DX>& x,
                   const Inputs<Scalar>& u, const Eigen::MatrixBase<DXd>& xdot_out) const {
-    const Eigen::Matrix<Scalar, 3, 1> r = t.S.llt().solve(t.c + input_forces(u));
+    const Eigen::Matrix<Scalar, 3, 1> r = detail::solve_spd3(t.S, (t.c + input_forces(u)).eval());
     derivative_for_accelerations(t, x, r, xdot_out);
     check_finite(xdot_out);
   }
