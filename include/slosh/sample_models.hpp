@@ -214,9 +214,11 @@ LqrDesign pendulum_lqr_design(const V& vehicle) {
                     kPendulumLqrInputs, pendulum_lqr_Q(), pendulum_lqr_R());
 }
 
-/// The section 4.2.1 LQR design on the thesis Table 4.1 vehicle.
-inline LqrDesign pendulum_lqr_design() {
-  return pendulum_lqr_design(make_vehicle<1>(presets::pendulum_table_4_1().parameters));
+/// The section 4.2.1 LQR design on the thesis Table 4.1 vehicle. (A template, so that only the
+/// translation units that call it instantiate linearize() and design_lqr().)
+template <int N = 1>
+LqrDesign pendulum_lqr_design() {
+  return pendulum_lqr_design(make_vehicle<N>(presets::pendulum_table_4_1().parameters));
 }
 
 /// A of section 4.2.1 as printed (4 decimals, A(2,4) to 5), including the printed sign of

@@ -14,3 +14,4 @@
 #include "slosh/control/impl/controllability.ipp"
 #include "slosh/control/impl/lqr.ipp"
 #include "slosh/control/impl/riccati.ipp"
+#include "slosh/excitation/impl/frequency_response.ipp"

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "slosh/core/dual.hpp"
 #include "slosh/core/state.hpp"
 
 namespace slosh {
@@ -27,18 +28,22 @@ concept Policy = std::copy_constructible<P> &&
 };
 
 namespace detail {
-using PolicyAD = Eigen::AutoDiffScalar<Eigen::VectorXd>;  ///< the AD scalar the concept tries
+using PolicyAD = Eigen::AutoDiffScalar<Eigen::VectorXd>;  ///< the dynamic-size AD scalar tried
+using PolicyDual = Dual<8>;  ///< the fixed-size AD scalar tried (a two-mode vehicle's)
 }  // namespace detail
 
-/// A policy that supports automatic differentiation: its call operator also accepts a state of
-/// Eigen::AutoDiffScalar (it is a template over the state expression), so the Newton Jacobian
-/// of the closed loop can be taken through it. A policy written for double states only (a
-/// lookup table, a std::function) is still a Policy, but not a DifferentiablePolicy.
+/// A policy that supports automatic differentiation: its call operator also accepts states of
+/// Eigen::AutoDiffScalar and of slosh::Dual (it is a template over the state expression), so the
+/// Newton Jacobian of the closed loop can be taken through it. A policy written for double states
+/// only (a lookup table, a std::function) is still a Policy, but not a DifferentiablePolicy.
 template <class P>
 concept DifferentiablePolicy = Policy<P> &&
-    requires(const P& p, double t, const Eigen::Matrix<detail::PolicyAD, Eigen::Dynamic, 1>& x) {
+    requires(const P& p, double t, const Eigen::Matrix<detail::PolicyAD, Eigen::Dynamic, 1>& x,
+             const Eigen::Matrix<detail::PolicyDual, 8, 1>& xf) {
   requires std::convertible_to<decltype(p(t, x)), Inputs<detail::PolicyAD>> ||
       std::convertible_to<decltype(p(t, x)), TransformedInputs<detail::PolicyAD>>;
+  requires std::convertible_to<decltype(p(t, xf)), Inputs<detail::PolicyDual>> ||
+      std::convertible_to<decltype(p(t, xf)), TransformedInputs<detail::PolicyDual>>;
 };
 
 /// A policy whose output is the physical inputs of a slosh::Vehicle.

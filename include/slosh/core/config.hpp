@@ -4,7 +4,9 @@
 
 /// @file
 /// slosh is header-only by default. The heavy non-template numerics (CARE, Lyapunov
-/// equation, PBH and controllability tests, LQR) can instead be compiled once, in the style of
+/// equation, PBH and controllability tests, LQR, the tank's frequency response and modal
+/// analysis, and the linear models of the two library tanks) can instead be compiled once, in
+/// the style of
 /// Asio's separate compilation: define `SLOSH_SEPARATE_COMPILATION` in every translation unit
 /// and compile `<slosh/src.hpp>` in exactly one of them (or link the CMake target
 /// `slosh::compiled`, which does both). Templates (models, policies, closed loops) stay in

@@ -80,8 +80,10 @@ class Dual {
     return *this;
   }
   Dual& operator/=(const Dual& b) {
+    // The value is divided exactly (bit-identical to the double evaluation, so branches on
+    // values agree between rhs() and jacobian()); the derivatives use the reciprocal.
+    v_ /= b.v_;
     const double inv = 1.0 / b.v_;
-    v_ *= inv;
     for (int i = 0; i < N; ++i) d_[i] = (d_[i] - v_ * b.d_[i]) * inv;
     return *this;
   }
@@ -98,7 +100,12 @@ class Dual {
     for (int i = 0; i < N; ++i) d_[i] *= b;
     return *this;
   }
-  Dual& operator/=(double b) { return *this *= 1.0 / b; }
+  Dual& operator/=(double b) {
+    v_ /= b;  // exact, as for a double
+    const double inv = 1.0 / b;
+    for (int i = 0; i < N; ++i) d_[i] *= inv;
+    return *this;
+  }
 
   friend Dual operator-(const Dual& a) {
     Dual r;
@@ -318,3 +325,10 @@ struct ScalarBinaryOpTraits<double, slosh::Dual<N>, BinaryOp> {
 };
 
 }  // namespace Eigen
+
+/// std::numeric_limits of the dual number: those of double (Eigen's decompositions read
+/// numeric_limits<RealScalar>::min() and friends as tolerances).
+namespace std {
+template <int N>
+struct numeric_limits<slosh::Dual<N>> : numeric_limits<double> {};
+}  // namespace std
