@@ -108,27 +108,72 @@ class Dual {
   }
 
   friend Dual operator-(const Dual& a) {
-    Dual r;
+    Dual r(kNoInit);
     r.v_ = -a.v_;
     for (int i = 0; i < N; ++i) r.d_[i] = -a.d_[i];
     return r;
   }
   friend Dual operator+(const Dual& a) { return a; }
 
-  friend Dual operator+(Dual a, const Dual& b) { return a += b; }
-  friend Dual operator-(Dual a, const Dual& b) { return a -= b; }
-  friend Dual operator*(Dual a, const Dual& b) { return a *= b; }
-  friend Dual operator/(Dual a, const Dual& b) { return a /= b; }
-  friend Dual operator+(Dual a, double b) { return a += b; }
-  friend Dual operator-(Dual a, double b) { return a -= b; }
-  friend Dual operator*(Dual a, double b) { return a *= b; }
-  friend Dual operator/(Dual a, double b) { return a /= b; }
-  friend Dual operator+(double a, Dual b) { return b += a; }
-  friend Dual operator-(double a, const Dual& b) { return Dual(a) -= b; }
-  friend Dual operator*(double a, Dual b) { return b *= a; }
+  friend Dual operator+(const Dual& a, const Dual& b) {
+    Dual r(kNoInit);
+    r.v_ = a.v_ + b.v_;
+    for (int i = 0; i < N; ++i) r.d_[i] = a.d_[i] + b.d_[i];
+    return r;
+  }
+  friend Dual operator-(const Dual& a, const Dual& b) {
+    Dual r(kNoInit);
+    r.v_ = a.v_ - b.v_;
+    for (int i = 0; i < N; ++i) r.d_[i] = a.d_[i] - b.d_[i];
+    return r;
+  }
+  friend Dual operator*(const Dual& a, const Dual& b) {
+    Dual r(kNoInit);
+    r.v_ = a.v_ * b.v_;
+    for (int i = 0; i < N; ++i) r.d_[i] = a.d_[i] * b.v_ + a.v_ * b.d_[i];
+    return r;
+  }
+  friend Dual operator/(const Dual& a, const Dual& b) {
+    Dual r(kNoInit);
+    r.v_ = a.v_ / b.v_;
+    const double inv = 1.0 / b.v_;
+    for (int i = 0; i < N; ++i) r.d_[i] = (a.d_[i] - r.v_ * b.d_[i]) * inv;
+    return r;
+  }
+  friend Dual operator+(const Dual& a, double b) {
+    Dual r(a);
+    r.v_ += b;
+    return r;
+  }
+  friend Dual operator-(const Dual& a, double b) {
+    Dual r(a);
+    r.v_ -= b;
+    return r;
+  }
+  friend Dual operator*(const Dual& a, double b) {
+    Dual r(kNoInit);
+    r.v_ = a.v_ * b;
+    for (int i = 0; i < N; ++i) r.d_[i] = a.d_[i] * b;
+    return r;
+  }
+  friend Dual operator/(const Dual& a, double b) {
+    Dual r(kNoInit);
+    r.v_ = a.v_ / b;
+    const double inv = 1.0 / b;
+    for (int i = 0; i < N; ++i) r.d_[i] = a.d_[i] * inv;
+    return r;
+  }
+  friend Dual operator+(double a, const Dual& b) { return b + a; }
+  friend Dual operator-(double a, const Dual& b) {
+    Dual r(kNoInit);
+    r.v_ = a - b.v_;
+    for (int i = 0; i < N; ++i) r.d_[i] = -b.d_[i];
+    return r;
+  }
+  friend Dual operator*(double a, const Dual& b) { return b * a; }
   friend Dual operator/(double a, const Dual& b) {
     // d(a / b) = -a db / b^2
-    Dual r;
+    Dual r(kNoInit);
     r.v_ = a / b.v_;
     const double s = -r.v_ / b.v_;
     for (int i = 0; i < N; ++i) r.d_[i] = s * b.d_[i];
@@ -157,13 +202,18 @@ class Dual {
 
   /// f(a) with f(value) = fv and f'(value) = dfv: the chain rule for elementary functions.
   static Dual chain(const Dual& a, double fv, double dfv) {
-    Dual r;
+    Dual r(kNoInit);
     r.v_ = fv;
     for (int i = 0; i < N; ++i) r.d_[i] = dfv * a.d_[i];
     return r;
   }
 
  private:
+  struct NoInit {};
+  static constexpr NoInit kNoInit{};
+  /// Uninitialized storage, for results that the caller writes whole.
+  explicit Dual(NoInit) {}  // NOLINT(cppcoreguidelines-pro-type-member-init)
+
   double v_;
   double d_[N];
 };
