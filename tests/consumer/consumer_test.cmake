@@ -68,8 +68,9 @@ if(CXX_COMPILER)
   list(APPEND configure_cmd "-DCMAKE_CXX_COMPILER=${CXX_COMPILER}")
 endif()
 # The consumer checks packaging (headers found, targets link, the program runs), not numerics:
-# it is built unoptimised (build type None: no -O flags), which keeps these tests a few
-# seconds each instead of a minute of -O3 compilation of the LQR numerics per consumer.
+# it is built unoptimised (build type None: no -O flags). The consumers that compile the
+# CARE/LQR numerics still take about a minute each: Eigen's template instantiation (the
+# compiler's front end), not optimisation, is most of their cost (docs/development.md).
 list(APPEND configure_cmd "-DCMAKE_BUILD_TYPE=None")
 list(APPEND configure_cmd ${consumer_args})
 

@@ -29,9 +29,9 @@ using EventFunction = std::function<double(double, const Eigen::Ref<const Eigen:
 ///
 /// Requirements: `V::kStates` (compile-time state dimension, or Eigen::Dynamic),
 /// `v.state_size()`, and `v.derivative(x, u, xdot)` templated on the state's scalar (double and
-/// Eigen::AutoDiffScalar); P callable as `policy(t, x)` returning the plant's inputs for double
-/// and AutoDiff states. For fixed V::kStates the derivative vectors are fixed-size, so neither
-/// rhs() nor jacobian() allocates (provided the plant and the policy do not).
+/// the AD scalar `AD` below); P callable as `policy(t, x)` returning the plant's inputs for double
+/// and AD states. For fixed V::kStates the AD scalar is slosh::Dual<kStates> (derivatives on the
+/// stack), so neither rhs() nor jacobian() allocates (provided the plant and the policy do not).
 ///
 /// Lifetime: the plant is held by pointer (it must outlive the loop; temporaries are rejected);
 /// the policy and the events are copied.

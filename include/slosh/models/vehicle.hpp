@@ -85,8 +85,8 @@ struct VehicleTerms : FuelTerms<Scalar, N> {
 ///
 /// @tparam Element slosh element kind.
 /// @tparam N number of slosh coordinates, or Eigen::Dynamic.
-/// Member functions are templated on the Scalar of the state (double, or Eigen's
-/// AutoDiffScalar for derivatives); parameters are double.
+/// Member functions are templated on the Scalar of the state (double, or an AD scalar for
+/// derivatives: slosh::Dual or Eigen's AutoDiffScalar); parameters are double.
 template <class Element, int N = Eigen::Dynamic>
 class Vehicle {
   static_assert(check_slosh_element<Element>());  // readable message per missing piece
