@@ -5,7 +5,8 @@
 #   ACTION=consumer  CONSUMER_SOURCE_DIR CONSUMER_BINARY_DIR GENERATOR [MAKE_PROGRAM]
 #                    [CXX_COMPILER] [CONFIG] [CONSUMER_ARGS="-DA=1|-DB=2"]
 #                    [EXPECT_CONFIGURE_FAILURE_REGEX]
-#       Configures the consumer project from scratch with CONSUMER_ARGS, builds it and runs
+#       Configures the consumer project from scratch with CONSUMER_ARGS (an existing build tree
+#       keeps its objects: see below), builds it and runs
 #       bin/slosh_consumer, which must print "slosh consumer OK". With
 #       EXPECT_CONFIGURE_FAILURE_REGEX, the configure step must instead fail with a message
 #       matching it (whitespace runs in the output are collapsed to one space first).
@@ -74,7 +75,12 @@ endif()
 list(APPEND configure_cmd "-DCMAKE_BUILD_TYPE=None")
 list(APPEND configure_cmd ${consumer_args})
 
-file(REMOVE_RECURSE "${CONSUMER_BINARY_DIR}")
+# Every run configures from scratch (the cache is removed, so each find_package and option is
+# evaluated anew), but an existing build tree keeps its object files and the build tool's
+# dependency records: the build step then recompiles only what the changed slosh headers touch,
+# as in a user's project (cmake --install keeps the headers' time stamps). A clean clone, as
+# in CI, always builds everything.
+file(REMOVE "${CONSUMER_BINARY_DIR}/CMakeCache.txt")
 run_step(configure ${configure_cmd})
 
 if(NOT "${EXPECT_CONFIGURE_FAILURE_REGEX}" STREQUAL "")

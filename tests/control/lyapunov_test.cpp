@@ -3,7 +3,10 @@
 // printed mass-spring law destabilizes, and limits hold on the physical plant.
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -130,7 +133,8 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   const auto v = make_vehicle<2>(preset.parameters);
   const double limit = 5.0 * presets::kDeg, rate = 2.0 * presets::kDeg;  // 2 deg/s
   const RateLimitedGimbal servo(v, rate, 0.05);
-  const Actuated act(v, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
+  const Actuated act(servo, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
+  ASSERT_TRUE(act.behind_gimbal());
   Eigen::VectorXd x0(9);
   x0 << preset.x0, 0.0;
   SimulationOptions opt;
@@ -151,6 +155,46 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   EXPECT_LE(fastest, rate + sample_error);
   EXPECT_GT(fastest, 0.9 * rate);  // the limit is active: the command asks for more
   EXPECT_THROW(RateLimitedGimbal(v, 0.0), std::invalid_argument);
+}
+
+// Actuated drives the plant it was built from: the vehicle (8 states) or the vehicle behind a
+// gimbal (9 states, the last the actual gimbal angle, for which the moment is computed). A
+// state of the other plant is refused with both sizes named, not silently reinterpreted.
+template <class F>
+void expect_invalid_argument(F f, std::initializer_list<const char*> parts) {
+  try {
+    f();
+    ADD_FAILURE() << "no std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    for (const char* p : parts) EXPECT_NE(msg.find(p), std::string::npos) << msg;
+  }
+}
+
+TEST(Lyapunov, ActuatedRefusesTheStateOfAnotherPlant) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const RateLimitedGimbal servo(v, 2.0 * presets::kDeg, 0.05);
+  const MassSpringLyapunov law(thesis_mass_spring_gains());
+  const Actuated direct(v, law), behind(servo, law);
+  EXPECT_FALSE(direct.behind_gimbal());
+  EXPECT_EQ(direct.state_size(), 8);
+  EXPECT_EQ(behind.state_size(), 9);
+  Eigen::VectorXd xg(9);
+  xg << preset.x0, 0.01;
+  const Eigen::VectorXd xv = preset.x0;
+  expect_invalid_argument([&] { (void)direct(0.0, xg); }, {"state.size() = 9", "state size 8"});
+  expect_invalid_argument([&] { (void)behind(0.0, xv); },
+                          {"state.size() = 8", "RateLimitedGimbal (state size 9)"});
+  expect_invalid_argument([&] { (void)direct.report(0.0, xg); }, {"state.size() = 9"});
+  // Behind the gimbal the vehicle sees delta_g = x(8): the moment is that of the actual angle,
+  // so the pitch acceleration is the commanded u2 whatever the lag (thesis (3.31) inverted at
+  // delta_g instead of delta).
+  const Inputs<double> u = behind(0.0, xg);
+  Eigen::VectorXd xdot(9);
+  servo.derivative(xg, u, xdot);
+  const TransformedInputs<double> tu = law(0.0, xg);
+  EXPECT_NEAR(xdot(state_index::kThetaDot), tu.u2, 1e-9 * std::max(1.0, std::abs(tu.u2)));
 }
 
 // With the default limits (|delta| <= 90 deg) an infeasible command puts the gimbal at the

@@ -223,20 +223,42 @@ std::vector<std::string> transformed_extra_names(const TP& policy) {
 /// OnLimit::kThrow throws ActuatorLimitError naming the time, the command and the limit).
 /// Extra columns: u1, u2 (commanded), sin_required (|.| > 1: no real angle), then the
 /// transformed policy's own columns.
+///
+/// The plant it drives is fixed at construction: built from a Vehicle, it drives that vehicle
+/// (states of the vehicle's size); built from a RateLimitedGimbal, it drives the vehicle behind
+/// that gimbal (one more state, the actual gimbal angle delta_g): its delta is then the servo
+/// command, and the moment M is computed for the angle the vehicle actually has, so that
+/// theta_ddot = u2 still holds while the gimbal lags. A state of any other size is refused
+/// (std::invalid_argument naming both sizes).
 template <class V, TransformedPolicy TP>
 class Actuated {
  public:
+  /// Drives `vehicle` directly (held by pointer: it must outlive the policy).
   Actuated(const V& vehicle, TP policy, ActuatorLimits limits = {},
            OnLimit on_limit = OnLimit::kSaturate)
       : vehicle_(&vehicle), policy_(std::move(policy)), limits_(limits), on_limit_(on_limit) {
     validate(limits_);
   }
+  /// Drives the vehicle behind `plant` (held by pointer: it must outlive the policy).
+  Actuated(const RateLimitedGimbal<V>& plant, TP policy, ActuatorLimits limits = {},
+           OnLimit on_limit = OnLimit::kSaturate)
+      : Actuated(plant.vehicle(), std::move(policy), limits, on_limit) {
+    behind_gimbal_ = true;
+  }
 
   /// Temporaries are not accepted: the policy keeps a pointer to the vehicle.
   Actuated(const V&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate) = delete;
+  Actuated(const RateLimitedGimbal<V>&&, TP, ActuatorLimits = {},
+           OnLimit = OnLimit::kSaturate) = delete;
+
+  /// True when built from a RateLimitedGimbal (the state ends with the actual gimbal angle).
+  bool behind_gimbal() const { return behind_gimbal_; }
+  /// Size of the states it accepts: the vehicle's, plus one behind a gimbal.
+  Eigen::Index state_size() const { return vehicle_->state_size() + (behind_gimbal_ ? 1 : 0); }
 
   template <class D>
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    if (x.size() != state_size()) throw_wrong_plant(x.size());
     VehicleTerms<typename D::Scalar, V::kModes> terms;
     vehicle_->compute(x.head(vehicle_->state_size()), terms);
     return (*this)(t, x, terms);
@@ -248,12 +270,14 @@ class Actuated {
   Inputs<typename D::Scalar> operator()(
       double t, const Eigen::MatrixBase<D>& x,
       const VehicleTerms<typename D::Scalar, V::kModes>& terms) const {
+    if (x.size() != state_size()) throw_wrong_plant(x.size());
     const auto r = realize_at(terms, x, policy_(t, x));
     if (on_limit_ == OnLimit::kThrow && r.saturated) throw_limit(t, r);
     return r.applied;
   }
 
   PolicySample report(double t, const Eigen::VectorXd& x) const {
+    if (x.size() != state_size()) throw_wrong_plant(x.size());
     const TransformedInputs<double> u = policy_(t, x);
     VehicleTerms<double, V::kModes> terms;
     vehicle_->compute(x.head(vehicle_->state_size()), terms);
@@ -269,8 +293,7 @@ class Actuated {
       const Eigen::Index n = vehicle_->state_size();
       const Eigen::VectorXd xv = x.head(n);
       Inputs<double> seen = r.applied;
-      if (x.size() == n + 1)
-        seen.delta = x(n);  // behind a RateLimitedGimbal the vehicle sees its state
+      if (behind_gimbal_) seen.delta = x(n);  // the vehicle sees the actual gimbal angle
       const Eigen::VectorXd xdot = vehicle_->derivative(xv, seen);
       own = policy_.extra_values(t, xv, xdot);
     }
@@ -294,13 +317,22 @@ class Actuated {
     using S = typename D::Scalar;
     auto r = realize(*vehicle_, terms, x, u, limits_);
     const Eigen::Index n = vehicle_->state_size();
-    if (x.size() == n + 1) {
+    if (behind_gimbal_) {
       S M = moment_for_pitch(*vehicle_, terms, S(x(n)), u.u2);
       if (scalar_value(M) > limits_.moment_max) M = S(limits_.moment_max);
       if (scalar_value(M) < -limits_.moment_max) M = S(-limits_.moment_max);
       r.applied.M = M;
     }
     return r;
+  }
+
+  [[noreturn]] void throw_wrong_plant(Eigen::Index size) const {
+    throw std::invalid_argument(
+        "Actuated: state.size() = " + std::to_string(size) + ", but this policy was built for " +
+        (behind_gimbal_ ? "a vehicle behind a RateLimitedGimbal (state size " +
+                              std::to_string(state_size()) + ")"
+                        : "a vehicle (state size " + std::to_string(state_size()) + ")") +
+        ": construct Actuated from the plant it drives (the Vehicle, or the RateLimitedGimbal)");
   }
 
   template <class R>
@@ -321,6 +353,7 @@ class Actuated {
   TP policy_;
   ActuatorLimits limits_;
   OnLimit on_limit_;
+  bool behind_gimbal_ = false;
 };
 
 /// Policy wrapper for CommandedAccelerationPlant: passes the transformed inputs through and reports

@@ -163,6 +163,7 @@ class Fuel {
       t.D(n) = e.D;
       t.q(n) = e.q;
     }
+    mirror_lower(t.A);
   }
 
   /// The fuel response (see response(x, r)) from precomputed terms.
@@ -210,8 +211,17 @@ class Fuel {
     rhs(2) -= mu * (-px * bz);
   }
 
+  /// Copies the lower triangle of a 3x3 block onto its upper triangle.
+  template <class Scalar>
+  static void mirror_lower(Eigen::Matrix<Scalar, 3, 3>& A) {
+    A(0, 1) = A(1, 0);
+    A(0, 2) = A(2, 0);
+    A(1, 2) = A(2, 1);
+  }
+
   /// Element n's coupling row, diagonal entry and generalized force; adds its rigid-body block
-  /// to A and its velocity-product force to rhs.
+  /// to the lower triangle of A (the caller mirrors it, see mirror_lower()) and its
+  /// velocity-product force to rhs.
   template <class DX, class Scalar>
   ElementTerms<Scalar> element_terms(const Eigen::MatrixBase<DX>& x, Eigen::Index n,
                                      Eigen::Matrix<Scalar, 3, 3>& A,
@@ -227,20 +237,21 @@ class Fuel {
     // Velocity-product part of the inertial acceleration of the point: J_dot nu + w x V.
     const Scalar bx = w * k.dz * ed + k.ddx * ed * ed + w * Vz;
     const Scalar bz = -w * k.dx * ed + k.ddz * ed * ed - w * Vx;
+    // Each AD operation is a pass over the derivative array: the products with mu are formed
+    // once and reused.
+    const Scalar mx = mu * k.x, mz = mu * k.z, mdx = mu * k.dx, mdz = mu * k.dz;
     A(0, 0) += mu;
     A(1, 1) += mu;
-    A(0, 2) += mu * k.z;
-    A(2, 0) += mu * k.z;
-    A(1, 2) -= mu * k.x;
-    A(2, 1) -= mu * k.x;
-    A(2, 2) += mu * (k.x * k.x + k.z * k.z) + J;
+    A(2, 0) += mz;
+    A(2, 1) -= mx;
+    A(2, 2) += mx * k.x + mz * k.z + J;
     rhs(0) -= mu * bx;
     rhs(1) -= mu * bz;
-    rhs(2) -= mu * (k.z * bx - k.x * bz);
+    rhs(2) -= mz * bx - mx * bz;
     ElementTerms<Scalar> e;
-    e.B << mu * k.dx, mu * k.dz, mu * (k.z * k.dx - k.x * k.dz) + J * kappa;
-    e.D = mu * (k.dx * k.dx + k.dz * k.dz) + J * kappa * kappa;
-    e.q = Element::generalized_force(p, eta, ed) - mu * (k.dx * bx + k.dz * bz);
+    e.B << mdx, mdz, mz * k.dx - mx * k.dz + J * kappa;
+    e.D = mdx * k.dx + mdz * k.dz + J * kappa * kappa;
+    e.q = Element::generalized_force(p, eta, ed) - (mdx * bx + mdz * bz);
     return e;
   }
 

@@ -184,12 +184,28 @@ class Vehicle {
     t.S = t.A;
     t.c = t.b;
     Fuel<Element, N>::add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, t.S, t.c);
-    // Fold every element into the 3x3 Schur complement of the arrowhead mass matrix.
+    // Fold every element into the 3x3 Schur complement of the arrowhead mass matrix,
+    // S -= B_n B_n^T / D_n and c -= B_n q_n / D_n: one division per element and the lower
+    // triangle only (S is symmetric), then mirrored. For the AD scalars every operation costs a
+    // pass over the derivative array, so the operation count matters as much as in double.
     for (Eigen::Index n = 0; n < mode_count(); ++n) {
-      const Eigen::Matrix<Scalar, 3, 1> Bn = t.B.col(n);
-      t.S.noalias() -= (Bn * Bn.transpose()) / t.D(n);
-      t.c.noalias() -= Bn * (t.q(n) / t.D(n));
+      const Scalar inv_d = 1.0 / t.D(n);
+      const Scalar b0 = t.B(0, n), b1 = t.B(1, n), b2 = t.B(2, n);
+      const Scalar g0 = b0 * inv_d, g1 = b1 * inv_d, g2 = b2 * inv_d;
+      t.S(0, 0) -= g0 * b0;
+      t.S(1, 0) -= g1 * b0;
+      t.S(2, 0) -= g2 * b0;
+      t.S(1, 1) -= g1 * b1;
+      t.S(2, 1) -= g2 * b1;
+      t.S(2, 2) -= g2 * b2;
+      const Scalar& qn = t.q(n);
+      t.c(0) -= g0 * qn;
+      t.c(1) -= g1 * qn;
+      t.c(2) -= g2 * qn;
     }
+    t.S(0, 1) = t.S(1, 0);
+    t.S(0, 2) = t.S(2, 0);
+    t.S(1, 2) = t.S(2, 1);
   }
 
   /// Generalized input forces tau(delta, M) on the rigid rows [N, N, N m].
