@@ -219,46 +219,6 @@ inline SimulationOptions simulation_options(const CommonOptions& o, double slosh
 }
 
 // ------------------------------------------------------------------------------------------
-// A saturating wrapper for physical policies (LQR)
-// ------------------------------------------------------------------------------------------
-
-/// Clamps the gimbal angle of a physical policy to +-delta_max and the moment to +-moment_max;
-/// reports the command, the applied inputs and the saturated samples. Works on AD scalars (a
-/// clamped input is a constant, its derivative zero).
-template <PhysicalPolicy P>
-class Limited {
- public:
-  Limited(P policy, ActuatorLimits limits) : policy_(std::move(policy)), limits_(limits) {
-    validate(limits_);
-  }
-
-  template <class D>
-  Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
-    using S = typename D::Scalar;
-    Inputs<S> u = policy_(t, x);
-    const double d = scalar_value(u.delta), m = scalar_value(u.M);
-    if (d > limits_.delta_max) u.delta = S(limits_.delta_max);
-    if (d < -limits_.delta_max) u.delta = S(-limits_.delta_max);
-    if (m > limits_.moment_max) u.M = S(limits_.moment_max);
-    if (m < -limits_.moment_max) u.M = S(-limits_.moment_max);
-    return u;
-  }
-
-  PolicySample report(double t, const Eigen::VectorXd& x) const {
-    PolicySample s;
-    s.commanded = policy_(t, x);
-    s.applied = (*this)(t, x);
-    s.saturated = s.applied.delta != s.commanded.delta || s.applied.M != s.commanded.M;
-    return s;
-  }
-  std::vector<std::string> extra_names() const { return {}; }
-
- private:
-  P policy_;
-  ActuatorLimits limits_;
-};
-
-// ------------------------------------------------------------------------------------------
 // Runs, CSV files and summaries
 // ------------------------------------------------------------------------------------------
 

@@ -277,7 +277,7 @@ int main(int argc, char** argv) {
       plotted.push_back(r.name);
     }
     if (o.controller == "lqr" || o.controller == "all") {
-      const se::Limited<SteeringLqr> policy(SteeringLqr(designs.front()), limits);
+      const slosh::Limited<SteeringLqr> policy(SteeringLqr(designs.front()), limits);
       se::Run r{"two_mass_lqr_ours", "physical",
                 "OUR LQR (inertial transverse velocity Z as a state), physical plant, "
                 "|delta| <= " +

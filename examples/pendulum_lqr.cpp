@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
       plotted.push_back(r.name);
     }
     if (o.controller == "lqr" || o.controller == "all") {
-      const se::Limited<LqrPolicy> policy(LqrPolicy(d), limits);
+      const slosh::Limited<LqrPolicy> policy(LqrPolicy(d), limits);
       se::Run r{"pendulum_lqr_thesis", "physical",
                 "thesis LQR (Q = I, R = diag(10, 0.01)), physical plant, |delta| <= " +
                     se::fmt(o.gimbal_limit_deg) + " deg, |M| <= " + se::fmt(o.moment_limit) +

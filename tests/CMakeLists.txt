@@ -29,6 +29,7 @@ slosh_add_test(no_malloc_test SOURCES integrators/no_malloc_test.cpp LIBS slosh:
 slosh_add_test(actuation_test SOURCES control/actuation_test.cpp)
 slosh_add_test(lyapunov_test SOURCES control/lyapunov_test.cpp LIBS slosh_instances)
 slosh_add_test(lqr_policy_test SOURCES control/lqr_policy_test.cpp LIBS slosh_instances)
+slosh_add_test(callable_policy_test SOURCES control/callable_policy_test.cpp LIBS slosh_instances)
 slosh_add_test(excitation_validation_test SOURCES excitation/validation_test.cpp LIBS slosh::cvode)
 slosh_add_test(excitation_frequency_response_test SOURCES excitation/frequency_response_test.cpp LIBS slosh::cvode)
 slosh_add_test(excitation_time_domain_test SOURCES excitation/time_domain_test.cpp LIBS slosh::cvode)
@@ -44,7 +45,7 @@ add_test(NAME element_contract.message
                  "-I${_slosh_eigen_inc}" "${CMAKE_CURRENT_SOURCE_DIR}/models/bad_element.cpp")
 set_tests_properties(element_contract.message PROPERTIES
   PASS_REGULAR_EXPRESSION "slosh element: missing `template <class S> static PointKinematics<S> kinematics")
-# A double-only policy under the AD Jacobian: one readable line (bad_policy.cpp must not compile).
+# The AD Jacobian of a double-only policy: one readable line (bad_policy.cpp must not compile).
 get_target_property(_slosh_sundials_inc SUNDIALS::cvode INTERFACE_INCLUDE_DIRECTORIES)
 set(_slosh_policy_inc)
 foreach(_d IN LISTS _slosh_sundials_inc)
@@ -56,3 +57,10 @@ add_test(NAME policy_contract.message
                  "${CMAKE_CURRENT_SOURCE_DIR}/models/bad_policy.cpp")
 set_tests_properties(policy_contract.message PROPERTIES
   PASS_REGULAR_EXPRESSION "slosh: this policy cannot be differentiated")
+# A callable of the wrong shape given to simulate(): one line that says what a policy is.
+add_test(NAME policy_contract.shape_message
+         COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"
+                 "-I${_slosh_eigen_inc}" ${_slosh_policy_inc}
+                 "${CMAKE_CURRENT_SOURCE_DIR}/models/bad_policy_shape.cpp")
+set_tests_properties(policy_contract.shape_message PROPERTIES
+  PASS_REGULAR_EXPRESSION "slosh: a policy is a copyable callable")

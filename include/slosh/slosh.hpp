@@ -3,7 +3,10 @@
 #pragma once
 
 #include "slosh/control/actuation.hpp"
+#include "slosh/control/callable_policy.hpp"
+#include "slosh/control/limited.hpp"
 #include "slosh/control/lyapunov_laws.hpp"
+#include "slosh/control/pd_attitude.hpp"
 #include "slosh/control/policy.hpp"
 #include "slosh/core/closed_loop.hpp"
 #include "slosh/core/config.hpp"

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -59,6 +60,26 @@ class ClosedLoop {
   /// plant, Eigen::AutoDiffScalar with a dynamic derivative vector otherwise.
   using AD = std::conditional_t<kN == Eigen::Dynamic, Eigen::AutoDiffScalar<Eigen::VectorXd>,
                                 Dual<(kN > 0 ? kN : 1)>>;
+  /// True when the policy returns the plant's inputs in AD scalars for an AD state (its call
+  /// operator is a template over the state), so that jacobian() can go through it. A policy
+  /// written for double states only (a lambda taking `const Eigen::Ref<const Eigen::VectorXd>&`,
+  /// a lookup table, a std::function) is not: then jacobian() must not be called, and CVODE
+  /// (CvodeJacobian::Auto) uses its difference quotient instead; no AD code is instantiated.
+  static constexpr bool kDifferentiable = requires(
+      const V& v, const P& p, const Eigen::Matrix<AD, kN, 1>& xa, Eigen::Matrix<AD, kN, 1>& xd) {
+    v.derivative(xa, p(0.0, xa), xd);
+  };
+  /// Read by slosh::Cvode (OdeProblemWithJacobian): the AD Jacobian exists only for a
+  /// differentiable policy.
+  static constexpr bool kProvidesJacobian = kDifferentiable;
+  /// How jacobian() differentiates (CvodeStats::jacobian).
+  static std::string jacobian_method() {
+    if constexpr (kN == Eigen::Dynamic) {
+      return "automatic differentiation (Eigen::AutoDiffScalar<VectorXd>)";
+    } else {
+      return "automatic differentiation (slosh::Dual<" + std::to_string(kN) + ">)";
+    }
+  }
 
   /// @param vehicle  The plant; held by pointer, must outlive the loop.
   /// @param policy   The policy (copied).
@@ -85,13 +106,10 @@ class ClosedLoop {
   }
 
   /// J = d rhs / dx at (t [s], x) by forward automatic differentiation (n x n, written whole).
+  /// Only for a differentiable policy (kDifferentiable); otherwise a static_assert says what to
+  /// write.
   void jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                 Eigen::Ref<Eigen::MatrixXd> J) const {
-    // The policy must return the plant's inputs in AD scalars for an AD state.
-    constexpr bool kDifferentiable = requires(
-        const V& v, const P& p, const Eigen::Matrix<AD, kN, 1>& xa, Eigen::Matrix<AD, kN, 1>& xd) {
-      v.derivative(xa, p(0.0, xa), xd);
-    };
     static_assert(kDifferentiable,
                   "slosh: this policy cannot be differentiated: its call operator must be a "
                   "template over the state, `template <class D> Inputs<typename D::Scalar> "

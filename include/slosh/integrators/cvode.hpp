@@ -71,13 +71,28 @@ concept OdeProblem = requires(P& p, double t, const Eigen::Ref<const Eigen::Vect
   p.rhs(t, x, xdot);
 };
 
+namespace detail {
+/// False when the problem declares `static constexpr bool kProvidesJacobian = false` (a
+/// slosh::ClosedLoop whose policy cannot be differentiated), true otherwise.
+template <class P>
+constexpr bool jacobian_enabled() {
+  if constexpr (requires { P::kProvidesJacobian; }) {
+    return static_cast<bool>(P::kProvidesJacobian);
+  } else {
+    return true;
+  }
+}
+}  // namespace detail
+
 /// An OdeProblem that also provides its dense Jacobian J = df/dx.
 ///
 /// `p.jacobian(t, x, J)` writes the n x n Jacobian into the column-major `J`
 /// (an `Eigen::Ref<Eigen::MatrixXd>` mapping the SUNDIALS dense matrix; it is zeroed before the
-/// call, so only non-zero entries need to be written).
+/// call, so only non-zero entries need to be written). A problem whose `jacobian()` member
+/// exists but cannot be used declares `static constexpr bool kProvidesJacobian = false`; it may
+/// also name how its Jacobian is computed with `jacobian_method()` (shown in CvodeStats).
 template <class P>
-concept OdeProblemWithJacobian = OdeProblem<P> &&
+concept OdeProblemWithJacobian = OdeProblem<P> && detail::jacobian_enabled<P>() &&
     requires(P& p, double t, const Eigen::Ref<const Eigen::VectorXd>& x,
              Eigen::Ref<Eigen::MatrixXd> J) {
   p.jacobian(t, x, J);
@@ -634,6 +649,7 @@ class Cvode {
     s.root_events = static_cast<long>(root_events_.size());
     s.warnings = core_->warnings;
     s.wall_time_seconds = wall_time_;
+    s.jacobian = jacobian_source_;
     return s;
   }
 
@@ -694,9 +710,24 @@ class Cvode {
     [[maybe_unused]] bool analytic = false;
     if constexpr (OdeProblemWithJacobian<P>) {
       analytic = options_.jacobian != CvodeJacobian::DifferenceQuotient;
-    } else if (options_.jacobian == CvodeJacobian::Analytic) {
+    } else if (options_.jacobian == CvodeJacobian::Analytic &&
+               options_.iteration == CvodeIteration::Newton) {
       throw std::invalid_argument(
-          "jacobian = Analytic: the problem type provides no jacobian(t, x, J) member");
+          "CvodeOptions.jacobian = Analytic: the problem provides no usable jacobian(t, x, J) "
+          "(for a closed loop: the policy is written for double states only, so no automatic "
+          "differentiation goes through it); use CvodeJacobian::Auto or DifferenceQuotient, or "
+          "make the policy's call operator a template over the state");
+    }
+    if (options_.iteration != CvodeIteration::Newton) {
+      jacobian_source_ = "none (fixed-point iteration)";
+    } else if (analytic) {
+      if constexpr (requires { std::string(P::jacobian_method()); }) {
+        jacobian_source_ = P::jacobian_method();
+      } else {
+        jacobian_source_ = "analytic (the problem's jacobian())";
+      }
+    } else {
+      jacobian_source_ = "difference quotient (CVODE)";
     }
 
     t_ = t0;
@@ -833,6 +864,7 @@ class Cvode {
   }
 
   CvodeOptions options_;
+  std::string jacobian_source_;  // CvodeStats::jacobian
   std::unique_ptr<Core> core_;
   double t_ = 0.0;       // current (output) time
   double origin_ = 0.0;  // t0 of the last construction / reinit, the grid anchor

@@ -43,6 +43,11 @@ struct CvodeStats {
   /// Wall-clock time spent advancing the integrator (Cvode::step_to() and Cvode::step(), which
   /// integrate_times() calls) [s]; the time spent in observers is not included.
   double wall_time_seconds = 0.0;
+  /// How the Newton iteration's Jacobian is obtained: the problem's own (a closed loop names its
+  /// automatic-differentiation scalar, e.g. "automatic differentiation (slosh::Dual<8>)"),
+  /// "difference quotient (CVODE)" (Auto with a policy written for double states only, or
+  /// DifferenceQuotient), or "none (fixed-point iteration)". Empty if not integrated by Cvode.
+  std::string jacobian;
 };
 
 /// One root event: its time and which root functions fired.

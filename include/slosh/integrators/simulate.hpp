@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "slosh/control/actuation.hpp"
+#include "slosh/control/callable_policy.hpp"
 #include "slosh/control/policy.hpp"
 #include "slosh/core/closed_loop.hpp"
 #include "slosh/core/errors.hpp"
@@ -43,24 +44,11 @@ std::vector<std::string> state_names(const V& plant) {
   return plant.state_names();
 }
 
-/// Simulates `vehicle` under `policy` from x0 (at t = 0) to options.cvode.stop_time.
-///
-/// @param observer optional callable `observer(double t, const Eigen::VectorXd& x,
-///        const PolicySample& s)`, called at every sample as soon as it is computed (e.g. a
-///        CsvWriter), so an interrupted run keeps what was already written.
-/// @returns the Trajectory (names, samples, per-sample policy data, root times and events,
-///          slosh-bound data, statistics).
-/// @throws std::invalid_argument for a bad x0 (size, non-finite) or bad options (including an
-///         unset options.cvode.stop_time); IntegrationFailure (an IntegrationError naming the
-///         SUNDIALS flag, the time reached and the step count) with the partial trajectory when
-///         CVODE fails, including when the right-hand side produces a non-finite value (an
-///         exception thrown by the plant or the policy is nested in it).
-template <class V, Policy P, class Observer = std::nullptr_t>
-requires requires(const V& v, const P& p, const Eigen::VectorXd& x, Eigen::VectorXd& xd) {
-  v.derivative(x, p(0.0, x), xd);
-}
-Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0,
-                    const SimulationOptions& options = {}, Observer&& observer = nullptr) {
+namespace detail {
+/// simulate() for a policy P that is callable as `p(t, x)` on the plant's state.
+template <class V, class P, class Observer>
+Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::VectorXd& x0,
+                           const SimulationOptions& options, Observer&& observer) {
   vehicle.check_state(x0, "x0");
   ClosedLoop<V, P> loop(vehicle, policy, options.events);
   Trajectory traj;
@@ -86,6 +74,47 @@ Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0
   Cvode<ClosedLoop<V, P>> cvode(loop, 0.0, x0, options.cvode);
   detail::integrate_into(cvode, traj, record);
   return traj;
+}
+}  // namespace detail
+
+/// Simulates `vehicle` under `policy` from x0 (at t = 0) to options.cvode.stop_time.
+///
+/// @param observer optional callable `observer(double t, const Eigen::VectorXd& x,
+///        const PolicySample& s)`, called at every sample as soon as it is computed (e.g. a
+///        CsvWriter), so an interrupted run keeps what was already written.
+/// @returns the Trajectory (names, samples, per-sample policy data, root times and events,
+///          slosh-bound data, statistics).
+/// @throws std::invalid_argument for a bad x0 (size, non-finite) or bad options (including an
+///         unset options.cvode.stop_time); IntegrationFailure (an IntegrationError naming the
+///         SUNDIALS flag, the time reached and the step count) with the partial trajectory when
+///         CVODE fails, including when the right-hand side produces a non-finite value (an
+///         exception thrown by the plant or the policy is nested in it).
+template <class V, class P, class Observer = std::nullptr_t>
+Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0,
+                    const SimulationOptions& options = {}, Observer&& observer = nullptr) {
+  if constexpr (ReportingCallable<P> && !Policy<P>) {
+    return simulate(vehicle, CallablePolicy<P>(policy), x0, options,
+                    std::forward<Observer>(observer));
+  } else {
+    constexpr bool kCallable =
+        requires(const V& v, const P& p, const Eigen::VectorXd& x, Eigen::VectorXd& xd) {
+      v.derivative(x, p(0.0, x), xd);
+    };
+    static_assert(
+        kCallable,
+        "slosh: a policy is a copyable callable `policy(double t, x)` returning the plant's "
+        "inputs (slosh::Inputs<double> for a Vehicle), e.g. `[](double t, const "
+        "Eigen::Ref<const Eigen::VectorXd>& x) { return slosh::Inputs<double>{delta, M}; }`, or "
+        "`policy(t, x, slosh::PolicySample& report)`; a template over the state "
+        "(`const Eigen::MatrixBase<D>&` returning Inputs<typename D::Scalar>) also gives the AD "
+        "Jacobian");
+    if constexpr (kCallable) {
+      return detail::simulate_policy(vehicle, policy, x0, options,
+                                     std::forward<Observer>(observer));
+    } else {
+      return Trajectory{};  // not reached: the static_assert above has failed
+    }
+  }
 }
 
 /// The thesis's way of simulating a transformed-input policy (CommandedAccelerationPlant with

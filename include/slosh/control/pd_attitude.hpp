@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: MIT
+// PdAttitude: the classic thrust-vector-control baseline, a PD law on the pitch attitude.
+#pragma once
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slosh/control/policy.hpp"
+#include "slosh/core/errors.hpp"
+#include "slosh/core/state.hpp"
+
+namespace slosh {
+
+/// A PD attitude law through the gimbal, the classic TVC baseline:
+///   delta = clamp(-(kp (theta - theta_ref) + kd theta_dot), -delta_max, +delta_max),  M = 0,
+/// with kp [rad of gimbal per rad] and kd [rad per rad/s]. It knows nothing of the slosh modes
+/// (that is the point of a baseline). Gimbal rate limits: fly it behind a RateLimitedGimbal.
+/// Differentiable (the clamped angle is a constant for the AD Jacobian). tuned() picks the
+/// gains for a closed-loop rigid-body bandwidth and damping ratio.
+class PdAttitude {
+ public:
+  /// @param kp, kd gains (finite); @param delta_max gimbal limit [rad], (0, pi/2];
+  /// @param theta_ref attitude reference [rad] (finite).
+  /// @throws std::invalid_argument naming the field, the value and the rule.
+  PdAttitude(double kp, double kd, double delta_max = std::numbers::pi / 2, double theta_ref = 0.0)
+      : kp_(kp), kd_(kd), delta_max_(delta_max), theta_ref_(theta_ref) {
+    require_finite("PdAttitude.kp", kp);
+    require_finite("PdAttitude.kd", kd);
+    require_finite("PdAttitude.theta_ref", theta_ref);
+    if (!(delta_max > 0.0 && delta_max <= std::numbers::pi / 2))
+      throw_invalid("PdAttitude.delta_max", delta_max, "must be in (0, pi/2] rad");
+  }
+
+  /// Gains that give the rigid pitch loop theta_ddot = b delta (b = d theta_ddot / d delta of
+  /// `plant` at state x and zero inputs, slosh accelerations eliminated, by a central
+  /// difference) the characteristic polynomial s^2 + 2 zeta omega s + omega^2:
+  /// kp = omega^2 / b, kd = 2 zeta omega / b. The slosh modes are not in this model: check the
+  /// loop with them (simulate, or the linear model).
+  /// @param omega closed-loop bandwidth [rad/s], > 0; @param zeta damping ratio, >= 0.
+  /// @throws std::invalid_argument for a bad argument or a plant with no pitch authority
+  /// through delta at x (|b| tiny or not finite).
+  template <class Plant>
+  static PdAttitude tuned(const Plant& plant, const Eigen::VectorXd& x, double omega, double zeta,
+                          double delta_max = std::numbers::pi / 2, double theta_ref = 0.0) {
+    require_positive("PdAttitude::tuned.omega", omega);
+    require_finite("PdAttitude::tuned.zeta", zeta);
+    if (zeta < 0.0) throw_invalid("PdAttitude::tuned.zeta", zeta, "must be >= 0");
+    plant.check_state(x, "PdAttitude::tuned.x");
+    const double h = 1e-6;  // [rad]; theta_ddot is smooth in delta (sin, cos)
+    Eigen::VectorXd up(x.size()), down(x.size());
+    plant.derivative(x, Inputs<double>{h, 0.0}, up);
+    plant.derivative(x, Inputs<double>{-h, 0.0}, down);
+    const double b = (up(state_index::kThetaDot) - down(state_index::kThetaDot)) / (2.0 * h);
+    if (!std::isfinite(b) || std::abs(b) < 1e-12) {
+      std::ostringstream os;
+      os << "PdAttitude::tuned: d(theta_ddot)/d(delta) = " << b
+         << " 1/s^2 at the given state: the gimbal has no pitch authority there";
+      throw std::invalid_argument(os.str());
+    }
+    return PdAttitude(omega * omega / b, 2.0 * zeta * omega / b, delta_max, theta_ref);
+  }
+
+  template <class D>
+  Inputs<typename D::Scalar> operator()(double /*t*/, const Eigen::MatrixBase<D>& x) const {
+    using S = typename D::Scalar;
+    S delta = -(kp_ * (x(state_index::kTheta) - theta_ref_) + kd_ * x(state_index::kThetaDot));
+    const double d = scalar_value(delta);
+    if (d > delta_max_) delta = S(delta_max_);
+    if (d < -delta_max_) delta = S(-delta_max_);
+    return {delta, S(0.0)};
+  }
+
+  /// applied (clamped) and commanded (unclamped) inputs; saturated when the clamp acted.
+  PolicySample report(double t, const Eigen::VectorXd& x) const {
+    PolicySample s;
+    s.applied = (*this)(t, x);
+    s.commanded = Inputs<double>{
+        -(kp_ * (x(state_index::kTheta) - theta_ref_) + kd_ * x(state_index::kThetaDot)), 0.0};
+    s.saturated = s.applied.delta != s.commanded.delta;
+    return s;
+  }
+  std::vector<std::string> extra_names() const { return {}; }
+
+  double kp() const { return kp_; }                ///< [rad/rad]
+  double kd() const { return kd_; }                ///< [rad/(rad/s)]
+  double delta_max() const { return delta_max_; }  ///< [rad]
+  double theta_ref() const { return theta_ref_; }  ///< [rad]
+
+ private:
+  double kp_, kd_, delta_max_, theta_ref_;
+};
+
+static_assert(DifferentiablePolicy<PdAttitude>);
+
+}  // namespace slosh
