@@ -289,6 +289,10 @@ int register_all() {
     add(p + "adams_dq", library_burn, c,
         with(base, CvodeMethod::Adams, CvodeJacobian::DifferenceQuotient));
   }
+  // A policy written for double states only (the differentiable one's bdf_ad and bdf_dq above
+  // are its comparison, in the same run).
+  add("variant/pendulum_lqr/bdf_double_only_policy", library_burn, Case::kPendulumLqrDoubleOnly,
+      with(base, CvodeMethod::Bdf, CvodeJacobian::Auto));
   benchmark::RegisterBenchmark("variant/two_mass/baseline_adams_dq", baseline_burn,
                                with(base, CvodeMethod::Adams, CvodeJacobian::DifferenceQuotient),
                                false)

@@ -25,6 +25,7 @@ const Eigen::VectorXd& reference_state(Case c) {
       return four;
     }
     case Case::kPendulumLqr:
+    case Case::kPendulumLqrDoubleOnly:  // the same problem
       break;
   }
   static const Eigen::VectorXd pendulum = compute_reference(Case::kPendulumLqr);

@@ -17,6 +17,8 @@ const char* case_name(Case c) {
       return "four_mass";
     case Case::kPendulumLqr:
       return "pendulum_lqr";
+    case Case::kPendulumLqrDoubleOnly:
+      return "pendulum_lqr_double_only";
   }
   return "?";
 }
@@ -28,6 +30,7 @@ Eigen::VectorXd initial_state(Case c) {
     case Case::kFourMass:
       return presets::avum_four_mass().x0;
     case Case::kPendulumLqr:
+    case Case::kPendulumLqrDoubleOnly:
       return presets::pendulum_table_4_1().x0;
   }
   throw std::invalid_argument("unknown case");
@@ -65,6 +68,8 @@ LibraryRun run_library(Case c, const CvodeOptions& options, const Eigen::VectorX
       return detail::run_four_mass(options, x0);
     case Case::kPendulumLqr:
       return detail::run_pendulum_lqr(options, x0);
+    case Case::kPendulumLqrDoubleOnly:
+      return detail::run_pendulum_lqr_double_only(options, x0);
   }
   throw std::invalid_argument("unknown case");
 }

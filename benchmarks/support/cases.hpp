@@ -16,6 +16,9 @@ enum class Case {
               ///< (stiff)
   kFourMass,  ///< Table 3.2, same law and mode
   kPendulumLqr,  ///< Table 4.1, section 4.2.1 LQR on the physical plant, simulate
+  /// The same LQR through a lambda written for double states: CVODE's difference-quotient
+  /// Jacobian, no AD instantiated (a user's lookup table or callback behaves so).
+  kPendulumLqrDoubleOnly,
 };
 
 const char* case_name(Case c);

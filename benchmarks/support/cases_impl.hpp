@@ -11,6 +11,7 @@ namespace slosh::bench::detail {
 LibraryRun run_two_mass(const CvodeOptions& options, const Eigen::VectorXd& x0);
 LibraryRun run_four_mass(const CvodeOptions& options, const Eigen::VectorXd& x0);
 LibraryRun run_pendulum_lqr(const CvodeOptions& options, const Eigen::VectorXd& x0);
+LibraryRun run_pendulum_lqr_double_only(const CvodeOptions& options, const Eigen::VectorXd& x0);
 
 /// Times one simulate()/simulate_commanded_acceleration() call and keeps its final state and
 /// statistics.
