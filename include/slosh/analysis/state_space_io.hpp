@@ -1,0 +1,225 @@
+// SPDX-License-Identifier: MIT
+// StateSpace out: JSON, CSV, and MATLAB/Octave and Python scripts that rebuild the model.
+#pragma once
+
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#include <Eigen/Core>
+
+#include "slosh/analysis/state_space.hpp"
+
+namespace slosh {
+
+namespace detail {
+/// s += a + b + ... without temporaries (and without GCC 12's false -Wrestrict on
+/// `"literal" + std::string`).
+template <class... T>
+void append(std::string& s, const T&... parts) {
+  (s.append(std::string_view(parts)), ...);
+}
+
+/// Shortest decimal that reads back to the same double (std::to_chars); "NaN"/"Infinity" never
+/// occur: StateSpace::validate() runs first.
+inline std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+inline std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+/// Rows of M as "[[a, b], [c, d]]" (JSON, Python) or "[a, b; c, d]" (MATLAB).
+inline std::string matrix_literal(const Eigen::MatrixXd& M, bool matlab) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < M.rows(); ++i) {
+    if (!matlab) s += (i ? ", [" : "[");
+    for (Eigen::Index j = 0; j < M.cols(); ++j) {
+      if (j) s += matlab ? " " : ", ";
+      s += shortest(M(i, j));
+    }
+    if (matlab) {
+      if (i + 1 < M.rows()) s += "; ";
+    } else {
+      s += "]";
+    }
+  }
+  return s + "]";
+}
+
+inline std::string vector_literal(const Eigen::VectorXd& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (i) s += ", ";
+    s += shortest(v(i));
+  }
+  return s + "]";
+}
+
+inline std::string names_literal(const std::vector<Signal>& v, bool matlab) {
+  std::string s = matlab ? "{" : "[";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) s += ", ";
+    if (matlab) {
+      append(s, "'", v[i].name, "'");
+    } else {
+      s += quoted(v[i].name);
+    }
+  }
+  return s + (matlab ? "}" : "]");
+}
+
+/// Writes `text` to `path` through a temporary file in the same directory, renamed at the end:
+/// the file is either complete or absent (a failure removes the temporary and throws).
+inline void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      out.close();
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error("cannot write " + path.string());
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error("cannot rename " + tmp.string() + " to " + path.string());
+  }
+}
+}  // namespace detail
+
+/// The model as JSON: {"kind", "t0", "x0", "u0", "A", "B", "C", "D" (arrays of rows),
+/// "states", "inputs", "outputs" (arrays of {"name", "unit"})}. Numbers in the shortest form
+/// that reads back to the same double.
+inline std::string to_json(const StateSpace& ss) {
+  ss.validate();
+  auto signals = [](const std::vector<Signal>& v) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (i) s += ", ";
+      detail::append(s, "{\"name\": ", detail::quoted(v[i].name),
+                     ", \"unit\": ", detail::quoted(v[i].unit), "}");
+    }
+    return s + "]";
+  };
+  std::string s = "{\n";
+  detail::append(s, "  \"kind\": ", detail::quoted(ss.kind), ",\n");
+  detail::append(s, "  \"t0\": ", detail::shortest(ss.t0), ",\n");
+  detail::append(s, "  \"x0\": ", detail::vector_literal(ss.x0), ",\n");
+  detail::append(s, "  \"u0\": {\"delta\": ", detail::shortest(ss.u0.delta),
+                 ", \"M\": ", detail::shortest(ss.u0.M), "},\n");
+  detail::append(s, "  \"A\": ", detail::matrix_literal(ss.A, false), ",\n");
+  detail::append(s, "  \"B\": ", detail::matrix_literal(ss.B, false), ",\n");
+  detail::append(s, "  \"C\": ", detail::matrix_literal(ss.C, false), ",\n");
+  detail::append(s, "  \"D\": ", detail::matrix_literal(ss.D, false), ",\n");
+  detail::append(s, "  \"states\": ", signals(ss.states), ",\n");
+  detail::append(s, "  \"inputs\": ", signals(ss.inputs), ",\n");
+  detail::append(s, "  \"outputs\": ", signals(ss.outputs), "\n}\n");
+  return s;
+}
+
+/// One matrix as CSV: a header row "row,<column names>", then one row per matrix row led by
+/// its name. `which` is 'A', 'B', 'C' or 'D'.
+inline std::string to_csv(const StateSpace& ss, char which) {
+  ss.validate();
+  const Eigen::MatrixXd* M = nullptr;
+  const std::vector<Signal>*rows = nullptr, *cols = nullptr;
+  switch (which) {
+    case 'A':
+      M = &ss.A, rows = &ss.states, cols = &ss.states;
+      break;
+    case 'B':
+      M = &ss.B, rows = &ss.states, cols = &ss.inputs;
+      break;
+    case 'C':
+      M = &ss.C, rows = &ss.outputs, cols = &ss.states;
+      break;
+    case 'D':
+      M = &ss.D, rows = &ss.outputs, cols = &ss.inputs;
+      break;
+    default:
+      throw std::invalid_argument(std::string("to_csv: matrix '") + which +
+                                  "' must be 'A', 'B', 'C' or 'D'");
+  }
+  std::string s = "row";
+  for (const Signal& c : *cols) detail::append(s, ",", c.name);
+  s += "\n";
+  for (Eigen::Index i = 0; i < M->rows(); ++i) {
+    s += (*rows)[static_cast<std::size_t>(i)].name;
+    for (Eigen::Index j = 0; j < M->cols(); ++j)
+      detail::append(s, ",", detail::shortest((*M)(i, j)));
+    s += "\n";
+  }
+  return s;
+}
+
+/// A MATLAB/Octave script that rebuilds the model: A, B, C, D and, where the Control System
+/// Toolbox (MATLAB) or the control package (Octave) provides `ss`, `sys` with the signal
+/// names.
+inline std::string to_matlab(const StateSpace& ss) {
+  ss.validate();
+  std::string s;
+  detail::append(s, "% slosh StateSpace: ", ss.kind, " at t0 = ", detail::shortest(ss.t0),
+                 " s (SI units)\n");
+  detail::append(s, "A = ", detail::matrix_literal(ss.A, true), ";\n");
+  detail::append(s, "B = ", detail::matrix_literal(ss.B, true), ";\n");
+  detail::append(s, "C = ", detail::matrix_literal(ss.C, true), ";\n");
+  detail::append(s, "D = ", detail::matrix_literal(ss.D, true), ";\n");
+  detail::append(s, "state_names = ", detail::names_literal(ss.states, true), ";\n");
+  detail::append(s, "input_names = ", detail::names_literal(ss.inputs, true), ";\n");
+  detail::append(s, "output_names = ", detail::names_literal(ss.outputs, true), ";\n");
+  s += "if exist('ss')\n  sys = ss(A, B, C, D, 'StateName', state_names, 'InputName', "
+       "input_names, 'OutputName', output_names);\nend\n";
+  return s;
+}
+
+/// A Python script that rebuilds the model as numpy arrays and, when python-control is
+/// installed, `sys = control.ss(A, B, C, D, ...)` with the signal names.
+inline std::string to_python(const StateSpace& ss) {
+  ss.validate();
+  std::string s;
+  detail::append(s, "# slosh StateSpace: ", ss.kind, " at t0 = ", detail::shortest(ss.t0),
+                 " s (SI units)\nimport numpy as np\n\n");
+  detail::append(s, "A = np.array(", detail::matrix_literal(ss.A, false), ")\n");
+  detail::append(s, "B = np.array(", detail::matrix_literal(ss.B, false), ")\n");
+  detail::append(s, "C = np.array(", detail::matrix_literal(ss.C, false), ")\n");
+  detail::append(s, "D = np.array(", detail::matrix_literal(ss.D, false), ")\n");
+  detail::append(s, "states = ", detail::names_literal(ss.states, false), "\n");
+  detail::append(s, "inputs = ", detail::names_literal(ss.inputs, false), "\n");
+  detail::append(s, "outputs = ", detail::names_literal(ss.outputs, false), "\n");
+  s += "try:\n    import control\n    sys = control.ss(A, B, C, D, states=states, "
+       "inputs=inputs, outputs=outputs)\nexcept ImportError:\n    sys = None\n";
+  return s;
+}
+
+/// Writes the model: `<stem>.json`, `<stem>_A.csv` ... `<stem>_D.csv`, `<stem>.m` and
+/// `<stem>.py` (each file complete or absent). @throws std::runtime_error naming the file.
+inline void write_state_space(const StateSpace& ss, const std::filesystem::path& stem) {
+  ss.validate();
+  const std::string base = stem.string();
+  detail::write_atomically(base + ".json", to_json(ss));
+  for (char m : {'A', 'B', 'C', 'D'})
+    detail::write_atomically(base + "_" + m + ".csv", to_csv(ss, m));
+  detail::write_atomically(base + ".m", to_matlab(ss));
+  detail::write_atomically(base + ".py", to_python(ss));
+}
+
+}  // namespace slosh
