@@ -11,6 +11,7 @@
 #error "slosh/src.hpp is only for SLOSH_SEPARATE_COMPILATION builds (see slosh/core/config.hpp)"
 #endif
 
+#include "slosh/analysis/impl/loop_analysis.ipp"
 #include "slosh/control/impl/controllability.ipp"
 #include "slosh/control/impl/lqr.ipp"
 #include "slosh/control/impl/riccati.ipp"

@@ -89,7 +89,7 @@ std::vector<Signal> state_signals(const V& plant) {
   return s;
 }
 inline std::vector<Signal> input_signals(std::string_view suffix = "") {
-  return {{"delta" + std::string(suffix), "rad"}, {"M" + std::string(suffix), "N m"}};
+  return {{std::string("delta").append(suffix), "rad"}, {std::string("M").append(suffix), "N m"}};
 }
 
 /// K = d policy(t, x) / dx at x0 (2 x n: rows delta, M): by automatic differentiation when the
