@@ -53,6 +53,10 @@ function(slosh_define_reproduce_target)
     list(APPEND commands COMMAND $<TARGET_FILE:excitation_sweep> --out "${SLOSH_RESULTS_DIR}/excitation")
     list(APPEND deps excitation_sweep)
   endif()
+  if(TARGET tvc_margins)
+    list(APPEND commands COMMAND $<TARGET_FILE:tvc_margins> --out "${SLOSH_RESULTS_DIR}/margins")
+    list(APPEND deps tvc_margins)
+  endif()
   add_custom_target(reproduce
     COMMAND "${CMAKE_COMMAND}" -E make_directory "${SLOSH_RESULTS_DIR}"
     ${commands}
@@ -81,4 +85,14 @@ if(SLOSH_BUILD_TESTS)
            COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:excitation_sweep>
                    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/excitation_sweep_check
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/excitation_sweep_check.cmake")
+endif()
+
+# Stability margins of the TVC loop with slosh (docs/control.md, section 8): CSV tables.
+add_executable(tvc_margins tvc_margins.cpp)
+target_link_libraries(tvc_margins PRIVATE slosh::compiled slosh_warnings CLI11::CLI11)
+if(SLOSH_BUILD_TESTS)
+  add_test(NAME example.tvc_margins
+           COMMAND tvc_margins --out "${CMAKE_CURRENT_BINARY_DIR}/tvc_margins_check")
+  set_tests_properties(example.tvc_margins PROPERTIES
+    PASS_REGULAR_EXPRESSION "pendulum LQR.*PM [0-9.]+ deg at")
 endif()

@@ -187,11 +187,15 @@ TEST(LoopMargins, IntegratorAndUndefinedCases) {
   EXPECT_TRUE(u.disk_defined);
   EXPECT_NE(u.undefined_reason.find("open loop has 1 poles with Re > 0"), std::string::npos);
   EXPECT_TRUE(u.gain_crossovers.empty());
+  EXPECT_TRUE(std::isnan(u.gain_margin));  // undefined: no number that reads as a margin
+  EXPECT_TRUE(std::isnan(u.phase_margin_deg));
+  EXPECT_GT(u.disk_alpha, 0.0);
   // -2 / (s + 1): closing the loop puts a pole at +1.
   const LoopMargins c = loop_margins(poles_siso(-2.0, {-1.0}));
   EXPECT_FALSE(c.closed_loop_stable);
   EXPECT_FALSE(c.disk_defined);
   EXPECT_NE(c.undefined_reason.find("closed loop unstable"), std::string::npos);
+  EXPECT_TRUE(std::isnan(c.disk_alpha));
 
   MarginOptions bad;
   bad.omega_min = 0.0;

@@ -47,8 +47,9 @@ struct Crossover {
 
 /// Stability margins of a SISO loop transfer L(s) (negative feedback), read on a frequency grid
 /// and refined by bisection. With slosh modes a loop has several crossovers: all are listed and
-/// the smallest margins are reported. Where a margin does not exist, `*_defined` is false and
-/// `undefined_reason` says why; no number is then to be read from it.
+/// the smallest margins are reported. Where a margin does not exist, `*_defined` is false,
+/// `undefined_reason` says why and its numbers are NaN (never a number that reads as a margin).
+/// An infinite margin is a defined one: no crossover of that kind on the grid.
 struct LoopMargins {
   bool closed_loop_stable = false;   ///< every eigenvalue of A - B C has Re < 0
   int open_loop_unstable_poles = 0;  ///< eigenvalues of A with Re > 0

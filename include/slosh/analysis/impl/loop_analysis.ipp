@@ -259,7 +259,14 @@ SLOSH_DECL LoopMargins loop_margins(const StateSpace& L, const MarginOptions& op
   r.classical_defined = r.closed_loop_stable && r.open_loop_unstable_poles == 0;
   r.disk_defined = r.closed_loop_stable;
   r.undefined_reason = reason;
-  if (!r.closed_loop_stable) return r;
+  constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
+  if (!r.classical_defined) {
+    r.gain_margin = r.gain_margin_db = r.phase_margin_deg = r.delay_margin = kUndefined;
+  }
+  if (!r.disk_defined) {
+    r.disk_alpha = r.disk_gain_low = r.disk_gain_high = r.disk_phase_deg = kUndefined;
+    return r;
+  }
 
   const detail::HessenbergResponse g(L);
   auto Lw = [&](double w) { return g.at(w)(0, 0); };

@@ -1,0 +1,156 @@
+// SPDX-License-Identifier: MIT
+// Stability margins of the attitude loop broken at the gimbal command, with the slosh modes in
+// it, for the library's controllers on the AVUM vehicles (docs/control.md, section 8).
+//
+// Writes into --out: margins.csv (one row per case: gain, phase, delay and disk margins,
+// crossover frequencies, and why a margin is undefined), bode_<case>.csv (omega, Re L, Im L,
+// |L| in dB, unwrapped phase in deg: Bode and Nichols data of the return ratio L) and
+// poles_<case>.csv (closed-loop poles labelled rigid / slosh n with damping and |L| at the
+// mode). Prints the margins table.
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "slosh/analysis/loop_analysis.hpp"
+#include "slosh/analysis/state_space_io.hpp"
+#include "slosh/sample_models.hpp"
+#include "slosh/slosh.hpp"
+
+namespace {
+
+using namespace slosh;
+
+struct Row {
+  std::string name, description;
+  LoopMargins m;
+};
+
+std::string num(double v) {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string quoted(const std::string& s) { return "\"" + s + "\""; }
+
+template <class V, class P>
+Row analyse(const std::string& name, const std::string& description, const V& vehicle,
+            const P& policy, const Eigen::VectorXd& x, const MarginOptions& opt,
+            const std::filesystem::path& out) {
+  const StateSpace broken = loop_at_actuator_state_space(vehicle, policy, x);
+  const StateSpace L = loop_transfer(broken, InputChannel::kDelta);
+  Row r{name, description, loop_margins(L, opt)};
+
+  // Bode / Nichols data.
+  const std::vector<double> w = log_frequency_grid(opt.omega_min, opt.omega_max, opt.points);
+  const std::vector<Eigen::MatrixXcd> G = frequency_response(L, w);
+  std::ostringstream bode;
+  bode << "omega_rad_s,re_L,im_L,mag_dB,phase_deg\n";
+  double phase = 0.0;
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const std::complex<double> l = G[k](0, 0);
+    double p = std::arg(l);
+    if (k > 0) p += 2.0 * std::numbers::pi * std::round((phase - p) / (2.0 * std::numbers::pi));
+    phase = p;
+    bode << num(w[k]) << ',' << num(l.real()) << ',' << num(l.imag()) << ','
+         << num(20.0 * std::log10(std::abs(l))) << ',' << num(p * 180.0 / std::numbers::pi) << '\n';
+  }
+  detail::write_atomically(out / ("bode_" + name + ".csv"), bode.str());
+
+  // Labelled closed-loop poles.
+  std::ostringstream poles;
+  poles << "re,im,frequency_rad_s,damping,mode,participation,loop_gain,stabilized\n";
+  for (const LabelledPole& p : label_poles(closed_loop_state_space(vehicle, policy, x), &L)) {
+    poles << num(p.value.real()) << ',' << num(p.value.imag()) << ',' << num(p.frequency) << ','
+          << num(p.damping) << ',' << p.mode << ',' << num(p.participation) << ','
+          << num(p.loop_gain) << ','
+          << (std::isnan(p.loop_gain) ? "" : (p.gain_stabilized ? "gain" : "phase")) << '\n';
+  }
+  detail::write_atomically(out / ("poles_" + name + ".csv"), poles.str());
+  write_state_space(L, out / ("loop_" + name));
+  return r;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Stability margins of the TVC loop with slosh (docs/control.md, section 8)"};
+  std::filesystem::path out = "results/margins";
+  MarginOptions opt;
+  app.add_option("--out", out, "output directory (created)")->capture_default_str();
+  app.add_option("--omega-min", opt.omega_min, "lowest frequency [rad/s]")->capture_default_str();
+  app.add_option("--omega-max", opt.omega_max, "highest frequency [rad/s]")->capture_default_str();
+  app.add_option("--points", opt.points, "grid points (logarithmic)")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    std::filesystem::create_directories(out);
+    std::vector<Row> rows;
+
+    // Section 4.2.1: the pendulum LQR at its design point (v_x = 10 000 m/s, all else 0).
+    const auto pendulum = make_vehicle<1>(presets::pendulum_table_4_1().parameters);
+    const LqrPolicy lqr(samples::pendulum_lqr_design(pendulum));
+    rows.push_back(analyse("pendulum_lqr", "pendulum LQR (4.2.1), Table 4.1, 1 pendulum", pendulum,
+                           lqr, samples::pendulum_lqr_reference(), opt, out));
+
+    // Table 3.1 two-mass vehicle at its trim state (v_x of the preset, all else 0).
+    const auto preset = presets::avum_two_mass();
+    const auto two = make_vehicle<2>(preset.parameters);
+    Eigen::VectorXd trim = Eigen::VectorXd::Zero(two.state_size());
+    trim(state_index::kVx) = preset.x0(state_index::kVx);
+    for (const double w : {0.5, 2.0}) {
+      const PdAttitude pd = PdAttitude::tuned(two, trim, w, 0.7);
+      rows.push_back(analyse(
+          "two_mass_pd_w" + num(w),
+          "PdAttitude::tuned(omega = " + num(w) + " rad/s, zeta = 0.7), Table 3.1, 2 masses", two,
+          pd, trim, opt, out));
+    }
+    const Actuated lyapunov(two, MassSpringLyapunov(thesis_mass_spring_gains()));
+    rows.push_back(analyse("two_mass_lyapunov",
+                           "corrected mass-spring Lyapunov law (thesis gains) through Actuated, "
+                           "Table 3.1, 2 masses",
+                           two, lyapunov, trim, opt, out));
+
+    std::ostringstream csv;
+    csv << "case,description,closed_loop_stable,open_loop_unstable_poles,gain_margin,"
+           "gain_margin_dB,gain_margin_omega,phase_margin_deg,phase_margin_omega,"
+           "gain_crossovers,delay_margin_s,disk_alpha,disk_gain_low,disk_gain_high,"
+           "disk_phase_deg,undefined_reason\n";
+    std::cout << "Loop broken at the gimbal command (moment channel closed), with slosh:\n";
+    for (const Row& r : rows) {
+      const LoopMargins& m = r.m;
+      auto classical = [&](double v) { return m.classical_defined ? num(v) : "undefined"; };
+      auto disk = [&](double v) { return m.disk_defined ? num(v) : "undefined"; };
+      csv << r.name << ',' << quoted(r.description) << ',' << m.closed_loop_stable << ','
+          << m.open_loop_unstable_poles << ',' << classical(m.gain_margin) << ','
+          << classical(m.gain_margin_db) << ',' << num(m.gain_margin_omega) << ','
+          << classical(m.phase_margin_deg) << ',' << num(m.phase_margin_omega) << ','
+          << m.gain_crossovers.size() << ',' << classical(m.delay_margin) << ','
+          << disk(m.disk_alpha) << ',' << disk(m.disk_gain_low) << ',' << disk(m.disk_gain_high)
+          << ',' << disk(m.disk_phase_deg) << ',' << quoted(m.undefined_reason) << '\n';
+      std::cout << "  " << r.description << "\n    GM "
+                << (m.classical_defined ? num(m.gain_margin) : "undefined") << ", PM "
+                << (m.classical_defined ? num(m.phase_margin_deg) + " deg at " +
+                                              num(m.phase_margin_omega) + " rad/s"
+                                        : "undefined")
+                << ", disk alpha " << (m.disk_defined ? num(m.disk_alpha) : "undefined")
+                << (m.undefined_reason.empty() ? "" : "\n    (" + m.undefined_reason + ")") << '\n';
+    }
+    detail::write_atomically(out / "margins.csv", csv.str());
+    std::cout << "wrote " << (out / "margins.csv").string() << ", bode_*.csv, poles_*.csv\n";
+  } catch (const std::exception& e) {
+    std::cerr << "tvc_margins: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}
