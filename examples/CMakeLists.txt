@@ -90,6 +90,8 @@ endif()
 # Stability margins of the TVC loop with slosh (docs/control.md, section 8): CSV tables.
 add_executable(tvc_margins tvc_margins.cpp)
 target_link_libraries(tvc_margins PRIVATE slosh::compiled slosh_warnings CLI11::CLI11)
+target_compile_definitions(tvc_margins PRIVATE
+  SLOSH_MARGINS_GP="${CMAKE_CURRENT_SOURCE_DIR}/plots/margins.gp")
 if(SLOSH_BUILD_TESTS)
   add_test(NAME example.tvc_margins
            COMMAND tvc_margins --out "${CMAKE_CURRENT_BINARY_DIR}/tvc_margins_check")

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 
 #include "slosh/analysis/loop_analysis.hpp"
 #include "slosh/analysis/state_space_io.hpp"
@@ -32,6 +33,25 @@ struct Row {
   std::string name, description;
   LoopMargins m;
 };
+
+/// Single-quotes `s` for the shell.
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      q += "'\\''";
+    } else {
+      q += c;
+    }
+  }
+  return q + "'";
+}
+
+/// Margins of the same loop at other axial speeds along the burn (the policy unchanged: gains
+/// and schedule as designed), one CSV row per speed.
+template <class V, class P>
+void along_burn(std::ostringstream& csv, const std::string& name, const V& vehicle, const P& policy,
+                const Eigen::VectorXd& trim, double v_end, const MarginOptions& opt);
 
 std::string num(double v) {
   if (std::isnan(v)) return "";
@@ -81,6 +101,56 @@ Row analyse(const std::string& name, const std::string& description, const V& ve
   return r;
 }
 
+template <class V, class P>
+void along_burn(std::ostringstream& csv, const std::string& name, const V& vehicle, const P& policy,
+                const Eigen::VectorXd& trim, double v_end, const MarginOptions& opt) {
+  const double v0 = trim(state_index::kVx);
+  for (int k = 0; k <= 4; ++k) {
+    Eigen::VectorXd x = trim;
+    x(state_index::kVx) = v0 + (v_end - v0) * k / 4.0;
+    const LoopMargins m = loop_margins(
+        loop_transfer(loop_at_actuator_state_space(vehicle, policy, x), InputChannel::kDelta), opt);
+    csv << name << ',' << num(x(state_index::kVx)) << ','
+        << (m.classical_defined ? num(m.gain_margin) : "undefined") << ','
+        << (m.classical_defined ? num(m.phase_margin_deg) : "undefined") << ','
+        << num(m.phase_margin_omega) << ',' << (m.disk_defined ? num(m.disk_alpha) : "undefined")
+        << '\n';
+  }
+}
+
+/// Runs examples/plots/margins.gp on the Bode data; false (and why) on failure.
+bool plot(const std::filesystem::path& out, const std::vector<Row>& rows) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    std::cout << "gnuplot not found: plots skipped\n";
+    return true;
+  }
+  std::string runs;
+  for (const Row& r : rows) runs += (runs.empty() ? "" : " ") + r.name;
+  const std::filesystem::path tmp = out / ".tvc_margins.tmp";
+  std::filesystem::remove_all(tmp);
+  std::filesystem::create_directories(tmp);
+  const std::string cmd = "gnuplot -e " +
+                          shell_quote("datadir='" + out.string() + "'; outdir='" + tmp.string() +
+                                      "'; runs='" + runs + "'") +
+                          " " + shell_quote(SLOSH_MARGINS_GP);
+  const int rc = std::system(cmd.c_str());
+  bool ok = rc == 0;
+  for (const Row& r : rows) {
+    for (const char* kind : {"bode_", "nichols_"}) {
+      const auto png = tmp / (std::string(kind) + r.name + ".png");
+      ok = ok && std::filesystem::exists(png) && std::filesystem::file_size(png) > 0;
+    }
+  }
+  if (ok) {
+    for (const auto& e : std::filesystem::directory_iterator(tmp))
+      std::filesystem::rename(e.path(), out / e.path().filename());
+  }
+  std::filesystem::remove_all(tmp);
+  if (!ok)
+    std::cerr << "error: gnuplot failed (exit status " << rc << "); the CSV files are complete\n";
+  return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -91,6 +161,8 @@ int main(int argc, char** argv) {
   app.add_option("--omega-min", opt.omega_min, "lowest frequency [rad/s]")->capture_default_str();
   app.add_option("--omega-max", opt.omega_max, "highest frequency [rad/s]")->capture_default_str();
   app.add_option("--points", opt.points, "grid points (logarithmic)")->capture_default_str();
+  bool no_plots = false;
+  app.add_flag("--no-plots", no_plots, "write the CSV files only (no gnuplot)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -147,7 +219,21 @@ int main(int argc, char** argv) {
                 << (m.undefined_reason.empty() ? "" : "\n    (" + m.undefined_reason + ")") << '\n';
     }
     detail::write_atomically(out / "margins.csv", csv.str());
-    std::cout << "wrote " << (out / "margins.csv").string() << ", bode_*.csv, poles_*.csv\n";
+
+    // Along the burn: from the preset's v_x to v_x + a_x T (nominal axial acceleration, burn
+    // time of the preset), the policies as designed at the start.
+    std::ostringstream burn;
+    burn << "case,v_x_mps,gain_margin,phase_margin_deg,phase_margin_omega,disk_alpha\n";
+    const auto pp = presets::pendulum_table_4_1();
+    const Eigen::VectorXd pref = samples::pendulum_lqr_reference();
+    along_burn(burn, "pendulum_lqr", pendulum, lqr, pref,
+               pref(state_index::kVx) + pendulum.nominal_axial_acceleration() * pp.burn_time, opt);
+    along_burn(burn, "two_mass_pd_w0.5", two, PdAttitude::tuned(two, trim, 0.5, 0.7), trim,
+               trim(state_index::kVx) + two.nominal_axial_acceleration() * preset.burn_time, opt);
+    detail::write_atomically(out / "margins_along_burn.csv", burn.str());
+    std::cout << "wrote " << (out / "margins.csv").string()
+              << ", margins_along_burn.csv, bode_*.csv, poles_*.csv\n";
+    if (!no_plots && !plot(out, rows)) return 1;
   } catch (const std::exception& e) {
     std::cerr << "tvc_margins: " << e.what() << '\n';
     return 1;

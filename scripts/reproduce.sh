@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The main command of the README: installs missing Debian packages (scripts/install-deps.sh),
 # configures the `release` preset (build/release), builds the reproduction examples and runs the
-# `reproduce` target: every Vega AVUM case of the thesis (chapters 3 and 4, examples/*.cpp) and
-# the chapter-2 excitation sweep write their CSV files, PNG plots and summaries into
+# `reproduce` target: every Vega AVUM case of the thesis (chapters 3 and 4, examples/*.cpp), the
+# chapter-2 excitation sweep and the TVC loop margins (tvc_margins, into margins/) write their
+# CSV files, PNG plots and summaries into
 # $SLOSH_RESULTS_DIR (default: results/), and the collected summary table is printed at the end
 # (also in results/summary.md). See docs/reproduction.md.
 # Options: --update-docs  also copy the report's plots into docs/img/
@@ -46,6 +47,11 @@ if [ "$update_docs" -eq 1 ]; then
       cp "$png" docs/img/
       copied=$((copied + 1))
     done
+  done
+  for png in "$results"/margins/bode_*.png "$results"/margins/nichols_*.png; do
+    [ -e "$png" ] || continue
+    cp "$png" docs/img/
+    copied=$((copied + 1))
   done
   echo "reproduce: copied $copied plots into docs/img/"
 fi
