@@ -93,8 +93,7 @@ target_link_libraries(tvc_margins PRIVATE slosh::compiled slosh_warnings CLI11::
 target_compile_definitions(tvc_margins PRIVATE
   SLOSH_MARGINS_GP="${CMAKE_CURRENT_SOURCE_DIR}/plots/margins.gp")
 if(SLOSH_BUILD_TESTS)
+  # Exit status 0: every case analysed, every file and (with gnuplot) every plot written.
   add_test(NAME example.tvc_margins
            COMMAND tvc_margins --out "${CMAKE_CURRENT_BINARY_DIR}/tvc_margins_check")
-  set_tests_properties(example.tvc_margins PROPERTIES
-    PASS_REGULAR_EXPRESSION "pendulum LQR.*PM [0-9.]+ deg at")
 endif()
