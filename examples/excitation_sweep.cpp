@@ -28,6 +28,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "shell_quote.hpp"
+
 #include "slosh/excitation/frequency_response.hpp"
 #include "slosh/excitation/tank.hpp"
 
@@ -42,6 +44,8 @@ namespace fs = std::filesystem;
 using namespace slosh::excitation;
 
 namespace {
+
+using slosh::examples::shell_quote;
 
 // CSV columns. Units per unit excitation amplitude (X0 = 1 m lateral, psi0 = 1 rad pitch):
 //   omega            excitation frequency Omega [rad/s]
@@ -97,18 +101,6 @@ fs::path write_tmp(const fs::path& path, const std::string& content) {
   f.close();
   if (!f) throw std::runtime_error("cannot write " + tmp.string());
   return tmp;
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
 }
 
 }  // namespace

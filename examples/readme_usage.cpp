@@ -60,8 +60,8 @@ int main() {
   // The program is a test too: both runs reach 60 s, the PD law settles the 5 deg attitude
   // error, and the two Jacobians give the same trajectory to the integration tolerance.
   const double theta0 = preset.x0(slosh::state_index::kTheta);
-  const bool ok = traj.t.back() == 60.0 && with_ad.t.back() == 60.0 &&
-                  with_dq.t.back() == 60.0 && std::abs(theta_ad) < 0.05 * theta0 &&
+  const bool ok = traj.t.back() == 60.0 && with_ad.t.back() == 60.0 && with_dq.t.back() == 60.0 &&
+                  std::abs(theta_ad) < 0.05 * theta0 &&
                   std::abs(theta_dq - theta_ad) < 1e-6 * theta0 &&
                   with_dq.stats.jacobian == "difference quotient (CVODE)";
   return ok ? 0 : 1;

@@ -18,7 +18,9 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
 #include <cstdlib>
+#include "shell_quote.hpp"
 
 #include "slosh/analysis/loop_analysis.hpp"
 #include "slosh/analysis/state_space_io.hpp"
@@ -27,25 +29,14 @@
 
 namespace {
 
+using slosh::examples::shell_quote;
+
 using namespace slosh;
 
 struct Row {
   std::string name, description;
   LoopMargins m;
 };
-
-/// Single-quotes `s` for the shell.
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      q += "'\\''";
-    } else {
-      q += c;
-    }
-  }
-  return q + "'";
-}
 
 /// Margins of the same loop at other axial speeds along the burn (the policy unchanged: gains
 /// and schedule as designed), one CSV row per speed.

@@ -50,6 +50,20 @@ double growth_per_period(const Trajectory& tr, double period, double periods) {
   return std::pow(late / early, 1.0 / periods);
 }
 
+/// Simulates `policy` on `plant` from `x0` with theta = 1e-4 rad (small amplitude: the linear
+/// analysis applies) for 30 periods and returns the growth per period.
+template <class Plant, class P>
+double small_amplitude_growth(const Plant& plant, const P& policy, Eigen::VectorXd x0,
+                              double period) {
+  x0(state_index::kTheta) = 1e-4;
+  SimulationOptions o;
+  o.cvode.stop_time = 30.0 * period;
+  o.cvode.rtol = 1e-10;
+  o.cvode.atol = 1e-14;
+  o.cvode.output = CvodeGrid{.dt = period / 40.0, .count = 0};
+  return growth_per_period(simulate(plant, policy, x0, o), period, 5.0);
+}
+
 TEST(LoopMargins, DelayOfPhaseMarginOverCrossoverIsNeutral) {
   const auto v = make_vehicle<1>(presets::pendulum_table_4_1().parameters);
   const LqrPolicy policy(samples::pendulum_lqr_design(v));
@@ -62,13 +76,7 @@ TEST(LoopMargins, DelayOfPhaseMarginOverCrossoverIsNeutral) {
     const PadeDelay plant(v, delay, 6);
     Eigen::VectorXd x0 = Eigen::VectorXd::Zero(plant.state_size());
     x0.head(6) = x;
-    x0(state_index::kTheta) = 1e-4;  // small amplitude: the linear analysis applies
-    SimulationOptions o;
-    o.cvode.stop_time = 30.0 * period;
-    o.cvode.rtol = 1e-10;
-    o.cvode.atol = 1e-14;
-    o.cvode.output = CvodeGrid{.dt = period / 40.0, .count = 0};
-    return growth_per_period(simulate(plant, policy, x0, o), period, 5.0);
+    return small_amplitude_growth(plant, policy, x0, period);
   };
   const double at = growth(tau), less = growth(0.9 * tau), more = growth(1.1 * tau);
   std::cout << "delay margin " << tau << " s at " << m.phase_margin_omega
@@ -109,14 +117,7 @@ TEST(LoopMargins, GainRaisedByTheGainMarginIsNeutral) {
       u.delta *= k;
       return u;
     };
-    Eigen::VectorXd xs = x0;
-    xs(state_index::kTheta) = 1e-4;
-    SimulationOptions o;
-    o.cvode.stop_time = 30.0 * period;
-    o.cvode.rtol = 1e-10;
-    o.cvode.atol = 1e-14;
-    o.cvode.output = CvodeGrid{.dt = period / 40.0, .count = 0};
-    return growth_per_period(simulate(plant, scaled, xs, o), period, 5.0);
+    return small_amplitude_growth(plant, scaled, x0, period);
   };
   const double at = growth(m.gain_margin), less = growth(0.9 * m.gain_margin),
                more = growth(1.1 * m.gain_margin);

@@ -157,37 +157,6 @@ StateSpace open_loop_state_space(const V& plant, const Eigen::VectorXd& x0,
   return ss;
 }
 
-/// The closed loop of `plant` and `policy` at (t0, x0), u0 = policy(t0, x0): an additive input
-/// (delta_ext, M_ext) at the actuator, u = policy(t, x) + u_ext; outputs = the states, then the
-/// applied (delta, M). With K = d policy / dx:  A = A_p + B_p K,  B = B_p,  C = [I; K],
-/// D = [0; I]. K by automatic differentiation through the policy when it is a template over the
-/// state, else by central differences (step rule in docs/api.md).
-template <class V, class P>
-StateSpace closed_loop_state_space(const V& plant, const P& policy, const Eigen::VectorXd& x0,
-                                   double t0 = 0.0) {
-  plant.check_state(x0, "x0");
-  const Inputs<double> u0 = policy(t0, x0);
-  const LinearModel lm = detail::full_linear_model(plant, x0, u0);
-  const Eigen::MatrixXd K = detail::policy_gain(policy, t0, x0);
-  const Eigen::Index n = lm.A.rows();
-  StateSpace ss;
-  ss.kind = "closed loop";
-  ss.A = lm.A + lm.B * K;
-  ss.B = lm.B;
-  ss.C.resize(n + 2, n);
-  ss.C << Eigen::MatrixXd::Identity(n, n), K;
-  ss.D.resize(n + 2, 2);
-  ss.D << Eigen::MatrixXd::Zero(n, 2), Eigen::MatrixXd::Identity(2, 2);
-  ss.states = detail::state_signals(plant);
-  ss.inputs = detail::input_signals("_ext");
-  ss.outputs = ss.states;
-  for (const Signal& s : detail::input_signals()) ss.outputs.push_back(s);
-  ss.x0 = x0;
-  ss.u0 = u0;
-  ss.t0 = t0;
-  return ss;
-}
-
 /// The loop broken at the actuator input, at (t0, x0): the plant driven by the inputs
 /// (delta_in, M_in) at the break, the output is what the policy then commands, (delta, M):
 /// A = A_p, B = B_p, C = K = d policy / dx, D = 0. Closing it with delta_in = delta,
@@ -211,6 +180,30 @@ StateSpace loop_at_actuator_state_space(const V& plant, const P& policy, const E
   ss.x0 = x0;
   ss.u0 = u0;
   ss.t0 = t0;
+  return ss;
+}
+
+/// The closed loop of `plant` and `policy` at (t0, x0), u0 = policy(t0, x0): an additive input
+/// (delta_ext, M_ext) at the actuator, u = policy(t, x) + u_ext; outputs = the states, then the
+/// applied (delta, M). With K = d policy / dx:  A = A_p + B_p K,  B = B_p,  C = [I; K],
+/// D = [0; I]: loop_at_actuator_state_space() closed. K by automatic differentiation through
+/// the policy when it is a template over the state, else by central differences (step rule in
+/// docs/api.md).
+template <class V, class P>
+StateSpace closed_loop_state_space(const V& plant, const P& policy, const Eigen::VectorXd& x0,
+                                   double t0 = 0.0) {
+  StateSpace ss = loop_at_actuator_state_space(plant, policy, x0, t0);
+  const Eigen::MatrixXd K = ss.C;
+  const Eigen::Index n = ss.A.rows();
+  ss.kind = "closed loop";
+  ss.A += ss.B * K;
+  ss.C.resize(n + 2, n);
+  ss.C << Eigen::MatrixXd::Identity(n, n), K;
+  ss.D.resize(n + 2, 2);
+  ss.D << Eigen::MatrixXd::Zero(n, 2), Eigen::MatrixXd::Identity(2, 2);
+  ss.inputs = detail::input_signals("_ext");
+  ss.outputs = ss.states;
+  for (const Signal& s : detail::input_signals()) ss.outputs.push_back(s);
   return ss;
 }
 
