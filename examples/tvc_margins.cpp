@@ -166,6 +166,13 @@ int main(int argc, char** argv) {
     rows.push_back(analyse("pendulum_lqr", "pendulum LQR (4.2.1), Table 4.1, 1 pendulum", pendulum,
                            lqr, samples::pendulum_lqr_reference(), opt, out));
 
+    const Actuated pendulum_lyapunov(pendulum, PendulumLyapunov(pendulum, thesis_pendulum_gains()));
+    rows.push_back(analyse("pendulum_lyapunov",
+                           "pendulum Lyapunov law (thesis gains) through Actuated, Table 4.1, "
+                           "1 pendulum",
+                           pendulum, pendulum_lyapunov, samples::pendulum_lqr_reference(), opt,
+                           out));
+
     // Table 3.1 two-mass vehicle at its trim state (v_x of the preset, all else 0).
     const auto preset = presets::avum_two_mass();
     const auto two = make_vehicle<2>(preset.parameters);

@@ -42,7 +42,9 @@ SLOSH_DECL StateSpace loop_transfer(const StateSpace& loop_at_actuator, InputCha
 struct Crossover {
   double omega = 0.0;   ///< [rad/s]
   double margin = 0.0;  ///< gain margin [factor] at a phase crossover; phase margin [deg] at a
-                        ///< gain crossover (180 + arg L, wrapped to (-180, 180])
+                        ///< gain crossover: 180 + arg L wrapped to (-180, 180], the smallest
+                        ///< rotation that takes L(j omega) to -1 (> 0: a phase lag of that
+                        ///< size destabilizes; < 0: a phase lead does)
 };
 
 /// Stability margins of a SISO loop transfer L(s) (negative feedback), read on a frequency grid
@@ -64,11 +66,12 @@ struct LoopMargins {
   double gain_margin = std::numeric_limits<double>::infinity();
   double gain_margin_db = std::numeric_limits<double>::infinity();
   double gain_margin_omega = std::numeric_limits<double>::quiet_NaN();
-  /// The smallest phase margin [deg] and its crossover frequency; +infinity (omega NaN) when
-  /// |L| never crosses 1 on the grid.
+  /// The phase margin of smallest magnitude [deg] (signed as Crossover::margin) and its
+  /// crossover frequency; +infinity (omega NaN) when |L| never crosses 1 on the grid.
   double phase_margin_deg = std::numeric_limits<double>::infinity();
   double phase_margin_omega = std::numeric_limits<double>::quiet_NaN();
-  /// Time delay that the smallest phase margin tolerates, PM / omega_c [s].
+  /// The smallest time delay that destabilizes: min PM_i / omega_i over the crossovers with a
+  /// positive (lag) margin [s]; +infinity when there is none.
   double delay_margin = std::numeric_limits<double>::infinity();
   /// Symmetric disk margin (Seiler, Packard and Gahinet, "An introduction to disk margins",
   /// IEEE Control Systems 40(5), 2020; skew 0): alpha = 1 / max |S - 1/2| = 2 / max |(1 - L) /
