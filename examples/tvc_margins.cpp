@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Stability margins of the attitude loop broken at the gimbal command, with the slosh modes in
-// it, for the library's controllers on the AVUM vehicles (docs/control.md, section 8).
+// it and with the fuel frozen (FrozenFuel), for the library's controllers on the AVUM vehicles
+// (docs/control.md, section 8). Case names of the frozen-fuel loops end in "_rigid".
 //
 // Writes into --out: margins.csv (one row per case: gain, phase, delay and disk margins,
 // crossover frequencies, and why a margin is undefined), bode_<case>.csv (omega, Re L, Im L,
@@ -24,6 +25,7 @@
 
 #include "slosh/analysis/loop_analysis.hpp"
 #include "slosh/analysis/state_space_io.hpp"
+#include "slosh/models/plants/frozen_fuel.hpp"
 #include "slosh/sample_models.hpp"
 #include "slosh/slosh.hpp"
 
@@ -142,6 +144,18 @@ bool plot(const std::filesystem::path& out, const std::vector<Row>& rows) {
   return ok;
 }
 
+/// The case with slosh, then the same controller on the same vehicle with its fuel frozen
+/// (FrozenFuel: the slosh masses at rest, moving with the tank).
+template <class V, class P>
+void analyse_both(std::vector<Row>& rows, const std::string& name, const std::string& description,
+                  const V& vehicle, const P& policy, const Eigen::VectorXd& x,
+                  const MarginOptions& opt, const std::filesystem::path& out) {
+  rows.push_back(analyse(name, description, vehicle, policy, x, opt, out));
+  const FrozenFuel<V> rigid(vehicle);
+  rows.push_back(analyse(name + "_rigid", description + ", fuel frozen (no slosh)", rigid,
+                         OnFrozenFuel<V, P>(rigid, policy), Eigen::VectorXd(x.head(4)), opt, out));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -163,15 +177,13 @@ int main(int argc, char** argv) {
     // Section 4.2.1: the pendulum LQR at its design point (v_x = 10 000 m/s, all else 0).
     const auto pendulum = make_vehicle<1>(presets::pendulum_table_4_1().parameters);
     const LqrPolicy lqr(samples::pendulum_lqr_design(pendulum));
-    rows.push_back(analyse("pendulum_lqr", "pendulum LQR (4.2.1), Table 4.1, 1 pendulum", pendulum,
-                           lqr, samples::pendulum_lqr_reference(), opt, out));
+    analyse_both(rows, "pendulum_lqr", "pendulum LQR (4.2.1), Table 4.1, 1 pendulum", pendulum, lqr,
+                 samples::pendulum_lqr_reference(), opt, out);
 
     const Actuated pendulum_lyapunov(pendulum, PendulumLyapunov(pendulum, thesis_pendulum_gains()));
-    rows.push_back(analyse("pendulum_lyapunov",
-                           "pendulum Lyapunov law (thesis gains) through Actuated, Table 4.1, "
-                           "1 pendulum",
-                           pendulum, pendulum_lyapunov, samples::pendulum_lqr_reference(), opt,
-                           out));
+    analyse_both(rows, "pendulum_lyapunov",
+                 "pendulum Lyapunov law (thesis gains) through Actuated, Table 4.1, 1 pendulum",
+                 pendulum, pendulum_lyapunov, samples::pendulum_lqr_reference(), opt, out);
 
     // Table 3.1 two-mass vehicle at its trim state (v_x of the preset, all else 0).
     const auto preset = presets::avum_two_mass();
@@ -180,23 +192,24 @@ int main(int argc, char** argv) {
     trim(state_index::kVx) = preset.x0(state_index::kVx);
     for (const double w : {0.5, 2.0}) {
       const PdAttitude pd = PdAttitude::tuned(two, trim, w, 0.7);
-      rows.push_back(analyse(
-          "two_mass_pd_w" + num(w),
+      analyse_both(
+          rows, "two_mass_pd_w" + num(w),
           "PdAttitude::tuned(omega = " + num(w) + " rad/s, zeta = 0.7), Table 3.1, 2 masses", two,
-          pd, trim, opt, out));
+          pd, trim, opt, out);
     }
     const Actuated lyapunov(two, MassSpringLyapunov(thesis_mass_spring_gains()));
-    rows.push_back(analyse("two_mass_lyapunov",
-                           "corrected mass-spring Lyapunov law (thesis gains) through Actuated, "
-                           "Table 3.1, 2 masses",
-                           two, lyapunov, trim, opt, out));
+    analyse_both(rows, "two_mass_lyapunov",
+                 "corrected mass-spring Lyapunov law (thesis gains) through Actuated, Table 3.1, "
+                 "2 masses",
+                 two, lyapunov, trim, opt, out);
 
     std::ostringstream csv;
     csv << "case,description,closed_loop_stable,open_loop_unstable_poles,gain_margin,"
            "gain_margin_dB,gain_margin_omega,phase_margin_deg,phase_margin_omega,"
            "gain_crossovers,delay_margin_s,disk_alpha,disk_gain_low,disk_gain_high,"
            "disk_phase_deg,undefined_reason\n";
-    std::cout << "Loop broken at the gimbal command (moment channel closed), with slosh:\n";
+    std::cout << "Loop broken at the gimbal command (moment channel closed), with slosh and with "
+                 "the fuel frozen:\n";
     for (const Row& r : rows) {
       const LoopMargins& m = r.m;
       auto classical = [&](double v) { return m.classical_defined ? num(v) : "undefined"; };
@@ -210,9 +223,10 @@ int main(int argc, char** argv) {
           << ',' << disk(m.disk_phase_deg) << ',' << quoted(m.undefined_reason) << '\n';
       std::cout << "  " << r.description << "\n    GM "
                 << (m.classical_defined ? num(m.gain_margin) : "undefined") << ", PM "
-                << (m.classical_defined ? num(m.phase_margin_deg) + " deg at " +
-                                              num(m.phase_margin_omega) + " rad/s"
-                                        : "undefined")
+                << (!m.classical_defined             ? std::string("undefined")
+                    : std::isinf(m.phase_margin_deg) ? std::string("inf (no gain crossover)")
+                                                     : num(m.phase_margin_deg) + " deg at " +
+                                                           num(m.phase_margin_omega) + " rad/s")
                 << ", disk alpha " << (m.disk_defined ? num(m.disk_alpha) : "undefined")
                 << (m.undefined_reason.empty() ? "" : "\n    (" + m.undefined_reason + ")") << '\n';
     }

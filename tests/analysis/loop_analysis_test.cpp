@@ -15,6 +15,7 @@
 #include "reference/freqresp_reference.hpp"
 #include "slosh/analysis/loop_analysis.hpp"
 #include "slosh/cvode.hpp"
+#include "slosh/models/plants/frozen_fuel.hpp"
 #include "slosh/sample_models.hpp"
 #include "support/instances/closed_loops.hpp"  // build-time device: shared instantiations
 
@@ -244,6 +245,49 @@ TEST(LoopMargins, PendulumLqrWithSlosh) {
   }
   EXPECT_EQ(slosh, 2);  // one complex pair
   EXPECT_EQ(rigid, 4);
+}
+
+// FrozenFuel against Newton-Euler for one rigid body (independent of the mass matrix code): at
+// rest, thrust along the axis gives v_x_dot = F / m_total; a pure moment M leaves the mass
+// centre of the whole vehicle (dry body, fixed fuel, slosh masses at rest) unaccelerated and
+// turns it at theta_ddot = M / I_cm.
+TEST(FrozenFuel, IsOneRigidBody) {
+  const auto p = presets::avum_two_mass().parameters;
+  const auto v = make_vehicle<2>(p);
+  const FrozenFuel rigid(v);
+  double m = p.body.m + p.fixed.m0, first = -p.body.m * p.body.h1 + p.fixed.m0 * p.fixed.L0;
+  double second = p.body.I + p.body.m * p.body.h1 * p.body.h1 + p.fixed.I0 +
+                  p.fixed.m0 * p.fixed.L0 * p.fixed.L0;
+  for (const MassSpringMode& mode : p.modes) {
+    m += mode.m;
+    first += mode.m * mode.L;
+    second += mode.I + mode.m * mode.L * mode.L;
+  }
+  const double x_cm = first / m, I_cm = second - m * x_cm * x_cm;
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(4);
+  const Eigen::VectorXd thrust = rigid.derivative(x0, Inputs<double>{0.0, 0.0});
+  EXPECT_NEAR(thrust(state_index::kVx), p.body.F / m, 1e-14 * p.body.F / m);
+  const double M = 1000.0;
+  const Eigen::VectorXd turn = rigid.derivative(x0, Inputs<double>{0.0, M});
+  const double theta_ddot = turn(state_index::kThetaDot);
+  EXPECT_NEAR(theta_ddot, M / I_cm, 1e-12 * M / I_cm);
+  // The mass centre at x_cm: its transverse acceleration v_z_dot - x_cm theta_ddot (body axes,
+  // at rest) is zero.
+  EXPECT_NEAR(turn(state_index::kVz) - x_cm * theta_ddot, 0.0, 1e-12 * std::abs(x_cm * theta_ddot));
+  EXPECT_EQ(rigid.state_names().size(), 4u);
+  EXPECT_THROW(rigid.check_state(Eigen::VectorXd::Zero(8)), std::invalid_argument);
+  // Flown like any plant (a plant with no slosh coordinates and no shared workspace): a PD law
+  // written for the sloshing vehicle's state settles the frozen vehicle's attitude.
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(4);
+  x(state_index::kVx) = 3000.0;
+  x(state_index::kTheta) = 0.05;
+  const PdAttitude pd = PdAttitude::tuned(v, rigid.vehicle_state(x), 1.0, 0.7);
+  SimulationOptions o;
+  o.cvode.stop_time = 30.0;
+  const Trajectory tr = simulate(rigid, OnFrozenFuel(rigid, pd), x, o);
+  EXPECT_EQ(tr.names.size(), 4u);
+  EXPECT_EQ(tr.max_abs_slosh, 0.0);
+  EXPECT_LT(std::abs(tr.x.back()(state_index::kTheta)), 1e-3 * 0.05);
 }
 
 }  // namespace

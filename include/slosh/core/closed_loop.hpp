@@ -97,7 +97,7 @@ class ClosedLoop {
            Eigen::Ref<Eigen::VectorXd> xdot) const {
     if constexpr (detail::SharesTerms<V, P, double>) {
       typename V::template Terms<double> local;
-      auto& terms = workspace<double>(local);
+      auto& terms = workspace(local);
       vehicle_->compute(x, terms);
       vehicle_->derivative(terms, x, policy_(t, x, std::as_const(terms)), xdot);
     } else {
@@ -129,7 +129,7 @@ class ClosedLoop {
       }
       if constexpr (detail::SharesTerms<V, P, AD>) {
         typename V::template Terms<AD> local;
-        auto& terms = workspace<AD>(local);
+        auto& terms = workspace(local);
         vehicle_->compute(xa, terms);
         auto u = policy_(t, xa, std::as_const(terms));
         if constexpr (kN == Eigen::Dynamic) make_coherent(u, n);
@@ -166,10 +166,12 @@ class ClosedLoop {
  private:
   /// The plant's workspace for one evaluation: `local` on the stack for a fixed-size plant; for
   /// a dynamic-size one a per-thread workspace reused across calls (no allocation once sized).
-  template <class S>
-  static typename V::template Terms<S>& workspace(typename V::template Terms<S>& local) {
+  /// (A template over the workspace type T = V::Terms<S>, so that a plant without Terms, which
+  /// shares nothing, can still be instantiated in a ClosedLoop.)
+  template <class T>
+  static T& workspace(T& local) {
     if constexpr (kN == Eigen::Dynamic) {
-      thread_local typename V::template Terms<S> reused;
+      thread_local T reused;
       return reused;
     } else {
       return local;

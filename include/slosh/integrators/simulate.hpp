@@ -60,7 +60,7 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
   const Eigen::Index modes = vehicle.mode_count();
   auto record = [&](double t, const Eigen::VectorXd& x) {
     PolicySample sample = sample_policy(policy, t, x);  // first: it may throw
-    const double eta_max = x.segment(4, modes).cwiseAbs().maxCoeff();
+    const double eta_max = modes > 0 ? x.segment(4, modes).cwiseAbs().maxCoeff() : 0.0;
     traj.t.push_back(t);
     traj.x.push_back(x);
     traj.policy.push_back(std::move(sample));

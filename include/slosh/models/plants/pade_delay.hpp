@@ -43,9 +43,6 @@ class PadeDelay {
   using ElementKind = typename V::ElementKind;
   static constexpr int kModes = V::kModes;
   static constexpr int kStates = Eigen::Dynamic;
-  /// The vehicle's per-evaluation workspace type (this plant does not share it with policies).
-  template <class S>
-  using Terms = VehicleTerms<S, V::kModes>;
 
   /// @param tau delay [s], > 0; @param order Pade order, 1..8.
   PadeDelay(const V& vehicle, double tau, int order = 4)
