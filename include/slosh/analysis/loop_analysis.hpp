@@ -101,7 +101,7 @@ SLOSH_DECL LoopMargins loop_margins(const StateSpace& L, const MarginOptions& op
 struct LabelledPole {
   std::complex<double> value;  ///< [1/s]
   double frequency = 0.0;      ///< |lambda| [rad/s]
-  double damping = 0.0;        ///< -Re lambda / |lambda| (1 for lambda = 0 is not used: 0)
+  double damping = 0.0;        ///< -Re lambda / |lambda|; 0 for lambda = 0
   /// "rigid" (v_x, v_z, theta, theta_dot), "slosh n" (eta_n, eta_n_dot, 1-based), "actuator"
   /// (gimbal_angle) or "other": the group of states with the largest participation factor
   /// |v_ik w_ki| (right and left eigenvectors; independent of the states' units).

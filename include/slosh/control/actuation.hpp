@@ -261,7 +261,7 @@ class Actuated {
     if (x.size() != state_size()) throw_wrong_plant(x.size());
     VehicleTerms<typename D::Scalar, V::kModes> terms;
     vehicle_->compute(x.head(vehicle_->state_size()), terms);
-    return (*this)(t, x, terms);
+    return apply(t, x, terms);
   }
 
   /// The same from the vehicle's terms at x (Vehicle::compute() of the vehicle's part of x):
@@ -271,9 +271,7 @@ class Actuated {
       double t, const Eigen::MatrixBase<D>& x,
       const VehicleTerms<typename D::Scalar, V::kModes>& terms) const {
     if (x.size() != state_size()) throw_wrong_plant(x.size());
-    const auto r = realize_at(terms, x, policy_(t, x));
-    if (on_limit_ == OnLimit::kThrow && r.saturated) throw_limit(t, r);
-    return r.applied;
+    return apply(t, x, terms);
   }
 
   PolicySample report(double t, const Eigen::VectorXd& x) const {
@@ -308,6 +306,15 @@ class Actuated {
   const ActuatorLimits& limits() const { return limits_; }
 
  private:
+  // The command at a state whose size has been checked.
+  template <class D>
+  Inputs<typename D::Scalar> apply(double t, const Eigen::MatrixBase<D>& x,
+                                   const VehicleTerms<typename D::Scalar, V::kModes>& terms) const {
+    const auto r = realize_at(terms, x, policy_(t, x));
+    if (on_limit_ == OnLimit::kThrow && r.saturated) throw_limit(t, r);
+    return r.applied;
+  }
+
   // realize(); behind a RateLimitedGimbal (one extra state, the actual gimbal angle) the moment is
   // recomputed for the angle the vehicle actually has, so that theta_ddot = u2 still holds.
   template <class D>

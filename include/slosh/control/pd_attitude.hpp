@@ -68,7 +68,7 @@ class PdAttitude {
   template <class D>
   Inputs<typename D::Scalar> operator()(double /*t*/, const Eigen::MatrixBase<D>& x) const {
     using S = typename D::Scalar;
-    S delta = -(kp_ * (x(state_index::kTheta) - theta_ref_) + kd_ * x(state_index::kThetaDot));
+    S delta = command(x);
     const double d = scalar_value(delta);
     if (d > delta_max_) delta = S(delta_max_);
     if (d < -delta_max_) delta = S(-delta_max_);
@@ -79,8 +79,7 @@ class PdAttitude {
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     PolicySample s;
     s.applied = (*this)(t, x);
-    s.commanded = Inputs<double>{
-        -(kp_ * (x(state_index::kTheta) - theta_ref_) + kd_ * x(state_index::kThetaDot)), 0.0};
+    s.commanded = Inputs<double>{command(x), 0.0};
     s.saturated = s.applied.delta != s.commanded.delta;
     return s;
   }
@@ -92,6 +91,12 @@ class PdAttitude {
   double theta_ref() const { return theta_ref_; }  ///< [rad]
 
  private:
+  /// The unclamped gimbal command -(kp (theta - theta_ref) + kd theta_dot).
+  template <class D>
+  typename D::Scalar command(const Eigen::MatrixBase<D>& x) const {
+    return -(kp_ * (x(state_index::kTheta) - theta_ref_) + kd_ * x(state_index::kThetaDot));
+  }
+
   double kp_, kd_, delta_max_, theta_ref_;
 };
 
