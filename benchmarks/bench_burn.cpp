@@ -122,6 +122,9 @@ void baseline_burn(benchmark::State& st, const CvodeOptions& o, bool fused_ops) 
 /// Library and baseline alternately, same tolerances, in one benchmark so that both see the same
 /// machine load. ratio = library wall time / baseline wall time (summed over the iterations);
 /// err_lib, err_base: accuracy at 660 s; lib_vs_base: their normwise relative difference.
+/// The library runs twice per iteration: as simulate() does by default, with the energy-balance
+/// quadrature (which the baseline does not compute), and without it (the same work as the
+/// baseline): ratio_no_energy_balance, and energy_balance_cost = with / without.
 void library_vs_baseline(benchmark::State& st, const CvodeOptions& o) {
   const BaselineConfig b = baseline_config(o);
   double x0b[8];
@@ -130,21 +133,27 @@ void library_vs_baseline(benchmark::State& st, const CvodeOptions& o) {
   if (x0 != Eigen::Map<const Eigen::VectorXd>(x0b, 8))
     throw std::logic_error("baseline x0 differs from the preset");
   const Eigen::VectorXd& ref = reference_state(Case::kTwoMass);
-  Totals lib, base;
+  Totals lib, lib_no_eb, base;
   LibraryRun last_lib;
   BaselineResult last_base;
   for (auto _ : st) {
     last_lib = run_library(Case::kTwoMass, o, x0);
+    const LibraryRun no_eb = run_library(Case::kTwoMass, o, x0, /*energy_balance=*/false);
     double s = 0.0;
     last_base = timed_baseline(b, x0b, s);
-    st.SetIterationTime(last_lib.seconds + s);
+    st.SetIterationTime(last_lib.seconds + no_eb.seconds + s);
     lib.add(last_lib.seconds, last_lib.stats.steps, last_lib.stats.total_rhs_evals,
             last_lib.stats.jac_evals);
+    lib_no_eb.add(no_eb.seconds, no_eb.stats.steps, no_eb.stats.total_rhs_evals,
+                  no_eb.stats.jac_evals);
     base.add(s, last_base.steps, last_base.rhs_evals + last_base.lin_rhs_evals,
              last_base.jac_evals);
   }
   st.counters["ratio"] = lib.seconds / base.seconds;
+  st.counters["ratio_no_energy_balance"] = lib_no_eb.seconds / base.seconds;
+  st.counters["energy_balance_cost"] = lib.seconds / lib_no_eb.seconds;
   st.counters["lib_ms"] = 1e3 * lib.seconds / lib.sims;
+  st.counters["lib_no_eb_ms"] = 1e3 * lib_no_eb.seconds / lib_no_eb.sims;
   st.counters["base_ms"] = 1e3 * base.seconds / base.sims;
   st.counters["lib_steps"] = lib.steps / lib.sims;
   st.counters["base_steps"] = base.steps / base.sims;

@@ -51,6 +51,8 @@ endif()
 # Collects every summary_*.csv of a results directory into one table (summary.md, summary.csv).
 add_executable(reproduce_summary reproduce_summary.cpp)
 target_link_libraries(reproduce_summary PRIVATE slosh::slosh CLI11::CLI11 slosh_warnings)
+# summary.md links docs/reproduction.md of this source tree.
+target_compile_definitions(reproduce_summary PRIVATE SLOSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The `reproduce` target (scripts/reproduce.sh): every reproduction program into
 # SLOSH_RESULTS_DIR, then the summary table. Defined at the end of this directory (deferred) so

@@ -127,11 +127,48 @@ slosh_example_check(pendulum_lyapunov limited pendulum_lyapunov_thesis_limited.c
   --max infeasible=0 --max slosh_out_of_bounds=0)
 slosh_example_bad(pendulum_lyapunov bad_plant "plant" --plant real)
 
+# --- PNG headings: each names the thesis figure it reproduces (docs/reproduction.md) -----------
+if(SLOSH_GNUPLOT)
+  function(slosh_plot_headings case)
+    add_test(NAME example.plot_headings.${case}
+             COMMAND "${CMAKE_COMMAND}" "-DGNUPLOT=${SLOSH_GNUPLOT}"
+                     "-DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/plots/${case}.gp" "-DEXPECT=${ARGN}"
+                     -P "${CMAKE_CURRENT_SOURCE_DIR}/plot_headings_check.cmake")
+  endfunction()
+  slosh_plot_headings(two_mass
+    "two_mass_lyapunov_theta.png=3.3" "two_mass_lyapunov_v_x.png=3.4" "two_mass_lyapunov_v_z.png=3.5"
+    "two_mass_lyapunov_s_1.png=3.6" "two_mass_lyapunov_s_2.png=3.7" "two_mass_lyapunov_delta.png=3.8"
+    "two_mass_lyapunov_M.png=3.9" "two_mass_lyapunov_V.png=3.2")
+  slosh_plot_headings(four_mass
+    "four_mass_lyapunov_theta.png=3.10" "four_mass_lyapunov_v_x.png=3.11"
+    "four_mass_lyapunov_v_z.png=3.12" "four_mass_lyapunov_s_1.png=3.13"
+    "four_mass_lyapunov_s_2.png=3.14" "four_mass_lyapunov_s_3.png=3.15"
+    "four_mass_lyapunov_s_4.png=3.16" "four_mass_lyapunov_delta.png=3.17"
+    "four_mass_lyapunov_M.png=3.18")
+  slosh_plot_headings(mass_spring_lqr
+    "two_mass_lqr_ours_theta.png=none" "two_mass_lqr_ours_v_x.png=none"
+    "two_mass_lqr_ours_v_z.png=none" "two_mass_lqr_ours_s_1.png=none"
+    "two_mass_lqr_ours_s_2.png=none" "two_mass_lqr_ours_delta.png=none" "two_mass_lqr_ours_M.png=none")
+  slosh_plot_headings(pendulum_lqr
+    "pendulum_lqr_theta.png=none" "pendulum_lqr_v_x.png=4.2" "pendulum_lqr_v_z.png=none"
+    "pendulum_lqr_psi_1.png=none" "pendulum_lqr_delta.png=none" "pendulum_lqr_M.png=none")
+  slosh_plot_headings(pendulum_lyapunov
+    "pendulum_lyapunov_theta.png=none" "pendulum_lyapunov_v_x.png=4.2"
+    "pendulum_lyapunov_v_z.png=none" "pendulum_lyapunov_psi_1.png=none"
+    "pendulum_lyapunov_delta.png=none" "pendulum_lyapunov_M.png=none" "pendulum_lyapunov_V.png=none")
+endif()
+
 # --- the collected summary ----------------------------------------------------------------------
 add_test(NAME example.reproduce_summary
          COMMAND reproduce_summary "${SLOSH_EXAMPLE_TEST_DIR}/two_mass_lyapunov")
 set_tests_properties(example.reproduce_summary PROPERTIES
-  FIXTURES_REQUIRED example.two_mass_lyapunov PASS_REGULAR_EXPRESSION "two_mass_lyapunov_limited")
+  FIXTURES_REQUIRED example.two_mass_lyapunov PASS_REGULAR_EXPRESSION "two_mass_lyapunov_limited"
+  FIXTURES_SETUP example.summary_page)
+# summary.md links the comparison with the thesis and explains every column of the table.
+set(_page "${SLOSH_EXAMPLE_TEST_DIR}/two_mass_lyapunov/summary.md")
+add_test(NAME example.reproduce_summary.page
+         COMMAND sh -c "grep -q 'docs/reproduction.md](' '${_page}' && grep -q '^| energy res. | energy-balance residual' '${_page}' && grep -q '^| infeas. \\[s\\] |' '${_page}'")
+set_tests_properties(example.reproduce_summary.page PROPERTIES FIXTURES_REQUIRED example.summary_page)
 
 # docs/reproduction.md, section 3: the generated summary table against a fresh run of every
 # program (the runs above, default options), within the tolerances stated there.

@@ -8,9 +8,14 @@
 #   quantities  space-separated CSV columns to plot against t (V, the Lyapunov function, on a log axis)
 #   title(r)    panel title of run r;  logx(r) 1 for a logarithmic time axis;  limited(r) 1 when
 #               the run has actuator limits (drawn as dashed lines on delta and M)
+#   case        the case, for the PNG's heading (e.g. "two inner masses (Table 3.1), Lyapunov")
+#   figure(q)   the thesis figure the PNG of quantity q reproduces, e.g. "3.3" ("" when the thesis
+#               has none); the heading names it: "Thesis figure 3.3: attitude θ [deg], <case>"
 # and may receive from the command line (gnuplot -e "..."):
 #   dir (default "results"), gimbal [deg] (default 5), moment [N m] (default 300),
 #   bound: slosh model-validity bound, m or deg (default 0.5), drawn on the slosh panels;
+#   list_headings: when defined, print every PNG's name and heading and plot nothing (the test
+#   example.plot_headings checks that each names its thesis figure);
 #   xmin_log: left end of a logarithmic time axis [s] (default 1e-7, the first output time;
 #   the value at t = 0, which a logarithmic axis cannot show, is the marker at its left edge).
 # Columns are SI (angles in rad); angles are plotted in degrees.
@@ -24,7 +29,7 @@ if (!exists("xmin_log")) xmin_log = 1e-7
 set datafile separator ","
 set datafile columnheaders
 n_runs = words(runs)
-eval sprintf("set terminal pngcairo size %d,380 font 'sans,10' enhanced", 60 + 520 * n_runs)
+eval sprintf("set terminal pngcairo size %d,%d font 'sans,10' enhanced", 60 + 520 * n_runs, n_runs == 1 ? 430 : 410)
 set grid
 set key top right font ",8" samplen 2 spacing 0.9 opaque
 set format y "%g"
@@ -47,10 +52,18 @@ label(q) = q eq "theta" ? "attitude θ [deg]" : \
 # has_column(f, q): does the CSV header of file f name column q?
 has_column(f, q) = strstrt(",".system(sprintf("head -n 1 '%s'", f)).",", ",".q.",") > 0
 
+# The PNG's heading: the thesis figure it reproduces (figure(q) of the case script), the quantity
+# and the case; sep joins the quantity and the case (a line break over a single narrow panel).
+heading(q, fig, sep) = (fig eq "") ? sprintf("%s%s%s (no figure in the thesis)", label(q), sep, case) : \
+                       sprintf("Thesis figure %s: %s%s%s", fig, label(q), sep, case)
+
 do for [qi = 1:words(quantities)] {
   q = word(quantities, qi)
+  fig = figure(q)
+  if (exists("list_headings")) { print sprintf("%s_%s.png: %s", prefix, q, heading(q, fig, ", ")); continue }
+  heading = heading(q, fig, n_runs == 1 ? "\n" : ", ")  # a single panel is too narrow for one line
   set output sprintf("%s/%s_%s.png", dir, prefix, q)
-  set multiplot layout 1, n_runs
+  set multiplot layout 1, n_runs title heading noenhanced font ",11"
   do for [i = 1:n_runs] {
     r = word(runs, i)
     f = sprintf("%s/%s.csv", dir, r)

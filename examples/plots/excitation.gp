@@ -30,7 +30,7 @@ if (ratio2 > 0) set arrow 2 from ratio2, graph 0 to ratio2, graph 1 nohead dt 3 
 
 # ---- lateral excitation x = X0 sin(Omega t) ----------------------------------------------------
 set output outdir."/excitation_lateral.png"
-set multiplot layout 3,1 title "Tank under lateral excitation x = X0 sin(Omega t): Table 3.1 (AVUM) modes, g = 9.81 m/s^2"
+set multiplot layout 3,1 title "Thesis sections 2.1.1 and 2.2.1 (no figure in the thesis; figures 2.3, 2.4 sketch the models):\ntank under lateral excitation x = X0 sin(Omega t), Table 3.1 (AVUM) modes, g = 9.81 m/s^2"
 set logscale y
 set ylabel "|F_x| / (m_f X0 Omega^2)"
 plot ms_lat every ::1 using 2:5 with lines lw 2 lc rgb "#1f77b4" title "mass-spring (damped)", \
@@ -56,7 +56,7 @@ set ytics autofreq
 
 # ---- pitch excitation psi = psi0 sin(Omega t) -------------------------------------------------
 set output outdir."/excitation_pitch.png"
-set multiplot layout 3,1 title "Tank under pitch excitation psi = psi0 sin(Omega t) about the tank centre"
+set multiplot layout 3,1 title "Thesis sections 2.1.2 and 2.2.2 (no figure in the thesis; figures 2.3, 2.4 sketch the models):\ntank under pitch excitation psi = psi0 sin(Omega t) about the tank centre"
 set logscale y
 set ylabel "|F_x| / psi0  [N/rad]"
 plot ms_pit every ::1 using 2:3 with lines lw 2 lc rgb "#1f77b4" title "mass-spring (damped)", \

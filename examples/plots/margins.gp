@@ -16,7 +16,7 @@ set grid
 do for [r in runs] {
   f = datadir."/bode_".r.".csv"
   set output outdir."/bode_".r.".png"
-  set multiplot layout 2,1 title "loop transfer L at the gimbal command: ".r
+  set multiplot layout 2,1 title "Loop transfer L at the gimbal command: ".r." (no figure in the thesis)"
   set logscale x
   set format x "%g"
   set ylabel "|L| [dB]"
@@ -33,7 +33,7 @@ do for [r in runs] {
   unset logscale x
 
   set output outdir."/nichols_".r.".png"
-  set title "Nichols chart of L: ".r." (critical point: -180 deg, 0 dB)"
+  set title "Nichols chart of L: ".r." (critical point: -180 deg, 0 dB; no figure in the thesis)"
   set xlabel "arg L [deg]"
   set ylabel "|L| [dB]"
   set object 1 circle at -180,0 size 4 fc rgb "black" fs solid

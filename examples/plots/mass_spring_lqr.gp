@@ -3,6 +3,8 @@
 # Usage: gnuplot -e "dir='results'" examples/plots/mass_spring_lqr.gp   (after mass_spring_lqr --out results)
 # Writes dir/two_mass_lqr_ours_<quantity>.png; with the limited Lyapunov run beside it when given in runs.
 if (!exists("runs")) runs = "two_mass_lqr_ours"
+case = "two inner masses (Table 3.1), our LQR design"
+figure(q) = ""  # the thesis has no LQR figures for the mass-spring model
 prefix = "two_mass_lqr_ours"
 quantities = "theta v_x v_z s_1 s_2 delta M"
 title(r) = strstrt(r, "_lqr_ours") ? sprintf("our LQR, physical plant, |δ| <= %g deg", gimbal) : \

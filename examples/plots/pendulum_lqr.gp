@@ -4,6 +4,9 @@
 # Writes dir/pendulum_lqr_<quantity>.png.
 if (!exists("runs")) runs = "pendulum_lqr_thesis"
 if (!exists("bound")) bound = 30
+case = "pendulum (Table 4.1), LQR of section 4.2.1"
+# Figure 4.2 (v_x) follows both pendulum controllers; the thesis does not say which one it shows.
+figure(q) = q eq "v_x" ? "4.2 (controller not stated)" : ""
 prefix = "pendulum_lqr"
 quantities = "theta v_x v_z psi_1 delta M"
 title(r) = strstrt(r, "_lqr_thesis") ? sprintf("thesis LQR (Q = I, R = diag(10, 0.01)), |δ| <= %g deg", gimbal) : \

@@ -4,6 +4,9 @@
 # Writes dir/pendulum_lyapunov_<quantity>.png, ideal and limited (physical) runs side by side.
 if (!exists("runs")) runs = "pendulum_lyapunov_thesis_ideal pendulum_lyapunov_thesis_limited"
 if (!exists("bound")) bound = 30
+case = "pendulum (Table 4.1), Lyapunov control of section 4.2.2"
+# Figure 4.2 (v_x) follows both pendulum controllers; the thesis does not say which one it shows.
+figure(q) = q eq "v_x" ? "4.2 (controller not stated)" : ""
 prefix = "pendulum_lyapunov"
 quantities = "theta v_x v_z psi_1 delta M V"
 title(r) = strstrt(r, "_ideal") ? "thesis gains, ideal transformed-input plant" : \

@@ -33,7 +33,7 @@ colour(n) = word("#1f77b4 #d62728 #2ca02c #9467bd #ff7f0e #8c564b #e377c2 #7f7f7
 
 # ---- frequencies ------------------------------------------------------------------------------
 set output outdir."/tank_".name."_frequency.png"
-set multiplot layout 2,1 title "Lateral slosh modes against fill: ".title noenhanced
+set multiplot layout 2,1 title "Lateral slosh modes against fill: ".title."\n(no figure in the thesis, which takes its model constants as given)" noenhanced
 set ylabel "omega_n [rad/s]"
 unset xlabel
 plot for [n = 1:modes] f using "fill_fraction":(column(sprintf("omega_%d_rad_s", n))) \
@@ -46,7 +46,7 @@ unset multiplot
 
 # ---- slosh-mass fractions ---------------------------------------------------------------------
 set output outdir."/tank_".name."_mass_fraction.png"
-set multiplot layout 2,1 title "Slosh-mass fractions against fill: ".title noenhanced
+set multiplot layout 2,1 title "Slosh-mass fractions against fill: ".title."\n(no figure in the thesis, which takes its model constants as given)" noenhanced
 set ylabel "mass / liquid mass m_F"
 set yrange [0:1.2]  # head room for the key
 set ytics 0, 0.2, 1

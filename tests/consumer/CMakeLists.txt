@@ -119,3 +119,37 @@ slosh_consumer_test(add_subdirectory.compiled ARGS
                     "-DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON"
                     "-DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON"
                     "-DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON")
+
+# (d) The consumer-only install of the README (preset `package`: neither GoogleTest, Google
+# Benchmark, CLI11 nor pybind11), then find_package(slosh COMPONENTS cvode) from that prefix.
+set(_slosh_package_prefix "${slosh_BINARY_DIR}/consumer-package-prefix")
+add_test(NAME slosh.consumer.package_install
+         COMMAND "${CMAKE_COMMAND}" "-DACTION=package" "-DSLOSH_SOURCE_DIR=${slosh_SOURCE_DIR}"
+                 "-DWORK_DIR=${_slosh_consumer_work}/package" "-DPREFIX=${_slosh_package_prefix}"
+                 "-DGENERATOR=${CMAKE_GENERATOR}" "-DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}"
+                 -P "${_slosh_driver}")
+set_tests_properties(slosh.consumer.package_install PROPERTIES
+                     LABELS consumer TIMEOUT 300 FIXTURES_SETUP slosh_consumer_package)
+if(SLOSH_WITH_CVODE)
+  slosh_consumer_test(find_package.package ARGS
+                      "-DSLOSH_CONSUMER_MODE=find_package"
+                      "-DCMAKE_PREFIX_PATH=${_slosh_package_prefix}"
+                      "-DSLOSH_CONSUMER_PREFIX=${_slosh_package_prefix}"
+                      "-DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF"
+                      "-DCMAKE_FIND_USE_SYSTEM_PACKAGE_REGISTRY=OFF"
+                      "-DSLOSH_CONSUMER_WITH_CVODE=ON")
+  set_tests_properties(slosh.consumer.find_package.package PROPERTIES
+                       FIXTURES_REQUIRED slosh_consumer_package)
+endif()
+
+# (e) The README's FetchContent snippet, pointed at this source tree with
+# FETCHCONTENT_SOURCE_DIR_SLOSH (nothing is downloaded); like add_subdirectory, slosh must not
+# build its tests, examples or benchmarks.
+slosh_consumer_test(fetchcontent ARGS
+                    "-DSLOSH_CONSUMER_MODE=fetchcontent"
+                    "-DFETCHCONTENT_SOURCE_DIR_SLOSH=${slosh_SOURCE_DIR}"
+                    "-DSLOSH_WITH_CVODE=${SLOSH_WITH_CVODE}"
+                    "-DSLOSH_CONSUMER_WITH_CVODE=${SLOSH_WITH_CVODE}"
+                    "-DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON"
+                    "-DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON"
+                    "-DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON")

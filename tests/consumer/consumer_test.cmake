@@ -2,6 +2,10 @@
 #
 #   ACTION=install   SLOSH_BINARY_DIR PREFIX [CONFIG]
 #       Empties PREFIX, then `cmake --install SLOSH_BINARY_DIR --prefix PREFIX`.
+#   ACTION=package   SLOSH_SOURCE_DIR WORK_DIR PREFIX GENERATOR [MAKE_PROGRAM]
+#       The consumer-only install of the README: configures the slosh source tree with the
+#       `package` preset into WORK_DIR, with GoogleTest, Google Benchmark, CLI11 and pybind11
+#       made unfindable (none may be needed), then installs it into PREFIX (emptied first).
 #   ACTION=consumer  CONSUMER_SOURCE_DIR CONSUMER_BINARY_DIR GENERATOR [MAKE_PROGRAM]
 #                    [CXX_COMPILER] [CONFIG] [CONSUMER_ARGS="-DA=1|-DB=2"]
 #                    [EXPECT_CONFIGURE_FAILURE_REGEX]
@@ -51,6 +55,29 @@ if(ACTION STREQUAL "install")
   file(GLOB_RECURSE configs "${PREFIX}/*/sloshConfig.cmake")
   if(NOT configs)
     message(FATAL_ERROR "installed tree lacks sloshConfig.cmake")
+  endif()
+  return()
+endif()
+
+if(ACTION STREQUAL "package")
+  file(REMOVE_RECURSE "${WORK_DIR}" "${PREFIX}")
+  set(make_args "")
+  if(MAKE_PROGRAM)
+    set(make_args "-DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM}")
+  endif()
+  run_step(configure "${CMAKE_COMMAND}" -S "${SLOSH_SOURCE_DIR}" --preset package -B "${WORK_DIR}"
+           -G "${GENERATOR}" ${make_args}
+           -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON
+           -DCMAKE_DISABLE_FIND_PACKAGE_CLI11=ON -DCMAKE_DISABLE_FIND_PACKAGE_pybind11=ON)
+  require_success("configure slosh with the package preset")
+  run_step(install "${CMAKE_COMMAND}" --install "${WORK_DIR}" --prefix "${PREFIX}")
+  require_success("cmake --install ${WORK_DIR} --prefix ${PREFIX}")
+  if(NOT EXISTS "${PREFIX}/include/slosh/slosh.hpp")
+    message(FATAL_ERROR "the package install lacks include/slosh/slosh.hpp")
+  endif()
+  file(GLOB_RECURSE configs "${PREFIX}/*/sloshConfig.cmake")
+  if(NOT configs)
+    message(FATAL_ERROR "the package install lacks sloshConfig.cmake")
   endif()
   return()
 endif()

@@ -39,7 +39,8 @@ struct SimulationOptions {
   double slosh_bound = std::numeric_limits<double>::infinity();
   /// Integrate the work of thrust, moment and dampers alongside the state and report the
   /// energy balance (Trajectory::energy_residual, energy_balance) when the plant has one.
-  /// Costs one policy and power evaluation per step. Default true.
+  /// Costs one policy and power evaluation per step and CVODES' quadrature bookkeeping, about
+  /// 0.5 us per step (+32 % on the two-mass burn, docs/benchmarks.md). Default true.
   bool energy_balance = true;
 };
 

@@ -3,13 +3,16 @@
 cmake_minimum_required(VERSION 3.20)
 project(slosh_consumer LANGUAGES CXX)
 
-set(SLOSH_CONSUMER_MODE "find_package" CACHE STRING "find_package or add_subdirectory")
+set(SLOSH_CONSUMER_MODE "find_package" CACHE STRING "find_package, add_subdirectory or fetchcontent")
 option(SLOSH_CONSUMER_WITH_CVODE "Use slosh::cvode (the cvode component)" ON)
 set(SLOSH_CONSUMER_REQUEST_VERSION "0.1" CACHE STRING "Version asked of find_package(slosh)")
 set(SLOSH_CONSUMER_EXTRA_COMPONENTS "" CACHE STRING "More components to require")
 set(SLOSH_CONSUMER_EXPECT_VERSION "" CACHE STRING "If set, slosh_VERSION must equal it")
 set(SLOSH_CONSUMER_PREFIX "" CACHE PATH "If set, slosh must be found below this prefix")
 set(SLOSH_SOURCE_DIR "" CACHE PATH "slosh source tree (add_subdirectory mode)")
+set(SLOSH_FETCH_REPOSITORY "https://example.invalid/slosh.git" CACHE STRING
+    "fetchcontent mode: GIT_REPOSITORY of FetchContent_Declare (overridden by FETCHCONTENT_SOURCE_DIR_SLOSH)")
+set(SLOSH_FETCH_TAG "v0.1.0" CACHE STRING "fetchcontent mode: GIT_TAG")
 option(SLOSH_CONSUMER_LQR "Call slosh::lqr() (the separately compilable numerics)" OFF)
 option(SLOSH_CONSUMER_SEPARATE
        "Separate compilation: compile <slosh/src.hpp> in our own TU (find_package) or link slosh::compiled (add_subdirectory)"
@@ -52,11 +55,22 @@ if(SLOSH_CONSUMER_MODE STREQUAL "find_package")
     message(FATAL_ERROR "slosh_warnings must not be exported")
   endif()
 
-elseif(SLOSH_CONSUMER_MODE STREQUAL "add_subdirectory")
-  if(NOT IS_DIRECTORY "${SLOSH_SOURCE_DIR}")
-    message(FATAL_ERROR "SLOSH_SOURCE_DIR='${SLOSH_SOURCE_DIR}' is not a directory")
+elseif(SLOSH_CONSUMER_MODE STREQUAL "add_subdirectory" OR SLOSH_CONSUMER_MODE STREQUAL "fetchcontent")
+  if(SLOSH_CONSUMER_MODE STREQUAL "fetchcontent")
+    # The README's FetchContent snippet. The test points it at a local source tree with
+    # FETCHCONTENT_SOURCE_DIR_SLOSH (CMake's override: nothing is downloaded).
+    include(FetchContent)
+    FetchContent_Declare(slosh
+      GIT_REPOSITORY "${SLOSH_FETCH_REPOSITORY}"
+      GIT_TAG        "${SLOSH_FETCH_TAG}")
+    FetchContent_MakeAvailable(slosh)
+    set(SLOSH_SOURCE_DIR "${slosh_SOURCE_DIR}")
+  else()
+    if(NOT IS_DIRECTORY "${SLOSH_SOURCE_DIR}")
+      message(FATAL_ERROR "SLOSH_SOURCE_DIR='${SLOSH_SOURCE_DIR}' is not a directory")
+    endif()
+    add_subdirectory("${SLOSH_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/slosh")
   endif()
-  add_subdirectory("${SLOSH_SOURCE_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/slosh")
 
   foreach(_opt SLOSH_IS_TOP_LEVEL SLOSH_BUILD_TESTS SLOSH_BUILD_EXAMPLES SLOSH_BUILD_BENCHMARKS
                SLOSH_INSTALL)
@@ -100,9 +114,9 @@ if(SLOSH_CONSUMER_LQR)
   target_compile_definitions(slosh_consumer PRIVATE SLOSH_CONSUMER_LQR=1)
 endif()
 if(SLOSH_CONSUMER_SEPARATE)
-  if(SLOSH_CONSUMER_MODE STREQUAL "add_subdirectory")
+  if(NOT SLOSH_CONSUMER_MODE STREQUAL "find_package")
     if(NOT TARGET slosh::compiled)
-      message(FATAL_ERROR "add_subdirectory(slosh) with SLOSH_COMPILED_LIBRARY=ON did not define slosh::compiled")
+      message(FATAL_ERROR "${SLOSH_CONSUMER_MODE}(slosh) with SLOSH_COMPILED_LIBRARY=ON did not define slosh::compiled")
     endif()
     target_link_libraries(slosh_consumer PRIVATE slosh::compiled)
   else()

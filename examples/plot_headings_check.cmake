@@ -1,0 +1,50 @@
+# SPDX-License-Identifier: MIT
+# ctest example.plot_headings.<case>: every PNG of a reproduction plot script names in its heading
+# the thesis figure it reproduces (or says that the thesis has none), as docs/reproduction.md
+# maps them. Runs the script with list_headings=1 (it prints "<png>: <heading>" and plots nothing).
+#   cmake -DGNUPLOT=<gnuplot> -DSCRIPT=<case .gp> -DEXPECT="<png>=<figure>;..." -P plot_headings_check.cmake
+# <figure> is the figure number (e.g. 3.3), or "none" for a PNG with no thesis figure.
+cmake_minimum_required(VERSION 3.20)
+foreach(v GNUPLOT SCRIPT EXPECT)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "plot_headings_check: -D${v}=... is required")
+  endif()
+endforeach()
+execute_process(COMMAND "${GNUPLOT}" -e "list_headings=1" "${SCRIPT}"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "gnuplot ${SCRIPT} failed (${rc}):\n${out}${err}")
+endif()
+set(listing "${out}${err}")  # gnuplot's print writes to stderr
+string(REPLACE "\n" ";" lines "${listing}")
+list(FILTER lines INCLUDE REGEX "\\.png: ")
+list(LENGTH lines n_lines)
+list(LENGTH EXPECT n_expect)
+if(NOT n_lines EQUAL n_expect)
+  message(FATAL_ERROR "${SCRIPT}: ${n_lines} PNG headings, expected ${n_expect}:\n${listing}")
+endif()
+foreach(e IN LISTS EXPECT)
+  string(REPLACE "=" ";" pair "${e}")
+  list(GET pair 0 png)
+  list(GET pair 1 fig)
+  set(line "")
+  foreach(l IN LISTS lines)
+    string(FIND "${l}" "${png}: " at)
+    if(at EQUAL 0)
+      set(line "${l}")
+    endif()
+  endforeach()
+  if(line STREQUAL "")
+    message(FATAL_ERROR "${SCRIPT}: no heading for ${png}:\n${listing}")
+  endif()
+  if(fig STREQUAL "none")
+    set(want "\\(no figure in the thesis\\)")
+  else()
+    string(REPLACE "." "\\." fig_re "${fig}")
+    set(want "Thesis figure ${fig_re}[: ]")  # 3.1 must not match 3.10
+  endif()
+  if(NOT line MATCHES "${want}")
+    message(FATAL_ERROR "${SCRIPT}: the heading of ${png} does not say '${want}': ${line}")
+  endif()
+endforeach()
+message(STATUS "${n_expect} headings name their thesis figure")
