@@ -47,6 +47,24 @@ concept SharesTerms = requires(const V& v, const P& p, double t,
   v.compute(x, terms);
   v.derivative(terms, x, p(t, x, std::as_const(terms)), x);
 };
+
+/// A time-varying plant: its state derivative depends on t as well, `v.derivative(t, x, u,
+/// xdot)` (e.g. tanks::DepletingVehicle, whose propellant flow may follow a schedule). The
+/// closed loop passes the time to it (and to `power(t, x, u)`) when it has that form.
+template <class V, class U, class X, class Xd>
+concept TimeVaryingPlant = requires(const V& v, double t, const X& x, const U& u, Xd& xd) {
+  v.derivative(t, x, u, xd);
+};
+
+/// v.derivative(t, x, u, xdot) for a time-varying plant, else v.derivative(x, u, xdot).
+template <class V, class X, class U, class Xd>
+void plant_derivative(const V& v, double t, const X& x, const U& u, Xd&& xdot) {
+  if constexpr (TimeVaryingPlant<V, U, X, std::remove_reference_t<Xd>>) {
+    v.derivative(t, x, u, xdot);
+  } else {
+    v.derivative(x, u, xdot);
+  }
+}
 }  // namespace detail
 
 template <class V, class P>
@@ -68,6 +86,10 @@ class ClosedLoop {
   static constexpr bool kDifferentiable = requires(
       const V& v, const P& p, const Eigen::Matrix<AD, kN, 1>& xa, Eigen::Matrix<AD, kN, 1>& xd) {
     v.derivative(xa, p(0.0, xa), xd);
+  }
+  || requires(const V& v, const P& p, const Eigen::Matrix<AD, kN, 1>& xa,
+              Eigen::Matrix<AD, kN, 1>& xd) {
+    v.derivative(0.0, xa, p(0.0, xa), xd);
   };
   /// Read by slosh::Cvode (OdeProblemWithJacobian): the AD Jacobian exists only for a
   /// differentiable policy.
@@ -101,7 +123,7 @@ class ClosedLoop {
       vehicle_->compute(x, terms);
       vehicle_->derivative(terms, x, policy_(t, x, std::as_const(terms)), xdot);
     } else {
-      vehicle_->derivative(x, policy_(t, x), xdot);
+      detail::plant_derivative(*vehicle_, t, x, policy_(t, x), xdot);
     }
   }
 
@@ -137,7 +159,7 @@ class ClosedLoop {
       } else {
         auto u = policy_(t, xa);
         if constexpr (kN == Eigen::Dynamic) make_coherent(u, n);
-        vehicle_->derivative(xa, u, xd);
+        detail::plant_derivative(*vehicle_, t, xa, u, xd);
       }
       for (Eigen::Index r = 0; r < n; ++r) {
         if (kN != Eigen::Dynamic || xd(r).derivatives().size() == n) {
@@ -162,10 +184,15 @@ class ClosedLoop {
   /// `power(x, u)` [W] = dE/dt (Vehicle, RateLimitedGimbal, PadeDelay, WithAttitudeIntegral of
   /// one of them). Then the loop offers one quadrature, the work W = int power dt, which
   /// slosh::Cvode integrates alongside the state (simulate()'s energy balance).
+  /// (A time-varying plant gives `power(t, x, u)` instead.)
   static constexpr bool kEnergyBalance =
       requires(const V& v, const P& p, const Eigen::VectorXd& x) {
     { v.energy(x) } -> std::convertible_to<double>;
     { v.power(x, p(0.0, x)) } -> std::convertible_to<double>;
+  }
+  || requires(const V& v, const P& p, const Eigen::VectorXd& x) {
+    { v.energy(x) } -> std::convertible_to<double>;
+    { v.power(0.0, x, p(0.0, x)) } -> std::convertible_to<double>;
   };
   /// Switches the work quadrature on or off (on by default when kEnergyBalance).
   void set_energy_balance(bool on) { energy_balance_ = on && kEnergyBalance; }
@@ -176,7 +203,11 @@ class ClosedLoop {
   /// q(0) = power(x, policy(t, x)) [W].
   void quadrature(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                   Eigen::Ref<Eigen::VectorXd> q) const {
-    if constexpr (kEnergyBalance) q(0) = vehicle_->power(x, policy_(t, x));
+    if constexpr (requires { vehicle_->power(t, x, policy_(t, x)); }) {
+      q(0) = vehicle_->power(t, x, policy_(t, x));
+    } else if constexpr (kEnergyBalance) {
+      q(0) = vehicle_->power(x, policy_(t, x));
+    }
   }
 
   /// The plant.

@@ -185,6 +185,9 @@ Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0
     constexpr bool kCallable =
         requires(const V& v, const P& p, const Eigen::VectorXd& x, Eigen::VectorXd& xd) {
       v.derivative(x, p(0.0, x), xd);
+    }
+    || requires(const V& v, const P& p, const Eigen::VectorXd& x, Eigen::VectorXd& xd) {
+      v.derivative(0.0, x, p(0.0, x), xd);  // a time-varying plant
     };
     static_assert(
         kCallable,

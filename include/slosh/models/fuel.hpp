@@ -18,6 +18,14 @@
 
 namespace slosh {
 
+namespace detail {
+/// Tag of the library-internal constructors that skip validation (the caller validated).
+struct Trusted {
+  explicit Trusted() = default;
+};
+inline constexpr Trusted kTrusted{};
+}  // namespace detail
+
 /// Element n's share of the mass matrix and forces at one state (see Fuel::element_terms).
 template <class Scalar>
 struct ElementTerms {
@@ -88,6 +96,17 @@ class Fuel {
       modes_.assign(modes.begin(), modes.end());
     }
     for (long n = 0; n < count; ++n) Element::validate(mode(n), n);
+  }
+
+  /// Library-internal: the fuel from parameters the caller has already validated (no checks,
+  /// no allocation for fixed N), e.g. tanks::DepletingVehicle's right-hand side.
+  Fuel(detail::Trusted, const FixedMass& fixed, std::span<const Parameters> modes) : fixed_(fixed) {
+    if constexpr (N != Eigen::Dynamic) {
+      for (long n = 0; n < N; ++n)
+        modes_[static_cast<std::size_t>(n)] = modes[static_cast<std::size_t>(n)];
+    } else {
+      modes_.assign(modes.begin(), modes.end());
+    }
   }
 
   /// Number of slosh elements.

@@ -129,6 +129,10 @@ class Vehicle {
   Vehicle(const RigidBody& body, const Fuel<Element, N>& fuel)
       : body_(checked(body)), fuel_(fuel) {}
 
+  /// Library-internal: a vehicle from a body the caller has already validated (no checks).
+  Vehicle(detail::Trusted, const RigidBody& body, const Fuel<Element, N>& fuel)
+      : body_(body), fuel_(fuel) {}
+
   /// Number of slosh coordinates.
   Eigen::Index mode_count() const { return fuel_.mode_count(); }
   /// Former name of mode_count().

@@ -16,13 +16,17 @@ namespace slosh::tanks {
 /// The first n positive roots xi_1 < xi_2 < ... of J1'(xi) = J0(xi) - J1(xi)/xi = 0
 /// (1.841184, 5.331443, 8.536316, ...): Newton's method on the Bessel equation from McMahon's
 /// estimate (s - 1/4) pi - 7 / (8 (s - 1/4) pi), safeguarded by bisection in a bracket of width
-/// 0.8 around it; std::cyl_bessel_j from <cmath>.
+/// 0.8 around it; std::cyl_bessel_j from <cmath>. Each root is computed on its own, once per
+/// thread (a cache: cylinder_model() needs the first 1000 at every call, e.g. the samples of a
+/// tanks::PropellantTable).
 inline std::vector<double> bessel_j1_prime_zeros(int n) {
   if (n < 1) throw_invalid("n", n, "must be >= 1");
   auto f = [](double x) { return std::cyl_bessel_j(0.0, x) - std::cyl_bessel_j(1.0, x) / x; };
-  std::vector<double> roots;
+  thread_local std::vector<double> roots;
+  if (static_cast<int>(roots.size()) >= n)
+    return std::vector<double>(roots.begin(), roots.begin() + n);
   roots.reserve(static_cast<std::size_t>(n));
-  for (int s = 1; s <= n; ++s) {
+  for (int s = static_cast<int>(roots.size()) + 1; s <= n; ++s) {
     const double beta = (s - 0.25) * std::numbers::pi;
     double lo = beta - 0.6, hi = beta + 0.2;
     double flo = f(lo);

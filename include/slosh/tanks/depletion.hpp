@@ -1,0 +1,709 @@
+// SPDX-License-Identifier: MIT
+// Propellant depletion over the burn (docs/theory.md section 11, docs/tanks.md "Depletion"): the
+// propellant mass flow, the tank's equivalent model as a function of the liquid mass, and the
+// vehicle whose fuel follows it, a plant with the liquid mass as one more state.
+#pragma once
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <span>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slosh/core/closed_loop.hpp"
+#include "slosh/core/errors.hpp"
+#include "slosh/core/state.hpp"
+#include "slosh/models/vehicle.hpp"
+#include "slosh/tanks/axisymmetric.hpp"
+#include "slosh/tanks/cylinder.hpp"
+#include "slosh/tanks/equivalent.hpp"
+#include "slosh/tanks/geometry.hpp"
+
+namespace slosh::tanks {
+
+/// Standard gravity g0 [m/s^2], the conversion of a specific impulse in seconds.
+inline constexpr double kStandardGravity = 9.80665;
+
+/// The propellant mass flow out of the tank, q(t) >= 0 [kg/s]: constant, from the engine
+/// (q = F / (I_sp g0)) or a user schedule q(t).
+class PropellantFlow {
+ public:
+  /// A constant flow q >= 0 [kg/s] (0: no depletion, the constant-mass model).
+  static PropellantFlow constant(double mass_flow) {
+    require_non_negative("PropellantFlow.mass_flow", mass_flow);
+    PropellantFlow f;
+    f.rate_ = mass_flow;
+    f.description_ = "constant " + slosh::detail::format_value(mass_flow) + " kg/s";
+    return f;
+  }
+  /// The engine's flow q = F / (I_sp g0) for thrust F >= 0 [N] and specific impulse I_sp > 0 [s].
+  static PropellantFlow engine(double thrust, double specific_impulse,
+                               double g0 = kStandardGravity) {
+    require_non_negative("PropellantFlow.thrust", thrust);
+    require_positive("PropellantFlow.specific_impulse", specific_impulse);
+    require_positive("PropellantFlow.g0", g0);
+    PropellantFlow f = constant(thrust / (specific_impulse * g0));
+    f.description_ = "engine: F = " + slosh::detail::format_value(thrust) +
+                     " N, I_sp = " + slosh::detail::format_value(specific_impulse) +
+                     " s, q = F / (I_sp g0) = " + slosh::detail::format_value(f.rate_) + " kg/s";
+    return f;
+  }
+  /// A schedule q(t) [kg/s] (t [s] from the start of the run). Each value must be finite and
+  /// >= 0; a bad one stops the integration with a NumericalError naming t and q.
+  static PropellantFlow schedule(std::function<double(double)> mass_flow,
+                                 std::string description = "user schedule q(t)") {
+    if (!mass_flow) throw_invalid("PropellantFlow.schedule", 0.0, "must be a callable q(t)");
+    PropellantFlow f;
+    f.schedule_ = std::move(mass_flow);
+    f.description_ = std::move(description);
+    return f;
+  }
+
+  /// q(t) [kg/s].
+  double rate(double t) const {
+    if (!schedule_) return rate_;
+    const double q = schedule_(t);
+    if (!(q >= 0.0) || !std::isfinite(q)) {
+      throw NumericalError(std::string("PropellantFlow: the schedule returned q = ")
+                               .append(slosh::detail::format_value(q))
+                               .append(" kg/s at t = ")
+                               .append(slosh::detail::format_value(t))
+                               .append(" s: must be finite and >= 0"));
+    }
+    return q;
+  }
+  /// True for a constant flow (constant() or engine()).
+  bool is_constant() const { return !schedule_; }
+  /// What the flow is, for reports.
+  const std::string& description() const { return description_; }
+
+ private:
+  PropellantFlow() = default;
+  double rate_ = 0.0;
+  std::function<double(double)> schedule_;
+  std::string description_;
+};
+
+namespace detail {
+
+/// A C1 piecewise-cubic Hermite interpolant on uniform nodes x_i = x0 + i dx, with slopes from
+/// fourth-order finite differences of the node values (central inside, one-sided at the ends):
+/// interpolation error O(dx^4), slope error O(dx^3), and exact at the nodes. Allocation-free
+/// evaluation.
+class UniformHermite {
+ public:
+  UniformHermite() = default;
+  UniformHermite(double x0, double dx, std::vector<double> y) : x0_(x0), dx_(dx), y_(std::move(y)) {
+    const std::size_t n = y_.size();
+    d_.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i) d_[i] = slope_at_node(i) / dx_;
+  }
+  /// y(x), with the end cubics continued for x outside [x0, x_end].
+  double value(double x) const {
+    const auto [i, t] = locate(x);
+    const double t2 = t * t, t3 = t2 * t;
+    return (2 * t3 - 3 * t2 + 1) * y_[i] + (t3 - 2 * t2 + t) * dx_ * d_[i] +
+           (-2 * t3 + 3 * t2) * y_[i + 1] + (t3 - t2) * dx_ * d_[i + 1];
+  }
+  /// dy/dx at x.
+  double slope(double x) const {
+    const auto [i, t] = locate(x);
+    const double t2 = t * t;
+    return ((6 * t2 - 6 * t) * y_[i] + (3 * t2 - 4 * t + 1) * dx_ * d_[i] +
+            (-6 * t2 + 6 * t) * y_[i + 1] + (3 * t2 - 2 * t) * dx_ * d_[i + 1]) /
+           dx_;
+  }
+
+ private:
+  std::pair<std::size_t, double> locate(double x) const {
+    const double s = (x - x0_) / dx_;
+    const double last = static_cast<double>(y_.size() - 2);
+    const double fi = std::floor(std::clamp(s, 0.0, last));
+    return {static_cast<std::size_t>(fi), s - fi};
+  }
+  // dy/di at node i (per unit index step) by the five-point formulas, O(1) node spacing.
+  double slope_at_node(std::size_t i) const {
+    const std::size_t n = y_.size();
+    auto y = [&](std::size_t k) { return y_[k]; };
+    if (n < 5) return i + 1 < n ? y(i + 1) - y(i) : y(i) - y(i - 1);
+    if (i >= 2 && i + 2 < n) return (y(i - 2) - 8 * y(i - 1) + 8 * y(i + 1) - y(i + 2)) / 12.0;
+    if (i == 0) return (-25 * y(0) + 48 * y(1) - 36 * y(2) + 16 * y(3) - 3 * y(4)) / 12.0;
+    if (i == 1) return (-3 * y(0) - 10 * y(1) + 18 * y(2) - 6 * y(3) + y(4)) / 12.0;
+    if (i == n - 1)
+      return (25 * y(n - 1) - 48 * y(n - 2) + 36 * y(n - 3) - 16 * y(n - 4) + 3 * y(n - 5)) / 12.0;
+    return (3 * y(n - 1) + 10 * y(n - 2) - 18 * y(n - 3) + 6 * y(n - 4) - y(n - 5)) / 12.0;
+  }
+
+  double x0_ = 0.0, dx_ = 1.0;
+  std::vector<double> y_, d_;
+};
+
+}  // namespace detail
+
+/// One lateral mode of the liquid at a liquid mass, with the rates of its properties.
+struct ModeAtMass {
+  double lambda = 0.0;     ///< lambda_n = omega_n^2 / a [1/m]
+  double mass = 0.0;       ///< slosh mass m_n [kg]
+  double position = 0.0;   ///< height z_n of the mass above the tank bottom [m]
+  double dlambda = 0.0;    ///< d lambda_n / d m_F [1/(m kg)]
+  double dmass = 0.0;      ///< d m_n / d m_F [-]
+  double dposition = 0.0;  ///< d z_n / d m_F [m/kg]
+};
+
+/// The liquid's equivalent model at a liquid mass m_F, from a PropellantTable.
+struct LiquidAtMass {
+  double liquid_mass = 0.0;     ///< m_F [kg]
+  double fill_height = 0.0;     ///< h [m] above the tank bottom (exact: V(h) = m_F / rho)
+  double centroid = 0.0;        ///< height of the liquid's mass centre above the bottom [m]
+  double fixed_mass = 0.0;      ///< m_0 = m_F - sum m_n [kg]
+  double fixed_position = 0.0;  ///< z_0 from m_0 z_0 + sum m_n z_n = m_F z_cg [m]
+  double fixed_inertia = 0.0;   ///< I_0 [kg m^2] (may be < 0: docs/tanks.md)
+  double dfixed_inertia = 0.0;  ///< d I_0 / d m_F [m^2]
+};
+
+/// The tank's equivalent model as functions of the liquid mass m_F over [min_mass, max_mass]:
+/// sampled at `samples` masses spaced uniformly (each an exact model at the fill h with
+/// V(h) = m_F / rho) and interpolated by C1 piecewise cubics (detail::UniformHermite, error
+/// O(dm^4), measured in the tests). lambda_n, m_n and z_n (independent of the axial acceleration
+/// in linear potential flow), the liquid centroid and I_0 are tabulated; m_0 and z_0 follow from
+/// the sum rules, so sum m + m_0 = m_F holds to rounding at every mass. Evaluation does not
+/// allocate.
+class PropellantTable {
+ public:
+  /// A model of the liquid at fill height h [m] at unit axial acceleration: e.g.
+  /// `[&](double h) { return cylinder_model(R, h, 1.0, rho, modes); }`.
+  using ModelAtHeight = std::function<EquivalentModel(double)>;
+
+  /// Samples `model` at `samples` >= 5 liquid masses from min_mass to max_mass [kg]
+  /// (0 < min_mass < max_mass <= rho * capacity). Throws std::invalid_argument naming the field.
+  PropellantTable(const TankShape& shape, double density, double min_mass, double max_mass,
+                  int samples, const ModelAtHeight& model)
+      : shape_(shape), density_(density), model_(model) {
+    require_positive("PropellantTable.density", density);
+    require_positive("PropellantTable.min_mass", min_mass);
+    require_finite("PropellantTable.max_mass", max_mass);
+    if (!(max_mass > min_mass))
+      throw_invalid("PropellantTable.max_mass", max_mass,
+                    "must exceed min_mass = " + slosh::detail::format_value(min_mass));
+    const double capacity = density * shape.capacity();
+    if (max_mass > capacity)
+      throw_invalid("PropellantTable.max_mass", max_mass,
+                    "must be <= the tank's capacity rho V = " +
+                        slosh::detail::format_value(capacity) + " kg");
+    if (samples < 5) throw_invalid("PropellantTable.samples", samples, "must be >= 5");
+    if (!model) throw_invalid("PropellantTable.model", 0.0, "must be a callable model(h)");
+    min_ = min_mass;
+    max_ = max_mass;
+    dm_ = (max_mass - min_mass) / (samples - 1);
+    std::vector<double> zcg, i0;
+    std::vector<std::vector<double>> lam, mass, pos;
+    for (int k = 0; k < samples; ++k) {
+      const double m = k + 1 == samples ? max_mass : min_mass + k * dm_;
+      const EquivalentModel e = model(height(m));
+      if (k == 0) {
+        modes_ = static_cast<int>(e.modes.size());
+        if (modes_ < 1) throw_invalid("PropellantTable.model(h).modes.size()", 0.0, "must be >= 1");
+        lam.resize(static_cast<std::size_t>(modes_));
+        mass = pos = lam;
+      } else if (static_cast<int>(e.modes.size()) != modes_) {
+        throw_invalid("PropellantTable.model(h).modes.size()", static_cast<double>(e.modes.size()),
+                      "must be the same at every fill, " + std::to_string(modes_));
+      }
+      zcg.push_back(e.liquid_centroid);
+      i0.push_back(e.fixed.inertia);
+      for (int n = 0; n < modes_; ++n) {
+        const auto& md = e.modes[static_cast<std::size_t>(n)];
+        lam[static_cast<std::size_t>(n)].push_back(md.lambda / e.acceleration);
+        mass[static_cast<std::size_t>(n)].push_back(md.mass);
+        pos[static_cast<std::size_t>(n)].push_back(md.position);
+      }
+    }
+    centroid_ = detail::UniformHermite(min_, dm_, zcg);
+    inertia_ = detail::UniformHermite(min_, dm_, i0);
+    for (int n = 0; n < modes_; ++n) {
+      const auto k = static_cast<std::size_t>(n);
+      lambda_.emplace_back(min_, dm_, lam[k]);
+      mass_.emplace_back(min_, dm_, mass[k]);
+      position_.emplace_back(min_, dm_, pos[k]);
+    }
+  }
+
+  /// An upright flat-bottomed cylinder of radius R and length L [m] by the closed forms
+  /// (cylinder_model), `samples` masses from min_mass to max_mass.
+  static PropellantTable cylinder(double radius, double length, double density, int modes,
+                                  double min_mass, double max_mass, int samples = 257) {
+    require_positive("PropellantTable.radius", radius);
+    return PropellantTable(
+        TankShape::cylinder(radius, length), density, min_mass, max_mass, samples,
+        [=](double h) { return cylinder_model(radius, h, 1.0, density, modes); });
+  }
+  /// Any axisymmetric tank by the finite-element solver (axisymmetric_model); each sample is a
+  /// solve, so fewer samples by default.
+  static PropellantTable axisymmetric(const TankShape& shape, double density, int modes,
+                                      double min_mass, double max_mass, int samples = 33,
+                                      const FeOptions& options = {}) {
+    return PropellantTable(shape, density, min_mass, max_mass, samples, [=](double h) {
+      return axisymmetric_model(shape, h, 1.0, density, modes, options);
+    });
+  }
+
+  int mode_count() const { return modes_; }
+  double min_mass() const { return min_; }
+  double max_mass() const { return max_; }
+  double density() const { return density_; }
+  const TankShape& shape() const { return shape_; }
+  /// Mass spacing of the samples [kg].
+  double spacing() const { return dm_; }
+
+  /// Fill height h [m] of the liquid mass m [kg]: V(h) = m / rho (exact; Newton on V(h)).
+  double height(double m) const { return shape_.height_at_volume(m / density_); }
+
+  /// Mode n (0-based) at liquid mass m [kg], interpolated (no allocation).
+  ModeAtMass mode(int n, double m) const {
+    const auto k = static_cast<std::size_t>(n);
+    return {lambda_[k].value(m), mass_[k].value(m), position_[k].value(m),
+            lambda_[k].slope(m), mass_[k].slope(m), position_[k].slope(m)};
+  }
+  /// The liquid and its fixed part at liquid mass m [kg] (sum rules over every tabulated mode).
+  LiquidAtMass liquid(double m) const {
+    LiquidAtMass l;
+    l.liquid_mass = m;
+    l.fill_height = height(m);
+    l.centroid = centroid_.value(m);
+    double m0 = m, mz = m * l.centroid;
+    for (int n = 0; n < modes_; ++n) {
+      const auto k = static_cast<std::size_t>(n);
+      const double mn = mass_[k].value(m);
+      m0 -= mn;
+      mz -= mn * position_[k].value(m);
+    }
+    l.fixed_mass = m0;
+    l.fixed_position = m0 > 0.0 ? mz / m0 : l.centroid;
+    l.fixed_inertia = inertia_.value(m);
+    l.dfixed_inertia = inertia_.slope(m);
+    return l;
+  }
+  /// The exact model at liquid mass m (the sampled model at h(m), acceleration a): what the
+  /// table interpolates, for checks and reports. Allocates; not for the right-hand side.
+  EquivalentModel exact(double m, double acceleration) const {
+    EquivalentModel e = model_(height(m));
+    for (auto& md : e.modes) {
+      md.lambda /= e.acceleration;
+      md.omega = std::sqrt(acceleration * md.lambda);
+    }
+    e.acceleration = acceleration;
+    return e;
+  }
+
+ private:
+  TankShape shape_;
+  double density_ = 0.0, min_ = 0.0, max_ = 0.0, dm_ = 0.0;
+  int modes_ = 0;
+  ModelAtHeight model_;
+  detail::UniformHermite centroid_, inertia_;
+  std::vector<detail::UniformHermite> lambda_, mass_, position_;
+};
+
+/// Options of a DepletingVehicle.
+struct DepletionOptions {
+  /// Burn-out: the integration's burn-out event fires when the liquid reaches this mass [kg]
+  /// (the unusable residual). NaN: the table's min_mass plus one sample spacing.
+  double residual_mass = std::numeric_limits<double>::quiet_NaN();
+  /// Include the jet-damping forces of the draining propellant (docs/theory.md section 11).
+  bool jet_damping = true;
+  /// Damping ratio of the slosh modes: empty (undamped), one for all, or one per mode.
+  std::vector<double> zeta{};
+};
+
+/// The vehicle with its propellant depleting (docs/theory.md section 11): the dry vehicle
+/// `dry` (RigidBody: m, I, thrust F, h1, h2, its mass centre relative to the tank centre), the
+/// tank's liquid described by a PropellantTable, the tank bottom at body x = x_bottom, and the
+/// flow q(t). State: the vehicle's [v_x, v_z, theta, theta_dot, eta, eta_dot] and the liquid
+/// mass m_F [kg] last; m_F_dot = -q(t).
+///
+/// At every instant the fuel is the tank's equivalent model at m_F (slosh masses, springs or
+/// pendulums, fixed mass and inertia, all relative to the tank) and the springs follow the
+/// axial acceleration a = F / (m + m_F) (k_n = m_n lambda_n a); the equations of motion are the
+/// constant-mass ones with these parameters (the propellant leaves each equivalent body with
+/// that body's velocity) plus, when DepletionOptions::jet_damping, the reaction of the draining
+/// stream from the free surface to the nozzle. With q = 0 it is the Vehicle of vehicle_at(m_F)
+/// to rounding. Policies written for the vehicle's state run on it through OnDepletingVehicle.
+///
+/// The AD Jacobian of a closed loop over this plant treats the fuel parameters as constants
+/// within an evaluation (the d/d m_F column is zero): a slow coupling that CVODE's Newton
+/// iteration tolerates.
+///
+/// @tparam Element MassSpringElement or PendulumElement. @tparam N slosh modes (the table's
+/// first N), or Eigen::Dynamic for all of them.
+template <class Element, int N = Eigen::Dynamic>
+class DepletingVehicle {
+  static constexpr bool kMassSpring = std::is_same_v<Element, MassSpringElement>;
+  static_assert(kMassSpring || std::is_same_v<Element, PendulumElement>,
+                "DepletingVehicle: Element must be MassSpringElement or PendulumElement");
+
+ public:
+  using ElementKind = Element;
+  using VehicleType = Vehicle<Element, N>;
+  using Parameters = typename Element::Parameters;
+  static constexpr int kModes = N;
+  static constexpr int kStates = N == Eigen::Dynamic ? Eigen::Dynamic : 4 + 2 * N + 1;
+
+  /// @param dry  the vehicle without its propellant (validated; F is the thrust).
+  /// @param table the liquid's equivalent model over the liquid mass.
+  /// @param flow the propellant flow.
+  /// @param x_bottom body x of the tank bottom [m] (the tank centre, the origin, at 0).
+  /// Throws std::invalid_argument naming the field before any computation.
+  DepletingVehicle(const RigidBody& dry, PropellantTable table, PropellantFlow flow,
+                   double x_bottom, DepletionOptions options = {})
+      : body_(dry),
+        table_(std::move(table)),
+        flow_(std::move(flow)),
+        x_bottom_(x_bottom),
+        options_(std::move(options)) {
+    validate(body_);
+    if (kMassSpring && !(body_.F > 0.0))
+      throw_invalid("RigidBody.F", body_.F,
+                    "must be > 0 for a mass-spring DepletingVehicle: its springs are k_n = m_n "
+                    "lambda_n a with a = F / (m + m_F) (use pendulums for a coasting vehicle)");
+    require_plausible_length("DepletingVehicle.x_bottom", x_bottom);
+    const int available = table_.mode_count();
+    modes_ = N == Eigen::Dynamic ? available : N;
+    if (modes_ > available)
+      throw_invalid("DepletingVehicle: table modes", available,
+                    "must be >= the template parameter N = " + std::to_string(N));
+    if (std::isnan(options_.residual_mass))
+      options_.residual_mass = table_.min_mass() + table_.spacing();
+    require_finite("DepletionOptions.residual_mass", options_.residual_mass);
+    if (!(options_.residual_mass >= table_.min_mass() &&
+          options_.residual_mass < table_.max_mass()))
+      throw_invalid("DepletionOptions.residual_mass", options_.residual_mass,
+                    "must lie in the table's range [" +
+                        slosh::detail::format_value(table_.min_mass()) + ", " +
+                        slosh::detail::format_value(table_.max_mass()) + ") kg");
+    if (options_.zeta.size() > 1 && static_cast<int>(options_.zeta.size()) != modes_)
+      throw_invalid("DepletionOptions.zeta.size()", static_cast<double>(options_.zeta.size()),
+                    "must be 0, 1 or the number of modes " + std::to_string(modes_));
+    for (std::size_t k = 0; k < options_.zeta.size(); ++k)
+      require_non_negative(indexed("DepletionOptions.zeta", static_cast<long>(k)),
+                           options_.zeta[k]);
+    // Every sample of the table must give a valid vehicle (the checked constructor names the
+    // field); between samples the hot path checks the few conditions that can fail.
+    for (double m = table_.min_mass(); m <= table_.max_mass() + 0.5 * table_.spacing();
+         m += table_.spacing()) {
+      const double mm = std::min(m, table_.max_mass());
+      const Parts p = parts(mm);
+      (void)VehicleType(p.body, p.fixed,
+                        std::span<const Parameters>(p.modes.data(), p.modes.size()), kMassSpring);
+    }
+  }
+
+  Eigen::Index mode_count() const { return modes_; }
+  /// 4 + 2N + 1.
+  Eigen::Index state_size() const { return 5 + 2 * mode_count(); }
+  /// Index of the liquid mass in the state.
+  Eigen::Index mass_index() const { return 4 + 2 * mode_count(); }
+  const RigidBody& dry_body() const { return body_; }
+  const PropellantTable& table() const { return table_; }
+  const PropellantFlow& flow() const { return flow_; }
+  double x_bottom() const { return x_bottom_; }
+  const DepletionOptions& options() const { return options_; }
+  /// The burn-out mass [kg] (DepletionOptions::residual_mass).
+  double residual_mass() const { return options_.residual_mass; }
+
+  /// The vehicle's columns and "propellant_mass" [kg].
+  std::vector<std::string> state_names() const {
+    std::vector<std::string> names = vehicle_at(table_.max_mass()).state_names();
+    names.emplace_back("propellant_mass");
+    return names;
+  }
+
+  /// The initial state: the vehicle's state x0 (4 + 2N entries) and the liquid mass m_F0 [kg].
+  Eigen::VectorXd initial_state(const Eigen::VectorXd& x0, double liquid_mass) const {
+    if (x0.size() != state_size() - 1)
+      throw_invalid(
+          "x0.size()", static_cast<double>(x0.size()),
+          "must equal the vehicle's state size 4 + 2N = " + std::to_string(state_size() - 1));
+    check_mass("liquid_mass", liquid_mass);
+    Eigen::VectorXd x(state_size());
+    x << x0, liquid_mass;
+    return x;
+  }
+
+  template <class D>
+  void check_state(const Eigen::MatrixBase<D>& x, std::string_view what = "state") const {
+    if (x.size() != state_size())
+      throw_invalid(std::string(what) + ".size()", static_cast<double>(x.size()),
+                    "must equal 4 + 2N + 1 = " + std::to_string(state_size()) +
+                        " (the vehicle's state and the liquid mass)");
+    for (Eigen::Index i = 0; i < x.size(); ++i)
+      require_finite(indexed(what, static_cast<long>(i)), scalar_value(x(i)));
+    check_mass(std::string(what) + "[" + std::to_string(mass_index()) + "] (liquid mass)",
+               scalar_value(x(mass_index())));
+  }
+
+  /// The constant-mass vehicle at liquid mass m [kg]: the dry body (with the fixed part's
+  /// inertia I_0 added to its own, so that a negative potential-flow I_0 stays valid) and the
+  /// tank's equivalent model at m, the springs at a = F / (m_dry + m). Validated.
+  VehicleType vehicle_at(double m) const {
+    check_mass("liquid mass", m);
+    const Parts p = parts(m);
+    return VehicleType(p.body, p.fixed, std::span<const Parameters>(p.modes.data(), p.modes.size()),
+                       kMassSpring);
+  }
+
+  /// Mass properties at liquid mass m with the slosh masses at rest.
+  struct MassProperties {
+    double total_mass = 0.0;     ///< m + m_F [kg]
+    double mass_centre = 0.0;    ///< body x of the mass centre [m] (tank centre at 0)
+    double pitch_inertia = 0.0;  ///< about the mass centre [kg m^2]
+    double acceleration = 0.0;   ///< F / (m + m_F) [m/s^2]
+  };
+  MassProperties mass_properties(double m) const {
+    const VehicleType v = vehicle_at(m);
+    const Eigen::VectorXd x = Eigen::VectorXd::Zero(v.state_size());
+    const auto M = v.mass_matrix(x);
+    MassProperties mp;
+    mp.total_mass = M(0, 0);
+    // M(1, 2) = -sum mu x (the theta_dot column of the v_z row): first moment about the origin.
+    mp.mass_centre = -M(1, 2) / mp.total_mass;
+    mp.pitch_inertia = M(2, 2) - mp.total_mass * mp.mass_centre * mp.mass_centre;
+    mp.acceleration = body_.F / mp.total_mass;
+    return mp;
+  }
+
+  /// Generalized jet-damping forces on (v_x, v_z, theta_dot) at pitch rate w [rad/s], flow q
+  /// [kg/s] and liquid mass m: the Coriolis reaction of the stream q draining along the axis
+  /// from the free surface x_s = x_bottom + h(m) to the nozzle exit x_e = -(h1 + h2),
+  /// (0, -2 q w (x_s - x_e), q w (x_s^2 - x_e^2)) (docs/theory.md section 11).
+  template <class S>
+  Eigen::Matrix<S, 3, 1> jet_damping_forces(const S& w, double q, double m) const {
+    Eigen::Matrix<S, 3, 1> tau;
+    const double xs = x_bottom_ + table_.height(m), xe = -(body_.h1 + body_.h2);
+    tau << w * 0.0, -2.0 * q * (xs - xe) * w, q * (xs * xs - xe * xe) * w;
+    if (!options_.jet_damping) tau.setConstant(w * 0.0);
+    return tau;
+  }
+
+  /// The state derivative at time t [s] under inputs u.
+  template <class DX, class DXd>
+  void derivative(double t, const Eigen::MatrixBase<DX>& x, const Inputs<typename DX::Scalar>& u,
+                  const Eigen::MatrixBase<DXd>& xdot_out) const {
+    using S = typename DX::Scalar;
+    auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);  // Eigen's documented idiom
+    const Eigen::Index n = state_size() - 1;
+    const double m = scalar_value(x(n));
+    check_mass_fast(m, t);
+    const double q = flow_.rate(t);
+    const Parts p = parts(m);
+    const VehicleType v(
+        slosh::detail::kTrusted, p.body,
+        Fuel<Element, N>(slosh::detail::kTrusted, p.fixed,
+                         std::span<const Parameters>(p.modes.data(), p.modes.size())));
+    auto xv = x.head(n);
+    VehicleTerms<S, N> terms;
+    v.compute(xv, terms);
+    const Eigen::Matrix<S, 3, 1> tau =
+        v.input_forces(u) + jet_damping_forces(S(x(state_index::kThetaDot)), q, m);
+    const Eigen::Matrix<S, 3, 1> r = slosh::detail::solve_spd3(terms.S, (terms.c + tau).eval());
+    v.derivative_for_accelerations(terms, xv, r, xdot.head(n));
+    v.check_finite(xv, u, xdot.head(n));
+    xdot(n) = x(n) * 0.0 - q;
+  }
+
+  /// Mechanical energy [J] of the vehicle at its current liquid mass (vehicle_at(m_F).energy).
+  template <class DX>
+  typename DX::Scalar energy(const Eigen::MatrixBase<DX>& x) const {
+    check_size(x.size());
+    const Eigen::Index n = state_size() - 1;
+    const double m = scalar_value(x(n));
+    check_mass_fast(m, std::numeric_limits<double>::quiet_NaN());
+    return vehicle_at_unchecked(m).energy(x.head(n));
+  }
+
+  /// dE/dt [W] at time t under u: the constant-mass power of thrust, moment and dampers, the
+  /// jet damping's, and the explicit rate (dE/dm_F) m_F_dot of the parameters (the energy that
+  /// the leaving propellant carries; central difference in m_F).
+  template <class DX>
+  double power(double t, const Eigen::MatrixBase<DX>& x, const Inputs<double>& u) const {
+    check_size(x.size());
+    const Eigen::Index n = state_size() - 1;
+    const double m = x(n), q = flow_.rate(t);
+    check_mass_fast(m, t);
+    const VehicleType v = vehicle_at_unchecked(m);
+    const auto xv = x.head(n);
+    const Eigen::Vector3d nu(xv(state_index::kVx), xv(state_index::kVz),
+                             xv(state_index::kThetaDot));
+    double p = v.power(xv, u) + jet_damping_forces(xv(state_index::kThetaDot), q, m).dot(nu);
+    if (q > 0.0) {
+      const double dm = 1e-6 * std::max(m, 1.0);
+      const double lo = std::max(m - dm, table_.min_mass() - table_.spacing());
+      const double hi = std::min(m + dm, table_.max_mass());
+      p -= q * (vehicle_at_unchecked(hi).energy(xv) - vehicle_at_unchecked(lo).energy(xv)) /
+           (hi - lo);
+    }
+    return p;
+  }
+
+  /// The burn-out event g(t, x) = m_F - residual_mass: with slosh::simulate() (which stops at
+  /// the first root by default) the run ends when the usable propellant is gone.
+  EventFunction burnout_event() const {
+    const double residual = residual_mass();
+    const Eigen::Index i = mass_index();
+    return [residual, i](double, const Eigen::Ref<const Eigen::VectorXd>& x) {
+      return x(i) - residual;
+    };
+  }
+
+  /// The vehicle's part of a state (every entry but the liquid mass), for policies.
+  template <class D>
+  auto vehicle_state(const Eigen::MatrixBase<D>& x) const {
+    return x.head(state_size() - 1);
+  }
+
+ private:
+  struct Parts {
+    RigidBody body;
+    FixedMass fixed;
+    std::conditional_t<N == Eigen::Dynamic, std::vector<Parameters>,
+                       std::array<Parameters, (N > 0 ? N : 1)>>
+        modes;
+  };
+
+  double zeta(int n) const {
+    if (options_.zeta.empty()) return 0.0;
+    return options_.zeta.size() == 1 ? options_.zeta[0]
+                                     : options_.zeta[static_cast<std::size_t>(n)];
+  }
+
+  // The vehicle's parameters at liquid mass m (no validation, no allocation for fixed N).
+  Parts parts(double m) const {
+    Parts p;
+    const LiquidAtMass l = table_.liquid(m);
+    p.body = body_;
+    p.body.I = body_.I + l.fixed_inertia;
+    p.fixed = FixedMass{l.fixed_mass, 0.0, x_bottom_ + l.fixed_position};
+    const double a = body_.F / (body_.m + m);
+    if constexpr (N == Eigen::Dynamic) p.modes.resize(static_cast<std::size_t>(modes_));
+    // Modes beyond the retained N are added to the fixed part with their mass and first moment.
+    for (int n = modes_; n < table_.mode_count(); ++n) {
+      const ModeAtMass md = table_.mode(n, m);
+      const double m0 = p.fixed.m0 + md.mass;
+      p.fixed.L0 = (p.fixed.m0 * p.fixed.L0 + md.mass * (x_bottom_ + md.position)) / m0;
+      p.fixed.m0 = m0;
+    }
+    for (int n = 0; n < modes_; ++n) {
+      const ModeAtMass md = table_.mode(n, m);
+      const double omega = std::sqrt(a * md.lambda), z = zeta(n);
+      Parameters& e = p.modes[static_cast<std::size_t>(n)];
+      if constexpr (kMassSpring) {
+        e = MassSpringMode{md.mass, md.mass * md.lambda * a, 2.0 * z * md.mass * omega,
+                           x_bottom_ + md.position, 0.0};
+      } else {
+        const double len = 1.0 / md.lambda;
+        e = PendulumMode{md.mass, 0.0, len, x_bottom_ + md.position + len,
+                         2.0 * z * md.mass * omega * len * len};
+      }
+    }
+    return p;
+  }
+
+  VehicleType vehicle_at_unchecked(double m) const {
+    const Parts p = parts(m);
+    return VehicleType(
+        slosh::detail::kTrusted, p.body,
+        Fuel<Element, N>(slosh::detail::kTrusted, p.fixed,
+                         std::span<const Parameters>(p.modes.data(), p.modes.size())));
+  }
+
+  void check_size(Eigen::Index size) const {
+    if (size != state_size())
+      throw_invalid("DepletingVehicle: x.size()", static_cast<double>(size),
+                    "must equal 4 + 2N + 1 = " + std::to_string(state_size()));
+  }
+  void check_mass(std::string_view what, double m) const {
+    require_finite(what, m);
+    if (!(m >= table_.min_mass() && m <= table_.max_mass()))
+      throw_invalid(what, m,
+                    "must lie in the propellant table's range [" +
+                        slosh::detail::format_value(table_.min_mass()) + ", " +
+                        slosh::detail::format_value(table_.max_mass()) + "] kg");
+  }
+  // Right-hand side: the integrator's iterates may stray a little beyond the table (below the
+  // burn-out mass before the event stops the run, above the initial mass in a Newton
+  // iteration); one sample spacing either side is allowed (the end cubics continued).
+  void check_mass_fast(double m, double t) const {
+    if (!(m >= table_.min_mass() - table_.spacing() && m <= table_.max_mass() + table_.spacing())) {
+      throw NumericalError(std::string("DepletingVehicle: the liquid mass ")
+                               .append(slosh::detail::format_value(m))
+                               .append(" kg at t = ")
+                               .append(slosh::detail::format_value(t))
+                               .append(" s left the propellant table's range [")
+                               .append(slosh::detail::format_value(table_.min_mass()))
+                               .append(", ")
+                               .append(slosh::detail::format_value(table_.max_mass()))
+                               .append("] kg (did the burn-out event stop the run?)"));
+    }
+  }
+
+  RigidBody body_;
+  PropellantTable table_;
+  PropellantFlow flow_;
+  double x_bottom_ = 0.0;
+  DepletionOptions options_;
+  int modes_ = 0;
+};
+
+/// A policy written for the vehicle's state (4 + 2N entries), flown on a DepletingVehicle: it
+/// sees every state but the liquid mass (template over the state when the policy is).
+template <class Element, int N, class P>
+class OnDepletingVehicle {
+ public:
+  OnDepletingVehicle(const DepletingVehicle<Element, N>& plant, const P& policy)
+      : plant_(&plant), policy_(policy) {}
+  template <class D>
+  auto operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    return policy_(t, plant_->vehicle_state(x));
+  }
+  const P& policy() const { return policy_; }
+
+ private:
+  const DepletingVehicle<Element, N>* plant_;
+  P policy_;
+};
+
+/// How a depleting run ended.
+struct DepletionStatus {
+  bool burned_out = false;  ///< the burn-out event stopped the run
+  double burnout_time = std::numeric_limits<double>::quiet_NaN();  ///< [s] (NaN if not)
+  double initial_mass = 0.0;  ///< liquid mass at the first sample [kg]
+  double final_mass = 0.0;    ///< at the last sample [kg]
+  double final_time = 0.0;    ///< last sample [s]
+};
+
+/// The status of a trajectory of `plant` whose burn-out event is events[event_index].
+template <class Element, int N, class Traj>
+DepletionStatus depletion_status(const DepletingVehicle<Element, N>& plant, const Traj& traj,
+                                 int event_index = 0) {
+  DepletionStatus s;
+  if (traj.t.empty()) return s;
+  const Eigen::Index i = plant.mass_index();
+  s.initial_mass = traj.x.front()(i);
+  s.final_mass = traj.x.back()(i);
+  s.final_time = traj.t.back();
+  for (const auto& e : traj.root_events) {
+    const auto k = static_cast<std::size_t>(event_index);
+    if (k < e.directions.size() && e.directions[k] != 0 && !s.burned_out) {
+      s.burned_out = true;
+      s.burnout_time = e.t;
+    }
+  }
+  return s;
+}
+
+}  // namespace slosh::tanks
