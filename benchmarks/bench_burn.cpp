@@ -15,6 +15,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "slosh/models/mass_spring.hpp"
+#include "slosh/models/presets.hpp"
 #include "support/accuracy.hpp"
 #include "support/baseline_two_mass.hpp"
 #include "support/cases.hpp"
@@ -214,6 +216,20 @@ void kernel_baseline_rhs(benchmark::State& st, bool settled) {
       (xl - xd).lpNorm<Eigen::Infinity>() / xl.lpNorm<Eigen::Infinity>();
 }
 
+/// The state-size check every public Vehicle function makes in release builds (issue #12): one
+/// integer comparison. Compared with kernel/two_mass/library_rhs in the same run
+/// (docs/benchmarks.md, section 0.1).
+void kernel_state_size_check(benchmark::State& st) {
+  const auto v = slosh::make_vehicle<2>(slosh::presets::avum_two_mass().parameters);
+  Eigen::VectorXd x = kernel_state(false);
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(x.data());
+    v.check_size(x.size(), "Vehicle::derivative: x.size()");
+    benchmark::ClobberMemory();
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+
 /// The same comparison over 32 dispersed initial slosh states (dispersed_states(), seed 2024):
 /// one simulation of the two-mass burn is a coin flip of about +-3 % in step count (the ~100
 /// discontinuities of the ideal mode's a_x, where the gimbal angle becomes (in)feasible, make
@@ -286,6 +302,7 @@ int register_all() {
     benchmark::RegisterBenchmark(("kernel/two_mass/library_ad_jacobian" + at).c_str(),
                                  kernel_library_jacobian, settled);
   }
+  benchmark::RegisterBenchmark("kernel/two_mass/state_size_check", kernel_state_size_check);
 
   // Method and Jacobian variants.
   for (Case c : {Case::kTwoMass, Case::kFourMass, Case::kPendulumLqr}) {

@@ -28,8 +28,9 @@ set(SLOSH_RESULTS_DIR "${PROJECT_SOURCE_DIR}/results" CACHE PATH
 # --- Vega AVUM reproductions (thesis chapters 3 and 4), see docs/reproduction.md ------------
 # Each program writes <run>.csv, summary_<program>.csv and (with gnuplot) PNGs made by
 # plots/<case>.gp into --out; common.hpp holds the shared options, output and summary code.
+# depletion: the two-mass and pendulum cases with a tank draining over the burn (issue #14).
 set(SLOSH_REPRODUCTION_PROGRAMS
-    two_mass_lyapunov four_mass_lyapunov mass_spring_lqr pendulum_lqr pendulum_lyapunov)
+    two_mass_lyapunov four_mass_lyapunov mass_spring_lqr pendulum_lqr pendulum_lyapunov depletion)
 foreach(prog IN LISTS SLOSH_REPRODUCTION_PROGRAMS)
   add_executable(${prog} ${prog}.cpp)
   target_link_libraries(${prog} PRIVATE slosh_instances CLI11::CLI11 slosh_warnings)

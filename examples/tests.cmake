@@ -158,6 +158,97 @@ if(SLOSH_GNUPLOT)
     "pendulum_lyapunov_delta.png=none" "pendulum_lyapunov_M.png=none" "pendulum_lyapunov_V.png=none")
 endif()
 
+# --- propellant depletion (issue #14): tanks whose first mode matches Tables 3.1 / 4.1 at t = 0 ---
+set(_dep_expect depletion_two_mass_lyapunov_constant.csv depletion_two_mass_lyapunov_depleting.csv
+                depletion_two_mass_lyapunov_scheduled.csv depletion_pendulum_lqr_constant.csv
+                depletion_pendulum_lqr_depleting.csv depletion_results.csv summary_depletion.csv
+                depletion_pendulum_lqr_depleting.csv.meta.json)
+set(_dep_pngs depletion_two_mass_lyapunov_frequency.png depletion_two_mass_lyapunov_slosh_mass.png
+              depletion_two_mass_lyapunov_mass.png depletion_two_mass_lyapunov_response.png
+              depletion_pendulum_lqr_frequency.png depletion_pendulum_lqr_slosh_mass.png
+              depletion_pendulum_lqr_mass.png depletion_pendulum_lqr_response.png)
+set(_dep_args "")
+if(SLOSH_GNUPLOT)  # the plots are part of this run when gnuplot is installed
+  list(APPEND _dep_expect ${_dep_pngs})
+else()
+  set(_dep_args --no-plots)
+endif()
+slosh_example_run(depletion ARGS ${_dep_args} EXPECT ${_dep_expect}
+                  PATTERN "depletion_pendulum_lqr_depleting: burn-out at t = ")
+# Every value of a run finite (example_check fails a predicate on NaN): |x| <= 1e12 on each column
+# (but delta_cmd, NaN by design at samples where no real gimbal angle realizes the command).
+function(slosh_depletion_finite out)
+  set(args "")
+  foreach(c IN LISTS ARGN)
+    list(APPEND args --max-abs ${c}=1e12)
+  endforeach()
+  set(${out} ${args} PARENT_SCOPE)
+endfunction()
+set(_dep_derived "fill_height,total_mass,mass_centre,pitch_inertia,a_x,slosh_out_of_bounds")
+set(_dep_ms_cols "${_ms_cols},s_1,s_2,s_1_dot,s_2_dot,propellant_mass,delta,M,${_cmd},u1,u2,sin_required,V,V_dot,omega_1,omega_2,m_1,m_2,${_dep_derived}")
+set(_dep_pd_cols "${_ms_cols},psi_1,psi_1_dot,propellant_mass,delta,M,${_cmd},omega_1,m_1,${_dep_derived}")
+string(REPLACE "," ";" _l "${_dep_ms_cols}")
+list(REMOVE_ITEM _l delta_cmd)  # NaN by design where no real gimbal angle gives the command
+slosh_depletion_finite(_dep_ms_finite ${_l})
+string(REPLACE "," ";" _l "${_dep_pd_cols}")
+slosh_depletion_finite(_dep_pd_finite ${_l})
+# The derived tanks match the tables at t = 0; the burn-out time is the analytic
+# (m_F0 - residual) / q to 1e-6; the table's fuel does not last the 660 s burn (I_sp = 315 s);
+# nothing non-finite in any run.
+slosh_example_check(depletion results depletion_results.csv
+  --key-near two_mass_m_F0_kg=406.5:1e-9 --key-near two_mass_m_1_derived=195:1e-9
+  --key-near two_mass_omega_1_derived=2.45367333207:1e-9 --key-near two_mass_L_1_derived=-0.145:1e-12
+  --key-near two_mass_q_kg_s=0.793112610094:1e-9 --key-near two_mass_burnout_analytic_s=502.28680635:1e-6
+  --key-near pendulum_m_1_derived=100:1e-9 --key-near pendulum_length_derived_m=0.2:1e-12
+  --key-near pendulum_hinge_derived_m=0:1e-12 --key-max pendulum_total_mass_rel_diff=1e-12
+  --key-max pendulum_mass_centre_diff_m=1e-12
+  --key-near two_mass_scheduled_burned_out=1:0 --key-max two_mass_scheduled_burnout_rel_error=1e-6
+  --key-near pendulum_depleting_burned_out=1:0 --key-max pendulum_depleting_burnout_rel_error=1e-6
+  --key-near two_mass_constant_t_reached_s=660:1e-9 --key-near pendulum_constant_t_reached_s=660:1e-9
+  --key-near two_mass_lasts_660=0:0 --key-near pendulum_lasts_660=0:0
+  --key-max two_mass_nonfinite=0 --key-max pendulum_nonfinite=0
+  --key-max two_mass_constant_energy_residual=1e-5 --key-max two_mass_depleting_energy_residual=1e-5
+  --key-max two_mass_scheduled_energy_residual=1e-5 --key-max pendulum_depleting_energy_residual=1e-5)
+slosh_example_check(depletion two_mass_constant depletion_two_mass_lyapunov_constant.csv
+  --columns "${_dep_ms_cols}" ${_dep_ms_finite}
+  --final-near t=660:1e-9 --min propellant_mass=406.5 --max propellant_mass=406.5
+  --max-abs delta=${_gimbal_rad} --max-abs M=300.000001 --max slosh_out_of_bounds=0 --final-abs theta=0.005)
+# The constant-mass controller (input map of the t = 0 vehicle) loses the attitude at about 447 s.
+slosh_example_check(depletion two_mass_depleting depletion_two_mass_lyapunov_depleting.csv
+  --columns "${_dep_ms_cols}" ${_dep_ms_finite}
+  --final-near theta=1.5707963268:1e-6 --final-near t=447:20 --min propellant_mass=8.1299
+  --max-abs delta=${_gimbal_rad} --max-abs M=300.000001)
+# The depletion-aware input map flies to burn-out: propellant down to the 2 % residual, never below.
+slosh_example_check(depletion two_mass_scheduled depletion_two_mass_lyapunov_scheduled.csv
+  --columns "${_dep_ms_cols}" ${_dep_ms_finite}
+  --final-near t=502.28680635:1e-6 --final-near propellant_mass=8.13:1e-9 --min propellant_mass=8.1299
+  --max-abs delta=${_gimbal_rad} --max slosh_out_of_bounds=0 --final-abs theta=0.005
+  --final-near omega_1=0.5432:1e-3)
+slosh_example_check(depletion pendulum_constant depletion_pendulum_lqr_constant.csv
+  --columns "${_dep_pd_cols}" ${_dep_pd_finite}
+  --final-near t=660:1e-9 --max-abs theta@60=1e-6 --max-abs psi_1@60=1e-6 --max-abs delta=${_gimbal_rad})
+slosh_example_check(depletion pendulum_depleting depletion_pendulum_lqr_depleting.csv
+  --columns "${_dep_pd_cols}" ${_dep_pd_finite}
+  --final-near t=304.54258920:1e-6 --final-near propellant_mass=4.62752275:1e-7
+  --min propellant_mass=4.6275 --max-abs theta@60=1e-6 --max-abs psi_1@60=1e-6
+  --max-abs delta=${_gimbal_rad} --final-near a_x=4.86:1e-2)
+slosh_example_check(depletion summary summary_depletion.csv
+  --where run=depletion_pendulum_lqr_depleting --max peak_delta_deg=5.0000001 --max infeasible_s=0)
+slosh_example_bad(depletion isp_negative "--isp: value -1 must be > 0" --isp -1)
+slosh_example_bad(depletion isp_not_a_number "--isp" --isp abc)
+slosh_example_bad(depletion residual_too_large "residual-fraction" --residual-fraction 0.9)
+slosh_example_bad(depletion h_over_r "pendulum-h-over-r" --pendulum-h-over-r 0.1)
+slosh_example_bad(depletion bad_case "case" --case four_mass)
+add_test(NAME example.depletion.help COMMAND depletion --help)
+set_tests_properties(example.depletion.help PROPERTIES PASS_REGULAR_EXPRESSION "--isp")
+if(SLOSH_GNUPLOT)
+  set(_dep_headings "")
+  foreach(png IN LISTS _dep_pngs)
+    list(APPEND _dep_headings "${png}=none")
+  endforeach()
+  slosh_plot_headings(depletion ${_dep_headings})
+endif()
+
 # --- the collected summary ----------------------------------------------------------------------
 add_test(NAME example.reproduce_summary
          COMMAND reproduce_summary "${SLOSH_EXAMPLE_TEST_DIR}/two_mass_lyapunov")
@@ -176,4 +267,4 @@ add_test(NAME doc.reproduction_summary
          COMMAND reproduce_summary "${SLOSH_EXAMPLE_TEST_DIR}" --recursive
                  --check-doc "${PROJECT_SOURCE_DIR}/docs/reproduction.md")
 set_tests_properties(doc.reproduction_summary PROPERTIES FIXTURES_REQUIRED
-  "example.two_mass_lyapunov;example.four_mass_lyapunov;example.mass_spring_lqr;example.pendulum_lqr;example.pendulum_lyapunov")
+  "example.two_mass_lyapunov;example.four_mass_lyapunov;example.mass_spring_lqr;example.pendulum_lqr;example.pendulum_lyapunov;example.depletion")

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main command of the README: installs missing Debian packages (scripts/install-deps.sh),
 # configures the `release` preset (build/release), builds the reproduction examples and runs the
-# `reproduce` target: every Vega AVUM case of the thesis (chapters 3 and 4, examples/*.cpp), the
+# `reproduce` target: every Vega AVUM case of the thesis (chapters 3 and 4, examples/*.cpp) and
+# the same cases with their propellant depleting (depletion, issue #14), the
 # chapter-2 excitation sweep, the TVC loop margins (tvc_margins, into margins/) and the tank
 # slosh-mode sweeps (tank_modes, into tanks/) write their CSV files, PNG plots and summaries into
 # $SLOSH_RESULTS_DIR (default: results/), and the collected summary table is printed at the end
@@ -17,7 +18,7 @@ for arg in "$@"; do
   case "$arg" in
     --update-docs) update_docs=1 ;;
     -h | --help)
-      sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'
+      sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'
       exit 0
       ;;
     *)
@@ -42,7 +43,8 @@ cmake --build --preset release --target reproduce
 if [ "$update_docs" -eq 1 ]; then
   mkdir -p docs/img
   copied=0
-  for prefix in two_mass_lyapunov four_mass_lyapunov two_mass_lqr_ours pendulum_lqr pendulum_lyapunov; do
+  # depletion_*: the propellant-depletion cases (docs/reproduction.md, "Propellant depletion").
+  for prefix in two_mass_lyapunov four_mass_lyapunov two_mass_lqr_ours pendulum_lqr pendulum_lyapunov depletion; do
     for png in "$results/${prefix}"_*.png; do
       [ -e "$png" ] || continue
       cp "$png" docs/img/

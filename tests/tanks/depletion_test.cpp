@@ -198,8 +198,17 @@ TEST(Depletion, BurnOutStopsTheRunAtTheResidual) {
     EXPECT_TRUE(x.allFinite());
     EXPECT_GE(x(8), dv.residual_mass() - 1e-6);
   }
+  EXPECT_FALSE(s.left_table);
   // Liquid lower than the table's range is refused by name, not extrapolated silently.
   expect_invalid([&] { (void)dv.vehicle_at(0.5 * dv.table().min_mass()); }, "liquid mass");
+
+  // Without the event the run goes on past the table (the integrator's steps are long enough
+  // to overshoot it by far) with the end values held, and the status says so.
+  const Trajectory on_and_on =
+      simulate(dv, on, dv.initial_state(vehicle_x0(), kM0), options(660.0));
+  ASSERT_EQ(on_and_on.t.back(), 660.0);
+  EXPECT_TRUE(depletion_status(dv, on_and_on).left_table);
+  for (const auto& x : on_and_on.x) EXPECT_TRUE(x.allFinite());
 }
 
 // --- the parameter functions ---------------------------------------------------------------------
@@ -335,6 +344,56 @@ TEST(Depletion, JetDampingOpposesThePitchRate) {
   EXPECT_LT(rate[1], rate[0]);
   std::cout << "pitch rate after 60 s: " << rate[0] << " rad/s without jet damping, " << rate[1]
             << " with\n";
+}
+
+TEST(Depletion, ReadmeSnippetRunsToBurnOut) {
+  // README.md, "From tank geometry to a simulation", the depletion snippet (MyPolicy = Pd).
+  namespace tk = slosh::tanks;
+  using MyPolicy = Pd;
+  const MyPolicy law{};
+  const slosh::RigidBody body = slosh::presets::avum_two_mass().parameters.body;
+  const Eigen::VectorXd x0 = slosh::presets::avum_two_mass().x0;
+  const double rho = 1000.0;
+  const tk::PropellantTable table = tk::PropellantTable::cylinder(/*R=*/0.5, /*L=*/0.8, rho,
+                                                                  /*modes=*/2, 8.0, 406.0);
+  const tk::DepletingVehicle<slosh::MassSpringElement, 2> plant(
+      body, table, tk::PropellantFlow::engine(body.F, /*I_sp=*/315.0), /*x_bottom=*/-0.3);
+  slosh::SimulationOptions o;
+  o.cvode.stop_time = 660.0;
+  o.events = {plant.burnout_event()};  // stop when the tank is empty
+  const auto policy = tk::OnDepletingVehicle<slosh::MassSpringElement, 2, MyPolicy>(plant, law);
+  const slosh::Trajectory tr = slosh::simulate(plant, policy, plant.initial_state(x0, 406.0), o);
+  const DepletionStatus s = depletion_status(plant, tr);
+  EXPECT_TRUE(s.burned_out);
+  EXPECT_NEAR(s.burnout_time,
+              (406.0 - plant.residual_mass()) / (body.F / (315.0 * kStandardGravity)), 1e-6);
+}
+
+// A reporting policy (the report of an Actuated law: flags and columns).
+struct Reporting {
+  template <class D>
+  Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    return Pd{}(t, x);
+  }
+  PolicySample report(double t, const Eigen::VectorXd& x) const {
+    PolicySample s;
+    s.applied = s.commanded = (*this)(t, x);
+    s.saturated = true;
+    s.extra = Eigen::VectorXd::Constant(1, static_cast<double>(x.size()));
+    return s;
+  }
+  std::vector<std::string> extra_names() const { return {"seen_size"}; }
+};
+
+TEST(Depletion, AdapterForwardsThePolicyReport) {
+  // A reporting policy keeps its flags and columns through OnDepletingVehicle, and sees the
+  // vehicle's state only (8 entries).
+  const auto dv = plant(PropellantFlow::constant(0.5));
+  const OnDepletingVehicle<MassSpringElement, 2, Reporting> on(dv, Reporting{});
+  const Trajectory tr = simulate(dv, on, dv.initial_state(vehicle_x0(), kM0), options(10.0));
+  ASSERT_EQ(tr.extra_names, std::vector<std::string>{"seen_size"});
+  EXPECT_TRUE(tr.policy.back().saturated);
+  EXPECT_EQ(tr.policy.back().extra(0), 8.0);
 }
 
 // --- hot path and bad input ----------------------------------------------------------------------

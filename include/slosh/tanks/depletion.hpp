@@ -4,7 +4,9 @@
 // vehicle whose fuel follows it, a plant with the liquid mass as one more state.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <span>
@@ -16,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "slosh/control/policy.hpp"
 #include "slosh/core/closed_loop.hpp"
 #include "slosh/core/errors.hpp"
 #include "slosh/core/state.hpp"
@@ -51,7 +54,7 @@ class PropellantFlow {
     PropellantFlow f = constant(thrust / (specific_impulse * g0));
     f.description_ = "engine: F = " + slosh::detail::format_value(thrust) +
                      " N, I_sp = " + slosh::detail::format_value(specific_impulse) +
-                     " s, q = F / (I_sp g0) = " + slosh::detail::format_value(f.rate_) + " kg/s";
+                     " s, q = F / (I_sp g0) = " + short_number(f.rate_) + " kg/s";
     return f;
   }
   /// A schedule q(t) [kg/s] (t [s] from the start of the run). Each value must be finite and
@@ -85,6 +88,11 @@ class PropellantFlow {
 
  private:
   PropellantFlow() = default;
+  static std::string short_number(double v) {  // 6 significant digits, for descriptions
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return buf;
+  }
   double rate_ = 0.0;
   std::function<double(double)> schedule_;
   std::string description_;
@@ -274,7 +282,7 @@ class PropellantTable {
   LiquidAtMass liquid(double m) const {
     LiquidAtMass l;
     l.liquid_mass = m;
-    l.fill_height = height(m);
+    l.fill_height = height(std::clamp(m, min_, max_));  // (beyond the table: its end heights)
     l.centroid = centroid_.value(m);
     double m0 = m, mz = m * l.centroid;
     for (int n = 0; n < modes_; ++n) {
@@ -394,9 +402,10 @@ class DepletingVehicle {
                            options_.zeta[k]);
     // Every sample of the table must give a valid vehicle (the checked constructor names the
     // field); between samples the hot path checks the few conditions that can fail.
-    for (double m = table_.min_mass(); m <= table_.max_mass() + 0.5 * table_.spacing();
-         m += table_.spacing()) {
-      const double mm = std::min(m, table_.max_mass());
+    // (From one spacing below the table to one above: model_mass() reaches that far.)
+    for (double m = table_.min_mass() - table_.spacing();
+         m <= table_.max_mass() + 1.5 * table_.spacing(); m += table_.spacing()) {
+      const double mm = std::min(m, table_.max_mass() + table_.spacing());
       const Parts p = parts(mm);
       (void)VehicleType(p.body, p.fixed,
                         std::span<const Parameters>(p.modes.data(), p.modes.size()), kMassSpring);
@@ -484,7 +493,9 @@ class DepletingVehicle {
   template <class S>
   Eigen::Matrix<S, 3, 1> jet_damping_forces(const S& w, double q, double m) const {
     Eigen::Matrix<S, 3, 1> tau;
-    const double xs = x_bottom_ + table_.height(m), xe = -(body_.h1 + body_.h2);
+    const double xs =
+        x_bottom_ + table_.height(std::clamp(m, table_.min_mass(), table_.max_mass()));
+    const double xe = -(body_.h1 + body_.h2);
     tau << w * 0.0, -2.0 * q * (xs - xe) * w, q * (xs * xs - xe * xe) * w;
     if (!options_.jet_damping) tau.setConstant(w * 0.0);
     return tau;
@@ -497,8 +508,7 @@ class DepletingVehicle {
     using S = typename DX::Scalar;
     auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);  // Eigen's documented idiom
     const Eigen::Index n = state_size() - 1;
-    const double m = scalar_value(x(n));
-    check_mass_fast(m, t);
+    const double m = model_mass(scalar_value(x(n)), t);
     const double q = flow_.rate(t);
     const Parts p = parts(m);
     const VehicleType v(
@@ -521,8 +531,7 @@ class DepletingVehicle {
   typename DX::Scalar energy(const Eigen::MatrixBase<DX>& x) const {
     check_size(x.size());
     const Eigen::Index n = state_size() - 1;
-    const double m = scalar_value(x(n));
-    check_mass_fast(m, std::numeric_limits<double>::quiet_NaN());
+    const double m = model_mass(scalar_value(x(n)), std::numeric_limits<double>::quiet_NaN());
     return vehicle_at_unchecked(m).energy(x.head(n));
   }
 
@@ -533,19 +542,18 @@ class DepletingVehicle {
   double power(double t, const Eigen::MatrixBase<DX>& x, const Inputs<double>& u) const {
     check_size(x.size());
     const Eigen::Index n = state_size() - 1;
-    const double m = x(n), q = flow_.rate(t);
-    check_mass_fast(m, t);
+    const double raw = x(n), m = model_mass(raw, t), q = flow_.rate(t);
     const VehicleType v = vehicle_at_unchecked(m);
     const auto xv = x.head(n);
     const Eigen::Vector3d nu(xv(state_index::kVx), xv(state_index::kVz),
                              xv(state_index::kThetaDot));
     double p = v.power(xv, u) + jet_damping_forces(xv(state_index::kThetaDot), q, m).dot(nu);
     if (q > 0.0) {
-      const double dm = 1e-6 * std::max(m, 1.0);
-      const double lo = std::max(m - dm, table_.min_mass() - table_.spacing());
-      const double hi = std::min(m + dm, table_.max_mass());
-      p -= q * (vehicle_at_unchecked(hi).energy(xv) - vehicle_at_unchecked(lo).energy(xv)) /
-           (hi - lo);
+      // d/dm_F of E at the parameters' mass model_mass(m_F) (chain rule included).
+      const double dm = 1e-6 * std::max(std::abs(raw), 1.0);
+      const double e_hi = vehicle_at_unchecked(model_mass(raw + dm, t)).energy(xv);
+      const double e_lo = vehicle_at_unchecked(model_mass(raw - dm, t)).energy(xv);
+      p -= q * (e_hi - e_lo) / (2.0 * dm);
     }
     return p;
   }
@@ -634,21 +642,25 @@ class DepletingVehicle {
                         slosh::detail::format_value(table_.min_mass()) + ", " +
                         slosh::detail::format_value(table_.max_mass()) + "] kg");
   }
-  // Right-hand side: the integrator's iterates may stray a little beyond the table (below the
-  // burn-out mass before the event stops the run, above the initial mass in a Newton
-  // iteration); one sample spacing either side is allowed (the end cubics continued).
-  void check_mass_fast(double m, double t) const {
-    if (!(m >= table_.min_mass() - table_.spacing() && m <= table_.max_mass() + table_.spacing())) {
-      throw NumericalError(std::string("DepletingVehicle: the liquid mass ")
+  // The mass at which the fuel parameters are evaluated: the liquid mass inside the table; beyond
+  // its ends a smooth saturation, m_end -+ s tanh(|m - m_end| / s) with s one sample spacing
+  // (C1 at the ends, the end cubics continued at most one spacing). The integrator's trial steps
+  // may overshoot the burn-out mass (even below zero for long steps) before the burn-out event
+  // stops the run at the residual, which lies inside the table; the right-hand side stays smooth
+  // and valid there. A run without that event goes on with the parameters near their end values
+  // (DepletionStatus::left_table). A non-finite mass is an error.
+  double model_mass(double m, double t) const {
+    if (!std::isfinite(m)) {
+      throw NumericalError(std::string("DepletingVehicle: the liquid mass is ")
                                .append(slosh::detail::format_value(m))
-                               .append(" kg at t = ")
+                               .append(" at t = ")
                                .append(slosh::detail::format_value(t))
-                               .append(" s left the propellant table's range [")
-                               .append(slosh::detail::format_value(table_.min_mass()))
-                               .append(", ")
-                               .append(slosh::detail::format_value(table_.max_mass()))
-                               .append("] kg (did the burn-out event stop the run?)"));
+                               .append(" s"));
     }
+    const double lo = table_.min_mass(), hi = table_.max_mass(), sp = table_.spacing();
+    if (m < lo) return lo - sp * std::tanh((lo - m) / sp);
+    if (m > hi) return hi + sp * std::tanh((m - hi) / sp);
+    return m;
   }
 
   RigidBody body_;
@@ -670,6 +682,13 @@ class OnDepletingVehicle {
   auto operator()(double t, const Eigen::MatrixBase<D>& x) const {
     return policy_(t, plant_->vehicle_state(x));
   }
+  /// The wrapped policy's report (limits, feasibility, its columns) when it has one.
+  PolicySample report(double t, const Eigen::VectorXd& x) const requires ReportingPolicy<P> {
+    return policy_.report(t, Eigen::VectorXd(plant_->vehicle_state(x)));
+  }
+  std::vector<std::string> extra_names() const requires ReportingPolicy<P> {
+    return policy_.extra_names();
+  }
   const P& policy() const { return policy_; }
 
  private:
@@ -684,6 +703,9 @@ struct DepletionStatus {
   double initial_mass = 0.0;  ///< liquid mass at the first sample [kg]
   double final_mass = 0.0;    ///< at the last sample [kg]
   double final_time = 0.0;    ///< last sample [s]
+  /// The run went on below the table's min_mass (no burn-out event): the fuel parameters were
+  /// held at their values there.
+  bool left_table = false;
 };
 
 /// The status of a trajectory of `plant` whose burn-out event is events[event_index].
@@ -696,6 +718,7 @@ DepletionStatus depletion_status(const DepletingVehicle<Element, N>& plant, cons
   s.initial_mass = traj.x.front()(i);
   s.final_mass = traj.x.back()(i);
   s.final_time = traj.t.back();
+  for (const auto& x : traj.x) s.left_table = s.left_table || x(i) < plant.table().min_mass();
   for (const auto& e : traj.root_events) {
     const auto k = static_cast<std::size_t>(event_index);
     if (k < e.directions.size() && e.directions[k] != 0 && !s.burned_out) {
