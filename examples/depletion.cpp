@@ -78,22 +78,6 @@ struct Options {
   bool scheduled = true;  ///< the depletion-aware two-mass run (--no-scheduled: off)
 };
 
-/// Mass properties with the slosh masses at rest (as DepletingVehicle::mass_properties).
-struct Props {
-  double total_mass = 0, mass_centre = 0, pitch_inertia = 0, acceleration = 0;
-};
-template <class V>
-Props props_of(const V& v) {
-  const Eigen::VectorXd x = Eigen::VectorXd::Zero(v.state_size());
-  const auto M = v.mass_matrix(x);
-  Props p;
-  p.total_mass = M(0, 0);
-  p.mass_centre = -M(1, 2) / p.total_mass;
-  p.pitch_inertia = M(2, 2) - p.total_mass * p.mass_centre * p.mass_centre;
-  p.acceleration = v.body().F / p.total_mass;
-  return p;
-}
-
 /// Root of a monotonic f on [lo, hi] by bisection (to rounding).
 template <class F>
 double bisect(F&& f, double lo, double hi) {
@@ -588,7 +572,7 @@ std::vector<std::string> run_two_mass(const Options& opt, const TwoMassCase& tc,
              "L_1; dry body = the table's");
   const auto v0 = constant.vehicle_at(m_F0);
   const auto vt = make_vehicle<2>(P);
-  const Props pt = props_of(vt), pd = props_of(v0);
+  const tk::MassProperties pt = tk::rest_mass_properties(vt), pd = tk::rest_mass_properties(v0);
   std::vector<std::array<std::string, 4>> rows;
   for (int n = 0; n < 2; ++n) {
     const MassSpringMode& a = P.modes[static_cast<std::size_t>(n)];
@@ -753,7 +737,7 @@ std::vector<std::string> run_pendulum(const Options& opt, const PendulumCase& pc
             << " m (the thruster stays at x = " << num(-(dry.h1 + dry.h2), 4) << " m)\n";
   const auto v0 = constant.vehicle_at(m_F0);
   const auto vt = make_vehicle<1>(P);
-  const Props pt = props_of(vt), pd = props_of(v0);
+  const tk::MassProperties pt = tk::rest_mass_properties(vt), pd = tk::rest_mass_properties(v0);
   const PendulumMode& d1 = v0.mode(0);
   const double a0 = pt.acceleration, ad = pd.acceleration;
   const auto alone = [](const PendulumMode& p, double a) {

@@ -18,6 +18,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/expect_invalid.hpp"
+
 #include "slosh/cvode.hpp"
 #include "slosh/models/mass_spring.hpp"
 #include "slosh/models/pendulum.hpp"
@@ -88,17 +90,7 @@ SimulationOptions options(double stop, std::vector<EventFunction> events = {}) {
   return o;
 }
 
-// Expects `f` to throw std::invalid_argument whose message names `field`.
-template <class F>
-void expect_invalid(F&& f, const std::string& field) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one naming " << field;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos)
-        << "message '" << e.what() << "' does not name " << field;
-  }
-}
+using test::expect_invalid;
 
 // --- no flow: today's model ----------------------------------------------------------------------
 

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/expect_invalid.hpp"
+
 #include "slosh/models/mass_spring.hpp"
 #include "slosh/models/presets.hpp"
 #include "slosh/tanks/axisymmetric.hpp"
@@ -22,17 +24,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// Expects `f` to throw std::invalid_argument whose message names `field`.
-template <class F>
-void expect_invalid(F&& f, const std::string& field) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception; expected one naming " << field;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(field), std::string::npos)
-        << "message '" << e.what() << "' does not name " << field;
-  }
-}
+using test::expect_invalid;
 
 FeOptions mesh(int order, int elements) {
   FeOptions o;

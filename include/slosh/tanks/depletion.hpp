@@ -318,6 +318,29 @@ class PropellantTable {
   std::vector<detail::UniformHermite> lambda_, mass_, position_;
 };
 
+/// Mass properties of a vehicle with its slosh masses at rest.
+struct MassProperties {
+  double total_mass = 0.0;     ///< m + m_F [kg]
+  double mass_centre = 0.0;    ///< body x of the mass centre [m] (tank centre at 0)
+  double pitch_inertia = 0.0;  ///< about the mass centre [kg m^2]
+  double acceleration = 0.0;   ///< F / (m + m_F) [m/s^2]
+};
+
+/// The mass properties of any slosh::Vehicle at rest, read off its mass matrix: M(0, 0) is the
+/// total mass and -M(1, 2) (the theta_dot column of the v_z row, -sum mu x) its first moment
+/// about the origin.
+template <class V>
+MassProperties rest_mass_properties(const V& vehicle) {
+  const Eigen::VectorXd x = Eigen::VectorXd::Zero(vehicle.state_size());
+  const auto M = vehicle.mass_matrix(x);
+  MassProperties mp;
+  mp.total_mass = M(0, 0);
+  mp.mass_centre = -M(1, 2) / mp.total_mass;
+  mp.pitch_inertia = M(2, 2) - mp.total_mass * mp.mass_centre * mp.mass_centre;
+  mp.acceleration = vehicle.body().F / mp.total_mass;
+  return mp;
+}
+
 /// Options of a DepletingVehicle.
 struct DepletionOptions {
   /// Burn-out: the integration's burn-out event fires when the liquid reaches this mass [kg]
@@ -467,24 +490,7 @@ class DepletingVehicle {
   }
 
   /// Mass properties at liquid mass m with the slosh masses at rest.
-  struct MassProperties {
-    double total_mass = 0.0;     ///< m + m_F [kg]
-    double mass_centre = 0.0;    ///< body x of the mass centre [m] (tank centre at 0)
-    double pitch_inertia = 0.0;  ///< about the mass centre [kg m^2]
-    double acceleration = 0.0;   ///< F / (m + m_F) [m/s^2]
-  };
-  MassProperties mass_properties(double m) const {
-    const VehicleType v = vehicle_at(m);
-    const Eigen::VectorXd x = Eigen::VectorXd::Zero(v.state_size());
-    const auto M = v.mass_matrix(x);
-    MassProperties mp;
-    mp.total_mass = M(0, 0);
-    // M(1, 2) = -sum mu x (the theta_dot column of the v_z row): first moment about the origin.
-    mp.mass_centre = -M(1, 2) / mp.total_mass;
-    mp.pitch_inertia = M(2, 2) - mp.total_mass * mp.mass_centre * mp.mass_centre;
-    mp.acceleration = body_.F / mp.total_mass;
-    return mp;
-  }
+  MassProperties mass_properties(double m) const { return rest_mass_properties(vehicle_at(m)); }
 
   /// Generalized jet-damping forces on (v_x, v_z, theta_dot) at pitch rate w [rad/s], flow q
   /// [kg/s] and liquid mass m: the Coriolis reaction of the stream q draining along the axis

@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: MIT
+// A test's check that bad input is refused by name: `f()` must throw std::invalid_argument
+// whose message contains `field`.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace slosh::test {
+
+template <class F>
+void expect_invalid(F&& f, const std::string& field) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception; expected one naming " << field;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos)
+        << "message '" << e.what() << "' does not name " << field;
+  }
+}
+
+}  // namespace slosh::test
