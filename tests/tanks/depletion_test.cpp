@@ -240,6 +240,23 @@ TEST(Depletion, TableFollowsTheTankModelAlongTheBurn) {
   std::cout << "table vs model: values " << worst_value << ", slopes " << worst_slope << "\n";
 }
 
+TEST(Depletion, FiniteElementTableAgreesWithTheClosedForms) {
+  // PropellantTable::axisymmetric samples the finite-element solver: for a cylinder it must
+  // give the closed-form table's modes (FE p = 4, 12 elements: relative errors near 1e-7).
+  const PropellantTable fe =
+      PropellantTable::axisymmetric(TankShape::cylinder(kR, kLength), kRho, 2, 0.2 * kM0, kM0, 9);
+  const PropellantTable cf = PropellantTable::cylinder(kR, kLength, kRho, 2, 0.2 * kM0, kM0);
+  for (const double m : {0.3 * kM0, 0.61 * kM0, 0.97 * kM0}) {
+    for (int n = 0; n < 2; ++n) {
+      const ModeAtMass a = fe.mode(n, m), b = cf.mode(n, m);
+      EXPECT_NEAR(a.lambda, b.lambda, 1e-4 * b.lambda) << "mode " << n << " at " << m << " kg";
+      EXPECT_NEAR(a.mass, b.mass, 1e-4 * b.mass) << "mode " << n << " at " << m << " kg";
+      EXPECT_NEAR(a.position, b.position, 1e-4 * kR) << "mode " << n << " at " << m << " kg";
+    }
+    EXPECT_NEAR(fe.liquid(m).fixed_mass, cf.liquid(m).fixed_mass, 1e-4 * kM0);
+  }
+}
+
 // --- energy and momentum -------------------------------------------------------------------------
 
 TEST(Depletion, PowerIsTheRateOfEnergy) {
