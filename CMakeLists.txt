@@ -19,6 +19,11 @@ option(SLOSH_INSTALL "Generate slosh's install rules (headers + CMake package)" 
 option(SLOSH_COMPILED_LIBRARY
        "Also build slosh::compiled: the heavy non-template numerics compiled once (Asio-style separate compilation); slosh::slosh stays header-only"
        ${SLOSH_IS_TOP_LEVEL})
+# Python bindings (python/, docs/python.md): ON by default for the top-level project when
+# Python 3 (with headers and NumPy) and pybind11 are found (python/slosh_python.cmake).
+include("${PROJECT_SOURCE_DIR}/python/slosh_python.cmake")
+option(SLOSH_BUILD_PYTHON "Build the Python module slosh (pybind11; docs/python.md)"
+       ${SLOSH_PYTHON_AVAILABLE})
 set(SLOSH_INSTALL_CMAKEDIR "${CMAKE_INSTALL_DATADIR}/cmake/slosh" CACHE STRING
     "Install directory (relative to the prefix) of sloshConfig.cmake and the export files")
 
@@ -118,9 +123,9 @@ endif()
 # --- Sub-projects (only built when slosh is the top-level project, unless asked for) ---------
 # Tests, examples and benchmarks share slosh_instances (tests/support/instances): the compiled
 # numerics plus explicit instantiations of the recurring closed loops, each compiled once.
-if(SLOSH_BUILD_TESTS OR SLOSH_BUILD_EXAMPLES OR SLOSH_BUILD_BENCHMARKS)
+if(SLOSH_BUILD_TESTS OR SLOSH_BUILD_EXAMPLES OR SLOSH_BUILD_BENCHMARKS OR SLOSH_BUILD_PYTHON)
   if(NOT SLOSH_COMPILED_LIBRARY)
-    message(FATAL_ERROR "SLOSH_BUILD_TESTS/EXAMPLES/BENCHMARKS need SLOSH_COMPILED_LIBRARY=ON")
+    message(FATAL_ERROR "SLOSH_BUILD_TESTS/EXAMPLES/BENCHMARKS/PYTHON need SLOSH_COMPILED_LIBRARY=ON")
   endif()
   add_subdirectory(tests/support/instances)
 endif()
@@ -136,6 +141,16 @@ endif()
 
 if(SLOSH_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+
+if(SLOSH_BUILD_PYTHON)
+  if(NOT SLOSH_PYTHON_AVAILABLE)
+    message(FATAL_ERROR "SLOSH_BUILD_PYTHON is ON but Python 3 (Interpreter, Development, NumPy) "
+                        "or pybind11 was not found (apt-get install python3-dev python3-numpy "
+                        "pybind11-dev), or configure with -DSLOSH_BUILD_PYTHON=OFF.")
+  endif()
+  enable_testing()
+  add_subdirectory(python)
 endif()
 
 # --- API reference (Doxygen) -------------------------------------------------------------------

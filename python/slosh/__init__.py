@@ -1,0 +1,283 @@
+# SPDX-License-Identifier: MIT
+"""slosh: dynamics and control of space vehicles with liquid fuel slosh, from Python.
+
+The C++ library (header-only, C++20, SUNDIALS CVODES) bound with pybind11; see docs/python.md.
+SI units throughout: m, kg, s, N, rad (angles in radians; ``slosh.DEG`` is one degree).
+
+Typical use::
+
+    import slosh
+    p = slosh.presets.pendulum_table_4_1()
+    vehicle = slosh.make_vehicle(p.parameters)
+    policy = slosh.PdAttitude.tuned(vehicle, p.x0, omega=0.5, zeta=0.7)
+    tr = slosh.simulate(vehicle, policy, p.x0, 60.0, dt=0.1)
+    tr.column("theta")          # numpy array, rad
+
+A policy is a slosh policy object (FixedInputs, PdAttitude, LqrPolicy, Limited, Actuated), run in
+C++ with the GIL released, or any Python callable ``policy(t, x) -> (delta, M)``.
+"""
+
+from . import _slosh
+from ._slosh import *  # noqa: F401,F403  (the bound classes and functions)
+from ._slosh import (  # noqa: F401  (names used below, and the private reference helpers)
+    CvodeEveryStep,
+    CvodeGrid,
+    CvodeIteration,
+    CvodeJacobian,
+    CvodeLinearSolver,
+    CvodeMethod,
+    CvodeOptions,
+    CvodeTimes,
+    SimulationOptions,
+    Trajectory,
+    ValidationError,
+    presets,
+    tanks,
+)
+
+__version__ = _slosh.__version__
+
+#: Columns of Trajectory.table(), after the state columns: the applied and commanded inputs
+#: and the per-sample flags (the CSV layout of the C++ CsvWriter).
+INPUT_COLUMNS = ("delta", "M", "delta_cmd", "M_cmd", "saturated", "infeasible")
+
+_ENUMS = {
+    "method": (CvodeMethod, {"bdf": CvodeMethod.BDF, "adams": CvodeMethod.ADAMS}),
+    "iteration": (
+        CvodeIteration,
+        {"newton": CvodeIteration.NEWTON, "fixed_point": CvodeIteration.FIXED_POINT},
+    ),
+    "jacobian": (
+        CvodeJacobian,
+        {
+            "auto": CvodeJacobian.AUTO,
+            "analytic": CvodeJacobian.ANALYTIC,
+            "difference_quotient": CvodeJacobian.DIFFERENCE_QUOTIENT,
+        },
+    ),
+    "linear_solver": (
+        CvodeLinearSolver,
+        {
+            "eigen_lu": CvodeLinearSolver.EIGEN_LU,
+            "sundials_dense": CvodeLinearSolver.SUNDIALS_DENSE,
+        },
+    ),
+}
+
+_CVODE_FIELDS = (
+    "rtol",
+    "atol",
+    "max_steps",
+    "max_order",
+    "initial_step",
+    "max_step",
+    "stop_at_root",
+    "max_nonlinear_iterations",
+    "max_error_test_failures",
+    "max_convergence_failures",
+)
+
+
+def _enum(name, value):
+    cls, by_name = _ENUMS[name]
+    if isinstance(value, cls):
+        return value
+    if isinstance(value, str) and value.lower() in by_name:
+        return by_name[value.lower()]
+    raise ValidationError(
+        f"{name} = {value!r}: must be one of {sorted(by_name)} or a {cls.__name__}"
+    )
+
+
+def simulation_options(
+    t_final=None,
+    *,
+    options=None,
+    dt=None,
+    count=None,
+    output_times=None,
+    every_step=False,
+    atol_vector=None,
+    slosh_bound=None,
+    energy_balance=None,
+    method=None,
+    iteration=None,
+    jacobian=None,
+    linear_solver=None,
+    **cvode,
+):
+    """The SimulationOptions of simulate()'s keyword arguments (see simulate())."""
+    if (
+        isinstance(options, SimulationOptions)
+        and t_final is None
+        and not cvode
+        and all(
+            v is None
+            for v in (dt, count, output_times, atol_vector, slosh_bound, energy_balance, method,
+                      iteration, jacobian, linear_solver)
+        )
+        and not every_step
+    ):
+        return options  # as given (simulate() does not modify it)
+    opt = SimulationOptions()
+    if options is not None:
+        if isinstance(options, CvodeOptions):
+            opt.cvode = options
+        elif isinstance(options, SimulationOptions):
+            opt.cvode = options.cvode
+            opt.slosh_bound = options.slosh_bound
+            opt.energy_balance = options.energy_balance
+        else:
+            raise TypeError("options must be a SimulationOptions or a CvodeOptions")
+    c = opt.cvode
+    for key, value in cvode.items():
+        if key not in _CVODE_FIELDS:
+            raise TypeError(f"simulate() got an unexpected keyword argument {key!r}")
+        if value is not None:
+            setattr(c, key, value)
+    for key, value in (
+        ("method", method),
+        ("iteration", iteration),
+        ("jacobian", jacobian),
+        ("linear_solver", linear_solver),
+    ):
+        if value is not None:
+            setattr(c, key, _enum(key, value))
+    if atol_vector is not None:
+        c.atol_vector = atol_vector
+    if t_final is not None:
+        c.stop_time = float(t_final)
+    chosen = [
+        name
+        for name, value in (
+            ("dt", dt),
+            ("count", count),
+            ("output_times", output_times),
+            ("every_step", every_step or None),
+        )
+        if value is not None
+    ]
+    if len(chosen) > 1:
+        raise ValidationError(
+            "output: give at most one of dt, count, output_times, every_step (got "
+            f"{', '.join(chosen)})"
+        )
+    if dt is not None:
+        c.output = CvodeGrid(dt=float(dt))
+    elif count is not None:
+        c.output = CvodeGrid(count=int(count))
+    elif output_times is not None:
+        c.output = CvodeTimes([float(t) for t in output_times])
+    elif every_step:
+        c.output = CvodeEveryStep()
+    opt.cvode = c
+    if slosh_bound is not None:
+        opt.slosh_bound = float(slosh_bound)
+    if energy_balance is not None:
+        opt.energy_balance = bool(energy_balance)
+    return opt
+
+
+def simulate(vehicle, policy, x0, t_final=None, *, events=(), **options):
+    """Simulates ``vehicle`` under ``policy`` from ``x0`` (at t = 0) to ``t_final`` [s].
+
+    vehicle:  a MassSpringVehicle or a PendulumVehicle.
+    policy:   a slosh policy (FixedInputs, PdAttitude, LqrPolicy, Limited, Actuated), integrated in
+              C++ with the GIL released and the automatic-differentiation Jacobian; or a Python
+              callable ``policy(t, x) -> (delta [rad], M [N m])`` (x a float64 array, a copy),
+              integrated with CVODE's difference-quotient Jacobian, the GIL taken for each call.
+    x0:       initial state, 4 + 2N values (layout ``vehicle.state_names``).
+    events:   callables ``g(t, x) -> float``; a sign change is an event (recorded, and with
+              stop_at_root=True, the default, the run stops there).
+
+    Options (keywords; defaults are the C++ library's): rtol (1e-8), atol (1e-10), atol_vector,
+    method ('bdf' | 'adams'), iteration ('newton' | 'fixed_point'), jacobian ('auto' | 'analytic'
+    | 'difference_quotient'), linear_solver ('eigen_lu' | 'sundials_dense'), max_steps (100000
+    per output interval), max_order, initial_step, max_step [s], stop_at_root; output: one of
+    dt [s], count (intervals; default 1000), output_times [s], every_step=True; slosh_bound (m or
+    rad), energy_balance (True); or options= a SimulationOptions / CvodeOptions to start from.
+
+    Returns a Trajectory. Raises ValidationError for bad arguments, IntegrationFailure (with the
+    partial trajectory as ``.partial``) when the integrator fails; an exception raised by a
+    Python policy or event is re-raised as itself, with its traceback.
+    """
+    opt = simulation_options(t_final, **options)
+    return _slosh._simulate(vehicle, policy, x0, opt, list(events))
+
+
+def simulate_commanded_acceleration(vehicle, law, x0, t_final=None, *, events=(), **options):
+    """The thesis's ideal transformed-input plant flown by a Lyapunov law (MassSpringLyapunov or
+    PendulumLyapunov): the plant follows (u1, u2) exactly and the delta, M that would realize
+    them are reported (``infeasible`` where no real gimbal angle does). Options as simulate()."""
+    opt = simulation_options(t_final, **options)
+    return _slosh._simulate_commanded_acceleration(vehicle, law, x0, opt, list(events))
+
+
+# --- Trajectory helpers (pure Python) ----------------------------------------------------------
+
+
+def _columns(self):
+    """Column names of table(): t, the states, delta, M, delta_cmd, M_cmd, saturated,
+    infeasible, then the policy's extra columns."""
+    return ["t", *self.names, *INPUT_COLUMNS, *self.extra_names]
+
+
+def _column(self, name):
+    """The column called ``name`` (a state name such as 'theta' or 's_1', 't', 'delta', 'M',
+    'delta_cmd', 'M_cmd', 'saturated', 'infeasible', or an extra column such as 'V') as a 1-D
+    numpy array, SI units. Raises ValidationError naming the column when there is none."""
+    if name == "t":
+        return self.t
+    names = self.names
+    if name in names:
+        return self.x[:, names.index(name)]
+    if name in INPUT_COLUMNS[:4]:
+        block = self.inputs if name in ("delta", "M") else self.commanded
+        return block[:, 0 if name.startswith("delta") else 1]
+    if name == "saturated":
+        return self.saturated
+    if name == "infeasible":
+        return self.infeasible
+    extra = self.extra_names
+    if name in extra:
+        return self.extra[:, extra.index(name)]
+    raise ValidationError(
+        f"column = '{name}': not a column of this trajectory ({', '.join(self.columns)})"
+    )
+
+
+def _table(self):
+    """Every column of ``columns`` as one float64 array, one row per sample (flags as 0/1)."""
+    import numpy as np
+
+    n = len(self)
+    parts = [
+        self.t.reshape(n, 1),
+        self.x.reshape(n, len(self.names)),
+        self.inputs.reshape(n, 2),
+        self.commanded.reshape(n, 2),
+        self.saturated.astype(float).reshape(n, 1),
+        self.infeasible.astype(float).reshape(n, 1),
+        self.extra.reshape(n, len(self.extra_names)),
+    ]
+    return np.hstack(parts)
+
+
+def _to_dict(self):
+    """{column name: 1-D numpy array} for every column (e.g. ``pandas.DataFrame(tr.to_dict())``)."""
+    return {name: self.column(name) for name in self.columns}
+
+
+def _repr(self):
+    s = self.stats
+    return (
+        f"<slosh.Trajectory: {len(self)} samples, t = {self.t[0] if len(self) else 0:g}.."
+        f"{self.t[-1] if len(self) else 0:g} s, {len(self.names)} states, {s.steps} steps>"
+    )
+
+
+Trajectory.columns = property(_columns)
+Trajectory.column = _column
+Trajectory.table = _table
+Trajectory.to_dict = _to_dict
+Trajectory.__repr__ = _repr

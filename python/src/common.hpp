@@ -1,0 +1,105 @@
+// SPDX-License-Identifier: MIT
+// Shared declarations of the binding units of the Python module (slosh._slosh, docs/python.md):
+// the pybind11 headers (precompiled: python/CMakeLists.txt) with the opaque mode lists, the
+// Python-side policy types, the trajectory wrapper, and the functions each unit defines. The
+// numerics are in the compiled core (core.hpp).
+#pragma once
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl_bind.h>
+
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core.hpp"
+
+// The mode lists are bound as Python sequences of references (slosh.MassSpringModeList,
+// slosh.PendulumModeList), so that `params.modes[0].k = 2.0` changes the parameters: with the
+// default list conversion it would change a temporary copy. Must be seen by every unit that
+// converts these vectors.
+PYBIND11_MAKE_OPAQUE(std::vector<slosh::MassSpringMode>)
+PYBIND11_MAKE_OPAQUE(std::vector<slosh::PendulumMode>)
+
+namespace slosh::python {
+
+namespace py = pybind11;
+
+/// A Python event `g(t, x) -> float` as a slosh::EventFunction (GIL taken on each call).
+EventFunction make_event(const py::object& fn);
+
+/// Converts a Python result (slosh.Inputs or a 2-sequence of numbers) to Inputs; raises a Python
+/// TypeError (as error_already_set) naming `who` otherwise. Needs the GIL.
+Inputs<double> to_inputs(const py::handle& result, const char* who);
+
+/// slosh.Actuated: a Lyapunov law realized through the vehicle's gimbal and moment with limits
+/// (the library's Actuated), for a MassSpringVehicle or a PendulumVehicle. Keeps the Python
+/// vehicle object alive (the library's Actuated holds a pointer to the vehicle).
+class PyActuated {
+ public:
+  using Variant =
+      std::variant<Actuated<MassSpringV, TransformedAny>, Actuated<PendulumV, TransformedAny>>;
+  PyActuated(py::object vehicle, TransformedAny law, ActuatorLimits limits, OnLimit on_limit);
+
+  const Variant& variant() const { return p_; }
+  const py::object& vehicle() const { return vehicle_; }
+  const TransformedAny& law() const;
+  const ActuatorLimits& limits() const;
+
+ private:
+  py::object vehicle_;
+  Variant p_;
+};
+
+/// The physical policy of a Python object (FixedInputs, PdAttitude, LqrPolicy), or nothing.
+std::optional<PhysicalAny::Variant> physical_of(const py::handle& obj);
+/// The transformed law of a Python object (MassSpringLyapunov, PendulumLyapunov), or nothing.
+std::optional<TransformedAny::Variant> transformed_of(const py::handle& obj);
+/// A Python object of the policy held in a variant (a copy).
+py::object to_python(const PhysicalAny::Variant& p);
+py::object to_python(const TransformedAny::Variant& p);
+/// The built-in policy of a Python object for vehicle V, or nothing (control.cpp).
+template <class V>
+std::optional<AnyPolicy<V>> builtin_policy(const py::handle& obj);
+
+/// slosh.Trajectory: a finished (or partial) run; numpy arrays are made on first access and
+/// cached (read-only).
+class PyTrajectory {
+ public:
+  explicit PyTrajectory(Trajectory t, Interval released = {-1.0, -1.0})
+      : tr_(std::make_shared<const Trajectory>(std::move(t))), released_(released) {}
+  const Trajectory& get() const { return *tr_; }
+  /// (start, end) of the run without the GIL on the steady clock [s]; (-1, -1) if not known.
+  const Interval& released() const { return released_; }
+
+  py::array t() const;
+  py::array x() const;
+  py::array inputs() const;     ///< applied (delta, M) per sample
+  py::array commanded() const;  ///< commanded (delta, M) per sample
+  py::array saturated() const;
+  py::array infeasible() const;
+  py::array extra() const;  ///< samples x extra_names
+  py::array work() const;
+  py::array energy_residual() const;
+  py::array slosh_out_of_bounds() const;
+
+ private:
+  std::shared_ptr<const Trajectory> tr_;
+  Interval released_;
+  mutable py::object t_, x_, inputs_, commanded_, saturated_, infeasible_, extra_, work_, residual_,
+      oob_;
+};
+
+void bind_errors(py::module_& m);       // errors.cpp
+void bind_models(py::module_& m);       // models.cpp: parameters, presets, inputs
+void bind_integration(py::module_& m);  // integration.cpp: options, trajectory, simulate
+void bind_control(py::module_& m);      // control.cpp: lqr, designs, policies, state space
+void bind_vehicles(py::module_& m);     // vehicles.cpp: both vehicle classes and their functions
+void bind_tanks(py::module_& m);        // tanks.cpp
+void bind_reference(py::module_& m);    // reference.cpp: fixed-N C++ runs (slosh_instances)
+
+}  // namespace slosh::python

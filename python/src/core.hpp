@@ -1,0 +1,243 @@
+// SPDX-License-Identifier: MIT
+// The compiled core of the Python bindings, without pybind11: the policy types simulate()
+// dispatches to, and the numerics (closed loops, automatic differentiation, the tank solver)
+// behind plain functions. The core_*.cpp units that define them are compiled apart from the
+// binding code (which includes pybind11 and a precompiled header), each vehicle kind in its own
+// unit, so that the heavy code compiles once and in parallel.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slosh/analysis/state_space.hpp"
+#include "slosh/control/actuation.hpp"
+#include "slosh/control/limited.hpp"
+#include "slosh/control/lqr_policy.hpp"
+#include "slosh/control/lyapunov_laws.hpp"
+#include "slosh/control/pd_attitude.hpp"
+#include "slosh/control/policy.hpp"
+#include "slosh/integrators/result.hpp"
+#include "slosh/integrators/simulate.hpp"
+#include "slosh/models/mass_spring.hpp"
+#include "slosh/models/pendulum.hpp"
+#include "slosh/tanks/equivalent.hpp"
+#include "slosh/tanks/geometry.hpp"
+
+struct _object;  // CPython's PyObject (typedef struct _object PyObject)
+
+namespace slosh::python {
+
+/// The vehicles bound to Python: any number of modes (N = Eigen::Dynamic), double parameters.
+using MassSpringV = MassSpringVehicle<Eigen::Dynamic>;
+using PendulumV = PendulumVehicle<Eigen::Dynamic>;
+
+// ---------------------------------------------------------------------------------------------
+// Python objects held by C++ code that may run without the GIL
+// ---------------------------------------------------------------------------------------------
+
+/// Shared ownership of a Python object that C++ code may copy and destroy without holding the
+/// GIL (the closed loop copies its policy and its events while the integration runs with the
+/// GIL released): copies share one reference, and the last owner drops it under the GIL.
+class PyHandle {
+ public:
+  PyHandle() = default;
+  /// Takes a new reference to `borrowed`; call with the GIL held (python_policy.cpp).
+  explicit PyHandle(_object* borrowed);
+  /// The object (borrowed); use with the GIL held.
+  _object* get() const { return obj_.get(); }
+
+ private:
+  std::shared_ptr<_object> obj_;
+};
+
+/// The steady-clock time [s] (std::chrono::steady_clock: CLOCK_MONOTONIC on Linux, the clock
+/// of Python's time.perf_counter()).
+double steady_seconds();
+
+/// (start, end) of the part of a run that the GIL was released for, on the steady clock [s].
+using Interval = std::pair<double, double>;
+
+/// Releases the GIL for its lifetime (PyEval_SaveThread / PyEval_RestoreThread); construct it
+/// with the GIL held. Defined in python_policy.cpp, so that the core units need no Python
+/// header.
+class GilRelease {
+ public:
+  GilRelease();
+  ~GilRelease();
+  GilRelease(const GilRelease&) = delete;
+  GilRelease& operator=(const GilRelease&) = delete;
+
+ private:
+  void* state_;
+};
+
+/// Writes (start, end) on the steady clock into `out` over its lifetime (construct it after a
+/// GilRelease: it then spans exactly the time without the GIL).
+class ReleasedInterval {
+ public:
+  explicit ReleasedInterval(Interval& out) : out_(out) { out_.first = steady_seconds(); }
+  ~ReleasedInterval() { out_.second = steady_seconds(); }
+  ReleasedInterval(const ReleasedInterval&) = delete;
+  ReleasedInterval& operator=(const ReleasedInterval&) = delete;
+
+ private:
+  Interval& out_;
+};
+
+/// A Python callable `policy(t, x) -> (delta, M)` as a double-only slosh policy (the
+/// CallablePolicy path: CVODE's difference-quotient Jacobian). Each call takes the GIL, passes
+/// t [s] and a copy of x (a 1-D float64 array) and reads two floats (a 2-sequence, or an
+/// slosh.Inputs); a Python exception propagates as pybind11::error_already_set.
+struct PyPolicyFunction {
+  PyHandle fn;
+  Inputs<double> operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Policies
+// ---------------------------------------------------------------------------------------------
+
+/// The physical policies that slosh.Limited wraps: FixedInputs, PdAttitude, LqrPolicy.
+/// Differentiable (its call operator is a template over the state).
+class PhysicalAny {
+ public:
+  using Variant = std::variant<FixedInputs, PdAttitude, LqrPolicy>;
+  explicit PhysicalAny(Variant p) : p_(std::move(p)) {}
+
+  template <class D>
+  Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    return std::visit([&](const auto& q) -> Inputs<typename D::Scalar> { return q(t, x); }, p_);
+  }
+  const Variant& variant() const { return p_; }
+
+ private:
+  Variant p_;
+};
+
+/// The transformed-input (u1 = a_z, u2 = theta_ddot) laws: the two Lyapunov laws.
+class TransformedAny {
+ public:
+  using Variant = std::variant<MassSpringLyapunov, PendulumLyapunov>;
+  explicit TransformedAny(Variant p) : p_(std::move(p)) {}
+
+  template <class D>
+  TransformedInputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    return std::visit(
+        [&](const auto& q) -> TransformedInputs<typename D::Scalar> { return q(t, x); }, p_);
+  }
+  std::vector<std::string> extra_names() const {
+    return std::visit([](const auto& q) { return q.extra_names(); }, p_);
+  }
+  Eigen::VectorXd extra_values(double t, const Eigen::VectorXd& x,
+                               const Eigen::VectorXd& xdot) const {
+    return std::visit([&](const auto& q) { return q.extra_values(t, x, xdot); }, p_);
+  }
+  const Variant& variant() const { return p_; }
+
+ private:
+  Variant p_;
+};
+
+/// slosh.Limited: a physical built-in policy behind actuator limits.
+using LimitedAny = Limited<PhysicalAny>;
+
+/// Every built-in policy, for one vehicle type V: what simulate() integrates with the GIL
+/// released and the automatic-differentiation Jacobian. Dispatches with std::visit; shares the
+/// vehicle's per-evaluation terms with Actuated (as the library's closed loop does).
+template <class V>
+class AnyPolicy {
+ public:
+  using Variant =
+      std::variant<FixedInputs, PdAttitude, LqrPolicy, LimitedAny, Actuated<V, TransformedAny>>;
+  explicit AnyPolicy(Variant p) : p_(std::move(p)) {}
+
+  template <class D>
+  Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    return std::visit([&](const auto& q) -> Inputs<typename D::Scalar> { return q(t, x); }, p_);
+  }
+  template <class D>
+  Inputs<typename D::Scalar> operator()(
+      double t, const Eigen::MatrixBase<D>& x,
+      const VehicleTerms<typename D::Scalar, V::kModes>& terms) const {
+    return std::visit(
+        [&](const auto& q) -> Inputs<typename D::Scalar> {
+          if constexpr (std::is_same_v<std::decay_t<decltype(q)>, Actuated<V, TransformedAny>>) {
+            return q(t, x, terms);
+          } else {
+            return q(t, x);
+          }
+        },
+        p_);
+  }
+  PolicySample report(double t, const Eigen::VectorXd& x) const {
+    return std::visit([&](const auto& q) { return sample_policy(q, t, x); }, p_);
+  }
+  std::vector<std::string> extra_names() const {
+    return std::visit([](const auto& q) { return policy_extra_names(q); }, p_);
+  }
+
+ private:
+  Variant p_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// The compiled core (core_vehicle.hpp, core_*.cpp): explicit instantiations for MassSpringV
+// and PendulumV
+// ---------------------------------------------------------------------------------------------
+
+/// simulate() under a built-in policy, with the GIL released; `released` receives when it was.
+template <class V>
+Trajectory simulate_builtin(const V& vehicle, const AnyPolicy<V>& policy, const Eigen::VectorXd& x0,
+                            const SimulationOptions& options, Interval& released);
+/// (start, end) of `repeats` runs of the same simulate() in C++, on the steady clock [s] (the
+/// benchmark's reference, and the GIL test's timestamps).
+template <class V>
+std::vector<std::pair<double, double>> time_builtin(const V& vehicle, const AnyPolicy<V>& policy,
+                                                    const Eigen::VectorXd& x0,
+                                                    const SimulationOptions& options, int repeats,
+                                                    bool release_gil);
+/// simulate() under a Python callable: the GIL is released and re-acquired at every call.
+template <class V>
+Trajectory simulate_callable(const V& vehicle, const PyPolicyFunction& policy,
+                             const Eigen::VectorXd& x0, const SimulationOptions& options,
+                             Interval& released);
+
+template <class V>
+LinearModel linearize_vehicle(const V& vehicle, const Eigen::VectorXd& x0, const Inputs<double>& u0,
+                              const std::vector<Eigen::Index>& states,
+                              const std::vector<InputChannel>& inputs);
+template <class V>
+LqrDesign design_lqr_vehicle(const V& vehicle, const Eigen::VectorXd& x_ref,
+                             const Inputs<double>& u_ref, const std::vector<Eigen::Index>& states,
+                             const std::vector<InputChannel>& inputs, const Eigen::MatrixXd& Q,
+                             const Eigen::MatrixXd& R);
+template <class V>
+StateSpace open_loop(const V& vehicle, const Eigen::VectorXd& x0, const Inputs<double>& u0);
+/// closed_loop_state_space (closed = true) or loop_at_actuator_state_space.
+template <class V>
+StateSpace with_policy(const V& vehicle, const AnyPolicy<V>& policy, const Eigen::VectorXd& x0,
+                       double t0, bool closed);
+template <class V>
+StateSpace with_policy(const V& vehicle, const PyPolicyFunction& policy, const Eigen::VectorXd& x0,
+                       double t0, bool closed);
+template <class V>
+PdAttitude pd_tuned(const V& vehicle, const Eigen::VectorXd& x, double omega, double zeta,
+                    double delta_max, double theta_ref);
+
+/// The tank models (core_tanks.cpp).
+struct FeSettings {
+  int order = 4, surface_elements = 12, max_wall_factor = 12;
+};
+tanks::EquivalentModel fe_model(const tanks::TankShape& shape, double fill_height,
+                                double acceleration, double density, int n_modes,
+                                const FeSettings& options);
+tanks::EquivalentModel closed_form_cylinder(double radius, double fill_height, double acceleration,
+                                            double density, int n_modes);
+
+}  // namespace slosh::python

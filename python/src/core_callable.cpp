@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: MIT
+// The compiled core (core.hpp) of a Python callable as the policy: the library's double-only
+// policy path (CallablePolicy, CVODE's difference-quotient Jacobian; no automatic
+// differentiation is compiled), for both vehicle kinds.
+#include "core.hpp"
+#include "slosh/control/callable_policy.hpp"
+
+namespace slosh::python {
+
+template <class V>
+Trajectory simulate_callable(const V& vehicle, const PyPolicyFunction& f, const Eigen::VectorXd& x0,
+                             const SimulationOptions& options, Interval& released) {
+  const CallablePolicy<PyPolicyFunction> policy(f);
+  const GilRelease release;  // taken back by every call of the policy
+  const ReleasedInterval stamp(released);
+  return simulate(vehicle, policy, x0, options);
+}
+
+template Trajectory simulate_callable<MassSpringV>(const MassSpringV&, const PyPolicyFunction&,
+                                                   const Eigen::VectorXd&, const SimulationOptions&,
+                                                   Interval&);
+template Trajectory simulate_callable<PendulumV>(const PendulumV&, const PyPolicyFunction&,
+                                                 const Eigen::VectorXd&, const SimulationOptions&,
+                                                 Interval&);
+
+}  // namespace slosh::python

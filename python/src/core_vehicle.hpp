@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: MIT
+// Definitions of the compiled core for one vehicle type V (core.hpp): simulate() under the
+// built-in policies, linearization, LQR design and state-space models. Everything here shares
+// one automatic-differentiation scalar (Eigen::AutoDiffScalar<VectorXd>: the dynamic-N closed
+// loop's Jacobian and linearize() use the same), so the vehicle's AD code is compiled once per
+// unit. Included by core_mass_spring.cpp and core_pendulum.cpp only.
+#pragma once
+
+#include "core.hpp"
+#include "slosh/analysis/state_space.hpp"
+#include "slosh/control/lqr_policy.hpp"
+#include "slosh/core/linearize.hpp"
+#include "slosh/integrators/simulate.hpp"
+
+namespace slosh::python {
+
+template <class V>
+Trajectory simulate_builtin(const V& vehicle, const AnyPolicy<V>& policy, const Eigen::VectorXd& x0,
+                            const SimulationOptions& options, Interval& released) {
+  const GilRelease release;  // the built-in policies run without Python
+  const ReleasedInterval stamp(released);
+  return simulate(vehicle, policy, x0, options);
+}
+
+template <class V>
+std::vector<std::pair<double, double>> time_builtin(const V& vehicle, const AnyPolicy<V>& policy,
+                                                    const Eigen::VectorXd& x0,
+                                                    const SimulationOptions& options, int repeats,
+                                                    bool release_gil) {
+  std::vector<std::pair<double, double>> times;
+  times.reserve(static_cast<std::size_t>(std::max(repeats, 0)));
+  auto runs = [&] {
+    for (int k = 0; k < repeats; ++k) {
+      const double start = steady_seconds();
+      { const Trajectory tr = simulate(vehicle, policy, x0, options); }  // made and dropped
+      times.emplace_back(start, steady_seconds());
+    }
+  };
+  if (release_gil) {
+    const GilRelease release;
+    runs();
+  } else {
+    runs();  // holding the GIL: the control case of the GIL test
+  }
+  return times;
+}
+
+template <class V>
+LinearModel linearize_vehicle(const V& vehicle, const Eigen::VectorXd& x0, const Inputs<double>& u0,
+                              const std::vector<Eigen::Index>& states,
+                              const std::vector<InputChannel>& inputs) {
+  return linearize(vehicle, x0, u0, states, inputs);
+}
+
+template <class V>
+LqrDesign design_lqr_vehicle(const V& vehicle, const Eigen::VectorXd& x_ref,
+                             const Inputs<double>& u_ref, const std::vector<Eigen::Index>& states,
+                             const std::vector<InputChannel>& inputs, const Eigen::MatrixXd& Q,
+                             const Eigen::MatrixXd& R) {
+  return design_lqr(vehicle, x_ref, u_ref, states, inputs, Q, R);
+}
+
+template <class V>
+StateSpace open_loop(const V& vehicle, const Eigen::VectorXd& x0, const Inputs<double>& u0) {
+  return open_loop_state_space(vehicle, x0, u0);
+}
+
+template <class V>
+StateSpace with_policy(const V& vehicle, const AnyPolicy<V>& policy, const Eigen::VectorXd& x0,
+                       double t0, bool closed) {
+  return closed ? closed_loop_state_space(vehicle, policy, x0, t0)
+                : loop_at_actuator_state_space(vehicle, policy, x0, t0);
+}
+
+template <class V>
+StateSpace with_policy(const V& vehicle, const PyPolicyFunction& policy, const Eigen::VectorXd& x0,
+                       double t0, bool closed) {
+  return closed ? closed_loop_state_space(vehicle, policy, x0, t0)
+                : loop_at_actuator_state_space(vehicle, policy, x0, t0);
+}
+
+template <class V>
+PdAttitude pd_tuned(const V& vehicle, const Eigen::VectorXd& x, double omega, double zeta,
+                    double delta_max, double theta_ref) {
+  return PdAttitude::tuned(vehicle, x, omega, zeta, delta_max, theta_ref);
+}
+
+}  // namespace slosh::python
+
+/// Explicit instantiations of the core for vehicle type V (in core_<kind>.cpp).
+#define SLOSH_PYTHON_CORE_INSTANCES(V)                                                             \
+  template ::slosh::Trajectory slosh::python::simulate_builtin<V>(                                 \
+      const V&, const AnyPolicy<V>&, const Eigen::VectorXd&, const SimulationOptions&, Interval&); \
+  template std::vector<std::pair<double, double>> slosh::python::time_builtin<V>(                  \
+      const V&, const AnyPolicy<V>&, const Eigen::VectorXd&, const SimulationOptions&, int, bool); \
+  template ::slosh::LinearModel slosh::python::linearize_vehicle<V>(                               \
+      const V&, const Eigen::VectorXd&, const Inputs<double>&, const std::vector<Eigen::Index>&,   \
+      const std::vector<InputChannel>&);                                                           \
+  template ::slosh::LqrDesign slosh::python::design_lqr_vehicle<V>(                                \
+      const V&, const Eigen::VectorXd&, const Inputs<double>&, const std::vector<Eigen::Index>&,   \
+      const std::vector<InputChannel>&, const Eigen::MatrixXd&, const Eigen::MatrixXd&);           \
+  template ::slosh::StateSpace slosh::python::open_loop<V>(const V&, const Eigen::VectorXd&,       \
+                                                           const Inputs<double>&);                 \
+  template ::slosh::StateSpace slosh::python::with_policy<V>(                                      \
+      const V&, const AnyPolicy<V>&, const Eigen::VectorXd&, double, bool);                        \
+  template ::slosh::StateSpace slosh::python::with_policy<V>(                                      \
+      const V&, const PyPolicyFunction&, const Eigen::VectorXd&, double, bool);                    \
+  template ::slosh::PdAttitude slosh::python::pd_tuned<V>(const V&, const Eigen::VectorXd&,        \
+                                                          double, double, double, double);

@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: MIT
+// What the Python module takes from the closed loops precompiled for the project's C++ programs
+// (slosh_instances, tests/support/instances): fixed-N vehicles built the way the C++ examples
+// build them.
+//  - simulate_commanded_acceleration() for the thesis cases (two or four mass-spring modes under
+//    MassSpringLyapunov, one pendulum under PendulumLyapunov): the ideal plant is a thesis
+//    device, so only its precompiled instantiations are bound (no compile time of its own).
+//  - Private references for the tests and the benchmark: a preset's equations of motion on the
+//    fixed-N C++ vehicle, and the section 4.2.1 pendulum LQR flown as
+//    examples/pendulum_lqr.cpp flies it.
+#include <string>
+
+#include "common.hpp"
+#include "instances/closed_loops.hpp"  // the shared instantiations (simulate, design_lqr)
+#include "slosh/sample_models.hpp"
+
+namespace slosh::python {
+
+namespace {
+
+template <class V>
+py::tuple eom(const V& v, const Eigen::VectorXd& x, const Inputs<double>& u) {
+  const Eigen::VectorXd xdot = v.derivative(x, u);
+  return py::make_tuple(xdot, v.energy(x), v.kinetic_energy(x), v.potential_energy(x),
+                        v.power(x, u));
+}
+
+/// The section 4.2.1 design and policy, as examples/pendulum_lqr.cpp builds them (one fixed
+/// pendulum, samples::pendulum_lqr_design).
+struct PendulumLqr {
+  PendulumVehicle<1> vehicle = make_vehicle<1>(presets::pendulum_table_4_1().parameters);
+  LqrDesign design = samples::pendulum_lqr_design(vehicle);
+  LqrPolicy policy{design};
+};
+
+template <int N, class V>
+auto fixed_vehicle(const V& v) {
+  std::vector<typename V::Mode> modes;
+  for (Eigen::Index n = 0; n < v.mode_count(); ++n) modes.push_back(v.mode(n));
+  return Vehicle<typename V::ElementKind, N>(v.body(), v.fuel().fixed(), modes,
+                                             std::is_same_v<V, MassSpringV>);
+}
+
+template <int N, class V, class Law>
+Trajectory commanded(const V& v, const Law& law, const Eigen::VectorXd& x0,
+                     const SimulationOptions& options) {
+  const auto fixed = fixed_vehicle<N>(v);
+  const GilRelease release;
+  return simulate_commanded_acceleration(fixed, law, x0, options);
+}
+
+[[noreturn]] void unsupported_commanded(const std::string& what) {
+  throw std::invalid_argument(
+      "simulate_commanded_acceleration: " + what +
+      ": bound for the thesis cases only, a MassSpringVehicle with 2 or 4 modes under "
+      "MassSpringLyapunov or a PendulumVehicle with 1 pendulum under PendulumLyapunov (fly "
+      "other cases on the physical plant: Actuated(vehicle, law, limits))");
+}
+
+}  // namespace
+
+void bind_reference(py::module_& m) {
+  m.def(
+      "_simulate_commanded_acceleration",
+      [](const py::object& vehicle, const py::object& law, const Eigen::VectorXd& x0,
+         SimulationOptions options, const py::list& events) {
+        for (const py::handle e : events)
+          options.events.push_back(make_event(py::reinterpret_borrow<py::object>(e)));
+        if (py::isinstance<MassSpringV>(vehicle)) {
+          const auto& v = vehicle.cast<const MassSpringV&>();
+          if (!py::isinstance<MassSpringLyapunov>(law))
+            unsupported_commanded("a MassSpringVehicle needs a MassSpringLyapunov law");
+          const auto& l = law.cast<const MassSpringLyapunov&>();
+          if (v.mode_count() == 2) return PyTrajectory(commanded<2>(v, l, x0, options));
+          if (v.mode_count() == 4) return PyTrajectory(commanded<4>(v, l, x0, options));
+          unsupported_commanded("mode_count = " + std::to_string(v.mode_count()));
+        }
+        if (py::isinstance<PendulumV>(vehicle)) {
+          const auto& v = vehicle.cast<const PendulumV&>();
+          if (!py::isinstance<PendulumLyapunov>(law))
+            unsupported_commanded("a PendulumVehicle needs a PendulumLyapunov law");
+          if (v.mode_count() != 1)
+            unsupported_commanded("mode_count = " + std::to_string(v.mode_count()));
+          return PyTrajectory(commanded<1>(v, law.cast<const PendulumLyapunov&>(), x0, options));
+        }
+        throw py::type_error(
+            "simulate_commanded_acceleration: vehicle must be a MassSpringVehicle or a "
+            "PendulumVehicle");
+      },
+      py::arg("vehicle"), py::arg("law"), py::arg("x0"), py::arg("options"), py::arg("events"),
+      "The C++ simulate_commanded_acceleration(); use slosh.simulate_commanded_acceleration().");
+
+  m.def(
+      "_reference_eom",
+      [](const std::string& preset, const Eigen::VectorXd& x, const Inputs<double>& u) {
+        if (preset == "avum_two_mass")
+          return eom(make_vehicle<2>(presets::avum_two_mass().parameters), x, u);
+        if (preset == "avum_four_mass")
+          return eom(make_vehicle<4>(presets::avum_four_mass().parameters), x, u);
+        if (preset == "pendulum_table_4_1")
+          return eom(make_vehicle<1>(presets::pendulum_table_4_1().parameters), x, u);
+        throw std::invalid_argument("preset = '" + preset + "': not a preset name");
+      },
+      py::arg("preset"), py::arg("x"), py::arg("u") = Inputs<double>{},
+      "Private (tests): (x_dot, E, T, U, power) of a preset's fixed-N C++ vehicle.");
+
+  m.def(
+      "_reference_pendulum_lqr",
+      [](const SimulationOptions& options) {
+        const PendulumLqr c;
+        Trajectory tr;
+        {
+          const GilRelease release;
+          tr = simulate(c.vehicle, c.policy, presets::pendulum_table_4_1().x0, options);
+        }
+        return py::make_tuple(PyTrajectory(std::move(tr)), c.design.lqr.K,
+                              c.design.lqr.closed_loop_poles);
+      },
+      py::arg("options"),
+      "Private (tests): the section 4.2.1 LQR flown from the thesis state on the fixed-N C++ "
+      "vehicle of examples/pendulum_lqr.cpp: (Trajectory, K, closed-loop poles).");
+
+  m.def(
+      "_time_cpp_fixed_pendulum_lqr",
+      [](const SimulationOptions& options, int repeats) {
+        const PendulumLqr c;
+        const Eigen::VectorXd x0 = presets::pendulum_table_4_1().x0;
+        std::vector<Interval> times;
+        const GilRelease release;
+        for (int k = 0; k < repeats; ++k) {
+          const double start = steady_seconds();
+          { const Trajectory tr = simulate(c.vehicle, c.policy, x0, options); }
+          times.emplace_back(start, steady_seconds());
+        }
+        return times;
+      },
+      py::arg("options"), py::arg("repeats") = 1,
+      "Private (benchmark): (start, end) times [s] of the section 4.2.1 LQR run on the fixed-N "
+      "vehicle of the C++ example (PendulumVehicle<1>, precompiled in slosh_instances).");
+}
+
+}  // namespace slosh::python

@@ -1,0 +1,61 @@
+# SPDX-License-Identifier: MIT
+"""slosh.tanks: shapes, fill and equivalent models, and a vehicle built from a tank."""
+
+import math
+
+import numpy as np
+import pytest
+
+import slosh
+from slosh import tanks
+
+
+def test_shapes_and_fill():
+    s = tanks.TankShape.sphere(1.0)
+    assert s.name == "sphere" and s.closed_top and s.height == pytest.approx(2.0)
+    assert s.capacity == pytest.approx(4.0 / 3.0 * math.pi, rel=1e-12)
+    h = s.height_at_fill_fraction(0.5)
+    assert h == pytest.approx(1.0, rel=1e-12)
+    assert s.liquid(h).volume == pytest.approx(0.5 * s.capacity, rel=1e-12)
+    c = tanks.TankShape.cylinder(0.5, 2.0)
+    assert c.radius_at(1.0) == 0.5 and not c.closed_top
+    p = tanks.TankShape.profile([(0.0, 0.0), (0.0, 0.5), (2.0, 0.5)])
+    assert p.volume(1.0) == pytest.approx(c.volume(1.0), rel=1e-12)
+    with pytest.raises(slosh.ValidationError, match=r"^sphere\.radius = -1: must be > 0"):
+        tanks.TankShape.sphere(-1.0)
+    with pytest.raises(slosh.ValidationError, match="fill_fraction"):
+        s.height_at_fill_fraction(1.0)
+
+
+def test_cylinder_closed_form_and_finite_elements_agree():
+    R, h, a, rho = 0.5, 0.8, 8.0, 1000.0
+    exact = tanks.cylinder_model(R, h, a, rho, 2)
+    mesh = tanks.FeOptions(order=4, surface_elements=8)
+    fe = tanks.axisymmetric_model(tanks.TankShape.cylinder(R, 2.0), h, a, rho, 2, mesh)
+    assert exact.method == "closed form" and fe.method == "finite elements"
+    assert fe.liquid_mass == pytest.approx(exact.liquid_mass, rel=1e-12)
+    for m_fe, m_ex in zip(fe.modes, exact.modes):
+        assert m_fe.omega == pytest.approx(m_ex.omega, rel=1e-6)
+        assert m_fe.mass == pytest.approx(m_ex.mass, rel=1e-5)
+    # the first mode of a cylinder: omega^2 = (a xi_1 / R) tanh(xi_1 h / R), xi_1 = 1.8412
+    xi = 1.841183781340659
+    omega_1 = math.sqrt(a * xi / R * math.tanh(xi * h / R))
+    assert exact.modes[0].omega == pytest.approx(omega_1, rel=1e-12)
+
+
+def test_a_vehicle_from_a_tank_flies():
+    e = tanks.cylinder_model(0.5, 0.8, 8.0, 1000.0, 2)
+    zeta = tanks.viscous_damping_ratio(0.5, 0.8, 1e-6, 8.0)
+    modes = e.mass_spring_modes(-0.3, [zeta])
+    assert len(modes) == 2 and modes[0].k == pytest.approx(modes[0].m * e.modes[0].omega ** 2)
+    base = slosh.presets.avum_two_mass().parameters
+    p = slosh.MassSpringParameters(base.body, e.fixed_mass(-0.3), modes)
+    v = slosh.make_vehicle(p)
+    assert v.fuel_mass == pytest.approx(e.liquid_mass, rel=1e-12)
+    x0 = v.zero_state()
+    x0[0], x0[2], x0[4] = 3000.0, 2 * slosh.DEG, 0.01
+    tr = slosh.simulate(v, slosh.PdAttitude.tuned(v, x0, 0.5, 0.7), x0, 30.0, count=30)
+    assert abs(tr.x[-1, 2]) < abs(x0[2])
+    pend = e.pendulum_modes(-0.3)
+    assert pend[0].a == pytest.approx(e.modes[0].pendulum_length)
+    assert isinstance(np.asarray([m.m for m in pend]), np.ndarray)
