@@ -1,15 +1,30 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# slosh_add_test(<name> SOURCES <files...> [LIBS <targets...>])
+# One precompiled header for the test programs: GoogleTest, Eigen and <slosh/slosh.hpp>, parsed
+# once instead of in every test (about 5 s of GCC's front end per test at -O3, in both CI stages;
+# docs/development.md). The tests' own includes still come first in their files; the header only
+# makes these declarations visible earlier. Header self-containment is checked by the consumer
+# tests and readme_usage, not here.
+add_library(slosh_test_pch STATIC "${CMAKE_CURRENT_SOURCE_DIR}/support/pch_anchor.cpp")
+target_link_libraries(slosh_test_pch PRIVATE slosh::compiled slosh_warnings GTest::gtest_main)
+target_precompile_headers(slosh_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Dense>
+                          "${PROJECT_SOURCE_DIR}/include/slosh/slosh.hpp")
+
+# slosh_add_test(<name> SOURCES <files...> [LIBS <targets...>] [NO_PCH])
 # Every test links slosh::compiled (the CARE/LQR numerics compiled once, see
 # slosh/core/config.hpp); tests that simulate the shared closed loops add LIBS slosh_instances.
 # The header-only mode is covered by the consumer tests and by the examples' readme_usage.
+# NO_PCH: a test that must see Eigen first itself (support/no_alloc.hpp arms Eigen's
+# allocation check before any Eigen header).
 function(slosh_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "NO_PCH" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE slosh::compiled slosh_warnings GTest::gtest_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(NOT T_NO_PCH)
+    target_precompile_headers(${name} REUSE_FROM slosh_test_pch)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -17,7 +32,7 @@ endfunction()
 add_subdirectory(consumer)
 slosh_add_test(vehicle_properties_test SOURCES models/vehicle_properties_test.cpp)
 slosh_add_test(thesis_equations_test SOURCES models/thesis_equations_test.cpp)
-slosh_add_test(cvode_test SOURCES integrators/cvode_test.cpp LIBS slosh::cvode)
+slosh_add_test(cvode_test SOURCES integrators/cvode_test.cpp LIBS slosh::cvode NO_PCH)
 slosh_add_test(lagrangian_residual_test SOURCES models/lagrangian_residual_test.cpp)
 slosh_add_test(riccati_test SOURCES control/riccati_test.cpp)
 slosh_add_test(lqr_test SOURCES control/lqr_test.cpp)
@@ -25,7 +40,7 @@ slosh_add_test(controllability_test SOURCES control/controllability_test.cpp)
 slosh_add_test(linear_modes_test SOURCES models/linear_modes_test.cpp)
 slosh_add_test(validation_test SOURCES models/validation_test.cpp)
 slosh_add_test(simulate_test SOURCES integrators/simulate_test.cpp LIBS slosh_instances)
-slosh_add_test(no_malloc_test SOURCES integrators/no_malloc_test.cpp LIBS slosh::cvode)
+slosh_add_test(no_malloc_test SOURCES integrators/no_malloc_test.cpp LIBS slosh::cvode NO_PCH)
 slosh_add_test(actuation_test SOURCES control/actuation_test.cpp)
 slosh_add_test(lyapunov_test SOURCES control/lyapunov_test.cpp LIBS slosh_instances)
 slosh_add_test(lqr_policy_test SOURCES control/lqr_policy_test.cpp LIBS slosh_instances)
