@@ -11,21 +11,22 @@ target_link_libraries(slosh_test_pch PRIVATE slosh::compiled slosh_warnings GTes
 target_precompile_headers(slosh_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Dense>
                           "${PROJECT_SOURCE_DIR}/include/slosh/slosh.hpp")
 
-# slosh_add_test(<name> SOURCES <files...> [LIBS <targets...>] [NO_PCH])
+# slosh_add_test(<name> SOURCES <files...> [LIBS <targets...>] [NO_PCH] [TEST_PREFIX <prefix>])
 # Every test links slosh::compiled (the CARE/LQR numerics compiled once, see
 # slosh/core/config.hpp); tests that simulate the shared closed loops add LIBS slosh_instances.
 # The header-only mode is covered by the consumer tests and by the examples' readme_usage.
 # NO_PCH: a test that must see Eigen first itself (support/no_alloc.hpp arms Eigen's
-# allocation check before any Eigen header).
+# allocation check before any Eigen header). TEST_PREFIX: prepended to the ctest names of the
+# GoogleTest cases (e.g. "campaign.spec_json." for ctest -R 'campaign\.spec').
 function(slosh_add_test name)
-  cmake_parse_arguments(T "NO_PCH" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "NO_PCH" "TEST_PREFIX" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE slosh::compiled slosh_warnings GTest::gtest_main ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(NOT T_NO_PCH)
     target_precompile_headers(${name} REUSE_FROM slosh_test_pch)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${T_TEST_PREFIX}")
 endfunction()
 
 # Packaging tests (version header, find_package and add_subdirectory consumers).
@@ -89,5 +90,49 @@ add_test(NAME policy_contract.shape_message
                  "${CMAKE_CURRENT_SOURCE_DIR}/models/bad_policy_shape.cpp")
 set_tests_properties(policy_contract.shape_message PROPERTIES
   PASS_REGULAR_EXPRESSION "slosh: a policy is a copyable callable")
+# Monte Carlo campaigns (include/slosh/campaign, docs/campaigns.md).
+slosh_add_test(campaign_test SOURCES campaign/campaign_test.cpp LIBS slosh_instances)
 # Tank geometry to equivalent models (include/slosh/tanks, docs/tanks.md).
 add_subdirectory(tanks)
+
+# --- Campaign files and MPI campaigns (include/slosh/campaign/spec_json.hpp, mpi.hpp) ----------
+# campaign.spec_json.*: JSON campaign specifications (nlohmann-json: apt-get install
+# nlohmann-json3-dev). campaign.mpi.np2: mpi::run_campaign() on 2 ranks x 2 threads against
+# run_campaign() in one process, byte for byte (a plain MPI program; no integration, no
+# slosh_instances). Without nlohmann-json or MPI the test is registered as skipped, saying why.
+function(_slosh_skipped_test name why)
+  add_test(NAME ${name} COMMAND "${CMAKE_COMMAND}" -E echo "${why}: ${name} skipped")
+  set_tests_properties(${name} PROPERTIES SKIP_REGULAR_EXPRESSION "${name} skipped")
+endfunction()
+if(NOT TARGET nlohmann_json::nlohmann_json)
+  find_package(nlohmann_json 3 CONFIG QUIET)
+endif()
+if(TARGET nlohmann_json::nlohmann_json)
+  slosh_add_test(spec_json_test SOURCES campaign/spec_json_test.cpp
+                 LIBS nlohmann_json::nlohmann_json TEST_PREFIX "campaign.spec_json.")
+else()
+  _slosh_skipped_test(campaign.spec_json
+                      "nlohmann-json not installed (apt-get install nlohmann-json3-dev)")
+endif()
+if(SLOSH_HAVE_MPI)
+  add_executable(mpi_campaign_test campaign/mpi_campaign_test.cpp)
+  target_link_libraries(mpi_campaign_test PRIVATE slosh::mpi slosh_warnings)
+  # --oversubscribe: Open MPI refuses more ranks than cores otherwise (CI machines have 2).
+  set(_slosh_mpi_flags)
+  execute_process(COMMAND "${MPIEXEC_EXECUTABLE}" --version OUTPUT_VARIABLE _slosh_mpiexec_version
+                  ERROR_QUIET)
+  if(_slosh_mpiexec_version MATCHES "Open MPI|OpenRTE")
+    set(_slosh_mpi_flags --oversubscribe)
+  endif()
+  add_test(NAME campaign.mpi.np2
+           COMMAND "${MPIEXEC_EXECUTABLE}" ${MPIEXEC_NUMPROC_FLAG} 2 ${_slosh_mpi_flags}
+                   ${MPIEXEC_PREFLAGS} $<TARGET_FILE:mpi_campaign_test> ${MPIEXEC_POSTFLAGS})
+  # Open MPI refuses to run as root (containers, CI) unless both variables are set; they are
+  # ignored otherwise.
+  set_tests_properties(campaign.mpi.np2 PROPERTIES
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+    PROCESSORS 2 TIMEOUT 120)
+else()
+  _slosh_skipped_test(campaign.mpi.np2
+                      "MPI not installed (apt-get install libopenmpi-dev openmpi-bin)")
+endif()

@@ -253,6 +253,8 @@ class Actuated {
 
   /// True when built from a RateLimitedGimbal (the state ends with the actual gimbal angle).
   bool behind_gimbal() const { return behind_gimbal_; }
+  /// The vehicle whose model the actuator inverts (the controller's model of the plant).
+  const V& vehicle() const { return *vehicle_; }
   /// Size of the states it accepts: the vehicle's, plus one behind a gimbal.
   Eigen::Index state_size() const { return vehicle_->state_size() + (behind_gimbal_ ? 1 : 0); }
 

@@ -48,6 +48,29 @@ concept SharesTerms = requires(const V& v, const P& p, double t,
   v.derivative(terms, x, p(t, x, std::as_const(terms)), x);
 };
 
+/// True when the policy may take the plant's terms: a policy that holds a model of the plant
+/// (`p.vehicle()`, e.g. Actuated) takes them only when that model is this very plant (or the
+/// vehicle behind it); with another vehicle of the same type (a dispersed or mismatched plant)
+/// it must evaluate its own model, or it would invert the plant's true dynamics.
+template <class V, class P>
+bool policy_models_plant(const V& v, const P& p) {
+  if constexpr (requires { p.vehicle(); }) {
+    using PV = std::remove_cvref_t<decltype(p.vehicle())>;
+    if constexpr (std::is_same_v<PV, V>) {
+      return &p.vehicle() == &v;
+    } else if constexpr (requires { v.vehicle(); }) {
+      if constexpr (std::is_same_v<std::remove_cvref_t<decltype(v.vehicle())>, PV>)
+        return &p.vehicle() == &v.vehicle();
+      else
+        return false;
+    } else {
+      return false;
+    }
+  } else {
+    return true;
+  }
+}
+
 /// A time-varying plant: its state derivative depends on t as well, `v.derivative(t, x, u,
 /// xdot)` (e.g. tanks::DepletingVehicle, whose propellant flow may follow a schedule). The
 /// closed loop passes the time to it (and to `power(t, x, u)`) when it has that form.
@@ -107,7 +130,10 @@ class ClosedLoop {
   /// @param policy   The policy (copied).
   /// @param events   Event functions g_i(t, x) (copied); their zero crossings are roots.
   ClosedLoop(const V& vehicle, const P& policy, std::vector<EventFunction> events = {})
-      : vehicle_(&vehicle), policy_(policy), events_(std::move(events)) {}
+      : vehicle_(&vehicle),
+        policy_(policy),
+        events_(std::move(events)),
+        share_terms_(detail::policy_models_plant(vehicle, policy_)) {}
   /// Temporaries are rejected: the loop would hold a dangling pointer.
   ClosedLoop(const V&&, const P&, std::vector<EventFunction> = {}) = delete;
 
@@ -118,13 +144,15 @@ class ClosedLoop {
   void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
            Eigen::Ref<Eigen::VectorXd> xdot) const {
     if constexpr (detail::SharesTerms<V, P, double>) {
-      typename V::template Terms<double> local;
-      auto& terms = workspace(local);
-      vehicle_->compute(x, terms);
-      vehicle_->derivative(terms, x, policy_(t, x, std::as_const(terms)), xdot);
-    } else {
-      detail::plant_derivative(*vehicle_, t, x, policy_(t, x), xdot);
+      if (share_terms_) {
+        typename V::template Terms<double> local;
+        auto& terms = workspace(local);
+        vehicle_->compute(x, terms);
+        vehicle_->derivative(terms, x, policy_(t, x, std::as_const(terms)), xdot);
+        return;
+      }
     }
+    detail::plant_derivative(*vehicle_, t, x, policy_(t, x), xdot);
   }
 
   /// J = d rhs / dx at (t [s], x) by forward automatic differentiation (n x n, written whole).
@@ -149,14 +177,19 @@ class ClosedLoop {
           xa(i) = AD::variable(x(i), static_cast<int>(i));
         }
       }
+      bool shared = false;
       if constexpr (detail::SharesTerms<V, P, AD>) {
-        typename V::template Terms<AD> local;
-        auto& terms = workspace(local);
-        vehicle_->compute(xa, terms);
-        auto u = policy_(t, xa, std::as_const(terms));
-        if constexpr (kN == Eigen::Dynamic) make_coherent(u, n);
-        vehicle_->derivative(terms, xa, u, xd);
-      } else {
+        if (share_terms_) {
+          typename V::template Terms<AD> local;
+          auto& terms = workspace(local);
+          vehicle_->compute(xa, terms);
+          auto u = policy_(t, xa, std::as_const(terms));
+          if constexpr (kN == Eigen::Dynamic) make_coherent(u, n);
+          vehicle_->derivative(terms, xa, u, xd);
+          shared = true;
+        }
+      }
+      if (!shared) {
         auto u = policy_(t, xa);
         if constexpr (kN == Eigen::Dynamic) make_coherent(u, n);
         detail::plant_derivative(*vehicle_, t, xa, u, xd);
@@ -250,6 +283,8 @@ class ClosedLoop {
   bool energy_balance_ = kEnergyBalance;
   P policy_;
   std::vector<EventFunction> events_;
+  /// The policy takes the plant's terms (detail::policy_models_plant()).
+  bool share_terms_ = true;
 };
 
 }  // namespace slosh

@@ -1,0 +1,228 @@
+// SPDX-License-Identifier: MIT
+// Metrics of one closed-loop run, computed from its trajectory: what a dispersion campaign
+// judges a controller by (peak gimbal angle, time in saturation, peak slosh against the
+// model-validity bound, attitude and transverse-velocity error at the end, settling times,
+// integrator statistics), and the run's status. The example programs' summary rows use them too.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "slosh/core/state.hpp"
+#include "slosh/integrators/result.hpp"
+
+namespace slosh::campaign {
+
+/// How a run ended, from the most to the least severe (a run has the first that applies).
+enum class RunStatus {
+  kOk = 0,                 ///< reached the end inside the model's validity, every command realized
+  kInfeasibleCommand,      ///< some sample asked for a gimbal angle no real angle realizes
+  kModelValidityExceeded,  ///< some |eta_n| beyond the scenario's slosh bound
+  kBurnOut,                ///< the propellant ran out before the end (a depleting plant's event)
+  kIntegrationFailure,     ///< CVODE failed (flag and time in the record)
+  kInvalidParameters,      ///< the drawn values make no valid model (e.g. a negative mass)
+  kError,                  ///< any other exception thrown by the run
+};
+
+/// Number of RunStatus values.
+inline constexpr int kRunStatusCount = 7;
+
+/// The status's name in the outputs: ok, infeasible_command, model_validity_exceeded,
+/// burn_out, integration_failure, invalid_parameters, error.
+[[nodiscard]] inline const char* status_name(RunStatus s) {
+  switch (s) {
+    case RunStatus::kOk:
+      return "ok";
+    case RunStatus::kInfeasibleCommand:
+      return "infeasible_command";
+    case RunStatus::kModelValidityExceeded:
+      return "model_validity_exceeded";
+    case RunStatus::kBurnOut:
+      return "burn_out";
+    case RunStatus::kIntegrationFailure:
+      return "integration_failure";
+    case RunStatus::kInvalidParameters:
+      return "invalid_parameters";
+    case RunStatus::kError:
+      return "error";
+  }
+  return "?";
+}
+
+/// Thresholds of the settling-time metrics.
+struct MetricOptions {
+  double theta_tolerance = 0.1 * std::numbers::pi / 180.0;       ///< |theta| band [rad] (0.1 deg)
+  double vz_tolerance = 0.1;                                     ///< |v_z| band [m/s]
+  double slosh_bound = std::numeric_limits<double>::infinity();  ///< [m or rad], > 0
+};
+
+/// The metrics of one run. Angles in degrees, as the outputs report them; slosh amplitudes in
+/// the state's units (m for mass-spring modes, rad for pendulums).
+struct RunMetrics {
+  double t_end = 0;             ///< time reached [s]
+  double theta_end_deg = 0;     ///< attitude at the end [deg] (the reference is 0)
+  double theta_dot_end = 0;     ///< pitch rate at the end [rad/s]
+  double v_z_end = 0;           ///< transverse velocity at the end [m/s]
+  double v_x_end = 0;           ///< axial velocity at the end [m/s]
+  double slosh_end = 0;         ///< max_n |eta_n| at the end
+  double peak_slosh = 0;        ///< max over samples of max_n |eta_n|
+  double peak_slosh_ratio = 0;  ///< peak_slosh / slosh bound (0 with no bound)
+  double out_of_bounds_s = 0;   ///< time with some |eta_n| beyond the bound [s]
+  double peak_delta_deg = 0;    ///< max |applied gimbal angle| [deg]
+  double peak_moment = 0;       ///< max |applied pitching moment| [N m]
+  double saturated_s = 0;       ///< time in which a limit changed the command [s]
+  double infeasible_s = 0;      ///< time in which the command had no real gimbal angle [s]
+  /// Time after which |theta| stays within MetricOptions::theta_tolerance [s] (0 if it always
+  /// was; NaN if it is outside at the last sample).
+  double settle_theta_s = 0;
+  /// Time after which |v_z| stays within MetricOptions::vz_tolerance [s] (as settle_theta_s).
+  double settle_vz_s = 0;
+  long steps = 0;                ///< CVODE steps
+  long rhs_calls = 0;            ///< right-hand-side calls, Jacobian ones included
+  long jacobian_evals = 0;       ///< Jacobian evaluations
+  long error_test_failures = 0;  ///< local error test failures
+  /// The energy balance's max |E(t) - E(0) - W(t)| relative to the energies in play (NaN when
+  /// the run has none): the integration error of the run.
+  double energy_residual = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Time during which `flag(k)` holds, counting each sample for the interval to the next one.
+template <class Flag>
+double flagged_time(const Trajectory& tr, Flag&& flag) {
+  double total = 0.0;
+  for (std::size_t k = 0; k + 1 < tr.size(); ++k)
+    if (flag(k)) total += tr.t[k + 1] - tr.t[k];
+  return total;
+}
+
+/// The first time after which |value(k)| <= tol at every sample (0 if always, NaN if not at the
+/// last sample).
+template <class Value>
+double settling_time(const Trajectory& tr, double tol, Value&& value) {
+  if (tr.size() == 0) return std::numeric_limits<double>::quiet_NaN();
+  std::size_t k = tr.size();
+  while (k > 0 && std::abs(value(k - 1)) <= tol) --k;
+  if (k == tr.size()) return std::numeric_limits<double>::quiet_NaN();
+  return k == 0 ? tr.t.front() : tr.t[k];
+}
+
+/// The metrics of a trajectory of a vehicle's closed loop (state layout v_x, v_z, theta,
+/// theta_dot, eta_1..N, rates, then the plant's own states).
+/// @throws std::invalid_argument when the trajectory is empty or its states are shorter than 6.
+[[nodiscard]] inline RunMetrics compute_metrics(const Trajectory& tr, const MetricOptions& o,
+                                                Eigen::Index modes) {
+  if (tr.size() == 0) throw std::invalid_argument("compute_metrics: the trajectory is empty");
+  if (modes < 1 || tr.x.back().size() < 4 + 2 * modes)
+    throw std::invalid_argument("compute_metrics: modes = " + std::to_string(modes) +
+                                " does not fit states of size " +
+                                std::to_string(tr.x.back().size()));
+  namespace si = state_index;
+  constexpr double deg = 180.0 / std::numbers::pi;
+  RunMetrics m;
+  const Eigen::VectorXd& x = tr.x.back();
+  m.t_end = tr.t.back();
+  m.theta_end_deg = x(si::kTheta) * deg;
+  m.theta_dot_end = x(si::kThetaDot);
+  m.v_z_end = x(si::kVz);
+  m.v_x_end = x(si::kVx);
+  m.slosh_end = x.segment(4, modes).cwiseAbs().maxCoeff();
+  for (const Eigen::VectorXd& s : tr.x)
+    m.peak_slosh = std::max(m.peak_slosh, s.segment(4, modes).cwiseAbs().maxCoeff());
+  const bool bounded = std::isfinite(o.slosh_bound);
+  m.peak_slosh_ratio = bounded ? m.peak_slosh / o.slosh_bound : 0.0;
+  if (bounded)
+    m.out_of_bounds_s = flagged_time(tr, [&](std::size_t k) {
+      return tr.x[k].segment(4, modes).cwiseAbs().maxCoeff() > o.slosh_bound;
+    });
+  for (const PolicySample& p : tr.policy) {
+    m.peak_delta_deg = std::max(m.peak_delta_deg, std::abs(p.applied.delta) * deg);
+    m.peak_moment = std::max(m.peak_moment, std::abs(p.applied.M));
+  }
+  if (tr.policy.size() == tr.size()) {
+    m.saturated_s = flagged_time(tr, [&](std::size_t k) { return tr.policy[k].saturated; });
+    m.infeasible_s = flagged_time(tr, [&](std::size_t k) { return tr.policy[k].infeasible; });
+  }
+  m.settle_theta_s =
+      settling_time(tr, o.theta_tolerance, [&](std::size_t k) { return tr.x[k](si::kTheta); });
+  m.settle_vz_s =
+      settling_time(tr, o.vz_tolerance, [&](std::size_t k) { return tr.x[k](si::kVz); });
+  m.steps = tr.stats.steps;
+  m.rhs_calls = tr.stats.total_rhs_evals;
+  m.jacobian_evals = tr.stats.jac_evals;
+  m.error_test_failures = tr.stats.error_test_failures;
+  m.energy_residual = tr.energy_balance.max_relative_residual;
+  return m;
+}
+
+/// The status of a run that completed (no exception): burn-out when `burned_out`, then
+/// model-validity exceeded, then infeasible command, else ok.
+[[nodiscard]] inline RunStatus completed_status(const RunMetrics& m, bool burned_out) {
+  if (burned_out) return RunStatus::kBurnOut;
+  if (m.out_of_bounds_s > 0.0 || m.peak_slosh_ratio > 1.0) return RunStatus::kModelValidityExceeded;
+  if (m.infeasible_s > 0.0) return RunStatus::kInfeasibleCommand;
+  return RunStatus::kOk;
+}
+
+/// The metrics' names in the outputs (CSV columns, JSON keys), with their units, in the order of
+/// metric_values().
+[[nodiscard]] inline const std::vector<std::string>& metric_names() {
+  static const std::vector<std::string> names = {
+      "t_end_s",         "theta_end_deg",  "theta_dot_end_radps", "v_z_end_mps",
+      "v_x_end_mps",     "slosh_end",      "peak_slosh",          "peak_slosh_ratio",
+      "out_of_bounds_s", "peak_delta_deg", "peak_moment_Nm",      "saturated_s",
+      "infeasible_s",    "settle_theta_s", "settle_vz_s",         "steps",
+      "rhs_calls",       "jacobian_evals", "error_test_failures", "energy_residual_rel"};
+  return names;
+}
+
+/// The metrics as numbers, in the order of metric_names().
+[[nodiscard]] inline std::vector<double> metric_values(const RunMetrics& m) {
+  return {m.t_end,
+          m.theta_end_deg,
+          m.theta_dot_end,
+          m.v_z_end,
+          m.v_x_end,
+          m.slosh_end,
+          m.peak_slosh,
+          m.peak_slosh_ratio,
+          m.out_of_bounds_s,
+          m.peak_delta_deg,
+          m.peak_moment,
+          m.saturated_s,
+          m.infeasible_s,
+          m.settle_theta_s,
+          m.settle_vz_s,
+          static_cast<double>(m.steps),
+          static_cast<double>(m.rhs_calls),
+          static_cast<double>(m.jacobian_evals),
+          static_cast<double>(m.error_test_failures),
+          m.energy_residual};
+}
+
+/// The inverse of metric_values().
+/// @throws std::invalid_argument when v has the wrong size.
+[[nodiscard]] inline RunMetrics metrics_from_values(const std::vector<double>& v) {
+  if (v.size() != metric_names().size())
+    throw std::invalid_argument("metrics_from_values: " + std::to_string(v.size()) +
+                                " values for " + std::to_string(metric_names().size()) +
+                                " metrics");
+  RunMetrics m;
+  std::size_t i = 0;
+  for (double* p :
+       {&m.t_end, &m.theta_end_deg, &m.theta_dot_end, &m.v_z_end, &m.v_x_end, &m.slosh_end,
+        &m.peak_slosh, &m.peak_slosh_ratio, &m.out_of_bounds_s, &m.peak_delta_deg, &m.peak_moment,
+        &m.saturated_s, &m.infeasible_s, &m.settle_theta_s, &m.settle_vz_s})
+    *p = v[i++];
+  for (long* p : {&m.steps, &m.rhs_calls, &m.jacobian_evals, &m.error_test_failures})
+    *p = static_cast<long>(v[i++]);
+  m.energy_residual = v[i];
+  return m;
+}
+
+}  // namespace slosh::campaign

@@ -1,0 +1,300 @@
+// SPDX-License-Identifier: MIT
+// Ready-made campaign scenarios: the Vega AVUM cases of the thesis as a user would disperse
+// them. Each flies the controller designed on the nominal vehicle (the controller's model does
+// not know the dispersions) on a plant built from the run's parameter values, with the
+// actuator errors (ActuatorErrors) between them:
+//   mass_spring_lyapunov_scenario<N>: N mass-spring modes (Table 3.1 for N = 2, 3.2 for N = 4),
+//     the corrected Lyapunov law (3.42)-(3.43) with the limited tuning of the examples, through
+//     Actuated with the gimbal and moment limits (OnLimit::kSaturate), on the physical plant;
+//   pendulum_lqr_scenario: Table 4.1, the section 4.2.1 LQR designed on the nominal vehicle,
+//     through Limited with the same limits.
+// Parameter names (SI units; indices 0-based):
+//   body.m, body.I, body.F, body.h1, body.h2            rigid body (RigidBody)
+//   fixed.m0, fixed.I0, fixed.L0                         fixed fuel mass (mass-spring only)
+//   modes[n].m, modes[n].omega, modes[n].zeta, modes[n].L, modes[n].I
+//       mass-spring mode n: mass, natural frequency sqrt(k/m) [rad/s], damping ratio
+//       c / (2 sqrt(k m)); the spring k = m omega^2 and damper c = 2 zeta sqrt(k m) follow
+//   pendulums[n].m, pendulums[n].I, pendulums[n].a, pendulums[n].b, pendulums[n].epsilon
+//   x0.v_x, x0.v_z, x0.theta, x0.theta_dot, x0.eta[n], x0.eta_dot[n]   initial state
+//   actuator.delta_bias [rad] (thrust misalignment), actuator.delta_scale, actuator.moment_bias
+//     [N m], actuator.moment_scale (ActuatorErrorParameters); actuator.delta_max [rad],
+//     actuator.moment_max [N m] (the limits)
+//   controller.p1, controller.p2, controller.p3, controller.M1, controller.M2 (Lyapunov gains)
+//   controller.gain_scale (LQR: the plant sees K scaled by it)
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slosh/campaign/campaign.hpp"
+#include "slosh/control/actuation.hpp"
+#include "slosh/control/actuator_errors.hpp"
+#include "slosh/control/limited.hpp"
+#include "slosh/control/lqr_policy.hpp"
+#include "slosh/control/lyapunov_laws.hpp"
+#include "slosh/integrators/simulate.hpp"
+#include "slosh/models/mass_spring.hpp"
+#include "slosh/models/pendulum.hpp"
+#include "slosh/models/presets.hpp"
+#include "slosh/sample_models.hpp"
+
+namespace slosh::campaign {
+
+/// Options of the built-in scenarios.
+struct ScenarioOptions {
+  double t_end = 660.0;  ///< burn length [s] (section 3.2)
+  /// Model-validity bound on |eta_n| (m for mass-spring, rad for pendulums); NaN: the examples'
+  /// defaults, 0.5 m and 30 deg.
+  double slosh_bound = std::numeric_limits<double>::quiet_NaN();
+  double delta_max = 5.0 * std::numbers::pi / 180.0;  ///< nominal gimbal limit [rad]
+  double moment_max = 300.0;                          ///< nominal moment limit [N m]
+  double rtol = 1e-8;                                 ///< CVODE relative tolerance
+  double atol = 1e-10;                                ///< CVODE absolute tolerance
+  bool energy_balance = true;  ///< integrate the energy balance (the run's accuracy residual)
+  long max_steps = 500000;     ///< CVODE steps between two output times
+};
+
+/// Throws std::invalid_argument naming the field, value and rule.
+inline void validate(const ScenarioOptions& o) {
+  require_positive("ScenarioOptions.t_end", o.t_end);
+  if (!std::isnan(o.slosh_bound)) require_positive("ScenarioOptions.slosh_bound", o.slosh_bound);
+  require_positive("ScenarioOptions.rtol", o.rtol);
+  require_positive("ScenarioOptions.atol", o.atol);
+  require_positive("ScenarioOptions.delta_max", o.delta_max);
+  require_positive("ScenarioOptions.moment_max", o.moment_max);
+  if (o.max_steps <= 0)
+    throw_invalid("ScenarioOptions.max_steps", static_cast<double>(o.max_steps), "must be > 0");
+}
+
+/// The output (and envelope) times of the built-in scenarios: every 0.1 s to 10 s, every 0.5 s
+/// to 60 s, then every 5 s to t_end (321 samples for 660 s), t_end included.
+inline std::vector<double> scenario_output_times(double t_end) {
+  std::vector<double> t;
+  const auto fill = [&](double step, double until) {
+    for (;;) {
+      const double ti = t.back() + step;
+      if (ti > std::min(until, t_end) * (1.0 + 1e-12)) break;
+      t.push_back(ti);
+    }
+  };
+  t.push_back(0.0);
+  fill(0.1, 10.0);
+  fill(0.5, 60.0);
+  fill(5.0, t_end);
+  if (t.back() < t_end * (1.0 - 1e-12)) t.push_back(t_end);
+  // Round the accumulated sums to the grid they stand for (0.30000000000000004 -> 0.3).
+  for (double& x : t) x = std::round(x * 1e9) / 1e9;
+  return t;
+}
+
+namespace detail {
+
+/// Parameter list under construction: add() returns the index of the value in `values`.
+struct ParameterList {
+  std::vector<Parameter> items;
+  std::size_t add(std::string name, double nominal, std::string unit, std::string description) {
+    items.push_back({std::move(name), nominal, std::move(unit), std::move(description)});
+    return items.size() - 1;
+  }
+};
+
+inline std::string at(const char* group, std::size_t n, const char* field) {
+  return std::string(group) + "[" + std::to_string(n) + "]." + field;
+}
+
+/// Indices of the body, initial state and actuator parameters shared by both scenarios.
+struct CommonIndices {
+  std::size_t body[5];
+  std::vector<std::size_t> x0;
+  std::size_t delta_bias, delta_scale, moment_bias, moment_scale, delta_max, moment_max;
+};
+
+inline CommonIndices add_common(ParameterList& l, const RigidBody& b, const Eigen::VectorXd& x0,
+                                std::size_t modes, const char* eta_unit, const ScenarioOptions& o) {
+  CommonIndices c;
+  c.body[0] = l.add("body.m", b.m, "kg", "dry vehicle mass");
+  c.body[1] = l.add("body.I", b.I, "kg m^2", "pitch inertia about the vehicle's mass centre");
+  c.body[2] = l.add("body.F", b.F, "N", "thrust");
+  c.body[3] = l.add("body.h1", b.h1, "m", "tank centre to vehicle mass centre");
+  c.body[4] = l.add("body.h2", b.h2, "m", "vehicle mass centre to thruster");
+  const char* names[] = {"x0.v_x", "x0.v_z", "x0.theta", "x0.theta_dot"};
+  const char* units[] = {"m/s", "m/s", "rad", "rad/s"};
+  for (int i = 0; i < 4; ++i) c.x0.push_back(l.add(names[i], x0(i), units[i], "initial state"));
+  for (std::size_t n = 0; n < modes; ++n)
+    c.x0.push_back(l.add("x0.eta[" + std::to_string(n) + "]", x0(4 + static_cast<Eigen::Index>(n)),
+                         eta_unit, "initial slosh coordinate"));
+  for (std::size_t n = 0; n < modes; ++n)
+    c.x0.push_back(l.add("x0.eta_dot[" + std::to_string(n) + "]",
+                         x0(4 + static_cast<Eigen::Index>(modes + n)), std::string(eta_unit) + "/s",
+                         "initial slosh rate"));
+  c.delta_bias = l.add("actuator.delta_bias", 0.0, "rad", "thrust misalignment");
+  c.delta_scale = l.add("actuator.delta_scale", 1.0, "1", "gimbal gain (1 + gain error)");
+  c.moment_bias = l.add("actuator.moment_bias", 0.0, "N m", "pitching-moment bias");
+  c.moment_scale = l.add("actuator.moment_scale", 1.0, "1", "pitching-moment gain");
+  c.delta_max = l.add("actuator.delta_max", o.delta_max, "rad", "gimbal limit");
+  c.moment_max = l.add("actuator.moment_max", o.moment_max, "N m", "moment limit");
+  return c;
+}
+
+inline RigidBody body_of(const CommonIndices& c, std::span<const double> v) {
+  return {v[c.body[0]], v[c.body[1]], v[c.body[2]], v[c.body[3]], v[c.body[4]]};
+}
+
+inline Eigen::VectorXd state_of(const CommonIndices& c, std::span<const double> v) {
+  Eigen::VectorXd x(static_cast<Eigen::Index>(c.x0.size()));
+  for (std::size_t i = 0; i < c.x0.size(); ++i) x(static_cast<Eigen::Index>(i)) = v[c.x0[i]];
+  return x;
+}
+
+inline ActuatorErrorParameters errors_of(const CommonIndices& c, std::span<const double> v) {
+  return {v[c.delta_bias], v[c.delta_scale], v[c.moment_bias], v[c.moment_scale]};
+}
+
+inline SimulationOptions simulation_of(const ScenarioOptions& o, double bound) {
+  SimulationOptions s;
+  s.cvode.rtol = o.rtol;
+  s.cvode.atol = o.atol;
+  s.cvode.stop_time = o.t_end;
+  s.cvode.max_steps = o.max_steps;
+  std::vector<double> t = scenario_output_times(o.t_end);
+  t.erase(t.begin());  // the initial state is always the first sample
+  s.cvode.output = CvodeTimes{std::move(t)};
+  s.slosh_bound = bound;
+  s.energy_balance = o.energy_balance;
+  return s;
+}
+
+}  // namespace detail
+
+/// N mass-spring modes from `preset` under the corrected Lyapunov law with `gains` (default: the
+/// examples' limited tuning, examples/mass_spring_lyapunov.hpp), through Actuated with the
+/// limits and the actuator errors, on the physical plant. Slosh bound default 0.5 m.
+template <int N>
+Scenario mass_spring_lyapunov_scenario(const presets::Preset<MassSpringParameters>& preset,
+                                       const MassSpringLyapunovGains& gains,
+                                       const ScenarioOptions& o = {}, std::string name = {}) {
+  validate(o);
+  validate(gains);
+  const MassSpringParameters& p = preset.parameters;
+  if (static_cast<int>(p.modes.size()) != N)
+    throw_invalid("mass_spring_lyapunov_scenario: preset modes",
+                  static_cast<double>(p.modes.size()), "must equal N = " + std::to_string(N));
+  auto nominal = std::make_shared<const MassSpringVehicle<N>>(make_vehicle<N>(p));
+  detail::ParameterList l;
+  const detail::CommonIndices c =
+      detail::add_common(l, p.body, preset.x0, static_cast<std::size_t>(N), "m", o);
+  const std::size_t fixed[3] = {l.add("fixed.m0", p.fixed.m0, "kg", "fixed fuel mass"),
+                                l.add("fixed.I0", p.fixed.I0, "kg m^2", "its pitch inertia"),
+                                l.add("fixed.L0", p.fixed.L0, "m", "its axial position")};
+  std::vector<std::array<std::size_t, 5>> mode(N);
+  for (std::size_t n = 0; n < static_cast<std::size_t>(N); ++n) {
+    const MassSpringMode& m = p.modes[n];
+    const double omega = std::sqrt(m.k / m.m);
+    mode[n] = {
+        l.add(detail::at("modes", n, "m"), m.m, "kg", "modal mass"),
+        l.add(detail::at("modes", n, "omega"), omega, "rad/s", "natural frequency sqrt(k/m)"),
+        l.add(detail::at("modes", n, "zeta"), m.c / (2.0 * std::sqrt(m.k * m.m)), "1",
+              "damping ratio c / (2 sqrt(k m))"),
+        l.add(detail::at("modes", n, "L"), m.L, "m", "axial position"),
+        l.add(detail::at("modes", n, "I"), m.I, "kg m^2", "pitch inertia")};
+  }
+  const std::size_t g[5] = {l.add("controller.p1", gains.p1, "-", "Lyapunov gain p1"),
+                            l.add("controller.p2", gains.p2, "-", "Lyapunov gain p2"),
+                            l.add("controller.p3", gains.p3, "-", "Lyapunov gain p3"),
+                            l.add("controller.M1", gains.M1, "1/s", "Lyapunov gain M1"),
+                            l.add("controller.M2", gains.M2, "-", "Lyapunov gain M2")};
+  Scenario s;
+  s.name =
+      name.empty() ? (N == 2 ? "two_mass_lyapunov" : std::to_string(N) + "_mass_lyapunov") : name;
+  s.description = std::to_string(N) + " mass-spring modes (" + std::string(preset.source) +
+                  "), corrected Lyapunov law, Actuated with limits, physical plant";
+  s.parameters = l.items;
+  s.modes = N;
+  s.slosh_unit = "m";
+  s.metrics.slosh_bound = std::isnan(o.slosh_bound) ? 0.5 : o.slosh_bound;
+  s.envelope_times = scenario_output_times(o.t_end);
+  const SimulationOptions sim = detail::simulation_of(o, s.metrics.slosh_bound);
+  s.run = [=](std::span<const double> v) {
+    MassSpringParameters q;
+    q.body = detail::body_of(c, v);
+    q.fixed = {v[fixed[0]], v[fixed[1]], v[fixed[2]]};
+    q.modes.resize(N);
+    for (std::size_t n = 0; n < static_cast<std::size_t>(N); ++n) {
+      const double m = v[mode[n][0]], omega = v[mode[n][1]], zeta = v[mode[n][2]];
+      const double k = m * omega * omega;
+      q.modes[n] = {m, k, 2.0 * zeta * std::sqrt(k * m), v[mode[n][3]], v[mode[n][4]]};
+    }
+    const MassSpringVehicle<N> plant = make_vehicle<N>(q);
+    const MassSpringLyapunovGains gv{v[g[0]], v[g[1]], v[g[2]], v[g[3]], v[g[4]]};
+    validate(gv);
+    const ActuatorErrors<Actuated<MassSpringVehicle<N>, MassSpringLyapunov>> policy(
+        Actuated<MassSpringVehicle<N>, MassSpringLyapunov>(
+            *nominal, MassSpringLyapunov(gv, MassSpringLaw::kCorrected),
+            ActuatorLimits{v[c.delta_max], v[c.moment_max]}, OnLimit::kSaturate),
+        detail::errors_of(c, v));
+    return RunOutcome{simulate(plant, policy, detail::state_of(c, v), sim), false};
+  };
+  return s;
+}
+
+/// The AVUM two-mass case (Table 3.1) with the examples' limited Lyapunov tuning
+/// {p1, p2, p3, M1, M2} = {8e-7, 50, 500, 1.5e-3, 300}.
+inline Scenario two_mass_lyapunov_scenario(const ScenarioOptions& o = {}) {
+  return mass_spring_lyapunov_scenario<2>(presets::avum_two_mass(),
+                                          {8e-7, 50.0, 500.0, 1.5e-3, 300.0}, o);
+}
+
+/// The Table 4.1 pendulum under the section 4.2.1 LQR (designed once, on the nominal vehicle),
+/// through Limited with the limits and the actuator errors. Slosh bound default 30 deg.
+inline Scenario pendulum_lqr_scenario(const ScenarioOptions& o = {}) {
+  validate(o);
+  const auto preset = presets::pendulum_table_4_1();
+  const PendulumParameters& p = preset.parameters;
+  const auto nominal = make_vehicle<1>(p);
+  const auto design = std::make_shared<const LqrDesign>(samples::pendulum_lqr_design(nominal));
+  detail::ParameterList l;
+  const detail::CommonIndices c = detail::add_common(l, p.body, preset.x0, 1, "rad", o);
+  const PendulumMode& pm = p.pendulums[0];
+  const std::size_t pend[5] = {
+      l.add("pendulums[0].m", pm.m, "kg", "pendulum mass"),
+      l.add("pendulums[0].I", pm.I, "kg m^2", "bob inertia"),
+      l.add("pendulums[0].a", pm.a, "m", "pendulum length"),
+      l.add("pendulums[0].b", pm.b, "m", "hinge position"),
+      l.add("pendulums[0].epsilon", pm.epsilon, "N m s/rad", "hinge damping")};
+  const std::size_t gain = l.add("controller.gain_scale", 1.0, "1", "factor on the LQR gain K");
+  Scenario s;
+  s.name = "pendulum_lqr";
+  s.description = "pendulum (" + std::string(preset.source) +
+                  "), section 4.2.1 LQR designed on the nominal vehicle, Limited, physical plant";
+  s.parameters = l.items;
+  s.modes = 1;
+  s.slosh_unit = "rad";
+  s.metrics.slosh_bound =
+      std::isnan(o.slosh_bound) ? 30.0 * std::numbers::pi / 180.0 : o.slosh_bound;
+  s.envelope_times = scenario_output_times(o.t_end);
+  const SimulationOptions sim = detail::simulation_of(o, s.metrics.slosh_bound);
+  s.run = [=](std::span<const double> v) {
+    PendulumParameters q;
+    q.body = detail::body_of(c, v);
+    q.fixed = {0.0, 0.0, 0.0};
+    q.pendulums = {{v[pend[0]], v[pend[1]], v[pend[2]], v[pend[3]], v[pend[4]]}};
+    const PendulumVehicle<1> plant = make_vehicle<1>(q);
+    require_positive("controller.gain_scale", v[gain]);
+    LqrDesign d = *design;
+    d.lqr.K *= v[gain];
+    const ActuatorErrors<Limited<LqrPolicy>> policy(
+        Limited<LqrPolicy>(LqrPolicy(d), ActuatorLimits{v[c.delta_max], v[c.moment_max]}),
+        detail::errors_of(c, v));
+    return RunOutcome{simulate(plant, policy, detail::state_of(c, v), sim), false};
+  };
+  return s;
+}
+
+}  // namespace slosh::campaign

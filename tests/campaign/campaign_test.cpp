@@ -1,0 +1,581 @@
+// SPDX-License-Identifier: MIT
+// Campaigns (slosh/campaign): the counter-based generator against Random123's known answers,
+// the distributions against closed forms, statistics against hand-computed values, and the
+// campaign runner's reproducibility (1, 2 and 3 workers, re-runs of selected indices), failure
+// recording, interruption and outputs, on a cheap synthetic scenario and on the AVUM cases.
+#include "instances/campaign_loops.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "slosh/campaign/campaign.hpp"
+#include "slosh/campaign/output.hpp"
+#include "slosh/campaign/scenarios.hpp"
+#include "support/expect_invalid.hpp"
+
+namespace {
+
+using namespace slosh::campaign;
+namespace fs = std::filesystem;
+
+// --- Random numbers ---------------------------------------------------------------------------
+
+// Random123 1.14, tests/kat_vectors, the three "philox4x32 10" lines (counter, key, output).
+TEST(CampaignRandom, PhiloxMatchesRandom123KnownAnswers) {
+  EXPECT_EQ(philox4x32({0, 0, 0, 0}, {0, 0}),
+            (std::array<std::uint32_t, 4>{0x6627e8d5, 0xe169c58d, 0xbc57ac4c, 0x9b00dbd8}));
+  EXPECT_EQ(philox4x32({0xffffffff, 0xffffffff, 0xffffffff, 0xffffffff}, {0xffffffff, 0xffffffff}),
+            (std::array<std::uint32_t, 4>{0x408f276d, 0x41c83b0e, 0xa20bc7c6, 0x6d5451fd}));
+  EXPECT_EQ(philox4x32({0x243f6a88, 0x85a308d3, 0x13198a2e, 0x03707344}, {0xa4093822, 0x299f31d0}),
+            (std::array<std::uint32_t, 4>{0xd16cfe09, 0x94fdcceb, 0x5001e420, 0x24126ea1}));
+}
+
+TEST(CampaignRandom, UniformIsOpenIntervalAndDependsOnEveryInput) {
+  double lo = 1.0, hi = 0.0, sum = 0.0;
+  constexpr int n = 100000;
+  for (int k = 0; k < n; ++k) {
+    const double u = uniform01(7, static_cast<std::uint64_t>(k), name_hash("body.F"));
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+    sum += u;
+  }
+  EXPECT_GT(lo, 0.0);
+  EXPECT_LT(hi, 1.0);
+  EXPECT_NEAR(sum / n, 0.5, 4.0 * std::sqrt(1.0 / 12.0 / n));  // 4 standard errors
+  EXPECT_NE(uniform01(7, 3, 1), uniform01(8, 3, 1));
+  EXPECT_NE(uniform01(7, 3, 1), uniform01(7, 4, 1));
+  EXPECT_NE(uniform01(7, 3, 1), uniform01(7, 3, 2));
+  EXPECT_NE(uniform01(7, std::uint64_t{1} << 32, 1), uniform01(7, 0, 1));  // high run bits count
+  EXPECT_EQ(uniform01(7, 3, 1), uniform01(7, 3, 1));
+  // FNV-1a 64 of "a" (the published test value 0xaf63dc4c8601ec8c).
+  EXPECT_EQ(name_hash("a"), 0xaf63dc4c8601ec8cull);
+}
+
+// --- Distributions ----------------------------------------------------------------------------
+
+TEST(CampaignDistribution, NormalQuantileInvertsTheDistributionFunction) {
+  // Phi^-1(0.975) = 1.959963984540054 (the 95 % two-sided normal quantile).
+  EXPECT_NEAR(normal_quantile(0.975), 1.959963984540054, 1e-15);
+  EXPECT_EQ(normal_quantile(0.5), 0.0);
+  for (double p : {1e-300, 1e-100, 1e-20, 1e-8, 0.001, 0.02425, 0.1, 0.3, 0.5, 0.7, 0.97575, 0.999,
+                   1.0 - 1e-12}) {
+    const double x = normal_quantile(p);
+    EXPECT_NEAR(normal_cdf(x), p, 8e-16 * std::max(p, 1e-3)) << "p = " << p;
+    if (p < 0.5 && p > 1e-15) {  // 1 - p must be representable
+      EXPECT_NEAR(normal_quantile(1.0 - p), -x, 1e-7 * std::abs(x) + 1e-15) << "p = " << p;
+    }
+  }
+  EXPECT_THROW((void)normal_quantile(0.0), std::invalid_argument);
+  EXPECT_THROW((void)normal_quantile(1.0), std::invalid_argument);
+}
+
+/// Mean of n draws of a distribution.
+double mean_of(const Distribution& d, int n, std::uint64_t stream) {
+  double s = 0.0;
+  for (int k = 0; k < n; ++k) s += d.sample(uniform01(11, static_cast<std::uint64_t>(k), stream));
+  return s / n;
+}
+
+TEST(CampaignDistribution, SamplesHaveTheirClosedFormMoments) {
+  constexpr int n = 40000;
+  // Half-normal (N(0, 1) truncated to [0, inf)): mean sqrt(2/pi), variance 1 - 2/pi.
+  const Distribution half = Distribution::normal(0.0, 1.0, 0.0);
+  half.validate("half");
+  EXPECT_NEAR(mean_of(half, n, 1), std::sqrt(2.0 / std::numbers::pi),
+              4.0 * std::sqrt((1.0 - 2.0 / std::numbers::pi) / n));
+  // Upper tail N(0, 1) on [3, 4]: mean (phi(3) - phi(4)) / (Phi(4) - Phi(3)) = 3.2831...
+  const auto phi = [](double x) {
+    return std::exp(-0.5 * x * x) / std::sqrt(2 * std::numbers::pi);
+  };
+  const Distribution tail = Distribution::normal(0.0, 1.0, 3.0, 4.0);
+  tail.validate("tail");
+  const double tail_mean = (phi(3) - phi(4)) / (normal_cdf(4) - normal_cdf(3));
+  EXPECT_NEAR(mean_of(tail, n, 2), tail_mean, 0.01);
+  for (int k = 0; k < 1000; ++k) {
+    const double v = tail.sample(uniform01(3, static_cast<std::uint64_t>(k), 9));
+    ASSERT_GE(v, 3.0);
+    ASSERT_LE(v, 4.0);
+  }
+  // A far tail, where Phi(a) rounds to 1 (1 - Phi(8) = 6.2e-16): sampled through the mirror
+  // image, still inside [8, 9], and its median is near 8 + 1/8 (the exponential tail
+  // approximation: the excess over a is about Exp(a) when a is large).
+  const Distribution far = Distribution::normal(0.0, 1.0, 8.0, 9.0);
+  far.validate("far");
+  const double v = far.sample(0.5);
+  EXPECT_GE(v, 8.0);
+  EXPECT_LE(v, 9.0);
+  EXPECT_NEAR(v, 8.0 + std::log(2.0) / 8.0, 0.01);
+  // Beyond 38 sd the probability is below the smallest double: refused, not sampled as NaN.
+  slosh::test::expect_invalid([] { Distribution::normal(0.0, 1.0, 40.0, 41.0).validate("far"); },
+                              {"far.min = 40", "probability is 0"});
+  // Uniform on [2, 5]: mean 3.5, sd 3 / sqrt(12).
+  EXPECT_NEAR(mean_of(Distribution::uniform(2, 5), n, 3), 3.5, 4.0 * 3.0 / std::sqrt(12.0 * n));
+  EXPECT_EQ(Distribution::fixed(1.25).sample(0.3), 1.25);
+  EXPECT_EQ(Distribution::normal(4.0, 0.0).sample(0.9), 4.0);
+  // A user function: the inverse distribution function of the exponential with rate 2.
+  const Distribution expo =
+      Distribution::function([](double u) { return -std::log(1.0 - u) / 2.0; }, "exponential(2)");
+  EXPECT_NEAR(mean_of(expo, n, 4), 0.5, 4.0 * 0.5 / std::sqrt(n));
+}
+
+TEST(CampaignDistribution, InvalidDistributionsNameTheFieldAndTheRule) {
+  DispersionSpec spec;
+  slosh::test::expect_invalid([&] { spec.add("body.F", Distribution::normal(1.0, -0.1)); },
+                              {"dispersions[body.F].sd = -0.1", "must be >= 0"});
+  slosh::test::expect_invalid([&] { spec.add("body.F", Distribution::uniform(2.0, 2.0)); },
+                              {"dispersions[body.F].max = 2", "empty range"});
+  slosh::test::expect_invalid(
+      [&] { spec.add("body.F", Distribution::normal(0.0, 1.0, 50.0, 60.0)); },
+      {"dispersions[body.F].min = 50", "excludes every value"});
+  slosh::test::expect_invalid(
+      [&] { spec.add("body.F", Distribution::normal(0.0, 1.0, 1.0, -1.0)); },
+      {"dispersions[body.F].max = -1", "excludes every value"});
+  slosh::test::expect_invalid([&] { spec.add("x", Distribution::normal(5.0, 0.0, 0.0, 1.0)); },
+                              {"dispersions[x].mean = 5", "no value is left"});
+  slosh::test::expect_invalid([&] { spec.add("x", Distribution::fixed(NAN)); },
+                              {"dispersions[x].value", "finite"});
+  EXPECT_TRUE(spec.empty());  // nothing was added
+  spec.add("x", Distribution::fixed(1.0));
+  slosh::test::expect_invalid([&] { spec.add("x", Distribution::fixed(2.0)); },
+                              {"dispersed twice"});
+  EXPECT_EQ(spec.size(), 1u);
+  const DispersionSpec bad_user =
+      DispersionSpec{}.add("y", Distribution::function([](double) { return NAN; }, "broken"));
+  EXPECT_THROW((void)bad_user.draw(0, 1, 2), slosh::NumericalError);
+}
+
+TEST(CampaignDistribution, DrawsDependOnTheParameterNameNotItsPosition) {
+  DispersionSpec a, b;
+  a.add("p", Distribution::uniform(0, 1)).add("q", Distribution::normal(0, 1));
+  b.add("r", Distribution::uniform(5, 6))
+      .add("q", Distribution::normal(0, 1))
+      .add("p", Distribution::uniform(0, 1));
+  for (std::uint64_t k = 0; k < 20; ++k) {
+    EXPECT_EQ(a.draw(0, 42, k), b.draw(2, 42, k));
+    EXPECT_EQ(a.draw(1, 42, k), b.draw(1, 42, k));
+  }
+}
+
+// --- Statistics -------------------------------------------------------------------------------
+
+TEST(CampaignStatistics, PercentilesFollowDefinition7) {
+  // 1..10: NumPy's default percentile (linear, definition 7): p50 = 5.5, p5 = 1.45, p99 = 9.91.
+  std::vector<double> v = {7, 3, 10, 1, 5, 9, 2, 8, 6, 4, NAN};
+  const SampleStatistics s = sample_statistics(v);
+  EXPECT_EQ(s.count, 10u);
+  EXPECT_EQ(s.missing, 1u);
+  EXPECT_DOUBLE_EQ(s.mean, 5.5);
+  EXPECT_DOUBLE_EQ(s.sd, std::sqrt(55.0 / 6.0));  // sum (i - 5.5)^2 = 82.5, / 9
+  EXPECT_DOUBLE_EQ(s.percentiles[0], 1.09);
+  EXPECT_DOUBLE_EQ(s.percentiles[1], 1.45);
+  EXPECT_DOUBLE_EQ(s.percentiles[2], 5.5);
+  EXPECT_DOUBLE_EQ(s.percentiles[3], 9.55);
+  EXPECT_DOUBLE_EQ(s.percentiles[4], 9.91);
+  EXPECT_EQ(s.min, 1.0);
+  EXPECT_EQ(s.max, 10.0);
+  EXPECT_TRUE(std::isnan(sample_statistics(std::vector<double>{NAN}).mean));
+}
+
+TEST(CampaignStatistics, RankCorrelation) {
+  std::vector<double> x = {1, 2, 3, 4, 5, 6}, y(x.size()), z = {6, 5, 4, 3, 2, 1};
+  for (std::size_t i = 0; i < x.size(); ++i) y[i] = std::exp(x[i]);  // monotone: rho = 1
+  EXPECT_DOUBLE_EQ(rank_correlation(x, y), 1.0);
+  EXPECT_DOUBLE_EQ(rank_correlation(x, z), -1.0);
+  // Ties get average ranks: x = (1, 2, 2, 3), y = (1, 3, 2, 4): ranks (1, 2.5, 2.5, 4) and
+  // (1, 3, 2, 4): rho = 4.5 / sqrt(4.5 * 5) = 0.9486832980505138.
+  EXPECT_NEAR(rank_correlation(std::vector<double>{1, 2, 2, 3}, std::vector<double>{1, 3, 2, 4}),
+              0.9486832980505138, 1e-15);
+  EXPECT_TRUE(
+      std::isnan(rank_correlation(std::vector<double>{1, 1, 1}, std::vector<double>{1, 2, 3})));
+}
+
+// --- Metrics ----------------------------------------------------------------------------------
+
+TEST(CampaignMetrics, FromAHandMadeTrajectory) {
+  slosh::Trajectory tr;
+  constexpr double deg = std::numbers::pi / 180.0;
+  // theta: 1, 0.5, 0.05, 0.02 deg; v_z 3, 0.2, 0.05, 0.0; s_1 peaks at 0.7 (beyond 0.5) at t = 1.
+  const double th[] = {1.0, 0.5, 0.05, 0.02}, vz[] = {3, 0.2, 0.05, 0.0},
+               s1[] = {0.1, 0.7, 0.2, 0.1};
+  for (int k = 0; k < 4; ++k) {
+    tr.t.push_back(k);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(6);
+    x << 3000, vz[k], th[k] * deg, 0, s1[k], 0;
+    tr.x.push_back(x);
+    slosh::PolicySample p;
+    p.applied.delta = (k == 1 ? -2.0 : 0.5) * deg;
+    p.applied.M = k * 10.0;
+    p.saturated = k < 2;
+    p.infeasible = k == 2;
+    tr.policy.push_back(p);
+  }
+  MetricOptions o;
+  o.slosh_bound = 0.5;
+  const RunMetrics m = compute_metrics(tr, o, 1);
+  EXPECT_EQ(m.t_end, 3.0);
+  EXPECT_NEAR(m.theta_end_deg, 0.02, 1e-14);
+  EXPECT_EQ(m.v_z_end, 0.0);
+  EXPECT_EQ(m.peak_slosh, 0.7);
+  EXPECT_DOUBLE_EQ(m.peak_slosh_ratio, 1.4);
+  EXPECT_EQ(m.out_of_bounds_s, 1.0);  // sample 1 holds for [1, 2]
+  EXPECT_NEAR(m.peak_delta_deg, 2.0, 1e-14);
+  EXPECT_EQ(m.peak_moment, 30.0);
+  EXPECT_EQ(m.saturated_s, 2.0);
+  EXPECT_EQ(m.infeasible_s, 1.0);
+  EXPECT_EQ(m.settle_theta_s, 2.0);  // |theta| <= 0.1 deg from sample 2 on
+  EXPECT_EQ(m.settle_vz_s, 2.0);     // |v_z| <= 0.1 m/s from sample 2 on
+  EXPECT_EQ(completed_status(m, false), RunStatus::kModelValidityExceeded);
+  EXPECT_EQ(completed_status(m, true), RunStatus::kBurnOut);
+  const RunMetrics back = metrics_from_values(metric_values(m));
+  const std::vector<double> a = metric_values(back), b = metric_values(m);
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_TRUE(a[i] == b[i] || (std::isnan(a[i]) && std::isnan(b[i]))) << metric_names()[i];
+  // Never settled: NaN.
+  tr.x.back()(2) = 1.0 * deg;
+  EXPECT_TRUE(std::isnan(compute_metrics(tr, o, 1).settle_theta_s));
+  EXPECT_THROW((void)compute_metrics(slosh::Trajectory{}, o, 1), std::invalid_argument);
+}
+
+// --- The runner on a synthetic scenario ---------------------------------------------------------
+
+/// A scenario without integration: the trajectory is a decaying oscillation whose amplitude is
+/// parameter "a", whose decay rate is "b" (plus noise parameter "c", which changes nothing).
+/// Runs with a > 2.5 fail as CVODE would; b < 0 is an invalid parameter.
+Scenario synthetic() {
+  Scenario s;
+  s.name = "synthetic";
+  s.parameters = {
+      {"a", 1.0, "m", "amplitude"}, {"b", 0.5, "1/s", "decay"}, {"c", 0.0, "1", "noise"}};
+  s.modes = 2;
+  s.metrics.slosh_bound = 2.0;
+  s.envelope_times = {0.0, 1.0, 2.0, 3.0, 4.0};
+  s.run = [](std::span<const double> v) {
+    if (v[1] < 0) slosh::throw_invalid("b", v[1], "must be >= 0");
+    RunOutcome out;
+    slosh::Trajectory& tr = out.trajectory;
+    for (int k = 0; k <= 8; ++k) {
+      const double t = 0.5 * k, e = v[0] * std::exp(-v[1] * t);
+      Eigen::VectorXd x(8);
+      x << 100, e, 0.01 * e, 0, e * std::cos(3 * t), 0.5 * e, 0, 0;
+      tr.t.push_back(t);
+      tr.x.push_back(x);
+      slosh::PolicySample p;
+      p.applied.delta = 0.02 * e;
+      tr.policy.push_back(p);
+    }
+    tr.stats.steps = 10 + static_cast<long>(100 * v[0]);
+    if (v[0] > 2.5) {
+      tr.t.resize(3);
+      tr.x.resize(3);
+      tr.policy.resize(3);
+      throw slosh::IntegrationFailure(
+          slosh::IntegrationError(-4, "CV_CONV_FAILURE", 1.0, 17, "synthetic"), tr);
+    }
+    return out;
+  };
+  return s;
+}
+
+DispersionSpec synthetic_spec() {
+  DispersionSpec spec;
+  spec.add("a", Distribution::normal(1.0, 0.8, 0.0))
+      .add("b", Distribution::uniform(-0.05, 1.0))
+      .add("c", Distribution::uniform(0.0, 1.0));
+  return spec;
+}
+
+TEST(CampaignRunner, IdenticalForOneTwoAndThreeWorkersAndForReRuns) {
+  const Scenario s = synthetic();
+  const DispersionSpec spec = synthetic_spec();
+  CampaignOptions o;
+  o.runs = 300;
+  o.seed = 2026;
+  std::string reference;
+  for (int threads : {1, 2, 3}) {
+    o.threads = threads;
+    const CampaignResult r = run_campaign(s, spec, o);
+    ASSERT_EQ(r.records.size(), 300u);
+    EXPECT_FALSE(r.partial);
+    EXPECT_EQ(r.threads, threads);
+    std::string bytes;
+    for (const RunRecord& rec : r.records) serialize(rec, bytes);
+    if (threads == 1) {
+      reference = bytes;
+    } else {
+      EXPECT_EQ(bytes, reference) << threads << " workers";
+    }
+  }
+  // Selected runs again, alone and out of order: the same records as in the whole campaign.
+  o.threads = 2;
+  const CampaignResult whole = run_campaign(s, spec, o);
+  o.indices = {250, 3, 77, 3};
+  const CampaignResult some = run_campaign(s, spec, o);
+  ASSERT_EQ(some.records.size(), 3u);
+  for (const RunRecord& rec : some.records) {
+    std::string x, y;
+    serialize(rec, x);
+    serialize(whole.records[rec.index], y);
+    EXPECT_EQ(x, y) << "run " << rec.index;
+  }
+  EXPECT_EQ(runs_csv(run_campaign(s, spec, o)), runs_csv(some));
+}
+
+TEST(CampaignRunner, FailuresAreRecordedWithTheirReasonAndTheCampaignGoesOn) {
+  const Scenario s = synthetic();
+  CampaignOptions o;
+  o.runs = 400;
+  o.seed = 5;
+  o.threads = 2;
+  const CampaignResult r = run_campaign(s, synthetic_spec(), o);
+  const CampaignSummary sum = summarize(r);
+  std::size_t failed = 0, invalid = 0, validity = 0;
+  for (const RunRecord& rec : r.records) {
+    const double a = rec.drawn[0], b = rec.drawn[1];
+    if (b < 0) {
+      ++invalid;
+      EXPECT_EQ(rec.status, RunStatus::kInvalidParameters);
+      EXPECT_NE(rec.reason.find("b = "), std::string::npos) << rec.reason;
+    } else if (a > 2.5) {
+      ++failed;
+      EXPECT_EQ(rec.status, RunStatus::kIntegrationFailure);
+      EXPECT_EQ(rec.cvode_flag, -4);
+      EXPECT_EQ(rec.failure_time, 1.0);
+      EXPECT_NE(rec.reason.find("CV_CONV_FAILURE"), std::string::npos) << rec.reason;
+      EXPECT_FALSE(rec.has_metrics);
+      EXPECT_FALSE(rec.envelope.empty());  // the partial trajectory's samples
+    } else if (a > 2.0) {
+      ++validity;
+      EXPECT_EQ(rec.status, RunStatus::kModelValidityExceeded);
+    } else {
+      EXPECT_EQ(rec.status, RunStatus::kOk) << rec.reason;
+    }
+  }
+  EXPECT_GT(failed, 0u);
+  EXPECT_GT(invalid, 0u);
+  EXPECT_GT(validity, 0u);
+  EXPECT_EQ(sum.status_counts[static_cast<int>(RunStatus::kIntegrationFailure)], failed);
+  EXPECT_EQ(sum.status_counts[static_cast<int>(RunStatus::kInvalidParameters)], invalid);
+  EXPECT_EQ(sum.completed, 400u - failed - invalid);
+  EXPECT_EQ(sum.failures.size(), failed + invalid);
+  // The peak slosh is a exactly (at t = 0): the most influential parameter is a, rho = 1.
+  const auto& peak = sum.metrics[6];
+  ASSERT_EQ(peak.name, "peak_slosh");
+  EXPECT_EQ(peak.most_influential, "a");
+  EXPECT_DOUBLE_EQ(peak.rank_correlation, 1.0);
+  EXPECT_LT(std::abs(sum.sensitivity(2, 6)), 0.2);  // c does nothing
+  // The worst peak is the largest completed a.
+  double amax = 0.0;
+  std::uint64_t kmax = 0;
+  for (const RunRecord& rec : r.records)
+    if (rec.completed() && rec.drawn[0] > amax) {
+      amax = rec.drawn[0];
+      kmax = rec.index;
+    }
+  EXPECT_EQ(peak.worst.front(), kmax);
+  EXPECT_EQ(peak.stats.max, amax);
+  // Envelope of the slosh amplitude at t = 0 is the distribution of max(|a|, 0.5 |a|) = a.
+  ASSERT_EQ(sum.envelopes.size(), 3u);
+  EXPECT_EQ(sum.envelopes[2].count[0], sum.completed);
+  EXPECT_NEAR(sum.envelopes[2].band[2][0], peak.stats.percentiles[2], 1e-6);
+}
+
+TEST(CampaignRunner, StopsOnRequestWithCompleteRecords) {
+  Scenario s = synthetic();
+  std::atomic<bool> stop{false};
+  std::atomic<int> calls{0};
+  const auto inner = s.run;
+  s.run = [&](std::span<const double> v) {
+    if (++calls == 20) stop = true;
+    return inner(v);
+  };
+  CampaignOptions o;
+  o.runs = 1000;
+  o.threads = 2;
+  o.stop = &stop;
+  std::vector<Progress> reports;
+  o.progress = [&](const Progress& p) { reports.push_back(p); };
+  const CampaignResult r = run_campaign(s, synthetic_spec(), o);
+  EXPECT_TRUE(r.partial);
+  EXPECT_GE(r.records.size(), 20u);
+  EXPECT_LE(r.records.size(), 22u);  // the runs in progress finish
+  for (const RunRecord& rec : r.records) EXPECT_EQ(rec.drawn.size(), 3u);
+  ASSERT_FALSE(reports.empty());
+  EXPECT_TRUE(reports.back().final);
+  EXPECT_EQ(reports.back().done, r.records.size());
+  EXPECT_EQ(reports.back().total, 1000u);
+  EXPECT_TRUE(summarize(r).partial);
+  EXPECT_NE(summary_json(r, summarize(r)).find("\"partial\": true"), std::string::npos);
+}
+
+TEST(CampaignRunner, BadInputIsRefusedBeforeAnyRun) {
+  Scenario s = synthetic();
+  std::atomic<int> calls{0};
+  const auto inner = s.run;
+  s.run = [&](std::span<const double> v) {
+    ++calls;
+    return inner(v);
+  };
+  CampaignOptions o;
+  o.runs = 0;
+  slosh::test::expect_invalid([&] { (void)run_campaign(s, synthetic_spec(), o); },
+                              {"CampaignOptions.runs = 0", "must be > 0"});
+  o.runs = -3;
+  slosh::test::expect_invalid([&] { (void)run_campaign(s, synthetic_spec(), o); },
+                              {"CampaignOptions.runs = -3"});
+  o.runs = 10;
+  DispersionSpec unknown = synthetic_spec();
+  unknown.add("modes[0].omega", Distribution::fixed(1.0));
+  slosh::test::expect_invalid([&] { (void)run_campaign(s, unknown, o); },
+                              {"dispersions[modes[0].omega]", "unknown parameter", "a, b, c"});
+  EXPECT_EQ(calls.load(), 0);
+}
+
+TEST(CampaignRunner, SerializedRecordsRoundTripAndRefuseGarbage) {
+  CampaignOptions o;
+  o.runs = 50;
+  o.seed = 9;
+  const CampaignResult r = run_campaign(synthetic(), synthetic_spec(), o);
+  std::string bytes;
+  for (const RunRecord& rec : r.records) serialize(rec, bytes);
+  std::size_t pos = 0;
+  std::string again;
+  while (pos < bytes.size()) serialize(deserialize(bytes, pos), again);
+  EXPECT_EQ(again, bytes);
+  std::size_t p0 = 0;
+  EXPECT_THROW((void)deserialize(std::string_view(bytes).substr(0, 30), p0), std::runtime_error);
+}
+
+// --- Outputs ----------------------------------------------------------------------------------
+
+TEST(CampaignOutput, FilesAndTheirFormats) {
+  CampaignOptions o;
+  o.runs = 60;
+  o.seed = 1;
+  const CampaignResult r = run_campaign(synthetic(), synthetic_spec(), o);
+  const CampaignSummary s = summarize(r);
+  const fs::path dir = fs::temp_directory_path() / "slosh_campaign_output_test";
+  fs::remove_all(dir);
+  write_results(dir / "sub", r, s, "synthetic test");
+  for (const char* f : {"runs.csv", "summary.json", "envelopes.csv", "sensitivity.csv"})
+    EXPECT_TRUE(fs::exists(dir / "sub" / f)) << f;
+  std::ifstream in(dir / "sub" / "runs.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("run,status,cvode_flag,failure_time_s,a,b,c,t_end_s,", 0), 0u) << header;
+  std::size_t rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, 60u);
+  const std::string json = summary_json(r, s);
+  EXPECT_NE(json.find("\"runs_requested\": 60"), std::string::npos);
+  EXPECT_NE(json.find("\"peak_slosh\": {\"count\": "), std::string::npos);
+  EXPECT_NE(json.find("\"p99\": "), std::string::npos);
+  EXPECT_EQ(json.find("nan"), std::string::npos);  // JSON has no NaN: null
+  fs::remove_all(dir);
+}
+
+TEST(CampaignOutput, UnwritableDirectoriesAreRefused) {
+  const fs::path file = fs::temp_directory_path() / "slosh_campaign_not_a_dir";
+  std::ofstream(file) << "x";
+  slosh::test::expect_invalid([&] { check_output_directory(file, "--out"); },
+                              {"--out = ", "not a directory"});
+  slosh::test::expect_invalid([&] { check_output_directory(file / "sub", "--out"); },
+                              {"not a directory"});
+  EXPECT_NO_THROW(check_output_directory(fs::temp_directory_path() / "new_dir" / "deeper"));
+  fs::remove(file);
+}
+
+// --- The AVUM scenarios -----------------------------------------------------------------------
+
+TEST(CampaignScenarios, NominalRunEqualsTheUnwrappedController) {
+  slosh::campaign::ScenarioOptions so;
+  so.t_end = 60.0;
+  const Scenario s = two_mass_lyapunov_scenario(so);
+  std::vector<double> nominal;
+  for (const Parameter& p : s.parameters) nominal.push_back(p.nominal);
+  const RunOutcome out = s.run(nominal);
+  // The same closed loop built by hand: the limited tuning through Actuated, no errors, on the
+  // plant whose springs and dampers are those the scenario rebuilds from (omega, zeta).
+  const auto preset = slosh::presets::avum_two_mass();
+  auto q = preset.parameters;
+  for (auto& m : q.modes) {
+    const double omega = std::sqrt(m.k / m.m), zeta = m.c / (2.0 * std::sqrt(m.k * m.m));
+    m.k = m.m * omega * omega;
+    m.c = 2.0 * zeta * std::sqrt(m.k * m.m);
+  }
+  const auto nominal_vehicle = slosh::make_vehicle<2>(preset.parameters);
+  const auto plant = slosh::make_vehicle<2>(q);
+  const slosh::Actuated<slosh::MassSpringVehicle<2>, slosh::MassSpringLyapunov> act(
+      nominal_vehicle,
+      slosh::MassSpringLyapunov({8e-7, 50.0, 500.0, 1.5e-3, 300.0},
+                                slosh::MassSpringLaw::kCorrected),
+      {5.0 * std::numbers::pi / 180.0, 300.0}, slosh::OnLimit::kSaturate);
+  slosh::SimulationOptions sim;
+  sim.cvode.stop_time = 60.0;
+  std::vector<double> t = scenario_output_times(60.0);
+  t.erase(t.begin());
+  sim.cvode.output = slosh::CvodeTimes{t};
+  sim.slosh_bound = 0.5;
+  const slosh::Trajectory ref = slosh::simulate(plant, act, preset.x0, sim);
+  ASSERT_EQ(out.trajectory.size(), ref.size());
+  EXPECT_EQ(out.trajectory.stats.jacobian, ref.stats.jacobian);
+  for (std::size_t k = 0; k < ref.size(); ++k) ASSERT_EQ(out.trajectory.x[k], ref.x[k]) << k;
+  EXPECT_EQ(out.trajectory.stats.steps, ref.stats.steps);
+  // Against Table 3.1 itself (k and c differ from it by rounding): the integration tolerance.
+  const slosh::Trajectory table = slosh::simulate(nominal_vehicle, act, preset.x0, sim);
+  for (std::size_t k = 0; k < ref.size(); k += 20)
+    for (Eigen::Index i = 0; i < ref.x[k].size(); ++i)
+      EXPECT_NEAR(table.x[k](i), ref.x[k](i), 1e-5 * std::abs(ref.x[k](i)) + 1e-6)
+          << "t = " << ref.t[k] << ", state " << i;
+  // The parameter list: modes as frequency and damping ratio (Table 3.1: k1 / m1).
+  const long om = s.find("modes[0].omega");
+  ASSERT_GE(om, 0);
+  EXPECT_DOUBLE_EQ(s.parameters[static_cast<std::size_t>(om)].nominal,
+                   std::sqrt(preset.parameters.modes[0].k / preset.parameters.modes[0].m));
+}
+
+TEST(CampaignScenarios, DispersedAvumCampaignsAreReproducibleAndPhysical) {
+  slosh::campaign::ScenarioOptions so;
+  so.t_end = 120.0;
+  const Scenario s = two_mass_lyapunov_scenario(so);
+  const auto nominal = [&](const char* name) {
+    return s.parameters[static_cast<std::size_t>(s.find(name))].nominal;
+  };
+  DispersionSpec spec;
+  spec.add("body.F", Distribution::normal(nominal("body.F"), 0.03 * nominal("body.F")))
+      .add("modes[0].omega",
+           Distribution::normal(nominal("modes[0].omega"), 0.05 * nominal("modes[0].omega")))
+      .add("actuator.delta_bias", Distribution::normal(0.0, 0.2 * std::numbers::pi / 180.0))
+      .add("x0.theta", Distribution::uniform(0.0, 10.0 * std::numbers::pi / 180.0));
+  CampaignOptions o;
+  o.runs = 6;
+  o.seed = 3;
+  o.threads = 1;
+  const CampaignResult one = run_campaign(s, spec, o);
+  o.threads = 3;
+  const CampaignResult three = run_campaign(s, spec, o);
+  EXPECT_EQ(runs_csv(one), runs_csv(three));
+  for (const RunRecord& rec : one.records) {
+    EXPECT_TRUE(rec.completed()) << rec.reason;
+    EXPECT_EQ(rec.metrics.t_end, 120.0);
+    EXPECT_LE(rec.metrics.peak_delta_deg, 5.0 + 0.2 * 5 + 1e-9);  // limit + misalignment (5 sd)
+    EXPECT_LT(rec.metrics.energy_residual, 1e-6);  // every run carries its accuracy residual
+    EXPECT_GT(rec.metrics.steps, 0);
+  }
+  // The initial attitude is the draw (the thesis state has 5 deg).
+  EXPECT_NE(one.records[0].drawn[3], one.records[1].drawn[3]);
+  // The pendulum scenario flies too.
+  const Scenario p = pendulum_lqr_scenario(so);
+  o.runs = 2;
+  const CampaignResult pr =
+      run_campaign(p, DispersionSpec{}.add("pendulums[0].a", Distribution::uniform(0.18, 0.22)), o);
+  for (const RunRecord& rec : pr.records) EXPECT_EQ(rec.status, RunStatus::kOk) << rec.reason;
+}
+
+}  // namespace
