@@ -52,6 +52,37 @@ if(SLOSH_WITH_CVODE)
                         SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 endif()
 
+# --- Optional component slosh::mpi (include/slosh/campaign/mpi.hpp) ----------------------------
+# Monte Carlo campaigns over MPI ranks. slosh::slosh and slosh::cvode never depend on MPI:
+# with SLOSH_WITH_MPI=OFF or no MPI found there is no slosh::mpi (SLOSH_HAVE_MPI is FALSE).
+# Own export set sloshMpiTargets, loaded by sloshConfig.cmake for the `mpi` component only.
+# FindMPI also provides MPIEXEC_EXECUTABLE, MPIEXEC_NUMPROC_FLAG, MPIEXEC_PREFLAGS/POSTFLAGS.
+option(SLOSH_WITH_MPI "Provide slosh::mpi when an MPI implementation is found (OpenMPI, MPICH)" ON)
+set(SLOSH_HAVE_MPI FALSE)
+if(SLOSH_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(SLOSH_HAVE_MPI TRUE)
+    add_library(slosh_mpi INTERFACE)
+    add_library(slosh::mpi ALIAS slosh_mpi)
+    set_target_properties(slosh_mpi PROPERTIES EXPORT_NAME mpi)
+    target_link_libraries(slosh_mpi INTERFACE slosh MPI::MPI_CXX)
+    if(SLOSH_INSTALL)
+      install(TARGETS slosh_mpi EXPORT sloshMpiTargets)
+      install(EXPORT sloshMpiTargets
+              FILE sloshMpiTargets.cmake
+              NAMESPACE slosh::
+              DESTINATION "${SLOSH_INSTALL_CMAKEDIR}")
+    endif()
+  else()
+    message(STATUS "slosh: MPI (C++) not found: no slosh::mpi, MPI campaign test skipped "
+                   "(Debian/Ubuntu: apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+else()
+  message(STATUS "slosh: SLOSH_WITH_MPI=OFF: no slosh::mpi")
+endif()
+# --- end of slosh::mpi -------------------------------------------------------------------------
+
 # Optional compiled mode (slosh/core/config.hpp): SLOSH_SEPARATE_COMPILATION for every user of
 # the target, and the definitions of slosh/src.hpp compiled once into a static library.
 if(SLOSH_COMPILED_LIBRARY)

@@ -84,6 +84,17 @@ function(slosh_define_reproduce_target)
          COMMAND $<TARGET_FILE:tank_modes> --shape capsule --length 2 ${sweep})
     list(APPEND deps tank_modes)
   endif()
+  if(TARGET slosh_campaign)
+    # Dispersion campaigns of the two-mass and pendulum cases, 200 runs each (docs/campaigns.md).
+    list(APPEND commands
+         COMMAND $<TARGET_FILE:slosh_campaign> --spec "${CMAKE_CURRENT_SOURCE_DIR}/campaigns/two_mass.json"
+                 --runs 200 --seed 1 --threads 0 --save-trajectories 3 --quiet
+                 --out "${SLOSH_RESULTS_DIR}/campaign_two_mass"
+         COMMAND $<TARGET_FILE:slosh_campaign> --spec "${CMAKE_CURRENT_SOURCE_DIR}/campaigns/pendulum.json"
+                 --runs 200 --seed 1 --threads 0 --save-trajectories 3 --quiet
+                 --out "${SLOSH_RESULTS_DIR}/campaign_pendulum")
+    list(APPEND deps slosh_campaign)
+  endif()
   add_custom_target(reproduce
     COMMAND "${CMAKE_COMMAND}" -E make_directory "${SLOSH_RESULTS_DIR}"
     ${commands}
@@ -299,4 +310,42 @@ message(STATUS "exit status ${rc} as expected: ${err}")
   slosh_tank_modes_test(bad.sweep_density 1 "--density = -1000: must be > 0"
     ARGS --shape capsule --radius 1 --sweep-fill 3 --density -1000 --out "${_tm_dir}/bad_sweep"
     ABSENT "${_tm_dir}/bad_sweep" REMOVE "${_tm_dir}/bad_sweep")
+endif()
+
+# Monte Carlo dispersion campaigns (issue #15, docs/campaigns.md): slosh_campaign, on threads,
+# and across processes under mpirun when the slosh::mpi component exists.
+add_executable(slosh_campaign slosh_campaign.cpp)
+target_link_libraries(slosh_campaign PRIVATE slosh_instances CLI11::CLI11
+                      nlohmann_json::nlohmann_json slosh_warnings)
+target_compile_definitions(slosh_campaign PRIVATE
+  SLOSH_EXAMPLES_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
+if(SLOSH_HAVE_MPI)
+  target_link_libraries(slosh_campaign PRIVATE slosh::mpi)
+  target_compile_definitions(slosh_campaign PRIVATE SLOSH_CAMPAIGN_MPI)
+endif()
+if(SLOSH_BUILD_TESTS)
+  set(_campaign_check "${CMAKE_CURRENT_SOURCE_DIR}/campaign_check.cmake")
+  set(_campaign_spec "${CMAKE_CURRENT_SOURCE_DIR}/campaigns/two_mass.json")
+  foreach(mode run bad)
+    add_test(NAME example.campaign.${mode}
+             COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:slosh_campaign> -DMODE=${mode}
+                     -DSPEC=${_campaign_spec} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/campaign_${mode}
+                     -P "${_campaign_check}")
+  endforeach()
+  set_tests_properties(example.campaign.run PROPERTIES PROCESSORS 2)
+  if(SLOSH_HAVE_MPI)
+    # Open MPI refuses more ranks than cores without --oversubscribe, and root without the
+    # two variables (CI runs as root).
+    add_test(NAME example.campaign.mpi
+             COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:slosh_campaign> -DMODE=mpi
+                     -DSPEC=${_campaign_spec} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/campaign_mpi
+                     -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DMPIFLAGS=--oversubscribe
+                     -P "${_campaign_check}")
+    set_tests_properties(example.campaign.mpi PROPERTIES PROCESSORS 2
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  else()
+    add_test(NAME example.campaign.mpi COMMAND "${CMAKE_COMMAND}" -E echo
+             "MPI not installed (apt-get install libopenmpi-dev openmpi-bin): example.campaign.mpi skipped")
+    set_tests_properties(example.campaign.mpi PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
+  endif()
 endif()

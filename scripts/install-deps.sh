@@ -9,6 +9,7 @@ packages=(
   gnuplot-nox libcli11-dev nlohmann-json3-dev
   ninja-build ccache
   python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

@@ -2,7 +2,9 @@
 # The main command of the README: installs missing Debian packages (scripts/install-deps.sh),
 # configures the `release` preset (build/release), builds the reproduction examples and runs the
 # `reproduce` target: every Vega AVUM case of the thesis (chapters 3 and 4, examples/*.cpp) and
-# the same cases with their propellant depleting (depletion, issue #14), the
+# the same cases with their propellant depleting (depletion, issue #14), two Monte Carlo
+# dispersion campaigns of 200 runs (slosh_campaign, into campaign_two_mass/ and
+# campaign_pendulum/, docs/campaigns.md), the
 # chapter-2 excitation sweep, the TVC loop margins (tvc_margins, into margins/) and the tank
 # slosh-mode sweeps (tank_modes, into tanks/) write their CSV files, PNG plots and summaries into
 # $SLOSH_RESULTS_DIR (default: results/), and the collected summary table is printed at the end
@@ -60,6 +62,12 @@ if [ "$update_docs" -eq 1 ]; then
   for png in "$results"/tanks/tank_*.png; do
     [ -e "$png" ] || continue
     cp "$png" docs/img/
+    copied=$((copied + 1))
+  done
+  # Dispersion campaigns (slosh_campaign, 200 runs each): docs/campaigns.md, as campaign_*.png.
+  for png in "$results"/campaign_two_mass/*.png "$results"/campaign_pendulum/*.png; do
+    [ -e "$png" ] || continue
+    cp "$png" "docs/img/campaign_$(basename "$png")"
     copied=$((copied + 1))
   done
   echo "reproduce: copied $copied plots into docs/img/"

@@ -233,6 +233,7 @@ if (!readable(env_f)) {
     } else {
       unset y2tics
       unset y2label
+      set y2range [0:1]  # fixed: the (absent) count curve must not autoscale an empty axis
       set ytics mirror
     }
     set key inside top right vertical noinvert font ",8" samplen 2 spacing 0.9 opaque
