@@ -57,7 +57,10 @@ endif()
 # with SLOSH_WITH_MPI=OFF or no MPI found there is no slosh::mpi (SLOSH_HAVE_MPI is FALSE).
 # Own export set sloshMpiTargets, loaded by sloshConfig.cmake for the `mpi` component only.
 # FindMPI also provides MPIEXEC_EXECUTABLE, MPIEXEC_NUMPROC_FLAG, MPIEXEC_PREFLAGS/POSTFLAGS.
-option(SLOSH_WITH_MPI "Provide slosh::mpi when an MPI implementation is found (OpenMPI, MPICH)" ON)
+# Default ON for the top-level project (its install provides the `mpi` component), OFF for a
+# sub-project, which turns it on when it wants slosh::mpi (no MPI search otherwise).
+option(SLOSH_WITH_MPI "Provide slosh::mpi when an MPI implementation is found (OpenMPI, MPICH)"
+       ${SLOSH_IS_TOP_LEVEL})
 set(SLOSH_HAVE_MPI FALSE)
 if(SLOSH_WITH_MPI)
   find_package(MPI COMPONENTS CXX QUIET)

@@ -30,7 +30,8 @@ target_link_libraries(bench_burn PRIVATE slosh_bench_support slosh::cvode slosh_
                       benchmark::benchmark_main)
 
 # Ensembles over all cores (std::thread).
-add_executable(bench_ensemble bench_ensemble.cpp)
+# bench_campaign.cpp: campaign throughput (runs/s, speed-up on all cores), issue #15.
+add_executable(bench_ensemble bench_ensemble.cpp bench_campaign.cpp)
 target_link_libraries(bench_ensemble PRIVATE slosh_bench_support slosh::cvode slosh_warnings
                       benchmark::benchmark_main Threads::Threads)
 
@@ -65,6 +66,7 @@ if(SLOSH_BUILD_TESTS)
                    --benchmark_min_time=0.001)
   add_test(NAME bench.smoke.ensemble
            COMMAND bench_ensemble --benchmark_filter=pendulum_lqr --benchmark_min_time=0.001)
+  set_tests_properties(bench.smoke.ensemble PROPERTIES PROCESSORS 2)
 endif()
 
 # Everything above: `cmake --build --preset release --target benchmarks`.

@@ -42,6 +42,7 @@
 #include <CLI/CLI.hpp>
 
 #include "instances/closed_loops.hpp"  // build-time device: shared instantiations
+#include "slosh/campaign/metrics.hpp"
 #include "slosh/cvode.hpp"
 #include "summary.hpp"
 
@@ -232,46 +233,39 @@ struct Run {
   std::string stop_note;  ///< why it stopped before --t-end (event), empty otherwise
 };
 
-/// Time during which `flag(k)` holds, counting each sample for the interval to the next one.
-template <class Flag>
-double flagged_time(const Trajectory& tr, Flag&& flag) {
-  double total = 0.0;
-  for (std::size_t k = 0; k + 1 < tr.size(); ++k)
-    if (flag(k)) total += tr.t[k + 1] - tr.t[k];
-  return total;
-}
+/// Time during which `flag(k)` holds (the library's metric, slosh/campaign/metrics.hpp).
+using campaign::flagged_time;
 
 /// Summary of a run; `slosh_scale` converts state units to the reported ones (1/kDeg for
 /// pendulum angles), `slosh_bound` is in reported units.
 inline SummaryRow summarize(const Run& r, double slosh_scale, double slosh_bound,
                             const std::string& slosh_unit) {
+  // The metrics are the library's (slosh::campaign::compute_metrics, the campaigns' too); the
+  // model-validity time comes from the trajectory's own flags (simulate()'s bound).
   const Trajectory& tr = r.traj;
+  const Eigen::Index nm = (tr.x.back().size() - 4) / 2;
+  const campaign::RunMetrics m = campaign::compute_metrics(tr, campaign::MetricOptions{}, nm);
   SummaryRow s;
   s.run = r.name;
   s.plant = r.plant;
-  const Eigen::VectorXd& x = tr.x.back();
-  const Eigen::Index nm = (x.size() - 4) / 2;
-  s.t_reached = tr.t.back();
-  s.v_x = x(state_index::kVx);
-  s.v_z = x(state_index::kVz);
-  s.theta_deg = x(state_index::kTheta) / kDeg;
-  s.slosh_end = x.segment(4, nm).cwiseAbs().maxCoeff() * slosh_scale;
-  s.slosh_max = tr.max_abs_slosh * slosh_scale;
+  s.t_reached = m.t_end;
+  s.v_x = m.v_x_end;
+  s.v_z = m.v_z_end;
+  s.theta_deg = m.theta_end_deg;
+  s.slosh_end = m.slosh_end * slosh_scale;
+  s.slosh_max = m.peak_slosh * slosh_scale;
   s.slosh_bound = slosh_bound;
   s.slosh_unit = slosh_unit;
-  s.out_of_bounds_s =
-      flagged_time(tr, [&](std::size_t k) { return static_cast<bool>(tr.slosh_out_of_bounds[k]); });
+  s.out_of_bounds_s = m.out_of_bounds_s;
   s.first_out_of_bounds_s = tr.first_out_of_bounds_time;
-  for (const auto& p : tr.policy) {
-    s.peak_delta_deg = std::max(s.peak_delta_deg, std::abs(p.applied.delta) / kDeg);
-    s.peak_M = std::max(s.peak_M, std::abs(p.applied.M));
-  }
-  s.saturated_s = flagged_time(tr, [&](std::size_t k) { return tr.policy[k].saturated; });
-  s.infeasible_s = flagged_time(tr, [&](std::size_t k) { return tr.policy[k].infeasible; });
-  s.steps = tr.stats.steps;
-  s.rhs_calls = tr.stats.total_rhs_evals;
+  s.peak_delta_deg = m.peak_delta_deg;
+  s.peak_M = m.peak_moment;
+  s.saturated_s = m.saturated_s;
+  s.infeasible_s = m.infeasible_s;
+  s.steps = m.steps;
+  s.rhs_calls = m.rhs_calls;
   s.wall_s = tr.stats.wall_time_seconds;
-  s.energy_residual = tr.energy_balance.max_relative_residual;
+  s.energy_residual = m.energy_residual;
   return s;
 }
 

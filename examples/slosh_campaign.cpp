@@ -39,7 +39,7 @@ namespace fs = std::filesystem;
 
 struct Options {
   std::string spec;
-  long runs = 0;  ///< 0: the file's
+  long runs = 0;           ///< 0: the file's
   std::int64_t seed = -1;  ///< -1: the file's (or 0)
   int threads = 0;
   std::string out = "results/campaign";
@@ -49,6 +49,7 @@ struct Options {
   double t_end = 0.0;  ///< 0: the file's (or 660 s)
   bool quiet = false;
   bool no_plots = false;
+  bool no_envelopes = false;
 };
 
 /// The scenarios the program knows, by the name a specification gives.
@@ -76,11 +77,12 @@ Campaign prepare(const Options& o) {
   Campaign c{make_scenario(file.scenario, so, o.spec), sc::make_spec(file, c.scenario), {}};
   c.options.runs = o.runs > 0 ? o.runs : file.runs.value_or(0);
   if (c.options.runs <= 0 && o.indices.empty())
-    throw std::invalid_argument("--runs: not given (neither on the command line nor as \"runs\" in " +
-                                o.spec + ")");
+    throw std::invalid_argument(
+        "--runs: not given (neither on the command line nor as \"runs\" in " + o.spec + ")");
   c.options.seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : file.seed.value_or(0);
   c.options.threads = o.threads;
   c.options.indices = o.indices;
+  c.options.envelopes = !o.no_envelopes;
   const auto& names = sc::metric_names();
   if (std::find(names.begin(), names.end(), o.worst_by) == names.end())
     throw std::invalid_argument("--worst-by = " + o.worst_by + ": not a metric (see runs.csv)");
@@ -93,35 +95,39 @@ Campaign prepare(const Options& o) {
 std::vector<std::uint64_t> worst_runs(const sc::CampaignResult& r, const std::string& worst_by,
                                       long count) {
   const auto& names = sc::metric_names();
-  const auto j = static_cast<std::size_t>(std::find(names.begin(), names.end(), worst_by) - names.begin());
+  const auto j =
+      static_cast<std::size_t>(std::find(names.begin(), names.end(), worst_by) - names.begin());
   std::vector<std::pair<double, std::uint64_t>> keyed;
   for (const sc::RunRecord& rec : r.records) {
     const double v = rec.completed() ? std::abs(sc::metric_values(rec.metrics)[j]) : INFINITY;
     keyed.emplace_back(std::isnan(v) ? -1.0 : v, rec.index);
   }
-  std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<std::uint64_t> out;
   for (std::size_t i = 0; i < keyed.size() && static_cast<long>(out.size()) < count; ++i)
     out.push_back(keyed[i].second);
   return out;
 }
 
-void print_summary(const sc::CampaignResult& r, const sc::CampaignSummary& s, const std::string& unit) {
+void print_summary(const sc::CampaignResult& r, const sc::CampaignSummary& s,
+                   const std::string& unit) {
   using slosh::examples::fmt;
-  std::cout << "\n" << r.scenario << ": " << s.finished << " of " << s.requested << " runs finished"
-            << (s.partial ? " (PARTIAL: interrupted)" : "") << ", " << s.completed
-            << " completed; " << r.processes << " process(es) x " << r.threads << " thread(s), "
-            << fmt(r.wall_s, 3) << " s, " << fmt(r.wall_s > 0 ? s.finished / r.wall_s : 0.0, 4)
-            << " runs/s\n  status:";
+  std::cout << "\n"
+            << r.scenario << ": " << s.finished << " of " << s.requested << " runs finished"
+            << (s.partial ? " (PARTIAL: interrupted)" : "") << ", " << s.completed << " completed; "
+            << r.processes << " process(es) x " << r.threads << " thread(s), " << fmt(r.wall_s, 3)
+            << " s, " << fmt(r.wall_s > 0 ? s.finished / r.wall_s : 0.0, 4) << " runs/s\n  status:";
   for (int k = 0; k < sc::kRunStatusCount; ++k)
     if (s.status_counts[k] > 0)
-      std::cout << " " << sc::status_name(static_cast<sc::RunStatus>(k)) << " " << s.status_counts[k];
+      std::cout << " " << sc::status_name(static_cast<sc::RunStatus>(k)) << " "
+                << s.status_counts[k];
   std::cout << "\n\n";
-  std::vector<std::vector<std::string>> rows = {
-      {"metric", "mean", "sd", "p01", "p50", "p99", "max", "worst run", "most influential (rho_s)"}};
-  for (const char* name : {"peak_delta_deg", "saturated_s", "peak_slosh", "peak_slosh_ratio",
-                           "theta_end_deg", "v_z_end_mps", "settle_theta_s", "settle_vz_s",
-                           "steps", "energy_residual_rel"}) {
+  std::vector<std::vector<std::string>> rows = {{"metric", "mean", "sd", "p01", "p50", "p99", "max",
+                                                 "worst run", "most influential (rho_s)"}};
+  for (const char* name :
+       {"peak_delta_deg", "saturated_s", "peak_slosh", "peak_slosh_ratio", "theta_end_deg",
+        "v_z_end_mps", "settle_theta_s", "settle_vz_s", "steps", "energy_residual_rel"}) {
     const auto it = std::find_if(s.metrics.begin(), s.metrics.end(),
                                  [&](const sc::MetricSummary& m) { return m.name == name; });
     if (it == s.metrics.end()) continue;
@@ -136,11 +142,13 @@ void print_summary(const sc::CampaignResult& r, const sc::CampaignSummary& s, co
   }
   slosh::examples::print_summary_table(std::cout, rows);
   for (const sc::FailedRun& f : s.failures)
-    std::cout << "  run " << f.index << ": " << sc::status_name(f.status) << ": " << f.reason << "\n";
+    std::cout << "  run " << f.index << ": " << sc::status_name(f.status) << ": " << f.reason
+              << "\n";
 }
 
 /// Re-flies the selected runs from their draws and writes their trajectories.
-void save_trajectories(const Campaign& c, const std::vector<std::uint64_t>& runs, const fs::path& dir) {
+void save_trajectories(const Campaign& c, const std::vector<std::uint64_t>& runs,
+                       const fs::path& dir) {
   if (runs.empty()) return;
   fs::create_directories(dir / "trajectories");
   for (const std::uint64_t k : runs) {
@@ -153,14 +161,18 @@ void save_trajectories(const Campaign& c, const std::vector<std::uint64_t>& runs
     slosh::CsvMetadata meta;
     meta.model = c.scenario.description + ", campaign run " + std::to_string(k) + " (seed " +
                  std::to_string(c.options.seed) + ")";
-    meta.status = rec.status == sc::RunStatus::kOk ? "complete" : std::string(sc::status_name(rec.status)) + ": " + rec.reason;
+    meta.status = rec.status == sc::RunStatus::kOk
+                      ? "complete"
+                      : std::string(sc::status_name(rec.status)) + ": " + rec.reason;
     const fs::path path = dir / "trajectories" / ("run_" + std::to_string(k) + ".csv");
     slosh::write_csv(path.string(), tr, meta);
-    std::cout << "  trajectory of run " << k << " (" << sc::status_name(rec.status) << "): " << path.string() << "\n";
+    std::cout << "  trajectory of run " << k << " (" << sc::status_name(rec.status)
+              << "): " << path.string() << "\n";
   }
 }
 
-int run(const Options& o, int rank, int size, const std::function<sc::CampaignResult(const Campaign&)>& fly) {
+int run(const Options& o, int rank, int size,
+        const std::function<sc::CampaignResult(const Campaign&)>& fly) {
   Campaign c;
   try {
     c = prepare(o);
@@ -171,8 +183,9 @@ int run(const Options& o, int rank, int size, const std::function<sc::CampaignRe
   if (rank == 0 && !o.quiet)
     std::cout << "slosh_campaign " << SLOSH_VERSION_STRING << ": " << c.scenario.name << " ("
               << c.scenario.description << "), "
-              << (c.options.indices.empty() ? std::to_string(c.options.runs) + " runs"
-                                            : std::to_string(c.options.indices.size()) + " selected runs")
+              << (c.options.indices.empty()
+                      ? std::to_string(c.options.runs) + " runs"
+                      : std::to_string(c.options.indices.size()) + " selected runs")
               << ", seed " << c.options.seed << ", " << c.spec.size() << " dispersed parameters, "
               << size << " process(es)\n";
   sc::stop_on_interrupt();
@@ -182,7 +195,8 @@ int run(const Options& o, int rank, int size, const std::function<sc::CampaignRe
   if (rank != 0) return 0;
   const sc::CampaignSummary s = sc::summarize(r);
   sc::write_results(o.out, r, s, c.scenario.description);
-  std::cout << "results: " << o.out << "/{runs.csv, summary.json, envelopes.csv, sensitivity.csv}\n";
+  std::cout << "results: " << o.out
+            << "/{runs.csv, summary.json, envelopes.csv, sensitivity.csv}\n";
   if (!o.quiet) print_summary(r, s, c.scenario.slosh_unit);
   if (o.save > 0 && !s.partial) save_trajectories(c, worst_runs(r, o.worst_by, o.save), o.out);
   bool plots_ok = true;
@@ -190,9 +204,10 @@ int run(const Options& o, int rank, int size, const std::function<sc::CampaignRe
     if (!slosh::examples::gnuplot_available()) {
       std::cout << "gnuplot not found: plots skipped (install gnuplot-nox)\n";
     } else {
-      plots_ok = slosh::examples::plot("campaign.gp", o.out, {},
-                                       {{"campaign", slosh::examples::gnuplot_quote(r.scenario)},
-                                        {"slosh_unit", slosh::examples::gnuplot_quote(c.scenario.slosh_unit)}});
+      plots_ok = slosh::examples::plot(
+          "campaign.gp", o.out, {},
+          {{"campaign", slosh::examples::gnuplot_quote(r.scenario)},
+           {"slosh_unit", slosh::examples::gnuplot_quote(c.scenario.slosh_unit)}});
       if (plots_ok) std::cout << "plots: " << o.out << "/" << r.scenario << "_*.png\n";
     }
   }
@@ -214,14 +229,16 @@ int main(int argc, char** argv) {
 #else
   const int rank = 0, size = 1;
 #endif
-  CLI::App app{"Monte Carlo dispersion campaign of a Vega AVUM case (docs/campaigns.md): runs "
-               "the scenario of a JSON specification with its parameters drawn per run from "
-               "(seed, run index), on threads, or across processes under mpirun."};
+  CLI::App app{
+      "Monte Carlo dispersion campaign of a Vega AVUM case (docs/campaigns.md): runs "
+      "the scenario of a JSON specification with its parameters drawn per run from "
+      "(seed, run index), on threads, or across processes under mpirun."};
   app.set_version_flag("--version", std::string("slosh ") + SLOSH_VERSION_STRING);
   Options o;
   app.add_option("--spec", o.spec, "campaign specification (JSON, docs/campaigns.md)")->required();
   app.add_option("--runs", o.runs, "number of runs (default: the file's \"runs\")");
-  app.add_option("--seed", o.seed, "the campaign's seed, >= 0 (default: the file's \"seed\", else 0)");
+  app.add_option("--seed", o.seed,
+                 "the campaign's seed, >= 0 (default: the file's \"seed\", else 0)");
   app.add_option("--threads", o.threads, "worker threads per process (0: one per core)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
@@ -231,22 +248,25 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--worst-by", o.worst_by, "metric ranking the runs for --save-trajectories")
       ->capture_default_str();
-  app.add_option("--indices", o.indices, "run only these run indices (comma separated), e.g. to repeat a few")
+  app.add_option("--indices", o.indices,
+                 "run only these run indices (comma separated), e.g. to repeat a few")
       ->delimiter(',');
   app.add_option("--t-end", o.t_end, "burn length [s] (default: the file's \"t_end\", else 660)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--quiet", o.quiet, "no progress line and no table");
   app.add_flag("--no-plots", o.no_plots, "do not run gnuplot");
+  app.add_flag("--no-envelopes", o.no_envelopes,
+               "record no envelope samples (3.9 kB per run; for very large campaigns)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
   }
-  if (o.runs < 0) {
+  if (app.count("--runs") > 0 && o.runs <= 0) {
     if (rank == 0) std::cerr << "error: --runs = " << o.runs << ": must be > 0\n";
     return 2;
   }
-  if (o.seed < -1) {
+  if (app.count("--seed") > 0 && o.seed < 0) {
     if (rank == 0) std::cerr << "error: --seed = " << o.seed << ": must be >= 0\n";
     return 2;
   }

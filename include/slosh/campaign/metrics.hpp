@@ -73,11 +73,14 @@ struct RunMetrics {
   double slosh_end = 0;         ///< max_n |eta_n| at the end
   double peak_slosh = 0;        ///< max over samples of max_n |eta_n|
   double peak_slosh_ratio = 0;  ///< peak_slosh / slosh bound (0 with no bound)
-  double out_of_bounds_s = 0;   ///< time with some |eta_n| beyond the bound [s]
-  double peak_delta_deg = 0;    ///< max |applied gimbal angle| [deg]
-  double peak_moment = 0;       ///< max |applied pitching moment| [N m]
-  double saturated_s = 0;       ///< time in which a limit changed the command [s]
-  double infeasible_s = 0;      ///< time in which the command had no real gimbal angle [s]
+  /// Time with some |eta_n| beyond the bound [s]: from the trajectory's own flags
+  /// (Trajectory::slosh_out_of_bounds, set by simulate() with SimulationOptions::slosh_bound)
+  /// when it has them, else against MetricOptions::slosh_bound.
+  double out_of_bounds_s = 0;
+  double peak_delta_deg = 0;  ///< max |applied gimbal angle| [deg]
+  double peak_moment = 0;     ///< max |applied pitching moment| [N m]
+  double saturated_s = 0;     ///< time in which a limit changed the command [s]
+  double infeasible_s = 0;    ///< time in which the command had no real gimbal angle [s]
   /// Time after which |theta| stays within MetricOptions::theta_tolerance [s] (0 if it always
   /// was; NaN if it is outside at the last sample).
   double settle_theta_s = 0;
@@ -136,10 +139,14 @@ double settling_time(const Trajectory& tr, double tol, Value&& value) {
     m.peak_slosh = std::max(m.peak_slosh, s.segment(4, modes).cwiseAbs().maxCoeff());
   const bool bounded = std::isfinite(o.slosh_bound);
   m.peak_slosh_ratio = bounded ? m.peak_slosh / o.slosh_bound : 0.0;
-  if (bounded)
+  if (tr.slosh_out_of_bounds.size() == tr.size()) {  // simulate() flagged them (its bound)
+    m.out_of_bounds_s = flagged_time(
+        tr, [&](std::size_t k) { return static_cast<bool>(tr.slosh_out_of_bounds[k]); });
+  } else if (bounded) {
     m.out_of_bounds_s = flagged_time(tr, [&](std::size_t k) {
       return tr.x[k].segment(4, modes).cwiseAbs().maxCoeff() > o.slosh_bound;
     });
+  }
   for (const PolicySample& p : tr.policy) {
     m.peak_delta_deg = std::max(m.peak_delta_deg, std::abs(p.applied.delta) * deg);
     m.peak_moment = std::max(m.peak_moment, std::abs(p.applied.M));

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: MIT
+// Campaign throughput (slosh::campaign::run_campaign, docs/benchmarks.md): runs/s of a dispersed
+// campaign of the AVUM two-mass Lyapunov and pendulum LQR scenarios (slosh/campaign/scenarios.hpp,
+// 660 s burns), on 1 thread and on every hardware thread.
+//
+// Each iteration runs the whole campaign (kRuns runs, seed 1, thread start-up and the summary's
+// inputs included). With more than one thread every iteration first runs the same campaign on one
+// thread (not part of the reported time), so that `speedup` compares two passes made under the
+// same machine load, in the same run. Counters: runs_per_s (wall clock), steps and rhs_calls (per
+// run, CVODE's), and for threads > 1 runs_per_s_1thread and speedup.
+#include "instances/campaign_loops.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <numbers>
+#include <thread>
+
+#include <benchmark/benchmark.h>
+
+#include "slosh/campaign/campaign.hpp"
+#include "slosh/campaign/scenarios.hpp"
+
+namespace {
+
+namespace sc = slosh::campaign;
+
+/// The dispersions of the benchmark: thrust, the first slosh frequency, the initial attitude and
+/// the thrust misalignment.
+sc::DispersionSpec spec_for(const sc::Scenario& s) {
+  const auto nominal = [&](const char* p) {
+    return s.parameters[static_cast<std::size_t>(s.find(p))].nominal;
+  };
+  sc::DispersionSpec spec;
+  spec.add("body.F", sc::Distribution::normal(nominal("body.F"), 0.02 * nominal("body.F")))
+      .add("x0.theta",
+           sc::Distribution::uniform(nominal("x0.theta") - 0.0175, nominal("x0.theta") + 0.0175))
+      .add("actuator.delta_bias", sc::Distribution::normal(0.0, 0.1 * std::numbers::pi / 180.0));
+  if (s.find("modes[0].omega") >= 0)
+    spec.add("modes[0].omega",
+             sc::Distribution::normal(nominal("modes[0].omega"), 0.05 * nominal("modes[0].omega")));
+  else
+    spec.add("pendulums[0].a",
+             sc::Distribution::normal(nominal("pendulums[0].a"), 0.05 * nominal("pendulums[0].a")));
+  return spec;
+}
+
+void campaign(benchmark::State& st, const sc::Scenario& s, long runs) {
+  const int threads = static_cast<int>(st.range(0));
+  const sc::DispersionSpec spec = spec_for(s);
+  sc::CampaignOptions o;
+  o.runs = runs;
+  o.seed = 1;
+  double elapsed = 0.0, elapsed_one = 0.0, steps = 0.0, rhs = 0.0;
+  for (auto _ : st) {
+    if (threads > 1) {
+      o.threads = 1;
+      elapsed_one += sc::run_campaign(s, spec, o).wall_s;
+    }
+    o.threads = threads;
+    const sc::CampaignResult r = sc::run_campaign(s, spec, o);
+    st.SetIterationTime(r.wall_s);
+    elapsed += r.wall_s;
+    for (const sc::RunRecord& rec : r.records) {
+      steps += static_cast<double>(rec.metrics.steps);
+      rhs += static_cast<double>(rec.metrics.rhs_calls);
+    }
+    benchmark::DoNotOptimize(r.records.data());
+  }
+  const double n = static_cast<double>(runs) * static_cast<double>(st.iterations());
+  st.counters["runs_per_s"] = n / elapsed;
+  st.counters["steps"] = steps / n;
+  st.counters["rhs_calls"] = rhs / n;
+  st.counters["threads"] = threads;
+  if (threads > 1) {
+    st.counters["runs_per_s_1thread"] = n / elapsed_one;
+    st.counters["speedup"] = elapsed_one / elapsed;
+  }
+}
+
+int register_all() {
+  static const sc::Scenario two_mass = sc::two_mass_lyapunov_scenario();
+  static const sc::Scenario pendulum = sc::pendulum_lqr_scenario();
+  const int hw = std::max(2, static_cast<int>(std::thread::hardware_concurrency()));
+  benchmark::RegisterBenchmark("campaign/two_mass_lyapunov",
+                               [](benchmark::State& st) { campaign(st, two_mass, 32); })
+      ->ArgName("threads")
+      ->Arg(1)
+      ->Arg(hw)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("campaign/pendulum_lqr",
+                               [](benchmark::State& st) { campaign(st, pendulum, 128); })
+      ->ArgName("threads")
+      ->Arg(1)
+      ->Arg(hw)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond);
+  return 0;
+}
+
+[[maybe_unused]] const int registered = register_all();
+
+}  // namespace
