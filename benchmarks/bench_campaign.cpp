@@ -3,10 +3,10 @@
 // campaign of the AVUM two-mass Lyapunov and pendulum LQR scenarios (slosh/campaign/scenarios.hpp,
 // 660 s burns), on 1 thread and on every hardware thread.
 //
-// Each iteration runs the whole campaign (kRuns runs, seed 1, thread start-up and the summary's
-// inputs included). With more than one thread every iteration first runs the same campaign on one
-// thread (not part of the reported time), so that `speedup` compares two passes made under the
-// same machine load, in the same run. Counters: runs_per_s (wall clock), steps and rhs_calls (per
+// Each iteration runs the whole campaign (128 runs, seed 1, thread start-up included). With more
+// than one thread every iteration also runs the same campaign on one thread just before and just
+// after the timed pass (not part of the reported time; the two are averaged), so that `speedup`
+// compares passes made under the same machine load, in the same run. Counters: runs_per_s (wall clock), steps and rhs_calls (per
 // run, CVODE's), and for threads > 1 runs_per_s_1thread and speedup.
 #include "instances/campaign_loops.hpp"
 
@@ -51,13 +51,17 @@ void campaign(benchmark::State& st, const sc::Scenario& s, long runs) {
   o.runs = runs;
   o.seed = 1;
   double elapsed = 0.0, elapsed_one = 0.0, steps = 0.0, rhs = 0.0;
+  const auto one_thread_pass = [&] {
+    o.threads = 1;
+    return sc::run_campaign(s, spec, o).wall_s;
+  };
   for (auto _ : st) {
-    if (threads > 1) {
-      o.threads = 1;
-      elapsed_one += sc::run_campaign(s, spec, o).wall_s;
-    }
+    // The 1-thread reference brackets the timed pass (before and after, averaged), so that a
+    // drift of the machine's speed during the iteration does not bias the speed-up.
+    if (threads > 1) elapsed_one += 0.5 * one_thread_pass();
     o.threads = threads;
     const sc::CampaignResult r = sc::run_campaign(s, spec, o);
+    if (threads > 1) elapsed_one += 0.5 * one_thread_pass();
     st.SetIterationTime(r.wall_s);
     elapsed += r.wall_s;
     for (const sc::RunRecord& rec : r.records) {
@@ -82,7 +86,7 @@ int register_all() {
   static const sc::Scenario pendulum = sc::pendulum_lqr_scenario();
   const int hw = std::max(2, static_cast<int>(std::thread::hardware_concurrency()));
   benchmark::RegisterBenchmark("campaign/two_mass_lyapunov",
-                               [](benchmark::State& st) { campaign(st, two_mass, 32); })
+                               [](benchmark::State& st) { campaign(st, two_mass, 128); })
       ->ArgName("threads")
       ->Arg(1)
       ->Arg(hw)
