@@ -326,13 +326,13 @@ endif()
 if(SLOSH_BUILD_TESTS)
   set(_campaign_check "${CMAKE_CURRENT_SOURCE_DIR}/campaign_check.cmake")
   set(_campaign_spec "${CMAKE_CURRENT_SOURCE_DIR}/campaigns/two_mass.json")
-  foreach(mode run bad)
+  foreach(mode run bad interrupt)
     add_test(NAME example.campaign.${mode}
              COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:slosh_campaign> -DMODE=${mode}
                      -DSPEC=${_campaign_spec} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/campaign_${mode}
                      -P "${_campaign_check}")
   endforeach()
-  set_tests_properties(example.campaign.run PROPERTIES PROCESSORS 2)
+  set_tests_properties(example.campaign.run example.campaign.interrupt PROPERTIES PROCESSORS 2)
   if(SLOSH_HAVE_MPI)
     # Open MPI refuses more ranks than cores without --oversubscribe, and root without the
     # two variables (CI runs as root).

@@ -6,6 +6,8 @@
 # MODE mpi:        the same campaign with 1 thread, then under mpiexec -np 2 with 2 threads
 #                  each: runs.csv byte for byte identical; a repeat of runs 3 and 17 alone
 #                  (--indices) gives the same two rows.
+# MODE interrupt:  SIGINT during a campaign: complete rows of the finished runs, a partial
+#                  summary, exit status 130.
 # MODE bad:        bad inputs (unknown parameter, negative sd, empty range, excluding
 #                  truncation, --runs 0, unwritable --out): exit status 2, one line naming the
 #                  field on stderr, nothing written.
@@ -106,6 +108,37 @@ elseif(MODE STREQUAL "bad")
   if(NOT log MATCHES "--out = .*not a directory")
     message(FATAL_ERROR "unwritable --out: ${log}")
   endif()
+elseif(MODE STREQUAL "interrupt")
+  # SIGINT after 3 s (coreutils timeout) into a campaign of about 25 s: the finished runs are
+  # written as complete rows, summary.json says partial, the exit status is 130.
+  find_program(TIMEOUT timeout REQUIRED)
+  execute_process(COMMAND "${TIMEOUT}" --preserve-status -s INT 3 "${EXE}" --spec "${SPEC}"
+                          --runs 2000 --threads 2 --quiet --no-plots --out "${OUT}/int"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  if(NOT rc EQUAL 130)
+    message(FATAL_ERROR "exit status ${rc}, expected 130 (interrupted)\n${o}\n${e}")
+  endif()
+  file(READ "${OUT}/int/summary.json" json)
+  string(JSON partial GET "${json}" partial)
+  string(JSON finished GET "${json}" runs_finished)
+  if(NOT partial STREQUAL "ON" OR NOT finished GREATER 0 OR NOT finished LESS 2000)
+    message(FATAL_ERROR "summary.json: partial ${partial}, runs_finished ${finished}")
+  endif()
+  file(STRINGS "${OUT}/int/runs.csv" rows)
+  list(LENGTH rows n)
+  math(EXPR expected "${finished} + 1")
+  if(NOT n EQUAL expected)
+    message(FATAL_ERROR "runs.csv has ${n} lines, expected ${expected} (header + finished runs)")
+  endif()
+  list(GET rows 0 header)
+  string(REGEX REPLACE "[^,]" "" hc "${header}")
+  foreach(row IN LISTS rows)
+    string(REGEX REPLACE "[^,]" "" rcomma "${row}")
+    if(NOT rcomma STREQUAL hc AND NOT row MATCHES "\"")
+      message(FATAL_ERROR "incomplete row in runs.csv: ${row}")
+    endif()
+  endforeach()
+  message(STATUS "interrupted after ${finished} of 2000 runs: ${n} lines in runs.csv")
 else()
-  message(FATAL_ERROR "MODE = '${MODE}': run, mpi or bad")
+  message(FATAL_ERROR "MODE = '${MODE}': run, mpi, bad or interrupt")
 endif()

@@ -171,13 +171,23 @@ void save_trajectories(const Campaign& c, const std::vector<std::uint64_t>& runs
   }
 }
 
+/// `all_ok(ok)`: true when every process prepared its campaign (under MPI an all-reduce, so that
+/// no rank enters the campaign's collectives while another has given up; one process: ok).
 int run(const Options& o, int rank, int size,
-        const std::function<sc::CampaignResult(const Campaign&)>& fly) {
+        const std::function<sc::CampaignResult(const Campaign&)>& fly,
+        const std::function<bool(bool)>& all_ok) {
   Campaign c;
+  std::string error;
   try {
     c = prepare(o);
   } catch (const std::exception& e) {
-    if (rank == 0) std::cerr << "error: " << e.what() << "\n";
+    error = e.what();
+  }
+  if (!all_ok(error.empty())) {
+    if (!error.empty() && (rank == 0 || size > 1))
+      std::cerr << (size > 1 ? "error (rank " + std::to_string(rank) + "): "
+                             : std::string("error: "))
+                << error << "\n";
     return 2;
   }
   if (rank == 0 && !o.quiet)
@@ -271,12 +281,24 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    return run(o, rank, size, [&](const Campaign& c) {
+    return run(
+        o, rank, size,
+        [&](const Campaign& c) {
 #if defined(SLOSH_CAMPAIGN_MPI)
-      if (session) return sc::mpi::run_campaign(session->comm(), c.scenario, c.spec, c.options);
+          if (session) return sc::mpi::run_campaign(session->comm(), c.scenario, c.spec, c.options);
 #endif
-      return sc::run_campaign(c.scenario, c.spec, c.options);
-    });
+          return sc::run_campaign(c.scenario, c.spec, c.options);
+        },
+        [&](bool ok) {
+#if defined(SLOSH_CAMPAIGN_MPI)
+          if (session) {
+            int mine = ok ? 1 : 0, all = 0;
+            MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, session->comm());
+            return all == 1;
+          }
+#endif
+          return ok;
+        });
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
 #if defined(SLOSH_CAMPAIGN_MPI)

@@ -491,6 +491,22 @@ TEST(CampaignOutput, UnwritableDirectoriesAreRefused) {
   fs::remove(file);
 }
 
+TEST(CampaignOutput, ProgressLineOnATerminalOnly) {
+  testing::internal::CaptureStderr();
+  const TerminalProgress on(true), off(false);
+  on({5, 10, 2.0, false});
+  off({5, 10, 2.0, false});
+  on({10, 10, 4.0, true});
+  const std::string err = testing::internal::GetCapturedStderr();
+  // 5 runs in 2 s: 2.5 runs/s, 5 left: 2 s; rewritten in place (\r), a newline at the end.
+  EXPECT_NE(err.find("\r  5/10 runs  2.5 runs/s  ETA 2 s"), std::string::npos) << err;
+  EXPECT_EQ(err.find("5/10"), err.rfind("5/10")) << "the disabled line printed";
+  EXPECT_NE(err.find("10/10 runs  2.5 runs/s  ETA 0 s"), std::string::npos) << err;
+  EXPECT_EQ(err.back(), '\n');
+  // By default it is on exactly when stderr is a terminal (under ctest: a pipe, so off).
+  EXPECT_EQ(TerminalProgress().enabled(), ::isatty(STDERR_FILENO) != 0);
+}
+
 // --- The AVUM scenarios -----------------------------------------------------------------------
 
 TEST(CampaignScenarios, NominalRunEqualsTheUnwrappedController) {

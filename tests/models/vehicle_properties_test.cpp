@@ -12,6 +12,7 @@
 #include "support/eigen_assertions.hpp"
 #include "support/finite_difference.hpp"
 #include "support/rk4.hpp"
+#include "support/sanitized.hpp"
 
 namespace slosh {
 namespace {
@@ -87,13 +88,17 @@ TYPED_TEST(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping) 
     const double Pscale = P0.inertial.norm();
     const double Hscale = std::max(std::abs(P0.angular_about_com), 1.0);
     double worst_e = 0.0, worst_p = 0.0, worst_h = 0.0;
-    test::rk4_integrate(free_rhs(v), x0, 1e-3, 100000, [&](long i, const Eigen::VectorXd& x) {
-      if (i % 50 != 0) return;
-      worst_e = std::max(worst_e, std::abs(v.energy(x) - E0) / E0);
-      const auto P = v.momentum(x);
-      worst_p = std::max(worst_p, (P.inertial - P0.inertial).norm() / Pscale);
-      worst_h = std::max(worst_h, std::abs(P.angular_about_com - P0.angular_about_com) / Hscale);
-    });
+    // 100 s of RK4 (5 s under a sanitizer: support/sanitized.hpp).
+    test::rk4_integrate(
+        free_rhs(v), x0, 1e-3, test::sanitized_steps(100000),
+        [&](long i, const Eigen::VectorXd& x) {
+          if (i % 50 != 0) return;
+          worst_e = std::max(worst_e, std::abs(v.energy(x) - E0) / E0);
+          const auto P = v.momentum(x);
+          worst_p = std::max(worst_p, (P.inertial - P0.inertial).norm() / Pscale);
+          worst_h =
+              std::max(worst_h, std::abs(P.angular_about_com - P0.angular_about_com) / Hscale);
+        });
     EXPECT_LT(worst_e, 1e-8) << "trial " << trial;
     EXPECT_LT(worst_p, 1e-9) << "trial " << trial;
     EXPECT_LT(worst_h, 1e-9) << "trial " << trial;

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <condition_variable>
 #include <cstdint>
 #include <cstring>
@@ -19,6 +20,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -261,12 +263,12 @@ inline RunRecord run_one(const Scenario& s, const DispersionSpec& spec, std::uin
   return r;
 }
 
-/// Runs a campaign on a pool of threads. Validates everything before the first run: the
-/// options (runs > 0 unless indices are given, threads >= 0), the scenario (a run function,
+/// The checks run_campaign() makes before the first run: the options (runs > 0 unless indices
+/// are given, threads >= 0, a positive progress interval), the scenario (a run function,
 /// increasing envelope times) and every dispersed parameter's name.
-/// @throws std::invalid_argument naming the field, value and rule; nothing is run then.
-inline CampaignResult run_campaign(const Scenario& s, const DispersionSpec& spec,
-                                   const CampaignOptions& o) {
+/// @throws std::invalid_argument naming the field, value and rule.
+inline void validate_campaign(const Scenario& s, const DispersionSpec& spec,
+                              const CampaignOptions& o) {
   if (!s.run) throw std::invalid_argument("Scenario.run: empty function");
   if (o.indices.empty() && o.runs <= 0)
     throw_invalid("CampaignOptions.runs", static_cast<double>(o.runs), "must be > 0");
@@ -278,7 +280,11 @@ inline CampaignResult run_campaign(const Scenario& s, const DispersionSpec& spec
       throw_invalid(indexed("Scenario.envelope_times", static_cast<int>(i)), s.envelope_times[i],
                     "must be increasing");
   check_parameters(s, spec);
+}
 
+/// The run indices a campaign flies: 0 .. runs - 1, or CampaignOptions::indices sorted without
+/// repeats.
+inline std::vector<std::uint64_t> campaign_indices(const CampaignOptions& o) {
   std::vector<std::uint64_t> indices = o.indices;
   if (indices.empty()) {
     indices.resize(static_cast<std::size_t>(o.runs));
@@ -287,6 +293,16 @@ inline CampaignResult run_campaign(const Scenario& s, const DispersionSpec& spec
     std::sort(indices.begin(), indices.end());
     indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
   }
+  return indices;
+}
+
+/// Runs a campaign on a pool of threads, after validate_campaign(): nothing is run when that
+/// throws.
+/// @throws std::invalid_argument naming the field, value and rule.
+inline CampaignResult run_campaign(const Scenario& s, const DispersionSpec& spec,
+                                   const CampaignOptions& o) {
+  validate_campaign(s, spec, o);
+  const std::vector<std::uint64_t> indices = campaign_indices(o);
   int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::max(1, std::min<int>(threads, static_cast<int>(indices.size())));
 
@@ -486,7 +502,7 @@ inline CampaignSummary summarize(const CampaignResult& r) {
 /// processes of one MPI job share it).
 inline void serialize(const RunRecord& r, std::string& out) {
   const auto put = [&](const void* p, std::size_t n) {
-    out.append(static_cast<const char*>(p), n);
+    if (n > 0) out.append(static_cast<const char*>(p), n);  // an empty vector's data() may be null
   };
   const auto put_u64 = [&](std::uint64_t v) { put(&v, sizeof v); };
   put_u64(r.index);
@@ -512,6 +528,7 @@ inline RunRecord deserialize(std::string_view in, std::size_t& pos) {
   const auto get = [&](void* p, std::size_t n) {
     if (n > in.size() || pos > in.size() - n)
       throw std::runtime_error("campaign record: truncated at byte " + std::to_string(pos));
+    if (n == 0) return;  // an empty vector's data() may be null: no memcpy from or to it
     std::memcpy(p, in.data() + pos, n);
     pos += n;
   };

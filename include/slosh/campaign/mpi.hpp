@@ -127,37 +127,6 @@ class Session {
 
 namespace detail {
 
-/// The checks of campaign::run_campaign(), with its messages, without running anything.
-/// @throws std::invalid_argument as campaign::run_campaign() does.
-inline void validate_campaign(const Scenario& s, const DispersionSpec& spec,
-                              const CampaignOptions& o) {
-  if (!s.run) throw std::invalid_argument("Scenario.run: empty function");
-  if (o.indices.empty() && o.runs <= 0)
-    throw_invalid("CampaignOptions.runs", static_cast<double>(o.runs), "must be > 0");
-  if (o.threads < 0)
-    throw_invalid("CampaignOptions.threads", o.threads, "must be >= 0 (0: one per core)");
-  require_positive("CampaignOptions.progress_interval_s", o.progress_interval_s);
-  for (std::size_t i = 1; i < s.envelope_times.size(); ++i)
-    if (!(s.envelope_times[i] > s.envelope_times[i - 1]))
-      throw_invalid(indexed("Scenario.envelope_times", static_cast<int>(i)), s.envelope_times[i],
-                    "must be increasing");
-  check_parameters(s, spec);
-}
-
-/// The run indices of a campaign as run_campaign() flies them: 0 .. runs - 1, or the given
-/// indices sorted without repeats.
-inline std::vector<std::uint64_t> campaign_indices(const CampaignOptions& o) {
-  std::vector<std::uint64_t> indices = o.indices;
-  if (indices.empty()) {
-    indices.resize(static_cast<std::size_t>(o.runs));
-    for (std::size_t k = 0; k < indices.size(); ++k) indices[k] = k;
-  } else {
-    std::sort(indices.begin(), indices.end());
-    indices.erase(std::unique(indices.begin(), indices.end()), indices.end());
-  }
-  return indices;
-}
-
 /// A hash of what every rank must agree on: scenario, parameters, dispersions, seed, indices,
 /// envelope settings (not the threads, which may differ).
 inline std::uint64_t campaign_fingerprint(const Scenario& s, const DispersionSpec& spec,
@@ -214,8 +183,8 @@ inline CampaignResult run_campaign(MPI_Comm comm, const Scenario& s, const Dispe
     if (root < 0 || root >= size)
       throw_invalid("root", root,
                     "must be a rank of the communicator, in [0, " + std::to_string(size) + ")");
-    validate_campaign(s, spec, o);
-    indices = campaign_indices(o);
+    campaign::validate_campaign(s, spec, o);
+    indices = campaign::campaign_indices(o);
   } catch (const std::invalid_argument& e) {
     error = e.what();
   }

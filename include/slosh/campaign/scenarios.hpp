@@ -23,10 +23,12 @@
 //   controller.gain_scale (LQR: the plant sees K scaled by it)
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
