@@ -129,8 +129,16 @@ if(SLOSH_HAVE_MPI)
                    ${MPIEXEC_PREFLAGS} $<TARGET_FILE:mpi_campaign_test> ${MPIEXEC_POSTFLAGS})
   # Open MPI refuses to run as root (containers, CI) unless both variables are set; they are
   # ignored otherwise.
+  set(_slosh_mpi_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    # Open MPI's own allocations (its components, unloaded at MPI_Finalize, hence frames in
+    # "<unknown module>") are reported by LeakSanitizer: leak checks off for this test only. The
+    # same campaign code is leak-checked in campaign_test; ASan and UBSan stay on.
+    list(APPEND _slosh_mpi_env
+         "ASAN_OPTIONS=detect_leaks=0:strict_string_checks=1:detect_stack_use_after_return=1")
+  endif()
   set_tests_properties(campaign.mpi.np2 PROPERTIES
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+    ENVIRONMENT "${_slosh_mpi_env}"
     PROCESSORS 2 TIMEOUT 120)
 else()
   _slosh_skipped_test(campaign.mpi.np2
