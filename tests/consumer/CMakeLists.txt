@@ -89,6 +89,13 @@ if(SLOSH_INSTALL)
                       ARGS ${_slosh_find_common}
                       "-DSLOSH_CONSUMER_WITH_CVODE=OFF"
                       "-DSLOSH_CONSUMER_REQUEST_VERSION=${_slosh_next}")
+  # The optional MPI component: find_package(slosh 0.1 REQUIRED COMPONENTS mpi) and a program
+  # including <slosh/campaign/mpi.hpp> (issue #15).
+  if(SLOSH_HAVE_MPI)
+    slosh_consumer_test(find_package.mpi FIXTURE ARGS ${_slosh_find_common}
+                        "-DSLOSH_CONSUMER_WITH_CVODE=OFF"
+                        "-DSLOSH_CONSUMER_EXTRA_COMPONENTS=mpi")
+  endif()
   # An unknown required component must be refused with a clear message.
   slosh_consumer_test(find_package.unknown_component FIXTURE
                       FAIL_REGEX "unknown component 'no_such_component'"

@@ -134,3 +134,13 @@ if(NOT step_out MATCHES "slosh consumer OK")
   message(FATAL_ERROR "consumer ran but did not report success:\n${step_out}")
 endif()
 message(STATUS "${step_out}")
+
+# The `mpi` component's program, when the consumer built one (COMPONENTS mpi).
+if(EXISTS "${CONSUMER_BINARY_DIR}/bin/slosh_mpi_consumer")
+  run_step(run_mpi "${CONSUMER_BINARY_DIR}/bin/slosh_mpi_consumer")
+  require_success("run the slosh::mpi consumer")
+  if(NOT step_out MATCHES "not under an MPI launcher, MPI initialized = 0")
+    message(FATAL_ERROR "the slosh::mpi consumer did not report success:\n${step_out}")
+  endif()
+  message(STATUS "${step_out}")
+endif()

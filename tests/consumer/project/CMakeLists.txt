@@ -131,3 +131,13 @@ if(SLOSH_CONSUMER_WITH_CVODE)
 endif()
 # $<1:...> keeps multi-config generators from appending a per-configuration sub-directory.
 set_target_properties(slosh_consumer PROPERTIES RUNTIME_OUTPUT_DIRECTORY $<1:${CMAKE_BINARY_DIR}/bin>)
+# The `mpi` component (find_package(slosh COMPONENTS mpi)): slosh::mpi and a program using it.
+if("mpi" IN_LIST SLOSH_CONSUMER_EXTRA_COMPONENTS)
+  if(NOT slosh_mpi_FOUND OR NOT TARGET slosh::mpi)
+    message(FATAL_ERROR "COMPONENTS mpi: slosh_mpi_FOUND / slosh::mpi missing")
+  endif()
+  add_executable(slosh_mpi_consumer mpi_main.cpp)
+  target_link_libraries(slosh_mpi_consumer PRIVATE slosh::mpi)
+  set_target_properties(slosh_mpi_consumer PROPERTIES
+                        RUNTIME_OUTPUT_DIRECTORY $<1:${CMAKE_BINARY_DIR}/bin>)
+endif()
