@@ -40,7 +40,8 @@ namespace fs = std::filesystem;
 struct Options {
   std::string spec;
   long runs = 0;           ///< 0: the file's
-  std::int64_t seed = -1;  ///< -1: the file's (or 0)
+  std::uint64_t seed = 0;  ///< used when given (else the file's, or 0)
+  bool seed_given = false;
   int threads = 0;
   std::string out = "results/campaign";
   long save = 0;
@@ -74,12 +75,14 @@ Campaign prepare(const Options& o) {
   if (file.t_end) so.t_end = *file.t_end;
   if (o.t_end > 0) so.t_end = o.t_end;
   if (file.slosh_bound) so.slosh_bound = *file.slosh_bound;
-  Campaign c{make_scenario(file.scenario, so, o.spec), sc::make_spec(file, c.scenario), {}};
+  Campaign c;
+  c.scenario = make_scenario(file.scenario, so, o.spec);
+  c.spec = sc::make_spec(file, c.scenario);
   c.options.runs = o.runs > 0 ? o.runs : file.runs.value_or(0);
   if (c.options.runs <= 0 && o.indices.empty())
     throw std::invalid_argument(
         "--runs: not given (neither on the command line nor as \"runs\" in " + o.spec + ")");
-  c.options.seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : file.seed.value_or(0);
+  c.options.seed = o.seed_given ? o.seed : file.seed.value_or(0);
   c.options.threads = o.threads;
   c.options.indices = o.indices;
   c.options.envelopes = !o.no_envelopes;
@@ -248,21 +251,23 @@ int main(int argc, char** argv) {
   app.add_option("--spec", o.spec, "campaign specification (JSON, docs/campaigns.md)")->required();
   app.add_option("--runs", o.runs, "number of runs (default: the file's \"runs\")");
   app.add_option("--seed", o.seed,
-                 "the campaign's seed, >= 0 (default: the file's \"seed\", else 0)");
+                 "the campaign's seed, 0 .. 2^64 - 1 (default: the file's \"seed\", else 0)")
+      ->check(slosh::examples::finite_number(0.0, slosh::examples::kInf, false));
   app.add_option("--threads", o.threads, "worker threads per process (0: one per core)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(slosh::examples::finite_number(0.0, slosh::examples::kInf, false))
       ->capture_default_str();
   app.add_option("--out", o.out, "output directory")->capture_default_str();
   app.add_option("--save-trajectories", o.save,
                  "write the trajectories of the K worst runs (by --worst-by; failed runs first)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(slosh::examples::finite_number(0.0, slosh::examples::kInf, false));
   app.add_option("--worst-by", o.worst_by, "metric ranking the runs for --save-trajectories")
       ->capture_default_str();
   app.add_option("--indices", o.indices,
-                 "run only these run indices (comma separated), e.g. to repeat a few")
-      ->delimiter(',');
+                 "run only these run indices (comma separated, >= 0), e.g. to repeat a few")
+      ->delimiter(',')
+      ->check(slosh::examples::finite_number(0.0, slosh::examples::kInf, false));
   app.add_option("--t-end", o.t_end, "burn length [s] (default: the file's \"t_end\", else 660)")
-      ->check(CLI::PositiveNumber);
+      ->check(slosh::examples::finite_number(0.0, slosh::examples::kInf, true));
   app.add_flag("--quiet", o.quiet, "no progress line and no table");
   app.add_flag("--no-plots", o.no_plots, "do not run gnuplot");
   app.add_flag("--no-envelopes", o.no_envelopes,
@@ -270,14 +275,13 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
+    // --help and --version exit 0; every command-line error exits 2, as a bad specification.
+    const int rc = rank == 0 ? app.exit(e) : e.get_exit_code();
+    return rc == 0 ? 0 : 2;
   }
+  o.seed_given = app.count("--seed") > 0;
   if (app.count("--runs") > 0 && o.runs <= 0) {
     if (rank == 0) std::cerr << "error: --runs = " << o.runs << ": must be > 0\n";
-    return 2;
-  }
-  if (app.count("--seed") > 0 && o.seed < 0) {
-    if (rank == 0) std::cerr << "error: --seed = " << o.seed << ": must be >= 0\n";
     return 2;
   }
   try {

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,11 @@ TEST(CampaignRandom, UniformIsOpenIntervalAndDependsOnEveryInput) {
   EXPECT_NE(uniform01(7, 3, 1), uniform01(7, 3, 2));
   EXPECT_NE(uniform01(7, std::uint64_t{1} << 32, 1), uniform01(7, 0, 1));  // high run bits count
   EXPECT_EQ(uniform01(7, 3, 1), uniform01(7, 3, 1));
+  // The extremes of the mapping: 2^-53 and 1 - 2^-53, never 0 or 1 (53 bits + 1/2 would round the
+  // largest to exactly 1).
+  EXPECT_EQ(unit_interval(0), 0x1.0p-53);
+  EXPECT_EQ(unit_interval(~std::uint64_t{0}), 1.0 - 0x1.0p-53);
+  EXPECT_LT(unit_interval(~std::uint64_t{0}), 1.0);
   // FNV-1a 64 of "a" (the published test value 0xaf63dc4c8601ec8c).
   EXPECT_EQ(name_hash("a"), 0xaf63dc4c8601ec8cull);
 }
@@ -386,6 +392,63 @@ TEST(CampaignRunner, FailuresAreRecordedWithTheirReasonAndTheCampaignGoesOn) {
   EXPECT_NEAR(sum.envelopes[2].band[2][0], peak.stats.percentiles[2], 1e-6);
 }
 
+TEST(CampaignRunner, AFailedDrawKeepsTheRowComplete) {
+  // A user distribution that returns NaN for u < 0.3: those runs are invalid_parameters, with a
+  // (NaN) value per dispersion, and runs.csv keeps the header's column count on every row.
+  DispersionSpec spec = synthetic_spec();
+  spec.add("c2", Distribution::function([](double u) { return u < 0.3 ? NAN : u; }, "half broken"));
+  Scenario s = synthetic();
+  s.parameters.push_back({"c2", 0.0, "1", "unused"});
+  CampaignOptions o;
+  o.runs = 40;
+  const CampaignResult r = run_campaign(s, spec, o);
+  std::size_t bad = 0;
+  for (const RunRecord& rec : r.records) {
+    EXPECT_EQ(rec.drawn.size(), spec.size());
+    if (rec.status == RunStatus::kInvalidParameters &&
+        rec.reason.find("half broken") != std::string::npos)
+      ++bad;
+  }
+  EXPECT_GT(bad, 0u);
+  const std::string csv = runs_csv(r);
+  const auto fields = [](const std::string& line) {  // commas outside quotes, + 1
+    std::size_t n = 1;
+    bool quoted = false;
+    for (char ch : line) {
+      if (ch == '"') quoted = !quoted;
+      if (ch == ',' && !quoted) ++n;
+    }
+    return n;
+  };
+  std::istringstream in(csv);
+  std::string header, line;
+  std::getline(in, header);
+  while (std::getline(in, line)) EXPECT_EQ(fields(line), fields(header)) << line;
+}
+
+TEST(CampaignRunner, AFixedValueNoModelAcceptsIsRefusedBeforeAnyRun) {
+  slosh::campaign::ScenarioOptions so;
+  so.t_end = 1.0;
+  const Scenario s = two_mass_lyapunov_scenario(so);
+  CampaignOptions o;
+  o.runs = 3;
+  slosh::test::expect_invalid(
+      [&] {
+        (void)run_campaign(s, DispersionSpec{}.add("modes[0].zeta", Distribution::fixed(-0.1)), o);
+      },
+      {"modes[0].zeta = -0.1", "must be >= 0", "no run could fly"});
+  slosh::test::expect_invalid(
+      [&] {
+        (void)run_campaign(s, DispersionSpec{}.add("actuator.delta_scale", Distribution::fixed(-1)),
+                           o);
+      },
+      {"delta_scale = -1", "must be > 0"});
+  // A random draw may still be invalid for some runs: that is the run's status, not an error.
+  const CampaignResult r =
+      run_campaign(s, DispersionSpec{}.add("modes[0].zeta", Distribution::uniform(-1.0, 0.01)), o);
+  EXPECT_EQ(r.records.size(), 3u);
+}
+
 TEST(CampaignRunner, StopsOnRequestWithCompleteRecords) {
   Scenario s = synthetic();
   std::atomic<bool> stop{false};
@@ -488,6 +551,11 @@ TEST(CampaignOutput, UnwritableDirectoriesAreRefused) {
   slosh::test::expect_invalid([&] { check_output_directory(file / "sub", "--out"); },
                               {"not a directory"});
   EXPECT_NO_THROW(check_output_directory(fs::temp_directory_path() / "new_dir" / "deeper"));
+  // Root passes access(W_OK) everywhere; the probe directory finds /proc unwritable all the same.
+  if (fs::is_directory("/proc/self"))
+    slosh::test::expect_invalid(
+        [&] { check_output_directory("/proc/slosh_campaign_probe", "--out"); },
+        {"--out = /proc/slosh_campaign_probe", "cannot be written"});
   fs::remove(file);
 }
 

@@ -64,6 +64,11 @@ struct Scenario {
   /// Times of the envelope samples (theta, delta, slosh amplitude per run) [s], increasing.
   std::vector<double> envelope_times;
   std::function<RunOutcome(std::span<const double> values)> run;
+  /// Optional: checks a set of values without flying (builds the model and throws
+  /// std::invalid_argument naming the parameter, e.g. "modes[0].zeta = -0.1: must be >= 0").
+  /// validate_campaign() calls it with the nominal values and every `fixed` dispersion applied,
+  /// so that a fixed value no model accepts is refused before any run instead of failing all.
+  std::function<void(std::span<const double> values)> validate;
 
   /// Position of the parameter called `name`, or -1.
   [[nodiscard]] long find(std::string_view parameter) const {
@@ -190,6 +195,8 @@ inline std::vector<float> envelope_of(const Scenario& s, const Trajectory& tr) {
   std::vector<float> e(kEnvelopeCount * n, std::numeric_limits<float>::quiet_NaN());
   constexpr double deg = 180.0 / 3.14159265358979323846;
   const bool has_policy = tr.policy.size() == tr.size();
+  for (const Eigen::VectorXd& x : tr.x)  // a state without the scenario's modes: no envelope
+    if (x.size() < 4 + 2 * s.modes) return e;
   for (std::size_t i = 0; i < n; ++i) {
     const double t = s.envelope_times[i];
     e[i] = interpolate_sample(tr.t, t, [&](std::size_t k) { return tr.x[k](2) * deg; });
@@ -221,6 +228,8 @@ inline RunRecord run_one(const Scenario& s, const DispersionSpec& spec, std::uin
     values = parameter_values(s, spec, seed, index, r.drawn);
   } catch (const std::exception& e) {
     fail(RunStatus::kInvalidParameters, e.what());
+    // One value per dispersion in every record (runs.csv keeps its columns): NaN, written empty.
+    r.drawn.assign(spec.size(), std::numeric_limits<double>::quiet_NaN());
     return r;
   }
   const auto record_partial = [&](const Trajectory& tr) {
@@ -270,6 +279,8 @@ inline RunRecord run_one(const Scenario& s, const DispersionSpec& spec, std::uin
 inline void validate_campaign(const Scenario& s, const DispersionSpec& spec,
                               const CampaignOptions& o) {
   if (!s.run) throw std::invalid_argument("Scenario.run: empty function");
+  if (s.modes < 1)
+    throw_invalid("Scenario.modes", static_cast<double>(s.modes), "must be >= 1 (slosh modes)");
   if (o.indices.empty() && o.runs <= 0)
     throw_invalid("CampaignOptions.runs", static_cast<double>(o.runs), "must be > 0");
   if (o.threads < 0)
@@ -280,6 +291,20 @@ inline void validate_campaign(const Scenario& s, const DispersionSpec& spec,
       throw_invalid(indexed("Scenario.envelope_times", static_cast<int>(i)), s.envelope_times[i],
                     "must be increasing");
   check_parameters(s, spec);
+  if (s.validate) {
+    std::vector<double> v(s.parameters.size());
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = s.parameters[i].nominal;
+    for (const Dispersion& d : spec.items())
+      if (d.distribution.kind() == Distribution::Kind::kFixed)
+        v[static_cast<std::size_t>(s.find(d.parameter))] = d.distribution.mean();
+    try {
+      s.validate(v);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(e.what()) +
+                                  " (the nominal values with the fixed dispersions applied: no "
+                                  "run could fly)");
+    }
+  }
 }
 
 /// The run indices a campaign flies: 0 .. runs - 1, or CampaignOptions::indices sorted without
@@ -323,34 +348,53 @@ inline CampaignResult run_campaign(const Scenario& s, const DispersionSpec& spec
   std::mutex m;
   std::condition_variable cv;
   const auto start = std::chrono::steady_clock::now();
+  // An exception that escapes a worker (out of memory while recording a failure), the progress
+  // callback or a thread's creation stops the campaign; the threads are joined and the first
+  // such exception is rethrown.
+  std::atomic<bool> abort{false};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto keep_failure = [&] {
+    std::lock_guard<std::mutex> lock(failure_mutex);
+    if (!failure) failure = std::current_exception();
+    abort = true;
+  };
   auto worker = [&] {
-    for (;;) {
-      if (o.stop && o.stop->load()) break;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= indices.size()) break;
-      records[i] = run_one(s, spec, o.seed, indices[i], o.envelopes);
-      finished[i] = 1;
-      if (done.fetch_add(1) + 1 == indices.size()) {
-        std::lock_guard<std::mutex> lock(m);
-        cv.notify_all();
+    try {
+      for (;;) {
+        if (abort.load() || (o.stop && o.stop->load())) break;
+        const std::size_t i = next.fetch_add(1);
+        if (i >= indices.size()) break;
+        records[i] = run_one(s, spec, o.seed, indices[i], o.envelopes);
+        finished[i] = 1;
+        done.fetch_add(1);
       }
+    } catch (...) {
+      keep_failure();
     }
   };
   std::vector<std::thread> pool;
   pool.reserve(static_cast<std::size_t>(threads));
-  std::atomic<int> running{threads};
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&] {
-      worker();
-      if (running.fetch_sub(1) == 1) {
-        std::lock_guard<std::mutex> lock(m);
-        cv.notify_all();
-      }
-    });
+  std::atomic<int> running{0};
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  {
+  try {
+    for (int t = 0; t < threads; ++t) {
+      ++running;
+      try {
+        pool.emplace_back([&] {
+          worker();
+          if (running.fetch_sub(1) == 1) {
+            std::lock_guard<std::mutex> lock(m);
+            cv.notify_all();
+          }
+        });
+      } catch (...) {
+        --running;
+        throw;
+      }
+    }
     std::unique_lock<std::mutex> lock(m);
     while (running.load() > 0) {
       cv.wait_for(lock, std::chrono::duration<double>(o.progress_interval_s));
@@ -360,8 +404,11 @@ inline CampaignResult run_campaign(const Scenario& s, const DispersionSpec& spec
         lock.lock();
       }
     }
+  } catch (...) {
+    keep_failure();
   }
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
   res.wall_s = elapsed();
   if (o.progress) o.progress({done.load(), indices.size(), res.wall_s, true});
   for (std::size_t i = 0; i < indices.size(); ++i)

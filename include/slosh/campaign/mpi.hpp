@@ -37,14 +37,15 @@ namespace slosh::campaign::mpi {
 
 /// True when this process was started by an MPI launcher: Open MPI's mpirun
 /// (OMPI_COMM_WORLD_SIZE), a PMI or PMIx launcher such as MPICH's Hydra or srun --mpi=pmix
-/// (PMI_SIZE, PMI_RANK, PMIX_RANK), or Slurm's srun (SLURM_PROCID with SLURM_NTASKS). A program
-/// uses it to decide whether to start an MPI Session; a false positive is harmless (MPI then
-/// starts as a single-process "singleton"). Call it before the Session: Open MPI's MPI_Init
-/// sets these variables in a singleton too.
+/// (PMI_SIZE, PMI_RANK, PMIX_RANK). Slurm's own variables are not used: an sbatch script sets
+/// them without any MPI launcher; under Slurm, start the program with `srun --mpi=pmix` (or
+/// pmi2), which sets PMIX_RANK (PMI_RANK). A program uses it to decide whether to start an MPI
+/// Session. Call it before the Session: Open MPI's MPI_Init sets these variables in a singleton
+/// too.
 [[nodiscard]] inline bool launched_by_mpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMI_RANK", "PMIX_RANK"})
     if (std::getenv(v)) return true;
-  return std::getenv("SLURM_PROCID") && std::getenv("SLURM_NTASKS");
+  return false;
 }
 
 namespace detail {
@@ -298,12 +299,13 @@ inline CampaignResult run_campaign(MPI_Comm comm, const Scenario& s, const Dispe
   res.wall_s = wall_max;
   res.threads = 1;
   res.records = std::move(mine.records);
+  res.records.reserve(indices.size());
   for (int r = 0; r < size; ++r) {
     const std::int64_t* m = &metas[4 * static_cast<std::size_t>(r)];
     res.partial = res.partial || m[2] != 0;
     res.threads = std::max<int>(res.threads, static_cast<int>(m[3]));
     if (r == root) continue;
-    const std::string& in = received[static_cast<std::size_t>(r)];
+    std::string in = std::move(received[static_cast<std::size_t>(r)]);  // freed after this rank
     std::size_t pos = 0;
     for (std::int64_t k = 0; k < m[1]; ++k) res.records.push_back(deserialize(in, pos));
     if (pos != in.size())

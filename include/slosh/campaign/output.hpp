@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -106,6 +107,12 @@ inline void check_output_directory(const std::filesystem::path& dir,
                                   : p.string() + " is not a directory");
   if (::access(p.c_str(), W_OK | X_OK) != 0)
     refuse("cannot be written (" + p.string() + ": " + std::strerror(errno) + ")");
+  // access() says yes to root everywhere (and knows nothing of read-only mounts or /proc): make
+  // and remove a probe directory there.
+  const fs::path probe = p / (".slosh_write_probe_" + std::to_string(::getpid()));
+  if (!fs::create_directory(probe, ec) || ec)
+    refuse("cannot be written (" + p.string() + ": " + (ec ? ec.message() : "exists") + ")");
+  fs::remove(probe, ec);
 }
 
 /// runs.csv: `run, status, cvode_flag, failure_time_s`, the drawn value of each dispersed
@@ -122,7 +129,11 @@ inline void check_output_directory(const std::filesystem::path& dir,
   for (const RunRecord& rec : r.records) {
     os << rec.index << ',' << status_name(rec.status) << ',' << rec.cvode_flag << ','
        << (std::isnan(rec.failure_time) ? std::string() : num(rec.failure_time));
-    for (double d : rec.drawn) os << ',' << num(d);
+    for (std::size_t j = 0; j < r.dispersed.size(); ++j) {  // a NaN (no draw) is an empty field
+      const double d =
+          j < rec.drawn.size() ? rec.drawn[j] : std::numeric_limits<double>::quiet_NaN();
+      os << ',' << (std::isnan(d) ? std::string() : num(d));
+    }
     const std::vector<double> m = metric_values(rec.metrics);
     for (double v : m) os << ',' << (rec.has_metrics ? num(v) : std::string());
     os << ',' << detail::csv_field(rec.reason) << '\n';

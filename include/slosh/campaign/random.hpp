@@ -43,17 +43,22 @@ namespace slosh::campaign {
   return h;
 }
 
-/// The uniform number in (0, 1) of (seed, run, stream): the top 53 bits of Philox's first two
-/// output words, offset by half a unit so that neither 0 nor 1 is produced (the inverse
-/// distribution functions need an open interval).
+/// The double in (0, 1) of 52 random bits: (bits + 1/2) / 2^52 for the top 52 bits, exact (every
+/// value below 2^53 is representable), from 2^-53 to 1 - 2^-53: never 0 or 1, which the inverse
+/// distribution functions need. (53 bits plus 1/2 would round the largest to 1.)
+[[nodiscard]] constexpr double unit_interval(std::uint64_t bits) {
+  return (static_cast<double>(bits >> 12) + 0.5) * 0x1.0p-52;
+}
+
+/// The uniform number in (0, 1) of (seed, run, stream): unit_interval() of Philox's first two
+/// output words.
 [[nodiscard]] constexpr double uniform01(std::uint64_t seed, std::uint64_t run,
                                          std::uint64_t stream) {
   const auto out =
       philox4x32({static_cast<std::uint32_t>(run), static_cast<std::uint32_t>(run >> 32),
                   static_cast<std::uint32_t>(stream), static_cast<std::uint32_t>(stream >> 32)},
                  {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)});
-  const std::uint64_t bits = ((static_cast<std::uint64_t>(out[0]) << 32) | out[1]) >> 11;
-  return (static_cast<double>(bits) + 0.5) * 0x1.0p-53;
+  return unit_interval((static_cast<std::uint64_t>(out[0]) << 32) | out[1]);
 }
 
 }  // namespace slosh::campaign

@@ -223,22 +223,38 @@ Scenario mass_spring_lyapunov_scenario(const presets::Preset<MassSpringParameter
   s.metrics.slosh_bound = std::isnan(o.slosh_bound) ? 0.5 : o.slosh_bound;
   s.envelope_times = scenario_output_times(o.t_end);
   const SimulationOptions sim = detail::simulation_of(o, s.metrics.slosh_bound);
-  s.run = [=](std::span<const double> v) {
+  // The plant's parameters from the values; omega and zeta are checked by their own names
+  // (the spring and damper they make would otherwise be blamed).
+  const auto plant_of = [=](std::span<const double> v) {
     MassSpringParameters q;
     q.body = detail::body_of(c, v);
     q.fixed = {v[fixed[0]], v[fixed[1]], v[fixed[2]]};
     q.modes.resize(N);
     for (std::size_t n = 0; n < static_cast<std::size_t>(N); ++n) {
       const double m = v[mode[n][0]], omega = v[mode[n][1]], zeta = v[mode[n][2]];
+      require_positive(detail::at("modes", n, "omega"), omega);
+      require_non_negative(detail::at("modes", n, "zeta"), zeta);
       const double k = m * omega * omega;
       q.modes[n] = {m, k, 2.0 * zeta * std::sqrt(k * m), v[mode[n][3]], v[mode[n][4]]};
     }
-    const MassSpringVehicle<N> plant = make_vehicle<N>(q);
+    return q;
+  };
+  const auto gains_of = [=](std::span<const double> v) {
     const MassSpringLyapunovGains gv{v[g[0]], v[g[1]], v[g[2]], v[g[3]], v[g[4]]};
     validate(gv);
+    return gv;
+  };
+  s.validate = [=](std::span<const double> v) {
+    (void)make_vehicle<N>(plant_of(v));
+    (void)gains_of(v);
+    validate(detail::errors_of(c, v));
+    validate(ActuatorLimits{v[c.delta_max], v[c.moment_max]});
+  };
+  s.run = [=](std::span<const double> v) {
+    const MassSpringVehicle<N> plant = make_vehicle<N>(plant_of(v));
     const ActuatorErrors<Actuated<MassSpringVehicle<N>, MassSpringLyapunov>> policy(
         Actuated<MassSpringVehicle<N>, MassSpringLyapunov>(
-            *nominal, MassSpringLyapunov(gv, MassSpringLaw::kCorrected),
+            *nominal, MassSpringLyapunov(gains_of(v), MassSpringLaw::kCorrected),
             ActuatorLimits{v[c.delta_max], v[c.moment_max]}, OnLimit::kSaturate),
         detail::errors_of(c, v));
     return RunOutcome{simulate(plant, policy, detail::state_of(c, v), sim), false};
@@ -282,12 +298,21 @@ inline Scenario pendulum_lqr_scenario(const ScenarioOptions& o = {}) {
       std::isnan(o.slosh_bound) ? 30.0 * std::numbers::pi / 180.0 : o.slosh_bound;
   s.envelope_times = scenario_output_times(o.t_end);
   const SimulationOptions sim = detail::simulation_of(o, s.metrics.slosh_bound);
-  s.run = [=](std::span<const double> v) {
+  const auto plant_of = [=](std::span<const double> v) {
     PendulumParameters q;
     q.body = detail::body_of(c, v);
     q.fixed = {0.0, 0.0, 0.0};
     q.pendulums = {{v[pend[0]], v[pend[1]], v[pend[2]], v[pend[3]], v[pend[4]]}};
-    const PendulumVehicle<1> plant = make_vehicle<1>(q);
+    return q;
+  };
+  s.validate = [=](std::span<const double> v) {
+    (void)make_vehicle<1>(plant_of(v));
+    require_positive("controller.gain_scale", v[gain]);
+    validate(detail::errors_of(c, v));
+    validate(ActuatorLimits{v[c.delta_max], v[c.moment_max]});
+  };
+  s.run = [=](std::span<const double> v) {
+    const PendulumVehicle<1> plant = make_vehicle<1>(plant_of(v));
     require_positive("controller.gain_scale", v[gain]);
     LqrDesign d = *design;
     d.lqr.K *= v[gain];
