@@ -6,8 +6,9 @@
 // Each iteration runs the whole campaign (128 runs, seed 1, thread start-up included). With more
 // than one thread every iteration also runs the same campaign on one thread just before and just
 // after the timed pass (not part of the reported time; the two are averaged), so that `speedup`
-// compares passes made under the same machine load, in the same run. Counters: runs_per_s (wall clock), steps and rhs_calls (per
-// run, CVODE's), and for threads > 1 runs_per_s_1thread and speedup.
+// compares passes made under the same machine load, in the same run. Counters: runs_per_s (wall
+// clock), steps and rhs_calls (per run, CVODE's), and for threads > 1 runs_per_s_1thread and
+// speedup.
 #include "instances/campaign_loops.hpp"
 
 #include <algorithm>
