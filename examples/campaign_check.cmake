@@ -111,8 +111,11 @@ elseif(MODE STREQUAL "bad")
 elseif(MODE STREQUAL "interrupt")
   # SIGINT after 3 s (coreutils timeout) into a campaign of about 25 s: the finished runs are
   # written as complete rows, summary.json says partial, the exit status is 130.
+  # --foreground: one SIGINT, to the program only. Without it timeout also signals its process
+  # group, and the program, which takes a second SIGINT for "end now", may get two (a Ctrl-C on
+  # a terminal sends one).
   find_program(TIMEOUT timeout REQUIRED)
-  execute_process(COMMAND "${TIMEOUT}" --preserve-status -s INT 3 "${EXE}" --spec "${SPEC}"
+  execute_process(COMMAND "${TIMEOUT}" --foreground --preserve-status -s INT 3 "${EXE}" --spec "${SPEC}"
                           --runs 2000 --threads 2 --quiet --no-plots --out "${OUT}/int"
                   RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
   if(NOT rc EQUAL 130)
