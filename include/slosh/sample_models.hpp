@@ -179,7 +179,7 @@ inline excitation::PendulumTankParameters three_pendulum_tank(double damping_sca
 
 /// Section 4.2.1 design states [theta, theta_dot, psi, psi_dot] (state indices).
 inline constexpr std::array<Eigen::Index, 4> kPendulumLqrStates{
-    state_index::kTheta, state_index::kThetaDot, state_index::eta(0), state_index::eta_dot(1, 0)};
+    Planar::kTheta, Planar::kThetaDot, Planar::kRigidStates + 0, Planar::kRigidStates + 1};
 
 /// Section 4.2.1 design inputs [delta, M].
 inline constexpr std::array<InputChannel, 2> kPendulumLqrInputs{InputChannel::kDelta,
@@ -200,7 +200,7 @@ inline Eigen::Matrix2d pendulum_lqr_R() {
 /// the pitch/slosh block of the linearization.
 inline Eigen::VectorXd pendulum_lqr_reference() {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(6);
-  x(state_index::kVx) = 10000.0;
+  x(Planar::kVx) = 10000.0;
   return x;
 }
 

@@ -164,7 +164,7 @@ class AnyPolicy {
   template <class D>
   Inputs<typename D::Scalar> operator()(
       double t, const Eigen::MatrixBase<D>& x,
-      const VehicleTerms<typename D::Scalar, V::kModes>& terms) const {
+      const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms) const {
     return std::visit(
         [&](const auto& q) -> Inputs<typename D::Scalar> {
           if constexpr (std::is_same_v<std::decay_t<decltype(q)>, Actuated<V, TransformedAny>>) {

@@ -86,7 +86,7 @@ Inversion<typename DX::Scalar> invert_transformed(const V& vehicle, const R& red
   using std::sin;
   using std::sqrt;
   const double F = vehicle.body().F, arm = vehicle.body().h1 + vehicle.body().h2;
-  const S vzd = u.u1 + x(state_index::kThetaDot) * x(state_index::kVx);
+  const S vzd = u.u1 + x(Planar::kThetaDot) * x(Planar::kVx);
   const S thdd = u.u2;
   const S alpha = red.c(0) - red.S(0, 1) * vzd - red.S(0, 2) * thdd;
   const S beta = red.c(1) - red.S(1, 1) * vzd - red.S(1, 2) * thdd;
@@ -261,7 +261,7 @@ class Actuated {
   template <class D>
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
     if (x.size() != state_size()) throw_wrong_plant(x.size());
-    VehicleTerms<typename D::Scalar, V::kModes> terms;
+    VehicleTerms<typename D::Scalar, V::kCoordinates> terms;
     vehicle_->compute(x.head(vehicle_->state_size()), terms);
     return apply(t, x, terms);
   }
@@ -271,7 +271,7 @@ class Actuated {
   template <class D>
   Inputs<typename D::Scalar> operator()(
       double t, const Eigen::MatrixBase<D>& x,
-      const VehicleTerms<typename D::Scalar, V::kModes>& terms) const {
+      const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms) const {
     if (x.size() != state_size()) throw_wrong_plant(x.size());
     return apply(t, x, terms);
   }
@@ -279,7 +279,7 @@ class Actuated {
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     if (x.size() != state_size()) throw_wrong_plant(x.size());
     const TransformedInputs<double> u = policy_(t, x);
-    VehicleTerms<double, V::kModes> terms;
+    VehicleTerms<double, V::kCoordinates> terms;
     vehicle_->compute(x.head(vehicle_->state_size()), terms);
     const auto r = realize_at(terms, x, u);
     PolicySample s;
@@ -311,7 +311,7 @@ class Actuated {
   // The command at a state whose size has been checked.
   template <class D>
   Inputs<typename D::Scalar> apply(double t, const Eigen::MatrixBase<D>& x,
-                                   const VehicleTerms<typename D::Scalar, V::kModes>& terms) const {
+                                   const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms) const {
     const auto r = realize_at(terms, x, policy_(t, x));
     if (on_limit_ == OnLimit::kThrow && r.saturated) throw_limit(t, r);
     return r.applied;
@@ -321,7 +321,7 @@ class Actuated {
   // recomputed for the angle the vehicle actually has, so that theta_ddot = u2 still holds.
   template <class D>
   Realization<typename D::Scalar> realize_at(
-      const VehicleTerms<typename D::Scalar, V::kModes>& terms, const Eigen::MatrixBase<D>& x,
+      const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms, const Eigen::MatrixBase<D>& x,
       const TransformedInputs<typename D::Scalar>& u) const {
     using S = typename D::Scalar;
     auto r = realize(*vehicle_, terms, x, u, limits_);

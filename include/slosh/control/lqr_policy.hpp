@@ -120,7 +120,7 @@ class LqrPolicy {
     // Bracket of the schedule and interpolation weight (held beyond the ends).
     std::size_t i = 0;
     S w(0);
-    const double vx = scalar_value(x(state_index::kVx));
+    const double vx = scalar_value(x(Planar::kVx));
     if (speeds_.size() > 1) {
       if (vx <= speeds_.front()) {
         i = 0;
@@ -131,7 +131,7 @@ class LqrPolicy {
         i = static_cast<std::size_t>(std::upper_bound(speeds_.begin(), speeds_.end(), vx) -
                                      speeds_.begin()) -
             1;
-        w = (x(state_index::kVx) - speeds_[i]) / (speeds_[i + 1] - speeds_[i]);
+        w = (x(Planar::kVx) - speeds_[i]) / (speeds_[i + 1] - speeds_[i]);
       }
     }
     Inputs<S> u{S(u_ref_.delta), S(u_ref_.M)};

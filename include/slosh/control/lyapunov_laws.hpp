@@ -60,8 +60,8 @@ class MassSpringLyapunov {
   TransformedInputs<typename D::Scalar> operator()(double /*t*/,
                                                    const Eigen::MatrixBase<D>& x) const {
     using S = typename D::Scalar;
-    const S vx = x(state_index::kVx), vz = x(state_index::kVz), th = x(state_index::kTheta),
-            w = x(state_index::kThetaDot);
+    const S vx = x(Planar::kVx), vz = x(Planar::kVz), th = x(Planar::kTheta),
+            w = x(Planar::kThetaDot);
     TransformedInputs<S> u;
     u.u1 = -g_.M1 * vz;
     if (law_ == MassSpringLaw::kCorrected) {

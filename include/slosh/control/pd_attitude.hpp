@@ -28,7 +28,7 @@ double pitch_authority(const Plant& plant, const Eigen::VectorXd& x, const std::
   Eigen::VectorXd up(x.size()), down(x.size());
   plant.derivative(x, Inputs<double>{h, 0.0}, up);
   plant.derivative(x, Inputs<double>{-h, 0.0}, down);
-  const double b = (up(state_index::kThetaDot) - down(state_index::kThetaDot)) / (2.0 * h);
+  const double b = (up(Planar::kThetaDot) - down(Planar::kThetaDot)) / (2.0 * h);
   if (!std::isfinite(b) || std::abs(b) < 1e-12) {
     std::ostringstream os;
     os << who << ": d(theta_ddot)/d(delta) = " << b
@@ -115,7 +115,7 @@ class PdAttitude {
   /// The unclamped gimbal command -(kp (theta - theta_ref) + kd theta_dot).
   template <class D>
   typename D::Scalar command(const Eigen::MatrixBase<D>& x) const {
-    return -(kp_ * (x(state_index::kTheta) - theta_ref_) + kd_ * x(state_index::kThetaDot));
+    return -(kp_ * (x(Planar::kTheta) - theta_ref_) + kd_ * x(Planar::kThetaDot));
   }
 
   double kp_, kd_, delta_max_, theta_ref_;

@@ -73,6 +73,8 @@ class WithAttitudeIntegral {
  public:
   using ElementKind = typename P::ElementKind;
   static constexpr int kModes = P::kModes;
+  static constexpr int kCoordinates = P::kCoordinates;
+  using SpaceType = typename P::SpaceType;
   static constexpr int kStates = P::kStates == Eigen::Dynamic ? Eigen::Dynamic : P::kStates + 1;
 
   WithAttitudeIntegral(const P& inner, const PidLaw& law) : inner_(&inner), law_(law) {}
@@ -119,7 +121,7 @@ class WithAttitudeIntegral {
     auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);
     const Eigen::Index n = inner_->state_size();
     inner_->derivative(x.head(n), u, xdot.head(n));
-    xdot(n) = law_.integral_rate(x(state_index::kTheta), x(state_index::kThetaDot), x(n));
+    xdot(n) = law_.integral_rate(x(Planar::kTheta), x(Planar::kThetaDot), x(n));
   }
 
   /// State derivative as a new vector (double states; what linearize() evaluates at x0).
@@ -245,7 +247,7 @@ class PidAttitude {
   }
   template <class D>
   typename D::Scalar command(const Eigen::MatrixBase<D>& x) const {
-    return law_.command(x(state_index::kTheta), x(state_index::kThetaDot), x(x.size() - 1));
+    return law_.command(x(Planar::kTheta), x(Planar::kThetaDot), x(x.size() - 1));
   }
 
   const P* plant_;

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include "slosh/core/space.hpp"
+
 namespace slosh {
 
 /// The plain double value of a scalar: the value itself for arithmetic types, the (innermost)
@@ -44,33 +46,18 @@ using DofVector = Eigen::Matrix<Scalar, kDofSize<N>, 1>;
 template <class Scalar, int N>
 using DofMatrix = Eigen::Matrix<Scalar, kDofSize<N>, kDofSize<N>>;
 
-/// Index helpers for the state layout.
+/// Index helpers for the planar state of a vehicle with one coordinate per element (the former
+/// way to address states; the library reads Planar's constants and the plant's StateLayout,
+/// core/state_layout.hpp, which also handle elements with several coordinates).
 namespace state_index {
-inline constexpr Eigen::Index kVx = 0;        ///< v_x [m/s]
-inline constexpr Eigen::Index kVz = 1;        ///< v_z [m/s]
-inline constexpr Eigen::Index kTheta = 2;     ///< theta [rad]
-inline constexpr Eigen::Index kThetaDot = 3;  ///< theta_dot [rad/s]
+inline constexpr Eigen::Index kVx = Planar::kVx;              ///< v_x [m/s]
+inline constexpr Eigen::Index kVz = Planar::kVz;              ///< v_z [m/s]
+inline constexpr Eigen::Index kTheta = Planar::kTheta;        ///< theta [rad]
+inline constexpr Eigen::Index kThetaDot = Planar::kThetaDot;  ///< theta_dot [rad/s]
 /// Index of eta_n (0-based n).
 constexpr Eigen::Index eta(Eigen::Index n) { return 4 + n; }
 /// Index of eta_dot_n (0-based n) for a model with `modes` slosh coordinates.
 constexpr Eigen::Index eta_dot(Eigen::Index modes, Eigen::Index n) { return 4 + modes + n; }
 }  // namespace state_index
-
-/// Physical inputs of the vehicle.
-template <class Scalar>
-struct Inputs {
-  Scalar delta{
-      0};       ///< gimbal deflection angle [rad]; thrust in body axes is F (cos delta, sin delta)
-  Scalar M{0};  ///< pitching moment about the body y axis [N m], e.g. from RCS thrusters
-};
-
-/// Transformed inputs of the control transformation (3.28) / (4.23): the transverse
-/// acceleration of the tank centre u1 = a_z = v_z_dot - theta_dot v_x [m/s^2] and the pitch
-/// acceleration u2 = theta_ddot [rad/s^2].
-template <class Scalar>
-struct TransformedInputs {
-  Scalar u1{0};  ///< a_z [m/s^2]
-  Scalar u2{0};  ///< theta_ddot [rad/s^2]
-};
 
 }  // namespace slosh

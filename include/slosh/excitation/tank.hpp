@@ -292,13 +292,13 @@ class Tank {
     const Scalar theta = -base.psi, theta_dot = -base.psi_dot, theta_ddot = -base.psi_ddot;
     const Scalar st = sin(theta), ct = cos(theta);
     Eigen::Matrix<Scalar, Eigen::Dynamic, 1> xv(4 + 2 * nm);
-    xv(state_index::kVx) = -st * base.x_dot;
-    xv(state_index::kVz) = ct * base.x_dot;
-    xv(state_index::kTheta) = theta;
-    xv(state_index::kThetaDot) = theta_dot;
+    xv(Planar::kVx) = -st * base.x_dot;
+    xv(Planar::kVz) = ct * base.x_dot;
+    xv(Planar::kTheta) = theta;
+    xv(Planar::kThetaDot) = theta_dot;
     for (Eigen::Index n = 0; n < nm; ++n) {
-      xv(state_index::eta(n)) = q(n);
-      xv(state_index::eta_dot(nm, n)) = q_dot(n);
+      xv(Planar::kRigidStates + n) = q(n);
+      xv(Planar::kRigidStates + nm + n) = q_dot(n);
     }
     // Body-axis accelerations (v_x_dot, v_z_dot, theta_ddot) minus gravity's body components.
     Eigen::Matrix<Scalar, 3, 1> r;

@@ -1,23 +1,55 @@
 // SPDX-License-Identifier: MIT
-// Slosh element kinds: each maps one slosh coordinate eta to a body-frame point and forces.
+// Slosh element kinds: each maps its own slosh coordinates (one or two) to a body-frame point
+// and forces.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <string_view>
+#include <type_traits>
+
+#include <Eigen/Core>
 
 #include "slosh/models/parameters.hpp"
 
 namespace slosh {
 
-/// Body-frame position of a slosh point mass as a function of its coordinate eta, with the
-/// first and second derivatives d/deta and d2/deta2 (all in m per unit of eta).
+/// Body-frame position of the point mass of a one-coordinate element as a function of its
+/// coordinate eta, with the first and second derivatives d/deta and d2/deta2 (all in m per unit
+/// of eta).
 template <class Scalar>
 struct PointKinematics {
   Scalar x, z;      ///< position (x along the axis, z transverse) [m]
   Scalar dx, dz;    ///< d(x, z)/d(eta)
   Scalar ddx, ddz;  ///< d2(x, z)/d(eta)^2
 };
+
+/// Body-frame position of the point mass of a K-coordinate element (K >= 2) as a function of
+/// its coordinates q, with its Jacobian J = d(x, z)/dq (2 x K) and the Hessians of x and z
+/// (K x K, symmetric): the point's velocity relative to the body is J q_dot and its
+/// velocity-product acceleration (q_dot^T Hx q_dot, q_dot^T Hz q_dot).
+template <class Scalar, int K>
+struct PointKinematicsN {
+  Scalar x, z;                      ///< position [m]
+  Eigen::Matrix<Scalar, 2, K> J;    ///< d(x, z)/dq
+  Eigen::Matrix<Scalar, K, K> Hx;   ///< d2 x / dq2
+  Eigen::Matrix<Scalar, K, K> Hz;   ///< d2 z / dq2
+};
+
+/// The kinematics type of an element with K coordinates: PointKinematics for K = 1.
+template <class Scalar, int K>
+using ElementKinematics =
+    std::conditional_t<K == 1, PointKinematics<Scalar>, PointKinematicsN<Scalar, K>>;
+
+/// The coordinates (and rates, and generalized forces) of an element with K coordinates: a
+/// scalar for K = 1, a K-vector otherwise.
+template <class Scalar, int K>
+using ElementVector = std::conditional_t<K == 1, Scalar, Eigen::Matrix<Scalar, K, 1>>;
+
+/// The largest number of coordinates of one element (the vehicle solves each element's K x K
+/// block of the mass matrix in closed form).
+inline constexpr int kMaxElementDof = 2;
 
 // --- The element contract -----------------------------------------------------------------
 // One requirement per concept, so that Vehicle's static_asserts can name what is missing.
@@ -27,34 +59,49 @@ template <class E>
 concept HasParameters = requires {
   typename E::Parameters;
 };
-/// `static constexpr std::string_view kName`: prefix of the coordinate in column names.
+/// `static constexpr int kDof`: the element's number of coordinates, 1 or 2 (kMaxElementDof).
+template <class E>
+concept HasDof = requires {
+  { E::kDof } -> std::convertible_to<int>;
+} && (E::kDof >= 1 && E::kDof <= kMaxElementDof);
+/// `static constexpr std::array<std::string_view, kDof> kNames`: the column prefix of each of
+/// its coordinates (e.g. {"s"}: columns s_1, s_1_dot; n is the element's 1-based index in the
+/// vehicle).
 template <class E>
 concept HasName = requires {
-  { E::kName } -> std::convertible_to<std::string_view>;
-};
-/// `static constexpr double kKappa`: d(absolute angle of the element's inertia)/d(eta_dot)
-/// beyond theta_dot (0: the inertia turns with the vehicle; 1: with theta + eta).
+  { E::kNames[0] } -> std::convertible_to<std::string_view>;
+} && (std::tuple_size_v<std::remove_cvref_t<decltype(E::kNames)>> == E::kDof);
+/// `static std::array<double, kDof> inertia_coupling(const Parameters&)`: the element's inertia
+/// coupling G, d(absolute angle of its inertia)/d(q_dot) beyond theta_dot: its inertia turns at
+/// theta_dot + G q_dot (mass-spring: 0, it turns with the vehicle; pendulum: 1, with theta +
+/// psi). Constant in q (the element's rotation is linear in its coordinates).
 template <class E>
-concept HasKappa = requires {
-  { E::kKappa } -> std::convertible_to<double>;
+concept HasInertiaCoupling = requires(const typename E::Parameters& p) {
+  { E::inertia_coupling(p) } -> std::convertible_to<std::array<double, E::kDof>>;
 };
-/// `template <class S> static PointKinematics<S> kinematics(const Parameters&, const S& eta)`.
+/// `template <class S> static ElementKinematics<S, kDof> kinematics(const Parameters&,
+/// const ElementVector<S, kDof>& q)`: position, Jacobian and second derivatives of its point.
 template <class E>
-concept HasKinematics = requires(const typename E::Parameters& p, double eta) {
-  { E::kinematics(p, eta) } -> std::same_as<PointKinematics<double>>;
+concept HasKinematics = requires(const typename E::Parameters& p,
+                                 const ElementVector<double, E::kDof>& q) {
+  { E::kinematics(p, q) } -> std::same_as<ElementKinematics<double, E::kDof>>;
 };
-/// `template <class S> static S generalized_force(const Parameters&, const S& eta,
-/// const S& eta_dot)`: spring/damper/hinge force acting on eta [N or N m].
+/// `template <class S> static ElementVector<S, kDof> generalized_force(const Parameters&,
+/// const ElementVector<S, kDof>& q, const ElementVector<S, kDof>& q_dot)`: spring, damper and
+/// hinge forces acting on its coordinates [N or N m].
 template <class E>
-concept HasGeneralizedForce = requires(const typename E::Parameters& p, double eta) {
-  { E::generalized_force(p, eta, eta) } -> std::convertible_to<double>;
+concept HasGeneralizedForce = requires(const typename E::Parameters& p,
+                                       const ElementVector<double, E::kDof>& q) {
+  { E::generalized_force(p, q, q) } -> std::convertible_to<ElementVector<double, E::kDof>>;
 };
-/// `template <class S> static S potential(const Parameters&, const S& eta)` [J] and
-/// `template <class S> static S dissipation(const Parameters&, const S& eta_dot)` [W], >= 0.
+/// `template <class S> static S potential(const Parameters&, const ElementVector<S, kDof>& q)`
+/// [J] and `template <class S> static S dissipation(const Parameters&, const
+/// ElementVector<S, kDof>& q_dot)` [W], >= 0.
 template <class E>
-concept HasEnergy = requires(const typename E::Parameters& p, double eta) {
-  { E::potential(p, eta) } -> std::convertible_to<double>;
-  { E::dissipation(p, eta) } -> std::convertible_to<double>;
+concept HasEnergy = requires(const typename E::Parameters& p,
+                             const ElementVector<double, E::kDof>& q) {
+  { E::potential(p, q) } -> std::convertible_to<double>;
+  { E::dissipation(p, q) } -> std::convertible_to<double>;
 };
 /// `static double mass(const Parameters&)` [kg], `inertia` [kg m^2] and `rest_x` [m] (axial
 /// position of the point at eta = 0).
@@ -72,16 +119,17 @@ concept HasValidate = requires(const typename E::Parameters& p, long n) {
 };
 }  // namespace element_contract
 
-/// A planar slosh element kind: one coordinate eta that places a point mass (with an optional
-/// inertia) in body axes, plus its own forces and energies. The vehicle assembles the mass
-/// matrix and the velocity-product terms from `kinematics` alone (docs/architecture.md, "how to
-/// add an element"). Element functions are templates over the scalar (double or AutoDiff);
-/// the concept checks them at double.
+/// A planar slosh element kind: its own coordinates (kDof of them, 1 or 2) place a point mass
+/// (with an optional inertia) in body axes, plus its own forces and energies. The vehicle
+/// assembles the mass matrix and the velocity-product terms from `kinematics` and
+/// `inertia_coupling` alone (docs/architecture.md, "how to add an element"). Element functions
+/// are templates over the scalar (double or AutoDiff); the concept checks them at double.
 template <class E>
-concept SloshElement = element_contract::HasParameters<E> && element_contract::HasName<E> &&
-    element_contract::HasKappa<E> && element_contract::HasKinematics<E> &&
-    element_contract::HasGeneralizedForce<E> && element_contract::HasEnergy<E> &&
-    element_contract::HasMassProperties<E> && element_contract::HasValidate<E>;
+concept SloshElement = element_contract::HasParameters<E> && element_contract::HasDof<E> &&
+    element_contract::HasName<E> && element_contract::HasInertiaCoupling<E> &&
+    element_contract::HasKinematics<E> && element_contract::HasGeneralizedForce<E> &&
+    element_contract::HasEnergy<E> && element_contract::HasMassProperties<E> &&
+    element_contract::HasValidate<E>;
 
 /// Checks the element contract with one readable message per missing piece; used where
 /// Vehicle is instantiated. Always true when it compiles.
@@ -89,19 +137,25 @@ template <class E>
 consteval bool check_slosh_element() {
   static_assert(element_contract::HasParameters<E>,
                 "slosh element: missing `using Parameters = <parameter aggregate>;`");
-  if constexpr (element_contract::HasParameters<E>) {
+  static_assert(element_contract::HasDof<E>,
+                "slosh element: missing `static constexpr int kDof` (its number of coordinates, "
+                "1 or 2)");
+  if constexpr (element_contract::HasParameters<E> && element_contract::HasDof<E>) {
     static_assert(element_contract::HasName<E>,
-                  "slosh element: missing `static constexpr std::string_view kName` (the "
-                  "coordinate's column prefix, e.g. \"s\")");
-    static_assert(element_contract::HasKappa<E>,
-                  "slosh element: missing `static constexpr double kKappa` (0: its inertia "
-                  "turns with the vehicle, 1: with theta + eta)");
+                  "slosh element: missing `static constexpr std::array<std::string_view, kDof> "
+                  "kNames` (each coordinate's column prefix, e.g. {\"s\"})");
+    static_assert(element_contract::HasInertiaCoupling<E>,
+                  "slosh element: missing `static std::array<double, kDof> "
+                  "inertia_coupling(const Parameters&)` (0: its inertia turns with the vehicle, "
+                  "1: with theta + q)");
     static_assert(element_contract::HasKinematics<E>,
                   "slosh element: missing `template <class S> static PointKinematics<S> "
-                  "kinematics(const Parameters&, const S& eta)`");
+                  "kinematics(const Parameters&, const S& eta)` (ElementKinematics<S, kDof> of "
+                  "ElementVector<S, kDof> for kDof > 1)");
     static_assert(element_contract::HasGeneralizedForce<E>,
                   "slosh element: missing `template <class S> static S generalized_force(const "
-                  "Parameters&, const S& eta, const S& eta_dot)`");
+                  "Parameters&, const S& eta, const S& eta_dot)` (ElementVector<S, kDof> for "
+                  "kDof > 1)");
     static_assert(element_contract::HasEnergy<E>,
                   "slosh element: missing `potential(const Parameters&, const S& eta)` or "
                   "`dissipation(const Parameters&, const S& eta_dot)` (templates over S)");
@@ -118,8 +172,11 @@ consteval bool check_slosh_element() {
 struct MassSpringElement {
   using Parameters = MassSpringMode;
   using Mode = Parameters;  ///< former name of Parameters (kept for existing code)
+  static constexpr int kDof = 1;
   static constexpr std::string_view kName = "s";
-  static constexpr double kKappa = 0.0;
+  static constexpr std::array<std::string_view, 1> kNames{kName};
+  /// The modal mass's inertia turns with the vehicle (G = 0).
+  static std::array<double, 1> inertia_coupling(const Parameters&) { return {0.0}; }
 
   template <class Scalar>
   static PointKinematics<Scalar> kinematics(const Parameters& p, const Scalar& s) {
@@ -152,8 +209,11 @@ struct MassSpringElement {
 struct PendulumElement {
   using Parameters = PendulumMode;
   using Mode = Parameters;  ///< former name of Parameters (kept for existing code)
+  static constexpr int kDof = 1;
   static constexpr std::string_view kName = "psi";
-  static constexpr double kKappa = 1.0;
+  static constexpr std::array<std::string_view, 1> kNames{kName};
+  /// The bob's inertia turns with theta + psi (G = 1).
+  static std::array<double, 1> inertia_coupling(const Parameters&) { return {1.0}; }
 
   template <class Scalar>
   static PointKinematics<Scalar> kinematics(const Parameters& p, const Scalar& psi) {

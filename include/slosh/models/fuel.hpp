@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: MIT
-// The fuel: a fixed mass and N slosh elements of one kind, and its response to body motion.
+// The fuel: a fixed mass and slosh elements (of one or several kinds), and its response to body
+// motion.
 #pragma once
 
 #include <array>
+#include <cstddef>
+#include <tuple>
+#include <utility>
 #include <cmath>
 #include <span>
 #include <string>
@@ -12,7 +16,9 @@
 #include <Eigen/Core>
 
 #include "slosh/core/errors.hpp"
+#include "slosh/core/space.hpp"
 #include "slosh/core/state.hpp"
+#include "slosh/core/state_layout.hpp"
 #include "slosh/models/elements.hpp"
 #include "slosh/models/parameters.hpp"
 
@@ -47,7 +53,34 @@ struct FuelTerms {
   Eigen::Matrix<Scalar, 3, N> B;  ///< column n: coupling of eta_dot_n with (v_x, v_z, theta_dot)
   Eigen::Matrix<Scalar, N, 1> D;  ///< entry n: diagonal of M for eta_dot_n
   Eigen::Matrix<Scalar, N, 1> q;  ///< entry n: generalized force minus velocity products on eta_n
+  /// entry k: M(q_dot_k, q_dot_k+1) for the first coordinate k of an element with two
+  /// coordinates (its 2x2 block is [D(k) Doff(k); Doff(k) D(k+1)]); unused otherwise.
+  Eigen::Matrix<Scalar, N, 1> Doff;
 };
+
+/// N elements of kind E in a vehicle or tank: a group of one element kind (N = Eigen::Dynamic
+/// for a count fixed at run time). A fuel holds one or more groups: FuelOf<Planar,
+/// Elements<MassSpringElement, 1>, Elements<PendulumElement, 1>> models two tanks, one by a
+/// mass-spring mode, one by a pendulum.
+template <class E, int N = Eigen::Dynamic>
+struct Elements {
+  static_assert(check_slosh_element<E>());  // readable message per missing piece
+  static_assert(N == Eigen::Dynamic || N >= 1, "Elements<E, N>: N must be >= 1 or Eigen::Dynamic");
+  using Element = E;
+  using Parameters = typename E::Parameters;
+  static constexpr int kCount = N;
+  static constexpr int kCoordinates = N == Eigen::Dynamic ? Eigen::Dynamic : N * E::kDof;
+  /// The group's parameter storage: an array for fixed N, a vector otherwise.
+  using Storage =
+      std::conditional_t<N == Eigen::Dynamic, std::vector<Parameters>,
+                         std::array<Parameters, static_cast<std::size_t>(N == Eigen::Dynamic ? 1 : N)>>;
+};
+
+namespace detail {
+/// Sum of compile-time sizes, Eigen::Dynamic if any is.
+template <int... Ns>
+inline constexpr int kSumOrDynamic = ((Ns == Eigen::Dynamic) || ...) ? Eigen::Dynamic : (0 + ... + Ns);
+}  // namespace detail
 
 /// Result of Fuel::response() (and Vehicle::fuel_response()).
 template <class Scalar, int N>
@@ -58,76 +91,142 @@ struct FuelResponse {
                                            ///< on the fuel (fixed mass and slosh elements)
 };
 
-/// The fuel of a tank: a fixed (non-sloshing) mass, its own parameter FixedMass, and N slosh
-/// elements of one kind, in body axes with the origin at the tank centre. It knows nothing of
-/// the dry vehicle: a Vehicle is a RigidBody plus a Fuel, and a tank under prescribed motion
-/// (excitation/tank.hpp) is a Fuel alone.
+/// The fuel of a tank or a vehicle: a fixed (non-sloshing) mass, its own parameter FixedMass,
+/// and slosh elements in one or more groups (Elements<E, N>), in body axes with the origin at
+/// the tank centre. It knows nothing of the dry vehicle: a vehicle is a RigidBody plus a Fuel,
+/// and a tank under prescribed motion (excitation/tank.hpp) is a Fuel alone.
 ///
-/// State layout: the vehicle's, [v_x, v_z, theta, theta_dot, eta_1..N, eta_dot_1..N] (the body
-/// speeds are those of the tank centre).
-/// @tparam Element a SloshElement. @tparam N number of elements, or Eigen::Dynamic.
-template <class Element, int N = Eigen::Dynamic>
-class Fuel {
-  static_assert(check_slosh_element<Element>());  // readable message per missing piece
-  static_assert(N == Eigen::Dynamic || N >= 1,
-                "Fuel<Element, N>: N must be >= 1 or Eigen::Dynamic");
+/// State layout: the vehicle's, [v_x, v_z, theta, theta_dot, q_1..q_nq, q_dot_1..q_dot_nq]
+/// (the body speeds are those of the tank centre); q are the elements' coordinates in element
+/// order (group by group), each element's own coordinates contiguous.
+/// @tparam Sp the space (Planar). @tparam Groups one or more Elements<E, N>.
+template <class Sp, class... Groups>
+class FuelOf {
+  static_assert(std::is_same_v<Sp, Planar>, "FuelOf: only the Planar space is implemented");
+  static_assert(sizeof...(Groups) >= 1, "FuelOf: at least one group of elements");
 
  public:
-  using ElementKind = Element;
-  using Parameters = typename Element::Parameters;
-  static constexpr int kModes = N;
+  using SpaceType = Sp;
+  /// Number of groups (element kinds, possibly repeated).
+  static constexpr std::size_t kGroups = sizeof...(Groups);
+  /// True when every element has a single coordinate (the built-in elements).
+  static constexpr bool kScalarElements = ((Groups::Element::kDof == 1) && ...);
+  /// Compile-time number of elements, or Eigen::Dynamic.
+  static constexpr int kElements = detail::kSumOrDynamic<Groups::kCount...>;
+  /// Compile-time number of slosh coordinates nq, or Eigen::Dynamic.
+  static constexpr int kCoordinates = detail::kSumOrDynamic<Groups::kCoordinates...>;
+  /// The element kind of a single-group fuel (void for several groups).
+  using ElementKind =
+      std::conditional_t<kGroups == 1, typename std::tuple_element_t<0, std::tuple<Groups...>>::Element, void>;
+  /// The group type of group g.
+  template <std::size_t g>
+  using Group = std::tuple_element_t<g, std::tuple<Groups...>>;
+  /// Former meaning of kModes (one coordinate per element): the number of elements.
+  static constexpr int kModes = kElements;
 
-  /// Builds and validates the fuel; throws std::invalid_argument naming the offending field,
-  /// its value and the rule (at least one element, their number equal to N when N is fixed).
+  /// Builds and validates a single-group fuel; throws std::invalid_argument naming the
+  /// offending field, its value and the rule (at least one element, their number equal to N
+  /// when N is fixed).
   /// @param fixed_required demand m0 > 0 (mass-spring models always carry a fixed mass).
-  Fuel(const FixedMass& fixed, std::span<const Parameters> modes, bool fixed_required)
+  FuelOf(const FixedMass& fixed, std::span<const typename Group<0>::Parameters> modes,
+         bool fixed_required)
+    requires(kGroups == 1)
       : fixed_(fixed) {
     validate(fixed_, fixed_required);
-    const auto count = static_cast<long>(modes.size());
-    if (count < 1) throw_invalid("modes.size()", 0.0, "at least one slosh mode is required");
-    if constexpr (N != Eigen::Dynamic) {
-      if (count != N) {
-        throw_invalid("modes.size()", static_cast<double>(count),
-                      "must equal the template parameter N = " + std::to_string(N));
-      }
-      for (long n = 0; n < N; ++n)
-        modes_[static_cast<std::size_t>(n)] = modes[static_cast<std::size_t>(n)];
-    } else {
-      modes_.assign(modes.begin(), modes.end());
-    }
-    for (long n = 0; n < count; ++n) Element::validate(mode(n), n);
+    store<0>(modes, /*check=*/true, "modes.size()");
+    validate_elements();
+  }
+
+  /// Builds and validates a fuel of several groups, one parameter span per group (each naming
+  /// its own count in errors as "groups[g].size()"; element n is numbered over the whole fuel).
+  FuelOf(const FixedMass& fixed, bool fixed_required,
+         std::span<const typename Groups::Parameters>... groups)
+      : fixed_(fixed) {
+    validate(fixed_, fixed_required);
+    store_all(std::index_sequence_for<Groups...>{}, groups...);
+    validate_elements();
   }
 
   /// Library-internal: the fuel from parameters the caller has already validated (no checks,
-  /// no allocation for fixed N), e.g. tanks::DepletingVehicle's right-hand side.
-  Fuel(detail::Trusted, const FixedMass& fixed, std::span<const Parameters> modes) : fixed_(fixed) {
-    if constexpr (N != Eigen::Dynamic) {
-      for (long n = 0; n < N; ++n)
-        modes_[static_cast<std::size_t>(n)] = modes[static_cast<std::size_t>(n)];
-    } else {
-      modes_.assign(modes.begin(), modes.end());
-    }
+  /// no allocation for fixed sizes), e.g. tanks::DepletingVehicle's right-hand side.
+  FuelOf(detail::Trusted, const FixedMass& fixed,
+         std::span<const typename Group<0>::Parameters> modes)
+    requires(kGroups == 1)
+      : fixed_(fixed) {
+    store<0>(modes, /*check=*/false, "");
   }
 
   /// Number of slosh elements.
-  Eigen::Index mode_count() const { return static_cast<Eigen::Index>(modes_.size()); }
+  Eigen::Index mode_count() const { return element_count(); }
+  /// Number of slosh elements (every group).
+  Eigen::Index element_count() const {
+    return std::apply(
+        [](const auto&... st) { return (Eigen::Index(0) + ... + static_cast<Eigen::Index>(st.size())); },
+        params_);
+  }
+  /// Number of slosh coordinates nq (sum of every element's kDof).
+  Eigen::Index coordinate_count() const {
+    if constexpr (kCoordinates != Eigen::Dynamic) {
+      return kCoordinates;
+    } else {
+      return coordinate_count_dynamic(std::index_sequence_for<Groups...>{});
+    }
+  }
   /// Former name of mode_count().
   [[deprecated("use mode_count()")]] Eigen::Index modes() const { return mode_count(); }
   const FixedMass& fixed() const { return fixed_; }
-  /// Parameters of element n (0-based).
-  const Parameters& mode(Eigen::Index n) const { return modes_[static_cast<std::size_t>(n)]; }
+  /// Parameters of element n (0-based) of a single-group fuel.
+  template <std::size_t G = 0>
+    requires(kGroups == 1)
+  const typename Group<G>::Parameters& mode(Eigen::Index n) const {
+    return std::get<0>(params_)[static_cast<std::size_t>(n)];
+  }
+  /// The parameters of group g.
+  template <std::size_t g>
+  std::span<const typename Group<g>::Parameters> group() const {
+    const auto& st = std::get<g>(params_);
+    return {st.data(), st.size()};
+  }
+
+  /// Calls f(std::type_identity<E>{}, parameters, n, k) for every element in order: n its
+  /// 0-based index over the fuel, k the offset of its first coordinate in q.
+  template <class F>
+  void for_each_element(F&& f) const {
+    Eigen::Index n = 0, k = 0;
+    for_each_group(std::index_sequence_for<Groups...>{}, f, n, k);
+  }
+
+  /// The state layout of a vehicle with this fuel: rigid states, then q_k named
+  /// `<name>_<n>` (n the element's 1-based index), then their rates `<name>_<n>_dot`.
+  StateLayout<Sp> layout() const {
+    std::vector<std::string> names(Sp::kRigidNames.begin(), Sp::kRigidNames.end());
+    std::vector<std::string> rates;
+    for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index n, Eigen::Index) {
+      for (int i = 0; i < E::kDof; ++i) {
+        std::string c = std::string(E::kNames[static_cast<std::size_t>(i)]) + "_" + std::to_string(n + 1);
+        names.push_back(c);
+        rates.push_back(c + "_dot");
+      }
+    });
+    names.insert(names.end(), rates.begin(), rates.end());
+    return StateLayout<Sp>(coordinate_count(), std::move(names));
+  }
 
   /// Fuel mass m0 + sum m_n [kg] (Eq. (3.4)).
   double mass() const {
     double mf = fixed_.m0;
-    for (const auto& p : modes_) mf += Element::mass(p);
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index) {
+      mf += E::mass(p);
+    });
     return mf;
   }
   /// First moment about the tank centre with every element at rest, m0 L0 + sum m_n x_n(0)
   /// [kg m] (Eq. (3.5), errata E1).
   double first_moment_at_rest() const {
     double s = fixed_.m0 * fixed_.L0;
-    for (const auto& p : modes_) s += Element::mass(p) * Element::rest_x(p);
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index) {
+      s += E::mass(p) * E::rest_x(p);
+    });
     return s;
   }
 
@@ -136,11 +235,11 @@ class Fuel {
   Eigen::Matrix<typename DX::Scalar, 2, 1> mass_centre(const Eigen::MatrixBase<DX>& x) const {
     using Scalar = typename DX::Scalar;
     Scalar sx(fixed_.m0 * fixed_.L0), sz(0);
-    for (Eigen::Index n = 0; n < mode_count(); ++n) {
-      const auto k = Element::kinematics(mode(n), Scalar(x(state_index::eta(n))));
-      sx += Element::mass(mode(n)) * k.x;
-      sz += Element::mass(mode(n)) * k.z;
-    }
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+      const auto kin = E::kinematics(p, coordinates<E>(x, Sp::kRigidStates + k));
+      sx += E::mass(p) * kin.x;
+      sz += E::mass(p) * kin.z;
+    });
     return Eigen::Matrix<Scalar, 2, 1>(sx / mass(), sz / mass());
   }
 
@@ -148,8 +247,9 @@ class Fuel {
   template <class DX>
   typename DX::Scalar potential_energy(const Eigen::MatrixBase<DX>& x) const {
     typename DX::Scalar U(0);
-    for (Eigen::Index n = 0; n < mode_count(); ++n)
-      U += Element::potential(mode(n), x(state_index::eta(n)));
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+      U += E::potential(p, coordinates<E>(x, Sp::kRigidStates + k));
+    });
     return U;
   }
 
@@ -157,40 +257,120 @@ class Fuel {
   template <class DX>
   typename DX::Scalar dissipation_power(const Eigen::MatrixBase<DX>& x) const {
     typename DX::Scalar P(0);
-    const Eigen::Index nm = mode_count();
-    for (Eigen::Index n = 0; n < nm; ++n)
-      P += Element::dissipation(mode(n), x(state_index::eta_dot(nm, n)));
+    const Eigen::Index nq = coordinate_count();
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+      P += E::dissipation(p, coordinates<E>(x, Sp::kRigidStates + nq + k));
+    });
     return P;
+  }
+
+  /// Element E's coordinates (or rates) starting at state offset i: x(i) itself for one
+  /// coordinate (no copy), a K-vector otherwise.
+  template <class E, class DX>
+  static decltype(auto) coordinates(const Eigen::MatrixBase<DX>& x, Eigen::Index i) {
+    if constexpr (E::kDof == 1) {
+      return x(i);
+    } else {
+      return Eigen::Matrix<typename DX::Scalar, E::kDof, 1>(x.template segment<E::kDof>(i));
+    }
   }
 
   /// Fills `t` with the fuel's terms at state x (every element evaluated once).
   template <class DX, class Scalar>
-  void compute(const Eigen::MatrixBase<DX>& x, FuelTerms<Scalar, N>& t) const {
-    const Eigen::Index nm = mode_count();
-    if constexpr (N == Eigen::Dynamic) {
-      t.B.resize(3, nm);
-      t.D.resize(nm);
-      t.q.resize(nm);
+  void compute(const Eigen::MatrixBase<DX>& x, FuelTerms<Scalar, kCoordinates>& t) const {
+    const Eigen::Index nq = coordinate_count();
+    if constexpr (kCoordinates == Eigen::Dynamic) {
+      t.B.resize(3, nq);
+      t.D.resize(nq);
+      t.q.resize(nq);
+      if constexpr (!kScalarElements) t.Doff.resize(nq);
     }
     t.A.setZero();
     t.b.setZero();
-    add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, Scalar(x(state_index::kVx)),
-                    Scalar(x(state_index::kVz)), Scalar(x(state_index::kThetaDot)), t.A, t.b);
-    for (Eigen::Index n = 0; n < nm; ++n) {
-      const ElementTerms<Scalar> e = element_terms(x, n, t.A, t.b);
-      t.B.col(n) = e.B;
-      t.D(n) = e.D;
-      t.q(n) = e.q;
-    }
+    add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, Scalar(x(Sp::kVx)), Scalar(x(Sp::kVz)),
+                    Scalar(x(Sp::kThetaDot)), t.A, t.b);
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+      if constexpr (E::kDof == 1) {
+        const ElementTerms<Scalar> e = element_terms_1<E>(x, p, k, nq, t.A, t.b);
+        t.B.col(k) = e.B;
+        t.D(k) = e.D;
+        t.q(k) = e.q;
+      } else {
+        element_terms_n<E>(x, p, k, nq, t);
+      }
+    });
     mirror_lower(t.A);
+  }
+
+  /// Slosh accelerations q_ddot from the element rows, D_e q_ddot_e = q_e - B_e^T r, element by
+  /// element (r: the body accelerations).
+  template <class Scalar, class Out>
+  void slosh_accelerations(const FuelTerms<Scalar, kCoordinates>& t,
+                           const Eigen::Matrix<Scalar, 3, 1>& r, Out&& out) const {
+    for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
+      if constexpr (E::kDof == 1) {
+        out(k) = (t.q(k) - t.B.col(k).dot(r)) / t.D(k);
+      } else {
+        static_assert(E::kDof == 2);
+        const Scalar r0 = t.q(k) - t.B.col(k).dot(r), r1 = t.q(k + 1) - t.B.col(k + 1).dot(r);
+        const Scalar d00 = t.D(k), d01 = t.Doff(k), d11 = t.D(k + 1);
+        const Scalar det = d00 * d11 - d01 * d01;
+        out(k) = (d11 * r0 - d01 * r1) / det;
+        out(k + 1) = (d00 * r1 - d01 * r0) / det;
+      }
+    });
+  }
+
+  /// Folds every element into the 3x3 Schur complement of the arrowhead mass matrix:
+  /// S -= B_e D_e^-1 B_e^T and c -= B_e D_e^-1 q_e (lower triangle of S only; the caller
+  /// mirrors it). An element with two coordinates is folded as two one-coordinate rows after
+  /// the LDL^T factorization of its 2x2 block.
+  template <class Scalar>
+  void fold_schur(const FuelTerms<Scalar, kCoordinates>& t, Eigen::Matrix<Scalar, 3, 3>& S,
+                  Eigen::Matrix<Scalar, 3, 1>& c) const {
+    // One division per element and the lower triangle only. For the AD scalars every
+    // operation costs a pass over the derivative array, so the operation count matters as much
+    // as in double.
+    const auto fold = [&S, &c](const Scalar& inv_d, const Scalar& b0, const Scalar& b1,
+                               const Scalar& b2, const Scalar& qn) {
+      const Scalar g0 = b0 * inv_d, g1 = b1 * inv_d, g2 = b2 * inv_d;
+      S(0, 0) -= g0 * b0;
+      S(1, 0) -= g1 * b0;
+      S(2, 0) -= g2 * b0;
+      S(1, 1) -= g1 * b1;
+      S(2, 1) -= g2 * b1;
+      S(2, 2) -= g2 * b2;
+      c(0) -= g0 * qn;
+      c(1) -= g1 * qn;
+      c(2) -= g2 * qn;
+    };
+    for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
+      if constexpr (E::kDof == 1) {
+        const Scalar inv_d = 1.0 / t.D(k);
+        fold(inv_d, t.B(0, k), t.B(1, k), t.B(2, k), t.q(k));
+      } else {
+        static_assert(E::kDof == 2);
+        // D = L diag(d0, d1) L^T with L = [1 0; l 1]: B D^-1 B^T = C diag(1/d) C^T with
+        // C = B L^-T = [b0, b1 - l b0], and D^-1 q = L^-T diag(1/d) (q0, q1 - l q0).
+        const Scalar d0 = t.D(k), l = t.Doff(k) / d0, d1 = t.D(k + 1) - l * t.Doff(k);
+        fold(1.0 / d0, t.B(0, k), t.B(1, k), t.B(2, k), t.q(k));
+        fold(1.0 / d1, t.B(0, k + 1) - l * t.B(0, k), t.B(1, k + 1) - l * t.B(1, k),
+             t.B(2, k + 1) - l * t.B(2, k), t.q(k + 1) - l * t.q(k));
+      }
+    });
   }
 
   /// The fuel response (see response(x, r)) from precomputed terms.
   template <class Scalar>
-  FuelResponse<Scalar, N> response(const FuelTerms<Scalar, N>& t,
-                                   const Eigen::Matrix<Scalar, 3, 1>& r) const {
-    FuelResponse<Scalar, N> out;
-    out.eta_ddot = (t.q - t.B.transpose() * r).cwiseQuotient(t.D);
+  FuelResponse<Scalar, kCoordinates> response(const FuelTerms<Scalar, kCoordinates>& t,
+                                              const Eigen::Matrix<Scalar, 3, 1>& r) const {
+    FuelResponse<Scalar, kCoordinates> out;
+    if constexpr (kScalarElements) {
+      out.eta_ddot = (t.q - t.B.transpose() * r).cwiseQuotient(t.D);
+    } else {
+      out.eta_ddot.resize(coordinate_count());
+      slosh_accelerations(t, r, out.eta_ddot);
+    }
     // Rigid rows restricted to the fuel: M_fuel r + sum B_n eta_ddot_n + velocity products.
     out.fuel_force = t.A * r + t.B * out.eta_ddot - t.b;
     return out;
@@ -203,9 +383,9 @@ class Fuel {
   /// (v_x_dot, v_z_dot) (equivalence principle). The building block of the tank-excitation
   /// models (thesis chapter 2).
   template <class DX>
-  FuelResponse<typename DX::Scalar, N> response(
+  FuelResponse<typename DX::Scalar, kCoordinates> response(
       const Eigen::MatrixBase<DX>& x, const Eigen::Matrix<typename DX::Scalar, 3, 1>& r) const {
-    FuelTerms<typename DX::Scalar, N> t;
+    FuelTerms<typename DX::Scalar, kCoordinates> t;
     compute(x, t);
     return response(t, r);
   }
@@ -238,47 +418,186 @@ class Fuel {
     A(1, 2) = A(2, 1);
   }
 
-  /// Element n's coupling row, diagonal entry and generalized force; adds its rigid-body block
-  /// to the lower triangle of A (the caller mirrors it, see mirror_lower()) and its
-  /// velocity-product force to rhs.
+  /// Element n's coupling row, diagonal entry and generalized force for a single-group fuel of
+  /// one-coordinate elements; adds its rigid-body block to the lower triangle of A (the caller
+  /// mirrors it, see mirror_lower()) and its velocity-product force to rhs.
   template <class DX, class Scalar>
+    requires(kGroups == 1 && kScalarElements)
   ElementTerms<Scalar> element_terms(const Eigen::MatrixBase<DX>& x, Eigen::Index n,
                                      Eigen::Matrix<Scalar, 3, 3>& A,
                                      Eigen::Matrix<Scalar, 3, 1>& rhs) const {
-    const Eigen::Index nm = mode_count();
-    const Parameters& p = mode(n);
-    const double mu = Element::mass(p), J = Element::inertia(p), kappa = Element::kKappa;
-    const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
-    const Scalar eta = x(state_index::eta(n)), ed = x(state_index::eta_dot(nm, n));
-    const auto k = Element::kinematics(p, eta);
-    const Scalar Vx = vx + w * k.z + k.dx * ed;
-    const Scalar Vz = vz - w * k.x + k.dz * ed;
+    return element_terms_1<typename Group<0>::Element>(x, mode(n), n, coordinate_count(), A, rhs);
+  }
+
+  /// Calls f(mass, inertia, absolute angular rate, x, z, V_x, V_z) for every element's point
+  /// (body-axis position and velocity).
+  template <class DX, class Fn>
+  void for_each_element_body(const Eigen::MatrixBase<DX>& x, Fn&& f) const {
+    using Scalar = typename DX::Scalar;
+    const Eigen::Index nq = coordinate_count();
+    const Scalar vx = x(Sp::kVx), vz = x(Sp::kVz), w = x(Sp::kThetaDot);
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+      const std::array<double, E::kDof> G = E::inertia_coupling(p);
+      if constexpr (E::kDof == 1) {
+        const Scalar ed = x(Sp::kRigidStates + nq + k);
+        const auto kin = E::kinematics(p, Scalar(x(Sp::kRigidStates + k)));
+        f(E::mass(p), E::inertia(p), Scalar(w + G[0] * ed), kin.x, kin.z,
+          Scalar(vx + w * kin.z + kin.dx * ed), Scalar(vz - w * kin.x + kin.dz * ed));
+      } else {
+        const Eigen::Matrix<Scalar, E::kDof, 1> qd = x.template segment<E::kDof>(Sp::kRigidStates + nq + k);
+        const auto kin = E::kinematics(p, coordinates<E>(x, Sp::kRigidStates + k));
+        Scalar om = w;
+        for (int i = 0; i < E::kDof; ++i) om += G[static_cast<std::size_t>(i)] * qd(i);
+        const Scalar rx = kin.J.row(0).dot(qd), rz = kin.J.row(1).dot(qd);
+        f(E::mass(p), E::inertia(p), om, kin.x, kin.z, Scalar(vx + w * kin.z + rx),
+          Scalar(vz - w * kin.x + rz));
+      }
+    });
+  }
+
+ private:
+  template <class E, class DX, class P, class Scalar>
+  static ElementTerms<Scalar> element_terms_1(const Eigen::MatrixBase<DX>& x, const P& p,
+                                              Eigen::Index k, Eigen::Index nq,
+                                              Eigen::Matrix<Scalar, 3, 3>& A,
+                                              Eigen::Matrix<Scalar, 3, 1>& rhs) {
+    const double mu = E::mass(p), J = E::inertia(p), kappa = E::inertia_coupling(p)[0];
+    const Scalar vx = x(Sp::kVx), vz = x(Sp::kVz), w = x(Sp::kThetaDot);
+    const Scalar eta = x(Sp::kRigidStates + k), ed = x(Sp::kRigidStates + nq + k);
+    const auto kin = E::kinematics(p, eta);
+    const Scalar Vx = vx + w * kin.z + kin.dx * ed;
+    const Scalar Vz = vz - w * kin.x + kin.dz * ed;
     // Velocity-product part of the inertial acceleration of the point: J_dot nu + w x V.
-    const Scalar bx = w * k.dz * ed + k.ddx * ed * ed + w * Vz;
-    const Scalar bz = -w * k.dx * ed + k.ddz * ed * ed - w * Vx;
+    const Scalar bx = w * kin.dz * ed + kin.ddx * ed * ed + w * Vz;
+    const Scalar bz = -w * kin.dx * ed + kin.ddz * ed * ed - w * Vx;
     // Each AD operation is a pass over the derivative array: the products with mu are formed
     // once and reused.
-    const Scalar mx = mu * k.x, mz = mu * k.z, mdx = mu * k.dx, mdz = mu * k.dz;
+    const Scalar mx = mu * kin.x, mz = mu * kin.z, mdx = mu * kin.dx, mdz = mu * kin.dz;
     A(0, 0) += mu;
     A(1, 1) += mu;
     A(2, 0) += mz;
     A(2, 1) -= mx;
-    A(2, 2) += mx * k.x + mz * k.z + J;
+    A(2, 2) += mx * kin.x + mz * kin.z + J;
     rhs(0) -= mu * bx;
     rhs(1) -= mu * bz;
     rhs(2) -= mz * bx - mx * bz;
     ElementTerms<Scalar> e;
-    e.B << mdx, mdz, mz * k.dx - mx * k.dz + J * kappa;
-    e.D = mdx * k.dx + mdz * k.dz + J * kappa * kappa;
-    e.q = Element::generalized_force(p, eta, ed) - (mdx * bx + mdz * bz);
+    e.B << mdx, mdz, mz * kin.dx - mx * kin.dz + J * kappa;
+    e.D = mdx * kin.dx + mdz * kin.dz + J * kappa * kappa;
+    e.q = E::generalized_force(p, eta, ed) - (mdx * bx + mdz * bz);
     return e;
   }
 
- private:
+  /// The terms of an element with K >= 2 coordinates q (offset k in q): the same Kane's form as
+  /// element_terms_1 with the Jacobian J (2 x K) and the Hessians of its point.
+  template <class E, class DX, class P, class Scalar>
+  static void element_terms_n(const Eigen::MatrixBase<DX>& x, const P& p, Eigen::Index k,
+                              Eigen::Index nq, FuelTerms<Scalar, kCoordinates>& t) {
+    constexpr int K = E::kDof;
+    static_assert(K == 2, "elements with more than two coordinates are not supported");
+    const double mu = E::mass(p), J = E::inertia(p);
+    const std::array<double, K> G = E::inertia_coupling(p);
+    const Scalar vx = x(Sp::kVx), vz = x(Sp::kVz), w = x(Sp::kThetaDot);
+    const Eigen::Matrix<Scalar, K, 1> q = x.template segment<K>(Sp::kRigidStates + k);
+    const Eigen::Matrix<Scalar, K, 1> qd = x.template segment<K>(Sp::kRigidStates + nq + k);
+    const auto kin = E::kinematics(p, q);
+    const Scalar rx = kin.J.row(0).dot(qd), rz = kin.J.row(1).dot(qd);  // relative velocity
+    const Scalar Vx = vx + w * kin.z + rx;
+    const Scalar Vz = vz - w * kin.x + rz;
+    const Scalar hx = qd.dot(kin.Hx * qd), hz = qd.dot(kin.Hz * qd);
+    const Scalar bx = w * rz + hx + w * Vz;
+    const Scalar bz = -w * rx + hz - w * Vx;
+    const Scalar mx = mu * kin.x, mz = mu * kin.z;
+    t.A(0, 0) += mu;
+    t.A(1, 1) += mu;
+    t.A(2, 0) += mz;
+    t.A(2, 1) -= mx;
+    t.A(2, 2) += mx * kin.x + mz * kin.z + J;
+    t.b(0) -= mu * bx;
+    t.b(1) -= mu * bz;
+    t.b(2) -= mz * bx - mx * bz;
+    const Eigen::Matrix<Scalar, K, 1> Q = E::generalized_force(p, q, qd);
+    for (int i = 0; i < K; ++i) {
+      const Scalar jx = kin.J(0, i), jz = kin.J(1, i);
+      const double gi = G[static_cast<std::size_t>(i)];
+      t.B(0, k + i) = mu * jx;
+      t.B(1, k + i) = mu * jz;
+      t.B(2, k + i) = mz * jx - mx * jz + J * gi;
+      t.D(k + i) = mu * (jx * jx + jz * jz) + J * gi * gi;
+      t.q(k + i) = Q(i) - mu * (jx * bx + jz * bz);
+    }
+    t.Doff(k) = mu * (kin.J(0, 0) * kin.J(0, 1) + kin.J(1, 0) * kin.J(1, 1)) + J * G[0] * G[1];
+  }
+
+  template <std::size_t g, class P>
+  void store(std::span<const P> modes, bool check, const std::string& what) {
+    using Gr = Group<g>;
+    auto& st = std::get<g>(params_);
+    const auto count = static_cast<long>(modes.size());
+    if (check) {
+      if (count < 1) throw_invalid(what, 0.0, "at least one slosh mode is required");
+      if constexpr (Gr::kCount != Eigen::Dynamic) {
+        if (count != Gr::kCount)
+          throw_invalid(what, static_cast<double>(count),
+                        "must equal the template parameter N = " + std::to_string(Gr::kCount));
+      }
+    }
+    if constexpr (Gr::kCount != Eigen::Dynamic) {
+      for (long n = 0; n < Gr::kCount; ++n)
+        st[static_cast<std::size_t>(n)] = modes[static_cast<std::size_t>(n)];
+    } else {
+      st.assign(modes.begin(), modes.end());
+    }
+  }
+
+  template <std::size_t... g>
+  void store_all(std::index_sequence<g...>,
+                 std::span<const typename Groups::Parameters>... groups) {
+    (store<g>(groups, /*check=*/true, indexed("groups", static_cast<long>(g)) + ".size()"), ...);
+  }
+
+  void validate_elements() const {
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index n, Eigen::Index) {
+      E::validate(p, static_cast<long>(n));
+    });
+  }
+
+  template <std::size_t... g>
+  Eigen::Index coordinate_count_dynamic(std::index_sequence<g...>) const {
+    return (Eigen::Index(0) + ... +
+            (static_cast<Eigen::Index>(std::get<g>(params_).size()) * Group<g>::Element::kDof));
+  }
+
+  template <std::size_t... g, class F>
+  void for_each_group(std::index_sequence<g...>, F& f, Eigen::Index& n, Eigen::Index& k) const {
+    (visit_group<g>(f, n, k), ...);
+  }
+  template <std::size_t g, class F>
+  void visit_group(F& f, Eigen::Index& n, Eigen::Index& k) const {
+    using E = typename Group<g>::Element;
+    const auto& st = std::get<g>(params_);
+    if constexpr (Group<g>::kCount != Eigen::Dynamic) {
+      for (std::size_t i = 0; i < static_cast<std::size_t>(Group<g>::kCount); ++i) {
+        f(std::type_identity<E>{}, st[i], n, k);
+        ++n;
+        k += E::kDof;
+      }
+    } else {
+      for (const auto& p : st) {
+        f(std::type_identity<E>{}, p, n, k);
+        ++n;
+        k += E::kDof;
+      }
+    }
+  }
+
   FixedMass fixed_;
-  std::conditional_t<N == Eigen::Dynamic, std::vector<Parameters>,
-                     std::array<Parameters, static_cast<std::size_t>(N == Eigen::Dynamic ? 1 : N)>>
-      modes_{};
+  std::tuple<typename Groups::Storage...> params_{};
 };
+
+/// The fuel of one element kind: a fixed mass and N elements of kind Element in the plane.
+/// @tparam Element a SloshElement. @tparam N number of elements, or Eigen::Dynamic.
+template <class Element, int N = Eigen::Dynamic>
+using Fuel = FuelOf<Planar, Elements<Element, N>>;
 
 }  // namespace slosh

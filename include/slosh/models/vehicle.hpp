@@ -15,7 +15,9 @@
 #include <Eigen/Core>
 
 #include "slosh/core/errors.hpp"
+#include "slosh/core/space.hpp"
 #include "slosh/core/state.hpp"
+#include "slosh/core/state_layout.hpp"
 #include "slosh/models/elements.hpp"
 #include "slosh/models/fuel.hpp"
 #include "slosh/models/parameters.hpp"
@@ -73,8 +75,21 @@ struct VehicleTerms : FuelTerms<Scalar, N> {
   Eigen::Matrix<Scalar, 3, 1> c;  ///< reduced velocity-product and element forces (no inputs)
 };
 
-/// A rigid vehicle (RigidBody), an optional fixed fuel mass (FixedMass) and N slosh elements
-/// of one kind (MassSpringElement or PendulumElement), moving in the pitch plane.
+namespace detail {
+template <class E>
+struct ParametersOf {
+  using type = typename E::Parameters;
+};
+template <>
+struct ParametersOf<void> {
+  using type = void;
+};
+}  // namespace detail
+
+/// A rigid vehicle (RigidBody), an optional fixed fuel mass (FixedMass) and slosh elements in
+/// one or more groups (Elements<E, N>, possibly of different kinds, e.g. one tank modelled by a
+/// mass-spring mode and another by a pendulum), written against a space Sp (Planar: the pitch
+/// plane). Vehicle<Element, N> is the vehicle of one element kind.
 ///
 /// Equations of motion: Kane's form of the quasi-velocity Lagrange equations (3.1)-(3.3) with
 /// generalized speeds nu = [v_x, v_z, theta_dot, eta_dot_1..N],
@@ -88,28 +103,41 @@ struct VehicleTerms : FuelTerms<Scalar, N> {
 /// M has arrowhead structure (each slosh coordinate couples only to the rigid-body speeds), so
 /// the solve costs O(N): a 3x3 Schur complement. For fixed N nothing is allocated.
 ///
-/// @tparam Element slosh element kind.
-/// (The largest fixed N is kMaxFixedModes = 32; above it use Eigen::Dynamic.)
-/// @tparam N number of slosh coordinates, or Eigen::Dynamic.
+/// @tparam Sp the space (Planar). @tparam Groups one or more Elements<E, N>.
+/// (The largest fixed number of slosh coordinates is kMaxFixedModes = 32; above it use
+/// Eigen::Dynamic.)
 /// Member functions are templated on the Scalar of the state (double, or an AD scalar for
 /// derivatives: slosh::Dual or Eigen's AutoDiffScalar); parameters are double.
-template <class Element, int N = Eigen::Dynamic>
-class Vehicle {
-  static_assert(check_slosh_element<Element>());  // readable message per missing piece
-  static_assert(N == Eigen::Dynamic || N >= 1,
-                "Vehicle<Element, N>: N must be >= 1 or Eigen::Dynamic");
+template <class Sp, class... Groups>
+class VehicleOf {
+ public:
+  /// The fuel type (fixed mass and element groups).
+  using FuelType = FuelOf<Sp, Groups...>;
+
+ private:
+  static constexpr int N = FuelType::kCoordinates;
   static_assert(N == Eigen::Dynamic || N <= kMaxFixedModes,
                 "slosh: a fixed number of slosh modes N must be <= slosh::kMaxFixedModes = 32 "
                 "(above it the fixed-size AD Jacobian, (4 + 2N)^2 derivatives on the stack, "
                 "costs more than it saves): use Eigen::Dynamic, e.g. make_vehicle(parameters)");
 
  public:
-  using ElementKind = Element;
-  /// The element's parameter type (one per element; e.g. MassSpringMode, PendulumMode).
-  using Parameters = typename Element::Parameters;
+  using SpaceType = Sp;
+  /// The inputs this plant takes (Inputs{delta, M} in the plane).
+  template <class Scalar>
+  using Input = typename Sp::template Input<Scalar>;
+  /// The element kind of a single-group vehicle (void when it has several groups).
+  using ElementKind = typename FuelType::ElementKind;
+  /// The element's parameter type of a single-group vehicle (e.g. MassSpringMode,
+  /// PendulumMode; void when it has several groups).
+  using Parameters = typename detail::ParametersOf<ElementKind>::type;
   using Mode = Parameters;  ///< former name of Parameters
-  static constexpr int kModes = N;
-  /// Compile-time number of states, 4 + 2N (Eigen::Dynamic when N is).
+  /// Compile-time number of slosh elements, or Eigen::Dynamic.
+  static constexpr int kModes = FuelType::kElements;
+  /// Compile-time number of slosh coordinates nq, or Eigen::Dynamic (kModes for elements of
+  /// one coordinate each).
+  static constexpr int kCoordinates = N;
+  /// Compile-time number of states, 4 + 2 nq (Eigen::Dynamic when nq is).
   static constexpr int kStates = kStateSize<N>;
   template <class Scalar>
   using State = StateVector<Scalar, N>;
@@ -122,28 +150,43 @@ class Vehicle {
   /// the number of modes equal to N when N is fixed, at least one mode).
   /// @param fixed_required mass-spring models always carry a fixed mass m0 > 0; pendulum
   ///        models may set m0 = 0 (no fixed mass).
-  Vehicle(const RigidBody& body, const FixedMass& fixed, std::span<const Mode> modes,
-          bool fixed_required)
+  VehicleOf(const RigidBody& body, const FixedMass& fixed,
+            std::span<const typename FuelType::template Group<0>::Parameters> modes,
+            bool fixed_required)
+    requires(sizeof...(Groups) == 1)
       : body_(checked(body)), fuel_(fixed, modes, fixed_required) {}
+  /// A vehicle of several element groups, one parameter span per group (e.g. one mass-spring
+  /// mode and one pendulum); errors name "groups[g].size()" and element n over the vehicle.
+  VehicleOf(const RigidBody& body, const FixedMass& fixed, bool fixed_required,
+            std::span<const typename Groups::Parameters>... groups)
+      : body_(checked(body)), fuel_(fixed, fixed_required, groups...) {}
   /// A vehicle from its dry body and its fuel (validated when the Fuel was built).
-  Vehicle(const RigidBody& body, const Fuel<Element, N>& fuel)
-      : body_(checked(body)), fuel_(fuel) {}
+  VehicleOf(const RigidBody& body, const FuelType& fuel) : body_(checked(body)), fuel_(fuel) {}
 
   /// Library-internal: a vehicle from a body the caller has already validated (no checks).
-  Vehicle(detail::Trusted, const RigidBody& body, const Fuel<Element, N>& fuel)
+  VehicleOf(detail::Trusted, const RigidBody& body, const FuelType& fuel)
       : body_(body), fuel_(fuel) {}
 
-  /// Number of slosh coordinates.
+  /// Number of slosh elements (equal to the number of coordinates when every element has one).
   Eigen::Index mode_count() const { return fuel_.mode_count(); }
+  /// Number of slosh coordinates nq (the sum of every element's kDof).
+  Eigen::Index coordinate_count() const { return fuel_.coordinate_count(); }
   /// Former name of mode_count().
   [[deprecated("use mode_count()")]] Eigen::Index modes() const { return mode_count(); }
-  /// Number of states, 4 + 2N.
-  Eigen::Index state_size() const { return 4 + 2 * mode_count(); }
+  /// Number of states, 4 + 2 nq.
+  Eigen::Index state_size() const { return 4 + 2 * coordinate_count(); }
+  /// The named layout of the state (rigid states, slosh coordinates, their rates).
+  StateLayout<Sp> layout() const { return fuel_.layout(); }
   const RigidBody& body() const { return body_; }
   const FixedMass& fixed() const { return fuel_.fixed(); }
-  const Mode& mode(Eigen::Index n) const { return fuel_.mode(n); }
+  /// Parameters of element n (0-based) of a single-group vehicle.
+  decltype(auto) mode(Eigen::Index n) const
+    requires(sizeof...(Groups) == 1)
+  {
+    return fuel_.mode(n);
+  }
   /// The fuel: fixed mass and slosh elements.
-  const Fuel<Element, N>& fuel() const { return fuel_; }
+  const FuelType& fuel() const { return fuel_; }
 
   /// Fuel mass m_f = m0 + sum m_n [kg] (Eq. (3.4)).
   double fuel_mass() const { return fuel_.mass(); }
@@ -156,17 +199,10 @@ class Vehicle {
   /// zero (Eq. (3.5), errata E1); this library does not need it to be.
   double fuel_first_moment_at_rest() const { return fuel_.first_moment_at_rest(); }
 
-  /// Column names of the state: v_x, v_z, theta, theta_dot, then eta_1..eta_N named by the
-  /// element kind (e.g. s_n or psi_n), then their rates (s_n_dot or psi_n_dot).
-  std::vector<std::string> state_names() const {
-    std::vector<std::string> names{"v_x", "v_z", "theta", "theta_dot"};
-    const std::string base(Element::kName);
-    for (Eigen::Index n = 1; n <= mode_count(); ++n)
-      names.push_back(base + "_" + std::to_string(n));
-    for (Eigen::Index n = 1; n <= mode_count(); ++n)
-      names.push_back(base + "_" + std::to_string(n) + "_dot");
-    return names;
-  }
+  /// Column names of the state: v_x, v_z, theta, theta_dot, then every element's coordinates
+  /// named by its kind and 1-based index n (e.g. s_n or psi_n), then their rates (s_n_dot or
+  /// psi_n_dot): layout().names().
+  std::vector<std::string> state_names() const { return layout().names(); }
 
   /// A zero state of the right size.
   template <class Scalar = double>
@@ -194,29 +230,13 @@ class Vehicle {
   void compute(const Eigen::MatrixBase<DX>& x, VehicleTerms<Scalar, N>& t) const {
     check_size(x.size(), "Vehicle::compute: x.size()");
     fuel_.compute(x, t);
-    const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
+    const Scalar vx = x(Sp::kVx), vz = x(Sp::kVz), w = x(Sp::kThetaDot);
     t.S = t.A;
     t.c = t.b;
-    Fuel<Element, N>::add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, t.S, t.c);
+    FuelType::add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, t.S, t.c);
     // Fold every element into the 3x3 Schur complement of the arrowhead mass matrix,
-    // S -= B_n B_n^T / D_n and c -= B_n q_n / D_n: one division per element and the lower
-    // triangle only (S is symmetric), then mirrored. For the AD scalars every operation costs a
-    // pass over the derivative array, so the operation count matters as much as in double.
-    for (Eigen::Index n = 0; n < mode_count(); ++n) {
-      const Scalar inv_d = 1.0 / t.D(n);
-      const Scalar b0 = t.B(0, n), b1 = t.B(1, n), b2 = t.B(2, n);
-      const Scalar g0 = b0 * inv_d, g1 = b1 * inv_d, g2 = b2 * inv_d;
-      t.S(0, 0) -= g0 * b0;
-      t.S(1, 0) -= g1 * b0;
-      t.S(2, 0) -= g2 * b0;
-      t.S(1, 1) -= g1 * b1;
-      t.S(2, 1) -= g2 * b1;
-      t.S(2, 2) -= g2 * b2;
-      const Scalar& qn = t.q(n);
-      t.c(0) -= g0 * qn;
-      t.c(1) -= g1 * qn;
-      t.c(2) -= g2 * qn;
-    }
+    // S -= B_n D_n^-1 B_n^T and c -= B_n D_n^-1 q_n (lower triangle), then mirror.
+    fuel_.fold_schur(t, t.S, t.c);
     t.S(0, 1) = t.S(1, 0);
     t.S(0, 2) = t.S(2, 0);
     t.S(1, 2) = t.S(2, 1);
@@ -242,12 +262,10 @@ class Vehicle {
                                     const Eigen::Matrix<Scalar, 3, 1>& r,
                                     const Eigen::MatrixBase<DXd>& xdot_out) const {
     auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);  // Eigen's documented idiom
-    const Eigen::Index nm = mode_count();
+    const Eigen::Index nq = coordinate_count();
     check_size(xdot.size(), "Vehicle::derivative: xdot.size()");
-    for (Eigen::Index n = 0; n < nm; ++n) {
-      xdot(state_index::eta(n)) = x(state_index::eta_dot(nm, n));
-      xdot(state_index::eta_dot(nm, n)) = (t.q(n) - t.B.col(n).dot(r)) / t.D(n);
-    }
+    for (Eigen::Index k = 0; k < nq; ++k) xdot(Sp::kRigidStates + k) = x(Sp::kRigidStates + nq + k);
+    fuel_.slosh_accelerations(t, r, xdot.segment(Sp::kRigidStates + nq, nq));
     write_rigid(x, r, xdot);
   }
 
@@ -339,20 +357,25 @@ class Vehicle {
   DofMatrix<typename DX::Scalar, N> mass_matrix(const Eigen::MatrixBase<DX>& x) const {
     check_size(x.size(), "Vehicle::mass_matrix: x.size()");
     using Scalar = typename DX::Scalar;
-    const Eigen::Index nm = mode_count();
-    DofMatrix<Scalar, N> Mm = DofMatrix<Scalar, N>::Zero(3 + nm, 3 + nm);
+    const Eigen::Index nq = coordinate_count();
+    DofMatrix<Scalar, N> Mm = DofMatrix<Scalar, N>::Zero(3 + nq, 3 + nq);
     VehicleTerms<Scalar, N> t;
     fuel_.compute(x, t);
     Eigen::Matrix<Scalar, 3, 1> unused = t.b;
     Eigen::Matrix<Scalar, 3, 3> A = t.A;
-    Fuel<Element, N>::add_fixed_point(body_.m, body_.I, -body_.h1, Scalar(x(state_index::kVx)),
-                                      Scalar(x(state_index::kVz)),
-                                      Scalar(x(state_index::kThetaDot)), A, unused);
-    for (Eigen::Index n = 0; n < nm; ++n) {
+    FuelType::add_fixed_point(body_.m, body_.I, -body_.h1, Scalar(x(Sp::kVx)), Scalar(x(Sp::kVz)),
+                              Scalar(x(Sp::kThetaDot)), A, unused);
+    for (Eigen::Index n = 0; n < nq; ++n) {
       Mm.template block<3, 1>(0, 3 + n) = t.B.col(n);
       Mm.template block<1, 3>(3 + n, 0) = t.B.col(n).transpose();
       Mm(3 + n, 3 + n) = t.D(n);
     }
+    fuel_.for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
+      if constexpr (E::kDof == 2) {
+        Mm(3 + k, 4 + k) = t.Doff(k);
+        Mm(4 + k, 3 + k) = t.Doff(k);
+      }
+    });
     Mm.template topLeftCorner<3, 3>() = A;
     return Mm;
   }
@@ -392,8 +415,8 @@ class Vehicle {
                             const Inputs<typename DX::Scalar>& u) const {
     check_size(x.size(), "Vehicle::power: x.size()");
     const auto tau = input_forces(u);
-    return tau(0) * x(state_index::kVx) + tau(1) * x(state_index::kVz) +
-           tau(2) * x(state_index::kThetaDot) - dissipation_power(x);
+    return tau(0) * x(Sp::kVx) + tau(1) * x(Sp::kVz) + tau(2) * x(Sp::kThetaDot) -
+           dissipation_power(x);
   }
 
   /// Power removed by the slosh dampers [W], >= 0. With F = 0 and M = 0, dE/dt = -this.
@@ -424,7 +447,7 @@ class Vehicle {
       mass += mu;
     });
     const Scalar xc = sx / mass, zc = sz / mass;
-    const Scalar th = x(state_index::kTheta);
+    const Scalar th = x(Sp::kTheta);
     Momentum<Scalar> out;
     out.body << px, pz;
     out.inertial << cos(th) * px + sin(th) * pz, -sin(th) * px + cos(th) * pz;
@@ -496,36 +519,35 @@ class Vehicle {
   template <class DX, class Scalar, class DXd>
   static void write_rigid(const Eigen::MatrixBase<DX>& x, const Eigen::Matrix<Scalar, 3, 1>& r,
                           DXd& xdot) {
-    xdot(state_index::kVx) = r(0);
-    xdot(state_index::kVz) = r(1);
-    xdot(state_index::kTheta) = x(state_index::kThetaDot);
-    xdot(state_index::kThetaDot) = r(2);
+    xdot(Sp::kVx) = r(0);
+    xdot(Sp::kVz) = r(1);
+    xdot(Sp::kTheta) = x(Sp::kThetaDot);
+    xdot(Sp::kThetaDot) = r(2);
   }
 
   /// Calls f(mass, inertia, absolute angular rate, x, z, V_x, V_z) for every body.
   template <class DX, class Fn>
   void for_each_body(const Eigen::MatrixBase<DX>& x, Fn&& f) const {
     using Scalar = typename DX::Scalar;
-    const Eigen::Index nm = mode_count();
-    const Scalar vx = x(state_index::kVx), vz = x(state_index::kVz), w = x(state_index::kThetaDot);
+    const Scalar vx = x(Sp::kVx), vz = x(Sp::kVz), w = x(Sp::kThetaDot);
     const Scalar zero(0);
     f(body_.m, body_.I, w, Scalar(-body_.h1), zero, vx, Scalar(vz + w * body_.h1));
     const FixedMass& fm = fuel_.fixed();
     if (fm.m0 > 0.0 || fm.I0 > 0.0) {
       f(fm.m0, fm.I0, w, Scalar(fm.L0), zero, vx, Scalar(vz - w * fm.L0));
     }
-    for (Eigen::Index n = 0; n < nm; ++n) {
-      const Mode& p = mode(n);
-      const Scalar ed = x(state_index::eta_dot(nm, n));
-      const auto k = Element::kinematics(p, Scalar(x(state_index::eta(n))));
-      f(Element::mass(p), Element::inertia(p), Scalar(w + Element::kKappa * ed), k.x, k.z,
-        Scalar(vx + w * k.z + k.dx * ed), Scalar(vz - w * k.x + k.dz * ed));
-    }
+    fuel_.for_each_element_body(x, f);
   }
 
   RigidBody body_;
-  Fuel<Element, N> fuel_;
+  FuelType fuel_;
 };
+
+/// The planar vehicle of one element kind: a rigid body, a fixed mass and N elements of kind
+/// Element (MassSpringElement, PendulumElement or a user's SloshElement).
+/// @tparam N number of elements, or Eigen::Dynamic.
+template <class Element, int N = Eigen::Dynamic>
+using Vehicle = VehicleOf<Planar, Elements<Element, N>>;
 
 static_assert(Plant<Vehicle<MassSpringElement, 2>>);
 static_assert(Plant<Vehicle<PendulumElement>>);

@@ -525,7 +525,7 @@ class DepletingVehicle {
     VehicleTerms<S, N> terms;
     v.compute(xv, terms);
     const Eigen::Matrix<S, 3, 1> tau =
-        v.input_forces(u) + jet_damping_forces(S(x(state_index::kThetaDot)), q, m);
+        v.input_forces(u) + jet_damping_forces(S(x(Planar::kThetaDot)), q, m);
     const Eigen::Matrix<S, 3, 1> r = slosh::detail::solve_spd3(terms.S, (terms.c + tau).eval());
     v.derivative_for_accelerations(terms, xv, r, xdot.head(n));
     v.check_finite(xv, u, xdot.head(n));
@@ -551,9 +551,9 @@ class DepletingVehicle {
     const double raw = x(n), m = model_mass(raw, t), q = flow_.rate(t);
     const VehicleType v = vehicle_at_unchecked(m);
     const auto xv = x.head(n);
-    const Eigen::Vector3d nu(xv(state_index::kVx), xv(state_index::kVz),
-                             xv(state_index::kThetaDot));
-    double p = v.power(xv, u) + jet_damping_forces(xv(state_index::kThetaDot), q, m).dot(nu);
+    const Eigen::Vector3d nu(xv(Planar::kVx), xv(Planar::kVz),
+                             xv(Planar::kThetaDot));
+    double p = v.power(xv, u) + jet_damping_forces(xv(Planar::kThetaDot), q, m).dot(nu);
     if (q > 0.0) {
       // d/dm_F of E at the parameters' mass model_mass(m_F) (chain rule included).
       const double dm = 1e-6 * std::max(std::abs(raw), 1.0);

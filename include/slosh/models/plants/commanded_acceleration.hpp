@@ -32,7 +32,7 @@ template <class S, class R, class DX>
 IdealAxial<S> ideal_axial(const R& red, double F, const Eigen::MatrixBase<DX>& x,
                           const TransformedInputs<S>& u) {
   using std::sqrt;
-  const S vzd = u.u1 + x(state_index::kThetaDot) * x(state_index::kVx);
+  const S vzd = u.u1 + x(Planar::kThetaDot) * x(Planar::kVx);
   const S alpha = red.c(0) - red.S(0, 1) * vzd - red.S(0, 2) * u.u2;
   const S beta = red.c(1) - red.S(1, 1) * vzd - red.S(1, 2) * u.u2;
   const S rho = red.S(1, 0) / red.S(0, 0);
@@ -66,10 +66,12 @@ class CommandedAccelerationPlant {
  public:
   using ElementKind = typename V::ElementKind;
   static constexpr int kModes = V::kModes;
+  static constexpr int kCoordinates = V::kCoordinates;
+  using SpaceType = typename V::SpaceType;
   static constexpr int kStates = V::kStates;
   /// The plant's per-evaluation workspace (the vehicle's, see Vehicle::compute()).
   template <class S>
-  using Terms = VehicleTerms<S, V::kModes>;
+  using Terms = VehicleTerms<S, V::kCoordinates>;
 
   explicit CommandedAccelerationPlant(const V& vehicle) : vehicle_(&vehicle) {}
   explicit CommandedAccelerationPlant(const V&&) = delete;  ///< keeps a pointer: no temporaries
@@ -91,7 +93,7 @@ class CommandedAccelerationPlant {
   template <class DX, class DXd>
   void derivative(const Eigen::MatrixBase<DX>& x, const TransformedInputs<typename DX::Scalar>& u,
                   const Eigen::MatrixBase<DXd>& xdot_out) const {
-    VehicleTerms<typename DX::Scalar, V::kModes> terms;
+    VehicleTerms<typename DX::Scalar, V::kCoordinates> terms;
     vehicle_->compute(x, terms);
     derivative(terms, x, u, xdot_out);
   }
@@ -100,7 +102,7 @@ class CommandedAccelerationPlant {
   /// inversion (or the thesis's a_x when no real gimbal angle exists), then the slosh response
   /// to that motion.
   template <class DX, class S, class DXd>
-  void derivative(const VehicleTerms<S, V::kModes>& terms, const Eigen::MatrixBase<DX>& x,
+  void derivative(const VehicleTerms<S, V::kCoordinates>& terms, const Eigen::MatrixBase<DX>& x,
                   const TransformedInputs<S>& u, const Eigen::MatrixBase<DXd>& xdot_out) const {
     vehicle_->derivative_for_accelerations(terms, x, body_accelerations(terms, x, u), xdot_out);
   }
@@ -120,31 +122,31 @@ class CommandedAccelerationPlant {
   typename DX::Scalar power(const Eigen::MatrixBase<DX>& x,
                             const TransformedInputs<typename DX::Scalar>& u) const {
     using S = typename DX::Scalar;
-    VehicleTerms<S, V::kModes> terms;
+    VehicleTerms<S, V::kCoordinates> terms;
     vehicle_->compute(x, terms);
     const Eigen::Matrix<S, 3, 1> tau = terms.S * body_accelerations(terms, x, u) - terms.c;
-    return tau(0) * x(state_index::kVx) + tau(1) * x(state_index::kVz) +
-           tau(2) * x(state_index::kThetaDot) - vehicle_->dissipation_power(x);
+    return tau(0) * x(Planar::kVx) + tau(1) * x(Planar::kVz) +
+           tau(2) * x(Planar::kThetaDot) - vehicle_->dissipation_power(x);
   }
 
   /// The body accelerations (v_x_dot, v_z_dot, theta_ddot) the plant follows: v_x_dot of the
   /// exact inversion (or the thesis's a_x when no real gimbal angle exists), the commanded rest.
   template <class DX, class S>
-  Eigen::Matrix<S, 3, 1> body_accelerations(const VehicleTerms<S, V::kModes>& terms,
+  Eigen::Matrix<S, 3, 1> body_accelerations(const VehicleTerms<S, V::kCoordinates>& terms,
                                             const Eigen::MatrixBase<DX>& x,
                                             const TransformedInputs<S>& u) const {
-    const S w = x(state_index::kThetaDot);
+    const S w = x(Planar::kThetaDot);
     const auto a = detail::ideal_axial(terms, vehicle_->body().F, x, u);
     Eigen::Matrix<S, 3, 1> r;
     r << (a.feasible ? a.vx_dot
-                     : S(vehicle_->nominal_axial_acceleration() - w * x(state_index::kVz))),
-        u.u1 + w * x(state_index::kVx), u.u2;
+                     : S(vehicle_->nominal_axial_acceleration() - w * x(Planar::kVz))),
+        u.u1 + w * x(Planar::kVx), u.u2;
     return r;
   }
 
   /// The vehicle's terms at x (the plant's workspace: see Vehicle::compute()).
   template <class DX, class S>
-  void compute(const Eigen::MatrixBase<DX>& x, VehicleTerms<S, V::kModes>& terms) const {
+  void compute(const Eigen::MatrixBase<DX>& x, VehicleTerms<S, V::kCoordinates>& terms) const {
     vehicle_->compute(x, terms);
   }
 

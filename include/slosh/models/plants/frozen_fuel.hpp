@@ -27,6 +27,8 @@ class FrozenFuel {
  public:
   using ElementKind = typename V::ElementKind;
   static constexpr int kModes = V::kModes;
+  static constexpr int kCoordinates = V::kCoordinates;
+  using SpaceType = typename V::SpaceType;
   static constexpr int kStates = 4;
 
   explicit FrozenFuel(const V& vehicle) : vehicle_(&vehicle) {}
@@ -68,19 +70,19 @@ class FrozenFuel {
     using S = typename DX::Scalar;
     auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);
     const auto full = vehicle_state(x);
-    VehicleTerms<S, V::kModes> t;
+    VehicleTerms<S, V::kCoordinates> t;
     vehicle_->fuel().compute(full, t);  // the fuel's rigid block at rest: no folding
     Eigen::Matrix<S, 3, 3> M = t.A;
     Eigen::Matrix<S, 3, 1> c = t.b;
     const RigidBody& b = vehicle_->body();
-    Fuel<ElementKind, V::kModes>::add_fixed_point(b.m, b.I, -b.h1, S(x(state_index::kVx)),
-                                                  S(x(state_index::kVz)),
-                                                  S(x(state_index::kThetaDot)), M, c);
+    V::FuelType::add_fixed_point(b.m, b.I, -b.h1, S(x(Planar::kVx)),
+                                                  S(x(Planar::kVz)),
+                                                  S(x(Planar::kThetaDot)), M, c);
     const Eigen::Matrix<S, 3, 1> r = detail::solve_spd3(M, (c + vehicle_->input_forces(u)).eval());
-    xdot(state_index::kVx) = r(0);
-    xdot(state_index::kVz) = r(1);
-    xdot(state_index::kTheta) = x(state_index::kThetaDot);
-    xdot(state_index::kThetaDot) = r(2);
+    xdot(Planar::kVx) = r(0);
+    xdot(Planar::kVz) = r(1);
+    xdot(Planar::kTheta) = x(Planar::kThetaDot);
+    xdot(Planar::kThetaDot) = r(2);
   }
 
   /// State derivative as a new vector (double states; what linearize() evaluates at x0).

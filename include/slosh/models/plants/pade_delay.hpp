@@ -42,6 +42,8 @@ class PadeDelay {
  public:
   using ElementKind = typename V::ElementKind;
   static constexpr int kModes = V::kModes;
+  static constexpr int kCoordinates = V::kCoordinates;
+  using SpaceType = typename V::SpaceType;
   static constexpr int kStates = Eigen::Dynamic;
 
   /// @param tau delay [s], > 0; @param order Pade order, 1..8.

@@ -28,10 +28,12 @@ class RateLimitedGimbal {
  public:
   using ElementKind = typename V::ElementKind;
   static constexpr int kModes = V::kModes;
+  static constexpr int kCoordinates = V::kCoordinates;
+  using SpaceType = typename V::SpaceType;
   static constexpr int kStates = V::kStates == Eigen::Dynamic ? Eigen::Dynamic : V::kStates + 1;
   /// The plant's per-evaluation workspace (the vehicle's, see Vehicle::compute()).
   template <class S>
-  using Terms = VehicleTerms<S, V::kModes>;
+  using Terms = VehicleTerms<S, V::kCoordinates>;
 
   /// @param rate_max gimbal rate limit [rad/s], > 0; @param tau servo time constant [s], > 0.
   RateLimitedGimbal(const V& vehicle, double rate_max, double tau = 0.05)
@@ -84,20 +86,20 @@ class RateLimitedGimbal {
   template <class DX, class DXd>
   void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<typename DX::Scalar>& cmd,
                   const Eigen::MatrixBase<DXd>& xdot_out) const {
-    VehicleTerms<typename DX::Scalar, V::kModes> terms;
+    VehicleTerms<typename DX::Scalar, V::kCoordinates> terms;
     compute(x, terms);
     derivative(terms, x, cmd, xdot_out);
   }
 
   /// The vehicle's terms at the vehicle part of x (the plant's workspace).
   template <class DX, class S>
-  void compute(const Eigen::MatrixBase<DX>& x, VehicleTerms<S, V::kModes>& terms) const {
+  void compute(const Eigen::MatrixBase<DX>& x, VehicleTerms<S, V::kCoordinates>& terms) const {
     vehicle_->compute(x.head(vehicle_->state_size()), terms);
   }
 
   /// derivative() from the terms of compute() at the same x.
   template <class DX, class S, class DXd>
-  void derivative(const VehicleTerms<S, V::kModes>& terms, const Eigen::MatrixBase<DX>& x,
+  void derivative(const VehicleTerms<S, V::kCoordinates>& terms, const Eigen::MatrixBase<DX>& x,
                   const Inputs<S>& cmd, const Eigen::MatrixBase<DXd>& xdot_out) const {
     auto& xdot = const_cast<Eigen::MatrixBase<DXd>&>(xdot_out);
     const Eigen::Index n = vehicle_->state_size();
