@@ -59,6 +59,12 @@ slosh_add_test(files_test SOURCES core/files_test.cpp)
 # The element contract: a new element defined in its test file alone (custom_element_test), and
 # the readable message for an element that lacks a piece (bad_element.cpp must not compile).
 slosh_add_test(custom_element_test SOURCES models/custom_element_test.cpp LIBS slosh::cvode)
+# An element with two coordinates (support/sliding_pendulum.hpp) through the property suite,
+# linearization, simulate(), the CSV writer and a campaign scenario.
+# Mixed element kinds against an independent SymPy derivation (tests/reference/README.md).
+slosh_add_test(mixed_vehicle_reference_test SOURCES models/mixed_vehicle_reference_test.cpp)
+slosh_add_test(two_coordinate_element_test SOURCES models/two_coordinate_element_test.cpp
+               LIBS slosh::cvode)
 get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME element_contract.message
          COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"

@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: MIT
 // Must NOT compile: an element without kinematics. ctest (element_contract.message) checks that
 // the compiler's message names the missing piece (tests/CMakeLists.txt).
+#include <array>
 #include <string_view>
 
 #include "slosh/models/mass_spring.hpp"
 
 struct NoKinematics {
   using Parameters = slosh::MassSpringMode;
+  static constexpr int kDof = 1;
   static constexpr std::string_view kName = "q";
-  static constexpr double kKappa = 0.0;
+  static constexpr std::array<std::string_view, 1> kNames{kName};
+  static std::array<double, 1> inertia_coupling(const Parameters&) { return {0.0}; }
   template <class S>
   static S generalized_force(const Parameters&, const S& q, const S&) {
     return -q;

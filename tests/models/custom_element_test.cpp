@@ -14,6 +14,7 @@
 #include <cmath>
 #include <complex>
 #include <random>
+#include <array>
 #include <string_view>
 #include <vector>
 
@@ -40,8 +41,10 @@ struct ScaledMassSpringParameters {
 
 struct ScaledMassSpring {
   using Parameters = ScaledMassSpringParameters;
+  static constexpr int kDof = 1;
   static constexpr std::string_view kName = "eta";
-  static constexpr double kKappa = 0.0;
+  static constexpr std::array<std::string_view, 1> kNames{kName};
+  static std::array<double, 1> inertia_coupling(const Parameters&) { return {0.0}; }
 
   template <class S>
   static slosh::PointKinematics<S> kinematics(const Parameters& p, const S& eta) {

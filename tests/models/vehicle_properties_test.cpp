@@ -1,20 +1,14 @@
 // SPDX-License-Identifier: MIT
-// Property suite run over every model kind and size: energy, momentum, dissipation, mass
-// matrix, and AD Jacobians against finite differences.
-#include <cmath>
-#include <random>
+// The property suite (support/vehicle_properties.hpp) over every library element kind and
+// size, and over vehicles that mix element kinds: energy, momentum, dissipation, mass matrix,
+// and AD Jacobians against finite differences.
+#include <array>
+#include <vector>
 
-#include <gtest/gtest.h>
-#include <Eigen/Eigenvalues>
-
-#include "slosh/core/linearize.hpp"
 #include "slosh/sample_models.hpp"
-#include "support/eigen_assertions.hpp"
-#include "support/finite_difference.hpp"
-#include "support/rk4.hpp"
-#include "support/sanitized.hpp"
+#include "support/vehicle_properties.hpp"
 
-namespace slosh {
+namespace slosh::test {
 namespace {
 
 // Each configuration names a vehicle type and how to build it (undamped/damped, thrust F).
@@ -61,193 +55,44 @@ struct PendulumThesis {
   }
   static constexpr double kEta = 0.8;
 };
+// Two tanks modelled differently: the first AVUM mass-spring mode and the Table 4.1 pendulum
+// (hinged off the tank centre), on one vehicle.
+struct MixedMassSpringPendulum {
+  using V = VehicleOf<Planar, Elements<MassSpringElement, 1>, Elements<PendulumElement, 1>>;
+  static V make(bool damped, double F) {
+    auto ms = presets::avum_two_mass().parameters;
+    auto pe = presets::pendulum_table_4_1().parameters;
+    ms.body.F = F;
+    MassSpringMode s = ms.modes[0];
+    PendulumMode p = pe.pendulums[0];
+    p.b = -0.4;
+    p.I = 0.7;
+    if (!damped) {
+      s.c = 0.0;
+      p.epsilon = 0.0;
+    }
+    return V(ms.body, ms.fixed, /*fixed_required=*/true, std::span<const MassSpringMode>(&s, 1),
+             std::span<const PendulumMode>(&p, 1));
+  }
+  static constexpr double kEta = 0.2;
+};
+// The same kinds with run-time counts: two pendulums, then four mass-spring modes.
+struct MixedDynamic {
+  using V = VehicleOf<Planar, Elements<PendulumElement>, Elements<MassSpringElement>>;
+  static V make(bool damped, double F) {
+    const auto four = samples::four_mass(damped, F);
+    const auto three = samples::three_pendulums(damped, F);
+    const std::vector<PendulumMode> p(three.pendulums.begin(), three.pendulums.begin() + 2);
+    return V(four.body, four.fixed, true, p, four.modes);
+  }
+  static constexpr double kEta = 0.2;
+};
 
-template <class C>
-class VehicleProperties : public ::testing::Test {};
 using Configs = ::testing::Types<MassSpring4, MassSpringDyn, MassSpringTwo, Pendulum3, PendulumDyn,
-                                 PendulumThesis>;
-TYPED_TEST_SUITE(VehicleProperties, Configs);
-
-template <class V>
-auto free_rhs(const V& v) {
-  return [&v](const Eigen::VectorXd& x) -> Eigen::VectorXd {
-    return v.derivative(x, Inputs<double>{});
-  };
-}
-
-// Without thrust, moment and damping the energy T + U is conserved: relative drift below 1e-8
-// at every sample over 100 s of RK4 at h = 1e-3 s, and inertial linear momentum and angular
-// momentum about the mass centre are conserved too.
-TYPED_TEST(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping) {
-  const auto v = TypeParam::make(false, 0.0);
-  std::mt19937 rng(7);
-  for (int trial = 0; trial < 2; ++trial) {
-    const Eigen::VectorXd x0 = samples::random_state(v.mode_count(), rng, TypeParam::kEta);
-    const double E0 = v.energy(x0);
-    const auto P0 = v.momentum(x0);
-    const double Pscale = P0.inertial.norm();
-    const double Hscale = std::max(std::abs(P0.angular_about_com), 1.0);
-    double worst_e = 0.0, worst_p = 0.0, worst_h = 0.0;
-    // 100 s of RK4 (5 s under a sanitizer: support/sanitized.hpp).
-    test::rk4_integrate(
-        free_rhs(v), x0, 1e-3, test::sanitized_steps(100000),
-        [&](long i, const Eigen::VectorXd& x) {
-          if (i % 50 != 0) return;
-          worst_e = std::max(worst_e, std::abs(v.energy(x) - E0) / E0);
-          const auto P = v.momentum(x);
-          worst_p = std::max(worst_p, (P.inertial - P0.inertial).norm() / Pscale);
-          worst_h =
-              std::max(worst_h, std::abs(P.angular_about_com - P0.angular_about_com) / Hscale);
-        });
-    EXPECT_LT(worst_e, 1e-8) << "trial " << trial;
-    EXPECT_LT(worst_p, 1e-9) << "trial " << trial;
-    EXPECT_LT(worst_h, 1e-9) << "trial " << trial;
-  }
-}
-
-// With damping (and no thrust or moment) energy never rises between samples, falls overall,
-// and the loss equals the integrated damper power (trapezoid rule on the samples).
-TYPED_TEST(VehicleProperties, DampingRemovesEnergyMonotonically) {
-  const auto v = TypeParam::make(true, 0.0);
-  std::mt19937 rng(11);
-  const Eigen::VectorXd x0 = samples::random_state(v.mode_count(), rng, TypeParam::kEta);
-  const double E0 = v.energy(x0), h = 1e-3;
-  double prev = E0, worst_rise = 0.0, dissipated = 0.0, prev_power = v.dissipation_power(x0);
-  const Eigen::VectorXd x_end =
-      test::rk4_integrate(free_rhs(v), x0, h, 30000, [&](long i, const Eigen::VectorXd& x) {
-        const double power = v.dissipation_power(x);
-        dissipated += 0.5 * h * (power + prev_power);
-        prev_power = power;
-        if (i % 10 != 0) return;
-        const double E = v.energy(x);
-        worst_rise = std::max(worst_rise, (E - prev) / E0);
-        prev = E;
-      });
-  EXPECT_LE(worst_rise, 1e-13);
-  const double loss = E0 - v.energy(x_end);
-  EXPECT_GT(loss, 0.0);
-  EXPECT_GT(dissipated, 0.0);
-  EXPECT_NEAR(loss, dissipated, 1e-6 * dissipated + 1e-9 * E0);
-}
-
-// Power balance at random states: dE/dt (by AD along f) equals minus the damper power when
-// F = 0 and M = 0. This catches a missing moment arm that conservation alone would not.
-TYPED_TEST(VehicleProperties, EnergyRateEqualsMinusDissipation) {
-  const auto v = TypeParam::make(true, 0.0);
-  std::mt19937 rng(13);
-  for (int trial = 0; trial < 5; ++trial) {
-    const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, TypeParam::kEta);
-    const Eigen::VectorXd xd = v.derivative(x, Inputs<double>{});
-    const Eigen::MatrixXd g = ad_jacobian(
-        [&](const Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>& xa) {
-          Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1> e(1);
-          e(0) = v.energy(xa);
-          return e;
-        },
-        x);
-    const double dEdt = (g * xd)(0);
-    const double P = v.dissipation_power(x);
-    EXPECT_NEAR(dEdt, -P, 1e-9 * (std::abs(P) + v.energy(x))) << "trial " << trial;
-    EXPECT_GT(P, 0.0);
-  }
-}
-
-// With thrust and moment, the power and impulse balances of the whole vehicle hold at random
-// states: dE/dt = F cos(delta) v_x + F sin(delta) (v_z + (h1 + h2) theta_dot) + M theta_dot - P
-// (thrust applied at the thruster, x = -(h1 + h2)), d/dt P_inertial = R(theta) F (cos, sin),
-// and dH_com/dt = the moment of the thrust about the mass centre + M. These pin the thrust's
-// moment arm independently of the equations' own generalized forces.
-TYPED_TEST(VehicleProperties, PowerAndImpulseOfThrustAndMoment) {
-  const auto v = TypeParam::make(true, 2400.0);
-  const auto& b = v.body();
-  std::mt19937 rng(37);
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  using ADVec = Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>;
-  for (int trial = 0; trial < 5; ++trial) {
-    const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, TypeParam::kEta);
-    const Inputs<double> u{0.3 * uni(rng), 80.0 * uni(rng)};
-    const Eigen::VectorXd xd = v.derivative(x, u);
-    const Eigen::MatrixXd g = ad_jacobian(
-        [&](const ADVec& xa) {
-          ADVec out(4);
-          const auto mom = v.momentum(xa);
-          out << v.energy(xa), mom.inertial(0), mom.inertial(1), mom.angular_about_com;
-          return out;
-        },
-        x);
-    const Eigen::Vector4d rates = g * xd;
-    const double Fx = b.F * std::cos(u.delta), Fz = b.F * std::sin(u.delta), th = x(2);
-    const double power =
-        Fx * x(0) + Fz * (x(1) + (b.h1 + b.h2) * x(3)) + u.M * x(3) - v.dissipation_power(x);
-    EXPECT_NEAR(rates(0), power, 1e-9 * (std::abs(power) + b.F));
-    EXPECT_NEAR(rates(1), std::cos(th) * Fx + std::sin(th) * Fz, 1e-9 * b.F);
-    EXPECT_NEAR(rates(2), -std::sin(th) * Fx + std::cos(th) * Fz, 1e-9 * b.F);
-    // Mass centre of the whole vehicle in body axes.
-    double mass = b.m + v.fixed().m0, sx = -b.m * b.h1 + v.fixed().m0 * v.fixed().L0, sz = 0.0;
-    const Eigen::Vector2d rf = v.fuel_mass_centre(x);
-    const double mslosh = v.fuel_mass() - v.fixed().m0;
-    sx += v.fuel_mass() * rf(0) - v.fixed().m0 * v.fixed().L0;
-    sz += v.fuel_mass() * rf(1);
-    mass += mslosh;
-    const double xc = sx / mass, zc = sz / mass, xt = -(b.h1 + b.h2);
-    const double torque = (0.0 - zc) * Fx - (xt - xc) * Fz + u.M;
-    EXPECT_NEAR(rates(3), torque, 1e-9 * (std::abs(torque) + b.F));
-  }
-}
-
-// The mass matrix is symmetric positive definite and T = nu^T M nu / 2.
-TYPED_TEST(VehicleProperties, MassMatrixSymmetricPositiveDefinite) {
-  const auto v = TypeParam::make(true, 1000.0);
-  std::mt19937 rng(17);
-  for (int trial = 0; trial < 20; ++trial) {
-    const Eigen::VectorXd x = samples::random_state(v.mode_count(), rng, 3.0 * TypeParam::kEta);
-    const Eigen::MatrixXd M = v.mass_matrix(x);
-    ASSERT_EQ(M.rows(), 3 + v.mode_count());
-    EXPECT_LE((M - M.transpose()).norm(), 1e-14 * M.norm());
-    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
-    EXPECT_GT(es.eigenvalues().minCoeff(), 0.0) << "trial " << trial;
-    Eigen::VectorXd nu(3 + v.mode_count());
-    nu << x(0), x(1), x(3), x.tail(v.mode_count());
-    EXPECT_NEAR(0.5 * nu.dot(M * nu), v.kinetic_energy(x), 1e-12 * v.kinetic_energy(x));
-  }
-}
-
-// The AD Jacobian of f(x, delta, M) equals central finite differences at several points.
-TYPED_TEST(VehicleProperties, AutodiffJacobianMatchesFiniteDifferences) {
-  const auto v = TypeParam::make(true, 2400.0);
-  std::mt19937 rng(19);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const Eigen::Index n = v.state_size();
-  for (int trial = 0; trial < 4; ++trial) {
-    Eigen::VectorXd z(n + 2);
-    z.head(n) = samples::random_state(v.mode_count(), rng, TypeParam::kEta);
-    z(n) = 0.2 * u(rng);
-    z(n + 1) = 50.0 * u(rng);
-    auto f_ad = [&](const Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1>& za) {
-      Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1> xd(n);
-      v.derivative(za.head(n), Inputs<AutoDiff>{za(n), za(n + 1)}, xd);
-      return xd;
-    };
-    auto f_d = [&](const Eigen::VectorXd& zz) -> Eigen::VectorXd {
-      return v.derivative(zz.head(n), Inputs<double>{zz(n), zz(n + 1)});
-    };
-    const Eigen::MatrixXd Jad = ad_jacobian(f_ad, z);
-    const Eigen::MatrixXd Jfd = test::central_difference(f_d, z, 1e-6, 1e-2);
-    const Eigen::MatrixXd tol = 1e-6 * (1.0 + Jad.array().abs()).matrix();
-    EXPECT_EIGEN_NEAR(Jad, Jfd, tol) << "trial " << trial;
-  }
-}
-
-// Rigid translation: with every slosh coordinate at rest and no rotation, the thrust gives the
-// whole vehicle a_x = F/(m + m_f) and nothing else moves.
-TYPED_TEST(VehicleProperties, UniformAccelerationAtRest) {
-  const auto v = TypeParam::make(true, 2300.0);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(v.state_size());
-  x(0) = 1234.0;
-  const Eigen::VectorXd xd = v.derivative(x, Inputs<double>{});
-  EXPECT_NEAR(xd(0), v.nominal_axial_acceleration(), 1e-12);
-  EXPECT_NEAR(xd.tail(v.state_size() - 1).norm(), 0.0, 1e-12);
-}
+                                 PendulumThesis, MixedMassSpringPendulum, MixedDynamic>;
 
 }  // namespace
-}  // namespace slosh
+
+INSTANTIATE_TYPED_TEST_SUITE_P(Builtin, VehicleProperties, Configs);
+
+}  // namespace slosh::test
