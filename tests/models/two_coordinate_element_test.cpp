@@ -29,8 +29,8 @@ namespace {
 /// Two sliding-hinge pendulums of different sizes, hinged on both sides of the tank centre.
 std::vector<SlidingPendulumParameters> two_sliding(bool damped) {
   const double d = damped ? 1.0 : 0.0;
-  return {{40.0, 0.6, 0.35, -0.2, 3000.0, 40.0 * d, 3.0 * d},
-          {12.0, 0.1, 0.2, 0.3, 900.0, 10.0 * d, 0.5 * d}};
+  return {{40.0, 0.6, 0.35, -0.2, 400.0, 40.0 * d, 3.0 * d},
+          {12.0, 0.1, 0.2, 0.3, 120.0, 10.0 * d, 0.5 * d}};
 }
 RigidBody avum_body(double F) {
   RigidBody b = presets::avum_two_mass().parameters.body;
@@ -46,6 +46,8 @@ struct TwoSliding {
     return V(avum_body(F), kFixed, p, true);
   }
   static constexpr double kEta = 0.3;
+  static constexpr bool kAxiallyRigid = false;  // the hinge slides under axial acceleration
+  static constexpr double kStep = 5e-4;  // at 1e-3 s RK4's own drift of H is 1e-8
 };
 struct SlidingDynamic {
   using V = VehicleOf<Planar, Elements<SlidingPendulum>>;
@@ -54,6 +56,8 @@ struct SlidingDynamic {
     return V(avum_body(F), FixedMass{0.0, 0.0, 0.0}, p, false);
   }
   static constexpr double kEta = 0.3;
+  static constexpr bool kAxiallyRigid = false;
+  static constexpr double kStep = 5e-4;  // at 1e-3 s RK4's own drift of H is 1e-8
 };
 struct SlidingAndMassSpring {
   using V = VehicleOf<Planar, Elements<MassSpringElement, 1>, Elements<SlidingPendulum, 1>>;
@@ -65,6 +69,8 @@ struct SlidingAndMassSpring {
              std::span<const SlidingPendulumParameters>(sp.data(), 1));
   }
   static constexpr double kEta = 0.3;
+  static constexpr bool kAxiallyRigid = false;
+  static constexpr double kStep = 5e-4;  // at 1e-3 s RK4's own drift of H is 1e-8
 };
 
 }  // namespace
@@ -105,8 +111,9 @@ TEST(TwoCoordinateElement, StateLayoutNamesEveryCoordinate) {
 
 // On a very heavy hub under thrust, the linearization about the steady state (the hinge's spring
 // compressed by the bob's inertial load, u* = -m a / k) has the pendulum's frequency
-// sqrt(a / l) and the spring's sqrt(k / m) for every element (the independent closed forms; the
-// coupling to a 1e9 kg hub is of relative size 1e-8).
+// sqrt(m a l / (m l^2 + I)) (a compound pendulum: the bob's inertia I turns with the rod) and the
+// spring's sqrt(k / m) for every element (the independent closed forms; the coupling to a
+// 1e9 kg hub is of relative size 1e-8).
 TEST(TwoCoordinateElement, LinearizedFrequenciesArePendulumAndSpring) {
   RigidBody hub{1e9, 1e9, 2e9, 0.5, 1.0};
   const auto p = two_sliding(false);
@@ -124,7 +131,8 @@ TEST(TwoCoordinateElement, LinearizedFrequenciesArePendulumAndSpring) {
   const auto lm = linearize(v, x0, Inputs<double>{}, states, inputs);
   const Eigen::VectorXcd ev = Eigen::EigenSolver<Eigen::MatrixXd>(lm.A).eigenvalues();
   for (int n = 0; n < 2; ++n) {
-    for (const double w : {std::sqrt(a / p[n].a), std::sqrt(p[n].k / p[n].m)}) {
+    const double pendulum = std::sqrt(p[n].m * a * p[n].a / (p[n].m * p[n].a * p[n].a + p[n].I));
+    for (const double w : {pendulum, std::sqrt(p[n].k / p[n].m)}) {
       double best = 1e300;
       for (Eigen::Index i = 0; i < ev.size(); ++i)
         best = std::min(best, std::abs(ev(i) - std::complex<double>(0.0, w)));
@@ -188,7 +196,7 @@ TEST(TwoCoordinateElement, CsvWriterNamesEveryColumn) {
 TEST(TwoCoordinateElement, CampaignScenario) {
   campaign::Scenario s;
   s.name = "sliding_pendulums";
-  s.parameters = {{"sliding[0].k", 3000.0, "N/m", "hinge spring of element 0"}};
+  s.parameters = {{"sliding[0].k", 400.0, "N/m", "hinge spring of element 0"}};
   s.modes = TwoSliding::make(true, 1.0).coordinate_count();
   s.envelope_times = {0.0, 1.0, 2.0};
   s.run = [](std::span<const double> values) {
@@ -205,7 +213,7 @@ TEST(TwoCoordinateElement, CampaignScenario) {
     return out;
   };
   campaign::DispersionSpec spec;
-  spec.add("sliding[0].k", campaign::Distribution::uniform(2400.0, 3600.0));
+  spec.add("sliding[0].k", campaign::Distribution::uniform(320.0, 480.0));
   campaign::CampaignOptions o;
   o.runs = 6;
   o.seed = 24;

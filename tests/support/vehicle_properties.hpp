@@ -5,7 +5,9 @@
 // finite differences, rigid translation at rest.
 //
 // A configuration C provides `using V = <vehicle type>;`, `static V make(bool damped, double F)`
-// and `static constexpr double kEta` (the scale of random slosh coordinates). Instantiate with
+// and `static constexpr double kEta` (the scale of random slosh coordinates), optionally
+// `static constexpr bool kAxiallyRigid = false` when an element moves along the axis at rest
+// under thrust. Instantiate with
 //   using Configs = ::testing::Types<C1, C2>;
 //   INSTANTIATE_TYPED_TEST_SUITE_P(Name, VehicleProperties, Configs);
 // (tests/models/vehicle_properties_test.cpp for the library's elements,
@@ -39,11 +41,24 @@ auto free_rhs(const V& v) {
   };
 }
 
+/// The RK4 step of the conservation test: 1e-3 s, or the configuration's kStep (a faster element
+/// needs a smaller step for the same integration error).
+template <class C>
+constexpr double rk4_step_of() {
+  if constexpr (requires { C::kStep; }) {
+    return C::kStep;
+  } else {
+    return 1e-3;
+  }
+}
+
 // Without thrust, moment and damping the energy T + U is conserved: relative drift below 1e-8
-// at every sample over 100 s of RK4 at h = 1e-3 s, and inertial linear momentum and angular
-// momentum about the mass centre are conserved too.
+// at every sample over 100 s of RK4 at h = 1e-3 s (or kStep), and inertial linear momentum and
+// angular momentum about the mass centre are conserved too.
 TYPED_TEST_P(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping) {
   const auto v = TypeParam::make(false, 0.0);
+  constexpr double h = rk4_step_of<TypeParam>();
+  const long steps = static_cast<long>(std::lround(100.0 / h));
   std::mt19937 rng(7);
   for (int trial = 0; trial < 2; ++trial) {
     const Eigen::VectorXd x0 = samples::random_state(v.coordinate_count(), rng, TypeParam::kEta);
@@ -54,9 +69,9 @@ TYPED_TEST_P(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping
     double worst_e = 0.0, worst_p = 0.0, worst_h = 0.0;
     // 100 s of RK4 (5 s under a sanitizer: support/sanitized.hpp).
     test::rk4_integrate(
-        free_rhs(v), x0, 1e-3, test::sanitized_steps(100000),
+        free_rhs(v), x0, h, test::sanitized_steps(steps),
         [&](long i, const Eigen::VectorXd& x) {
-          if (i % 50 != 0) return;
+          if (i % std::lround(0.05 / h) != 0) return;
           worst_e = std::max(worst_e, std::abs(v.energy(x) - E0) / E0);
           const auto P = v.momentum(x);
           worst_p = std::max(worst_p, (P.inertial - P0.inertial).norm() / Pscale);
@@ -205,8 +220,12 @@ TYPED_TEST_P(VehicleProperties, AutodiffJacobianMatchesFiniteDifferences) {
 }
 
 // Rigid translation: with every slosh coordinate at rest and no rotation, the thrust gives the
-// whole vehicle a_x = F/(m + m_f) and nothing else moves.
+// whole vehicle a_x = F/(m + m_f) and nothing else moves (for elements that cannot move along
+// the axis; a configuration with `static constexpr bool kAxiallyRigid = false` skips it).
 TYPED_TEST_P(VehicleProperties, UniformAccelerationAtRest) {
+  if constexpr (requires { TypeParam::kAxiallyRigid; }) {
+    if (!TypeParam::kAxiallyRigid) GTEST_SKIP() << "an element moves along the axis";
+  }
   const auto v = TypeParam::make(true, 2300.0);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(v.state_size());
   x(0) = 1234.0;
