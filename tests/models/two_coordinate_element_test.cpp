@@ -47,7 +47,7 @@ struct TwoSliding {
   }
   static constexpr double kEta = 0.3;
   static constexpr bool kAxiallyRigid = false;  // the hinge slides under axial acceleration
-  static constexpr double kStep = 5e-4;  // at 1e-3 s RK4's own drift of H is 1e-8
+  static constexpr double kStep = 2.5e-4;  // RK4 drift of H: 1.1e-8 at 1e-3 s, 1.0e-9 at 5e-4 s
 };
 struct SlidingDynamic {
   using V = VehicleOf<Planar, Elements<SlidingPendulum>>;
@@ -57,7 +57,7 @@ struct SlidingDynamic {
   }
   static constexpr double kEta = 0.3;
   static constexpr bool kAxiallyRigid = false;
-  static constexpr double kStep = 5e-4;  // at 1e-3 s RK4's own drift of H is 1e-8
+  static constexpr double kStep = 2.5e-4;  // RK4 drift of H: 1.1e-8 at 1e-3 s, 1.0e-9 at 5e-4 s
 };
 struct SlidingAndMassSpring {
   using V = VehicleOf<Planar, Elements<MassSpringElement, 1>, Elements<SlidingPendulum, 1>>;
@@ -70,7 +70,7 @@ struct SlidingAndMassSpring {
   }
   static constexpr double kEta = 0.3;
   static constexpr bool kAxiallyRigid = false;
-  static constexpr double kStep = 5e-4;  // at 1e-3 s RK4's own drift of H is 1e-8
+  static constexpr double kStep = 2.5e-4;  // RK4 drift of H: 1.1e-8 at 1e-3 s, 1.0e-9 at 5e-4 s
 };
 
 }  // namespace
