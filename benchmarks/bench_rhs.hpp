@@ -4,7 +4,6 @@
 #pragma once
 
 #include <string>
-#include <type_traits>
 
 #include <benchmark/benchmark.h>
 #include <Eigen/Core>
@@ -17,14 +16,6 @@
 
 namespace slosh::bench {
 
-template <class Element>
-auto parameters_for(int n) {
-  if constexpr (std::is_same_v<Element, MassSpringElement>) {
-    return samples::mass_spring_n_modes(n);
-  } else {
-    return samples::pendulum_n_modes(n);
-  }
-}
 
 /// Inputs used throughout: delta = 0.01 rad, M = 10 N m.
 inline constexpr double kDelta = 0.01;
@@ -33,10 +24,12 @@ inline constexpr double kMoment = 10.0;
 /// double: the state is passed as CVODE's callback passes it (Eigen::Map over a VectorXd
 /// buffer, i.e. Eigen::Ref<const VectorXd>), so this is the cost of one CVODE RHS call minus the
 /// trampoline.
-template <class Element, int N, bool Fixed>
+/// `Params(n)` gives the vehicle parameters of n elements (e.g. samples::mass_spring_n_modes):
+/// the registering file names the element kind and its sample, nothing here tests for a kind.
+template <auto Params, int N, bool Fixed>
 void rhs_double(benchmark::State& st) {
   constexpr int NV = Fixed ? N : Eigen::Dynamic;
-  const auto v = make_vehicle<NV>(parameters_for<Element>(N));
+  const auto v = make_vehicle<NV>(Params(N));
   const Eigen::VectorXd x = samples::representative_state(N);
   Eigen::VectorXd xd(x.size());
   const Eigen::Ref<const Eigen::VectorXd> xr(x);
@@ -55,12 +48,12 @@ void rhs_double(benchmark::State& st) {
 /// AD seeded with the identity. Fixed N: slosh::Dual<4+2N> (derivatives on the stack, no
 /// allocation; what ClosedLoop::jacobian uses). Dynamic N: Eigen::AutoDiffScalar with
 /// Eigen::VectorXd derivatives (heap; what slosh::linearize uses).
-template <class Element, int N, bool Fixed>
+template <auto Params, int N, bool Fixed>
 void rhs_ad(benchmark::State& st) {
   constexpr int NV = Fixed ? N : Eigen::Dynamic;
   constexpr int NS = kStateSize<NV>;
   using AD = std::conditional_t<Fixed, Dual<kStateSize<N>>, Eigen::AutoDiffScalar<Eigen::VectorXd>>;
-  const auto v = make_vehicle<NV>(parameters_for<Element>(N));
+  const auto v = make_vehicle<NV>(Params(N));
   const Eigen::VectorXd x = samples::representative_state(N);
   const Eigen::Index n = x.size();
   Eigen::Matrix<AD, NS, 1> xa(n), xd(n);
@@ -83,22 +76,22 @@ void rhs_ad(benchmark::State& st) {
   st.counters["states"] = static_cast<double>(n);
 }
 
-template <class Element, int N>
+template <auto Params, int N>
 void register_rhs(const std::string& kind) {
   const std::string tail = "/N:" + std::to_string(N);
   benchmark::RegisterBenchmark(("rhs/" + kind + "/double/fixed" + tail).c_str(),
-                               rhs_double<Element, N, true>);
+                               rhs_double<Params, N, true>);
   benchmark::RegisterBenchmark(("rhs/" + kind + "/double/dynamic" + tail).c_str(),
-                               rhs_double<Element, N, false>);
+                               rhs_double<Params, N, false>);
   benchmark::RegisterBenchmark(("rhs/" + kind + "/ad/fixed" + tail).c_str(),
-                               rhs_ad<Element, N, true>);
+                               rhs_ad<Params, N, true>);
   benchmark::RegisterBenchmark(("rhs/" + kind + "/ad/dynamic" + tail).c_str(),
-                               rhs_ad<Element, N, false>);
+                               rhs_ad<Params, N, false>);
 }
 
-template <class Element, int... Ns>
+template <auto Params, int... Ns>
 int register_rhs_all(const std::string& kind) {
-  (register_rhs<Element, Ns>(kind), ...);
+  (register_rhs<Params, Ns>(kind), ...);
   return 0;
 }
 

@@ -38,7 +38,7 @@ auto fixed_vehicle(const V& v) {
   std::vector<typename V::Mode> modes;
   for (Eigen::Index n = 0; n < v.mode_count(); ++n) modes.push_back(v.mode(n));
   return Vehicle<typename V::ElementKind, N>(v.body(), v.fuel().fixed(), modes,
-                                             std::is_same_v<V, MassSpringV>);
+                                             kRequiresFixedMass<typename V::ElementKind>);
 }
 
 template <int N, class V, class Law>

@@ -184,17 +184,50 @@ struct TankResponse {
   Scalar M_y{0};
 };
 
-namespace detail {
+/// The thesis-chapter-2 tank of element kind Element: its parameter type (in the thesis's
+/// notation), how those parameters become a library Fuel in the body-frame mapping of Tank, and
+/// its damped disc. One specialization per element kind a prescribed-motion tank supports (the
+/// element's hook into the excitation room); Tank itself never tests for a kind.
 template <class Element>
 struct TankTraits;
+
+/// The multi-mass-spring tank of thesis section 2.1: fixed mass at body x = -L0, mode n at
+/// (L_n, s_n), and an optional damped disc.
 template <>
 struct TankTraits<MassSpringElement> {
   using Parameters = MassSpringTankParameters;
+  static Fuel<MassSpringElement> make_fuel(const Parameters& p) {
+    std::vector<MassSpringMode> modes;
+    for (const MassSpringTankMode& m : p.modes) modes.push_back({m.m, m.k, m.c, m.L, 0.0});
+    return Fuel<MassSpringElement>(FixedMass{p.m0, p.I0, -p.L0},
+                                   std::span<const MassSpringMode>(modes),
+                                   /*fixed_required=*/false);
+  }
+  static const DampedDisc& disc(const Parameters& p) { return p.disc; }
 };
+
+/// The multi-pendulum tank of thesis section 2.2: fixed mass at body x = h/2 - L0, pendulum n
+/// hinged at b_n = h/2 - L_n; no disc.
 template <>
 struct TankTraits<PendulumElement> {
   using Parameters = PendulumTankParameters;
+  static Fuel<PendulumElement> make_fuel(const Parameters& p) {
+    std::vector<PendulumMode> modes;
+    for (const PendulumTankMode& m : p.pendulums)
+      modes.push_back({m.m, 0.0, m.a, 0.5 * p.h - m.L, m.epsilon});
+    return Fuel<PendulumElement>(FixedMass{p.m0, p.I0, 0.5 * p.h - p.L0},
+                                 std::span<const PendulumMode>(modes), /*fixed_required=*/false);
+  }
+  static const DampedDisc& disc(const Parameters&) {
+    static const DampedDisc none{};
+    return none;
+  }
 };
+
+namespace detail {
+/// Former home of TankTraits.
+template <class Element>
+using TankTraits = slosh::excitation::TankTraits<Element>;
 }  // namespace detail
 
 /// A tank whose motion (lateral x, pitch psi) is prescribed, filled with fuel represented by a
@@ -227,7 +260,7 @@ class Tank {
   /// The slosh element kind (MassSpringElement or PendulumElement).
   using ElementKind = Element;
   /// MassSpringTankParameters or PendulumTankParameters.
-  using Parameters = typename detail::TankTraits<Element>::Parameters;
+  using Parameters = typename TankTraits<Element>::Parameters;
 
   /// Builds and validates a tank; throws std::invalid_argument naming the offending field.
   explicit Tank(const Parameters& p) : p_(p), fuel_(make(p)) {}
@@ -239,13 +272,7 @@ class Tank {
   /// Number of slosh elements N.
   Eigen::Index slosh_modes() const { return fuel_.mode_count(); }
   /// True when the tank has a damped disc (mass-spring tank with I_d > 0).
-  bool has_disc() const {
-    if constexpr (std::is_same_v<Element, MassSpringElement>) {
-      return p_.disc.I_d > 0.0;
-    } else {
-      return false;
-    }
-  }
+  bool has_disc() const { return disc().I_d > 0.0; }
   /// Number of coordinates q: N, plus 1 for the disc angle gamma.
   Eigen::Index coordinates() const { return slosh_modes() + (has_disc() ? 1 : 0); }
   /// Number of first-order states [q, q_dot]: 2 * coordinates().
@@ -323,30 +350,11 @@ class Tank {
   }
 
  private:
-  const DampedDisc& disc() const {
-    if constexpr (std::is_same_v<Element, MassSpringElement>) {
-      return p_.disc;
-    } else {
-      static const DampedDisc none{};
-      return none;
-    }
-  }
+  const DampedDisc& disc() const { return TankTraits<Element>::disc(p_); }
 
   static Fuel<Element> make(const Parameters& p) {
     validate(p);
-    std::vector<typename Element::Parameters> modes;
-    FixedMass fixed;
-    if constexpr (std::is_same_v<Element, MassSpringElement>) {
-      fixed = {p.m0, p.I0, -p.L0};
-      for (const MassSpringTankMode& m : p.modes) modes.push_back({m.m, m.k, m.c, m.L, 0.0});
-    } else {
-      fixed = {p.m0, p.I0, 0.5 * p.h - p.L0};
-      for (const PendulumTankMode& m : p.pendulums) {
-        modes.push_back({m.m, 0.0, m.a, 0.5 * p.h - m.L, m.epsilon});
-      }
-    }
-    return Fuel<Element>(fixed, std::span<const typename Element::Parameters>(modes),
-                         /*fixed_required=*/false);
+    return TankTraits<Element>::make_fuel(p);
   }
 
   Parameters p_;

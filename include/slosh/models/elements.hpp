@@ -47,6 +47,20 @@ using ElementKinematics =
 template <class Scalar, int K>
 using ElementVector = std::conditional_t<K == 1, Scalar, Eigen::Matrix<Scalar, K, 1>>;
 
+/// One lateral slosh mode of a tank's equivalent mechanical model, in body axes, as the tank
+/// solvers (slosh::tanks) hand it to an element kind's `from_equivalent_mode` hook. The caller
+/// computes every entry (so that each path keeps its own arithmetic); the hook only assembles
+/// its parameters. Units SI.
+struct EquivalentMode {
+  double mass = 0.0;       ///< modal (sloshing) mass m_n [kg]
+  double stiffness = 0.0;  ///< k_n = m_n omega_n^2 [N/m]
+  double omega = 0.0;      ///< natural frequency omega_n [rad/s]
+  double position = 0.0;   ///< body x of the modal mass at rest [m]
+  double length = 0.0;     ///< pendulum length l_n = a / omega_n^2 [m]
+  double hinge = 0.0;      ///< body x of the pendulum hinge, position + length [m]
+  double zeta = 0.0;       ///< damping ratio [1]
+};
+
 /// The largest number of coordinates of one element (the vehicle solves each element's K x K
 /// block of the mass matrix in closed form).
 inline constexpr int kMaxElementDof = 2;
@@ -201,6 +215,17 @@ struct MassSpringElement {
   static double inertia(const Parameters& p) { return p.I; }
   static double rest_x(const Parameters& p) { return p.L; }
   static void validate(const Parameters& p, long n) { slosh::validate(p, n); }
+
+  // --- Hooks of the tank, depletion and excitation rooms (optional for user elements) ---
+  /// The mass-spring equivalent of a tank always has a non-sloshing part (m0 > 0).
+  static constexpr bool kRequiresFixedMass = true;
+  /// Its stiffness k_n = m_n lambda_n a follows the axial acceleration a (a depleting vehicle
+  /// needs thrust to define it).
+  static constexpr bool kParametersFollowAcceleration = true;
+  /// The mode as a mass-spring element: m_n at x_n with k_n and c_n = 2 zeta m_n omega_n.
+  static Parameters from_equivalent_mode(const EquivalentMode& e) {
+    return MassSpringMode{e.mass, e.stiffness, 2.0 * e.zeta * e.mass * e.omega, e.position, 0.0};
+  }
 };
 
 /// Pendulum mode: bob at (b - a cos psi, a sin psi); its inertia turns with theta + psi.
@@ -241,9 +266,43 @@ struct PendulumElement {
   static double inertia(const Parameters& p) { return p.I; }
   static double rest_x(const Parameters& p) { return p.b - p.a; }
   static void validate(const Parameters& p, long n) { slosh::validate(p, n); }
+
+  // --- Hooks of the tank, depletion and excitation rooms (optional for user elements) ---
+  /// A pendulum model may carry no fixed mass (m0 = 0).
+  static constexpr bool kRequiresFixedMass = false;
+  /// Its parameters (l_n = 1 / lambda_n) do not depend on the axial acceleration; its
+  /// restoring effect comes from the thrust in the dynamics.
+  static constexpr bool kParametersFollowAcceleration = false;
+  /// The mode as a pendulum: bob m_n on a rod l_n hinged at x_n + l_n, hinge damping
+  /// epsilon_n = 2 zeta m_n omega_n l_n^2.
+  static Parameters from_equivalent_mode(const EquivalentMode& e) {
+    return PendulumMode{e.mass, 0.0, e.length, e.hinge,
+                        2.0 * e.zeta * e.mass * e.omega * e.length * e.length};
+  }
 };
 
-static_assert(SloshElement<MassSpringElement>);
-static_assert(SloshElement<PendulumElement>);
+/// An element kind the tank rooms can build from a tank's equivalent model: a SloshElement with
+/// `from_equivalent_mode(EquivalentMode) -> Parameters`, `kRequiresFixedMass` and
+/// `kParametersFollowAcceleration`.
+template <class E>
+concept TankElement = SloshElement<E> && requires(const EquivalentMode& m) {
+  { E::from_equivalent_mode(m) } -> std::same_as<typename E::Parameters>;
+  { E::kRequiresFixedMass } -> std::convertible_to<bool>;
+  { E::kParametersFollowAcceleration } -> std::convertible_to<bool>;
+};
+
+/// Whether a vehicle of element kind E must carry a fixed mass (E::kRequiresFixedMass, false for
+/// an element that does not say).
+template <class E>
+inline constexpr bool kRequiresFixedMass = [] {
+  if constexpr (requires { E::kRequiresFixedMass; }) {
+    return static_cast<bool>(E::kRequiresFixedMass);
+  } else {
+    return false;
+  }
+}();
+
+static_assert(TankElement<MassSpringElement>);
+static_assert(TankElement<PendulumElement>);
 
 }  // namespace slosh

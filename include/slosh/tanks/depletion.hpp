@@ -370,13 +370,15 @@ struct DepletionOptions {
 /// within an evaluation (the d/d m_F column is zero): a slow coupling that CVODE's Newton
 /// iteration tolerates.
 ///
-/// @tparam Element MassSpringElement or PendulumElement. @tparam N slosh modes (the table's
+/// @tparam Element a TankElement (MassSpringElement, PendulumElement or a user kind with the
+/// tank hooks). @tparam N slosh modes (the table's
 /// first N), or Eigen::Dynamic for all of them.
 template <class Element, int N = Eigen::Dynamic>
 class DepletingVehicle {
-  static constexpr bool kMassSpring = std::is_same_v<Element, MassSpringElement>;
-  static_assert(kMassSpring || std::is_same_v<Element, PendulumElement>,
-                "DepletingVehicle: Element must be MassSpringElement or PendulumElement");
+  static_assert(TankElement<Element>,
+                "DepletingVehicle: Element must be a TankElement (an element kind with the tank "
+                "hook from_equivalent_mode, e.g. MassSpringElement or PendulumElement)");
+  static constexpr bool kFixedRequired = Element::kRequiresFixedMass;
 
  public:
   using ElementKind = Element;
@@ -398,10 +400,11 @@ class DepletingVehicle {
         x_bottom_(x_bottom),
         options_(std::move(options)) {
     validate(body_);
-    if (kMassSpring && !(body_.F > 0.0))
+    if (Element::kParametersFollowAcceleration && !(body_.F > 0.0))
       throw_invalid("RigidBody.F", body_.F,
-                    "must be > 0 for a mass-spring DepletingVehicle: its springs are k_n = m_n "
-                    "lambda_n a with a = F / (m + m_F) (use pendulums for a coasting vehicle)");
+                    "must be > 0 for a DepletingVehicle of an element kind whose parameters follow "
+                    "the axial acceleration (mass-spring: its springs are k_n = m_n lambda_n a "
+                    "with a = F / (m + m_F); use pendulums for a coasting vehicle)");
     require_plausible_length("DepletingVehicle.x_bottom", x_bottom);
     const int available = table_.mode_count();
     modes_ = N == Eigen::Dynamic ? available : N;
@@ -431,7 +434,7 @@ class DepletingVehicle {
       const double mm = std::min(m, table_.max_mass() + table_.spacing());
       const Parts p = parts(mm);
       (void)VehicleType(p.body, p.fixed,
-                        std::span<const Parameters>(p.modes.data(), p.modes.size()), kMassSpring);
+                        std::span<const Parameters>(p.modes.data(), p.modes.size()), kFixedRequired);
     }
   }
 
@@ -486,7 +489,7 @@ class DepletingVehicle {
     check_mass("liquid mass", m);
     const Parts p = parts(m);
     return VehicleType(p.body, p.fixed, std::span<const Parameters>(p.modes.data(), p.modes.size()),
-                       kMassSpring);
+                       kFixedRequired);
   }
 
   /// Mass properties at liquid mass m with the slosh masses at rest.
@@ -614,15 +617,16 @@ class DepletingVehicle {
     for (int n = 0; n < modes_; ++n) {
       const ModeAtMass md = table_.mode(n, m);
       const double omega = std::sqrt(a * md.lambda), z = zeta(n);
-      Parameters& e = p.modes[static_cast<std::size_t>(n)];
-      if constexpr (kMassSpring) {
-        e = MassSpringMode{md.mass, md.mass * md.lambda * a, 2.0 * z * md.mass * omega,
-                           x_bottom_ + md.position, 0.0};
-      } else {
-        const double len = 1.0 / md.lambda;
-        e = PendulumMode{md.mass, 0.0, len, x_bottom_ + md.position + len,
-                         2.0 * z * md.mass * omega * len * len};
-      }
+      const double len = 1.0 / md.lambda;
+      EquivalentMode e;
+      e.mass = md.mass;
+      e.stiffness = md.mass * md.lambda * a;
+      e.omega = omega;
+      e.position = x_bottom_ + md.position;
+      e.length = len;
+      e.hinge = x_bottom_ + md.position + len;
+      e.zeta = z;
+      p.modes[static_cast<std::size_t>(n)] = Element::from_equivalent_mode(e);
     }
     return p;
   }

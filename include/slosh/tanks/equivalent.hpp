@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "slosh/core/errors.hpp"
+#include "slosh/models/elements.hpp"
 #include "slosh/models/parameters.hpp"
 
 namespace slosh::tanks {
@@ -74,20 +75,7 @@ struct EquivalentModel {
   /// (undamped), one ratio for every mode, or one per mode; each >= 0.
   [[nodiscard]] std::vector<MassSpringMode> mass_spring_modes(
       double x_bottom, const std::vector<double>& zeta = {}) const {
-    require_finite("x_bottom", x_bottom);
-    check_damping(zeta);
-    std::vector<MassSpringMode> out;
-    for (std::size_t n = 0; n < modes.size(); ++n) {
-      const auto& md = modes[n];
-      MassSpringMode m;
-      m.m = md.mass;
-      m.k = md.mass * md.omega * md.omega;
-      m.c = 2.0 * ratio(zeta, n) * md.mass * md.omega;
-      m.L = x_bottom + md.position;
-      m.I = 0.0;
-      out.push_back(m);
-    }
-    return out;
+    return element_parameters<MassSpringElement>(x_bottom, zeta);
   }
 
   /// The retained modes as library pendulums, the tank bottom at body x = x_bottom [m]:
@@ -95,19 +83,31 @@ struct EquivalentModel {
   /// z_n), epsilon = 2 zeta_n m_n omega_n l_n^2, I = 0.
   [[nodiscard]] std::vector<PendulumMode> pendulum_modes(
       double x_bottom, const std::vector<double>& zeta = {}) const {
+    return element_parameters<PendulumElement>(x_bottom, zeta);
+  }
+
+  /// The retained modes as parameters of any element kind with the tank hook
+  /// `from_equivalent_mode` (TankElement), the tank bottom at body x = x_bottom [m], each mode
+  /// as an EquivalentMode (k_n = m_n omega_n^2, x_n = x_bottom + z_n, hinge x_bottom + z_n +
+  /// l_n, the damping ratio zeta_n). Throws std::invalid_argument naming zeta when its size is
+  /// neither 0, 1 nor the number of modes, or an entry is negative.
+  template <TankElement E>
+  [[nodiscard]] std::vector<typename E::Parameters> element_parameters(
+      double x_bottom, const std::vector<double>& zeta = {}) const {
     require_finite("x_bottom", x_bottom);
     check_damping(zeta);
-    std::vector<PendulumMode> out;
+    std::vector<typename E::Parameters> out;
     for (std::size_t n = 0; n < modes.size(); ++n) {
       const auto& md = modes[n];
-      PendulumMode p;
-      p.m = md.mass;
-      p.I = 0.0;
-      p.a = md.pendulum_length;
-      p.b = x_bottom + md.hinge_position;
-      p.epsilon =
-          2.0 * ratio(zeta, n) * md.mass * md.omega * md.pendulum_length * md.pendulum_length;
-      out.push_back(p);
+      EquivalentMode e;
+      e.mass = md.mass;
+      e.stiffness = md.mass * md.omega * md.omega;
+      e.omega = md.omega;
+      e.position = x_bottom + md.position;
+      e.length = md.pendulum_length;
+      e.hinge = x_bottom + md.hinge_position;
+      e.zeta = ratio(zeta, n);
+      out.push_back(E::from_equivalent_mode(e));
     }
     return out;
   }
