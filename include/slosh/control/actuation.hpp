@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <concepts>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "slosh/core/errors.hpp"
 #include "slosh/core/state.hpp"
 #include "slosh/models/plants/commanded_acceleration.hpp"
+#include "slosh/models/plants/pade_delay.hpp"
 #include "slosh/models/plants/rate_limited_gimbal.hpp"
 #include "slosh/models/vehicle.hpp"
 
@@ -168,18 +170,11 @@ Realization<typename DX::Scalar> realize(const V& vehicle, const R& red,
   r.exact = invert_transformed(vehicle, red, x, u);
   r.applied = r.exact.inputs;
   const double d = scalar_value(r.exact.inputs.delta);
-  bool delta_changed = !r.exact.feasible;
-  if (d > limits.delta_max) {
-    r.applied.delta = S(limits.delta_max);
-    delta_changed = true;
-  } else if (d < -limits.delta_max) {
-    r.applied.delta = S(-limits.delta_max);
-    delta_changed = true;
-  }
+  const bool delta_changed = !r.exact.feasible || std::abs(d) > limits.delta_max;
+  r.applied.delta = clamp_symmetric<S>(r.exact.inputs.delta, limits.delta_max);
   if (delta_changed) r.applied.M = moment_for_pitch(vehicle, red, r.applied.delta, u.u2);
   const double m = scalar_value(r.applied.M);
-  if (m > limits.moment_max) r.applied.M = S(limits.moment_max);
-  if (m < -limits.moment_max) r.applied.M = S(-limits.moment_max);
+  r.applied.M = clamp_symmetric<S>(r.applied.M, limits.moment_max);
   r.saturated = delta_changed || std::abs(m) > limits.moment_max;
   return r;
 }
@@ -225,10 +220,11 @@ std::vector<std::string> transformed_extra_names(const TP& policy) {
 /// transformed policy's own columns.
 ///
 /// The plant it drives is fixed at construction: built from a Vehicle, it drives that vehicle
-/// (states of the vehicle's size); built from a RateLimitedGimbal, it drives the vehicle behind
-/// that gimbal (one more state, the actual gimbal angle delta_g): its delta is then the servo
-/// command, and the moment M is computed for the angle the vehicle actually has, so that
-/// theta_ddot = u2 still holds while the gimbal lags. A state of any other size is refused
+/// (states of the vehicle's size); built from any plant that exposes the vehicle and its gimbal
+/// path (`vehicle()` and `gimbal_path()`: RateLimitedGimbal, PadeDelay), it drives the vehicle
+/// behind that plant: its delta is then the command the plant receives, and the moment M is
+/// computed for the angle the vehicle actually has (the servo's state, the delay's output), so
+/// that theta_ddot = u2 still holds while the gimbal lags. A state of any other size is refused
 /// (std::invalid_argument naming both sizes).
 template <class V, TransformedPolicy TP>
 class Actuated {
@@ -239,24 +235,37 @@ class Actuated {
       : vehicle_(&vehicle), policy_(std::move(policy)), limits_(limits), on_limit_(on_limit) {
     validate(limits_);
   }
-  /// Drives the vehicle behind `plant` (held by pointer: it must outlive the policy).
-  Actuated(const RateLimitedGimbal<V>& plant, TP policy, ActuatorLimits limits = {},
+  /// Drives the vehicle behind `plant` (RateLimitedGimbal<V>, PadeDelay<V> or any plant with
+  /// `const V& vehicle()`, `gimbal_path()` and `state_size()`), held by pointer: it must
+  /// outlive the policy.
+  template <class P>
+    requires(!std::is_same_v<P, V> && requires(const P& p) {
+      { p.vehicle() } -> std::same_as<const V&>;
+      { p.gimbal_path() } -> std::same_as<GimbalPath>;
+      { p.state_size() } -> std::convertible_to<Eigen::Index>;
+    })
+  Actuated(const P& plant, TP policy, ActuatorLimits limits = {},
            OnLimit on_limit = OnLimit::kSaturate)
       : Actuated(plant.vehicle(), std::move(policy), limits, on_limit) {
-    behind_gimbal_ = true;
+    path_ = plant.gimbal_path();
+    state_size_ = plant.state_size();
   }
 
   /// Temporaries are not accepted: the policy keeps a pointer to the vehicle.
   Actuated(const V&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate) = delete;
-  Actuated(const RateLimitedGimbal<V>&&, TP, ActuatorLimits = {},
-           OnLimit = OnLimit::kSaturate) = delete;
+  template <class P>
+    requires(!std::is_same_v<P, V> && requires(const P& p) { p.gimbal_path(); })
+  Actuated(const P&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate) = delete;
 
-  /// True when built from a RateLimitedGimbal (the state ends with the actual gimbal angle).
-  bool behind_gimbal() const { return behind_gimbal_; }
+  /// True when built from a plant whose vehicle does not feel the command itself (a
+  /// rate-limited gimbal, a delay).
+  bool behind_gimbal() const { return !path_.is_direct(); }
+  /// How the vehicle's gimbal angle follows from the plant state and the command.
+  const GimbalPath& gimbal_path() const { return path_; }
   /// The vehicle whose model the actuator inverts (the controller's model of the plant).
   const V& vehicle() const { return *vehicle_; }
-  /// Size of the states it accepts: the vehicle's, plus one behind a gimbal.
-  Eigen::Index state_size() const { return vehicle_->state_size() + (behind_gimbal_ ? 1 : 0); }
+  /// Size of the states it accepts: the plant's (the vehicle's when built from the vehicle).
+  Eigen::Index state_size() const { return state_size_ < 0 ? vehicle_->state_size() : state_size_; }
 
   template <class D>
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
@@ -293,7 +302,7 @@ class Actuated {
       const Eigen::Index n = vehicle_->state_size();
       const Eigen::VectorXd xv = x.head(n);
       Inputs<double> seen = r.applied;
-      if (behind_gimbal_) seen.delta = x(n);  // the vehicle sees the actual gimbal angle
+      seen.delta = path_.angle(x, r.applied.delta);  // the angle the vehicle actually has
       const Eigen::VectorXd xdot = vehicle_->derivative(xv, seen);
       own = policy_.extra_values(t, xv, xdot);
     }
@@ -317,20 +326,19 @@ class Actuated {
     return r.applied;
   }
 
-  // realize(); behind a RateLimitedGimbal (one extra state, the actual gimbal angle) the moment is
-  // recomputed for the angle the vehicle actually has, so that theta_ddot = u2 still holds.
+  // realize(); behind a plant whose vehicle does not feel the command itself (a servo, a delay)
+  // the moment is recomputed for the angle the vehicle actually has, so that theta_ddot = u2
+  // still holds.
   template <class D>
   Realization<typename D::Scalar> realize_at(
       const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms, const Eigen::MatrixBase<D>& x,
       const TransformedInputs<typename D::Scalar>& u) const {
     using S = typename D::Scalar;
     auto r = realize(*vehicle_, terms, x, u, limits_);
-    const Eigen::Index n = vehicle_->state_size();
-    if (behind_gimbal_) {
-      S M = moment_for_pitch(*vehicle_, terms, S(x(n)), u.u2);
-      if (scalar_value(M) > limits_.moment_max) M = S(limits_.moment_max);
-      if (scalar_value(M) < -limits_.moment_max) M = S(-limits_.moment_max);
-      r.applied.M = M;
+    if (!path_.is_direct()) {
+      r.applied.M = clamp_symmetric<S>(
+          moment_for_pitch(*vehicle_, terms, path_.angle(x, r.applied.delta), u.u2),
+          limits_.moment_max);
     }
     return r;
   }
@@ -338,10 +346,11 @@ class Actuated {
   [[noreturn]] void throw_wrong_plant(Eigen::Index size) const {
     throw std::invalid_argument(
         "Actuated: state.size() = " + std::to_string(size) + ", but this policy was built for " +
-        (behind_gimbal_ ? "a vehicle behind a RateLimitedGimbal (state size " +
-                              std::to_string(state_size()) + ")"
-                        : "a vehicle (state size " + std::to_string(state_size()) + ")") +
-        ": construct Actuated from the plant it drives (the Vehicle, or the RateLimitedGimbal)");
+        (behind_gimbal() ? "a vehicle behind a gimbal servo or delay (state size " +
+                               std::to_string(state_size()) + ")"
+                         : "a vehicle (state size " + std::to_string(state_size()) + ")") +
+        ": construct Actuated from the plant it drives (the Vehicle, the RateLimitedGimbal or "
+        "the PadeDelay)");
   }
 
   template <class R>
@@ -362,8 +371,25 @@ class Actuated {
   TP policy_;
   ActuatorLimits limits_;
   OnLimit on_limit_;
-  bool behind_gimbal_ = false;
+  GimbalPath path_{};
+  Eigen::Index state_size_ = -1;  // the plant's; -1: the vehicle's
 };
+
+/// Built from a plant that wraps the vehicle (a RateLimitedGimbal, a PadeDelay), Actuated
+/// inverts that vehicle: Actuated act(servo, law) is an Actuated<Vehicle, Law>.
+template <class P>
+concept WrapsVehicle = requires(const P& p) {
+  p.vehicle();
+  { p.gimbal_path() } -> std::same_as<GimbalPath>;
+};
+template <class P>
+using wrapped_vehicle_t = std::remove_cvref_t<decltype(std::declval<const P&>().vehicle())>;
+template <WrapsVehicle P, class TP>
+Actuated(const P&, TP) -> Actuated<wrapped_vehicle_t<P>, TP>;
+template <WrapsVehicle P, class TP>
+Actuated(const P&, TP, ActuatorLimits) -> Actuated<wrapped_vehicle_t<P>, TP>;
+template <WrapsVehicle P, class TP>
+Actuated(const P&, TP, ActuatorLimits, OnLimit) -> Actuated<wrapped_vehicle_t<P>, TP>;
 
 /// Policy wrapper for CommandedAccelerationPlant: passes the transformed inputs through and reports
 /// the (delta, M) that would realize them. `infeasible` flags every sample where no real

@@ -29,13 +29,8 @@ class Limited {
   template <class D>
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
     using S = typename D::Scalar;
-    Inputs<S> u = policy_(t, x);
-    const double d = scalar_value(u.delta), m = scalar_value(u.M);
-    if (d > limits_.delta_max) u.delta = S(limits_.delta_max);
-    if (d < -limits_.delta_max) u.delta = S(-limits_.delta_max);
-    if (m > limits_.moment_max) u.M = S(limits_.moment_max);
-    if (m < -limits_.moment_max) u.M = S(-limits_.moment_max);
-    return u;
+    const Inputs<S> u = policy_(t, x);
+    return {clamp_symmetric<S>(u.delta, limits_.delta_max), clamp_symmetric<S>(u.M, limits_.moment_max)};
   }
 
   PolicySample report(double t, const Eigen::VectorXd& x) const {

@@ -93,11 +93,7 @@ class PdAttitude {
   template <class D>
   Inputs<typename D::Scalar> operator()(double /*t*/, const Eigen::MatrixBase<D>& x) const {
     using S = typename D::Scalar;
-    S delta = command(x);
-    const double d = scalar_value(delta);
-    if (d > delta_max_) delta = S(delta_max_);
-    if (d < -delta_max_) delta = S(-delta_max_);
-    return {delta, S(0.0)};
+    return {clamp_symmetric<S>(command(x), delta_max_), S(0.0)};
   }
 
   /// applied (clamped) and commanded (unclamped) inputs; saturated when the clamp acted.

@@ -50,10 +50,7 @@ struct PidLaw {
   }
   template <class S>
   S clamp(const S& u) const {
-    const double v = scalar_value(u);
-    if (v > delta_max) return S(delta_max);
-    if (v < -delta_max) return S(-delta_max);
-    return u;
+    return clamp_symmetric<S>(u, delta_max);
   }
   template <class S>
   S integral_rate(const S& theta, const S& theta_dot, const S& z) const {
@@ -84,11 +81,17 @@ class WithAttitudeIntegral {
   Eigen::Index state_size() const { return inner_->state_size() + 1; }
   const P& inner() const { return *inner_; }
   const PidLaw& law() const { return law_; }
+  /// The inner plant's inputs.
+  template <class S>
+  using Input = typename P::template Input<S>;
+  /// The inner plant's layout, then `theta_integral`.
+  StateLayout<SpaceType> layout() const { return inner_->layout().with_extra({"theta_integral"}); }
   /// The inner plant's column names, then `theta_integral`.
-  std::vector<std::string> state_names() const {
-    std::vector<std::string> names = inner_->state_names();
-    names.push_back("theta_integral");
-    return names;
+  std::vector<std::string> state_names() const { return layout().names(); }
+  /// The inputs the vehicle feels: the inner plant's answer at its part of x.
+  template <class DX, class S>
+  Input<S> actual_inputs(const Eigen::MatrixBase<DX>& x, const Input<S>& cmd) const {
+    return inner_->actual_inputs(x.head(inner_->state_size()), cmd);
   }
 
   template <class D>
@@ -265,5 +268,7 @@ PidAttitude<P> tuned_pid_attitude(const P& plant, const Eigen::VectorXd& x, doub
 template <Plant P>
 PidAttitude<P> tuned_pid_attitude(const P&&, const Eigen::VectorXd&, double, double, double = 0,
                                   double = 0, double = 0, double = 0) = delete;
+
+static_assert(Plant<WithAttitudeIntegral<Vehicle<PendulumElement, 1>>>);
 
 }  // namespace slosh

@@ -22,6 +22,17 @@ double scalar_value(const S& s) {
   }
 }
 
+/// v clamped to [-bound, bound] by its value: the bound itself (an AD scalar with zero
+/// derivatives) outside, v unchanged inside; NaN passes through (the caller's finiteness checks
+/// report it). The one clamp of the actuator layer and the policies (gimbal angle, moment).
+template <class S>
+S clamp_symmetric(const S& v, double bound) {
+  const double d = scalar_value(v);
+  if (d > bound) return S(bound);
+  if (d < -bound) return S(-bound);
+  return v;
+}
+
 /// Number of states for N slosh coordinates: [v_x, v_z, theta, theta_dot, eta_1..eta_N,
 /// eta_dot_1..eta_dot_N], i.e. 4 + 2N (Eigen::Dynamic when N is).
 template <int N>

@@ -204,6 +204,16 @@ class VehicleOf {
   /// psi_n_dot): layout().names().
   std::vector<std::string> state_names() const { return layout().names(); }
 
+  /// The inputs the vehicle feels under the command u: u itself (a wrapping plant, e.g. a
+  /// rate-limited gimbal or a delay, answers with the gimbal angle the vehicle actually has).
+  template <class DX, class S>
+  Input<S> actual_inputs(const Eigen::MatrixBase<DX>& /*x*/, const Input<S>& u) const {
+    return u;
+  }
+
+  /// The vehicle feels the command itself.
+  GimbalPath gimbal_path() const { return {}; }
+
   /// A zero state of the right size.
   template <class Scalar = double>
   State<Scalar> zero_state() const {
@@ -551,5 +561,7 @@ using Vehicle = VehicleOf<Planar, Elements<Element, N>>;
 
 static_assert(Plant<Vehicle<MassSpringElement, 2>>);
 static_assert(Plant<Vehicle<PendulumElement>>);
+
+static_assert(Plant<VehicleOf<Planar, Elements<MassSpringElement, 1>, Elements<PendulumElement>>>);
 
 }  // namespace slosh

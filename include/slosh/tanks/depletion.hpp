@@ -385,7 +385,9 @@ class DepletingVehicle {
   using VehicleType = Vehicle<Element, N>;
   using Parameters = typename Element::Parameters;
   static constexpr int kModes = N;
-  static constexpr int kStates = N == Eigen::Dynamic ? Eigen::Dynamic : 4 + 2 * N + 1;
+  static constexpr int kCoordinates = N == Eigen::Dynamic ? Eigen::Dynamic : N * Element::kDof;
+  static constexpr int kStates =
+      N == Eigen::Dynamic ? Eigen::Dynamic : 4 + 2 * kCoordinates + 1;
 
   /// @param dry  the vehicle without its propellant (validated; F is the thrust).
   /// @param table the liquid's equivalent model over the liquid mass.
@@ -439,10 +441,12 @@ class DepletingVehicle {
   }
 
   Eigen::Index mode_count() const { return modes_; }
-  /// 4 + 2N + 1.
-  Eigen::Index state_size() const { return 5 + 2 * mode_count(); }
+  /// Number of slosh coordinates (kDof per mode).
+  Eigen::Index coordinate_count() const { return Element::kDof * mode_count(); }
+  /// 4 + 2 nq + 1.
+  Eigen::Index state_size() const { return 5 + 2 * coordinate_count(); }
   /// Index of the liquid mass in the state.
-  Eigen::Index mass_index() const { return 4 + 2 * mode_count(); }
+  Eigen::Index mass_index() const { return 4 + 2 * coordinate_count(); }
   const RigidBody& dry_body() const { return body_; }
   const PropellantTable& table() const { return table_; }
   const PropellantFlow& flow() const { return flow_; }
@@ -451,11 +455,20 @@ class DepletingVehicle {
   /// The burn-out mass [kg] (DepletionOptions::residual_mass).
   double residual_mass() const { return options_.residual_mass; }
 
+  using SpaceType = typename VehicleType::SpaceType;
+  /// The plant's inputs: those of the vehicle.
+  template <class S>
+  using Input = Inputs<S>;
+  /// The vehicle's layout, then the extra state `propellant_mass` [kg].
+  StateLayout<SpaceType> layout() const {
+    return vehicle_at(table_.max_mass()).layout().with_extra({"propellant_mass"});
+  }
   /// The vehicle's columns and "propellant_mass" [kg].
-  std::vector<std::string> state_names() const {
-    std::vector<std::string> names = vehicle_at(table_.max_mass()).state_names();
-    names.emplace_back("propellant_mass");
-    return names;
+  std::vector<std::string> state_names() const { return layout().names(); }
+  /// The inputs the vehicle feels: the command.
+  template <class DX, class S>
+  Inputs<S> actual_inputs(const Eigen::MatrixBase<DX>& /*x*/, const Inputs<S>& cmd) const {
+    return cmd;
   }
 
   /// The initial state: the vehicle's state x0 (4 + 2N entries) and the liquid mass m_F0 [kg].
@@ -738,5 +751,7 @@ DepletionStatus depletion_status(const DepletingVehicle<Element, N>& plant, cons
   }
   return s;
 }
+
+static_assert(Plant<DepletingVehicle<MassSpringElement, 2>>);
 
 }  // namespace slosh::tanks

@@ -86,8 +86,19 @@ class CommandedAccelerationPlant {
     vehicle_->check_state(x, what);
   }
   const V& vehicle() const { return *vehicle_; }
+  /// The plant's inputs: the transformed inputs (u1, u2) the body follows exactly.
+  template <class S>
+  using Input = TransformedInputs<S>;
+  /// The vehicle's layout.
+  StateLayout<SpaceType> layout() const { return vehicle_->layout(); }
   /// The vehicle's column names.
   std::vector<std::string> state_names() const { return vehicle_->state_names(); }
+  /// The inputs the plant follows: the command itself (an ideal plant).
+  template <class DX, class S>
+  TransformedInputs<S> actual_inputs(const Eigen::MatrixBase<DX>& /*x*/,
+                                     const TransformedInputs<S>& cmd) const {
+    return cmd;
+  }
 
   /// State derivative under the transformed inputs into `xdot` (which must not alias x).
   template <class DX, class DXd>

@@ -38,7 +38,20 @@ class FrozenFuel {
   Eigen::Index mode_count() const { return 0; }
   Eigen::Index state_size() const { return 4; }
   const V& vehicle() const { return *vehicle_; }
-  std::vector<std::string> state_names() const { return {"v_x", "v_z", "theta", "theta_dot"}; }
+  /// The plant's inputs: those of the vehicle.
+  template <class S>
+  using Input = Inputs<S>;
+  /// The rigid states only (no slosh coordinates).
+  StateLayout<SpaceType> layout() const {
+    return StateLayout<SpaceType>(
+        0, std::vector<std::string>(SpaceType::kRigidNames.begin(), SpaceType::kRigidNames.end()));
+  }
+  std::vector<std::string> state_names() const { return layout().names(); }
+  /// The inputs the rigid vehicle feels: the command.
+  template <class DX, class S>
+  Inputs<S> actual_inputs(const Eigen::MatrixBase<DX>& /*x*/, const Inputs<S>& cmd) const {
+    return cmd;
+  }
 
   template <class D>
   void check_state(const Eigen::MatrixBase<D>& x, std::string_view what = "state") const {
@@ -112,5 +125,7 @@ class OnFrozenFuel {
   const FrozenFuel<V>* plant_;
   P policy_;
 };
+
+static_assert(Plant<FrozenFuel<Vehicle<MassSpringElement, 2>>>);
 
 }  // namespace slosh

@@ -73,10 +73,28 @@ class PadeDelay {
   const V& vehicle() const { return *vehicle_; }
   double delay() const { return tau_; }
   int order() const { return order_; }
-  std::vector<std::string> state_names() const {
-    std::vector<std::string> names = vehicle_->state_names();
-    for (int k = 1; k <= order_; ++k) names.push_back("delay_" + std::to_string(k));
-    return names;
+  /// The plant's inputs: the command (delta_cmd, M) before the delay.
+  template <class S>
+  using Input = Inputs<S>;
+  /// The vehicle's layout, then the approximant's states delay_1 .. delay_n.
+  StateLayout<SpaceType> layout() const {
+    std::vector<std::string> extra;
+    for (int k = 1; k <= order_; ++k) extra.push_back("delay_" + std::to_string(k));
+    return vehicle_->layout().with_extra(extra);
+  }
+  std::vector<std::string> state_names() const { return layout().names(); }
+  /// The vehicle feels the approximant's output C z + D delta_cmd (applied_angle()).
+  GimbalPath gimbal_path() const {
+    GimbalPath p;
+    p.direct = d_;
+    for (int k = 0; k < order_; ++k) p.add(vehicle_->state_size() + k, num_(k));
+    return p;
+  }
+  /// The inputs the vehicle feels at state x under the command: the delayed gimbal angle
+  /// (applied_angle) and the moment, which is not delayed.
+  template <class DX, class S>
+  Inputs<S> actual_inputs(const Eigen::MatrixBase<DX>& x, const Inputs<S>& cmd) const {
+    return {applied_angle(x, cmd.delta), cmd.M};
   }
 
   template <class D>
@@ -161,5 +179,7 @@ class PadeDelay {
   Eigen::VectorXd den_, num_;
   double d_ = 1.0;
 };
+
+static_assert(Plant<PadeDelay<Vehicle<PendulumElement, 1>>>);
 
 }  // namespace slosh

@@ -50,11 +50,24 @@ class RateLimitedGimbal {
   [[deprecated("use mode_count()")]] Eigen::Index modes() const { return mode_count(); }
   Eigen::Index state_size() const { return vehicle_->state_size() + 1; }
   const V& vehicle() const { return *vehicle_; }
+  /// The plant's inputs: the servo command (delta_cmd, M).
+  template <class S>
+  using Input = Inputs<S>;
+  /// The vehicle's layout, then the extra state `gimbal_angle`.
+  StateLayout<SpaceType> layout() const { return vehicle_->layout().with_extra({"gimbal_angle"}); }
   /// The vehicle's column names, then `gimbal_angle`.
-  std::vector<std::string> state_names() const {
-    std::vector<std::string> names = vehicle_->state_names();
-    names.push_back("gimbal_angle");
-    return names;
+  std::vector<std::string> state_names() const { return layout().names(); }
+  /// The vehicle feels the servo's angle, the last state.
+  GimbalPath gimbal_path() const {
+    GimbalPath p;
+    p.direct = 0.0;
+    return p.add(vehicle_->state_size(), 1.0);
+  }
+  /// The inputs the vehicle feels at state x under the command: the actual gimbal angle (the
+  /// last state) and the commanded moment.
+  template <class DX, class S>
+  Inputs<S> actual_inputs(const Eigen::MatrixBase<DX>& x, const Inputs<S>& cmd) const {
+    return {S(x(vehicle_->state_size())), cmd.M};
   }
   double rate_max() const { return rate_max_; }
 
