@@ -62,7 +62,8 @@ slosh_add_test(custom_element_test SOURCES models/custom_element_test.cpp LIBS s
 # An element with two coordinates (support/sliding_pendulum.hpp) through the property suite,
 # linearization, simulate(), the CSV writer and a campaign scenario.
 # Mixed element kinds against an independent SymPy derivation (tests/reference/README.md).
-slosh_add_test(mixed_vehicle_reference_test SOURCES models/mixed_vehicle_reference_test.cpp)
+slosh_add_test(mixed_vehicle_reference_test SOURCES models/mixed_vehicle_reference_test.cpp
+               LIBS slosh::cvode)
 slosh_add_test(two_coordinate_element_test SOURCES models/two_coordinate_element_test.cpp
                LIBS slosh::cvode)
 get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)

@@ -155,6 +155,42 @@ TEST(Actuation, ThrowModeNamesTimeCommandAndLimit) {
                std::invalid_argument);
 }
 
+// Behind a plant whose vehicle does not feel the command itself, Actuated computes the moment for
+// the angle the vehicle actually has: behind a Pade delay (the vehicle feels C z + D delta_cmd)
+// and behind a rate-limited servo (it feels the servo's state), the plant's own derivative at
+// the command has theta_ddot = u2 exactly, and the command's angle is the inversion's.
+TEST(Actuation, MomentForTheAngleTheVehicleHasBehindADelayOrAServo) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const PadeDelay<decltype(v)> delay(v, 0.08, 3);
+  const RateLimitedGimbal<decltype(v)> servo(v, 0.2, 0.05);
+  const Constant law{{0.05, -0.002}};
+  const Actuated behind_delay(delay, law, ActuatorLimits{0.2, 1e6});
+  const Actuated behind_servo(servo, law, ActuatorLimits{0.2, 1e6});
+  static_assert(std::is_same_v<decltype(behind_delay), const Actuated<decltype(v), Constant>>);
+  EXPECT_TRUE(behind_delay.behind_gimbal());
+  EXPECT_EQ(behind_delay.state_size(), delay.state_size());
+  Eigen::VectorXd xd = Eigen::VectorXd::Zero(delay.state_size());
+  xd.head(v.state_size()) = preset.x0;
+  xd.tail(3) << 0.01, -0.003, 0.0004;
+  const Inputs<double> cmd = behind_delay(0.0, xd);
+  const Eigen::VectorXd fd = delay.derivative(xd, cmd);
+  EXPECT_NEAR(fd(Planar::kThetaDot), law.u.u2, 1e-12);
+  EXPECT_NE(delay.actual_inputs(xd, cmd).delta, cmd.delta);  // the delay changes the angle
+  // The angle command is the exact inversion's, as for the bare vehicle.
+  const Actuated direct(v, law, ActuatorLimits{0.2, 1e6});
+  EXPECT_EQ(cmd.delta, direct(0.0, preset.x0).delta);
+  Eigen::VectorXd xs(servo.state_size());
+  xs << preset.x0, 0.004;
+  const Inputs<double> cs = behind_servo(0.0, xs);
+  Eigen::VectorXd fs(servo.state_size());
+  servo.derivative(xs, cs, fs);
+  EXPECT_NEAR(fs(Planar::kThetaDot), law.u.u2, 1e-12);
+  EXPECT_EQ(servo.actual_inputs(xs, cs).delta, 0.004);
+  // A state of the bare vehicle is refused by the policy built for the delay.
+  EXPECT_THROW((void)behind_delay(0.0, preset.x0), std::invalid_argument);
+}
+
 // The ideal plant evaluates each element once (Vehicle::reduced_then_slosh) and the axial
 // acceleration without trigonometric functions. Independent checks: where a real gimbal angle
 // exists its derivative is the physical plant's at the inverted (delta, M); where none exists

@@ -11,6 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "reference/mixed_vehicle_reference.hpp"
+#include "slosh/control/lqr_policy.hpp"
+#include "slosh/cvode.hpp"
+#include "slosh/models/presets.hpp"
 #include "slosh/models/vehicle.hpp"
 #include "support/sliding_pendulum.hpp"
 
@@ -98,6 +101,44 @@ TEST(MixedVehicleReference, TwoSlidingPendulumsWithoutFixedMass) {
   expect_matches(fixed_size, c);
   const VehicleOf<Planar, Elements<SlidingPendulum>> dynamic(body(c), fixed(c), sp, false);
   expect_matches(dynamic, c);
+}
+
+// A vehicle with two tanks modelled differently (the first AVUM mass-spring mode and the
+// Table 4.1 pendulum, hinged off the tank centre) linearizes, gives a controllable pitch/slosh
+// model, an LQR design (thesis weights Q = I, R = diag(10, 0.01)) and a closed loop that removes
+// a 5 degree attitude error within 100 s with its energy balance closing.
+TEST(MixedVehicle, LinearizesDesignsAnLqrAndFliesIt) {
+  const auto ms = presets::avum_two_mass().parameters;
+  PendulumMode pe = presets::pendulum_table_4_1().parameters.pendulums[0];
+  pe.b = -0.3;
+  const MassSpringMode spring = ms.modes[0];
+  using V = VehicleOf<Planar, Elements<MassSpringElement, 1>, Elements<PendulumElement, 1>>;
+  const V v(ms.body, ms.fixed, true, std::span<const MassSpringMode>(&spring, 1),
+            std::span<const PendulumMode>(&pe, 1));
+  const StateLayout<> l = v.layout();
+  Eigen::VectorXd x_ref = v.zero_state();
+  x_ref(Planar::kVx) = 3000.0;
+  const std::vector<Eigen::Index> states{Planar::kVz, Planar::kTheta, Planar::kThetaDot,
+                                         l.index_of("s_1"), l.index_of("psi_2"),
+                                         l.index_of("s_1_dot"), l.index_of("psi_2_dot")};
+  const std::vector<InputChannel> inputs{InputChannel::kDelta, InputChannel::kMoment};
+  const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(7, 7);
+  const Eigen::MatrixXd R = Eigen::Vector2d(10.0, 0.01).asDiagonal();
+  const LqrDesign d = design_lqr(v, x_ref, Inputs<double>{}, states, inputs, Q, R);
+  EXPECT_EQ(d.controllability.kalman_rank, 7);
+  for (Eigen::Index i = 0; i < d.lqr.closed_loop_poles.size(); ++i)
+    EXPECT_LT(d.lqr.closed_loop_poles(i).real(), 0.0) << i;
+  Eigen::VectorXd x0 = x_ref;
+  x0(Planar::kTheta) = 5.0 * 3.14159265358979323846 / 180.0;
+  SimulationOptions opt;
+  opt.cvode.stop_time = 100.0;
+  const Trajectory tr = simulate(v, LqrPolicy(d), x0, opt);
+  const Eigen::VectorXd& xe = tr.x.back();
+  EXPECT_LT(std::abs(xe(Planar::kTheta)), 1e-4);
+  EXPECT_LT(l.max_abs_coordinate(xe), 1e-3);
+  EXPECT_GT(tr.max_abs_slosh, 1e-3);  // the slosh was excited on the way
+  ASSERT_TRUE(tr.energy_balance.available);
+  EXPECT_LT(tr.energy_balance.max_relative_residual, 1e-6);
 }
 
 }  // namespace
