@@ -90,6 +90,8 @@ add_test(NAME policy_contract.shape_message
                  "${CMAKE_CURRENT_SOURCE_DIR}/models/bad_policy_shape.cpp")
 set_tests_properties(policy_contract.shape_message PROPERTIES
   PASS_REGULAR_EXPRESSION "slosh: a policy is a copyable callable")
+add_test(NAME house.include_rules COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+         -P "${PROJECT_SOURCE_DIR}/cmake/check_include_rules.cmake")
 # Monte Carlo campaigns (include/slosh/campaign, docs/campaigns.md).
 slosh_add_test(campaign_test SOURCES campaign/campaign_test.cpp LIBS slosh_instances)
 # Tank geometry to equivalent models (include/slosh/tanks, docs/tanks.md).
