@@ -167,7 +167,8 @@ TEST(Actuation, MomentForTheAngleTheVehicleHasBehindADelayOrAServo) {
   const Constant law{{0.05, -0.002}};
   const Actuated behind_delay(delay, law, ActuatorLimits{0.2, 1e6});
   const Actuated behind_servo(servo, law, ActuatorLimits{0.2, 1e6});
-  static_assert(std::is_same_v<decltype(behind_delay), const Actuated<decltype(v), Constant>>);
+  static_assert(
+      std::is_same_v<decltype(behind_delay), const Actuated<std::remove_cvref_t<decltype(v)>, Constant>>);
   EXPECT_TRUE(behind_delay.behind_gimbal());
   EXPECT_EQ(behind_delay.state_size(), delay.state_size());
   Eigen::VectorXd xd = Eigen::VectorXd::Zero(delay.state_size());
