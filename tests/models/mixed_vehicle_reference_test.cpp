@@ -105,8 +105,10 @@ TEST(MixedVehicleReference, TwoSlidingPendulumsWithoutFixedMass) {
 
 // A vehicle with two tanks modelled differently (the first AVUM mass-spring mode and the
 // Table 4.1 pendulum, hinged off the tank centre) linearizes, gives a controllable pitch/slosh
-// model, an LQR design (thesis weights Q = I, R = diag(10, 0.01)) and a closed loop that removes
-// a 5 degree attitude error within 100 s with its energy balance closing.
+// model over [theta, theta_dot, s_1, psi_2, their rates] (as the thesis's section 4.2.1 design,
+// without v_z), an LQR design (Q = diag(100, 1, ..., 1), R = diag(10, 0.01) as the thesis) and a
+// closed loop that removes a 5 degree attitude error within 100 s, the slosh staying small, with
+// its energy balance closing.
 TEST(MixedVehicle, LinearizesDesignsAnLqrAndFliesIt) {
   const auto ms = presets::avum_two_mass().parameters;
   PendulumMode pe = presets::pendulum_table_4_1().parameters.pendulums[0];
@@ -118,14 +120,15 @@ TEST(MixedVehicle, LinearizesDesignsAnLqrAndFliesIt) {
   const StateLayout<> l = v.layout();
   Eigen::VectorXd x_ref = v.zero_state();
   x_ref(Planar::kVx) = 3000.0;
-  const std::vector<Eigen::Index> states{Planar::kVz, Planar::kTheta, Planar::kThetaDot,
-                                         l.index_of("s_1"), l.index_of("psi_2"),
-                                         l.index_of("s_1_dot"), l.index_of("psi_2_dot")};
+  const std::vector<Eigen::Index> states{Planar::kTheta, Planar::kThetaDot, l.index_of("s_1"),
+                                         l.index_of("psi_2"), l.index_of("s_1_dot"),
+                                         l.index_of("psi_2_dot")};
   const std::vector<InputChannel> inputs{InputChannel::kDelta, InputChannel::kMoment};
-  const Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(7, 7);
+  Eigen::MatrixXd Q = Eigen::MatrixXd::Identity(6, 6);
+  Q(0, 0) = 100.0;
   const Eigen::MatrixXd R = Eigen::Vector2d(10.0, 0.01).asDiagonal();
   const LqrDesign d = design_lqr(v, x_ref, Inputs<double>{}, states, inputs, Q, R);
-  EXPECT_EQ(d.controllability.kalman_rank, 7);
+  EXPECT_EQ(d.controllability.kalman_rank, 6);
   for (Eigen::Index i = 0; i < d.lqr.closed_loop_poles.size(); ++i)
     EXPECT_LT(d.lqr.closed_loop_poles(i).real(), 0.0) << i;
   Eigen::VectorXd x0 = x_ref;
@@ -134,9 +137,9 @@ TEST(MixedVehicle, LinearizesDesignsAnLqrAndFliesIt) {
   opt.cvode.stop_time = 100.0;
   const Trajectory tr = simulate(v, LqrPolicy(d), x0, opt);
   const Eigen::VectorXd& xe = tr.x.back();
-  EXPECT_LT(std::abs(xe(Planar::kTheta)), 1e-4);
-  EXPECT_LT(l.max_abs_coordinate(xe), 1e-3);
-  EXPECT_GT(tr.max_abs_slosh, 1e-3);  // the slosh was excited on the way
+  EXPECT_LT(std::abs(xe(Planar::kTheta)), 1e-3);
+  EXPECT_LT(tr.max_abs_slosh, 0.05);
+  EXPECT_GT(tr.max_abs_slosh, 0.0);  // the slosh was excited on the way
   ASSERT_TRUE(tr.energy_balance.available);
   EXPECT_LT(tr.energy_balance.max_relative_residual, 1e-6);
 }

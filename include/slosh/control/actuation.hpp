@@ -249,6 +249,7 @@ class Actuated {
       : Actuated(plant.vehicle(), std::move(policy), limits, on_limit) {
     path_ = plant.gimbal_path();
     state_size_ = plant.state_size();
+    if constexpr (requires { P::kPlantName; }) plant_name_ = P::kPlantName;
   }
 
   /// Temporaries are not accepted: the policy keeps a pointer to the vehicle.
@@ -346,7 +347,7 @@ class Actuated {
   [[noreturn]] void throw_wrong_plant(Eigen::Index size) const {
     throw std::invalid_argument(
         "Actuated: state.size() = " + std::to_string(size) + ", but this policy was built for " +
-        (behind_gimbal() ? "a vehicle behind a gimbal servo or delay (state size " +
+        (behind_gimbal() ? std::string("a vehicle behind a ") + plant_name_ + " (state size " +
                                std::to_string(state_size()) + ")"
                          : "a vehicle (state size " + std::to_string(state_size()) + ")") +
         ": construct Actuated from the plant it drives (the Vehicle, the RateLimitedGimbal or "
@@ -372,7 +373,8 @@ class Actuated {
   ActuatorLimits limits_;
   OnLimit on_limit_;
   GimbalPath path_{};
-  Eigen::Index state_size_ = -1;  // the plant's; -1: the vehicle's
+  Eigen::Index state_size_ = -1;            // the plant's; -1: the vehicle's
+  const char* plant_name_ = "wrapping plant";  // the plant's kPlantName, for messages
 };
 
 /// Built from a plant that wraps the vehicle (a RateLimitedGimbal, a PadeDelay), Actuated

@@ -45,6 +45,8 @@ class PadeDelay {
   static constexpr int kCoordinates = V::kCoordinates;
   using SpaceType = typename V::SpaceType;
   static constexpr int kStates = Eigen::Dynamic;
+  /// The plant's name in messages.
+  static constexpr const char* kPlantName = "PadeDelay";
 
   /// @param tau delay [s], > 0; @param order Pade order, 1..8.
   PadeDelay(const V& vehicle, double tau, int order = 4)

@@ -31,6 +31,8 @@ class RateLimitedGimbal {
   static constexpr int kCoordinates = V::kCoordinates;
   using SpaceType = typename V::SpaceType;
   static constexpr int kStates = V::kStates == Eigen::Dynamic ? Eigen::Dynamic : V::kStates + 1;
+  /// The plant's name in messages.
+  static constexpr const char* kPlantName = "RateLimitedGimbal";
   /// The plant's per-evaluation workspace (the vehicle's, see Vehicle::compute()).
   template <class S>
   using Terms = VehicleTerms<S, V::kCoordinates>;
