@@ -1,73 +1,13 @@
 // SPDX-License-Identifier: MIT
-// Policy objects: u = policy(t, x), and what a policy reports about each sample.
+// Policy objects: u = policy(t, x). The policy concepts and PolicySample are in
+// slosh/ode/policy.hpp (included here); this header adds the policy "none", FixedInputs.
 #pragma once
 
-#include <concepts>
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
-#include <unsupported/Eigen/AutoDiff>
 
-#include "slosh/core/dual.hpp"
-#include "slosh/core/state.hpp"
+#include "slosh/ode/policy.hpp"
 
 namespace slosh {
-
-/// A control policy: a small, copyable, const callable `policy(t, x)` returning the inputs to
-/// apply at time t [s] in state x: physical inputs `Inputs` (gimbal angle delta [rad], pitching
-/// moment M [N m]) for a slosh::Vehicle, or `TransformedInputs` (u1 = a_z, u2 = theta_ddot)
-/// for the ideal transformed-input plant. Its call operator is a template over the state
-/// expression (`const Eigen::MatrixBase<D>&`), so the same policy runs on double and on
-/// automatic-differentiation scalars (the CVODE Newton Jacobian is taken through the closed
-/// loop). It must not allocate for fixed-size states.
-template <class P>
-concept Policy = std::copy_constructible<P> &&
-    requires(const P& p, double t, const Eigen::VectorXd& x) {
-  p(t, x);
-};
-
-namespace detail {
-using PolicyAD = Eigen::AutoDiffScalar<Eigen::VectorXd>;  ///< the dynamic-size AD scalar tried
-using PolicyDual = Dual<8>;  ///< the fixed-size AD scalar tried (a two-mode vehicle's)
-}  // namespace detail
-
-/// A policy that supports automatic differentiation: its call operator also accepts states of
-/// Eigen::AutoDiffScalar and of slosh::Dual (it is a template over the state expression), so the
-/// Newton Jacobian of the closed loop can be taken through it. A policy written for double states
-/// only (a lookup table, a std::function) is still a Policy, but not a DifferentiablePolicy.
-template <class P>
-concept DifferentiablePolicy = Policy<P> &&
-    requires(const P& p, double t, const Eigen::Matrix<detail::PolicyAD, Eigen::Dynamic, 1>& x,
-             const Eigen::Matrix<detail::PolicyDual, 8, 1>& xf) {
-  requires std::convertible_to<decltype(p(t, x)), Inputs<detail::PolicyAD>> ||
-      std::convertible_to<decltype(p(t, x)), TransformedInputs<detail::PolicyAD>>;
-  requires std::convertible_to<decltype(p(t, xf)), Inputs<detail::PolicyDual>> ||
-      std::convertible_to<decltype(p(t, xf)), TransformedInputs<detail::PolicyDual>>;
-};
-
-/// A policy whose output is the physical inputs of a slosh::Vehicle.
-template <class P>
-concept PhysicalPolicy = Policy<P> && requires(const P& p, double t, const Eigen::VectorXd& x) {
-  { p(t, x) } -> std::convertible_to<Inputs<double>>;
-};
-
-/// What a policy reports for one output sample (not on the hot path).
-struct PolicySample {
-  Inputs<double> applied;    ///< inputs the plant received [rad, N m]
-  Inputs<double> commanded;  ///< what the controller asked for before any limit [rad, N m]
-  bool saturated = false;    ///< a limit changed the command at this sample
-  bool infeasible = false;   ///< no real gimbal angle realizes the command at this sample
-  Eigen::VectorXd extra;     ///< controller-specific columns, named by extra_names()
-};
-
-/// A policy that can describe its samples in more detail than its inputs (limits, feasibility,
-/// controller columns such as V and V_dot).
-template <class P>
-concept ReportingPolicy = Policy<P> && requires(const P& p, double t, const Eigen::VectorXd& x) {
-  { p.report(t, x) } -> std::convertible_to<PolicySample>;
-  { p.extra_names() } -> std::convertible_to<std::vector<std::string>>;
-};
 
 /// The policy "none": constant physical inputs (default delta = 0, M = 0).
 struct FixedInputs {
@@ -81,31 +21,6 @@ struct FixedInputs {
     return {S(delta), S(M)};
   }
 };
-
-/// Samples a policy: report() when it has one, else applied = commanded = policy(t, x).
-template <Policy P>
-PolicySample sample_policy(const P& policy, double t, const Eigen::VectorXd& x) {
-  if constexpr (ReportingPolicy<P>) {
-    return policy.report(t, x);
-  } else {
-    static_assert(PhysicalPolicy<P>, "a policy that does not return Inputs must provide report()");
-    PolicySample s;
-    s.applied = policy(t, x);
-    s.commanded = s.applied;
-    return s;
-  }
-}
-
-/// Names of a policy's extra columns (empty unless it is a ReportingPolicy).
-template <Policy P>
-std::vector<std::string> policy_extra_names(const P& policy) {
-  if constexpr (ReportingPolicy<P>) {
-    return policy.extra_names();
-  } else {
-    (void)policy;
-    return {};
-  }
-}
 
 static_assert(DifferentiablePolicy<FixedInputs>);
 

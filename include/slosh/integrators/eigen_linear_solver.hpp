@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Forwarding header: the Eigen LU linear solver now lives in slosh/integrators/linear_solvers.hpp.
+// Forwarding header: the Eigen LU linear solver now lives in slosh/cvode/linear_solvers.hpp.
 #pragma once
 
-#include "slosh/integrators/linear_solvers.hpp"
+#include "slosh/cvode/linear_solvers.hpp"
+#include "slosh/cvode/options.hpp"

@@ -14,9 +14,9 @@
 
 #include <Eigen/Core>
 
-#include "slosh/control/policy.hpp"
 #include "slosh/core/errors.hpp"
 #include "slosh/core/files.hpp"
+#include "slosh/ode/policy.hpp"
 #include "slosh/version.hpp"
 
 namespace slosh {

@@ -1,5 +1,8 @@
 // SPDX-License-Identifier: MIT
 // simulate(vehicle, policy, x0, options): closed-loop CVODE runs with trajectories and failures.
+// The top of the integrator stack: it joins the CVODE stepper (slosh/cvode/) and the ODE room
+// (slosh/ode/) with actuation and callable policies (slosh/control/), the one header of
+// slosh/integrators/ that includes control/.
 #pragma once
 
 #include <algorithm>
@@ -18,12 +21,15 @@
 #include "slosh/control/actuation.hpp"
 #include "slosh/control/callable_policy.hpp"
 #include "slosh/control/policy.hpp"
-#include "slosh/core/closed_loop.hpp"
 #include "slosh/core/errors.hpp"
 #include "slosh/core/state.hpp"
-#include "slosh/integrators/cvode.hpp"
-#include "slosh/integrators/output_schedule.hpp"
-#include "slosh/integrators/result.hpp"
+#include "slosh/cvode/options.hpp"
+#include "slosh/cvode/stepper.hpp"
+#include "slosh/ode/closed_loop.hpp"
+#include "slosh/ode/integrate.hpp"
+#include "slosh/ode/output_schedule.hpp"
+#include "slosh/ode/policy.hpp"
+#include "slosh/ode/result.hpp"
 
 namespace slosh {
 

@@ -1,0 +1,238 @@
+// SPDX-License-Identifier: MIT
+// The bridge between CVODE's C callbacks and an OdeProblem: the state shared through CVODE's
+// user_data pointer (CvodeCoreBase: buffers, owned SUNDIALS objects, the diagnosis of a failed
+// callback), the callback trampolines for a problem type (CvodeCore<P>) and the checks of
+// SUNDIALS return flags.
+#pragma once
+
+#include <cmath>
+#include <exception>
+#include <iomanip>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slosh/cvode/sundials.hpp"
+#include "slosh/ode/problem.hpp"
+#include "slosh/ode/result.hpp"
+
+namespace slosh::detail {
+
+/// What went wrong inside a callback (recorded without allocating, formatted later).
+enum class CallbackFault {
+  None,
+  NonFiniteRhs,
+  NonFiniteJacobian,
+  NonFiniteRoot,
+  NonFiniteQuadrature,
+  Exception
+};
+
+/// State shared with the C callbacks through CVODE's user_data pointer. Heap-allocated and never
+/// moved, so the pointer handed to CVODE stays valid when the owning Cvode is moved.
+/// Member order is destruction order (reverse): cvode_mem, nonlinear solver (FixedPoint only),
+/// linear solver, matrix (Newton only), vector, context, then the Eigen state buffer wrapped
+/// by the vector.
+struct CvodeCoreBase {
+  Eigen::Index n = 0;  ///< State dimension.
+  int num_roots = 0;   ///< Number of root functions.
+  int num_quad = 0;    ///< Number of quadratures.
+  Eigen::VectorXd x;   ///< State buffer; `y` wraps its memory (N_VMake_Serial).
+  Eigen::VectorXd q;   ///< Quadrature buffer; `yq` wraps it (empty without quadratures).
+
+  CallbackFault fault = CallbackFault::None;
+  double fault_t = 0.0;
+  Eigen::Index fault_index = 0;
+  double fault_value = 0.0;
+  std::exception_ptr fault_exception;
+  std::string cvode_message;  ///< Last CVODE error message (captured by the error handler).
+  long warnings = 0;
+  std::vector<int> rootsfound;  ///< Buffer for CVodeGetRootInfo (length num_roots).
+
+  UniqueSunContext ctx;
+  UniqueNVector y;
+  UniqueNVector yq;
+  UniqueSunMatrix A;
+  UniqueSunLinSol LS;
+  UniqueSunNonlinSol NLS;
+  UniqueCvodeMem mem;
+
+  void clear_fault() noexcept {
+    fault = CallbackFault::None;
+    fault_exception = nullptr;
+    cvode_message.clear();
+  }
+
+  /// The diagnosis of the last callback failure, or CVODE's last error message.
+  [[nodiscard]] std::string reason() const {
+    std::ostringstream os;
+    os << std::setprecision(12);
+    switch (fault) {
+      case CallbackFault::NonFiniteRhs:
+        os << "right-hand side produced a non-finite value at t = " << fault_t << " s, component "
+           << fault_index << " (xdot[" << fault_index << "] = " << fault_value << ")";
+        break;
+      case CallbackFault::NonFiniteJacobian:
+        os << "Jacobian produced a non-finite value at t = " << fault_t << " s, entry ("
+           << (n > 0 ? fault_index % n : 0) << ", " << (n > 0 ? fault_index / n : 0)
+           << ") = " << fault_value;
+        break;
+      case CallbackFault::NonFiniteRoot:
+        os << "root function produced a non-finite value at t = " << fault_t << " s, component "
+           << fault_index << " (g[" << fault_index << "] = " << fault_value << ")";
+        break;
+      case CallbackFault::NonFiniteQuadrature:
+        os << "quadrature produced a non-finite value at t = " << fault_t << " s, component "
+           << fault_index << " (q[" << fault_index << "] = " << fault_value << ")";
+        break;
+      case CallbackFault::Exception: {
+        os << "a problem callback threw at t = " << fault_t << " s";
+        try {
+          std::rethrow_exception(fault_exception);
+        } catch (const std::exception& e) {
+          os << ": " << e.what();
+        } catch (...) {
+          os << ": unknown exception";
+        }
+        break;
+      }
+      case CallbackFault::None:
+        return cvode_message;
+    }
+    if (!cvode_message.empty()) os << " [CVODE: " << cvode_message << "]";
+    return os.str();
+  }
+
+  /// Records the first non-finite entry of `v`, if any; returns true when one was found.
+  bool record_non_finite(CallbackFault kind, double t, const double* v, Eigen::Index len) noexcept {
+    for (Eigen::Index i = 0; i < len; ++i) {
+      if (!std::isfinite(v[i])) {
+        fault = kind;
+        fault_t = t;
+        fault_index = i;
+        fault_value = v[i];
+        return true;
+      }
+    }
+    return false;
+  }
+
+  void record_exception(double t) noexcept {
+    fault = CallbackFault::Exception;
+    fault_t = t;
+    fault_exception = std::current_exception();
+  }
+
+  static void error_handler(int error_code, const char* module, const char* function, char* msg,
+                            void* user_data) noexcept {
+    auto* self = static_cast<CvodeCoreBase*>(user_data);
+    if (error_code == CV_WARNING) {
+      ++self->warnings;
+      return;
+    }
+    (void)module;  // always "CVODE" (or "CVLS"); the function name is more telling
+    try {
+      self->cvode_message.assign(function != nullptr ? function : "CVODE");
+      self->cvode_message += ": ";
+      self->cvode_message += msg != nullptr ? msg : "";
+    } catch (...) {  // out of memory: keep whatever is there
+    }
+  }
+};
+
+/// Callback trampolines for problem type P.
+template <OdeProblem P>
+struct CvodeCore : CvodeCoreBase {
+  P* problem = nullptr;
+
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) noexcept {
+    auto* self = static_cast<CvodeCore*>(user_data);
+    // Once a callback has thrown, every further call fails too: CVODE's fixed-point solver
+    // treats a failed RHS as a convergence failure and would otherwise shrink the step towards
+    // the failing time for max_steps steps; now it gives up after max_convergence_failures.
+    if (self->fault == CallbackFault::Exception) return -1;
+    double* out = N_VGetArrayPointer(ydot);
+    try {
+      const Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), self->n);
+      Eigen::Map<Eigen::VectorXd> xdot(out, self->n);
+      self->problem->rhs(t, x, xdot);
+    } catch (...) {
+      self->record_exception(t);
+      return -1;
+    }
+    return self->record_non_finite(CallbackFault::NonFiniteRhs, t, out, self->n) ? -1 : 0;
+  }
+
+  static int jacobian(sunrealtype t, N_Vector y, N_Vector /*fy*/, SUNMatrix Jac, void* user_data,
+                      N_Vector /*tmp1*/, N_Vector /*tmp2*/,
+                      N_Vector /*tmp3*/) noexcept requires OdeProblemWithJacobian<P> {
+    auto* self = static_cast<CvodeCore*>(user_data);
+    double* data = SUNDenseMatrix_Data(Jac);
+    try {
+      const Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), self->n);
+      Eigen::Map<Eigen::MatrixXd> J(data, self->n, self->n);  // column-major, like SUNDIALS
+      J.setZero();
+      self->problem->jacobian(t, x, J);
+    } catch (...) {
+      self->record_exception(t);
+      return -1;
+    }
+    return self->record_non_finite(CallbackFault::NonFiniteJacobian, t, data, self->n * self->n)
+               ? -1
+               : 0;
+  }
+
+  static int roots(sunrealtype t, N_Vector y, sunrealtype* gout,
+                   void* user_data) noexcept requires OdeProblemWithRoots<P> {
+    auto* self = static_cast<CvodeCore*>(user_data);
+    try {
+      const Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), self->n);
+      Eigen::Map<Eigen::VectorXd> g(gout, self->num_roots);
+      self->problem->roots(t, x, g);
+    } catch (...) {
+      self->record_exception(t);
+      return -1;
+    }
+    return self->record_non_finite(CallbackFault::NonFiniteRoot, t, gout, self->num_roots) ? -1 : 0;
+  }
+
+  static int quadrature(sunrealtype t, N_Vector y, N_Vector qdot,
+                        void* user_data) noexcept requires OdeProblemWithQuadratures<P> {
+    auto* self = static_cast<CvodeCore*>(user_data);
+    double* out = N_VGetArrayPointer(qdot);
+    try {
+      const Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), self->n);
+      Eigen::Map<Eigen::VectorXd> q(out, self->num_quad);
+      self->problem->quadrature(t, x, q);
+    } catch (...) {
+      self->record_exception(t);
+      return -1;
+    }
+    return self->record_non_finite(CallbackFault::NonFiniteQuadrature, t, out, self->num_quad) ? -1
+                                                                                               : 0;
+  }
+};
+
+/// Throws the IntegrationError of the setup or query call `call`, which returned `flag`
+/// (named `name`), at time t [s]; the reason carries CVODE's last message when `core` has one.
+[[noreturn]] inline void fail_setup(const CvodeCoreBase* core, int flag, std::string name,
+                                    const char* call, double t) {
+  std::string reason = std::string(call) + " failed";
+  if (core != nullptr && !core->cvode_message.empty()) reason += " (" + core->cvode_message + ")";
+  throw IntegrationError(flag, std::move(name), t, 0, std::move(reason));
+}
+
+/// Throws IntegrationError (fail_setup) for a failed call returning a CV_* flag.
+inline void check_cvode(const CvodeCoreBase* core, int flag, const char* call, double t) {
+  if (flag < 0) fail_setup(core, flag, cvode_flag_name(flag), call, t);
+}
+
+/// Same for CVLS functions (CVLS_* flags).
+inline void check_cvls(const CvodeCoreBase* core, int flag, const char* call, double t) {
+  if (flag < 0) fail_setup(core, flag, cvls_flag_name(flag), call, t);
+}
+
+}  // namespace slosh::detail
