@@ -54,6 +54,9 @@ slosh_add_test(excitation_frequency_response_test SOURCES excitation/frequency_r
 slosh_add_test(excitation_time_domain_test SOURCES excitation/time_domain_test.cpp LIBS slosh::cvode)
 slosh_add_test(eigen_assertions_test SOURCES support/eigen_assertions_test.cpp)
 slosh_add_test(closed_loop_test SOURCES core/closed_loop_test.cpp)
+# The ODE room's fixed-step RK4 (include/slosh/ode/rk4.hpp): order, schedules, no allocation,
+# the stepper concept shared with slosh::Cvode.
+slosh_add_test(rk4_test SOURCES ode/rk4_test.cpp LIBS slosh::cvode NO_PCH)
 slosh_add_test(dual_test SOURCES core/dual_test.cpp)
 slosh_add_test(files_test SOURCES core/files_test.cpp)
 # The element contract: a new element defined in its test file alone (custom_element_test), and
