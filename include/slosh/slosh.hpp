@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Umbrella header for the Eigen-only part of slosh (models, linearization).
+// Umbrella header for the Eigen-only part of slosh (models, linearization, policies, the ODE
+// room: closed loops, output schedules, results and the RK4 stepper).
 #pragma once
 
 #include "slosh/control/actuation.hpp"
@@ -9,7 +10,6 @@
 #include "slosh/control/pd_attitude.hpp"
 #include "slosh/control/pid_attitude.hpp"
 #include "slosh/control/policy.hpp"
-#include "slosh/core/closed_loop.hpp"
 #include "slosh/core/config.hpp"
 #include "slosh/core/errors.hpp"
 #include "slosh/core/linearize.hpp"
@@ -24,3 +24,11 @@
 #include "slosh/models/plants/rate_limited_gimbal.hpp"
 #include "slosh/models/presets.hpp"
 #include "slosh/models/vehicle.hpp"
+#include "slosh/ode/closed_loop.hpp"
+#include "slosh/ode/integrate.hpp"
+#include "slosh/ode/output_schedule.hpp"
+#include "slosh/ode/policy.hpp"
+#include "slosh/ode/problem.hpp"
+#include "slosh/ode/result.hpp"
+#include "slosh/ode/rk4.hpp"
+#include "slosh/ode/stepper.hpp"
