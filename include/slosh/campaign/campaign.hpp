@@ -58,7 +58,9 @@ struct Scenario {
   std::string name;         ///< e.g. "two_mass_lyapunov"
   std::string description;  ///< one line
   std::vector<Parameter> parameters;
-  Eigen::Index modes = 0;        ///< slosh modes N (state layout for the metrics)
+  /// number of slosh coordinates nq of the plant's state (its layout().coordinate_count(); the
+  /// number of modes for one-coordinate elements), for the metrics
+  Eigen::Index modes = 0;
   std::string slosh_unit = "m";  ///< unit of the slosh coordinates: "m" or "rad"
   MetricOptions metrics;         ///< slosh bound and settling bands
   /// Times of the envelope samples (theta, delta, slosh amplitude per run) [s], increasing.
@@ -196,15 +198,17 @@ inline std::vector<float> envelope_of(const Scenario& s, const Trajectory& tr) {
   constexpr double deg = 180.0 / 3.14159265358979323846;
   const bool has_policy = tr.policy.size() == tr.size();
   for (const Eigen::VectorXd& x : tr.x)  // a state without the scenario's modes: no envelope
-    if (x.size() < 4 + 2 * s.modes) return e;
+    if (x.size() < Planar::kRigidStates + 2 * s.modes) return e;
   for (std::size_t i = 0; i < n; ++i) {
     const double t = s.envelope_times[i];
     e[i] = interpolate_sample(tr.t, t, [&](std::size_t k) { return tr.x[k](2) * deg; });
     if (has_policy)
       e[n + i] = interpolate_sample(
-          tr.t, t, [&](std::size_t k) { return tr.policy[k].applied.delta * deg; });
+          tr.t, t, [&](std::size_t k) { return felt_inputs(tr.policy[k]).delta * deg; });
     e[2 * n + i] = interpolate_sample(
-        tr.t, t, [&](std::size_t k) { return tr.x[k].segment(4, s.modes).cwiseAbs().maxCoeff(); });
+        tr.t, t, [&](std::size_t k) {
+          return tr.x[k].segment(Planar::kRigidStates, s.modes).cwiseAbs().maxCoeff();
+        });
   }
   return e;
 }

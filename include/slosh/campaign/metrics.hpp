@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "slosh/core/state.hpp"
+#include "slosh/core/state_layout.hpp"
 #include "slosh/integrators/result.hpp"
 
 namespace slosh::campaign {
@@ -77,8 +78,9 @@ struct RunMetrics {
   /// (Trajectory::slosh_out_of_bounds, set by simulate() with SimulationOptions::slosh_bound)
   /// when it has them, else against MetricOptions::slosh_bound.
   double out_of_bounds_s = 0;
-  double peak_delta_deg = 0;  ///< max |applied gimbal angle| [deg]
-  double peak_moment = 0;     ///< max |applied pitching moment| [N m]
+  double peak_delta_deg = 0;  ///< max |gimbal angle the vehicle felt| [deg] (felt_inputs():
+                              ///< behind a rate-limited servo, its actual angle)
+  double peak_moment = 0;     ///< max |pitching moment the vehicle felt| [N m]
   double saturated_s = 0;     ///< time in which a limit changed the command [s]
   double infeasible_s = 0;    ///< time in which the command had no real gimbal angle [s]
   /// Time after which |theta| stays within MetricOptions::theta_tolerance [s] (0 if it always
@@ -116,7 +118,8 @@ double settling_time(const Trajectory& tr, double tol, Value&& value) {
 }
 
 /// The metrics of a trajectory of a vehicle's closed loop (state layout v_x, v_z, theta,
-/// theta_dot, eta_1..N, rates, then the plant's own states).
+/// theta_dot, q_1..q_nq, rates, then the plant's own states); `modes` is the number of slosh
+/// coordinates nq (StateLayout::coordinate_count(); see the StateLayout overload).
 /// @throws std::invalid_argument when the trajectory is empty or its states are shorter than 6.
 [[nodiscard]] inline RunMetrics compute_metrics(const Trajectory& tr, const MetricOptions& o,
                                                 Eigen::Index modes) {
@@ -125,7 +128,7 @@ double settling_time(const Trajectory& tr, double tol, Value&& value) {
     throw std::invalid_argument("compute_metrics: modes = " + std::to_string(modes) +
                                 " does not fit states of size " +
                                 std::to_string(tr.x.back().size()));
-  namespace si = state_index;
+  using si = Planar;
   constexpr double deg = 180.0 / std::numbers::pi;
   RunMetrics m;
   const Eigen::VectorXd& x = tr.x.back();
@@ -134,9 +137,10 @@ double settling_time(const Trajectory& tr, double tol, Value&& value) {
   m.theta_dot_end = x(si::kThetaDot);
   m.v_z_end = x(si::kVz);
   m.v_x_end = x(si::kVx);
-  m.slosh_end = x.segment(4, modes).cwiseAbs().maxCoeff();
+  m.slosh_end = x.segment(Planar::kRigidStates, modes).cwiseAbs().maxCoeff();
   for (const Eigen::VectorXd& s : tr.x)
-    m.peak_slosh = std::max(m.peak_slosh, s.segment(4, modes).cwiseAbs().maxCoeff());
+    m.peak_slosh =
+        std::max(m.peak_slosh, s.segment(Planar::kRigidStates, modes).cwiseAbs().maxCoeff());
   const bool bounded = std::isfinite(o.slosh_bound);
   m.peak_slosh_ratio = bounded ? m.peak_slosh / o.slosh_bound : 0.0;
   if (tr.slosh_out_of_bounds.size() == tr.size()) {  // simulate() flagged them (its bound)
@@ -144,12 +148,13 @@ double settling_time(const Trajectory& tr, double tol, Value&& value) {
         tr, [&](std::size_t k) { return static_cast<bool>(tr.slosh_out_of_bounds[k]); });
   } else if (bounded) {
     m.out_of_bounds_s = flagged_time(tr, [&](std::size_t k) {
-      return tr.x[k].segment(4, modes).cwiseAbs().maxCoeff() > o.slosh_bound;
+      return tr.x[k].segment(Planar::kRigidStates, modes).cwiseAbs().maxCoeff() > o.slosh_bound;
     });
   }
   for (const PolicySample& p : tr.policy) {
-    m.peak_delta_deg = std::max(m.peak_delta_deg, std::abs(p.applied.delta) * deg);
-    m.peak_moment = std::max(m.peak_moment, std::abs(p.applied.M));
+    const Inputs<double>& felt = felt_inputs(p);
+    m.peak_delta_deg = std::max(m.peak_delta_deg, std::abs(felt.delta) * deg);
+    m.peak_moment = std::max(m.peak_moment, std::abs(felt.M));
   }
   if (tr.policy.size() == tr.size()) {
     m.saturated_s = flagged_time(tr, [&](std::size_t k) { return tr.policy[k].saturated; });
@@ -165,6 +170,12 @@ double settling_time(const Trajectory& tr, double tol, Value&& value) {
   m.error_test_failures = tr.stats.error_test_failures;
   m.energy_residual = tr.energy_balance.max_relative_residual;
   return m;
+}
+
+/// compute_metrics() with the slosh coordinates of the plant's StateLayout (plant.layout()).
+[[nodiscard]] inline RunMetrics compute_metrics(const Trajectory& tr, const MetricOptions& o,
+                                                const StateLayout<Planar>& layout) {
+  return compute_metrics(tr, o, layout.coordinate_count());
 }
 
 /// The status of a run that completed (no exception): burn-out when `burned_out`, then

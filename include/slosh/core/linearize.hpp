@@ -10,6 +10,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "slosh/core/errors.hpp"
+#include "slosh/core/plant.hpp"
 #include "slosh/core/state.hpp"
 
 namespace slosh {
@@ -54,7 +55,7 @@ struct LinearModel {
 /// automatic differentiation, restricted to the given states (rows and columns) and inputs.
 /// States not chosen are held at their x0 values. Throws std::invalid_argument on a
 /// non-finite or wrongly sized x0, a non-finite u0 or an out-of-range index.
-template <class Model>
+template <Plant Model>
 LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Inputs<double>& u0,
                       std::span<const Eigen::Index> states, std::span<const InputChannel> inputs) {
   model.check_state(x0, "x0");

@@ -98,7 +98,7 @@ inline void check_trajectory_fits(const CvodeOptions& o, double t0, Eigen::Index
 }
 
 /// simulate() for a policy P that is callable as `p(t, x)` on the plant's state.
-template <class V, class P, class Observer>
+template <Plant V, class P, class Observer>
 Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::VectorXd& x0,
                            const SimulationOptions& options, Observer&& observer) {
   vehicle.check_state(x0, "x0");
@@ -112,7 +112,7 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
   if (!(options.slosh_bound > 0.0))
     throw_invalid("SimulationOptions.slosh_bound", options.slosh_bound,
                   "must be > 0 (infinity: no check)");
-  const Eigen::Index modes = vehicle.mode_count();
+  const auto layout = vehicle.layout();  // the slosh coordinates, whatever the plant appends
   constexpr bool kBalance = ClosedLoop<V, P>::kEnergyBalance;
   EnergyBalance& balance = traj.energy_balance;
   balance.available = kBalance && options.energy_balance;
@@ -125,6 +125,12 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
   Cvode<ClosedLoop<V, P>> cvode(loop, 0.0, x0, options.cvode);
   auto record = [&](double t, const Eigen::VectorXd& x) {
     PolicySample sample = sample_policy(policy, t, x);  // first: it may throw
+    // What the vehicle felt (behind a servo or a delay, the gimbal angle it has).
+    if constexpr (std::is_same_v<typename V::template Input<double>, Inputs<double>>) {
+      sample.actual = vehicle.actual_inputs(x, sample.applied);
+    } else {
+      sample.actual = sample.applied;  // an ideal plant follows its command
+    }
     if (!std::isfinite(sample.applied.delta) || !std::isfinite(sample.applied.M)) {
       throw NumericalError(std::string("the policy returned non-finite inputs at t = ")
                                .append(detail::format_value(t))
@@ -153,7 +159,7 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
             scale > 0.0 ? balance.max_abs_residual / scale : balance.max_abs_residual;
       }
     }
-    const double eta_max = modes > 0 ? x.segment(4, modes).cwiseAbs().maxCoeff() : 0.0;
+    const double eta_max = layout.max_abs_coordinate(x);
     traj.t.push_back(t);
     traj.x.push_back(x);
     traj.policy.push_back(std::move(sample));
@@ -181,7 +187,7 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
 ///         SUNDIALS flag, the time reached and the step count) with the partial trajectory when
 ///         CVODE fails, including when the right-hand side produces a non-finite value (an
 ///         exception thrown by the plant or the policy is nested in it).
-template <class V, class P, class Observer = std::nullptr_t>
+template <Plant V, class P, class Observer = std::nullptr_t>
 Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0,
                     const SimulationOptions& options = {}, Observer&& observer = nullptr) {
   if constexpr (ReportingCallable<P> && !Policy<P>) {
@@ -216,7 +222,7 @@ Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0
 /// CommandedAcceleration): the plant follows (u1, u2) exactly; delta and M are computed and
 /// reported and every sample where no real gimbal angle realizes the command is flagged
 /// `infeasible`. Never the default; see Actuated for the physical plant with actuator limits.
-template <class V, TransformedPolicy TP, class Observer = std::nullptr_t>
+template <Plant V, TransformedPolicy TP, class Observer = std::nullptr_t>
 Trajectory simulate_commanded_acceleration(const V& vehicle, const TP& policy,
                                            const Eigen::VectorXd& x0,
                                            const SimulationOptions& options = {},
@@ -227,7 +233,7 @@ Trajectory simulate_commanded_acceleration(const V& vehicle, const TP& policy,
 }
 
 /// Former name of simulate_commanded_acceleration().
-template <class V, TransformedPolicy TP, class Observer = std::nullptr_t>
+template <Plant V, TransformedPolicy TP, class Observer = std::nullptr_t>
 [[deprecated("use simulate_commanded_acceleration")]] Trajectory simulate_ideal(
     const V& vehicle, const TP& policy, const Eigen::VectorXd& x0,
     const SimulationOptions& options = {}, Observer&& observer = nullptr) {

@@ -14,6 +14,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "slosh/core/dual.hpp"
+#include "slosh/core/plant.hpp"
 
 namespace slosh {
 
@@ -90,7 +91,7 @@ void plant_derivative(const V& v, double t, const X& x, const U& u, Xd&& xdot) {
 }
 }  // namespace detail
 
-template <class V, class P>
+template <Plant V, class P>
 class ClosedLoop {
  public:
   /// Compile-time state dimension of the plant (or Eigen::Dynamic).

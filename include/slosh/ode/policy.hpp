@@ -4,7 +4,9 @@
 // policies themselves are in control/. Eigen only.
 #pragma once
 
+#include <cmath>
 #include <concepts>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -56,7 +58,12 @@ concept PhysicalPolicy = Policy<P> && requires(const P& p, double t, const Eigen
 
 /// What a policy reports for one output sample (not on the hot path).
 struct PolicySample {
-  Inputs<double> applied;    ///< inputs the plant received [rad, N m]
+  Inputs<double> applied;    ///< inputs the plant received: the command after limits [rad, N m]
+  /// inputs the vehicle felt: the plant's actual_inputs() at the sample (behind a rate-limited
+  /// servo or a delay, the gimbal angle it actually has; equal to `applied` for a vehicle);
+  /// simulate() fills it, NaN when unknown (a trajectory made otherwise) [rad, N m]
+  Inputs<double> actual{std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::quiet_NaN()};
   Inputs<double> commanded;  ///< what the controller asked for before any limit [rad, N m]
   bool saturated = false;    ///< a limit changed the command at this sample
   bool infeasible = false;   ///< no real gimbal angle realizes the command at this sample
@@ -70,6 +77,11 @@ concept ReportingPolicy = Policy<P> && requires(const P& p, double t, const Eige
   { p.report(t, x) } -> std::convertible_to<PolicySample>;
   { p.extra_names() } -> std::convertible_to<std::vector<std::string>>;
 };
+
+/// The inputs the vehicle felt at a sample: `actual` when known, else `applied`.
+inline const Inputs<double>& felt_inputs(const PolicySample& s) {
+  return std::isnan(s.actual.delta) ? s.applied : s.actual;
+}
 
 /// Samples a policy: report() when it has one, else applied = commanded = policy(t, x).
 template <Policy P>
