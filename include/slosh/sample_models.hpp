@@ -111,11 +111,11 @@ inline PendulumParameters pendulum_n_modes(int n_modes) {
 /// theta_dot = 0.01 rad/s, eta_n = +-0.1 (m or rad, alternating from +), eta_dot_n = 0.05
 /// (m/s or rad/s).
 inline Eigen::VectorXd representative_state(int n_modes) {
-  Eigen::VectorXd x(4 + 2 * n_modes);
+  Eigen::VectorXd x(Planar::kRigidStates + 2 * n_modes);
   x.head<4>() << 3000.0, 150.0, 5.0 * presets::kDeg, 0.01;
   for (int n = 0; n < n_modes; ++n) {
-    x(4 + n) = (n % 2 == 0 ? 0.1 : -0.1);
-    x(4 + n_modes + n) = 0.05;
+    x(Planar::kRigidStates + n) = (n % 2 == 0 ? 0.1 : -0.1);
+    x(Planar::kRigidStates + n_modes + n) = 0.05;
   }
   return x;
 }
@@ -130,14 +130,14 @@ inline Eigen::VectorXd representative_state(int n_modes) {
 template <class Rng>
 Eigen::VectorXd random_state(Eigen::Index modes, Rng& rng, double eta_scale) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::VectorXd x(4 + 2 * modes);
-  x(0) = 3.0 * u(rng);
-  x(1) = 2.0 * u(rng);
-  x(2) = 0.5 * u(rng);
-  x(3) = 0.3 * u(rng);
+  Eigen::VectorXd x(Planar::kRigidStates + 2 * modes);
+  x(Planar::kVx) = 3.0 * u(rng);
+  x(Planar::kVz) = 2.0 * u(rng);
+  x(Planar::kTheta) = 0.5 * u(rng);
+  x(Planar::kThetaDot) = 0.3 * u(rng);
   for (Eigen::Index n = 0; n < modes; ++n) {
-    x(4 + n) = eta_scale * u(rng);
-    x(4 + modes + n) = eta_scale * u(rng);
+    x(Planar::kRigidStates + n) = eta_scale * u(rng);
+    x(Planar::kRigidStates + modes + n) = eta_scale * u(rng);
   }
   return x;
 }

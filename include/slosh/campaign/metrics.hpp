@@ -124,7 +124,7 @@ double settling_time(const Trajectory& tr, double tol, Value&& value) {
 [[nodiscard]] inline RunMetrics compute_metrics(const Trajectory& tr, const MetricOptions& o,
                                                 Eigen::Index modes) {
   if (tr.size() == 0) throw std::invalid_argument("compute_metrics: the trajectory is empty");
-  if (modes < 1 || tr.x.back().size() < 4 + 2 * modes)
+  if (modes < 1 || tr.x.back().size() < Planar::kRigidStates + 2 * modes)
     throw std::invalid_argument("compute_metrics: modes = " + std::to_string(modes) +
                                 " does not fit states of size " +
                                 std::to_string(tr.x.back().size()));

@@ -422,7 +422,8 @@ class CommandedAcceleration {
       // the axial acceleration the ideal plant integrates, F/(m + m_f) - theta_dot v_z (3.20).
       const auto& b = vehicle_->body();
       const double S20 = vehicle_->reduced_rigid_dynamics(x).S(2, 0);
-      const double vx_dot = vehicle_->nominal_axial_acceleration() - x(3) * x(1);
+      const double vx_dot =
+          vehicle_->nominal_axial_acceleration() - x(Planar::kThetaDot) * x(Planar::kVz);
       s.applied.M = inv.inputs.M + S20 * (vx_dot - inv.vx_dot) +
                     b.F * (b.h1 + b.h2) * (std::sin(inv.inputs.delta) - inv.required_sine);
     }

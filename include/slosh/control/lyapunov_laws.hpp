@@ -74,16 +74,16 @@ class MassSpringLyapunov {
 
   /// V(x) (3.39).
   double V(const Eigen::VectorXd& x) const {
-    return 0.5 * (g_.p1 * x(1) * x(1) + g_.p2 * x(2) * x(2) + g_.p3 * x(3) * x(3));
+    return 0.5 * (g_.p1 * x(Planar::kVz) * x(Planar::kVz) + g_.p2 * x(Planar::kTheta) * x(Planar::kTheta) + g_.p3 * x(Planar::kThetaDot) * x(Planar::kThetaDot));
   }
   /// dV/dt = grad V . x_dot along any motion (3.40).
   double V_dot(const Eigen::VectorXd& x, const Eigen::VectorXd& xdot) const {
-    return g_.p1 * x(1) * xdot(1) + g_.p2 * x(2) * x(3) + g_.p3 * x(3) * xdot(3);
+    return g_.p1 * x(Planar::kVz) * xdot(Planar::kVz) + g_.p2 * x(Planar::kTheta) * x(Planar::kThetaDot) + g_.p3 * x(Planar::kThetaDot) * xdot(Planar::kThetaDot);
   }
   /// The value the corrected law guarantees in the transformed-input loop:
   /// -p1 M1 v_z^2 - M2 theta_dot^2.
   double V_dot_guaranteed(const Eigen::VectorXd& x) const {
-    return -g_.p1 * g_.M1 * x(1) * x(1) - g_.M2 * x(3) * x(3);
+    return -g_.p1 * g_.M1 * x(Planar::kVz) * x(Planar::kVz) - g_.M2 * x(Planar::kThetaDot) * x(Planar::kThetaDot);
   }
 
   std::vector<std::string> extra_names() const { return {"V", "V_dot"}; }
@@ -127,6 +127,10 @@ inline void validate(const PendulumLyapunovGains& g) {
 ///           - q3 eps/(I_f + m_f a^2) psi_dot^2  <= 0   ((4.39) with its first bracket squared).
 class PendulumLyapunov {
  public:
+  /// Offsets of the pendulum angle and rate in the one-pendulum state (after the rigid states).
+  static constexpr Eigen::Index kPsi = Planar::kRigidStates;
+  static constexpr Eigen::Index kPsiDot = Planar::kRigidStates + 1;
+
   template <int N>
   PendulumLyapunov(const PendulumVehicle<N>& vehicle,
                    PendulumLyapunovGains gains = thesis_pendulum_gains())
@@ -151,7 +155,7 @@ class PendulumLyapunov {
     using S = typename D::Scalar;
     using std::cos;
     using std::sin;
-    const S vx = x(0), vz = x(1), th = x(2), w = x(3), psi = x(4), psid = x(5);
+    const S vx = x(Planar::kVx), vz = x(Planar::kVz), th = x(Planar::kTheta), w = x(Planar::kThetaDot), psi = x(kPsi), psid = x(kPsiDot);
     TransformedInputs<S> u;
     u.u1 = -g_.T1 * (g_.q1 * vz - g_.q3 * k_ * (w + psid) * cos(psi));
     u.u2 = -g_.T2 * w -
@@ -160,19 +164,19 @@ class PendulumLyapunov {
   }
 
   double V(const Eigen::VectorXd& x) const {
-    const double w = x(3), s = x(3) + x(5);
-    return 0.5 * g_.q1 * x(1) * x(1) + 0.5 * g_.q2 * x(2) * x(2) +
-           g_.q3 * (k_ * ax_ * (1.0 - std::cos(x(4))) + 0.5 * s * s) + 0.5 * w * w;
+    const double w = x(Planar::kThetaDot), s = x(Planar::kThetaDot) + x(kPsiDot);
+    return 0.5 * g_.q1 * x(Planar::kVz) * x(Planar::kVz) + 0.5 * g_.q2 * x(Planar::kTheta) * x(Planar::kTheta) +
+           g_.q3 * (k_ * ax_ * (1.0 - std::cos(x(kPsi))) + 0.5 * s * s) + 0.5 * w * w;
   }
   double V_dot(const Eigen::VectorXd& x, const Eigen::VectorXd& xdot) const {
-    const double s = x(3) + x(5), sd = xdot(3) + xdot(5);
-    return g_.q1 * x(1) * xdot(1) + g_.q2 * x(2) * x(3) +
-           g_.q3 * (k_ * ax_ * std::sin(x(4)) * x(5) + s * sd) + x(3) * xdot(3);
+    const double s = x(Planar::kThetaDot) + x(kPsiDot), sd = xdot(Planar::kThetaDot) + xdot(kPsiDot);
+    return g_.q1 * x(Planar::kVz) * xdot(Planar::kVz) + g_.q2 * x(Planar::kTheta) * x(Planar::kThetaDot) +
+           g_.q3 * (k_ * ax_ * std::sin(x(kPsi)) * x(kPsiDot) + s * sd) + x(Planar::kThetaDot) * xdot(Planar::kThetaDot);
   }
   /// The value the law guarantees (see the class comment).
   double V_dot_guaranteed(const Eigen::VectorXd& x) const {
-    const double b = g_.q1 * x(1) - g_.q3 * k_ * (x(3) + x(5)) * std::cos(x(4));
-    return -g_.T1 * b * b - g_.T2 * x(3) * x(3) - g_.q3 * eps_ * x(5) * x(5);
+    const double b = g_.q1 * x(Planar::kVz) - g_.q3 * k_ * (x(Planar::kThetaDot) + x(kPsiDot)) * std::cos(x(kPsi));
+    return -g_.T1 * b * b - g_.T2 * x(Planar::kThetaDot) * x(Planar::kThetaDot) - g_.q3 * eps_ * x(kPsiDot) * x(kPsiDot);
   }
   std::vector<std::string> extra_names() const { return {"V", "V_dot"}; }
   Eigen::VectorXd extra_values(double, const Eigen::VectorXd& x,

@@ -298,7 +298,7 @@ class Tank {
   Eigen::MatrixXd mass_matrix() const {
     const Eigen::Index nm = slosh_modes(), nq = coordinates();
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(nq, nq);
-    const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(4 + 2 * nm);
+    const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(Planar::kRigidStates + 2 * nm);
     Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
     Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
     for (Eigen::Index n = 0; n < nm; ++n) M(n, n) = fuel_.element_terms(x0, n, A, rhs).D;
@@ -318,7 +318,7 @@ class Tank {
     eigen_assert(q.size() == nq && q_dot.size() == nq);
     const Scalar theta = -base.psi, theta_dot = -base.psi_dot, theta_ddot = -base.psi_ddot;
     const Scalar st = sin(theta), ct = cos(theta);
-    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> xv(4 + 2 * nm);
+    Eigen::Matrix<Scalar, Eigen::Dynamic, 1> xv(Planar::kRigidStates + 2 * nm);
     xv(Planar::kVx) = -st * base.x_dot;
     xv(Planar::kVz) = ct * base.x_dot;
     xv(Planar::kTheta) = theta;

@@ -174,7 +174,7 @@ class VehicleOf {
   /// Former name of mode_count().
   [[deprecated("use mode_count()")]] Eigen::Index modes() const { return mode_count(); }
   /// Number of states, 4 + 2 nq.
-  Eigen::Index state_size() const { return 4 + 2 * coordinate_count(); }
+  Eigen::Index state_size() const { return Sp::kRigidStates + 2 * coordinate_count(); }
   /// The named layout of the state (rigid states, slosh coordinates, their rates).
   StateLayout<Sp> layout() const { return fuel_.layout(); }
   const RigidBody& body() const { return body_; }
@@ -382,8 +382,8 @@ class VehicleOf {
     }
     fuel_.for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
       if constexpr (E::kDof == 2) {
-        Mm(3 + k, 4 + k) = t.Doff(k);
-        Mm(4 + k, 3 + k) = t.Doff(k);
+        Mm(Sp::kVelocities + k, Sp::kVelocities + k + 1) = t.Doff(k);
+        Mm(Sp::kVelocities + k + 1, Sp::kVelocities + k) = t.Doff(k);
       }
     });
     Mm.template topLeftCorner<3, 3>() = A;

@@ -77,7 +77,7 @@ class DepletingVehicle {
   static constexpr int kModes = N;
   static constexpr int kCoordinates = N == Eigen::Dynamic ? Eigen::Dynamic : N * Element::kDof;
   static constexpr int kStates =
-      N == Eigen::Dynamic ? Eigen::Dynamic : 4 + 2 * kCoordinates + 1;
+      N == Eigen::Dynamic ? Eigen::Dynamic : Planar::kRigidStates + 2 * kCoordinates + 1;
 
   /// @param dry  the vehicle without its propellant (validated; F is the thrust).
   /// @param table the liquid's equivalent model over the liquid mass.
@@ -134,9 +134,9 @@ class DepletingVehicle {
   /// Number of slosh coordinates (kDof per mode).
   Eigen::Index coordinate_count() const { return Element::kDof * mode_count(); }
   /// 4 + 2 nq + 1.
-  Eigen::Index state_size() const { return 5 + 2 * coordinate_count(); }
+  Eigen::Index state_size() const { return Planar::kRigidStates + 2 * coordinate_count() + 1; }
   /// Index of the liquid mass in the state.
-  Eigen::Index mass_index() const { return 4 + 2 * coordinate_count(); }
+  Eigen::Index mass_index() const { return Planar::kRigidStates + 2 * coordinate_count(); }
   const RigidBody& dry_body() const { return body_; }
   const PropellantTable& table() const { return table_; }
   const PropellantFlow& flow() const { return flow_; }

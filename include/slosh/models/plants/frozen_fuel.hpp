@@ -73,7 +73,7 @@ class FrozenFuel {
     // scalar cannot add derivative vectors of different lengths).
     const S zero = x(0) * 0.0;
     for (Eigen::Index i = 0; i < full.size(); ++i) full(i) = zero;
-    full.head(4) = x;
+    full.head(SpaceType::kRigidStates) = x;
     return full;
   }
 
