@@ -21,7 +21,7 @@
 // Runs (file stem depletion_<case>_<controller>_<constant|depleting|scheduled>):
 //   depletion_two_mass_lyapunov_{constant,depleting}  our limited tuning of the corrected
 //       Lyapunov law (the two_mass_lyapunov "limited" run: physical plant, 5 deg / 300 N m),
-//       its input map (Actuated) on the tank's vehicle at t = 0 (the constant-mass assumption);
+//       its input map (ExactInversion) on the tank's vehicle at t = 0 (the constant-mass assumption);
 //   depletion_two_mass_lyapunov_scheduled  the same law with the input map on the vehicle at
 //       the current liquid mass (depletion-aware; --no-scheduled leaves it out);
 //   depletion_pendulum_lqr_{constant,depleting}  the section 4.2.1 thesis LQR (Q = I,
@@ -423,7 +423,7 @@ std::vector<std::string> fly(const std::string& stem, const std::string& descrip
   return names;
 }
 
-/// The limited Lyapunov law with its input map (Actuated) on the vehicle at the current liquid
+/// The limited Lyapunov law with its input map (ExactInversion) on the vehicle at the current liquid
 /// mass (DepletingVehicle::vehicle_at): a depletion-aware controller, for comparison. Written
 /// for the plant's whole state; the AD Jacobian treats the map's parameters as constants, as the
 /// plant does.
@@ -436,17 +436,17 @@ class ScheduledActuated {
   template <class D>
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
     const auto v = vehicle(scalar_value(x(plant_->mass_index())));
-    const Actuated act(v, law_, limits_, OnLimit::kSaturate);
+    const ExactInversion act(v, law_, limits_, OnLimit::kSaturate);
     return act(t, plant_->vehicle_state(x));
   }
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     const auto v = vehicle(x(plant_->mass_index()));
-    const Actuated act(v, law_, limits_, OnLimit::kSaturate);
+    const ExactInversion act(v, law_, limits_, OnLimit::kSaturate);
     return act.report(t, plant_->vehicle_state(x).eval());
   }
   std::vector<std::string> extra_names() const {
     const auto v = plant_->vehicle_at(plant_->table().max_mass());
-    return Actuated(v, law_, limits_, OnLimit::kSaturate).extra_names();
+    return ExactInversion(v, law_, limits_, OnLimit::kSaturate).extra_names();
   }
 
  private:
@@ -629,7 +629,7 @@ std::vector<std::string> run_two_mass(const Options& opt, const TwoMassCase& tc,
     // library's controller, and its input map is a vehicle model evaluated in flight, which a
     // draining tank puts to the test); the map uses the tank's vehicle at t = 0.
     const MassSpringLyapunovGains g = se::limited_mass_spring_gains();
-    const Actuated act(v0, MassSpringLyapunov(g, MassSpringLaw::kCorrected), limits,
+    const ExactInversion act(v0, MassSpringLyapunov(g, MassSpringLaw::kCorrected), limits,
                        OnLimit::kSaturate);
     const std::string law =
         "corrected Lyapunov law, our limited tuning (p1 = 8e-7, p2 = 50, p3 = 500, M1 = 1.5e-3, "

@@ -9,7 +9,7 @@
 //                            delta and M are computed and reported, samples with no real gimbal
 //                            angle flagged.
 //   <case>_lyapunov_limited  our tuning (kLimitedGains) on the physical plant with the gimbal and
-//                            moment limits applied (Actuated, OnLimit::kSaturate).
+//                            moment limits applied (ExactInversion, OnLimit::kSaturate).
 //   <case>_lyapunov_printed  the printed law u2 = (p2 theta + M2 theta_dot)/p3 (ideal plant),
 //   stopped
 //                            when |theta| reaches 90 deg: it diverges.
@@ -135,7 +135,7 @@ int mass_spring_lyapunov_main(int argc, char** argv, const std::string& case_nam
       plotted.push_back(r.name);
     }
     if (lyap && wants("limited")) {
-      const Actuated act(vehicle, MassSpringLyapunov(lim, MassSpringLaw::kCorrected), limits,
+      const ExactInversion act(vehicle, MassSpringLyapunov(lim, MassSpringLaw::kCorrected), limits,
                          OnLimit::kSaturate);
       Run r{case_name + "_lyapunov_limited", "physical",
             "our tuning, corrected law, physical plant, |delta| <= " + fmt(c.gimbal_limit_deg) +

@@ -6,7 +6,7 @@
 //                                        (errata C2 in lyapunov.hpp), ideal transformed-input
 //                                        plant;
 //       pendulum_lyapunov_thesis_limited the same law on the physical plant with the gimbal and
-//                                        moment limits applied (Actuated, saturate);
+//                                        moment limits applied (ExactInversion, saturate);
 //       pendulum_none                    open loop.
 #include <iostream>
 #include <string>
@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
       plotted.push_back(r.name);
     }
     if (lyap && wants("limited")) {
-      const Actuated act(vehicle, law, limits, OnLimit::kSaturate);
+      const ExactInversion act(vehicle, law, limits, OnLimit::kSaturate);
       se::Run r{
           "pendulum_lyapunov_thesis_limited", "physical",
           "thesis gains, corrected V, physical plant, |delta| <= " + se::fmt(o.gimbal_limit_deg) +

@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
     analyse_both(rows, "pendulum_lqr", "pendulum LQR (4.2.1), Table 4.1, 1 pendulum", pendulum, lqr,
                  samples::pendulum_lqr_reference(), opt, out);
 
-    const Actuated pendulum_lyapunov(pendulum, PendulumLyapunov(pendulum, thesis_pendulum_gains()));
+    const ExactInversion pendulum_lyapunov(pendulum, PendulumLyapunov(pendulum, thesis_pendulum_gains()));
     analyse_both(rows, "pendulum_lyapunov",
                  "pendulum Lyapunov law (thesis gains) through Actuated, Table 4.1, 1 pendulum",
                  pendulum, pendulum_lyapunov, samples::pendulum_lqr_reference(), opt, out);
@@ -213,7 +213,7 @@ int main(int argc, char** argv) {
                              rigid_pid.plant(), rigid_pid,
                              rigid_pid.initial_state(Eigen::VectorXd(trim.head(4))), opt, out));
     }
-    const Actuated lyapunov(two, MassSpringLyapunov(thesis_mass_spring_gains()));
+    const ExactInversion lyapunov(two, MassSpringLyapunov(thesis_mass_spring_gains()));
     analyse_both(rows, "two_mass_lyapunov",
                  "corrected mass-spring Lyapunov law (thesis gains) through Actuated, Table 3.1, "
                  "2 masses",

@@ -13,7 +13,7 @@ Typical use::
     tr = slosh.simulate(vehicle, policy, p.x0, 60.0, dt=0.1)
     tr.column("theta")          # numpy array, rad
 
-A policy is a slosh policy object (FixedInputs, PdAttitude, LqrPolicy, Limited, Actuated), run in
+A policy is a slosh policy object (FixedInputs, PdAttitude, LqrPolicy, Limited, ExactInversion), run in
 C++ with the GIL released, or any Python callable ``policy(t, x) -> (delta, M)``.
 """
 
@@ -182,7 +182,7 @@ def simulate(vehicle, policy, x0, t_final=None, *, events=(), **options):
     """Simulates ``vehicle`` under ``policy`` from ``x0`` (at t = 0) to ``t_final`` [s].
 
     vehicle:  a MassSpringVehicle or a PendulumVehicle.
-    policy:   a slosh policy (FixedInputs, PdAttitude, LqrPolicy, Limited, Actuated), integrated in
+    policy:   a slosh policy (FixedInputs, PdAttitude, LqrPolicy, Limited, ExactInversion), integrated in
               C++ with the GIL released and the automatic-differentiation Jacobian; or a Python
               callable ``policy(t, x) -> (delta [rad], M [N m])`` (x a float64 array, a copy),
               integrated with CVODE's difference-quotient Jacobian, the GIL taken for each call.

@@ -34,9 +34,9 @@ py::object to_python(const TransformedAny::Variant& p) {
 namespace {
 
 template <class V>
-Actuated<V, TransformedAny> make_actuated(const py::object& vehicle, const TransformedAny& law,
+ExactInversion<V, TransformedAny> make_actuated(const py::object& vehicle, const TransformedAny& law,
                                           const ActuatorLimits& limits, OnLimit on_limit) {
-  return Actuated<V, TransformedAny>(vehicle.cast<const V&>(), law, limits, on_limit);
+  return ExactInversion<V, TransformedAny>(vehicle.cast<const V&>(), law, limits, on_limit);
 }
 
 PyActuated::Variant actuated_variant(const py::object& vehicle, const TransformedAny& law,
@@ -45,12 +45,12 @@ PyActuated::Variant actuated_variant(const py::object& vehicle, const Transforme
     return make_actuated<MassSpringV>(vehicle, law, limits, on_limit);
   if (py::isinstance<PendulumV>(vehicle))
     return make_actuated<PendulumV>(vehicle, law, limits, on_limit);
-  throw py::type_error("Actuated: vehicle must be a MassSpringVehicle or a PendulumVehicle");
+  throw py::type_error("ExactInversion: vehicle must be a MassSpringVehicle or a PendulumVehicle");
 }
 
 TransformedAny law_of(const py::handle& obj) {
   if (auto t = transformed_of(obj)) return TransformedAny(*t);
-  throw py::type_error("Actuated: law must be a MassSpringLyapunov or a PendulumLyapunov");
+  throw py::type_error("ExactInversion: law must be a MassSpringLyapunov or a PendulumLyapunov");
 }
 
 PhysicalAny physical_or_throw(const py::handle& obj) {
@@ -101,10 +101,10 @@ std::optional<AnyPolicy<V>> builtin_policy(const py::handle& obj) {
   if (py::isinstance<LimitedAny>(obj)) return AnyPolicy<V>(Var(obj.cast<LimitedAny>()));
   if (py::isinstance<PyActuated>(obj)) {
     const PyActuated& a = obj.cast<const PyActuated&>();
-    if (const auto* q = std::get_if<Actuated<V, TransformedAny>>(&a.variant()))
+    if (const auto* q = std::get_if<ExactInversion<V, TransformedAny>>(&a.variant()))
       return AnyPolicy<V>(Var(*q));
     throw std::invalid_argument(
-        "Actuated.vehicle: this Actuated was built for the other kind of vehicle (mass-spring or "
+        "ExactInversion.vehicle: this ExactInversion was built for the other kind of vehicle (mass-spring or "
         "pendulum) than the one simulated: build it from the vehicle it flies");
   }
   return std::nullopt;
@@ -248,7 +248,7 @@ void bind_control(py::module_& m) {
       .def_property_readonly("limits", &LimitedAny::limits);
   callable_policy(limited);
 
-  py::enum_<OnLimit>(m, "OnLimit", "What an Actuated policy does when a command cannot be met.")
+  py::enum_<OnLimit>(m, "OnLimit", "What an ExactInversion policy does when a command cannot be met.")
       .value("SATURATE", OnLimit::kSaturate, "apply the nearest realizable input (default)")
       .value("THROW", OnLimit::kThrow, "raise ActuatorLimitError");
 
@@ -302,7 +302,7 @@ void bind_control(py::module_& m) {
   auto msl = py::class_<MassSpringLyapunov>(
       m, "MassSpringLyapunov",
       "Mass-spring Lyapunov law, a transformed-input policy (u1 = a_z, u2 = theta_ddot): fly it "
-      "through Actuated(vehicle, law, limits) or simulate_commanded_acceleration().");
+      "through ExactInversion(vehicle, law, limits) or simulate_commanded_acceleration().");
   msl.def(py::init<MassSpringLyapunovGains, MassSpringLaw>(),
           py::arg("gains") = thesis_mass_spring_gains(), py::arg("law") = MassSpringLaw::kCorrected)
       .def_property_readonly("gains", &MassSpringLyapunov::gains);
@@ -321,11 +321,13 @@ void bind_control(py::module_& m) {
       .def_property_readonly("eps_over_J", &PendulumLyapunov::eps_over_J);
   transformed_methods(pl);
 
-  py::class_<PyActuated>(
-      m, "Actuated",
+  auto exact_inversion = py::class_<PyActuated>(
+      m, "ExactInversion",
       "A Lyapunov law (MassSpringLyapunov or PendulumLyapunov) realized on `vehicle` by exact "
       "inversion of (u1, u2) into (delta, M) with actuator limits; extra columns u1, u2, "
-      "sin_required, V, V_dot. Keeps the vehicle alive.")
+      "sin_required, V, V_dot. Keeps the vehicle alive. Former name: Actuated (slosh.Actuated "
+      "is this same class, deprecated, kept one minor version).");
+  exact_inversion
       .def(py::init(
                [](const py::object& vehicle, const py::object& law, const ActuatorLimits& limits,
                   OnLimit on_limit) { return PyActuated(vehicle, law_of(law), limits, on_limit); }),
@@ -351,6 +353,8 @@ void bind_control(py::module_& m) {
       .def_property_readonly("extra_names", [](const PyActuated& a) {
         return std::visit([](const auto& q) { return q.extra_names(); }, a.variant());
       });
+  // Former name (deprecated, kept one minor version): slosh.Actuated is slosh.ExactInversion.
+  m.attr("Actuated") = exact_inversion;
 
   // --- State space ----------------------------------------------------------------------------
   py::class_<StateSpace>(m, "StateSpace",

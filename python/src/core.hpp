@@ -149,12 +149,12 @@ using LimitedAny = Limited<PhysicalAny>;
 
 /// Every built-in policy, for one vehicle type V: what simulate() integrates with the GIL
 /// released and the automatic-differentiation Jacobian. Dispatches with std::visit; shares the
-/// vehicle's per-evaluation terms with Actuated (as the library's closed loop does).
+/// vehicle's per-evaluation terms with ExactInversion (as the library's closed loop does).
 template <class V>
 class AnyPolicy {
  public:
   using Variant =
-      std::variant<FixedInputs, PdAttitude, LqrPolicy, LimitedAny, Actuated<V, TransformedAny>>;
+      std::variant<FixedInputs, PdAttitude, LqrPolicy, LimitedAny, ExactInversion<V, TransformedAny>>;
   explicit AnyPolicy(Variant p) : p_(std::move(p)) {}
 
   template <class D>
@@ -167,7 +167,7 @@ class AnyPolicy {
       const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms) const {
     return std::visit(
         [&](const auto& q) -> Inputs<typename D::Scalar> {
-          if constexpr (std::is_same_v<std::decay_t<decltype(q)>, Actuated<V, TransformedAny>>) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(q)>, ExactInversion<V, TransformedAny>>) {
             return q(t, x, terms);
           } else {
             return q(t, x);

@@ -186,7 +186,7 @@ void bind_errors(py::module_& m) {
                           py::make_tuple(py::handle(g_error), py::handle(PyExc_ArithmeticError)));
   g_actuator = new_class(
       m, "ActuatorLimitError",
-      "An Actuated policy with on_limit = OnLimit.THROW met a limit (C++ ActuatorLimitError).",
+      "An ExactInversion policy with on_limit = OnLimit.THROW met a limit (C++ ActuatorLimitError).",
       py::make_tuple(py::handle(g_error), py::handle(PyExc_RuntimeError)));
   g_integration = new_class(
       m, "IntegrationError",

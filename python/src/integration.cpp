@@ -61,7 +61,7 @@ py::object run(const V& vehicle, const py::handle& policy, const Eigen::VectorXd
   }
   throw py::type_error(
       "simulate: policy must be a slosh policy (FixedInputs, PdAttitude, LqrPolicy, Limited, "
-      "Actuated) or a Python callable policy(t, x) -> (delta, M); got " +
+      "ExactInversion) or a Python callable policy(t, x) -> (delta, M); got " +
       std::string(py::str(py::type::handle_of(policy).attr("__name__"))));
 }
 

@@ -54,7 +54,7 @@ Trajectory commanded(const V& v, const Law& law, const Eigen::VectorXd& x0,
       "simulate_commanded_acceleration: " + what +
       ": bound for the thesis cases only, a MassSpringVehicle with 2 or 4 modes under "
       "MassSpringLyapunov or a PendulumVehicle with 1 pendulum under PendulumLyapunov (fly "
-      "other cases on the physical plant: Actuated(vehicle, law, limits))");
+      "other cases on the physical plant: ExactInversion(vehicle, law, limits))");
 }
 
 }  // namespace

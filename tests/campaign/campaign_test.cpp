@@ -584,7 +584,7 @@ TEST(CampaignScenarios, NominalRunEqualsTheUnwrappedController) {
   std::vector<double> nominal;
   for (const Parameter& p : s.parameters) nominal.push_back(p.nominal);
   const RunOutcome out = s.run(nominal);
-  // The same closed loop built by hand: the limited tuning through Actuated, no errors, on the
+  // The same closed loop built by hand: the limited tuning through ExactInversion, no errors, on the
   // plant whose springs and dampers are those the scenario rebuilds from (omega, zeta).
   const auto preset = slosh::presets::avum_two_mass();
   auto q = preset.parameters;
@@ -595,7 +595,7 @@ TEST(CampaignScenarios, NominalRunEqualsTheUnwrappedController) {
   }
   const auto nominal_vehicle = slosh::make_vehicle<2>(preset.parameters);
   const auto plant = slosh::make_vehicle<2>(q);
-  const slosh::Actuated<slosh::MassSpringVehicle<2>, slosh::MassSpringLyapunov> act(
+  const slosh::ExactInversion<slosh::MassSpringVehicle<2>, slosh::MassSpringLyapunov> act(
       nominal_vehicle,
       slosh::MassSpringLyapunov({8e-7, 50.0, 500.0, 1.5e-3, 300.0},
                                 slosh::MassSpringLaw::kCorrected),

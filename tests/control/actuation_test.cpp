@@ -136,7 +136,7 @@ struct Constant {
 TEST(Actuation, ThrowModeNamesTimeCommandAndLimit) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
-  const Actuated<decltype(v), Constant> act(v, Constant{{-1.5e6, 0.0}}, ActuatorLimits{0.1},
+  const ExactInversion<decltype(v), Constant> act(v, Constant{{-1.5e6, 0.0}}, ActuatorLimits{0.1},
                                             OnLimit::kThrow);
   try {
     (void)act(12.5, preset.x0);
@@ -147,15 +147,15 @@ TEST(Actuation, ThrowModeNamesTimeCommandAndLimit) {
     EXPECT_NE(msg.find("required sine"), std::string::npos) << msg;
     EXPECT_NE(msg.find("delta_max = 0.1"), std::string::npos) << msg;
   }
-  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{-1.0})),
+  EXPECT_THROW((ExactInversion<decltype(v), Constant>(v, Constant{}, ActuatorLimits{-1.0})),
                std::invalid_argument);
-  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{2.0})),
+  EXPECT_THROW((ExactInversion<decltype(v), Constant>(v, Constant{}, ActuatorLimits{2.0})),
                std::invalid_argument);
-  EXPECT_THROW((Actuated<decltype(v), Constant>(v, Constant{}, ActuatorLimits{0.1, 0.0})),
+  EXPECT_THROW((ExactInversion<decltype(v), Constant>(v, Constant{}, ActuatorLimits{0.1, 0.0})),
                std::invalid_argument);
 }
 
-// Behind a plant whose vehicle does not feel the command itself, Actuated computes the moment for
+// Behind a plant whose vehicle does not feel the command itself, ExactInversion computes the moment for
 // the angle the vehicle actually has: behind a Pade delay (the vehicle feels C z + D delta_cmd)
 // and behind a rate-limited servo (it feels the servo's state), the plant's own derivative at
 // the command has theta_ddot = u2 exactly, and the command's angle is the inversion's.
@@ -165,10 +165,10 @@ TEST(Actuation, MomentForTheAngleTheVehicleHasBehindADelayOrAServo) {
   const PadeDelay<decltype(v)> delay(v, 0.08, 3);
   const RateLimitedGimbal<decltype(v)> servo(v, 0.2, 0.05);
   const Constant law{{0.05, -0.002}};
-  const Actuated behind_delay(delay, law, ActuatorLimits{0.2, 1e6});
-  const Actuated behind_servo(servo, law, ActuatorLimits{0.2, 1e6});
+  const ExactInversion behind_delay(delay, law, ActuatorLimits{0.2, 1e6});
+  const ExactInversion behind_servo(servo, law, ActuatorLimits{0.2, 1e6});
   static_assert(
-      std::is_same_v<decltype(behind_delay), const Actuated<std::remove_cvref_t<decltype(v)>, Constant>>);
+      std::is_same_v<decltype(behind_delay), const ExactInversion<std::remove_cvref_t<decltype(v)>, Constant>>);
   EXPECT_TRUE(behind_delay.behind_gimbal());
   EXPECT_EQ(behind_delay.state_size(), delay.state_size());
   Eigen::VectorXd xd = Eigen::VectorXd::Zero(delay.state_size());
@@ -179,7 +179,7 @@ TEST(Actuation, MomentForTheAngleTheVehicleHasBehindADelayOrAServo) {
   EXPECT_NEAR(fd(Planar::kThetaDot), law.u.u2, 1e-12);
   EXPECT_NE(delay.actual_inputs(xd, cmd).delta, cmd.delta);  // the delay changes the angle
   // The angle command is the exact inversion's, as for the bare vehicle.
-  const Actuated direct(v, law, ActuatorLimits{0.2, 1e6});
+  const ExactInversion direct(v, law, ActuatorLimits{0.2, 1e6});
   EXPECT_EQ(cmd.delta, direct(0.0, preset.x0).delta);
   Eigen::VectorXd xs(servo.state_size());
   xs << preset.x0, 0.004;
@@ -288,6 +288,14 @@ TEST(Actuation, IdealPlantMatchesPhysicalPlantAndPrescribedMotion) {
   expect_ideal_plant_matches(make_vehicle<Eigen::Dynamic>(samples::three_pendulums(true, 2450.0)),
                              0.3, 14);
 }
+
+// Each deprecated former name (CHANGELOG, "Deprecated") still names the same entity.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+using DeprecatedTwoMass = MassSpringVehicle<2>;
+static_assert(std::is_same_v<Actuated<DeprecatedTwoMass, MassSpringLyapunov>,
+                             ExactInversion<DeprecatedTwoMass, MassSpringLyapunov>>);
+#pragma GCC diagnostic pop
 
 }  // namespace
 }  // namespace slosh

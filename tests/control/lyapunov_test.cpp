@@ -102,7 +102,7 @@ TEST(Lyapunov, PendulumCorrectedLawIdealMode) {
 
 TEST(Lyapunov, PendulumCorrectedLawPhysicalPlant) {
   pendulum_closed_loop([](const auto& v, const auto& law, const auto& x0, const auto& opt) {
-    return simulate(v, Actuated(v, law), x0, opt);
+    return simulate(v, ExactInversion(v, law), x0, opt);
   });
 }
 
@@ -112,7 +112,7 @@ TEST(Lyapunov, GimbalLimitHoldsOnThePhysicalPlant) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
   const double limit = 5.0 * presets::kDeg;
-  const Actuated act(v, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
+  const ExactInversion act(v, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
   SimulationOptions opt;
   opt.cvode.stop_time = 60.0;
   const Trajectory tr = simulate(v, act, preset.x0, opt);
@@ -133,7 +133,7 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   const auto v = make_vehicle<2>(preset.parameters);
   const double limit = 5.0 * presets::kDeg, rate = 2.0 * presets::kDeg;  // 2 deg/s
   const RateLimitedGimbal servo(v, rate, 0.05);
-  const Actuated act(servo, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
+  const ExactInversion act(servo, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
   ASSERT_TRUE(act.behind_gimbal());
   Eigen::VectorXd x0(9);
   x0 << preset.x0, 0.0;
@@ -157,7 +157,7 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   EXPECT_THROW(RateLimitedGimbal(v, 0.0), std::invalid_argument);
 }
 
-// Actuated drives the plant it was built from: the vehicle (8 states) or the vehicle behind a
+// ExactInversion drives the plant it was built from: the vehicle (8 states) or the vehicle behind a
 // gimbal (9 states, the last the actual gimbal angle, for which the moment is computed). A
 // state of the other plant is refused with both sizes named, not silently reinterpreted.
 template <class F>
@@ -176,7 +176,7 @@ TEST(Lyapunov, ActuatedRefusesTheStateOfAnotherPlant) {
   const auto v = make_vehicle<2>(preset.parameters);
   const RateLimitedGimbal servo(v, 2.0 * presets::kDeg, 0.05);
   const MassSpringLyapunov law(thesis_mass_spring_gains());
-  const Actuated direct(v, law), behind(servo, law);
+  const ExactInversion direct(v, law), behind(servo, law);
   EXPECT_FALSE(direct.behind_gimbal());
   EXPECT_EQ(direct.state_size(), 8);
   EXPECT_EQ(behind.state_size(), 9);
@@ -202,7 +202,7 @@ TEST(Lyapunov, ActuatedRefusesTheStateOfAnotherPlant) {
 TEST(Lyapunov, InfeasibleCommandsKeepTheJacobianFinite) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
-  const Actuated act(v, MassSpringLyapunov(thesis_mass_spring_gains()));
+  const ExactInversion act(v, MassSpringLyapunov(thesis_mass_spring_gains()));
   SimulationOptions opt;
   opt.cvode.stop_time = 5.0;
   const Trajectory tr = simulate(v, act, preset.x0, opt);

@@ -89,7 +89,7 @@ def test_integration_failure_carries_the_partial_trajectory(pendulum):
 def test_actuator_limit_error_is_the_cause_of_the_failure(two_mass):
     v, x0 = two_mass
     law = slosh.MassSpringLyapunov()
-    act = slosh.Actuated(v, law, slosh.ActuatorLimits(1.0 * slosh.DEG, 10.0), slosh.OnLimit.THROW)
+    act = slosh.ExactInversion(v, law, slosh.ActuatorLimits(1.0 * slosh.DEG, 10.0), slosh.OnLimit.THROW)
     with pytest.raises(slosh.IntegrationFailure) as e:
         slosh.simulate(v, act, x0, 10.0)
     assert isinstance(e.value.__cause__, slosh.ActuatorLimitError)

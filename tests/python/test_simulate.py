@@ -120,7 +120,7 @@ def test_policies_are_callable_from_python(pendulum):
 def test_limited_and_actuated_report_saturation(two_mass):
     v, x0 = two_mass
     law = slosh.MassSpringLyapunov()
-    act = slosh.Actuated(v, law, slosh.ActuatorLimits(5 * slosh.DEG, 300.0))
+    act = slosh.ExactInversion(v, law, slosh.ActuatorLimits(5 * slosh.DEG, 300.0))
     tr = slosh.simulate(v, act, x0, 20.0, dt=0.05)
     assert tr.extra_names == ["u1", "u2", "sin_required", "V", "V_dot"]
     assert tr.saturated[:5].all() and np.abs(tr.column("delta")).max() <= 5 * slosh.DEG + 1e-15
@@ -129,6 +129,14 @@ def test_limited_and_actuated_report_saturation(two_mass):
     # the ideal plant of the thesis (precompiled fixed-N closed loop)
     ideal = slosh.simulate_commanded_acceleration(v, law, x0, 20.0, dt=0.05)
     assert ideal.infeasible.any() and abs(ideal.x[-1, 1]) < 1e-3  # v_z regulated (thesis gains)
+
+
+def test_actuated_is_the_former_name_of_exact_inversion(two_mass):
+    v, _ = two_mass
+    assert slosh.Actuated is slosh.ExactInversion
+    assert "Former name: Actuated" in slosh.ExactInversion.__doc__
+    act = slosh.Actuated(v, slosh.MassSpringLyapunov())
+    assert isinstance(act, slosh.ExactInversion)
 
 
 def test_trajectory_arrays_and_columns(pendulum):

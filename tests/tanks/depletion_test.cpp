@@ -378,7 +378,7 @@ TEST(Depletion, ReadmeSnippetRunsToBurnOut) {
               (406.0 - plant.residual_mass()) / (body.F / (315.0 * kStandardGravity)), 1e-6);
 }
 
-// A reporting policy (the report of an Actuated law: flags and columns).
+// A reporting policy (the report of an ExactInversion law: flags and columns).
 struct Reporting {
   template <class D>
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {

@@ -5,7 +5,7 @@
 // actuator errors (ActuatorErrors) between them:
 //   mass_spring_lyapunov_scenario<N>: N mass-spring modes (Table 3.1 for N = 2, 3.2 for N = 4),
 //     the corrected Lyapunov law (3.42)-(3.43) with the limited tuning of the examples, through
-//     Actuated with the gimbal and moment limits (OnLimit::kSaturate), on the physical plant;
+//     ExactInversion with the gimbal and moment limits (OnLimit::kSaturate), on the physical plant;
 //   pendulum_lqr_scenario: Table 4.1, the section 4.2.1 LQR designed on the nominal vehicle,
 //     through Limited with the same limits.
 // Parameter names (SI units; indices 0-based):
@@ -176,7 +176,7 @@ inline SimulationOptions simulation_of(const ScenarioOptions& o, double bound) {
 }  // namespace detail
 
 /// N mass-spring modes from `preset` under the corrected Lyapunov law with `gains` (default: the
-/// examples' limited tuning, examples/mass_spring_lyapunov.hpp), through Actuated with the
+/// examples' limited tuning, examples/mass_spring_lyapunov.hpp), through ExactInversion with the
 /// limits and the actuator errors, on the physical plant. Slosh bound default 0.5 m.
 template <int N>
 Scenario mass_spring_lyapunov_scenario(const presets::Preset<MassSpringParameters>& preset,
@@ -252,8 +252,8 @@ Scenario mass_spring_lyapunov_scenario(const presets::Preset<MassSpringParameter
   };
   s.run = [=](std::span<const double> v) {
     const MassSpringVehicle<N> plant = make_vehicle<N>(plant_of(v));
-    const ActuatorErrors<Actuated<MassSpringVehicle<N>, MassSpringLyapunov>> policy(
-        Actuated<MassSpringVehicle<N>, MassSpringLyapunov>(
+    const ActuatorErrors<ExactInversion<MassSpringVehicle<N>, MassSpringLyapunov>> policy(
+        ExactInversion<MassSpringVehicle<N>, MassSpringLyapunov>(
             *nominal, MassSpringLyapunov(gains_of(v), MassSpringLaw::kCorrected),
             ActuatorLimits{v[c.delta_max], v[c.moment_max]}, OnLimit::kSaturate),
         detail::errors_of(c, v));

@@ -227,10 +227,10 @@ std::vector<std::string> transformed_extra_names(const TP& policy) {
 /// that theta_ddot = u2 still holds while the gimbal lags. A state of any other size is refused
 /// (std::invalid_argument naming both sizes).
 template <class V, TransformedPolicy TP>
-class Actuated {
+class ExactInversion {
  public:
   /// Drives `vehicle` directly (held by pointer: it must outlive the policy).
-  Actuated(const V& vehicle, TP policy, ActuatorLimits limits = {},
+  ExactInversion(const V& vehicle, TP policy, ActuatorLimits limits = {},
            OnLimit on_limit = OnLimit::kSaturate)
       : vehicle_(&vehicle), policy_(std::move(policy)), limits_(limits), on_limit_(on_limit) {
     validate(limits_);
@@ -244,19 +244,19 @@ class Actuated {
       { p.gimbal_path() } -> std::same_as<GimbalPath>;
       { p.state_size() } -> std::convertible_to<Eigen::Index>;
     })
-  Actuated(const P& plant, TP policy, ActuatorLimits limits = {},
+  ExactInversion(const P& plant, TP policy, ActuatorLimits limits = {},
            OnLimit on_limit = OnLimit::kSaturate)
-      : Actuated(plant.vehicle(), std::move(policy), limits, on_limit) {
+      : ExactInversion(plant.vehicle(), std::move(policy), limits, on_limit) {
     path_ = plant.gimbal_path();
     state_size_ = plant.state_size();
     if constexpr (requires { P::kPlantName; }) plant_name_ = P::kPlantName;
   }
 
   /// Temporaries are not accepted: the policy keeps a pointer to the vehicle.
-  Actuated(const V&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate) = delete;
+  ExactInversion(const V&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate) = delete;
   template <class P>
     requires(!std::is_same_v<P, V> && requires(const P& p) { p.gimbal_path(); })
-  Actuated(const P&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate) = delete;
+  ExactInversion(const P&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate) = delete;
 
   /// True when built from a plant whose vehicle does not feel the command itself (a
   /// rate-limited gimbal, a delay).
@@ -346,11 +346,11 @@ class Actuated {
 
   [[noreturn]] void throw_wrong_plant(Eigen::Index size) const {
     throw std::invalid_argument(
-        "Actuated: state.size() = " + std::to_string(size) + ", but this policy was built for " +
+        "ExactInversion: state.size() = " + std::to_string(size) + ", but this policy was built for " +
         (behind_gimbal() ? std::string("a vehicle behind a ") + plant_name_ + " (state size " +
                                std::to_string(state_size()) + ")"
                          : "a vehicle (state size " + std::to_string(state_size()) + ")") +
-        ": construct Actuated from the plant it drives (the Vehicle, the RateLimitedGimbal or "
+        ": construct ExactInversion from the plant it drives (the Vehicle, the RateLimitedGimbal or "
         "the PadeDelay)");
   }
 
@@ -377,8 +377,8 @@ class Actuated {
   const char* plant_name_ = "wrapping plant";  // the plant's kPlantName, for messages
 };
 
-/// Built from a plant that wraps the vehicle (a RateLimitedGimbal, a PadeDelay), Actuated
-/// inverts that vehicle: Actuated act(servo, law) is an Actuated<Vehicle, Law>.
+/// Built from a plant that wraps the vehicle (a RateLimitedGimbal, a PadeDelay), ExactInversion
+/// inverts that vehicle: ExactInversion act(servo, law) is an ExactInversion<Vehicle, Law>.
 template <class P>
 concept WrapsVehicle = requires(const P& p) {
   p.vehicle();
@@ -387,11 +387,15 @@ concept WrapsVehicle = requires(const P& p) {
 template <class P>
 using wrapped_vehicle_t = std::remove_cvref_t<decltype(std::declval<const P&>().vehicle())>;
 template <WrapsVehicle P, class TP>
-Actuated(const P&, TP) -> Actuated<wrapped_vehicle_t<P>, TP>;
+ExactInversion(const P&, TP) -> ExactInversion<wrapped_vehicle_t<P>, TP>;
 template <WrapsVehicle P, class TP>
-Actuated(const P&, TP, ActuatorLimits) -> Actuated<wrapped_vehicle_t<P>, TP>;
+ExactInversion(const P&, TP, ActuatorLimits) -> ExactInversion<wrapped_vehicle_t<P>, TP>;
 template <WrapsVehicle P, class TP>
-Actuated(const P&, TP, ActuatorLimits, OnLimit) -> Actuated<wrapped_vehicle_t<P>, TP>;
+ExactInversion(const P&, TP, ActuatorLimits, OnLimit) -> ExactInversion<wrapped_vehicle_t<P>, TP>;
+
+/// Former name of ExactInversion (deprecated; kept one minor version, CHANGELOG "Deprecated").
+template <class V, TransformedPolicy TP>
+using Actuated [[deprecated("use slosh::ExactInversion")]] = ExactInversion<V, TP>;
 
 /// Policy wrapper for CommandedAccelerationPlant: passes the transformed inputs through and reports
 /// the (delta, M) that would realize them. `infeasible` flags every sample where no real

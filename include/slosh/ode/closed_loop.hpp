@@ -40,7 +40,7 @@ using EventFunction = std::function<double(double, const Eigen::Ref<const Eigen:
 namespace detail {
 /// A plant whose per-evaluation terms (`V::Terms<S>`, filled by `v.compute(x, terms)`) a policy
 /// accepts as `p(t, x, terms)`: the closed loop then evaluates the plant's elements once per
-/// call and shares them (e.g. Actuated's exact inversion and the vehicle's derivative).
+/// call and shares them (e.g. ExactInversion's exact inversion and the vehicle's derivative).
 template <class V, class P, class S>
 concept SharesTerms = requires(const V& v, const P& p, double t,
                                const Eigen::Matrix<S, Eigen::Dynamic, 1>& x,
@@ -50,7 +50,7 @@ concept SharesTerms = requires(const V& v, const P& p, double t,
 };
 
 /// True when the policy may take the plant's terms: a policy that holds a model of the plant
-/// (`p.vehicle()`, e.g. Actuated) takes them only when that model is this very plant (or the
+/// (`p.vehicle()`, e.g. ExactInversion) takes them only when that model is this very plant (or the
 /// vehicle behind it); with another vehicle of the same type (a dispersed or mismatched plant)
 /// it must evaluate its own model, or it would invert the plant's true dynamics.
 template <class V, class P>

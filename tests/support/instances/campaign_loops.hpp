@@ -9,7 +9,7 @@
 #include "slosh/control/limited.hpp"
 
 namespace slosh::instances {
-/// The two-mass scenario's loop: the limited Lyapunov law through Actuated, actuator errors.
+/// The two-mass scenario's loop: the limited Lyapunov law through ExactInversion, actuator errors.
 using TwoMassCampaign = ActuatorErrors<TwoMassActuated>;
 /// The pendulum scenario's loop: the LQR through Limited, actuator errors.
 using PendulumCampaign = ActuatorErrors<Limited<LqrPolicy>>;

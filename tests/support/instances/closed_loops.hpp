@@ -28,9 +28,9 @@ using TwoMass = MassSpringVehicle<2>;   ///< Table 3.1 (two mass-spring modes)
 using FourMass = MassSpringVehicle<4>;  ///< Table 3.2 (four mass-spring modes)
 using Pendulum = PendulumVehicle<1>;    ///< Table 4.1 (one pendulum)
 
-using TwoMassActuated = Actuated<TwoMass, MassSpringLyapunov>;
-using FourMassActuated = Actuated<FourMass, MassSpringLyapunov>;
-using PendulumActuated = Actuated<Pendulum, PendulumLyapunov>;
+using TwoMassActuated = ExactInversion<TwoMass, MassSpringLyapunov>;
+using FourMassActuated = ExactInversion<FourMass, MassSpringLyapunov>;
+using PendulumActuated = ExactInversion<Pendulum, PendulumLyapunov>;
 using TwoMassServo = RateLimitedGimbal<TwoMass>;
 
 }  // namespace slosh::instances
