@@ -39,13 +39,14 @@ namespace {
 
 using TwoMassVehicle = MassSpringVehicle<2>;
 using TwoMassLoop = ClosedLoop<CommandedAccelerationPlant<TwoMassVehicle>,
-                               CommandedAcceleration<TwoMassVehicle, MassSpringLyapunov>>;
+                               CommandedAccelerationPolicy<TwoMassVehicle, MassSpringLyapunov>>;
 
 const TwoMassLoop& two_mass_loop() {
   static const TwoMassVehicle vehicle = make_vehicle<2>(presets::avum_two_mass().parameters);
   static const CommandedAccelerationPlant<TwoMassVehicle> plant(vehicle);
   static const TwoMassLoop loop(
-      plant, CommandedAcceleration<TwoMassVehicle, MassSpringLyapunov>(vehicle, detail::law()));
+      plant,
+      CommandedAccelerationPolicy<TwoMassVehicle, MassSpringLyapunov>(vehicle, detail::law()));
   return loop;
 }
 

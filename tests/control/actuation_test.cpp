@@ -295,6 +295,10 @@ TEST(Actuation, IdealPlantMatchesPhysicalPlantAndPrescribedMotion) {
 using DeprecatedTwoMass = MassSpringVehicle<2>;
 static_assert(std::is_same_v<Actuated<DeprecatedTwoMass, MassSpringLyapunov>,
                              ExactInversion<DeprecatedTwoMass, MassSpringLyapunov>>);
+static_assert(std::is_same_v<CommandedAcceleration<DeprecatedTwoMass, MassSpringLyapunov>,
+                             CommandedAccelerationPolicy<DeprecatedTwoMass, MassSpringLyapunov>>);
+static_assert(std::is_same_v<IdealMode<DeprecatedTwoMass, MassSpringLyapunov>,
+                             CommandedAccelerationPolicy<DeprecatedTwoMass, MassSpringLyapunov>>);
 #pragma GCC diagnostic pop
 
 }  // namespace

@@ -403,11 +403,11 @@ using Actuated [[deprecated("use slosh::ExactInversion")]] = ExactInversion<V, T
 /// moment of (3.31)/(4.25) evaluated with the required (impossible) sine, as the thesis did.
 /// Extra columns: u1, u2, sin_required, then the policy's own.
 template <class V, TransformedPolicy TP>
-class CommandedAcceleration {
+class CommandedAccelerationPolicy {
  public:
-  CommandedAcceleration(const V& vehicle, TP policy)
+  CommandedAccelerationPolicy(const V& vehicle, TP policy)
       : vehicle_(&vehicle), policy_(std::move(policy)) {}
-  CommandedAcceleration(const V&&, TP) = delete;  ///< keeps a pointer: no temporaries
+  CommandedAccelerationPolicy(const V&&, TP) = delete;  ///< keeps a pointer: no temporaries
 
   template <class D>
   TransformedInputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
@@ -453,9 +453,15 @@ class CommandedAcceleration {
 template <class V>
 using IdealTransformedPlant [[deprecated("use CommandedAccelerationPlant")]] =
     CommandedAccelerationPlant<V>;
-/// Former name of CommandedAcceleration.
+/// Former name of CommandedAccelerationPolicy (deprecated; kept one minor version, CHANGELOG
+/// "Deprecated").
+template <class V, TransformedPolicy TP>
+using CommandedAcceleration [[deprecated("use slosh::CommandedAccelerationPolicy")]] =
+    CommandedAccelerationPolicy<V, TP>;
+/// Older former name of CommandedAccelerationPolicy.
 template <class V, class TP>
-using IdealMode [[deprecated("use CommandedAcceleration")]] = CommandedAcceleration<V, TP>;
+using IdealMode [[deprecated("use CommandedAccelerationPolicy")]] =
+    CommandedAccelerationPolicy<V, TP>;
 /// Former name of RateLimitedGimbal (models/plants/rate_limited_gimbal.hpp).
 template <class V>
 using GimbalServo [[deprecated("use RateLimitedGimbal")]] = RateLimitedGimbal<V>;

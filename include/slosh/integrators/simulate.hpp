@@ -219,7 +219,7 @@ Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0
 }
 
 /// The thesis's way of simulating a transformed-input policy (CommandedAccelerationPlant with
-/// CommandedAcceleration): the plant follows (u1, u2) exactly; delta and M are computed and
+/// CommandedAccelerationPolicy): the plant follows (u1, u2) exactly; delta and M are computed and
 /// reported and every sample where no real gimbal angle realizes the command is flagged
 /// `infeasible`. Never the default; see ExactInversion for the physical plant with actuator limits.
 template <Plant V, TransformedPolicy TP, class Observer = std::nullptr_t>
@@ -228,7 +228,7 @@ Trajectory simulate_commanded_acceleration(const V& vehicle, const TP& policy,
                                            const SimulationOptions& options = {},
                                            Observer&& observer = nullptr) {
   const CommandedAccelerationPlant<V> plant(vehicle);
-  return simulate(plant, CommandedAcceleration<V, TP>(vehicle, policy), x0, options,
+  return simulate(plant, CommandedAccelerationPolicy<V, TP>(vehicle, policy), x0, options,
                   std::forward<Observer>(observer));
 }
 

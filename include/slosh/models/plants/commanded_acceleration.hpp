@@ -59,7 +59,7 @@ IdealAxial<S> ideal_axial(const R& red, double F, const Eigen::MatrixBase<DX>& x
 /// exactly, v_z_dot = u1 + theta_dot v_x and theta_ddot = u2, and the slosh coordinates respond
 /// to that motion. The axial acceleration is the one the exact inversion gives when a real
 /// gimbal angle exists, else the thesis's a_x = F/(m + m_f) (Eq. (3.20)). Never the default:
-/// it ignores what the actuators can do. Use with CommandedAcceleration (or
+/// it ignores what the actuators can do. Use with CommandedAccelerationPolicy (or
 /// simulate_commanded_acceleration()). Formerly CommandedAccelerationPlant.
 template <class V>
 class CommandedAccelerationPlant {
