@@ -71,7 +71,7 @@ template <class Params>
 std::string sweep_csv(const Params& params, Axis axis, const std::vector<double>& omegas,
                       double w1) {
   const LinearTankModel m = linear_model(
-      Tank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
+      PrescribedMotionTank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
                               slosh::MassSpringElement, slosh::PendulumElement>>(params));
   std::ostringstream os;
   os.precision(10);

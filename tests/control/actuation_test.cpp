@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "slosh/excitation/tank.hpp"
 #include "slosh/sample_models.hpp"
 #include "slosh/slosh.hpp"
 #include "support/eigen_assertions.hpp"
@@ -299,6 +300,9 @@ static_assert(std::is_same_v<CommandedAcceleration<DeprecatedTwoMass, MassSpring
                              CommandedAccelerationPolicy<DeprecatedTwoMass, MassSpringLyapunov>>);
 static_assert(std::is_same_v<IdealMode<DeprecatedTwoMass, MassSpringLyapunov>,
                              CommandedAccelerationPolicy<DeprecatedTwoMass, MassSpringLyapunov>>);
+static_assert(std::is_same_v<excitation::Tank<MassSpringElement>, excitation::MassSpringTank>);
+static_assert(std::is_same_v<excitation::Tank<PendulumElement>,
+                             excitation::PrescribedMotionTank<PendulumElement>>);
 #pragma GCC diagnostic pop
 
 }  // namespace

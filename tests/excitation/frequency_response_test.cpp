@@ -149,7 +149,7 @@ TEST(ExcitationLinearModel, NaturalFrequencies) {
 template <class Params>
 void expect_closed_forms_match(const Params& p) {
   const LinearTankModel m =
-      linear_model(Tank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
+      linear_model(PrescribedMotionTank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
                                            MassSpringElement, PendulumElement>>(p));
   const Eigen::VectorXd wn = natural_frequencies(m);
   std::vector<double> omegas;
@@ -188,7 +188,7 @@ void expect_zero_damping_limit(Make make) {
   using Element = std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
                                      MassSpringElement, PendulumElement>;
   const Params undamped = make(0.0);
-  const Eigen::VectorXd wn = natural_frequencies(linear_model(Tank<Element>(undamped)));
+  const Eigen::VectorXd wn = natural_frequencies(linear_model(PrescribedMotionTank<Element>(undamped)));
   const double omegas[] = {0.6 * wn(0), 0.5 * (wn(0) + wn(1)), 1.5 * wn(wn.size() - 1)};
   for (Axis axis : kAxes) {
     for (double w : omegas) {
@@ -197,7 +197,7 @@ void expect_zero_damping_limit(Make make) {
       const std::vector<double> scales = {1e-1, 1e-2, 1e-3, 1e-4};
       for (double s : scales) {
         const FrequencyResponse fr =
-            frequency_response(linear_model(Tank<Element>(make(s))), axis, w);
+            frequency_response(linear_model(PrescribedMotionTank<Element>(make(s))), axis, w);
         double e = std::max(rel_err(fr.F_x, cf.F_x), rel_err(fr.M_y, cf.M_y));
         for (Eigen::Index k = 0; k < cf.q.size(); ++k) e = std::max(e, rel_err(fr.q(k), cf.q(k)));
         err.push_back(e);

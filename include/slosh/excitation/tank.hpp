@@ -157,7 +157,7 @@ inline PendulumTankParameters equivalent_pendulum_tank(const MassSpringTankParam
 // ---------------------------------------------------------------------------------------------
 
 /// Prescribed motion of the tank at one instant: lateral displacement x of the pitch axis O
-/// (inertial, perpendicular to gravity) and pitch angle psi (thesis sign, see Tank), with
+/// (inertial, perpendicular to gravity) and pitch angle psi (thesis sign, see PrescribedMotionTank), with
 /// their first two time derivatives.
 template <class Scalar>
 struct BaseState {
@@ -169,7 +169,7 @@ struct BaseState {
   Scalar psi_ddot{0};  ///< [rad/s^2]
 };
 
-/// What Tank::respond() returns: the coordinate accelerations and the generalized forces.
+/// What PrescribedMotionTank::respond() returns: the coordinate accelerations and the generalized forces.
 template <class Scalar>
 struct TankResponse {
   /// Accelerations of the tank coordinates q = [eta_1..eta_N, gamma]: s_n_ddot [m/s^2] or
@@ -185,9 +185,9 @@ struct TankResponse {
 };
 
 /// The thesis-chapter-2 tank of element kind Element: its parameter type (in the thesis's
-/// notation), how those parameters become a library Fuel in the body-frame mapping of Tank, and
+/// notation), how those parameters become a library Fuel in the body-frame mapping of PrescribedMotionTank, and
 /// its damped disc. One specialization per element kind a prescribed-motion tank supports (the
-/// element's hook into the excitation room); Tank itself never tests for a kind.
+/// element's hook into the excitation room); PrescribedMotionTank itself never tests for a kind.
 template <class Element>
 struct TankTraits;
 
@@ -255,7 +255,7 @@ using TankTraits = slosh::excitation::TankTraits<Element>;
 ///
 /// @tparam Element MassSpringElement or PendulumElement.
 template <class Element>
-class Tank {
+class PrescribedMotionTank {
  public:
   /// The slosh element kind (MassSpringElement or PendulumElement).
   using ElementKind = Element;
@@ -263,7 +263,7 @@ class Tank {
   using Parameters = typename TankTraits<Element>::Parameters;
 
   /// Builds and validates a tank; throws std::invalid_argument naming the offending field.
-  explicit Tank(const Parameters& p) : p_(p), fuel_(make(p)) {}
+  explicit PrescribedMotionTank(const Parameters& p) : p_(p), fuel_(make(p)) {}
 
   /// The parameters in thesis notation.
   const Parameters& parameters() const { return p_; }
@@ -362,9 +362,14 @@ class Tank {
 };
 
 /// Multi-mass-spring tank (thesis section 2.1).
-using MassSpringTank = Tank<MassSpringElement>;
+using MassSpringTank = PrescribedMotionTank<MassSpringElement>;
 /// Multi-pendulum tank (thesis section 2.2).
-using PendulumTank = Tank<PendulumElement>;
+using PendulumTank = PrescribedMotionTank<PendulumElement>;
+/// Former name of PrescribedMotionTank (deprecated; kept one minor version, CHANGELOG
+/// "Deprecated"). Not the tank geometry of slosh::tanks.
+template <class Element>
+using Tank [[deprecated("use slosh::excitation::PrescribedMotionTank")]] =
+    PrescribedMotionTank<Element>;
 
 /// A parameter set for chapter 2 derived from thesis Table 3.1 (Vega AVUM, two modes), which
 /// gives no numbers for chapter 2: m0 = 205 kg, I0 = 44.1 kg m^2, modes (m, k, c) =

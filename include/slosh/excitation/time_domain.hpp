@@ -27,7 +27,7 @@
 namespace slosh::excitation {
 
 /// The prescribed motion of the tank: lateral displacement x(t) [m] and pitch psi(t) [rad]
-/// (thesis sign, see Tank). Either may be Excitation::none().
+/// (thesis sign, see PrescribedMotionTank). Either may be Excitation::none().
 struct BaseMotion {
   Excitation lateral{};  ///< x(t) [m]
   Excitation pitch{};    ///< psi(t) [rad]
@@ -40,16 +40,16 @@ struct BaseMotion {
 };
 
 /// A tank under a prescribed base motion as an initial-value problem (slosh::OdeProblem). State
-/// [q, q_dot] (Tank::coordinate_names(), then their rates); the right-hand side is
-/// Tank::respond(), i.e. the full nonlinear model.
+/// [q, q_dot] (PrescribedMotionTank::coordinate_names(), then their rates); the right-hand side is
+/// PrescribedMotionTank::respond(), i.e. the full nonlinear model.
 template <class Element>
 class TankProblem {
  public:
   /// Holds `tank` by pointer (it must outlive the problem) and copies `motion`.
-  TankProblem(const Tank<Element>& tank, BaseMotion motion)
+  TankProblem(const PrescribedMotionTank<Element>& tank, BaseMotion motion)
       : tank_(&tank), motion_(std::move(motion)) {}
   /// Temporaries are rejected: the problem would hold a dangling pointer.
-  TankProblem(Tank<Element>&& tank, BaseMotion motion) = delete;
+  TankProblem(PrescribedMotionTank<Element>&& tank, BaseMotion motion) = delete;
 
   /// State dimension 2 nq.
   Eigen::Index size() const { return tank_->state_size(); }
@@ -70,12 +70,12 @@ class TankProblem {
   }
 
   /// The tank.
-  const Tank<Element>& tank() const { return *tank_; }
+  const PrescribedMotionTank<Element>& tank() const { return *tank_; }
   /// The prescribed base motion.
   const BaseMotion& motion() const { return motion_; }
 
  private:
-  const Tank<Element>* tank_;
+  const PrescribedMotionTank<Element>* tank_;
   BaseMotion motion_;
 };
 
@@ -94,7 +94,7 @@ using TankTimeResponse
 /// that `options` name (StepperOptionsFor): CVODE for CvodeOptions (the default; needs
 /// slosh/cvode/stepper.hpp, which slosh/excitation/time_response.hpp includes), fixed-step RK4
 /// for Rk4Options. Output samples follow options.output.
-/// @returns the Trajectory: `names` are Tank::coordinate_names() and then "<name>_dot", `x`
+/// @returns the Trajectory: `names` are PrescribedMotionTank::coordinate_names() and then "<name>_dot", `x`
 ///          the states [q, q_dot] [m or rad, m/s or rad/s]; the `outputs` at each sample are
 ///          tank_output_names(): x [m], psi [rad], F_x [N], M_y [N m] (e.g. column("F_x")),
 ///          evaluated once the integration is done.
@@ -104,7 +104,7 @@ using TankTimeResponse
 ///         outputs are those of the partial samples, or empty when they cannot be evaluated
 ///         there.
 template <class Element, class Options = CvodeOptions>
-Trajectory simulate_tank(const Tank<Element>& tank, const BaseMotion& motion,
+Trajectory simulate_tank(const PrescribedMotionTank<Element>& tank, const BaseMotion& motion,
                          const Options& options, double t0 = 0.0,
                          const std::optional<Eigen::VectorXd>& x0 = std::nullopt) {
   static_assert(StepperOptionsFor<Options, TankProblem<Element>>,

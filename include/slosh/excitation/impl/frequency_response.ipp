@@ -98,8 +98,8 @@ SLOSH_DECL double slowest_decay_rate(const LinearTankModel& m) {
 }
 
 #if defined(SLOSH_SEPARATE_COMPILATION)
-template LinearTankModel linear_model<MassSpringElement>(const Tank<MassSpringElement>&);
-template LinearTankModel linear_model<PendulumElement>(const Tank<PendulumElement>&);
+template LinearTankModel linear_model<MassSpringElement>(const PrescribedMotionTank<MassSpringElement>&);
+template LinearTankModel linear_model<PendulumElement>(const PrescribedMotionTank<PendulumElement>&);
 #endif
 
 }  // namespace slosh::excitation
