@@ -26,7 +26,7 @@
 #include "slosh/campaign/output.hpp"
 #include "slosh/campaign/scenarios.hpp"
 #include "slosh/campaign/spec_json.hpp"
-#include "slosh/integrators/observers.hpp"
+#include "slosh/integrators/csv_writer.hpp"
 #include "slosh/version.hpp"
 #if defined(SLOSH_CAMPAIGN_MPI)
 #include "slosh/campaign/mpi.hpp"

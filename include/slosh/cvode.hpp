@@ -8,7 +8,7 @@
 #include "slosh/cvode/statistics.hpp"
 #include "slosh/cvode/stepper.hpp"
 #include "slosh/cvode/sundials.hpp"
-#include "slosh/integrators/observers.hpp"
+#include "slosh/integrators/csv_writer.hpp"
 #include "slosh/integrators/simulate.hpp"
 #include "slosh/ode/closed_loop.hpp"
 #include "slosh/ode/integrate.hpp"
