@@ -67,7 +67,7 @@ BaselineConfig baseline_config(const CvodeOptions& o) {
   b.initial_step = o.initial_step;
   b.stop_time = o.stop_time;
   b.max_steps = o.max_steps;
-  if (const auto* g = std::get_if<slosh::CvodeGrid>(&o.output)) b.output_count = g->count;
+  if (const auto* g = std::get_if<slosh::OutputGrid>(&o.output)) b.output_count = g->count;
   return b;
 }
 
@@ -366,10 +366,10 @@ int register_all() {
       add(p + "initial_step:" + (h0 == 1e-8 ? "1e-8" : "1e-4"), library_burn, c, o);
     }
     CvodeOptions dense = base;
-    dense.output = slosh::CvodeGrid{.dt = 0.0, .count = 660};
+    dense.output = slosh::OutputGrid{.dt = 0.0, .count = 660};
     add(p + "output:660", library_burn, c, dense);
     CvodeOptions every = base;
-    every.output = slosh::CvodeEveryStep{};
+    every.output = slosh::OutputEveryStep{};
     add(p + "output:every_step", library_burn, c, every);
   }
   return 0;

@@ -215,7 +215,7 @@ inline SimulationOptions simulation_options(const CommonOptions& o, double slosh
     if (t >= o.t_end * (1.0 - 1e-12)) break;
     if (ts.empty() || t > ts.back() * (1.0 + 1e-12)) ts.push_back(t);
   }
-  s.cvode.output = CvodeTimes{std::move(ts)};
+  s.cvode.output = OutputTimes{std::move(ts)};
   s.slosh_bound = o.slosh_bound * slosh_scale;
   return s;
 }

@@ -13,7 +13,7 @@ struct BaselineConfig {
   int max_order = 0;          ///< 0: CVODE default
   double initial_step = 0.0;  ///< 0: CVODE's estimate
   double stop_time = 660.0;
-  long output_count = 10;   ///< equal output intervals (CV_NORMAL), like CvodeGrid{.count}
+  long output_count = 10;   ///< equal output intervals (CV_NORMAL), like OutputGrid{.count}
   long max_steps = 100000;  ///< per output interval, like CvodeOptions::max_steps
   bool fused_ops =
       false;  ///< N_VEnableFusedOps_Serial on the state vector (CVODE's clones inherit it)

@@ -39,7 +39,7 @@ Eigen::VectorXd initial_state(Case c) {
 CvodeOptions burn_options() {
   CvodeOptions o;
   o.stop_time = presets::avum_two_mass().burn_time;  // 660 s, the same for every case
-  o.output = CvodeGrid{.dt = 0.0, .count = 10};
+  o.output = OutputGrid{.dt = 0.0, .count = 10};
   return o;
 }
 

@@ -33,7 +33,7 @@ CvodeOptions burn_options();
 /// Result of one library run.
 struct LibraryRun {
   Eigen::VectorXd x;   ///< state at stop_time
-  CvodeStats stats;    ///< integrator statistics (total_rhs_evals includes Jacobian RHS calls)
+  IntegratorStats stats;    ///< integrator statistics (total_rhs_evals includes Jacobian RHS calls)
   double seconds = 0;  ///< wall time of the simulate() / simulate_commanded_acceleration() call
 };
 

@@ -156,20 +156,20 @@ void bind_integration(py::module_& m) {
       .value("EIGEN_LU", CvodeLinearSolver::EigenLu, "Eigen's partial-pivoting LU (default)")
       .value("SUNDIALS_DENSE", CvodeLinearSolver::SundialsDense, "SUNDIALS' SUNLinSol_Dense");
 
-  py::class_<CvodeGrid>(m, "CvodeGrid",
+  py::class_<OutputGrid>(m, "CvodeGrid",
                         "Output on a uniform grid: spacing dt [s] or count intervals (one of "
                         "them).")
       .def(py::init([](double dt, long count) {
-             return CvodeGrid{dt, count};
+             return OutputGrid{dt, count};
            }),
            py::arg("dt") = 0.0, py::arg("count") = 0)
-      .def_readwrite("dt", &CvodeGrid::dt, "sample spacing [s]; 0 = not used")
-      .def_readwrite("count", &CvodeGrid::count, "number of equal intervals; 0 = not used");
-  py::class_<CvodeTimes>(m, "CvodeTimes", "Output at listed times [s] (strictly increasing).")
-      .def(py::init([](std::vector<double> times) { return CvodeTimes{std::move(times)}; }),
+      .def_readwrite("dt", &OutputGrid::dt, "sample spacing [s]; 0 = not used")
+      .def_readwrite("count", &OutputGrid::count, "number of equal intervals; 0 = not used");
+  py::class_<OutputTimes>(m, "CvodeTimes", "Output at listed times [s] (strictly increasing).")
+      .def(py::init([](std::vector<double> times) { return OutputTimes{std::move(times)}; }),
            py::arg("times"))
-      .def_readwrite("times", &CvodeTimes::times, "requested output times [s]");
-  py::class_<CvodeEveryStep>(m, "CvodeEveryStep", "Output after every internal CVODE step.")
+      .def_readwrite("times", &OutputTimes::times, "requested output times [s]");
+  py::class_<OutputEveryStep>(m, "CvodeEveryStep", "Output after every internal CVODE step.")
       .def(py::init<>());
 
   py::class_<CvodeOptions>(m, "CvodeOptions",
@@ -215,27 +215,27 @@ void bind_integration(py::module_& m) {
       .def_readwrite("energy_balance", &SimulationOptions::energy_balance,
                      "integrate the work of thrust, moment and dampers (default True)");
 
-  py::class_<CvodeStats>(m, "CvodeStats", "Integrator counters at the end (or the failure).")
-      .def_readonly("steps", &CvodeStats::steps)
-      .def_readonly("rhs_evals", &CvodeStats::rhs_evals)
-      .def_readonly("lin_rhs_evals", &CvodeStats::lin_rhs_evals,
+  py::class_<IntegratorStats>(m, "CvodeStats", "Integrator counters at the end (or the failure).")
+      .def_readonly("steps", &IntegratorStats::steps)
+      .def_readonly("rhs_evals", &IntegratorStats::rhs_evals)
+      .def_readonly("lin_rhs_evals", &IntegratorStats::lin_rhs_evals,
                     "right-hand-side calls of difference-quotient Jacobians")
-      .def_readonly("total_rhs_evals", &CvodeStats::total_rhs_evals)
-      .def_readonly("jac_evals", &CvodeStats::jac_evals)
-      .def_readonly("lin_setups", &CvodeStats::lin_setups)
-      .def_readonly("error_test_failures", &CvodeStats::error_test_failures)
-      .def_readonly("nonlinear_iterations", &CvodeStats::nonlinear_iterations)
-      .def_readonly("nonlinear_convergence_failures", &CvodeStats::nonlinear_convergence_failures)
-      .def_readonly("root_fn_evals", &CvodeStats::root_fn_evals)
-      .def_readonly("quadrature_evals", &CvodeStats::quadrature_evals)
-      .def_readonly("root_events", &CvodeStats::root_events)
-      .def_readonly("warnings", &CvodeStats::warnings)
-      .def_readonly("last_step", &CvodeStats::last_step, "[s]")
-      .def_readonly("last_order", &CvodeStats::last_order)
-      .def_readonly("current_time", &CvodeStats::current_time, "[s]")
-      .def_readonly("wall_time_seconds", &CvodeStats::wall_time_seconds,
+      .def_readonly("total_rhs_evals", &IntegratorStats::total_rhs_evals)
+      .def_readonly("jac_evals", &IntegratorStats::jac_evals)
+      .def_readonly("lin_setups", &IntegratorStats::lin_setups)
+      .def_readonly("error_test_failures", &IntegratorStats::error_test_failures)
+      .def_readonly("nonlinear_iterations", &IntegratorStats::nonlinear_iterations)
+      .def_readonly("nonlinear_convergence_failures", &IntegratorStats::nonlinear_convergence_failures)
+      .def_readonly("root_fn_evals", &IntegratorStats::root_fn_evals)
+      .def_readonly("quadrature_evals", &IntegratorStats::quadrature_evals)
+      .def_readonly("root_events", &IntegratorStats::root_events)
+      .def_readonly("warnings", &IntegratorStats::warnings)
+      .def_readonly("last_step", &IntegratorStats::last_step, "[s]")
+      .def_readonly("last_order", &IntegratorStats::last_order)
+      .def_readonly("current_time", &IntegratorStats::current_time, "[s]")
+      .def_readonly("wall_time_seconds", &IntegratorStats::wall_time_seconds,
                     "time spent advancing the integrator [s]")
-      .def_readonly("jacobian", &CvodeStats::jacobian, "how the Newton Jacobian was obtained");
+      .def_readonly("jacobian", &IntegratorStats::jacobian, "how the Newton Jacobian was obtained");
 
   py::class_<EnergyBalance>(m, "EnergyBalance",
                             "The energy balance r(t) = E(t) - E(0) - W(t) of a run [J].")
@@ -247,9 +247,9 @@ void bind_integration(py::module_& m) {
                     "max |r| / max(|E|, |W|)")
       .def_readonly("final_residual", &EnergyBalance::final_residual, "r at the last sample [J]");
 
-  py::class_<CvodeRootEvent>(m, "CvodeRootEvent", "One event: its time and the roots that fired.")
-      .def_readonly("t", &CvodeRootEvent::t, "[s]")
-      .def_readonly("directions", &CvodeRootEvent::directions,
+  py::class_<RootEvent>(m, "CvodeRootEvent", "One event: its time and the roots that fired.")
+      .def_readonly("t", &RootEvent::t, "[s]")
+      .def_readonly("directions", &RootEvent::directions,
                     "per event function: +1 rose through 0, -1 fell, 0 did not fire");
 
   py::class_<PolicySample>(m, "PolicySample", "What a policy reports for one sample.")
@@ -289,7 +289,7 @@ void bind_integration(py::module_& m) {
       .def_property_readonly("first_out_of_bounds_time",
                              [](const PyTrajectory& t) { return t.get().first_out_of_bounds_time; })
       .def_property_readonly(
-          "stats", [](const PyTrajectory& t) -> const CvodeStats& { return t.get().stats; },
+          "stats", [](const PyTrajectory& t) -> const IntegratorStats& { return t.get().stats; },
           py::return_value_policy::reference_internal)
       .def_property_readonly(
           "energy_balance",

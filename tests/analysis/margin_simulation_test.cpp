@@ -60,7 +60,7 @@ double small_amplitude_growth(const Plant& plant, const P& policy, Eigen::Vector
   o.cvode.stop_time = 30.0 * period;
   o.cvode.rtol = 1e-10;
   o.cvode.atol = 1e-14;
-  o.cvode.output = CvodeGrid{.dt = period / 40.0, .count = 0};
+  o.cvode.output = OutputGrid{.dt = period / 40.0, .count = 0};
   return growth_per_period(simulate(plant, policy, x0, o), period, 5.0);
 }
 

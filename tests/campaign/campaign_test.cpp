@@ -604,7 +604,7 @@ TEST(CampaignScenarios, NominalRunEqualsTheUnwrappedController) {
   sim.cvode.stop_time = 60.0;
   std::vector<double> t = scenario_output_times(60.0);
   t.erase(t.begin());
-  sim.cvode.output = slosh::CvodeTimes{t};
+  sim.cvode.output = slosh::OutputTimes{t};
   sim.slosh_bound = 0.5;
   const slosh::Trajectory ref = slosh::simulate(plant, act, preset.x0, sim);
   ASSERT_EQ(out.trajectory.size(), ref.size());

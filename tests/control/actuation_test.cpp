@@ -303,6 +303,12 @@ static_assert(std::is_same_v<IdealMode<DeprecatedTwoMass, MassSpringLyapunov>,
 static_assert(std::is_same_v<excitation::Tank<MassSpringElement>, excitation::MassSpringTank>);
 static_assert(std::is_same_v<excitation::Tank<PendulumElement>,
                              excitation::PrescribedMotionTank<PendulumElement>>);
+static_assert(std::is_same_v<CvodeGrid, OutputGrid>);
+static_assert(std::is_same_v<CvodeTimes, OutputTimes>);
+static_assert(std::is_same_v<CvodeEveryStep, OutputEveryStep>);
+static_assert(std::is_same_v<CvodeOutput, OutputSpec>);
+static_assert(std::is_same_v<CvodeStats, IntegratorStats>);
+static_assert(std::is_same_v<CvodeRootEvent, RootEvent>);
 #pragma GCC diagnostic pop
 
 }  // namespace

@@ -44,7 +44,7 @@ static_assert(OdeProblemWithJacobian<ClosedLoop<TwoMass, PdAttitude>>);
 SimulationOptions options(double stop) {
   SimulationOptions o;
   o.cvode.stop_time = stop;
-  o.cvode.output = CvodeGrid{.dt = 0.5, .count = 0};
+  o.cvode.output = OutputGrid{.dt = 0.5, .count = 0};
   return o;
 }
 

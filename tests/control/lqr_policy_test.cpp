@@ -53,7 +53,7 @@ TEST(LqrPolicy, PendulumClosedLoopSettles) {
   const LqrPolicy policy(pendulum_design());
   SimulationOptions opt;
   opt.cvode.stop_time = preset.burn_time;
-  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
+  opt.cvode.output = OutputGrid{.dt = 0.0, .count = 660};
   const Trajectory tr = simulate(v, policy, preset.x0, opt);
   ASSERT_EQ(tr.t.back(), 660.0);
   // Slowest pole -0.33 1/s: after 60 s the transient is down by exp(-20).

@@ -37,7 +37,7 @@ TEST(Lyapunov, MassSpringCorrectedLawIdealModeThesisGains) {
   const MassSpringLyapunov law(thesis_mass_spring_gains());
   SimulationOptions opt;
   opt.cvode.stop_time = preset.burn_time;
-  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
+  opt.cvode.output = OutputGrid{.dt = 0.0, .count = 660};
   opt.slosh_bound = 1.0;  // m: the AVUM tank is of order a metre
   const Trajectory tr = simulate_commanded_acceleration(v, law, preset.x0, opt);
   ASSERT_EQ(tr.t.back(), 660.0);
@@ -83,7 +83,7 @@ void pendulum_closed_loop(Run&& run) {
   const PendulumLyapunov law(v);
   SimulationOptions opt;
   opt.cvode.stop_time = preset.burn_time;
-  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
+  opt.cvode.output = OutputGrid{.dt = 0.0, .count = 660};
   const Trajectory tr = run(v, law, preset.x0, opt);
   ASSERT_EQ(tr.t.back(), 660.0);
   // The law's a_x is the nominal F/(m+m_f); the plant's differs slightly when the gimbal works,
@@ -139,7 +139,7 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   x0 << preset.x0, 0.0;
   SimulationOptions opt;
   opt.cvode.stop_time = 20.0;
-  opt.cvode.output = CvodeGrid{.dt = 0.01, .count = 0};
+  opt.cvode.output = OutputGrid{.dt = 0.01, .count = 0};
   const Trajectory tr = simulate(servo, act, x0, opt);
   ASSERT_EQ(tr.t.back(), 20.0);
   EXPECT_EQ(tr.names.back(), "gimbal_angle");

@@ -51,7 +51,7 @@ double steady_state_error(const PrescribedMotionTank<Element>& tank, const Case&
                                      CvodeOptions{.rtol = 1e-10,
                                                   .atol = 1e-11 * amp,
                                                   .stop_time = t_end,
-                                                  .output = CvodeGrid{.dt = period / 48.0}});
+                                                  .output = OutputGrid{.dt = period / 48.0}});
   const FrequencyResponse fr = frequency_response(lm, c.axis, c.omega);
   const double tb = t_fit - 1e-9 * period;
   double worst = 0.0;
@@ -136,7 +136,7 @@ TEST(ExcitationTimeDomain, SumOfSinusoidsIsSuperposition) {
                                      CvodeOptions{.rtol = 1e-10,
                                                   .atol = 1e-14,
                                                   .stop_time = t_end,
-                                                  .output = CvodeGrid{.dt = period / 64.0}});
+                                                  .output = OutputGrid{.dt = period / 64.0}});
   const auto la = frequency_response(lm, Axis::kLateral, wa);
   const auto lb = frequency_response(lm, Axis::kLateral, wb);
   const auto pb = frequency_response(lm, Axis::kPitch, wb);
@@ -170,7 +170,7 @@ TEST(ExcitationTimeDomain, StaticTiltSettlesWhereGravityPutsIt) {
       },
       "tilt");
   const auto opts = CvodeOptions{
-      .rtol = 1e-10, .atol = 1e-14, .stop_time = 400.0, .output = CvodeGrid{.count = 10}};
+      .rtol = 1e-10, .atol = 1e-14, .stop_time = 400.0, .output = OutputGrid{.count = 10}};
   const MassSpringTankParameters mp = avum_mass_spring_tank(2.0);
   const Trajectory ms = simulate_tank(MassSpringTank(mp), motion, opts);
   double my = mp.g * psi0 * mp.m0 * mp.L0;
@@ -207,7 +207,7 @@ TEST(ExcitationTimeDomain, CustomAndChirpExcitations) {
                         -kX0 * w * w * std::sin(w * t + 0.2)};
   });
   const auto opts = CvodeOptions{
-      .rtol = 1e-10, .atol = 1e-14, .stop_time = 20.0, .output = CvodeGrid{.count = 200}};
+      .rtol = 1e-10, .atol = 1e-14, .stop_time = 20.0, .output = OutputGrid{.count = 200}};
   const Trajectory ra = simulate_tank(tank, a, opts);
   const Trajectory rb = simulate_tank(tank, b, opts);
   ASSERT_EQ(ra.size(), rb.size());
@@ -223,7 +223,7 @@ TEST(ExcitationTimeDomain, CustomAndChirpExcitations) {
   const Trajectory rc = simulate_tank(
       tank, c,
       CvodeOptions{
-          .rtol = 1e-8, .atol = 1e-14, .stop_time = 70.0, .output = CvodeGrid{.count = 700}});
+          .rtol = 1e-8, .atol = 1e-14, .stop_time = 70.0, .output = OutputGrid{.count = 700}});
   ASSERT_EQ(rc.size(), 701u);
   double peak = 0.0;
   const std::vector<double> my_c = rc.column("M_y");
@@ -245,7 +245,7 @@ TEST(ExcitationTimeDomain, ResponseIsATrajectoryWithOutputs) {
   m.lateral = Excitation::sinusoid(kX0, 2.0);
   m.pitch = Excitation::sinusoid(kPsi0, 3.0);
   const Trajectory r = simulate_tank(
-      tank, m, CvodeOptions{.rtol = 1e-9, .stop_time = 2.0, .output = CvodeGrid{.count = 8}});
+      tank, m, CvodeOptions{.rtol = 1e-9, .stop_time = 2.0, .output = OutputGrid{.count = 8}});
   const std::vector<std::string> q_names = tank.coordinate_names();
   const auto nq = static_cast<std::size_t>(tank.coordinates());
   ASSERT_EQ(r.names.size(), 2 * nq);
@@ -270,7 +270,7 @@ TEST(ExcitationTimeDomain, ResponseIsATrajectoryWithOutputs) {
 
   try {
     (void)simulate_tank(
-        tank, m, CvodeOptions{.max_steps = 3, .stop_time = 2.0, .output = CvodeGrid{.count = 1}});
+        tank, m, CvodeOptions{.max_steps = 3, .stop_time = 2.0, .output = OutputGrid{.count = 1}});
     ADD_FAILURE() << "expected IntegrationFailure";
   } catch (const slosh::IntegrationFailure& e) {
     EXPECT_EQ(e.flag_name(), "CV_TOO_MUCH_WORK");

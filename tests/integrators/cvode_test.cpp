@@ -22,12 +22,12 @@
 namespace {
 
 using slosh::Cvode;
-using slosh::CvodeEveryStep;
-using slosh::CvodeGrid;
+using slosh::OutputEveryStep;
+using slosh::OutputGrid;
 using slosh::CvodeJacobian;
 using slosh::CvodeMethod;
 using slosh::CvodeOptions;
-using slosh::CvodeTimes;
+using slosh::OutputTimes;
 using slosh::IntegrationError;
 using slosh::IntegrationFailure;
 
@@ -131,7 +131,7 @@ TEST_P(cvodeAccuracy, GlobalErrorFollowsTolerance) {
                             .rtol = rtol,
                             .atol = 1e-3 * rtol,
                             .stop_time = 10.0,
-                            .output = CvodeGrid{.count = 10}};
+                            .output = OutputGrid{.count = 10}};
     const slosh::Trajectory sol = slosh::simulate_collect(p, 0.0, initial(), opts);
     ASSERT_EQ(sol.t.back(), 10.0);
     double err = 0.0;
@@ -156,7 +156,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(cvode, AnalyticAndDifferenceQuotientJacobiansAgree) {
   const Oscillator p;
-  CvodeOptions opts{.rtol = 1e-9, .atol = 1e-12, .stop_time = 10.0, .output = CvodeGrid{.dt = 0.5}};
+  CvodeOptions opts{.rtol = 1e-9, .atol = 1e-12, .stop_time = 10.0, .output = OutputGrid{.dt = 0.5}};
   opts.jacobian = CvodeJacobian::Analytic;
   const slosh::Trajectory a = slosh::simulate_collect(p, 0.0, initial(), opts);
   opts.jacobian = CvodeJacobian::DifferenceQuotient;
@@ -189,7 +189,7 @@ TEST(cvode, StiffProblemBdfTakesFarFewerStepsThanAdams) {
   Vec x0(2);
   x0 << 1.0, 2.0;
   CvodeOptions opts{
-      .rtol = 1e-6, .atol = 1e-9, .stop_time = 10.0, .output = CvodeGrid{.count = 10}};
+      .rtol = 1e-6, .atol = 1e-9, .stop_time = 10.0, .output = OutputGrid{.count = 10}};
   opts.method = CvodeMethod::Bdf;
   const slosh::Trajectory bdf = slosh::simulate_collect(p, 0.0, x0, opts);
   opts.method = CvodeMethod::Adams;
@@ -214,9 +214,9 @@ TEST(cvode, StiffProblemBdfTakesFarFewerStepsThanAdams) {
 
 TEST(cvode, StatisticsAreConsistent) {
   const Oscillator p;
-  Cvode cvode(p, 0.0, initial(), CvodeOptions{.stop_time = 5.0, .output = CvodeGrid{.dt = 0.3}});
+  Cvode cvode(p, 0.0, initial(), CvodeOptions{.stop_time = 5.0, .output = OutputGrid{.dt = 0.3}});
   std::vector<double> times;
-  const slosh::CvodeStats s = cvode.integrate([&](double t, const Vec&) { times.push_back(t); });
+  const slosh::IntegratorStats s = cvode.integrate([&](double t, const Vec&) { times.push_back(t); });
   EXPECT_GT(s.steps, 0);
   EXPECT_GE(s.rhs_evals, s.steps);
   EXPECT_GE(s.jac_evals, 1);  // BDF with Newton iteration
@@ -241,7 +241,7 @@ TEST(cvode, StatisticsAreConsistent) {
 
 TEST(cvode, TooFewMaxStepsThrowsWithPartialSolution) {
   const Oscillator p;
-  const CvodeOptions opts{.max_steps = 50, .stop_time = 100.0, .output = CvodeGrid{.count = 4}};
+  const CvodeOptions opts{.max_steps = 50, .stop_time = 100.0, .output = OutputGrid{.count = 4}};
   try {
     (void)slosh::simulate_collect(p, 0.0, initial(), opts);
     FAIL() << "expected IntegrationFailure";
@@ -268,7 +268,7 @@ TEST(cvode, TooFewMaxStepsThrowsWithPartialSolution) {
 TEST(cvode, MaxStepsBoundsEveryStepOutput) {
   const Oscillator p;
   Cvode cvode(p, 0.0, initial(),
-              CvodeOptions{.max_steps = 30, .stop_time = 100.0, .output = CvodeEveryStep{}});
+              CvodeOptions{.max_steps = 30, .stop_time = 100.0, .output = OutputEveryStep{}});
   std::size_t samples = 0;
   EXPECT_THROW(cvode.integrate([&](double, const Vec&) { ++samples; }), IntegrationError);
   EXPECT_EQ(samples, 31U);  // t0 plus 30 steps
@@ -285,7 +285,7 @@ struct NanAfterOne {
 
 TEST(cvode, NonFiniteRhsThrowsNamingValueAndTime) {
   const NanAfterOne p;
-  const CvodeOptions opts{.stop_time = 3.0, .output = CvodeGrid{.dt = 0.1}};
+  const CvodeOptions opts{.stop_time = 3.0, .output = OutputGrid{.dt = 0.1}};
   try {
     (void)slosh::simulate_collect(p, 0.0, initial(), opts);
     FAIL() << "expected IntegrationFailure";
@@ -315,7 +315,7 @@ struct ThrowsAfterOne {
 
 TEST(cvode, RhsExceptionComesOutOfIntegrateNested) {
   const ThrowsAfterOne p;
-  Cvode cvode(p, 0.0, initial(), CvodeOptions{.stop_time = 3.0, .output = CvodeGrid{.dt = 0.1}});
+  Cvode cvode(p, 0.0, initial(), CvodeOptions{.stop_time = 3.0, .output = OutputGrid{.dt = 0.1}});
   std::vector<double> times;
   try {
     cvode.integrate([&](double t, const Vec&) { times.push_back(t); });
@@ -359,7 +359,7 @@ TEST(cvode, ObserverExceptionPropagatesUnchanged) {
 TEST(cvode, RootStopsAtQuarterPeriod) {
   const OscillatorWithRoot p;  // x = cos(3 t): first zero at pi / 6
   const CvodeOptions opts{
-      .rtol = 1e-10, .atol = 1e-12, .stop_time = 10.0, .output = CvodeGrid{.dt = 0.1}};
+      .rtol = 1e-10, .atol = 1e-12, .stop_time = 10.0, .output = OutputGrid{.dt = 0.1}};
   const slosh::Trajectory sol = slosh::simulate_collect(p, 0.0, initial(), opts);
   const double expected = std::numbers::pi / (2.0 * p.o.omega);
   ASSERT_EQ(sol.root_times.size(), 1U);
@@ -382,7 +382,7 @@ TEST(cvode, RootsRecordedWhenContinuing) {
   const CvodeOptions opts{.rtol = 1e-10,
                           .atol = 1e-12,
                           .stop_time = 3.0,
-                          .output = CvodeGrid{.dt = 0.25},
+                          .output = OutputGrid{.dt = 0.25},
                           .stop_at_root = false};
   const slosh::Trajectory sol = slosh::simulate_collect(p, 0.0, initial(), opts);
   // Zeros of cos(3 t) in (0, 3]: pi/6, pi/2, 5 pi/6 (and 7 pi/6 > 3? 3.665 > 3, yes).
@@ -405,14 +405,14 @@ TEST(cvode, RootEventsWithEveryStepOutput) {
               CvodeOptions{.rtol = 1e-10,
                            .atol = 1e-12,
                            .stop_time = 3.0,
-                           .output = CvodeEveryStep{},
+                           .output = OutputEveryStep{},
                            .stop_at_root = false});
-  const slosh::CvodeStats s = cvode.integrate([&](double t, const Vec&) { times.push_back(t); });
+  const slosh::IntegratorStats s = cvode.integrate([&](double t, const Vec&) { times.push_back(t); });
   ASSERT_EQ(cvode.root_events().size(), 3U);
   EXPECT_EQ(s.root_events, 3);
   EXPECT_EQ(static_cast<long>(times.size()), 1 + s.steps + 3);  // t0, every step, every root
   for (std::size_t k = 1; k < times.size(); ++k) EXPECT_GT(times[k], times[k - 1]);
-  for (const slosh::CvodeRootEvent& e : cvode.root_events()) {
+  for (const slosh::RootEvent& e : cvode.root_events()) {
     EXPECT_NE(std::find(times.begin(), times.end(), e.t), times.end());
   }
   EXPECT_EQ(times.back(), 3.0);
@@ -422,7 +422,7 @@ TEST(cvode, IntegrateResumesAfterRoot) {
   const OscillatorWithRoot p;
   Cvode cvode(p, 0.0, initial(),
               CvodeOptions{
-                  .rtol = 1e-10, .atol = 1e-12, .stop_time = 2.0, .output = CvodeGrid{.dt = 0.25}});
+                  .rtol = 1e-10, .atol = 1e-12, .stop_time = 2.0, .output = OutputGrid{.dt = 0.25}});
   std::vector<double> first;
   std::vector<double> second;
   cvode.integrate([&](double t, const Vec&) { first.push_back(t); });
@@ -463,12 +463,12 @@ TEST(cvode, MovedFromIsUnusableAndMovedToContinues) {
 TEST(cvode, ReinitRestartsAndResetsStatistics) {
   const Oscillator p;
   Cvode cvode(p, 0.0, initial(), CvodeOptions{.stop_time = 2.0});
-  const slosh::CvodeStats first = cvode.integrate([](double, const Vec&) {});
+  const slosh::IntegratorStats first = cvode.integrate([](double, const Vec&) {});
   const Vec end_first = cvode.state();
   cvode.reinit(0.0, initial());
   EXPECT_EQ(cvode.time(), 0.0);
   EXPECT_EQ(cvode.stats().steps, 0);
-  const slosh::CvodeStats second = cvode.integrate([](double, const Vec&) {});
+  const slosh::IntegratorStats second = cvode.integrate([](double, const Vec&) {});
   EXPECT_EQ(second.steps, first.steps);
   EXPECT_EQ(cvode.state(), end_first);  // deterministic
   // Restart from a later time with another state (the uniform grid is re-anchored).
@@ -485,13 +485,13 @@ TEST(cvode, ExplicitTimesAndEveryStepOutput) {
   const Oscillator p;
   std::vector<double> times;
   Cvode listed(p, 0.0, initial(),
-               CvodeOptions{.stop_time = 2.0, .output = CvodeTimes{{0.0, 0.25, 1.0, 1.5}}});
+               CvodeOptions{.stop_time = 2.0, .output = OutputTimes{{0.0, 0.25, 1.0, 1.5}}});
   listed.integrate([&](double t, const Vec&) { times.push_back(t); });
   EXPECT_EQ(times, (std::vector<double>{0.0, 0.25, 1.0, 1.5, 2.0}));  // t0 once, stop appended
 
   std::vector<double> steps;
-  Cvode every(p, 0.0, initial(), CvodeOptions{.stop_time = 2.0, .output = CvodeEveryStep{}});
-  const slosh::CvodeStats s = every.integrate([&](double t, const Vec& x) {
+  Cvode every(p, 0.0, initial(), CvodeOptions{.stop_time = 2.0, .output = OutputEveryStep{}});
+  const slosh::IntegratorStats s = every.integrate([&](double t, const Vec& x) {
     steps.push_back(t);
     EXPECT_TRUE(x.allFinite());
   });
@@ -550,14 +550,14 @@ TEST(cvode, InvalidInputIsRejectedNamingTheField) {
   expect_invalid(make(CvodeOptions{.stop_time = 0.0}), "stop_time");
   expect_invalid(make(CvodeOptions{.stop_time = std::numeric_limits<double>::infinity()}),
                  "stop_time");
-  expect_invalid(make(CvodeOptions{.output = CvodeGrid{}}), "output.dt");
-  expect_invalid(make(CvodeOptions{.output = CvodeGrid{.dt = 0.1, .count = 3}}), "output.dt");
-  expect_invalid(make(CvodeOptions{.output = CvodeGrid{.dt = -0.1}}), "output.dt");
-  expect_invalid(make(CvodeOptions{.output = CvodeGrid{.count = -3}}), "output.count");
-  expect_invalid(make(CvodeOptions{.output = CvodeTimes{{0.5, 1.0, 1.0}}}), "output.times[2]");
-  expect_invalid(make(CvodeOptions{.output = CvodeTimes{{0.5, 0.25}}}), "output.times[1]");
-  expect_invalid(make(CvodeOptions{.output = CvodeTimes{{-1.0}}}), "output.times[0]");
-  expect_invalid(make(CvodeOptions{.stop_time = 1.0, .output = CvodeTimes{{2.0}}}),
+  expect_invalid(make(CvodeOptions{.output = OutputGrid{}}), "output.dt");
+  expect_invalid(make(CvodeOptions{.output = OutputGrid{.dt = 0.1, .count = 3}}), "output.dt");
+  expect_invalid(make(CvodeOptions{.output = OutputGrid{.dt = -0.1}}), "output.dt");
+  expect_invalid(make(CvodeOptions{.output = OutputGrid{.count = -3}}), "output.count");
+  expect_invalid(make(CvodeOptions{.output = OutputTimes{{0.5, 1.0, 1.0}}}), "output.times[2]");
+  expect_invalid(make(CvodeOptions{.output = OutputTimes{{0.5, 0.25}}}), "output.times[1]");
+  expect_invalid(make(CvodeOptions{.output = OutputTimes{{-1.0}}}), "output.times[0]");
+  expect_invalid(make(CvodeOptions{.stop_time = 1.0, .output = OutputTimes{{2.0}}}),
                  "output.times[0]");
   expect_invalid(make(CvodeOptions{.max_nonlinear_iterations = -1}), "max_nonlinear_iterations");
 
@@ -610,8 +610,8 @@ TEST(cvode, IntegrateTimesDrivesTheStepperOverAnySchedule) {
   Cvode listed(p, 0.0, initial(), opts);
   std::vector<double> times;
   std::vector<Vec> states;
-  const slosh::CvodeStats s =
-      slosh::integrate_times(listed, slosh::CvodeTimes{{0.5, 1.25}}, [&](double t, const Vec& x) {
+  const slosh::IntegratorStats s =
+      slosh::integrate_times(listed, slosh::OutputTimes{{0.5, 1.25}}, [&](double t, const Vec& x) {
         times.push_back(t);
         states.push_back(x);
       });
@@ -624,10 +624,10 @@ TEST(cvode, IntegrateTimesDrivesTheStepperOverAnySchedule) {
   // The schedule is validated against start_time() and stop_time.
   Cvode fresh(p, 0.0, initial(), opts);
   expect_invalid(
-      [&] { slosh::integrate_times(fresh, slosh::CvodeTimes{{3.0}}, [](double, const Vec&) {}); },
+      [&] { slosh::integrate_times(fresh, slosh::OutputTimes{{3.0}}, [](double, const Vec&) {}); },
       "output.times[0]");
   expect_invalid(
-      [&] { slosh::integrate_times(fresh, slosh::CvodeGrid{}, [](double, const Vec&) {}); },
+      [&] { slosh::integrate_times(fresh, slosh::OutputGrid{}, [](double, const Vec&) {}); },
       "output.dt");
 }
 
@@ -685,7 +685,7 @@ TEST(cvode, NoEigenAllocationInRhsOrJacobian) {
   x0 << 1.0, 2.0;
   for (const CvodeJacobian jac : {CvodeJacobian::Analytic, CvodeJacobian::DifferenceQuotient}) {
     const GuardedStiff p;
-    CvodeOptions opts{.stop_time = 5.0, .output = CvodeGrid{.count = 5}};
+    CvodeOptions opts{.stop_time = 5.0, .output = OutputGrid{.count = 5}};
     opts.jacobian = jac;
     // An allocation inside the guarded callbacks would throw EigenAssertion, which the
     // trampoline turns into an IntegrationError.
@@ -742,7 +742,7 @@ TEST(cvode, EigenLuAndSundialsDenseAgree) {
   const double slow = 1.5 * std::exp(-10.0);  // see StiffProblemBdfTakesFarFewerStepsThanAdams
   for (const CvodeJacobian jac : {CvodeJacobian::Analytic, CvodeJacobian::DifferenceQuotient}) {
     CvodeOptions opts{
-        .rtol = 1e-8, .atol = 1e-12, .stop_time = 10.0, .output = CvodeGrid{.count = 10}};
+        .rtol = 1e-8, .atol = 1e-12, .stop_time = 10.0, .output = OutputGrid{.count = 10}};
     opts.jacobian = jac;
     opts.linear_solver = slosh::CvodeLinearSolver::SundialsDense;
     const StiffLinear plain;
@@ -766,7 +766,7 @@ TEST(cvode, EigenLuAndSundialsDenseAgree) {
   Vec y0(3);
   y0 << 1.0, -2.0, 3.0;
   CvodeOptions opts{
-      .rtol = 1e-10, .atol = 1e-14, .stop_time = 2.0, .output = CvodeGrid{.count = 4}};
+      .rtol = 1e-10, .atol = 1e-14, .stop_time = 2.0, .output = OutputGrid{.count = 4}};
   opts.linear_solver = slosh::CvodeLinearSolver::SundialsDense;
   const slosh::Trajectory dense = slosh::simulate_collect(ns, 0.0, y0, opts);
   opts.linear_solver = slosh::CvodeLinearSolver::EigenLu;

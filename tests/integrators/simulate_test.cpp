@@ -53,7 +53,7 @@ TEST(Simulate, HeldFixedModeErrorTracksTolerance) {
     CvodeOptions o{.rtol = rtol,
                    .atol = rtol * 1e-2,
                    .stop_time = 20.0,
-                   .output = CvodeGrid{.dt = 0.0, .count = 200}};
+                   .output = OutputGrid{.dt = 0.0, .count = 200}};
     const Trajectory sol = simulate_collect(prob, 0.0, x0, o);
     double err = 0.0;
     for (std::size_t i = 0; i < sol.t.size(); ++i)
@@ -73,7 +73,7 @@ void expect_energy_conserved(const V& v, const Eigen::VectorXd& x0) {
   opt.cvode.rtol = 1e-10;
   opt.cvode.atol = 1e-12;
   opt.cvode.stop_time = 660.0;
-  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
+  opt.cvode.output = OutputGrid{.dt = 0.0, .count = 660};
   const Trajectory tr = simulate(v, FixedInputs{}, x0, opt);
   ASSERT_EQ(tr.t.back(), 660.0);
   const double E0 = v.energy(x0);
@@ -259,7 +259,7 @@ TEST(Simulate, RejectsUnsetStopTime) {
   }
   SimulationOptions opt;
   opt.cvode.stop_time = preset.burn_time;  // the burn time belongs to the preset
-  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 4};
+  opt.cvode.output = OutputGrid{.dt = 0.0, .count = 4};
   opt.cvode.rtol = 1e-6;
   EXPECT_EQ(simulate(v, FixedInputs{}, preset.x0, opt).t.back(), 660.0);
 }
@@ -270,7 +270,7 @@ TEST(Simulate, TrajectoryColumnsByName) {
   const auto v = make_vehicle<2>(preset.parameters);
   SimulationOptions opt;
   opt.cvode.stop_time = 1.0;
-  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 4};
+  opt.cvode.output = OutputGrid{.dt = 0.0, .count = 4};
   const Trajectory tr = simulate(v, FixedInputs{0.01, 2.0}, preset.x0, opt);
   const std::vector<double> theta = tr.column("theta");
   ASSERT_EQ(theta.size(), tr.size());
@@ -292,7 +292,7 @@ TEST(Csv, HeaderAndStreamedRows) {
             "infeasible\n");
   SimulationOptions opt;
   opt.cvode.stop_time = 1.0;
-  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 4};
+  opt.cvode.output = OutputGrid{.dt = 0.0, .count = 4};
   std::size_t rows_seen_during_run = 0;
   const Trajectory tr = simulate(v, FixedInputs{0.01, 2.0}, preset.x0, opt,
                                  [&](double t, const Eigen::VectorXd& x, const PolicySample& s) {
@@ -584,7 +584,7 @@ TEST(Faults, AnOutputCountBeyondMemoryIsRefused) {
   const auto v = make_vehicle<2>(preset.parameters);
   SimulationOptions o;
   o.cvode.stop_time = 660.0;
-  o.cvode.output = CvodeGrid{.dt = 0.0, .count = 100'000'000'000};
+  o.cvode.output = OutputGrid{.dt = 0.0, .count = 100'000'000'000};
   try {
     (void)simulate(v, FixedInputs{}, preset.x0, o);
     ADD_FAILURE() << "no exception";
@@ -593,7 +593,7 @@ TEST(Faults, AnOutputCountBeyondMemoryIsRefused) {
     EXPECT_EQ(m.rfind("output.count = 1e+11: gives 100000000001 samples", 0), 0u) << m;
     EXPECT_NE(m.find("GB of memory: use fewer output samples"), std::string::npos) << m;
   }
-  o.cvode.output = CvodeGrid{.dt = 1e-9, .count = 0};  // the same through dt
+  o.cvode.output = OutputGrid{.dt = 1e-9, .count = 0};  // the same through dt
   EXPECT_THROW((void)simulate(v, FixedInputs{}, preset.x0, o), std::invalid_argument);
 }
 

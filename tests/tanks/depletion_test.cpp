@@ -85,7 +85,7 @@ Eigen::VectorXd vehicle_x0() {
 SimulationOptions options(double stop, std::vector<EventFunction> events = {}) {
   SimulationOptions o;
   o.cvode.stop_time = stop;
-  o.cvode.output = CvodeGrid{.dt = 0.0, .count = 200};
+  o.cvode.output = OutputGrid{.dt = 0.0, .count = 200};
   o.events = std::move(events);
   return o;
 }

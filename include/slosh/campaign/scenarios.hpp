@@ -167,7 +167,7 @@ inline SimulationOptions simulation_of(const ScenarioOptions& o, double bound) {
   s.cvode.max_steps = o.max_steps;
   std::vector<double> t = scenario_output_times(o.t_end);
   t.erase(t.begin());  // the initial state is always the first sample
-  s.cvode.output = CvodeTimes{std::move(t)};
+  s.cvode.output = OutputTimes{std::move(t)};
   s.slosh_bound = bound;
   s.energy_balance = o.energy_balance;
   return s;

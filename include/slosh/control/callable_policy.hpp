@@ -31,7 +31,7 @@ concept ReportingCallable = std::copy_constructible<F> &&
 /// ReportingCallable. simulate() wraps a ReportingCallable in it by itself; wrap it yourself to
 /// name its extra columns. Its call operator takes `const Eigen::Ref<const Eigen::VectorXd>&`,
 /// so it is not differentiable: CVODE's difference-quotient Jacobian is used
-/// (CvodeStats::jacobian says so). It allocates only what `f` allocates.
+/// (IntegratorStats::jacobian says so). It allocates only what `f` allocates.
 template <class F>
 class CallablePolicy {
  public:

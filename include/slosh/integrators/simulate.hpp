@@ -75,12 +75,12 @@ inline void check_trajectory_fits(const CvodeOptions& o, double t0, Eigen::Index
   double samples = 0.0;
   const char* field = "output.count";
   double value = 0.0;
-  if (const auto* grid = std::get_if<CvodeGrid>(&o.output)) {
+  if (const auto* grid = std::get_if<OutputGrid>(&o.output)) {
     samples = grid->count > 0 ? static_cast<double>(grid->count) + 1.0
                               : (o.stop_time - t0) / grid->dt + 2.0;
     field = grid->count > 0 ? "output.count" : "output.dt";
     value = grid->count > 0 ? static_cast<double>(grid->count) : grid->dt;
-  } else if (std::holds_alternative<CvodeEveryStep>(o.output)) {
+  } else if (std::holds_alternative<OutputEveryStep>(o.output)) {
     return;  // bounded by max_steps only as the run goes; an observer can stream it
   }
   const double bytes = samples * (8.0 * static_cast<double>(n) + 200.0);

@@ -54,7 +54,7 @@ integrate_times(S& stepper, const OutputSpec& schedule, Observer&& observer) {
         throw IntegrationError(
             IntegrationError::kTooMuchWork, "CV_TOO_MUCH_WORK", stepper.time(), stepper.steps(),
             "max_steps = " + std::to_string(budget) +
-                " internal steps taken before reaching stop_time (CvodeEveryStep output)");
+                " internal steps taken before reaching stop_time (OutputEveryStep output)");
       }
     }
   } else {

@@ -40,11 +40,16 @@ struct OutputEveryStep {};
 /// and the last sample of a completed integration is exactly stop_time.
 using OutputSpec = std::variant<OutputGrid, OutputTimes, OutputEveryStep>;
 
-// The former names of the output schedules, which were first slosh::Cvode's: the same types.
-using CvodeGrid = OutputGrid;            ///< Former name of OutputGrid.
-using CvodeTimes = OutputTimes;          ///< Former name of OutputTimes.
-using CvodeEveryStep = OutputEveryStep;  ///< Former name of OutputEveryStep.
-using CvodeOutput = OutputSpec;          ///< Former name of OutputSpec.
+// The former names of the output schedules, which were first slosh::Cvode's: the same types
+// (deprecated; kept one minor version, CHANGELOG "Deprecated").
+/// Former name of OutputGrid.
+using CvodeGrid [[deprecated("use slosh::OutputGrid")]] = OutputGrid;
+/// Former name of OutputTimes.
+using CvodeTimes [[deprecated("use slosh::OutputTimes")]] = OutputTimes;
+/// Former name of OutputEveryStep.
+using CvodeEveryStep [[deprecated("use slosh::OutputEveryStep")]] = OutputEveryStep;
+/// Former name of OutputSpec.
+using CvodeOutput [[deprecated("use slosh::OutputSpec")]] = OutputSpec;
 
 namespace detail {
 

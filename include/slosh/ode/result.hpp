@@ -56,8 +56,8 @@ struct IntegratorStats {
 };
 
 /// Former name of IntegratorStats (the counters were first those of slosh::Cvode alone); the
-/// same type.
-using CvodeStats = IntegratorStats;
+/// same type (deprecated; kept one minor version).
+using CvodeStats [[deprecated("use slosh::IntegratorStats")]] = IntegratorStats;
 
 /// One root event: its time and which root functions fired.
 struct RootEvent {
@@ -66,8 +66,8 @@ struct RootEvent {
                                 ///< zero, -1 g_i fell through zero, 0 g_i did not fire.
 };
 
-/// Former name of RootEvent; the same type.
-using CvodeRootEvent = RootEvent;
+/// Former name of RootEvent; the same type (deprecated; kept one minor version).
+using CvodeRootEvent [[deprecated("use slosh::RootEvent")]] = RootEvent;
 
 /// The energy balance of a simulate() run: the residual r(t) = E(t) - E(0) - W(t), where E is
 /// the plant's mechanical energy and W the work of thrust, gimbal moment and dampers,
