@@ -35,7 +35,7 @@ struct PendulumLqr {
 
 template <int N, class V>
 auto fixed_vehicle(const V& v) {
-  std::vector<typename V::Mode> modes;
+  std::vector<typename V::Parameters> modes;
   for (Eigen::Index n = 0; n < v.mode_count(); ++n) modes.push_back(v.mode(n));
   return Vehicle<typename V::ElementKind, N>(v.body(), v.fuel().fixed(), modes,
                                              kRequiresFixedMass<typename V::ElementKind>);

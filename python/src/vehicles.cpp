@@ -35,7 +35,7 @@ StateSpace state_space(const V& v, const py::handle& policy, const Eigen::Vector
 /// of its slosh coordinates ("m" or "rad").
 template <class V, class Params>
 void bind_vehicle(py::module_& m, const char* name, const char* doc, const char* eta_unit) {
-  using Mode = typename V::Mode;
+  using Mode = typename V::Parameters;
   const std::string eta = eta_unit;
   const std::string derivative_doc =
       "x_dot = f(x, u): state [v_x, v_z, theta, theta_dot, eta.., eta_dot..] (m/s, rad, rad/s, " +

@@ -309,6 +309,9 @@ static_assert(std::is_same_v<CvodeEveryStep, OutputEveryStep>);
 static_assert(std::is_same_v<CvodeOutput, OutputSpec>);
 static_assert(std::is_same_v<CvodeStats, IntegratorStats>);
 static_assert(std::is_same_v<CvodeRootEvent, RootEvent>);
+static_assert(std::is_same_v<DeprecatedTwoMass::Mode, DeprecatedTwoMass::Parameters>);
+static_assert(std::is_same_v<MassSpringElement::Mode, MassSpringElement::Parameters>);
+static_assert(std::is_same_v<PendulumElement::Mode, PendulumElement::Parameters>);
 #pragma GCC diagnostic pop
 
 }  // namespace

@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Former name of control/lyapunov_laws.hpp (the Lyapunov control laws); kept for existing code.
+// Former name of control/lyapunov_laws.hpp (the Lyapunov control laws): a forwarding header,
+// deprecated and kept one minor version (CHANGELOG "Deprecated"; a header cannot be marked
+// [[deprecated]]).
 #pragma once
 
 /// @file

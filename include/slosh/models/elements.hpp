@@ -185,7 +185,8 @@ consteval bool check_slosh_element() {
 /// Mass-spring mode: the point mass at (L, s); its inertia turns with the vehicle only.
 struct MassSpringElement {
   using Parameters = MassSpringMode;
-  using Mode = Parameters;  ///< former name of Parameters (kept for existing code)
+  /// Former name of Parameters (deprecated; kept one minor version).
+  using Mode [[deprecated("use Parameters")]] = Parameters;
   static constexpr int kDof = 1;
   static constexpr std::string_view kName = "s";
   static constexpr std::array<std::string_view, 1> kNames{kName};
@@ -233,7 +234,8 @@ struct MassSpringElement {
 /// acceleration produced by the thrust.
 struct PendulumElement {
   using Parameters = PendulumMode;
-  using Mode = Parameters;  ///< former name of Parameters (kept for existing code)
+  /// Former name of Parameters (deprecated; kept one minor version).
+  using Mode [[deprecated("use Parameters")]] = Parameters;
   static constexpr int kDof = 1;
   static constexpr std::string_view kName = "psi";
   static constexpr std::array<std::string_view, 1> kNames{kName};

@@ -131,7 +131,8 @@ class VehicleOf {
   /// The element's parameter type of a single-group vehicle (e.g. MassSpringMode,
   /// PendulumMode; void when it has several groups).
   using Parameters = typename detail::ParametersOf<ElementKind>::type;
-  using Mode = Parameters;  ///< former name of Parameters
+  /// Former name of Parameters (deprecated; kept one minor version).
+  using Mode [[deprecated("use Parameters")]] = Parameters;
   /// Compile-time number of slosh elements, or Eigen::Dynamic.
   static constexpr int kModes = FuelType::kElements;
   /// Compile-time number of slosh coordinates nq, or Eigen::Dynamic (kModes for elements of

@@ -60,7 +60,7 @@ IdealAxial<S> ideal_axial(const R& red, double F, const Eigen::MatrixBase<DX>& x
 /// to that motion. The axial acceleration is the one the exact inversion gives when a real
 /// gimbal angle exists, else the thesis's a_x = F/(m + m_f) (Eq. (3.20)). Never the default:
 /// it ignores what the actuators can do. Use with CommandedAccelerationPolicy (or
-/// simulate_commanded_acceleration()). Formerly CommandedAccelerationPlant.
+/// simulate_commanded_acceleration()). Formerly IdealTransformedPlant.
 template <class V>
 class CommandedAccelerationPlant {
  public:
