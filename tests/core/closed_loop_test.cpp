@@ -203,7 +203,12 @@ TEST(ClosedLoop, AutodiffJacobianMatchesFiniteDifferences) {
   a.roots(2.0, x, g);
   EXPECT_DOUBLE_EQ(g(0), x(2) - 0.1);
   EXPECT_DOUBLE_EQ(g(1), x(4) * x(5));
-  EXPECT_EQ(&a.vehicle(), &fixed);
+  EXPECT_EQ(&a.plant(), &fixed);
+  // The former name of plant() (deprecated) still names the same plant.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+  EXPECT_EQ(&a.vehicle(), &a.plant());
+#pragma GCC diagnostic pop
   EXPECT_EQ(a.policy().k, policy.k);
 }
 

@@ -127,19 +127,20 @@ class ClosedLoop {
     }
   }
 
-  /// @param vehicle  The plant; held by pointer, must outlive the loop.
-  /// @param policy   The policy (copied).
-  /// @param events   Event functions g_i(t, x) (copied); their zero crossings are roots.
-  ClosedLoop(const V& vehicle, const P& policy, std::vector<EventFunction> events = {})
-      : vehicle_(&vehicle),
+  /// @param plant   The plant (a vehicle or any other Plant); held by pointer, must outlive
+  ///                 the loop.
+  /// @param policy  The policy (copied).
+  /// @param events  Event functions g_i(t, x) (copied); their zero crossings are roots.
+  ClosedLoop(const V& plant, const P& policy, std::vector<EventFunction> events = {})
+      : plant_(&plant),
         policy_(policy),
         events_(std::move(events)),
-        share_terms_(detail::policy_models_plant(vehicle, policy_)) {}
+        share_terms_(detail::policy_models_plant(plant, policy_)) {}
   /// Temporaries are rejected: the loop would hold a dangling pointer.
   ClosedLoop(const V&&, const P&, std::vector<EventFunction> = {}) = delete;
 
   /// State dimension n (the plant's state_size()).
-  Eigen::Index size() const { return vehicle_->state_size(); }
+  Eigen::Index size() const { return plant_->state_size(); }
 
   /// xdot = f(x, policy(t, x)) at time t [s] (SI units of the plant's state).
   void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -148,12 +149,12 @@ class ClosedLoop {
       if (share_terms_) {
         typename V::template Terms<double> local;
         auto& terms = workspace(local);
-        vehicle_->compute(x, terms);
-        vehicle_->derivative(terms, x, policy_(t, x, std::as_const(terms)), xdot);
+        plant_->compute(x, terms);
+        plant_->derivative(terms, x, policy_(t, x, std::as_const(terms)), xdot);
         return;
       }
     }
-    detail::plant_derivative(*vehicle_, t, x, policy_(t, x), xdot);
+    detail::plant_derivative(*plant_, t, x, policy_(t, x), xdot);
   }
 
   /// J = d rhs / dx at (t [s], x) by forward automatic differentiation (n x n, written whole).
@@ -183,17 +184,17 @@ class ClosedLoop {
         if (share_terms_) {
           typename V::template Terms<AD> local;
           auto& terms = workspace(local);
-          vehicle_->compute(xa, terms);
+          plant_->compute(xa, terms);
           auto u = policy_(t, xa, std::as_const(terms));
           if constexpr (kN == Eigen::Dynamic) make_coherent(u, n);
-          vehicle_->derivative(terms, xa, u, xd);
+          plant_->derivative(terms, xa, u, xd);
           shared = true;
         }
       }
       if (!shared) {
         auto u = policy_(t, xa);
         if constexpr (kN == Eigen::Dynamic) make_coherent(u, n);
-        detail::plant_derivative(*vehicle_, t, xa, u, xd);
+        detail::plant_derivative(*plant_, t, xa, u, xd);
       }
       for (Eigen::Index r = 0; r < n; ++r) {
         if (kN != Eigen::Dynamic || xd(r).derivatives().size() == n) {
@@ -237,15 +238,17 @@ class ClosedLoop {
   /// q(0) = power(x, policy(t, x)) [W].
   void quadrature(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                   Eigen::Ref<Eigen::VectorXd> q) const {
-    if constexpr (requires { vehicle_->power(t, x, policy_(t, x)); }) {
-      q(0) = vehicle_->power(t, x, policy_(t, x));
+    if constexpr (requires { plant_->power(t, x, policy_(t, x)); }) {
+      q(0) = plant_->power(t, x, policy_(t, x));
     } else if constexpr (kEnergyBalance) {
-      q(0) = vehicle_->power(x, policy_(t, x));
+      q(0) = plant_->power(x, policy_(t, x));
     }
   }
 
   /// The plant.
-  const V& vehicle() const { return *vehicle_; }
+  const V& plant() const { return *plant_; }
+  /// Former name of plant() (deprecated; kept one minor version).
+  [[deprecated("use plant()")]] const V& vehicle() const { return *plant_; }
   /// The policy (the loop's copy).
   const P& policy() const { return policy_; }
 
@@ -280,7 +283,7 @@ class ClosedLoop {
     }
   }
 
-  const V* vehicle_;
+  const V* plant_;
   bool energy_balance_ = kEnergyBalance;
   P policy_;
   std::vector<EventFunction> events_;

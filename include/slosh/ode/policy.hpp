@@ -56,15 +56,22 @@ concept PhysicalPolicy = Policy<P> && requires(const P& p, double t, const Eigen
   { p(t, x) } -> std::convertible_to<Inputs<double>>;
 };
 
-/// What a policy reports for one output sample (not on the hot path).
+/// What a policy reports for one output sample (not on the hot path). Three inputs, three
+/// places along the actuation chain: `commanded` (the controller) -> limits -> `applied` (the
+/// plant) -> servo/delay -> `actual` (the vehicle).
 struct PolicySample {
-  Inputs<double> applied;    ///< inputs the plant received: the command after limits [rad, N m]
-  /// inputs the vehicle felt: the plant's actual_inputs() at the sample (behind a rate-limited
-  /// servo or a delay, the gimbal angle it actually has; equal to `applied` for a vehicle);
-  /// simulate() fills it, NaN when unknown (a trajectory made otherwise) [rad, N m]
+  /// applied: the command the plant received, after limits (saturation); equal to `commanded`
+  /// when no limit acted [rad, N m]
+  Inputs<double> applied;
+  /// actual: what the vehicle felt, the plant's actual_inputs() at the sample (behind a
+  /// rate-limited servo or a delay, the gimbal angle the vehicle actually has; equal to
+  /// `applied` for a bare vehicle); simulate() fills it, NaN when unknown (a trajectory made
+  /// otherwise) [rad, N m]
   Inputs<double> actual{std::numeric_limits<double>::quiet_NaN(),
                         std::numeric_limits<double>::quiet_NaN()};
-  Inputs<double> commanded;  ///< what the controller asked for before any limit [rad, N m]
+  /// commanded: what the controller asked for, before limits (from ExactInversion, delta is
+  /// NaN when no real gimbal angle realizes the command) [rad, N m]
+  Inputs<double> commanded;
   bool saturated = false;    ///< a limit changed the command at this sample
   bool infeasible = false;   ///< no real gimbal angle realizes the command at this sample
   Eigen::VectorXd extra;     ///< controller-specific columns, named by extra_names()
