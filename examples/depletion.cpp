@@ -21,7 +21,8 @@
 // Runs (file stem depletion_<case>_<controller>_<constant|depleting|scheduled>):
 //   depletion_two_mass_lyapunov_{constant,depleting}  our limited tuning of the corrected
 //       Lyapunov law (the two_mass_lyapunov "limited" run: physical plant, 5 deg / 300 N m),
-//       its input map (ExactInversion) on the tank's vehicle at t = 0 (the constant-mass assumption);
+//       its input map (ExactInversion) on the tank's vehicle at t = 0 (the constant-mass
+//       assumption);
 //   depletion_two_mass_lyapunov_scheduled  the same law with the input map on the vehicle at
 //       the current liquid mass (depletion-aware; --no-scheduled leaves it out);
 //   depletion_pendulum_lqr_{constant,depleting}  the section 4.2.1 thesis LQR (Q = I,
@@ -423,10 +424,10 @@ std::vector<std::string> fly(const std::string& stem, const std::string& descrip
   return names;
 }
 
-/// The limited Lyapunov law with its input map (ExactInversion) on the vehicle at the current liquid
-/// mass (DepletingVehicle::vehicle_at): a depletion-aware controller, for comparison. Written
-/// for the plant's whole state; the AD Jacobian treats the map's parameters as constants, as the
-/// plant does.
+/// The limited Lyapunov law with its input map (ExactInversion) on the vehicle at the current
+/// liquid mass (DepletingVehicle::vehicle_at): a depletion-aware controller, for comparison.
+/// Written for the plant's whole state; the AD Jacobian treats the map's parameters as constants,
+/// as the plant does.
 class ScheduledActuated {
  public:
   ScheduledActuated(const tk::DepletingVehicle<MassSpringElement, 2>& plant,
@@ -630,7 +631,7 @@ std::vector<std::string> run_two_mass(const Options& opt, const TwoMassCase& tc,
     // draining tank puts to the test); the map uses the tank's vehicle at t = 0.
     const MassSpringLyapunovGains g = se::limited_mass_spring_gains();
     const ExactInversion act(v0, MassSpringLyapunov(g, MassSpringLaw::kCorrected), limits,
-                       OnLimit::kSaturate);
+                             OnLimit::kSaturate);
     const std::string law =
         "corrected Lyapunov law, our limited tuning (p1 = 8e-7, p2 = 50, p3 = 500, M1 = 1.5e-3, "
         "M2 = 300), |delta| <= " +

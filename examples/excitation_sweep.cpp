@@ -72,7 +72,8 @@ std::string sweep_csv(const Params& params, Axis axis, const std::vector<double>
                       double w1) {
   const LinearTankModel m = linear_model(
       PrescribedMotionTank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
-                              slosh::MassSpringElement, slosh::PendulumElement>>(params));
+                                              slosh::MassSpringElement, slosh::PendulumElement>>(
+          params));
   std::ostringstream os;
   os.precision(10);
   os << kColumns << '\n';

@@ -136,7 +136,7 @@ int mass_spring_lyapunov_main(int argc, char** argv, const std::string& case_nam
     }
     if (lyap && wants("limited")) {
       const ExactInversion act(vehicle, MassSpringLyapunov(lim, MassSpringLaw::kCorrected), limits,
-                         OnLimit::kSaturate);
+                               OnLimit::kSaturate);
       Run r{case_name + "_lyapunov_limited", "physical",
             "our tuning, corrected law, physical plant, |delta| <= " + fmt(c.gimbal_limit_deg) +
                 " deg, |M| <= " + fmt(c.moment_limit) + " N m (saturate)",

@@ -184,7 +184,8 @@ int main(int argc, char** argv) {
     analyse_both(rows, "pendulum_lqr", "pendulum LQR (4.2.1), Table 4.1, 1 pendulum", pendulum, lqr,
                  samples::pendulum_lqr_reference(), opt, out);
 
-    const ExactInversion pendulum_lyapunov(pendulum, PendulumLyapunov(pendulum, thesis_pendulum_gains()));
+    const ExactInversion pendulum_lyapunov(pendulum,
+                                           PendulumLyapunov(pendulum, thesis_pendulum_gains()));
     analyse_both(rows, "pendulum_lyapunov",
                  "pendulum Lyapunov law (thesis gains) through Actuated, Table 4.1, 1 pendulum",
                  pendulum, pendulum_lyapunov, samples::pendulum_lqr_reference(), opt, out);

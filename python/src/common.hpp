@@ -36,13 +36,13 @@ EventFunction make_event(const py::object& fn);
 /// TypeError (as error_already_set) naming `who` otherwise. Needs the GIL.
 Inputs<double> to_inputs(const py::handle& result, const char* who);
 
-/// slosh.ExactInversion: a Lyapunov law realized through the vehicle's gimbal and moment with limits
-/// (the library's ExactInversion), for a MassSpringVehicle or a PendulumVehicle. Keeps the Python
-/// vehicle object alive (the library's ExactInversion holds a pointer to the vehicle).
+/// slosh.ExactInversion: a Lyapunov law realized through the vehicle's gimbal and moment with
+/// limits (the library's ExactInversion), for a MassSpringVehicle or a PendulumVehicle. Keeps the
+/// Python vehicle object alive (the library's ExactInversion holds a pointer to the vehicle).
 class PyActuated {
  public:
-  using Variant =
-      std::variant<ExactInversion<MassSpringV, TransformedAny>, ExactInversion<PendulumV, TransformedAny>>;
+  using Variant = std::variant<ExactInversion<MassSpringV, TransformedAny>,
+                               ExactInversion<PendulumV, TransformedAny>>;
   PyActuated(py::object vehicle, TransformedAny law, ActuatorLimits limits, OnLimit on_limit);
 
   const Variant& variant() const { return p_; }

@@ -34,8 +34,9 @@ py::object to_python(const TransformedAny::Variant& p) {
 namespace {
 
 template <class V>
-ExactInversion<V, TransformedAny> make_actuated(const py::object& vehicle, const TransformedAny& law,
-                                          const ActuatorLimits& limits, OnLimit on_limit) {
+ExactInversion<V, TransformedAny> make_actuated(const py::object& vehicle,
+                                                const TransformedAny& law,
+                                                const ActuatorLimits& limits, OnLimit on_limit) {
   return ExactInversion<V, TransformedAny>(vehicle.cast<const V&>(), law, limits, on_limit);
 }
 
@@ -104,8 +105,8 @@ std::optional<AnyPolicy<V>> builtin_policy(const py::handle& obj) {
     if (const auto* q = std::get_if<ExactInversion<V, TransformedAny>>(&a.variant()))
       return AnyPolicy<V>(Var(*q));
     throw std::invalid_argument(
-        "ExactInversion.vehicle: this ExactInversion was built for the other kind of vehicle (mass-spring or "
-        "pendulum) than the one simulated: build it from the vehicle it flies");
+        "ExactInversion.vehicle: this ExactInversion was built for the other kind of vehicle "
+        "(mass-spring or pendulum) than the one simulated: build it from the vehicle it flies");
   }
   return std::nullopt;
 }
@@ -248,7 +249,8 @@ void bind_control(py::module_& m) {
       .def_property_readonly("limits", &LimitedAny::limits);
   callable_policy(limited);
 
-  py::enum_<OnLimit>(m, "OnLimit", "What an ExactInversion policy does when a command cannot be met.")
+  py::enum_<OnLimit>(m, "OnLimit",
+                     "What an ExactInversion policy does when a command cannot be met.")
       .value("SATURATE", OnLimit::kSaturate, "apply the nearest realizable input (default)")
       .value("THROW", OnLimit::kThrow, "raise ActuatorLimitError");
 

@@ -153,8 +153,8 @@ using LimitedAny = Limited<PhysicalAny>;
 template <class V>
 class AnyPolicy {
  public:
-  using Variant =
-      std::variant<FixedInputs, PdAttitude, LqrPolicy, LimitedAny, ExactInversion<V, TransformedAny>>;
+  using Variant = std::variant<FixedInputs, PdAttitude, LqrPolicy, LimitedAny,
+                               ExactInversion<V, TransformedAny>>;
   explicit AnyPolicy(Variant p) : p_(std::move(p)) {}
 
   template <class D>
@@ -167,7 +167,8 @@ class AnyPolicy {
       const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms) const {
     return std::visit(
         [&](const auto& q) -> Inputs<typename D::Scalar> {
-          if constexpr (std::is_same_v<std::decay_t<decltype(q)>, ExactInversion<V, TransformedAny>>) {
+          if constexpr (std::is_same_v<std::decay_t<decltype(q)>,
+                                       ExactInversion<V, TransformedAny>>) {
             return q(t, x, terms);
           } else {
             return q(t, x);

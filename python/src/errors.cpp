@@ -184,10 +184,10 @@ void bind_errors(py::module_& m) {
   g_numerical = new_class(m, "NumericalError",
                           "A computation produced a non-finite value (C++ slosh::NumericalError).",
                           py::make_tuple(py::handle(g_error), py::handle(PyExc_ArithmeticError)));
-  g_actuator = new_class(
-      m, "ActuatorLimitError",
-      "An ExactInversion policy with on_limit = OnLimit.THROW met a limit (C++ ActuatorLimitError).",
-      py::make_tuple(py::handle(g_error), py::handle(PyExc_RuntimeError)));
+  g_actuator = new_class(m, "ActuatorLimitError",
+                         "An ExactInversion policy with on_limit = OnLimit.THROW met a limit (C++ "
+                         "ActuatorLimitError).",
+                         py::make_tuple(py::handle(g_error), py::handle(PyExc_RuntimeError)));
   g_integration = new_class(
       m, "IntegrationError",
       "The integrator failed (C++ slosh::IntegrationError). Attributes: flag (the CVODE return "

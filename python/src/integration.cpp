@@ -157,8 +157,8 @@ void bind_integration(py::module_& m) {
       .value("SUNDIALS_DENSE", CvodeLinearSolver::SundialsDense, "SUNDIALS' SUNLinSol_Dense");
 
   py::class_<OutputGrid>(m, "CvodeGrid",
-                        "Output on a uniform grid: spacing dt [s] or count intervals (one of "
-                        "them).")
+                         "Output on a uniform grid: spacing dt [s] or count intervals (one of "
+                         "them).")
       .def(py::init([](double dt, long count) {
              return OutputGrid{dt, count};
            }),
@@ -225,7 +225,8 @@ void bind_integration(py::module_& m) {
       .def_readonly("lin_setups", &IntegratorStats::lin_setups)
       .def_readonly("error_test_failures", &IntegratorStats::error_test_failures)
       .def_readonly("nonlinear_iterations", &IntegratorStats::nonlinear_iterations)
-      .def_readonly("nonlinear_convergence_failures", &IntegratorStats::nonlinear_convergence_failures)
+      .def_readonly("nonlinear_convergence_failures",
+                    &IntegratorStats::nonlinear_convergence_failures)
       .def_readonly("root_fn_evals", &IntegratorStats::root_fn_evals)
       .def_readonly("quadrature_evals", &IntegratorStats::quadrature_evals)
       .def_readonly("root_events", &IntegratorStats::root_events)

@@ -584,8 +584,8 @@ TEST(CampaignScenarios, NominalRunEqualsTheUnwrappedController) {
   std::vector<double> nominal;
   for (const Parameter& p : s.parameters) nominal.push_back(p.nominal);
   const RunOutcome out = s.run(nominal);
-  // The same closed loop built by hand: the limited tuning through ExactInversion, no errors, on the
-  // plant whose springs and dampers are those the scenario rebuilds from (omega, zeta).
+  // The same closed loop built by hand: the limited tuning through ExactInversion, no errors, on
+  // the plant whose springs and dampers are those the scenario rebuilds from (omega, zeta).
   const auto preset = slosh::presets::avum_two_mass();
   auto q = preset.parameters;
   for (auto& m : q.modes) {

@@ -138,7 +138,7 @@ TEST(Actuation, ThrowModeNamesTimeCommandAndLimit) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
   const ExactInversion<decltype(v), Constant> act(v, Constant{{-1.5e6, 0.0}}, ActuatorLimits{0.1},
-                                            OnLimit::kThrow);
+                                                  OnLimit::kThrow);
   try {
     (void)act(12.5, preset.x0);
     FAIL() << "expected ActuatorLimitError";
@@ -156,8 +156,8 @@ TEST(Actuation, ThrowModeNamesTimeCommandAndLimit) {
                std::invalid_argument);
 }
 
-// Behind a plant whose vehicle does not feel the command itself, ExactInversion computes the moment for
-// the angle the vehicle actually has: behind a Pade delay (the vehicle feels C z + D delta_cmd)
+// Behind a plant whose vehicle does not feel the command itself, ExactInversion computes the moment
+// for the angle the vehicle actually has: behind a Pade delay (the vehicle feels C z + D delta_cmd)
 // and behind a rate-limited servo (it feels the servo's state), the plant's own derivative at
 // the command has theta_ddot = u2 exactly, and the command's angle is the inversion's.
 TEST(Actuation, MomentForTheAngleTheVehicleHasBehindADelayOrAServo) {
@@ -168,8 +168,8 @@ TEST(Actuation, MomentForTheAngleTheVehicleHasBehindADelayOrAServo) {
   const Constant law{{0.05, -0.002}};
   const ExactInversion behind_delay(delay, law, ActuatorLimits{0.2, 1e6});
   const ExactInversion behind_servo(servo, law, ActuatorLimits{0.2, 1e6});
-  static_assert(
-      std::is_same_v<decltype(behind_delay), const ExactInversion<std::remove_cvref_t<decltype(v)>, Constant>>);
+  static_assert(std::is_same_v<decltype(behind_delay),
+                               const ExactInversion<std::remove_cvref_t<decltype(v)>, Constant>>);
   EXPECT_TRUE(behind_delay.behind_gimbal());
   EXPECT_EQ(behind_delay.state_size(), delay.state_size());
   Eigen::VectorXd xd = Eigen::VectorXd::Zero(delay.state_size());

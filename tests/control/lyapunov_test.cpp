@@ -112,7 +112,8 @@ TEST(Lyapunov, GimbalLimitHoldsOnThePhysicalPlant) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
   const double limit = 5.0 * presets::kDeg;
-  const ExactInversion act(v, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
+  const ExactInversion act(v, MassSpringLyapunov(thesis_mass_spring_gains()),
+                           ActuatorLimits{limit});
   SimulationOptions opt;
   opt.cvode.stop_time = 60.0;
   const Trajectory tr = simulate(v, act, preset.x0, opt);
@@ -133,7 +134,8 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   const auto v = make_vehicle<2>(preset.parameters);
   const double limit = 5.0 * presets::kDeg, rate = 2.0 * presets::kDeg;  // 2 deg/s
   const RateLimitedGimbal servo(v, rate, 0.05);
-  const ExactInversion act(servo, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
+  const ExactInversion act(servo, MassSpringLyapunov(thesis_mass_spring_gains()),
+                           ActuatorLimits{limit});
   ASSERT_TRUE(act.behind_gimbal());
   Eigen::VectorXd x0(9);
   x0 << preset.x0, 0.0;

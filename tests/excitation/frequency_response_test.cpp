@@ -148,9 +148,9 @@ TEST(ExcitationLinearModel, NaturalFrequencies) {
 
 template <class Params>
 void expect_closed_forms_match(const Params& p) {
-  const LinearTankModel m =
-      linear_model(PrescribedMotionTank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
-                                           MassSpringElement, PendulumElement>>(p));
+  const LinearTankModel m = linear_model(
+      PrescribedMotionTank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
+                                              MassSpringElement, PendulumElement>>(p));
   const Eigen::VectorXd wn = natural_frequencies(m);
   std::vector<double> omegas;
   for (double r : {0.05, 0.3, 0.7, 0.93, 1.08, 1.4, 2.1, 3.3}) omegas.push_back(r * wn(0));
@@ -188,7 +188,8 @@ void expect_zero_damping_limit(Make make) {
   using Element = std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
                                      MassSpringElement, PendulumElement>;
   const Params undamped = make(0.0);
-  const Eigen::VectorXd wn = natural_frequencies(linear_model(PrescribedMotionTank<Element>(undamped)));
+  const Eigen::VectorXd wn =
+      natural_frequencies(linear_model(PrescribedMotionTank<Element>(undamped)));
   const double omegas[] = {0.6 * wn(0), 0.5 * (wn(0) + wn(1)), 1.5 * wn(wn.size() - 1)};
   for (Axis axis : kAxes) {
     for (double w : omegas) {

@@ -37,7 +37,8 @@ struct Case {
 // Runs the tank from rest under a sinusoid until the slowest transient has decayed by 1e-6,
 // then fits the last `periods` periods. Returns the worst relative error over q, F_x, M_y.
 template <class Element>
-double steady_state_error(const PrescribedMotionTank<Element>& tank, const Case& c, int periods = 8) {
+double steady_state_error(const PrescribedMotionTank<Element>& tank, const Case& c,
+                          int periods = 8) {
   const LinearTankModel lm = linear_model(tank);
   const double sigma = slowest_decay_rate(lm);
   const double period = 2.0 * kPi / c.omega;

@@ -22,14 +22,14 @@
 namespace {
 
 using slosh::Cvode;
-using slosh::OutputEveryStep;
-using slosh::OutputGrid;
 using slosh::CvodeJacobian;
 using slosh::CvodeMethod;
 using slosh::CvodeOptions;
-using slosh::OutputTimes;
 using slosh::IntegrationError;
 using slosh::IntegrationFailure;
+using slosh::OutputEveryStep;
+using slosh::OutputGrid;
+using slosh::OutputTimes;
 
 using Vec = Eigen::VectorXd;
 using ConstRef = const Eigen::Ref<const Eigen::VectorXd>&;
@@ -156,7 +156,8 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(cvode, AnalyticAndDifferenceQuotientJacobiansAgree) {
   const Oscillator p;
-  CvodeOptions opts{.rtol = 1e-9, .atol = 1e-12, .stop_time = 10.0, .output = OutputGrid{.dt = 0.5}};
+  CvodeOptions opts{
+      .rtol = 1e-9, .atol = 1e-12, .stop_time = 10.0, .output = OutputGrid{.dt = 0.5}};
   opts.jacobian = CvodeJacobian::Analytic;
   const slosh::Trajectory a = slosh::simulate_collect(p, 0.0, initial(), opts);
   opts.jacobian = CvodeJacobian::DifferenceQuotient;
@@ -216,7 +217,8 @@ TEST(cvode, StatisticsAreConsistent) {
   const Oscillator p;
   Cvode cvode(p, 0.0, initial(), CvodeOptions{.stop_time = 5.0, .output = OutputGrid{.dt = 0.3}});
   std::vector<double> times;
-  const slosh::IntegratorStats s = cvode.integrate([&](double t, const Vec&) { times.push_back(t); });
+  const slosh::IntegratorStats s =
+      cvode.integrate([&](double t, const Vec&) { times.push_back(t); });
   EXPECT_GT(s.steps, 0);
   EXPECT_GE(s.rhs_evals, s.steps);
   EXPECT_GE(s.jac_evals, 1);  // BDF with Newton iteration
@@ -407,7 +409,8 @@ TEST(cvode, RootEventsWithEveryStepOutput) {
                            .stop_time = 3.0,
                            .output = OutputEveryStep{},
                            .stop_at_root = false});
-  const slosh::IntegratorStats s = cvode.integrate([&](double t, const Vec&) { times.push_back(t); });
+  const slosh::IntegratorStats s =
+      cvode.integrate([&](double t, const Vec&) { times.push_back(t); });
   ASSERT_EQ(cvode.root_events().size(), 3U);
   EXPECT_EQ(s.root_events, 3);
   EXPECT_EQ(static_cast<long>(times.size()), 1 + s.steps + 3);  // t0, every step, every root
@@ -420,9 +423,10 @@ TEST(cvode, RootEventsWithEveryStepOutput) {
 
 TEST(cvode, IntegrateResumesAfterRoot) {
   const OscillatorWithRoot p;
-  Cvode cvode(p, 0.0, initial(),
-              CvodeOptions{
-                  .rtol = 1e-10, .atol = 1e-12, .stop_time = 2.0, .output = OutputGrid{.dt = 0.25}});
+  Cvode cvode(
+      p, 0.0, initial(),
+      CvodeOptions{
+          .rtol = 1e-10, .atol = 1e-12, .stop_time = 2.0, .output = OutputGrid{.dt = 0.25}});
   std::vector<double> first;
   std::vector<double> second;
   cvode.integrate([&](double t, const Vec&) { first.push_back(t); });

@@ -231,7 +231,7 @@ class ExactInversion {
  public:
   /// Drives `vehicle` directly (held by pointer: it must outlive the policy).
   ExactInversion(const V& vehicle, TP policy, ActuatorLimits limits = {},
-           OnLimit on_limit = OnLimit::kSaturate)
+                 OnLimit on_limit = OnLimit::kSaturate)
       : vehicle_(&vehicle), policy_(std::move(policy)), limits_(limits), on_limit_(on_limit) {
     validate(limits_);
   }
@@ -245,7 +245,7 @@ class ExactInversion {
       { p.state_size() } -> std::convertible_to<Eigen::Index>;
     })
   ExactInversion(const P& plant, TP policy, ActuatorLimits limits = {},
-           OnLimit on_limit = OnLimit::kSaturate)
+                 OnLimit on_limit = OnLimit::kSaturate)
       : ExactInversion(plant.vehicle(), std::move(policy), limits, on_limit) {
     path_ = plant.gimbal_path();
     state_size_ = plant.state_size();
@@ -346,12 +346,13 @@ class ExactInversion {
 
   [[noreturn]] void throw_wrong_plant(Eigen::Index size) const {
     throw std::invalid_argument(
-        "ExactInversion: state.size() = " + std::to_string(size) + ", but this policy was built for " +
+        "ExactInversion: state.size() = " + std::to_string(size) +
+        ", but this policy was built for " +
         (behind_gimbal() ? std::string("a vehicle behind a ") + plant_name_ + " (state size " +
                                std::to_string(state_size()) + ")"
                          : "a vehicle (state size " + std::to_string(state_size()) + ")") +
-        ": construct ExactInversion from the plant it drives (the Vehicle, the RateLimitedGimbal or "
-        "the PadeDelay)");
+        ": construct ExactInversion from the plant it drives (the Vehicle, the RateLimitedGimbal "
+        "or the PadeDelay)");
   }
 
   template <class R>

@@ -20,8 +20,8 @@ namespace slosh {
 /// command, delta_actual = direct delta_cmd + sum_k weight_k x(index_k) (the moment passes
 /// unchanged): the vehicle itself (direct 1), a rate-limited servo (its last state), a delay
 /// approximant (its output C z + D delta_cmd). A plant exposing `vehicle()` and
-/// `gimbal_path()` can be driven by ExactInversion, which then computes the moment for the angle the
-/// vehicle actually has. At most kMaxTerms state terms; no allocation.
+/// `gimbal_path()` can be driven by ExactInversion, which then computes the moment for the angle
+/// the vehicle actually has. At most kMaxTerms state terms; no allocation.
 struct GimbalPath {
   static constexpr int kMaxTerms = 8;
   double direct = 1.0;  ///< weight of the command

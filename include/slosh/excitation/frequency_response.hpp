@@ -33,9 +33,9 @@ enum class Axis {
 ///   [F_x, M_y]^T = Gq q + Gv q_dot + G0 u + G1 u_dot + G2 u_ddot     (cf. (2.5), (2.7), (2.24),
 ///   (2.25))
 ///
-/// obtained by automatic differentiation of PrescribedMotionTank::respond() (no hand-typed equations): with
-/// q_ddot = f(q, q_dot, u, u_dot, u_ddot) from the model and M the coordinate mass matrix,
-/// K = -M df/dq, C = -M df/dq_dot, F_k = M df/du^(k). Units: SI, q in m (s_n) or rad
+/// obtained by automatic differentiation of PrescribedMotionTank::respond() (no hand-typed
+/// equations): with q_ddot = f(q, q_dot, u, u_dot, u_ddot) from the model and M the coordinate mass
+/// matrix, K = -M df/dq, C = -M df/dq_dot, F_k = M df/du^(k). Units: SI, q in m (s_n) or rad
 /// (psi_n, gamma); columns of F*, G0..G2 are [x (m), psi (rad)]; rows of G* are [F_x (N), M_y (N
 /// m)].
 struct LinearTankModel {
@@ -43,7 +43,8 @@ struct LinearTankModel {
   Eigen::MatrixXd F0, F1, F2;                 ///< nq x 2 forcing by u, u_dot, u_ddot
   Eigen::MatrixXd Gq, Gv;                     ///< 2 x nq output by q, q_dot
   Eigen::MatrixXd G0, G1, G2;                 ///< 2 x 2 output by u, u_dot, u_ddot
-  std::vector<std::string> coordinate_names;  ///< names of q (PrescribedMotionTank::coordinate_names())
+  /// names of q (PrescribedMotionTank::coordinate_names())
+  std::vector<std::string> coordinate_names;
   double fuel_mass = 0.0;                     ///< m_f [kg]
 
   /// Number of coordinates nq.
@@ -284,8 +285,10 @@ inline UndampedResponse undamped(const PendulumTankParameters& p, Axis axis, dou
 // The two library tanks' linear models are compiled once (slosh/src.hpp); other elements
 // are instantiated where used.
 namespace slosh::excitation {
-extern template LinearTankModel linear_model<MassSpringElement>(const PrescribedMotionTank<MassSpringElement>&);
-extern template LinearTankModel linear_model<PendulumElement>(const PrescribedMotionTank<PendulumElement>&);
+extern template LinearTankModel linear_model<MassSpringElement>(
+    const PrescribedMotionTank<MassSpringElement>&);
+extern template LinearTankModel linear_model<PendulumElement>(
+    const PrescribedMotionTank<PendulumElement>&);
 }  // namespace slosh::excitation
 #endif
 

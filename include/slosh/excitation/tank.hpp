@@ -157,8 +157,8 @@ inline PendulumTankParameters equivalent_pendulum_tank(const MassSpringTankParam
 // ---------------------------------------------------------------------------------------------
 
 /// Prescribed motion of the tank at one instant: lateral displacement x of the pitch axis O
-/// (inertial, perpendicular to gravity) and pitch angle psi (thesis sign, see PrescribedMotionTank), with
-/// their first two time derivatives.
+/// (inertial, perpendicular to gravity) and pitch angle psi (thesis sign, see
+/// PrescribedMotionTank), with their first two time derivatives.
 template <class Scalar>
 struct BaseState {
   Scalar x{0};         ///< lateral displacement [m]
@@ -169,7 +169,8 @@ struct BaseState {
   Scalar psi_ddot{0};  ///< [rad/s^2]
 };
 
-/// What PrescribedMotionTank::respond() returns: the coordinate accelerations and the generalized forces.
+/// What PrescribedMotionTank::respond() returns: the coordinate accelerations and the generalized
+/// forces.
 template <class Scalar>
 struct TankResponse {
   /// Accelerations of the tank coordinates q = [eta_1..eta_N, gamma]: s_n_ddot [m/s^2] or
@@ -185,9 +186,10 @@ struct TankResponse {
 };
 
 /// The thesis-chapter-2 tank of element kind Element: its parameter type (in the thesis's
-/// notation), how those parameters become a library Fuel in the body-frame mapping of PrescribedMotionTank, and
-/// its damped disc. One specialization per element kind a prescribed-motion tank supports (the
-/// element's hook into the excitation room); PrescribedMotionTank itself never tests for a kind.
+/// notation), how those parameters become a library Fuel in the body-frame mapping of
+/// PrescribedMotionTank, and its damped disc. One specialization per element kind a
+/// prescribed-motion tank supports (the element's hook into the excitation room);
+/// PrescribedMotionTank itself never tests for a kind.
 template <class Element>
 struct TankTraits;
 

@@ -94,10 +94,10 @@ using TankTimeResponse
 /// that `options` name (StepperOptionsFor): CVODE for CvodeOptions (the default; needs
 /// slosh/cvode/stepper.hpp, which slosh/excitation/time_response.hpp includes), fixed-step RK4
 /// for Rk4Options. Output samples follow options.output.
-/// @returns the Trajectory: `names` are PrescribedMotionTank::coordinate_names() and then "<name>_dot", `x`
-///          the states [q, q_dot] [m or rad, m/s or rad/s]; the `outputs` at each sample are
-///          tank_output_names(): x [m], psi [rad], F_x [N], M_y [N m] (e.g. column("F_x")),
-///          evaluated once the integration is done.
+/// @returns the Trajectory: `names` are PrescribedMotionTank::coordinate_names() and then
+///          "<name>_dot", `x` the states [q, q_dot] [m or rad, m/s or rad/s]; the `outputs`
+///          at each sample are tank_output_names(): x [m], psi [rad], F_x [N], M_y [N m] (e.g.
+///          column("F_x")), evaluated once the integration is done.
 /// @throws std::invalid_argument for invalid options or x0; slosh::IntegrationFailure
 ///         carrying the partial Trajectory when the integration fails (including when the
 ///         motion or the tank fails inside the right-hand side; that exception is nested). Its
