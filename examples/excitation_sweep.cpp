@@ -71,8 +71,9 @@ template <class Params>
 std::string sweep_csv(const Params& params, Axis axis, const std::vector<double>& omegas,
                       double w1) {
   const LinearTankModel m = linear_model(
-      Tank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
-                              slosh::MassSpringElement, slosh::PendulumElement>>(params));
+      PrescribedMotionTank<std::conditional_t<std::is_same_v<Params, MassSpringTankParameters>,
+                                              slosh::MassSpringElement, slosh::PendulumElement>>(
+          params));
   std::ostringstream os;
   os.precision(10);
   os << kColumns << '\n';

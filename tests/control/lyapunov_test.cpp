@@ -37,7 +37,7 @@ TEST(Lyapunov, MassSpringCorrectedLawIdealModeThesisGains) {
   const MassSpringLyapunov law(thesis_mass_spring_gains());
   SimulationOptions opt;
   opt.cvode.stop_time = preset.burn_time;
-  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
+  opt.cvode.output = OutputGrid{.dt = 0.0, .count = 660};
   opt.slosh_bound = 1.0;  // m: the AVUM tank is of order a metre
   const Trajectory tr = simulate_commanded_acceleration(v, law, preset.x0, opt);
   ASSERT_EQ(tr.t.back(), 660.0);
@@ -83,7 +83,7 @@ void pendulum_closed_loop(Run&& run) {
   const PendulumLyapunov law(v);
   SimulationOptions opt;
   opt.cvode.stop_time = preset.burn_time;
-  opt.cvode.output = CvodeGrid{.dt = 0.0, .count = 660};
+  opt.cvode.output = OutputGrid{.dt = 0.0, .count = 660};
   const Trajectory tr = run(v, law, preset.x0, opt);
   ASSERT_EQ(tr.t.back(), 660.0);
   // The law's a_x is the nominal F/(m+m_f); the plant's differs slightly when the gimbal works,
@@ -102,7 +102,7 @@ TEST(Lyapunov, PendulumCorrectedLawIdealMode) {
 
 TEST(Lyapunov, PendulumCorrectedLawPhysicalPlant) {
   pendulum_closed_loop([](const auto& v, const auto& law, const auto& x0, const auto& opt) {
-    return simulate(v, Actuated(v, law), x0, opt);
+    return simulate(v, ExactInversion(v, law), x0, opt);
   });
 }
 
@@ -112,7 +112,8 @@ TEST(Lyapunov, GimbalLimitHoldsOnThePhysicalPlant) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
   const double limit = 5.0 * presets::kDeg;
-  const Actuated act(v, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
+  const ExactInversion act(v, MassSpringLyapunov(thesis_mass_spring_gains()),
+                           ActuatorLimits{limit});
   SimulationOptions opt;
   opt.cvode.stop_time = 60.0;
   const Trajectory tr = simulate(v, act, preset.x0, opt);
@@ -133,13 +134,14 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   const auto v = make_vehicle<2>(preset.parameters);
   const double limit = 5.0 * presets::kDeg, rate = 2.0 * presets::kDeg;  // 2 deg/s
   const RateLimitedGimbal servo(v, rate, 0.05);
-  const Actuated act(servo, MassSpringLyapunov(thesis_mass_spring_gains()), ActuatorLimits{limit});
+  const ExactInversion act(servo, MassSpringLyapunov(thesis_mass_spring_gains()),
+                           ActuatorLimits{limit});
   ASSERT_TRUE(act.behind_gimbal());
   Eigen::VectorXd x0(9);
   x0 << preset.x0, 0.0;
   SimulationOptions opt;
   opt.cvode.stop_time = 20.0;
-  opt.cvode.output = CvodeGrid{.dt = 0.01, .count = 0};
+  opt.cvode.output = OutputGrid{.dt = 0.01, .count = 0};
   const Trajectory tr = simulate(servo, act, x0, opt);
   ASSERT_EQ(tr.t.back(), 20.0);
   EXPECT_EQ(tr.names.back(), "gimbal_angle");
@@ -157,7 +159,7 @@ TEST(Lyapunov, GimbalRateLimitHolds) {
   EXPECT_THROW(RateLimitedGimbal(v, 0.0), std::invalid_argument);
 }
 
-// Actuated drives the plant it was built from: the vehicle (8 states) or the vehicle behind a
+// ExactInversion drives the plant it was built from: the vehicle (8 states) or the vehicle behind a
 // gimbal (9 states, the last the actual gimbal angle, for which the moment is computed). A
 // state of the other plant is refused with both sizes named, not silently reinterpreted.
 template <class F>
@@ -176,7 +178,7 @@ TEST(Lyapunov, ActuatedRefusesTheStateOfAnotherPlant) {
   const auto v = make_vehicle<2>(preset.parameters);
   const RateLimitedGimbal servo(v, 2.0 * presets::kDeg, 0.05);
   const MassSpringLyapunov law(thesis_mass_spring_gains());
-  const Actuated direct(v, law), behind(servo, law);
+  const ExactInversion direct(v, law), behind(servo, law);
   EXPECT_FALSE(direct.behind_gimbal());
   EXPECT_EQ(direct.state_size(), 8);
   EXPECT_EQ(behind.state_size(), 9);
@@ -202,7 +204,7 @@ TEST(Lyapunov, ActuatedRefusesTheStateOfAnotherPlant) {
 TEST(Lyapunov, InfeasibleCommandsKeepTheJacobianFinite) {
   const auto preset = presets::avum_two_mass();
   const auto v = make_vehicle<2>(preset.parameters);
-  const Actuated act(v, MassSpringLyapunov(thesis_mass_spring_gains()));
+  const ExactInversion act(v, MassSpringLyapunov(thesis_mass_spring_gains()));
   SimulationOptions opt;
   opt.cvode.stop_time = 5.0;
   const Trajectory tr = simulate(v, act, preset.x0, opt);

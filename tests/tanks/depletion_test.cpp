@@ -85,7 +85,7 @@ Eigen::VectorXd vehicle_x0() {
 SimulationOptions options(double stop, std::vector<EventFunction> events = {}) {
   SimulationOptions o;
   o.cvode.stop_time = stop;
-  o.cvode.output = CvodeGrid{.dt = 0.0, .count = 200};
+  o.cvode.output = OutputGrid{.dt = 0.0, .count = 200};
   o.events = std::move(events);
   return o;
 }
@@ -378,7 +378,7 @@ TEST(Depletion, ReadmeSnippetRunsToBurnOut) {
               (406.0 - plant.residual_mass()) / (body.F / (315.0 * kStandardGravity)), 1e-6);
 }
 
-// A reporting policy (the report of an Actuated law: flags and columns).
+// A reporting policy (the report of an ExactInversion law: flags and columns).
 struct Reporting {
   template <class D>
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {

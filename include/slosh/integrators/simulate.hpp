@@ -75,12 +75,12 @@ inline void check_trajectory_fits(const CvodeOptions& o, double t0, Eigen::Index
   double samples = 0.0;
   const char* field = "output.count";
   double value = 0.0;
-  if (const auto* grid = std::get_if<CvodeGrid>(&o.output)) {
+  if (const auto* grid = std::get_if<OutputGrid>(&o.output)) {
     samples = grid->count > 0 ? static_cast<double>(grid->count) + 1.0
                               : (o.stop_time - t0) / grid->dt + 2.0;
     field = grid->count > 0 ? "output.count" : "output.dt";
     value = grid->count > 0 ? static_cast<double>(grid->count) : grid->dt;
-  } else if (std::holds_alternative<CvodeEveryStep>(o.output)) {
+  } else if (std::holds_alternative<OutputEveryStep>(o.output)) {
     return;  // bounded by max_steps only as the run goes; an observer can stream it
   }
   const double bytes = samples * (8.0 * static_cast<double>(n) + 200.0);
@@ -219,16 +219,16 @@ Trajectory simulate(const V& vehicle, const P& policy, const Eigen::VectorXd& x0
 }
 
 /// The thesis's way of simulating a transformed-input policy (CommandedAccelerationPlant with
-/// CommandedAcceleration): the plant follows (u1, u2) exactly; delta and M are computed and
+/// CommandedAccelerationPolicy): the plant follows (u1, u2) exactly; delta and M are computed and
 /// reported and every sample where no real gimbal angle realizes the command is flagged
-/// `infeasible`. Never the default; see Actuated for the physical plant with actuator limits.
+/// `infeasible`. Never the default; see ExactInversion for the physical plant with actuator limits.
 template <Plant V, TransformedPolicy TP, class Observer = std::nullptr_t>
 Trajectory simulate_commanded_acceleration(const V& vehicle, const TP& policy,
                                            const Eigen::VectorXd& x0,
                                            const SimulationOptions& options = {},
                                            Observer&& observer = nullptr) {
   const CommandedAccelerationPlant<V> plant(vehicle);
-  return simulate(plant, CommandedAcceleration<V, TP>(vehicle, policy), x0, options,
+  return simulate(plant, CommandedAccelerationPolicy<V, TP>(vehicle, policy), x0, options,
                   std::forward<Observer>(observer));
 }
 
