@@ -16,7 +16,6 @@
 
 namespace slosh::bench {
 
-
 /// Inputs used throughout: delta = 0.01 rad, M = 10 N m.
 inline constexpr double kDelta = 0.01;
 inline constexpr double kMoment = 10.0;

@@ -4,5 +4,6 @@
 
 namespace {
 [[maybe_unused]] const int registered =
-    slosh::bench::register_rhs_all<&slosh::samples::mass_spring_n_modes, 1, 2, 4, 8, 16, 32>("mass_spring");
+    slosh::bench::register_rhs_all<&slosh::samples::mass_spring_n_modes, 1, 2, 4, 8, 16, 32>(
+        "mass_spring");
 }  // namespace

@@ -32,9 +32,9 @@ CvodeOptions burn_options();
 
 /// Result of one library run.
 struct LibraryRun {
-  Eigen::VectorXd x;   ///< state at stop_time
-  IntegratorStats stats;    ///< integrator statistics (total_rhs_evals includes Jacobian RHS calls)
-  double seconds = 0;  ///< wall time of the simulate() / simulate_commanded_acceleration() call
+  Eigen::VectorXd x;      ///< state at stop_time
+  IntegratorStats stats;  ///< integrator statistics (total_rhs_evals includes Jacobian RHS calls)
+  double seconds = 0;     ///< wall time of the simulate() / simulate_commanded_acceleration() call
 };
 
 /// One simulation of the case with the given options from x0. The vehicle and the policy are

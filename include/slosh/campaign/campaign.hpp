@@ -205,10 +205,9 @@ inline std::vector<float> envelope_of(const Scenario& s, const Trajectory& tr) {
     if (has_policy)
       e[n + i] = interpolate_sample(
           tr.t, t, [&](std::size_t k) { return felt_inputs(tr.policy[k]).delta * deg; });
-    e[2 * n + i] = interpolate_sample(
-        tr.t, t, [&](std::size_t k) {
-          return tr.x[k].segment(Planar::kRigidStates, s.modes).cwiseAbs().maxCoeff();
-        });
+    e[2 * n + i] = interpolate_sample(tr.t, t, [&](std::size_t k) {
+      return tr.x[k].segment(Planar::kRigidStates, s.modes).cwiseAbs().maxCoeff();
+    });
   }
   return e;
 }

@@ -130,12 +130,13 @@ inline CommonIndices add_common(ParameterList& l, const RigidBody& b, const Eige
   const char* units[] = {"m/s", "m/s", "rad", "rad/s"};
   for (int i = 0; i < 4; ++i) c.x0.push_back(l.add(names[i], x0(i), units[i], "initial state"));
   for (std::size_t n = 0; n < modes; ++n)
-    c.x0.push_back(l.add("x0.eta[" + std::to_string(n) + "]", x0(Planar::kRigidStates + static_cast<Eigen::Index>(n)),
-                         eta_unit, "initial slosh coordinate"));
+    c.x0.push_back(l.add("x0.eta[" + std::to_string(n) + "]",
+                         x0(Planar::kRigidStates + static_cast<Eigen::Index>(n)), eta_unit,
+                         "initial slosh coordinate"));
   for (std::size_t n = 0; n < modes; ++n)
     c.x0.push_back(l.add("x0.eta_dot[" + std::to_string(n) + "]",
-                         x0(Planar::kRigidStates + static_cast<Eigen::Index>(modes + n)), std::string(eta_unit) + "/s",
-                         "initial slosh rate"));
+                         x0(Planar::kRigidStates + static_cast<Eigen::Index>(modes + n)),
+                         std::string(eta_unit) + "/s", "initial slosh rate"));
   c.delta_bias = l.add("actuator.delta_bias", 0.0, "rad", "thrust misalignment");
   c.delta_scale = l.add("actuator.delta_scale", 1.0, "1", "gimbal gain (1 + gain error)");
   c.moment_bias = l.add("actuator.moment_bias", 0.0, "N m", "pitching-moment bias");

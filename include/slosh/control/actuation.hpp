@@ -239,13 +239,13 @@ class ExactInversion {
   /// `const V& vehicle()`, `gimbal_path()` and `state_size()`), held by pointer: it must
   /// outlive the policy.
   template <class P>
-    requires(!std::is_same_v<P, V> && requires(const P& p) {
-      { p.vehicle() } -> std::same_as<const V&>;
-      { p.gimbal_path() } -> std::same_as<GimbalPath>;
-      { p.state_size() } -> std::convertible_to<Eigen::Index>;
-    })
-  ExactInversion(const P& plant, TP policy, ActuatorLimits limits = {},
-                 OnLimit on_limit = OnLimit::kSaturate)
+  requires(!std::is_same_v<P, V> &&
+           requires(const P& p) {
+             { p.vehicle() } -> std::same_as<const V&>;
+             { p.gimbal_path() } -> std::same_as<GimbalPath>;
+             { p.state_size() } -> std::convertible_to<Eigen::Index>;
+           }) ExactInversion(const P& plant, TP policy, ActuatorLimits limits = {},
+                             OnLimit on_limit = OnLimit::kSaturate)
       : ExactInversion(plant.vehicle(), std::move(policy), limits, on_limit) {
     path_ = plant.gimbal_path();
     state_size_ = plant.state_size();
@@ -255,8 +255,9 @@ class ExactInversion {
   /// Temporaries are not accepted: the policy keeps a pointer to the vehicle.
   ExactInversion(const V&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate) = delete;
   template <class P>
-    requires(!std::is_same_v<P, V> && requires(const P& p) { p.gimbal_path(); })
-  ExactInversion(const P&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate) = delete;
+  requires(!std::is_same_v<P, V> && requires(const P& p) { p.gimbal_path(); })
+      ExactInversion(const P&&, TP, ActuatorLimits = {}, OnLimit = OnLimit::kSaturate)
+  = delete;
 
   /// True when built from a plant whose vehicle does not feel the command itself (a
   /// rate-limited gimbal, a delay).
@@ -320,8 +321,9 @@ class ExactInversion {
  private:
   // The command at a state whose size has been checked.
   template <class D>
-  Inputs<typename D::Scalar> apply(double t, const Eigen::MatrixBase<D>& x,
-                                   const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms) const {
+  Inputs<typename D::Scalar> apply(
+      double t, const Eigen::MatrixBase<D>& x,
+      const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms) const {
     const auto r = realize_at(terms, x, policy_(t, x));
     if (on_limit_ == OnLimit::kThrow && r.saturated) throw_limit(t, r);
     return r.applied;
@@ -374,7 +376,7 @@ class ExactInversion {
   ActuatorLimits limits_;
   OnLimit on_limit_;
   GimbalPath path_{};
-  Eigen::Index state_size_ = -1;            // the plant's; -1: the vehicle's
+  Eigen::Index state_size_ = -1;               // the plant's; -1: the vehicle's
   const char* plant_name_ = "wrapping plant";  // the plant's kPlantName, for messages
 };
 

@@ -30,7 +30,8 @@ class Limited {
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
     using S = typename D::Scalar;
     const Inputs<S> u = policy_(t, x);
-    return {clamp_symmetric<S>(u.delta, limits_.delta_max), clamp_symmetric<S>(u.M, limits_.moment_max)};
+    return {clamp_symmetric<S>(u.delta, limits_.delta_max),
+            clamp_symmetric<S>(u.M, limits_.moment_max)};
   }
 
   PolicySample report(double t, const Eigen::VectorXd& x) const {

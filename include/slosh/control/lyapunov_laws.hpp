@@ -74,16 +74,21 @@ class MassSpringLyapunov {
 
   /// V(x) (3.39).
   double V(const Eigen::VectorXd& x) const {
-    return 0.5 * (g_.p1 * x(Planar::kVz) * x(Planar::kVz) + g_.p2 * x(Planar::kTheta) * x(Planar::kTheta) + g_.p3 * x(Planar::kThetaDot) * x(Planar::kThetaDot));
+    return 0.5 * (g_.p1 * x(Planar::kVz) * x(Planar::kVz) +
+                  g_.p2 * x(Planar::kTheta) * x(Planar::kTheta) +
+                  g_.p3 * x(Planar::kThetaDot) * x(Planar::kThetaDot));
   }
   /// dV/dt = grad V . x_dot along any motion (3.40).
   double V_dot(const Eigen::VectorXd& x, const Eigen::VectorXd& xdot) const {
-    return g_.p1 * x(Planar::kVz) * xdot(Planar::kVz) + g_.p2 * x(Planar::kTheta) * x(Planar::kThetaDot) + g_.p3 * x(Planar::kThetaDot) * xdot(Planar::kThetaDot);
+    return g_.p1 * x(Planar::kVz) * xdot(Planar::kVz) +
+           g_.p2 * x(Planar::kTheta) * x(Planar::kThetaDot) +
+           g_.p3 * x(Planar::kThetaDot) * xdot(Planar::kThetaDot);
   }
   /// The value the corrected law guarantees in the transformed-input loop:
   /// -p1 M1 v_z^2 - M2 theta_dot^2.
   double V_dot_guaranteed(const Eigen::VectorXd& x) const {
-    return -g_.p1 * g_.M1 * x(Planar::kVz) * x(Planar::kVz) - g_.M2 * x(Planar::kThetaDot) * x(Planar::kThetaDot);
+    return -g_.p1 * g_.M1 * x(Planar::kVz) * x(Planar::kVz) -
+           g_.M2 * x(Planar::kThetaDot) * x(Planar::kThetaDot);
   }
 
   std::vector<std::string> extra_names() const { return {"V", "V_dot"}; }
@@ -155,7 +160,8 @@ class PendulumLyapunov {
     using S = typename D::Scalar;
     using std::cos;
     using std::sin;
-    const S vx = x(Planar::kVx), vz = x(Planar::kVz), th = x(Planar::kTheta), w = x(Planar::kThetaDot), psi = x(kPsi), psid = x(kPsiDot);
+    const S vx = x(Planar::kVx), vz = x(Planar::kVz), th = x(Planar::kTheta),
+            w = x(Planar::kThetaDot), psi = x(kPsi), psid = x(kPsiDot);
     TransformedInputs<S> u;
     u.u1 = -g_.T1 * (g_.q1 * vz - g_.q3 * k_ * (w + psid) * cos(psi));
     u.u2 = -g_.T2 * w -
@@ -165,18 +171,24 @@ class PendulumLyapunov {
 
   double V(const Eigen::VectorXd& x) const {
     const double w = x(Planar::kThetaDot), s = x(Planar::kThetaDot) + x(kPsiDot);
-    return 0.5 * g_.q1 * x(Planar::kVz) * x(Planar::kVz) + 0.5 * g_.q2 * x(Planar::kTheta) * x(Planar::kTheta) +
+    return 0.5 * g_.q1 * x(Planar::kVz) * x(Planar::kVz) +
+           0.5 * g_.q2 * x(Planar::kTheta) * x(Planar::kTheta) +
            g_.q3 * (k_ * ax_ * (1.0 - std::cos(x(kPsi))) + 0.5 * s * s) + 0.5 * w * w;
   }
   double V_dot(const Eigen::VectorXd& x, const Eigen::VectorXd& xdot) const {
-    const double s = x(Planar::kThetaDot) + x(kPsiDot), sd = xdot(Planar::kThetaDot) + xdot(kPsiDot);
-    return g_.q1 * x(Planar::kVz) * xdot(Planar::kVz) + g_.q2 * x(Planar::kTheta) * x(Planar::kThetaDot) +
-           g_.q3 * (k_ * ax_ * std::sin(x(kPsi)) * x(kPsiDot) + s * sd) + x(Planar::kThetaDot) * xdot(Planar::kThetaDot);
+    const double s = x(Planar::kThetaDot) + x(kPsiDot),
+                 sd = xdot(Planar::kThetaDot) + xdot(kPsiDot);
+    return g_.q1 * x(Planar::kVz) * xdot(Planar::kVz) +
+           g_.q2 * x(Planar::kTheta) * x(Planar::kThetaDot) +
+           g_.q3 * (k_ * ax_ * std::sin(x(kPsi)) * x(kPsiDot) + s * sd) +
+           x(Planar::kThetaDot) * xdot(Planar::kThetaDot);
   }
   /// The value the law guarantees (see the class comment).
   double V_dot_guaranteed(const Eigen::VectorXd& x) const {
-    const double b = g_.q1 * x(Planar::kVz) - g_.q3 * k_ * (x(Planar::kThetaDot) + x(kPsiDot)) * std::cos(x(kPsi));
-    return -g_.T1 * b * b - g_.T2 * x(Planar::kThetaDot) * x(Planar::kThetaDot) - g_.q3 * eps_ * x(kPsiDot) * x(kPsiDot);
+    const double b = g_.q1 * x(Planar::kVz) -
+                     g_.q3 * k_ * (x(Planar::kThetaDot) + x(kPsiDot)) * std::cos(x(kPsi));
+    return -g_.T1 * b * b - g_.T2 * x(Planar::kThetaDot) * x(Planar::kThetaDot) -
+           g_.q3 * eps_ * x(kPsiDot) * x(kPsiDot);
   }
   std::vector<std::string> extra_names() const { return {"V", "V_dot"}; }
   Eigen::VectorXd extra_values(double, const Eigen::VectorXd& x,

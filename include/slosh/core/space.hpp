@@ -53,7 +53,7 @@ struct Planar {
 
   /// Column names of the rigid states, in state order.
   static constexpr std::array<std::string_view, kRigidStates> kRigidNames{"v_x", "v_z", "theta",
-                                                                         "theta_dot"};
+                                                                          "theta_dot"};
 
   /// Generalized speeds of the rigid body, (v_x, v_z, theta_dot) [m/s, m/s, rad/s].
   template <class Scalar>

@@ -36,13 +36,12 @@ S clamp_symmetric(const S& v, double bound) {
 /// Number of states for N slosh coordinates: [v_x, v_z, theta, theta_dot, eta_1..eta_N,
 /// eta_dot_1..eta_dot_N], i.e. 4 + 2N (Eigen::Dynamic when N is).
 template <int N>
-inline constexpr int kStateSize =
-    (N == Eigen::Dynamic) ? Eigen::Dynamic : Planar::kRigidStates + 2 * N;
+inline constexpr int kStateSize = (N == Eigen::Dynamic) ? Eigen::Dynamic
+                                                        : Planar::kRigidStates + 2 * N;
 
 /// Number of generalized velocities [v_x, v_z, theta_dot, eta_dot_1..eta_dot_N], i.e. 3 + N.
 template <int N>
-inline constexpr int kDofSize =
-    (N == Eigen::Dynamic) ? Eigen::Dynamic : Planar::kVelocities + N;
+inline constexpr int kDofSize = (N == Eigen::Dynamic) ? Eigen::Dynamic : Planar::kVelocities + N;
 
 /// State vector of a vehicle with N slosh coordinates (see kStateSize for the layout).
 /// Units: v_x, v_z in m/s (velocity of the tank centre in body axes), theta in rad,

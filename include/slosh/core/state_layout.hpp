@@ -35,12 +35,13 @@ class StateLayout {
   /// std::invalid_argument unless names.size() == Sp::kRigidStates + 2 * coordinates.
   StateLayout(Eigen::Index coordinates, std::vector<std::string> names)
       : coordinates_(coordinates), names_(std::move(names)) {
-    if (coordinates < 0) throw_invalid("StateLayout.coordinates", static_cast<double>(coordinates), "must be >= 0");
+    if (coordinates < 0)
+      throw_invalid("StateLayout.coordinates", static_cast<double>(coordinates), "must be >= 0");
     const Eigen::Index expected = Sp::kRigidStates + 2 * coordinates;
     if (static_cast<Eigen::Index>(names_.size()) != expected)
-      throw_invalid("StateLayout.names.size()", static_cast<double>(names_.size()),
-                    "must equal the rigid states plus 2 x coordinates = " +
-                        std::to_string(expected));
+      throw_invalid(
+          "StateLayout.names.size()", static_cast<double>(names_.size()),
+          "must equal the rigid states plus 2 x coordinates = " + std::to_string(expected));
   }
 
   /// This layout with extra states appended (one name each), e.g. a gimbal angle.

@@ -39,13 +39,13 @@ enum class Axis {
 /// (psi_n, gamma); columns of F*, G0..G2 are [x (m), psi (rad)]; rows of G* are [F_x (N), M_y (N
 /// m)].
 struct LinearTankModel {
-  Eigen::MatrixXd M, C, K;                    ///< nq x nq mass, damping, stiffness
-  Eigen::MatrixXd F0, F1, F2;                 ///< nq x 2 forcing by u, u_dot, u_ddot
-  Eigen::MatrixXd Gq, Gv;                     ///< 2 x nq output by q, q_dot
-  Eigen::MatrixXd G0, G1, G2;                 ///< 2 x 2 output by u, u_dot, u_ddot
+  Eigen::MatrixXd M, C, K;     ///< nq x nq mass, damping, stiffness
+  Eigen::MatrixXd F0, F1, F2;  ///< nq x 2 forcing by u, u_dot, u_ddot
+  Eigen::MatrixXd Gq, Gv;      ///< 2 x nq output by q, q_dot
+  Eigen::MatrixXd G0, G1, G2;  ///< 2 x 2 output by u, u_dot, u_ddot
   /// names of q (PrescribedMotionTank::coordinate_names())
   std::vector<std::string> coordinate_names;
-  double fuel_mass = 0.0;                     ///< m_f [kg]
+  double fuel_mass = 0.0;  ///< m_f [kg]
 
   /// Number of coordinates nq.
   Eigen::Index coordinates() const { return M.rows(); }

@@ -31,10 +31,10 @@ struct PointKinematics {
 /// velocity-product acceleration (q_dot^T Hx q_dot, q_dot^T Hz q_dot).
 template <class Scalar, int K>
 struct PointKinematicsN {
-  Scalar x, z;                      ///< position [m]
-  Eigen::Matrix<Scalar, 2, K> J;    ///< d(x, z)/dq
-  Eigen::Matrix<Scalar, K, K> Hx;   ///< d2 x / dq2
-  Eigen::Matrix<Scalar, K, K> Hz;   ///< d2 z / dq2
+  Scalar x, z;                     ///< position [m]
+  Eigen::Matrix<Scalar, 2, K> J;   ///< d(x, z)/dq
+  Eigen::Matrix<Scalar, K, K> Hx;  ///< d2 x / dq2
+  Eigen::Matrix<Scalar, K, K> Hz;  ///< d2 z / dq2
 };
 
 /// The kinematics type of an element with K coordinates: PointKinematics for K = 1.
@@ -77,14 +77,16 @@ concept HasParameters = requires {
 template <class E>
 concept HasDof = requires {
   { E::kDof } -> std::convertible_to<int>;
-} && (E::kDof >= 1 && E::kDof <= kMaxElementDof);
+}
+&&(E::kDof >= 1 && E::kDof <= kMaxElementDof);
 /// `static constexpr std::array<std::string_view, kDof> kNames`: the column prefix of each of
 /// its coordinates (e.g. {"s"}: columns s_1, s_1_dot; n is the element's 1-based index in the
 /// vehicle).
 template <class E>
 concept HasName = requires {
   { E::kNames[0] } -> std::convertible_to<std::string_view>;
-} && (std::tuple_size_v<std::remove_cvref_t<decltype(E::kNames)>> == E::kDof);
+}
+&&(std::tuple_size_v<std::remove_cvref_t<decltype(E::kNames)>> == E::kDof);
 /// `static std::array<double, kDof> inertia_coupling(const Parameters&)`: the element's inertia
 /// coupling G, d(absolute angle of its inertia)/d(q_dot) beyond theta_dot: its inertia turns at
 /// theta_dot + G q_dot (mass-spring: 0, it turns with the vehicle; pendulum: 1, with theta +

@@ -4,13 +4,13 @@
 #pragma once
 
 #include <array>
-#include <cstddef>
-#include <tuple>
-#include <utility>
 #include <cmath>
+#include <cstddef>
 #include <span>
 #include <string>
+#include <tuple>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -71,15 +71,16 @@ struct Elements {
   static constexpr int kCount = N;
   static constexpr int kCoordinates = N == Eigen::Dynamic ? Eigen::Dynamic : N * E::kDof;
   /// The group's parameter storage: an array for fixed N, a vector otherwise.
-  using Storage =
-      std::conditional_t<N == Eigen::Dynamic, std::vector<Parameters>,
-                         std::array<Parameters, static_cast<std::size_t>(N == Eigen::Dynamic ? 1 : N)>>;
+  using Storage = std::conditional_t<
+      N == Eigen::Dynamic, std::vector<Parameters>,
+      std::array<Parameters, static_cast<std::size_t>(N == Eigen::Dynamic ? 1 : N)>>;
 };
 
 namespace detail {
 /// Sum of compile-time sizes, Eigen::Dynamic if any is.
 template <int... Ns>
-inline constexpr int kSumOrDynamic = ((Ns == Eigen::Dynamic) || ...) ? Eigen::Dynamic : (0 + ... + Ns);
+inline constexpr int kSumOrDynamic = ((Ns == Eigen::Dynamic) || ...) ? Eigen::Dynamic
+                                                                     : (0 + ... + Ns);
 }  // namespace detail
 
 /// Result of Fuel::response() (and Vehicle::fuel_response()).
@@ -117,7 +118,8 @@ class FuelOf {
   static constexpr int kCoordinates = detail::kSumOrDynamic<Groups::kCoordinates...>;
   /// The element kind of a single-group fuel (void for several groups).
   using ElementKind =
-      std::conditional_t<kGroups == 1, typename std::tuple_element_t<0, std::tuple<Groups...>>::Element, void>;
+      std::conditional_t<kGroups == 1,
+                         typename std::tuple_element_t<0, std::tuple<Groups...>>::Element, void>;
   /// The group type of group g.
   template <std::size_t g>
   using Group = std::tuple_element_t<g, std::tuple<Groups...>>;
@@ -129,8 +131,7 @@ class FuelOf {
   /// when N is fixed).
   /// @param fixed_required demand m0 > 0 (mass-spring models always carry a fixed mass).
   FuelOf(const FixedMass& fixed, std::span<const typename Group<0>::Parameters> modes,
-         bool fixed_required)
-    requires(kGroups == 1)
+         bool fixed_required) requires(kGroups == 1)
       : fixed_(fixed) {
     validate(fixed_, fixed_required);
     store<0>(modes, /*check=*/true, "modes.size()");
@@ -150,8 +151,7 @@ class FuelOf {
   /// Library-internal: the fuel from parameters the caller has already validated (no checks,
   /// no allocation for fixed sizes), e.g. tanks::DepletingVehicle's right-hand side.
   FuelOf(detail::Trusted, const FixedMass& fixed,
-         std::span<const typename Group<0>::Parameters> modes)
-    requires(kGroups == 1)
+         std::span<const typename Group<0>::Parameters> modes) requires(kGroups == 1)
       : fixed_(fixed) {
     store<0>(modes, /*check=*/false, "");
   }
@@ -161,7 +161,9 @@ class FuelOf {
   /// Number of slosh elements (every group).
   Eigen::Index element_count() const {
     return std::apply(
-        [](const auto&... st) { return (Eigen::Index(0) + ... + static_cast<Eigen::Index>(st.size())); },
+        [](const auto&... st) {
+          return (Eigen::Index(0) + ... + static_cast<Eigen::Index>(st.size()));
+        },
         params_);
   }
   /// Number of slosh coordinates nq (sum of every element's kDof).
@@ -177,8 +179,7 @@ class FuelOf {
   const FixedMass& fixed() const { return fixed_; }
   /// Parameters of element n (0-based) of a single-group fuel.
   template <std::size_t G = 0>
-    requires(kGroups == 1)
-  const typename Group<G>::Parameters& mode(Eigen::Index n) const {
+  requires(kGroups == 1) const typename Group<G>::Parameters& mode(Eigen::Index n) const {
     return std::get<0>(params_)[static_cast<std::size_t>(n)];
   }
   /// The parameters of group g.
@@ -201,13 +202,15 @@ class FuelOf {
   StateLayout<Sp> layout() const {
     std::vector<std::string> names(Sp::kRigidNames.begin(), Sp::kRigidNames.end());
     std::vector<std::string> rates;
-    for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index n, Eigen::Index) {
-      for (int i = 0; i < E::kDof; ++i) {
-        std::string c = std::string(E::kNames[static_cast<std::size_t>(i)]) + "_" + std::to_string(n + 1);
-        names.push_back(c);
-        rates.push_back(c + "_dot");
-      }
-    });
+    for_each_element(
+        [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index n, Eigen::Index) {
+          for (int i = 0; i < E::kDof; ++i) {
+            std::string c =
+                std::string(E::kNames[static_cast<std::size_t>(i)]) + "_" + std::to_string(n + 1);
+            names.push_back(c);
+            rates.push_back(c + "_dot");
+          }
+        });
     names.insert(names.end(), rates.begin(), rates.end());
     return StateLayout<Sp>(coordinate_count(), std::move(names));
   }
@@ -215,18 +218,16 @@ class FuelOf {
   /// Fuel mass m0 + sum m_n [kg] (Eq. (3.4)).
   double mass() const {
     double mf = fixed_.m0;
-    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index) {
-      mf += E::mass(p);
-    });
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index,
+                                  Eigen::Index) { mf += E::mass(p); });
     return mf;
   }
   /// First moment about the tank centre with every element at rest, m0 L0 + sum m_n x_n(0)
   /// [kg m] (Eq. (3.5), errata E1).
   double first_moment_at_rest() const {
     double s = fixed_.m0 * fixed_.L0;
-    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index) {
-      s += E::mass(p) * E::rest_x(p);
-    });
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index,
+                                  Eigen::Index) { s += E::mass(p) * E::rest_x(p); });
     return s;
   }
 
@@ -235,11 +236,12 @@ class FuelOf {
   Eigen::Matrix<typename DX::Scalar, 2, 1> mass_centre(const Eigen::MatrixBase<DX>& x) const {
     using Scalar = typename DX::Scalar;
     Scalar sx(fixed_.m0 * fixed_.L0), sz(0);
-    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
-      const auto kin = E::kinematics(p, coordinates<E>(x, Sp::kRigidStates + k));
-      sx += E::mass(p) * kin.x;
-      sz += E::mass(p) * kin.z;
-    });
+    for_each_element(
+        [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+          const auto kin = E::kinematics(p, coordinates<E>(x, Sp::kRigidStates + k));
+          sx += E::mass(p) * kin.x;
+          sz += E::mass(p) * kin.z;
+        });
     return Eigen::Matrix<Scalar, 2, 1>(sx / mass(), sz / mass());
   }
 
@@ -247,9 +249,10 @@ class FuelOf {
   template <class DX>
   typename DX::Scalar potential_energy(const Eigen::MatrixBase<DX>& x) const {
     typename DX::Scalar U(0);
-    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
-      U += E::potential(p, coordinates<E>(x, Sp::kRigidStates + k));
-    });
+    for_each_element(
+        [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+          U += E::potential(p, coordinates<E>(x, Sp::kRigidStates + k));
+        });
     return U;
   }
 
@@ -258,9 +261,10 @@ class FuelOf {
   typename DX::Scalar dissipation_power(const Eigen::MatrixBase<DX>& x) const {
     typename DX::Scalar P(0);
     const Eigen::Index nq = coordinate_count();
-    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
-      P += E::dissipation(p, coordinates<E>(x, Sp::kRigidStates + nq + k));
-    });
+    for_each_element(
+        [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+          P += E::dissipation(p, coordinates<E>(x, Sp::kRigidStates + nq + k));
+        });
     return P;
   }
 
@@ -289,16 +293,17 @@ class FuelOf {
     t.b.setZero();
     add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, Scalar(x(Sp::kVx)), Scalar(x(Sp::kVz)),
                     Scalar(x(Sp::kThetaDot)), t.A, t.b);
-    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
-      if constexpr (E::kDof == 1) {
-        const ElementTerms<Scalar> e = element_terms_1<E>(x, p, k, nq, t.A, t.b);
-        t.B.col(k) = e.B;
-        t.D(k) = e.D;
-        t.q(k) = e.q;
-      } else {
-        element_terms_n<E>(x, p, k, nq, t);
-      }
-    });
+    for_each_element(
+        [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+          if constexpr (E::kDof == 1) {
+            const ElementTerms<Scalar> e = element_terms_1<E>(x, p, k, nq, t.A, t.b);
+            t.B.col(k) = e.B;
+            t.D(k) = e.D;
+            t.q(k) = e.q;
+          } else {
+            element_terms_n<E>(x, p, k, nq, t);
+          }
+        });
     mirror_lower(t.A);
   }
 
@@ -307,18 +312,19 @@ class FuelOf {
   template <class Scalar, class Out>
   void slosh_accelerations(const FuelTerms<Scalar, kCoordinates>& t,
                            const Eigen::Matrix<Scalar, 3, 1>& r, Out&& out) const {
-    for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
-      if constexpr (E::kDof == 1) {
-        out(k) = (t.q(k) - t.B.col(k).dot(r)) / t.D(k);
-      } else {
-        static_assert(E::kDof == 2);
-        const Scalar r0 = t.q(k) - t.B.col(k).dot(r), r1 = t.q(k + 1) - t.B.col(k + 1).dot(r);
-        const Scalar d00 = t.D(k), d01 = t.Doff(k), d11 = t.D(k + 1);
-        const Scalar det = d00 * d11 - d01 * d01;
-        out(k) = (d11 * r0 - d01 * r1) / det;
-        out(k + 1) = (d00 * r1 - d01 * r0) / det;
-      }
-    });
+    for_each_element(
+        [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
+          if constexpr (E::kDof == 1) {
+            out(k) = (t.q(k) - t.B.col(k).dot(r)) / t.D(k);
+          } else {
+            static_assert(E::kDof == 2);
+            const Scalar r0 = t.q(k) - t.B.col(k).dot(r), r1 = t.q(k + 1) - t.B.col(k + 1).dot(r);
+            const Scalar d00 = t.D(k), d01 = t.Doff(k), d11 = t.D(k + 1);
+            const Scalar det = d00 * d11 - d01 * d01;
+            out(k) = (d11 * r0 - d01 * r1) / det;
+            out(k + 1) = (d00 * r1 - d01 * r0) / det;
+          }
+        });
   }
 
   /// Folds every element into the 3x3 Schur complement of the arrowhead mass matrix:
@@ -344,20 +350,21 @@ class FuelOf {
       c(1) -= g1 * qn;
       c(2) -= g2 * qn;
     };
-    for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
-      if constexpr (E::kDof == 1) {
-        const Scalar inv_d = 1.0 / t.D(k);
-        fold(inv_d, t.B(0, k), t.B(1, k), t.B(2, k), t.q(k));
-      } else {
-        static_assert(E::kDof == 2);
-        // D = L diag(d0, d1) L^T with L = [1 0; l 1]: B D^-1 B^T = C diag(1/d) C^T with
-        // C = B L^-T = [b0, b1 - l b0], and D^-1 q = L^-T diag(1/d) (q0, q1 - l q0).
-        const Scalar d0 = t.D(k), l = t.Doff(k) / d0, d1 = t.D(k + 1) - l * t.Doff(k);
-        fold(1.0 / d0, t.B(0, k), t.B(1, k), t.B(2, k), t.q(k));
-        fold(1.0 / d1, t.B(0, k + 1) - l * t.B(0, k), t.B(1, k + 1) - l * t.B(1, k),
-             t.B(2, k + 1) - l * t.B(2, k), t.q(k + 1) - l * t.q(k));
-      }
-    });
+    for_each_element(
+        [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
+          if constexpr (E::kDof == 1) {
+            const Scalar inv_d = 1.0 / t.D(k);
+            fold(inv_d, t.B(0, k), t.B(1, k), t.B(2, k), t.q(k));
+          } else {
+            static_assert(E::kDof == 2);
+            // D = L diag(d0, d1) L^T with L = [1 0; l 1]: B D^-1 B^T = C diag(1/d) C^T with
+            // C = B L^-T = [b0, b1 - l b0], and D^-1 q = L^-T diag(1/d) (q0, q1 - l q0).
+            const Scalar d0 = t.D(k), l = t.Doff(k) / d0, d1 = t.D(k + 1) - l * t.Doff(k);
+            fold(1.0 / d0, t.B(0, k), t.B(1, k), t.B(2, k), t.q(k));
+            fold(1.0 / d1, t.B(0, k + 1) - l * t.B(0, k), t.B(1, k + 1) - l * t.B(1, k),
+                 t.B(2, k + 1) - l * t.B(2, k), t.q(k + 1) - l * t.q(k));
+          }
+        });
   }
 
   /// The fuel response (see response(x, r)) from precomputed terms.
@@ -422,10 +429,12 @@ class FuelOf {
   /// one-coordinate elements; adds its rigid-body block to the lower triangle of A (the caller
   /// mirrors it, see mirror_lower()) and its velocity-product force to rhs.
   template <class DX, class Scalar>
-    requires(kGroups == 1 && kScalarElements)
-  ElementTerms<Scalar> element_terms(const Eigen::MatrixBase<DX>& x, Eigen::Index n,
-                                     Eigen::Matrix<Scalar, 3, 3>& A,
-                                     Eigen::Matrix<Scalar, 3, 1>& rhs) const {
+  requires(kGroups == 1 &&
+           kScalarElements) ElementTerms<Scalar> element_terms(const Eigen::MatrixBase<DX>& x,
+                                                               Eigen::Index n,
+                                                               Eigen::Matrix<Scalar, 3, 3>& A,
+                                                               Eigen::Matrix<Scalar, 3, 1>& rhs)
+  const {
     return element_terms_1<typename Group<0>::Element>(x, mode(n), n, coordinate_count(), A, rhs);
   }
 
@@ -436,23 +445,25 @@ class FuelOf {
     using Scalar = typename DX::Scalar;
     const Eigen::Index nq = coordinate_count();
     const Scalar vx = x(Sp::kVx), vz = x(Sp::kVz), w = x(Sp::kThetaDot);
-    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
-      const std::array<double, E::kDof> G = E::inertia_coupling(p);
-      if constexpr (E::kDof == 1) {
-        const Scalar ed = x(Sp::kRigidStates + nq + k);
-        const auto kin = E::kinematics(p, Scalar(x(Sp::kRigidStates + k)));
-        f(E::mass(p), E::inertia(p), Scalar(w + G[0] * ed), kin.x, kin.z,
-          Scalar(vx + w * kin.z + kin.dx * ed), Scalar(vz - w * kin.x + kin.dz * ed));
-      } else {
-        const Eigen::Matrix<Scalar, E::kDof, 1> qd = x.template segment<E::kDof>(Sp::kRigidStates + nq + k);
-        const auto kin = E::kinematics(p, coordinates<E>(x, Sp::kRigidStates + k));
-        Scalar om = w;
-        for (int i = 0; i < E::kDof; ++i) om += G[static_cast<std::size_t>(i)] * qd(i);
-        const Scalar rx = kin.J.row(0).dot(qd), rz = kin.J.row(1).dot(qd);
-        f(E::mass(p), E::inertia(p), om, kin.x, kin.z, Scalar(vx + w * kin.z + rx),
-          Scalar(vz - w * kin.x + rz));
-      }
-    });
+    for_each_element(
+        [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+          const std::array<double, E::kDof> G = E::inertia_coupling(p);
+          if constexpr (E::kDof == 1) {
+            const Scalar ed = x(Sp::kRigidStates + nq + k);
+            const auto kin = E::kinematics(p, Scalar(x(Sp::kRigidStates + k)));
+            f(E::mass(p), E::inertia(p), Scalar(w + G[0] * ed), kin.x, kin.z,
+              Scalar(vx + w * kin.z + kin.dx * ed), Scalar(vz - w * kin.x + kin.dz * ed));
+          } else {
+            const Eigen::Matrix<Scalar, E::kDof, 1> qd =
+                x.template segment<E::kDof>(Sp::kRigidStates + nq + k);
+            const auto kin = E::kinematics(p, coordinates<E>(x, Sp::kRigidStates + k));
+            Scalar om = w;
+            for (int i = 0; i < E::kDof; ++i) om += G[static_cast<std::size_t>(i)] * qd(i);
+            const Scalar rx = kin.J.row(0).dot(qd), rz = kin.J.row(1).dot(qd);
+            f(E::mass(p), E::inertia(p), om, kin.x, kin.z, Scalar(vx + w * kin.z + rx),
+              Scalar(vz - w * kin.x + rz));
+          }
+        });
   }
 
  private:
@@ -557,9 +568,8 @@ class FuelOf {
   }
 
   void validate_elements() const {
-    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index n, Eigen::Index) {
-      E::validate(p, static_cast<long>(n));
-    });
+    for_each_element([&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index n,
+                                  Eigen::Index) { E::validate(p, static_cast<long>(n)); });
   }
 
   template <std::size_t... g>

@@ -153,8 +153,7 @@ class VehicleOf {
   ///        models may set m0 = 0 (no fixed mass).
   VehicleOf(const RigidBody& body, const FixedMass& fixed,
             std::span<const typename FuelType::template Group<0>::Parameters> modes,
-            bool fixed_required)
-    requires(sizeof...(Groups) == 1)
+            bool fixed_required) requires(sizeof...(Groups) == 1)
       : body_(checked(body)), fuel_(fixed, modes, fixed_required) {}
   /// A vehicle of several element groups, one parameter span per group (e.g. one mass-spring
   /// mode and one pendulum); errors name "groups[g].size()" and element n over the vehicle.
@@ -181,9 +180,7 @@ class VehicleOf {
   const RigidBody& body() const { return body_; }
   const FixedMass& fixed() const { return fuel_.fixed(); }
   /// Parameters of element n (0-based) of a single-group vehicle.
-  decltype(auto) mode(Eigen::Index n) const
-    requires(sizeof...(Groups) == 1)
-  {
+  decltype(auto) mode(Eigen::Index n) const requires(sizeof...(Groups) == 1) {
     return fuel_.mode(n);
   }
   /// The fuel: fixed mass and slosh elements.
@@ -381,12 +378,13 @@ class VehicleOf {
       Mm.template block<1, 3>(3 + n, 0) = t.B.col(n).transpose();
       Mm(3 + n, 3 + n) = t.D(n);
     }
-    fuel_.for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
-      if constexpr (E::kDof == 2) {
-        Mm(Sp::kVelocities + k, Sp::kVelocities + k + 1) = t.Doff(k);
-        Mm(Sp::kVelocities + k + 1, Sp::kVelocities + k) = t.Doff(k);
-      }
-    });
+    fuel_.for_each_element(
+        [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
+          if constexpr (E::kDof == 2) {
+            Mm(Sp::kVelocities + k, Sp::kVelocities + k + 1) = t.Doff(k);
+            Mm(Sp::kVelocities + k + 1, Sp::kVelocities + k) = t.Doff(k);
+          }
+        });
     Mm.template topLeftCorner<3, 3>() = A;
     return Mm;
   }

@@ -72,9 +72,9 @@ struct PolicySample {
   /// commanded: what the controller asked for, before limits (from ExactInversion, delta is
   /// NaN when no real gimbal angle realizes the command) [rad, N m]
   Inputs<double> commanded;
-  bool saturated = false;    ///< a limit changed the command at this sample
-  bool infeasible = false;   ///< no real gimbal angle realizes the command at this sample
-  Eigen::VectorXd extra;     ///< controller-specific columns, named by extra_names()
+  bool saturated = false;   ///< a limit changed the command at this sample
+  bool infeasible = false;  ///< no real gimbal angle realizes the command at this sample
+  Eigen::VectorXd extra;    ///< controller-specific columns, named by extra_names()
 };
 
 /// A policy that can describe its samples in more detail than its inputs (limits, feasibility,

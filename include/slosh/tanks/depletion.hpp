@@ -126,7 +126,8 @@ class DepletingVehicle {
       const double mm = std::min(m, table_.max_mass() + table_.spacing());
       const Parts p = parts(mm);
       (void)VehicleType(p.body, p.fixed,
-                        std::span<const Parameters>(p.modes.data(), p.modes.size()), kFixedRequired);
+                        std::span<const Parameters>(p.modes.data(), p.modes.size()),
+                        kFixedRequired);
     }
   }
 
@@ -257,8 +258,7 @@ class DepletingVehicle {
     const double raw = x(n), m = model_mass(raw, t), q = flow_.rate(t);
     const VehicleType v = vehicle_at_unchecked(m);
     const auto xv = x.head(n);
-    const Eigen::Vector3d nu(xv(Planar::kVx), xv(Planar::kVz),
-                             xv(Planar::kThetaDot));
+    const Eigen::Vector3d nu(xv(Planar::kVx), xv(Planar::kVz), xv(Planar::kThetaDot));
     double p = v.power(xv, u) + jet_damping_forces(xv(Planar::kThetaDot), q, m).dot(nu);
     if (q > 0.0) {
       // d/dm_F of E at the parameters' mass model_mass(m_F) (chain rule included).

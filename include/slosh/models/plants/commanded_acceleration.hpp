@@ -136,8 +136,8 @@ class CommandedAccelerationPlant {
     VehicleTerms<S, V::kCoordinates> terms;
     vehicle_->compute(x, terms);
     const Eigen::Matrix<S, 3, 1> tau = terms.S * body_accelerations(terms, x, u) - terms.c;
-    return tau(0) * x(Planar::kVx) + tau(1) * x(Planar::kVz) +
-           tau(2) * x(Planar::kThetaDot) - vehicle_->dissipation_power(x);
+    return tau(0) * x(Planar::kVx) + tau(1) * x(Planar::kVz) + tau(2) * x(Planar::kThetaDot) -
+           vehicle_->dissipation_power(x);
   }
 
   /// The body accelerations (v_x_dot, v_z_dot, theta_ddot) the plant follows: v_x_dot of the
@@ -149,8 +149,7 @@ class CommandedAccelerationPlant {
     const S w = x(Planar::kThetaDot);
     const auto a = detail::ideal_axial(terms, vehicle_->body().F, x, u);
     Eigen::Matrix<S, 3, 1> r;
-    r << (a.feasible ? a.vx_dot
-                     : S(vehicle_->nominal_axial_acceleration() - w * x(Planar::kVz))),
+    r << (a.feasible ? a.vx_dot : S(vehicle_->nominal_axial_acceleration() - w * x(Planar::kVz))),
         u.u1 + w * x(Planar::kVx), u.u2;
     return r;
   }

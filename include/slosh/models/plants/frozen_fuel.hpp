@@ -88,9 +88,8 @@ class FrozenFuel {
     Eigen::Matrix<S, 3, 3> M = t.A;
     Eigen::Matrix<S, 3, 1> c = t.b;
     const RigidBody& b = vehicle_->body();
-    V::FuelType::add_fixed_point(b.m, b.I, -b.h1, S(x(Planar::kVx)),
-                                                  S(x(Planar::kVz)),
-                                                  S(x(Planar::kThetaDot)), M, c);
+    V::FuelType::add_fixed_point(b.m, b.I, -b.h1, S(x(Planar::kVx)), S(x(Planar::kVz)),
+                                 S(x(Planar::kThetaDot)), M, c);
     const Eigen::Matrix<S, 3, 1> r = detail::solve_spd3(M, (c + vehicle_->input_forces(u)).eval());
     xdot(Planar::kVx) = r(0);
     xdot(Planar::kVz) = r(1);
