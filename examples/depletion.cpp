@@ -167,7 +167,7 @@ void write_depletion_csv(const se::fs::path& dir, const DepletionRun& d, double 
 /// Peak |delta| [deg] over a run.
 double peak_delta_deg(const Trajectory& tr) {
   double p = 0.0;
-  for (const auto& s : tr.policy) p = std::max(p, std::abs(s.applied.delta) / se::kDeg);
+  for (const auto& s : tr.policy) p = std::max(p, std::abs(s.command.delta) / se::kDeg);
   return p;
 }
 

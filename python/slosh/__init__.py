@@ -37,7 +37,7 @@ from ._slosh import (  # noqa: F401  (names used below, and the private referenc
 
 __version__ = _slosh.__version__
 
-#: Columns of Trajectory.table(), after the state columns: the applied and commanded inputs
+#: Columns of Trajectory.table(), after the state columns: the command (after limits), the request
 #: and the per-sample flags (the CSV layout of the C++ CsvWriter).
 INPUT_COLUMNS = ("delta", "M", "delta_cmd", "M_cmd", "saturated", "infeasible")
 
@@ -232,7 +232,7 @@ def _column(self, name):
     if name in names:
         return self.x[:, names.index(name)]
     if name in INPUT_COLUMNS[:4]:
-        block = self.inputs if name in ("delta", "M") else self.commanded
+        block = self.inputs if name in ("delta", "M") else self.requested
         return block[:, 0 if name.startswith("delta") else 1]
     if name == "saturated":
         return self.saturated
@@ -255,7 +255,7 @@ def _table(self):
         self.t.reshape(n, 1),
         self.x.reshape(n, len(self.names)),
         self.inputs.reshape(n, 2),
-        self.commanded.reshape(n, 2),
+        self.requested.reshape(n, 2),
         self.saturated.astype(float).reshape(n, 1),
         self.infeasible.astype(float).reshape(n, 1),
         self.extra.reshape(n, len(self.extra_names)),

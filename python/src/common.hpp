@@ -29,6 +29,13 @@ namespace slosh::python {
 
 namespace py = pybind11;
 
+/// Issues a Python DeprecationWarning "<old> is deprecated: use <replacement>" (raises
+/// error_already_set when warnings are errors). Needs the GIL.
+inline void deprecated(const char* old, const char* replacement) {
+  const std::string text = std::string(old) + " is deprecated: use " + replacement;
+  if (PyErr_WarnEx(PyExc_DeprecationWarning, text.c_str(), 1) != 0) throw py::error_already_set();
+}
+
 /// A Python event `g(t, x) -> float` as a slosh::EventFunction (GIL taken on each call).
 EventFunction make_event(const py::object& fn);
 
@@ -78,8 +85,9 @@ class PyTrajectory {
 
   py::array t() const;
   py::array x() const;
-  py::array inputs() const;     ///< applied (delta, M) per sample
-  py::array commanded() const;  ///< commanded (delta, M) per sample
+  py::array inputs() const;     ///< the command (delta, M) per sample, after limits
+  py::array requested() const;  ///< requested (delta, M) per sample, before limits
+  py::array actual() const;     ///< actual (delta, M) per sample, as the vehicle felt them
   py::array saturated() const;
   py::array infeasible() const;
   py::array extra() const;  ///< samples x extra_names
@@ -90,8 +98,8 @@ class PyTrajectory {
  private:
   std::shared_ptr<const Trajectory> tr_;
   Interval released_;
-  mutable py::object t_, x_, inputs_, commanded_, saturated_, infeasible_, extra_, work_, residual_,
-      oob_;
+  mutable py::object t_, x_, inputs_, requested_, actual_, saturated_, infeasible_, extra_, work_,
+      residual_, oob_;
 };
 
 void bind_errors(py::module_& m);       // errors.cpp

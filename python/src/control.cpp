@@ -74,7 +74,7 @@ void callable_policy(Cls& cls) {
       .def(
           "report",
           [](const P& p, double t, const Eigen::VectorXd& x) { return sample_policy(p, t, x); },
-          py::arg("t"), py::arg("x"), "The PolicySample at (t, x): applied, commanded, flags.")
+          py::arg("t"), py::arg("x"), "The PolicySample at (t, x): requested, command, flags.")
       .def_property_readonly("extra_names", [](const P& p) { return policy_extra_names(p); });
 }
 

@@ -84,17 +84,26 @@ py::array PyTrajectory::x() const {
 py::array PyTrajectory::inputs() const {
   return cached(inputs_, [&] {
     return matrix(tr_->policy.size(), 2, [&](std::size_t k, double* row) {
-      row[0] = tr_->policy[k].applied.delta;
-      row[1] = tr_->policy[k].applied.M;
+      row[0] = tr_->policy[k].command.delta;
+      row[1] = tr_->policy[k].command.M;
     });
   });
 }
 
-py::array PyTrajectory::commanded() const {
-  return cached(commanded_, [&] {
+py::array PyTrajectory::requested() const {
+  return cached(requested_, [&] {
     return matrix(tr_->policy.size(), 2, [&](std::size_t k, double* row) {
-      row[0] = tr_->policy[k].commanded.delta;
-      row[1] = tr_->policy[k].commanded.M;
+      row[0] = tr_->policy[k].requested.delta;
+      row[1] = tr_->policy[k].requested.M;
+    });
+  });
+}
+
+py::array PyTrajectory::actual() const {
+  return cached(actual_, [&] {
+    return matrix(tr_->policy.size(), 2, [&](std::size_t k, double* row) {
+      row[0] = tr_->policy[k].actual.delta;
+      row[1] = tr_->policy[k].actual.M;
     });
   });
 }
@@ -254,23 +263,52 @@ void bind_integration(py::module_& m) {
                     "per event function: +1 rose through 0, -1 fell, 0 did not fire");
 
   py::class_<PolicySample>(m, "PolicySample", "What a policy reports for one sample.")
-      .def_readonly("applied", &PolicySample::applied, "inputs the plant received")
-      .def_readonly("commanded", &PolicySample::commanded, "inputs before any limit")
+      .def_readonly("requested", &PolicySample::requested,
+                    "inputs the controller asked for, before any limit")
+      .def_readonly("command", &PolicySample::command, "inputs the plant received (after limits)")
+      .def_readonly("actual", &PolicySample::actual,
+                    "inputs the vehicle felt (behind a servo or a delay); NaN when unknown")
+      .def_property_readonly(
+          "applied",
+          [](const PolicySample& s) {
+            deprecated("PolicySample.applied", "PolicySample.command");
+            return s.command;
+          },
+          "deprecated: command")
+      .def_property_readonly(
+          "commanded",
+          [](const PolicySample& s) {
+            deprecated("PolicySample.commanded", "PolicySample.requested");
+            return s.requested;
+          },
+          "deprecated: requested")
       .def_readonly("saturated", &PolicySample::saturated)
       .def_readonly("infeasible", &PolicySample::infeasible)
       .def_readonly("extra", &PolicySample::extra, "the policy's extra columns");
 
   py::class_<PyTrajectory>(m, "Trajectory",
                            "A simulated run. Arrays (numpy, read-only, SI units): t (samples), "
-                           "x (samples x states, columns `names`), inputs (applied delta [rad], "
-                           "M [N m]), commanded, saturated, infeasible, extra (columns "
+                           "x (samples x states, columns `names`), inputs (the command after "
+                           "limits: delta [rad], M [N m]), requested, actual, saturated, "
+                           "infeasible, extra (columns "
                            "`extra_names`), work and energy_residual [J].")
       .def_property_readonly("t", &PyTrajectory::t, "sample times [s]")
       .def_property_readonly("x", &PyTrajectory::x, "states, one row per sample")
       .def_property_readonly("inputs", &PyTrajectory::inputs,
-                             "applied inputs (delta [rad], M [N m]), one row per sample")
-      .def_property_readonly("commanded", &PyTrajectory::commanded,
-                             "commanded inputs before limits (delta [rad], M [N m])")
+                             "the command the plant received, after limits (delta [rad], M "
+                             "[N m]), one row per sample")
+      .def_property_readonly("requested", &PyTrajectory::requested,
+                             "what the controller asked for, before limits (delta [rad], M [N m])")
+      .def_property_readonly("actual", &PyTrajectory::actual,
+                             "what the vehicle felt, behind a servo or a delay (delta [rad], M "
+                             "[N m]); NaN where unknown")
+      .def_property_readonly(
+          "commanded",
+          [](const PyTrajectory& t) {
+            deprecated("Trajectory.commanded", "Trajectory.requested");
+            return t.requested();
+          },
+          "deprecated: requested")
       .def_property_readonly("saturated", &PyTrajectory::saturated)
       .def_property_readonly("infeasible", &PyTrajectory::infeasible)
       .def_property_readonly("extra", &PyTrajectory::extra, "the policy's columns (extra_names)")

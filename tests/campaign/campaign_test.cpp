@@ -216,8 +216,8 @@ TEST(CampaignMetrics, FromAHandMadeTrajectory) {
     x << 3000, vz[k], th[k] * deg, 0, s1[k], 0;
     tr.x.push_back(x);
     slosh::PolicySample p;
-    p.applied.delta = (k == 1 ? -2.0 : 0.5) * deg;
-    p.applied.M = k * 10.0;
+    p.command.delta = (k == 1 ? -2.0 : 0.5) * deg;
+    p.command.M = k * 10.0;
     p.saturated = k < 2;
     p.infeasible = k == 2;
     tr.policy.push_back(p);
@@ -273,7 +273,7 @@ Scenario synthetic() {
       tr.t.push_back(t);
       tr.x.push_back(x);
       slosh::PolicySample p;
-      p.applied.delta = 0.02 * e;
+      p.command.delta = 0.02 * e;
       tr.policy.push_back(p);
     }
     tr.stats.steps = 10 + static_cast<long>(100 * v[0]);

@@ -64,9 +64,9 @@ Scenario fake_scenario() {
       tr.t.push_back(t);
       tr.x.push_back(x);
       slosh::PolicySample p;
-      p.applied.delta = 0.01 * a * std::sin(t);
-      p.applied.M = 100.0 * b * std::cos(t);
-      p.commanded = p.applied;
+      p.command.delta = 0.01 * a * std::sin(t);
+      p.command.M = 100.0 * b * std::cos(t);
+      p.requested = p.command;
       p.saturated = a > 1.2 && k % 3 == 0;
       p.infeasible = a > 1.45 && k == 1;
       tr.policy.push_back(p);

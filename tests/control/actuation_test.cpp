@@ -117,13 +117,13 @@ TEST(Actuation, InfeasibleCommandIsFlaggedAndSaturated) {
   const ActuatorLimits lim{5.0 * presets::kDeg, 200.0};
   const auto r = realize(v, preset.x0, cmd, lim);
   EXPECT_TRUE(r.saturated);
-  EXPECT_NEAR(r.applied.delta, -5.0 * presets::kDeg, 1e-15);
-  EXPECT_LE(std::abs(r.applied.M), 200.0);
+  EXPECT_NEAR(r.command.delta, -5.0 * presets::kDeg, 1e-15);
+  EXPECT_LE(std::abs(r.command.M), 200.0);
   // With the angle saturated, the recomputed moment still gives the commanded pitch
   // acceleration when the moment limit allows it.
   const ActuatorLimits lim2{5.0 * presets::kDeg};
   const auto r2 = realize(v, preset.x0, TransformedInputs<double>{-1.5e6, 0.01}, lim2);
-  EXPECT_NEAR(v.derivative(preset.x0, r2.applied)(3), 0.01, 1e-12);
+  EXPECT_NEAR(v.derivative(preset.x0, r2.command)(3), 0.01, 1e-12);
 }
 
 struct Constant {

@@ -70,7 +70,7 @@ TEST(CallablePolicy, DoubleOnlyLambdaFliesWithTheDifferenceQuotient) {
   for (std::size_t k = 0; k < ad.size(); ++k) {
     // rtol 1e-8 per step over ~1e3 steps: both within ~1e-6 of the exact solution.
     EXPECT_LT(normwise_relative(dq.x[k], ad.x[k]), 1e-6) << "t = " << ad.t[k];
-    EXPECT_NEAR(dq.policy[k].applied.delta, ad.policy[k].applied.delta, 1e-6 * limit);
+    EXPECT_NEAR(dq.policy[k].command.delta, ad.policy[k].command.delta, 1e-6 * limit);
   }
   // Asking for the analytic Jacobian of a double-only policy is refused with the reason.
   SimulationOptions o = options(1.0);
@@ -105,10 +105,10 @@ TEST(PdAttitude, TunedGainsAndSettling) {
   double worst = 0.0;
   bool saturated = false;
   for (const PolicySample& s : tr.policy) {
-    worst = std::max(worst, std::abs(s.applied.delta));
+    worst = std::max(worst, std::abs(s.command.delta));
     saturated = saturated || s.saturated;
     if (!s.saturated) {
-      EXPECT_EQ(s.applied.delta, s.commanded.delta);
+      EXPECT_EQ(s.command.delta, s.requested.delta);
     }
   }
   EXPECT_LE(worst, limit);
@@ -150,7 +150,7 @@ TEST(CallablePolicy, ReportingCallableFillsTheTrajectory) {
   auto reporting = [&pd, limit](double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                                 PolicySample& report) {
     const Inputs<double> u = pd(t, x);
-    report.commanded = u;
+    report.requested = u;
     report.saturated = std::abs(u.delta) > limit;
     report.extra.resize(1);
     report.extra(0) = x(state_index::kTheta);
@@ -162,10 +162,10 @@ TEST(CallablePolicy, ReportingCallableFillsTheTrajectory) {
   bool saturated = false;
   for (std::size_t k = 0; k < tr.size(); ++k) {
     EXPECT_EQ(tr.policy[k].extra(0), tr.x[k](state_index::kTheta));
-    EXPECT_LE(std::abs(tr.policy[k].applied.delta), limit);
+    EXPECT_LE(std::abs(tr.policy[k].command.delta), limit);
     if (tr.policy[k].saturated) {
       saturated = true;
-      EXPECT_GT(std::abs(tr.policy[k].commanded.delta), limit);
+      EXPECT_GT(std::abs(tr.policy[k].requested.delta), limit);
     }
   }
   EXPECT_TRUE(saturated);
@@ -176,7 +176,7 @@ TEST(CallablePolicy, ReportingCallableFillsTheTrajectory) {
   };
   const Trajectory bare = simulate(v, quiet, preset.x0, options(1.0));  // wrapped by simulate()
   EXPECT_TRUE(bare.extra_names.empty());
-  EXPECT_EQ(bare.policy.front().commanded.delta, bare.policy.front().applied.delta);
+  EXPECT_EQ(bare.policy.front().requested.delta, bare.policy.front().command.delta);
 
   EXPECT_THROW(CallablePolicy(pd_lambda(1.0, 1.0, 1.0), {"x"}), std::invalid_argument);
   try {
@@ -279,9 +279,9 @@ TEST(PidAttitude, RemovesTheSteadyErrorOfAConstantDisturbance) {
   const double theta_pid = with_pid.x.back()(state_index::kTheta);
   EXPECT_LT(std::abs(theta_pid), 1e-3 * std::abs(theta_pd)) << theta_pid << " vs " << theta_pd;
   // The integral holds the moment: ki z = -delta with delta balancing Md.
-  EXPECT_NEAR(with_pid.policy.back().applied.delta,
+  EXPECT_NEAR(with_pid.policy.back().command.delta,
               -pid.gains().ki * with_pid.x.back()(v.state_size()),
-              1e-3 * std::abs(with_pid.policy.back().applied.delta));
+              1e-3 * std::abs(with_pid.policy.back().command.delta));
 }
 
 // Back-calculation anti-windup: a large attitude error saturates the gimbal for a long time;
@@ -309,7 +309,7 @@ TEST(PidAttitude, BackCalculationLimitsTheOvershootAfterSaturation) {
     for (std::size_t k = 0; k < tr.size(); ++k) {
       lowest = std::min(lowest, tr.x[k](state_index::kTheta));
       saturated = saturated || tr.policy[k].saturated;
-      EXPECT_LE(std::abs(tr.policy[k].applied.delta), limit);
+      EXPECT_LE(std::abs(tr.policy[k].command.delta), limit);
     }
     EXPECT_TRUE(saturated);
     return -lowest / x0(state_index::kTheta);
@@ -424,8 +424,8 @@ TEST(Limited, ClampsAndReports) {
   EXPECT_EQ(u.M, -1e5);
   const PolicySample s = lim.report(0.0, x);
   EXPECT_TRUE(s.saturated);
-  EXPECT_EQ(s.commanded.delta, 0.2);
-  EXPECT_EQ(s.commanded.M, -5e5);
+  EXPECT_EQ(s.requested.delta, 0.2);
+  EXPECT_EQ(s.requested.M, -5e5);
   const PolicySample free = Limited(FixedInputs{0.05, 0.0}, ActuatorLimits{0.1}).report(0.0, x);
   EXPECT_FALSE(free.saturated);
   EXPECT_THROW(Limited(FixedInputs{}, ActuatorLimits{-1.0}), std::invalid_argument);

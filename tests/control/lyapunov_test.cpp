@@ -120,7 +120,7 @@ TEST(Lyapunov, GimbalLimitHoldsOnThePhysicalPlant) {
   ASSERT_EQ(tr.t.back(), 60.0);
   std::size_t saturated = 0;
   for (const auto& s : tr.policy) {
-    EXPECT_LE(std::abs(s.applied.delta), limit + 1e-15);
+    EXPECT_LE(std::abs(s.command.delta), limit + 1e-15);
     saturated += s.saturated ? 1 : 0;
   }
   EXPECT_GT(saturated, tr.size() / 2);
@@ -210,7 +210,7 @@ TEST(Lyapunov, InfeasibleCommandsKeepTheJacobianFinite) {
   const Trajectory tr = simulate(v, act, preset.x0, opt);
   ASSERT_EQ(tr.t.back(), 5.0);
   EXPECT_TRUE(tr.policy.front().infeasible);
-  EXPECT_NEAR(std::abs(tr.policy.front().applied.delta), std::numbers::pi / 2, 1e-9);
+  EXPECT_NEAR(std::abs(tr.policy.front().command.delta), std::numbers::pi / 2, 1e-9);
   ClosedLoop<decltype(v), decltype(act)> loop(v, act);
   Eigen::MatrixXd J(8, 8);
   loop.jacobian(0.0, preset.x0, J);

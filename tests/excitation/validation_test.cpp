@@ -10,7 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "slosh/excitation/frequency_response.hpp"
-#include "slosh/excitation/time_response.hpp"
+#include "slosh/integrators/tank_time_response.hpp"
 #include "slosh/sample_models.hpp"
 #include "support/eigen_assertions.hpp"
 

@@ -114,8 +114,8 @@ TEST(Simulate, StatisticsConsistentAndStopTimeHit) {
   EXPECT_GT(tr.stats.last_step, 0.0);
   EXPECT_GT(tr.stats.wall_time_seconds, 0.0);
   ASSERT_EQ(tr.policy.size(), tr.t.size());
-  EXPECT_EQ(tr.policy[10].applied.delta, 0.001);
-  EXPECT_EQ(tr.policy[10].commanded.M, 5.0);
+  EXPECT_EQ(tr.policy[10].command.delta, 0.001);
+  EXPECT_EQ(tr.policy[10].requested.M, 5.0);
 }
 
 // AD and difference-quotient Newton Jacobians give the same trajectory within tolerance.
@@ -482,7 +482,7 @@ struct FaultyPolicy {
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     if (t >= t_fail) throw std::runtime_error("report broke");
     PolicySample s;
-    s.applied = s.commanded = (*this)(t, x);
+    s.command = s.requested = (*this)(t, x);
     return s;
   }
   std::vector<std::string> extra_names() const { return {}; }

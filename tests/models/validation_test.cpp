@@ -74,6 +74,29 @@ TEST(Validation, FixedSizeMustMatchTheData) {
                  "modes.size() = 4: must equal the template parameter N = 2");
 }
 
+// Both vehicles' parameters give their element list the same name, elements(), so that code
+// written for any element kind reads it without naming `modes` or `pendulums`; it is the
+// thesis-named member itself (editing through it edits the member the vehicle is built from).
+template <class P>
+void scale_first_element_mass(P& p, double factor) {
+  p.elements().front().m *= factor;
+}
+
+TEST(Validation, ParametersNameTheirElementsTheSameWay) {
+  MassSpringParameters ms = presets::avum_two_mass().parameters;
+  PendulumParameters pd = presets::pendulum_table_4_1().parameters;
+  EXPECT_EQ(&ms.elements(), &ms.modes);
+  EXPECT_EQ(&pd.elements(), &pd.pendulums);
+  const double fuel_ms = make_vehicle<2>(ms).fuel_mass(), m_ms = ms.modes.front().m;
+  const double fuel_pd = make_vehicle<1>(pd).fuel_mass(), m_pd = pd.pendulums.front().m;
+  scale_first_element_mass(ms, 2.0);
+  scale_first_element_mass(pd, 0.5);
+  EXPECT_EQ(ms.modes.front().m, 2.0 * m_ms);
+  EXPECT_EQ(pd.pendulums.front().m, 0.5 * m_pd);
+  EXPECT_DOUBLE_EQ(make_vehicle<2>(ms).fuel_mass(), fuel_ms + m_ms);
+  EXPECT_DOUBLE_EQ(make_vehicle<1>(pd).fuel_mass(), fuel_pd - 0.5 * m_pd);
+}
+
 TEST(Validation, PendulumParameters) {
   const std::vector<std::pair<std::function<void(PendulumParameters&)>, std::string>> cases = {
       {[](auto& p) { p.pendulums[0].m = 0.0; }, "pendulums[0].m = 0: must be > 0"},

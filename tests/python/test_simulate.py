@@ -113,8 +113,8 @@ def test_policies_are_callable_from_python(pendulum):
     expected = -d.lqr.K @ (x[[2, 3, 4, 5]] - d.x_ref[[2, 3, 4, 5]])
     assert tuple(lqr(0.0, x)) == pytest.approx(tuple(expected), rel=1e-12)
     s = slosh.Limited(lqr, slosh.ActuatorLimits(1e-3, 1e-3)).report(0.0, x)
-    assert s.saturated and abs(s.applied.delta) == pytest.approx(1e-3)
-    assert s.commanded.delta == pytest.approx(expected[0])
+    assert s.saturated and abs(s.command.delta) == pytest.approx(1e-3)
+    assert s.requested.delta == pytest.approx(expected[0])
 
 
 def test_limited_and_actuated_report_saturation(two_mass):
@@ -137,6 +137,26 @@ def test_actuated_is_the_former_name_of_exact_inversion(two_mass):
     assert "Former name: Actuated" in slosh.ExactInversion.__doc__
     act = slosh.Actuated(v, slosh.MassSpringLyapunov())
     assert isinstance(act, slosh.ExactInversion)
+
+
+def test_policy_sample_names_the_request_the_command_and_the_felt_inputs(pendulum):
+    v, x0 = pendulum
+    act = slosh.Limited(slosh.LqrPolicy(pendulum_lqr_design(v)), slosh.ActuatorLimits(1e-3, 1e-3))
+    tr = slosh.simulate(v, act, x0, 2.0, count=4)
+    # saturated at the start: the request passes the limits, the command does not
+    assert tr.saturated[0] and abs(tr.requested[0, 0]) > 1e-3
+    assert abs(tr.inputs[0, 0]) == pytest.approx(1e-3)
+    # a bare vehicle feels its command
+    np.testing.assert_array_equal(tr.actual, tr.inputs)
+    s = act.report(0.0, x0)
+    assert s.command.delta == tr.inputs[0, 0] and s.requested.delta == tr.requested[0, 0]
+    # the former names still read the same values, with a DeprecationWarning
+    with pytest.warns(DeprecationWarning, match="PolicySample.applied is deprecated: use"):
+        assert s.applied.delta == s.command.delta
+    with pytest.warns(DeprecationWarning, match="PolicySample.commanded is deprecated: use"):
+        assert s.commanded.delta == s.requested.delta
+    with pytest.warns(DeprecationWarning, match="Trajectory.commanded is deprecated: use"):
+        np.testing.assert_array_equal(tr.commanded, tr.requested)
 
 
 def test_trajectory_arrays_and_columns(pendulum):

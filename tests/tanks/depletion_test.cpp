@@ -386,7 +386,7 @@ struct Reporting {
   }
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     PolicySample s;
-    s.applied = s.commanded = (*this)(t, x);
+    s.command = s.requested = (*this)(t, x);
     s.saturated = true;
     s.extra = Eigen::VectorXd::Constant(1, static_cast<double>(x.size()));
     return s;

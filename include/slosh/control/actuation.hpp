@@ -152,7 +152,7 @@ typename DX::Scalar moment_for_pitch(const V& vehicle, const Eigen::MatrixBase<D
 template <class Scalar>
 struct Realization {
   Inversion<Scalar> exact;  ///< the unlimited inversion (the command)
-  Inputs<Scalar> applied;   ///< what the actuators deliver
+  Inputs<Scalar> command;   ///< what the actuators deliver (after the limits)
   bool saturated = false;   ///< a limit (or infeasibility) changed the command
 };
 
@@ -168,13 +168,13 @@ Realization<typename DX::Scalar> realize(const V& vehicle, const R& red,
   using S = typename DX::Scalar;
   Realization<S> r;
   r.exact = invert_transformed(vehicle, red, x, u);
-  r.applied = r.exact.inputs;
+  r.command = r.exact.inputs;
   const double d = scalar_value(r.exact.inputs.delta);
   const bool delta_changed = !r.exact.feasible || std::abs(d) > limits.delta_max;
-  r.applied.delta = clamp_symmetric<S>(r.exact.inputs.delta, limits.delta_max);
-  if (delta_changed) r.applied.M = moment_for_pitch(vehicle, red, r.applied.delta, u.u2);
-  const double m = scalar_value(r.applied.M);
-  r.applied.M = clamp_symmetric<S>(r.applied.M, limits.moment_max);
+  r.command.delta = clamp_symmetric<S>(r.exact.inputs.delta, limits.delta_max);
+  if (delta_changed) r.command.M = moment_for_pitch(vehicle, red, r.command.delta, u.u2);
+  const double m = scalar_value(r.command.M);
+  r.command.M = clamp_symmetric<S>(r.command.M, limits.moment_max);
   r.saturated = delta_changed || std::abs(m) > limits.moment_max;
   return r;
 }
@@ -294,17 +294,17 @@ class ExactInversion {
     vehicle_->compute(x.head(vehicle_->state_size()), terms);
     const auto r = realize_at(terms, x, u);
     PolicySample s;
-    s.applied = r.applied;
-    s.commanded = r.exact.inputs;
-    if (!r.exact.feasible) s.commanded.delta = std::numeric_limits<double>::quiet_NaN();
+    s.command = r.command;
+    s.requested = r.exact.inputs;
+    if (!r.exact.feasible) s.requested.delta = std::numeric_limits<double>::quiet_NaN();
     s.saturated = r.saturated;
     s.infeasible = !r.exact.feasible;
     Eigen::VectorXd own;
     if constexpr (HasExtraColumns<TP>) {
       const Eigen::Index n = vehicle_->state_size();
       const Eigen::VectorXd xv = x.head(n);
-      Inputs<double> seen = r.applied;
-      seen.delta = path_.angle(x, r.applied.delta);  // the angle the vehicle actually has
+      Inputs<double> seen = r.command;
+      seen.delta = path_.angle(x, r.command.delta);  // the angle the vehicle actually has
       const Eigen::VectorXd xdot = vehicle_->derivative(xv, seen);
       own = policy_.extra_values(t, xv, xdot);
     }
@@ -326,7 +326,7 @@ class ExactInversion {
       const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms) const {
     const auto r = realize_at(terms, x, policy_(t, x));
     if (on_limit_ == OnLimit::kThrow && r.saturated) throw_limit(t, r);
-    return r.applied;
+    return r.command;
   }
 
   // realize(); behind a plant whose vehicle does not feel the command itself (a servo, a delay)
@@ -339,8 +339,8 @@ class ExactInversion {
     using S = typename D::Scalar;
     auto r = realize(*vehicle_, terms, x, u, limits_);
     if (!path_.is_direct()) {
-      r.applied.M = clamp_symmetric<S>(
-          moment_for_pitch(*vehicle_, terms, path_.angle(x, r.applied.delta), u.u2),
+      r.command.M = clamp_symmetric<S>(
+          moment_for_pitch(*vehicle_, terms, path_.angle(x, r.command.delta), u.u2),
           limits_.moment_max);
     }
     return r;
@@ -421,7 +421,7 @@ class CommandedAccelerationPolicy {
     const TransformedInputs<double> u = policy_(t, x);
     const auto inv = invert_transformed(*vehicle_, x, u);
     PolicySample s;
-    s.applied = inv.inputs;
+    s.command = inv.inputs;
     s.infeasible = !inv.feasible;
     if (!inv.feasible) {
       // (3.31) with sin(delta) replaced by the required value (no real angle has it; exact
@@ -431,10 +431,10 @@ class CommandedAccelerationPolicy {
       const double S20 = vehicle_->reduced_rigid_dynamics(x).S(2, 0);
       const double vx_dot =
           vehicle_->nominal_axial_acceleration() - x(Planar::kThetaDot) * x(Planar::kVz);
-      s.applied.M = inv.inputs.M + S20 * (vx_dot - inv.vx_dot) +
+      s.command.M = inv.inputs.M + S20 * (vx_dot - inv.vx_dot) +
                     b.F * (b.h1 + b.h2) * (std::sin(inv.inputs.delta) - inv.required_sine);
     }
-    s.commanded = s.applied;
+    s.requested = s.command;
     Eigen::VectorXd own;
     if constexpr (HasExtraColumns<TP>) {
       Eigen::VectorXd xdot(x.size());

@@ -60,11 +60,11 @@ class ActuatorErrors {
     if constexpr (ReportingPolicy<P>) {
       s = policy_.report(t, x);
     } else {
-      s.applied = policy_(t, x);
-      s.commanded = s.applied;
+      s.command = policy_(t, x);
+      s.requested = s.command;
     }
-    s.applied.delta = s.applied.delta * errors_.delta_scale + errors_.delta_bias;
-    s.applied.M = s.applied.M * errors_.moment_scale + errors_.moment_bias;
+    s.command.delta = s.command.delta * errors_.delta_scale + errors_.delta_bias;
+    s.command.M = s.command.M * errors_.moment_scale + errors_.moment_bias;
     return s;
   }
   std::vector<std::string> extra_names() const {

@@ -18,7 +18,7 @@
 namespace slosh {
 
 /// A callable that reports: `f(t, x, PolicySample& report) -> Inputs<double>` (t [s], x the
-/// plant's state). It returns the inputs to apply and may fill `report.commanded` (what it
+/// plant's state). It returns the inputs to apply and may fill `report.requested` (what it
 /// asked for before its own limits), `report.saturated`, `report.infeasible` and
 /// `report.extra` (one value per name given to CallablePolicy).
 template <class F>
@@ -58,18 +58,18 @@ class CallablePolicy {
     }
   }
 
-  /// The sample at (t, x): applied = the returned inputs; commanded = what the callable wrote
-  /// into `report.commanded`, or the applied inputs if it wrote nothing there.
+  /// The sample at (t, x): command = the returned inputs; requested = what the callable wrote
+  /// into `report.requested`, or the command if it wrote nothing there.
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     PolicySample s;
     constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
-    s.commanded = Inputs<double>{kUnset, kUnset};
+    s.requested = Inputs<double>{kUnset, kUnset};
     if constexpr (kReports) {
-      s.applied = f_(t, x, s);
+      s.command = f_(t, x, s);
     } else {
-      s.applied = f_(t, x);
+      s.command = f_(t, x);
     }
-    if (std::isnan(s.commanded.delta) && std::isnan(s.commanded.M)) s.commanded = s.applied;
+    if (std::isnan(s.requested.delta) && std::isnan(s.requested.M)) s.requested = s.command;
     if (s.extra.size() != static_cast<Eigen::Index>(names_.size())) {
       throw std::invalid_argument(
           "CallablePolicy: the callable wrote " + std::to_string(s.extra.size()) +

@@ -36,9 +36,9 @@ class Limited {
 
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     PolicySample s;
-    s.commanded = policy_(t, x);
-    s.applied = (*this)(t, x);
-    s.saturated = s.applied.delta != s.commanded.delta || s.applied.M != s.commanded.M;
+    s.requested = policy_(t, x);
+    s.command = (*this)(t, x);
+    s.saturated = s.command.delta != s.requested.delta || s.command.M != s.requested.M;
     return s;
   }
   std::vector<std::string> extra_names() const { return {}; }

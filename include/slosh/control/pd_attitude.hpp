@@ -40,13 +40,13 @@ double pitch_authority(const Plant& plant, const Eigen::VectorXd& x, const std::
   return b;
 }
 
-/// The report of a gimbal law that clamps its angle: the applied inputs, the unclamped
-/// command (M = 0 for both) and whether the clamp acted.
-inline PolicySample clamped_gimbal_sample(const Inputs<double>& applied, double commanded_delta) {
+/// The report of a gimbal law that clamps its angle: the clamped command, the unclamped
+/// request (M = 0 for both) and whether the clamp acted.
+inline PolicySample clamped_gimbal_sample(const Inputs<double>& command, double requested_delta) {
   PolicySample s;
-  s.applied = applied;
-  s.commanded = Inputs<double>{commanded_delta, 0.0};
-  s.saturated = applied.delta != commanded_delta;
+  s.command = command;
+  s.requested = Inputs<double>{requested_delta, 0.0};
+  s.saturated = command.delta != requested_delta;
   return s;
 }
 
@@ -96,7 +96,7 @@ class PdAttitude {
     return {clamp_symmetric<S>(command(x), delta_max_), S(0.0)};
   }
 
-  /// applied (clamped) and commanded (unclamped) inputs; saturated when the clamp acted.
+  /// command (clamped) and requested (unclamped) inputs; saturated when the clamp acted.
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     return detail::clamped_gimbal_sample((*this)(t, x), command(x));
   }

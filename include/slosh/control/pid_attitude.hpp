@@ -217,7 +217,7 @@ class PidAttitude {
     return {law_.clamp(command(x)), S(0.0)};
   }
 
-  /// applied (clamped) and commanded (unclamped) inputs; saturated when the clamp acted.
+  /// command (clamped) and requested (unclamped) inputs; saturated when the clamp acted.
   PolicySample report(double t, const Eigen::VectorXd& x) const {
     return detail::clamped_gimbal_sample((*this)(t, x), command(x));
   }

@@ -5,7 +5,6 @@
 // the other headers of slosh/cvode/.
 #pragma once
 
-#include <chrono>
 #include <cmath>
 #include <concepts>
 #include <exception>
@@ -30,6 +29,7 @@
 #include "slosh/ode/problem.hpp"
 #include "slosh/ode/result.hpp"
 #include "slosh/ode/stepper.hpp"
+#include "slosh/ode/stepper_support.hpp"
 
 namespace slosh {
 
@@ -143,15 +143,9 @@ class Cvode {
   /// @throws std::invalid_argument for a bad t_out; IntegrationError when CVODE fails.
   CvodeStepResult step_to(double t_out) {
     require_valid();
-    require_finite("t_out", t_out);
-    if (t_out < t_)
-      throw_invalid("t_out", t_out, "must be >= time() = " + detail::format_value(t_));
-    if (t_out > options_.stop_time) {
-      throw_invalid("t_out", t_out,
-                    "must be <= stop_time = " + detail::format_value(options_.stop_time));
-    }
+    detail::validate_step_target(t_out, t_, options_.stop_time);
     if (t_out == t_) return {t_, false, t_ == options_.stop_time};
-    const WallClock clock(wall_time_);
+    const detail::WallClock clock(wall_time_);
     return advance(t_out, CV_NORMAL);
   }
 
@@ -162,7 +156,7 @@ class Cvode {
   CvodeStepResult step() {
     require_valid();
     if (t_ >= options_.stop_time) return {t_, false, true};
-    const WallClock clock(wall_time_);
+    const detail::WallClock clock(wall_time_);
     return advance(options_.stop_time, CV_ONE_STEP);
   }
 
@@ -211,21 +205,6 @@ class Cvode {
 
  private:
   using Core = detail::CvodeCore<P>;
-
-  /// Adds the wall-clock time of a scope to an accumulator.
-  class WallClock {
-   public:
-    explicit WallClock(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
-    WallClock(const WallClock&) = delete;
-    WallClock& operator=(const WallClock&) = delete;
-    ~WallClock() {
-      total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    }
-
-   private:
-    double& total_;
-    std::chrono::steady_clock::time_point start_;
-  };
 
   void require_valid() const {
     if (!core_) throw std::logic_error("slosh::Cvode: use of a moved-from integrator");

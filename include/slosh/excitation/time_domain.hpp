@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Time-domain responses of excited tanks over any stepper of the ODE room (CVODE, RK4), and
 // least-squares harmonic fits of them. No SUNDIALS header: with CvodeOptions, include
-// slosh/excitation/time_response.hpp (this header plus the CVODE stepper; link slosh::cvode).
+// slosh/integrators/tank_time_response.hpp (this header plus the CVODE stepper; link slosh::cvode).
 #pragma once
 
 #include <cmath>
@@ -92,8 +92,8 @@ using TankTimeResponse
 /// Simulates `tank` under `motion` from t0 [s] to options.stop_time [s] (which must be set),
 /// starting from `x0` = [q, q_dot] (default: at rest relative to the tank), with the stepper
 /// that `options` name (StepperOptionsFor): CVODE for CvodeOptions (the default; needs
-/// slosh/cvode/stepper.hpp, which slosh/excitation/time_response.hpp includes), fixed-step RK4
-/// for Rk4Options. Output samples follow options.output.
+/// slosh/cvode/stepper.hpp, which slosh/integrators/tank_time_response.hpp includes), fixed-step
+/// RK4 for Rk4Options. Output samples follow options.output.
 /// @returns the Trajectory: `names` are PrescribedMotionTank::coordinate_names() and then
 ///          "<name>_dot", `x` the states [q, q_dot] [m or rad, m/s or rad/s]; the `outputs`
 ///          at each sample are tank_output_names(): x [m], psi [rad], F_x [N], M_y [N m] (e.g.
@@ -109,7 +109,7 @@ Trajectory simulate_tank(const PrescribedMotionTank<Element>& tank, const BaseMo
                          const std::optional<Eigen::VectorXd>& x0 = std::nullopt) {
   static_assert(StepperOptionsFor<Options, TankProblem<Element>>,
                 "slosh::excitation::simulate_tank: these options name no stepper here; for "
-                "CvodeOptions include <slosh/excitation/time_response.hpp> or "
+                "CvodeOptions include <slosh/integrators/tank_time_response.hpp> or "
                 "<slosh/cvode/stepper.hpp> (link slosh::cvode), or pass slosh::Rk4Options");
   TankProblem<Element> problem(tank, motion);
   const Eigen::VectorXd start = x0 ? *x0 : Eigen::VectorXd::Zero(tank.state_size());

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
-// Time-domain responses of excited tanks with CVODE: slosh/excitation/time_domain.hpp (the
-// tank problem, simulate_tank() over any stepper, the harmonic fits; no SUNDIALS) together with
-// the CVODE stepper that simulate_tank(tank, motion, CvodeOptions) builds (link slosh::cvode).
+// Forwarding header, former path of slosh/integrators/tank_time_response.hpp (deprecated: kept
+// one minor version, CHANGELOG "Deprecated"; a header cannot be marked [[deprecated]]). Include
+// slosh/integrators/tank_time_response.hpp, or slosh/excitation/time_domain.hpp for the
+// SUNDIALS-free part (simulate_tank() with Rk4Options, the harmonic fits).
 #pragma once
 
-#include "slosh/cvode/stepper.hpp"
-#include "slosh/excitation/time_domain.hpp"
+#include "slosh/integrators/tank_time_response.hpp"

@@ -21,20 +21,20 @@
 
 namespace slosh {
 
-/// Which columns CsvWriter writes after `t`, the state, `delta` and `M` (the applied inputs).
+/// Which columns CsvWriter writes after `t`, the state, `delta` and `M` (PolicySample::command).
 struct CsvColumns {
-  /// `delta_cmd, M_cmd, saturated, infeasible` (PolicySample::commanded and its flags, 0/1),
+  /// `delta_cmd, M_cmd, saturated, infeasible` (PolicySample::requested and its flags, 0/1),
   /// before the policy's extra columns. Default true.
   bool commanded = true;
 };
 
-/// Writes one CSV row per sample: `t`, the state columns (state_names()), `delta`, `M` (the
-/// applied inputs), with CsvColumns::commanded `delta_cmd, M_cmd, saturated, infeasible`, then
-/// the policy's extra columns. SI units throughout: t [s], v_x, v_z [m/s], theta [rad],
-/// theta_dot [rad/s], s_n [m] / psi_n [rad] and their rates, delta [rad], M [N m].
-/// Every row is flushed, so an interrupted run keeps the rows already written; a run that
-/// failed is marked by mark_failed(), a `#` comment line that no CSV reader takes for a row.
-/// Values are written with 17 significant digits (lossless for double).
+/// Writes one CSV row per sample: `t`, the state columns (state_names()), `delta`, `M`
+/// (PolicySample::command), with CsvColumns::commanded `delta_cmd, M_cmd, saturated,
+/// infeasible` (PolicySample::requested and its flags), then the policy's extra columns. SI units
+/// throughout: t [s], v_x, v_z [m/s], theta [rad], theta_dot [rad/s], s_n [m] / psi_n [rad] and
+/// their rates, delta [rad], M [N m]. Every row is flushed, so an interrupted run keeps the rows
+/// already written; a run that failed is marked by mark_failed(), a `#` comment line that no CSV
+/// reader takes for a row. Values are written with 17 significant digits (lossless for double).
 class CsvWriter {
  public:
   /// Writes the header line to `out` (which must outlive the writer).
@@ -65,9 +65,9 @@ class CsvWriter {
     }
     *out_ << t;
     for (Eigen::Index i = 0; i < x.size(); ++i) *out_ << ',' << x(i);
-    *out_ << ',' << s.applied.delta << ',' << s.applied.M;
+    *out_ << ',' << s.command.delta << ',' << s.command.M;
     if (commanded_) {
-      *out_ << ',' << s.commanded.delta << ',' << s.commanded.M << ',' << (s.saturated ? 1 : 0)
+      *out_ << ',' << s.requested.delta << ',' << s.requested.M << ',' << (s.saturated ? 1 : 0)
             << ',' << (s.infeasible ? 1 : 0);
     }
     for (Eigen::Index i = 0; i < s.extra.size(); ++i) *out_ << ',' << s.extra(i);

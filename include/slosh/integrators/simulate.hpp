@@ -127,17 +127,17 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
     PolicySample sample = sample_policy(policy, t, x);  // first: it may throw
     // What the vehicle felt (behind a servo or a delay, the gimbal angle it has).
     if constexpr (std::is_same_v<typename V::template Input<double>, Inputs<double>>) {
-      sample.actual = vehicle.actual_inputs(x, sample.applied);
+      sample.actual = vehicle.actual_inputs(x, sample.command);
     } else {
-      sample.actual = sample.applied;  // an ideal plant follows its command
+      sample.actual = sample.command;  // an ideal plant follows its command
     }
-    if (!std::isfinite(sample.applied.delta) || !std::isfinite(sample.applied.M)) {
+    if (!std::isfinite(sample.command.delta) || !std::isfinite(sample.command.M)) {
       throw NumericalError(std::string("the policy returned non-finite inputs at t = ")
                                .append(detail::format_value(t))
                                .append(" s: delta = ")
-                               .append(detail::format_value(sample.applied.delta))
+                               .append(detail::format_value(sample.command.delta))
                                .append(" rad, M = ")
-                               .append(detail::format_value(sample.applied.M))
+                               .append(detail::format_value(sample.command.M))
                                .append(" N m"));
     }
     if constexpr (kBalance) {

@@ -18,12 +18,18 @@ struct PendulumParameters {
   RigidBody body;                       ///< m, I, F, h1, h2
   FixedMass fixed;                      ///< optional: m0 = 0 means no fixed mass
   std::vector<PendulumMode> pendulums;  ///< m_n, I_n, a_n, b_n, epsilon_n
+
+  /// The element parameters under the name every vehicle's parameters share (the member keeps
+  /// the thesis name `pendulums`, which is also the field path in error messages and campaign
+  /// parameter names such as "pendulums[0].a").
+  std::vector<PendulumMode>& elements() { return pendulums; }
+  const std::vector<PendulumMode>& elements() const { return pendulums; }
 };
 
 /// Builds a validated pendulum vehicle; throws std::invalid_argument on bad parameters.
 template <int N = Eigen::Dynamic>
 PendulumVehicle<N> make_vehicle(const PendulumParameters& p) {
-  return PendulumVehicle<N>(p.body, p.fixed, p.pendulums, /*fixed_required=*/false);
+  return PendulumVehicle<N>(p.body, p.fixed, p.elements(), /*fixed_required=*/false);
 }
 
 }  // namespace slosh

@@ -57,21 +57,21 @@ concept PhysicalPolicy = Policy<P> && requires(const P& p, double t, const Eigen
 };
 
 /// What a policy reports for one output sample (not on the hot path). Three inputs, three
-/// places along the actuation chain: `commanded` (the controller) -> limits -> `applied` (the
+/// places along the actuation chain: `requested` (the controller) -> limits -> `command` (the
 /// plant) -> servo/delay -> `actual` (the vehicle).
 struct PolicySample {
-  /// applied: the command the plant received, after limits (saturation); equal to `commanded`
-  /// when no limit acted [rad, N m]
-  Inputs<double> applied;
+  /// requested: what the controller asked for, before limits (from ExactInversion, delta is
+  /// NaN when no real gimbal angle realizes the request) [rad, N m]
+  Inputs<double> requested;
+  /// command: what the plant received, after limits (saturation); equal to `requested` when
+  /// no limit acted [rad, N m]
+  Inputs<double> command;
   /// actual: what the vehicle felt, the plant's actual_inputs() at the sample (behind a
   /// rate-limited servo or a delay, the gimbal angle the vehicle actually has; equal to
-  /// `applied` for a bare vehicle); simulate() fills it, NaN when unknown (a trajectory made
+  /// `command` for a bare vehicle); simulate() fills it, NaN when unknown (a trajectory made
   /// otherwise) [rad, N m]
   Inputs<double> actual{std::numeric_limits<double>::quiet_NaN(),
                         std::numeric_limits<double>::quiet_NaN()};
-  /// commanded: what the controller asked for, before limits (from ExactInversion, delta is
-  /// NaN when no real gimbal angle realizes the command) [rad, N m]
-  Inputs<double> commanded;
   bool saturated = false;   ///< a limit changed the command at this sample
   bool infeasible = false;  ///< no real gimbal angle realizes the command at this sample
   Eigen::VectorXd extra;    ///< controller-specific columns, named by extra_names()
@@ -85,12 +85,12 @@ concept ReportingPolicy = Policy<P> && requires(const P& p, double t, const Eige
   { p.extra_names() } -> std::convertible_to<std::vector<std::string>>;
 };
 
-/// The inputs the vehicle felt at a sample: `actual` when known, else `applied`.
+/// The inputs the vehicle felt at a sample: `actual` when known, else `command`.
 inline const Inputs<double>& felt_inputs(const PolicySample& s) {
-  return std::isnan(s.actual.delta) ? s.applied : s.actual;
+  return std::isnan(s.actual.delta) ? s.command : s.actual;
 }
 
-/// Samples a policy: report() when it has one, else applied = commanded = policy(t, x).
+/// Samples a policy: report() when it has one, else command = requested = policy(t, x).
 template <Policy P>
 PolicySample sample_policy(const P& policy, double t, const Eigen::VectorXd& x) {
   if constexpr (ReportingPolicy<P>) {
@@ -98,8 +98,8 @@ PolicySample sample_policy(const P& policy, double t, const Eigen::VectorXd& x) 
   } else {
     static_assert(PhysicalPolicy<P>, "a policy that does not return Inputs must provide report()");
     PolicySample s;
-    s.applied = policy(t, x);
-    s.commanded = s.applied;
+    s.command = policy(t, x);
+    s.requested = s.command;
     return s;
   }
 }

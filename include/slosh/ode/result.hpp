@@ -101,7 +101,7 @@ struct Trajectory {
   std::vector<std::string> extra_names;   ///< policy columns (PolicySample::extra)
   std::vector<double> t;                  ///< sample times [s], non-decreasing
   std::vector<Eigen::VectorXd> x;         ///< states at the samples (x[k] belongs to t[k])
-  std::vector<PolicySample> policy;       ///< applied/commanded inputs and flags per sample
+  std::vector<PolicySample> policy;       ///< requested/command/actual inputs and flags per sample
   std::vector<std::string> output_names;  ///< names of the per-sample outputs
   std::vector<Eigen::VectorXd> outputs;   ///< outputs at the samples (outputs[k] at t[k])
   std::vector<double> root_times;         ///< event times [s] (also samples in t)

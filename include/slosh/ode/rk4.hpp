@@ -6,7 +6,6 @@
 #pragma once
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -20,6 +19,7 @@
 #include "slosh/ode/output_schedule.hpp"
 #include "slosh/ode/problem.hpp"
 #include "slosh/ode/result.hpp"
+#include "slosh/ode/stepper_support.hpp"
 
 namespace slosh {
 
@@ -167,14 +167,8 @@ class Rk4 {
   /// @param t_out  Target time [s], time() <= t_out <= options().stop_time.
   /// @throws std::invalid_argument for a bad t_out.
   Rk4StepResult step_to(double t_out) {
-    require_finite("t_out", t_out);
-    if (t_out < t_)
-      throw_invalid("t_out", t_out, "must be >= time() = " + detail::format_value(t_));
-    if (t_out > options_.stop_time) {
-      throw_invalid("t_out", t_out,
-                    "must be <= stop_time = " + detail::format_value(options_.stop_time));
-    }
-    const WallClock clock(wall_time_);
+    detail::validate_step_target(t_out, t_, options_.stop_time);
+    const detail::WallClock clock(wall_time_);
     while (t_ < t_out) advance(t_out);
     return {t_, false, t_ == options_.stop_time};
   }
@@ -183,7 +177,7 @@ class Rk4 {
   /// call at stop_time does nothing.
   Rk4StepResult step() {
     if (t_ >= options_.stop_time) return {t_, false, true};
-    const WallClock clock(wall_time_);
+    const detail::WallClock clock(wall_time_);
     advance(options_.stop_time);
     return {t_, false, t_ == options_.stop_time};
   }
@@ -203,21 +197,6 @@ class Rk4 {
   }
 
  private:
-  /// Adds the wall-clock time of a scope to an accumulator.
-  class WallClock {
-   public:
-    explicit WallClock(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
-    WallClock(const WallClock&) = delete;
-    WallClock& operator=(const WallClock&) = delete;
-    ~WallClock() {
-      total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    }
-
-   private:
-    double& total_;
-    std::chrono::steady_clock::time_point start_;
-  };
-
   static Eigen::Index checked_size(P& problem, const Eigen::Ref<const Eigen::VectorXd>& x0) {
     const auto n = static_cast<Eigen::Index>(problem.size());
     if (n <= 0) throw_invalid("problem.size()", static_cast<double>(n), "must be > 0");
