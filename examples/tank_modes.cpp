@@ -188,8 +188,10 @@ std::string option_message(const std::string& message, const Options& o, const T
       if (i < tank->profile.size())
         out.append(": line ").append(std::to_string(tank->profile[i].line));
       out.append(": ").append(field.substr(close + 2));  // "z" or "r"
-    } else {
+    } else if (field == "profile.size") {
       out.append(": number of points");
+    } else {
+      out.append(": ").append(field.substr(field.find('.') + 1));  // e.g. "max_radius"
     }
     return out.append(rest);
   }
@@ -460,6 +462,20 @@ std::string sweep_csv(const Tank& t, const Options& o) {
   std::vector<double> fractions;
   for (int k = 0; k < o.sweep; ++k)
     fractions.push_back(kSweepLow + (kSweepHigh - kSweepLow) * k / (o.sweep - 1));
+  // Every fill is solved before the header is written: the header has 3 columns per mode, and
+  // the solver refuses a bad --modes (e.g. beyond the closed form's 1000) before any work.
+  std::vector<EquivalentModel> models;
+  models.reserve(fractions.size());
+  for (const double f : fractions) {
+    try {
+      models.push_back(solve(t, o, height_at_fraction(t, o, f)));
+    } catch (const std::invalid_argument&) {
+      throw;
+    } catch (const std::exception& ex) {
+      throw std::runtime_error(
+          std::string("fill fraction ").append(num(f)).append(": ").append(ex.what()));
+    }
+  }
   std::ostringstream os;
   os << "fill_fraction,fill_height_m,height_over_radius,free_surface_radius_m,liquid_mass_kg";
   for (const char* q : {"omega_%d_rad_s", "lambda_%d", "mass_fraction_%d"}) {
@@ -470,16 +486,9 @@ std::string sweep_csv(const Tank& t, const Options& o) {
     }
   }
   os << ",slosh_mass_fraction,fixed_mass_fraction,low_fill\n";
-  for (const double f : fractions) {
-    EquivalentModel e;
-    try {
-      e = solve(t, o, height_at_fraction(t, o, f));
-    } catch (const std::invalid_argument&) {
-      throw;
-    } catch (const std::exception& ex) {
-      throw std::runtime_error(
-          std::string("fill fraction ").append(num(f)).append(": ").append(ex.what()));
-    }
+  for (std::size_t k = 0; k < fractions.size(); ++k) {
+    const double f = fractions[k];
+    const EquivalentModel& e = models[k];
     const double R = t.reference_radius, mF = e.liquid_mass;
     os << cnum(f) << ',' << cnum(e.fill_height) << ',' << cnum(e.fill_height / R) << ','
        << cnum(e.free_surface_radius) << ',' << cnum(mF);
@@ -615,7 +624,9 @@ int main(int argc, char** argv) {
   app.add_option("--shape", o.shape, "tank shape")
       ->required()
       ->check(CLI::IsMember({"cylinder", "sphere", "capsule", "elliptical", "profile"}));
-  app.add_option("--radius", o.radius, "tank radius R [m] (not with --shape profile)");
+  app.add_option("--radius", o.radius,
+                 "tank radius R [m], 1e-6 to 1000 like every tank dimension (not with --shape "
+                 "profile)");
   app.add_option("--length", o.length,
                  "cylinder: wall length; capsule, elliptical: length of the cylindrical part "
                  "between the heads [m] (default 2R)");
@@ -640,7 +651,11 @@ int main(int argc, char** argv) {
                  "liquid density rho [kg/m^3] (1000: water-like; storable propellants range from "
                  "about 790, UDMH, to 1440, NTO)")
       ->capture_default_str();
-  app.add_option("--modes", o.modes, "number of lateral modes N")->capture_default_str();
+  app.add_option("--modes", o.modes,
+                 "number of lateral modes N >= 1 (closed form: at most 1000, the terms of its "
+                 "series; finite elements: at most a quarter of the free-surface unknowns, "
+                 "--fe-order x the elements along the free surface / 4)")
+      ->capture_default_str();
   app.add_option("--solver", o.solver,
                  "closed: closed form (cylinder only, its default); fe: finite elements (default "
                  "for the other shapes)")
@@ -648,7 +663,8 @@ int main(int argc, char** argv) {
   app.add_option("--fe-order", o.fe.order, "finite elements: polynomial order p (1..8)")
       ->capture_default_str();
   app.add_option("--fe-elements", o.fe.surface_elements,
-                 "finite elements: elements across the free-surface radius")
+                 "finite elements: elements across the free-surface radius (refused when the "
+                 "mesh would need more than 8 GiB, tanks::kFeMaxMemoryGiB)")
       ->capture_default_str();
   auto* json = app.add_flag("--json", o.json, "print JSON (keys: docs/tanks.md)");
   auto* csv = app.add_flag("--csv", o.csv, "print CSV, one row per mode and part");

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -32,13 +34,22 @@ struct FeOptions {
   int max_wall_factor = 12;
 };
 
-/// Size of the mesh the solver builds for a fill (cheap; no assembly).
+/// The most memory the finite-element solver may need for one fill [GiB]: its dense matrices
+/// (K_IF and X = K_II^-1 K_IF, each interior x free-surface unknowns, and the free-surface
+/// matrices of the eigenproblem) and the assembly's triplets. A mesh beyond it is refused before
+/// anything is allocated (docs/tanks.md, "Plausibility bounds").
+inline constexpr double kFeMaxMemoryGiB = 8.0;
+
+/// Size of the mesh the solver builds for a fill (cheap; no assembly). Counts in 64 bits.
 struct MeshSize {
-  int elements_r = 0;    ///< elements along the bottom/free-surface direction
-  int elements_z = 0;    ///< elements along the axis/side-wall direction
-  int order = 0;         ///< polynomial order p
-  int surface_dofs = 0;  ///< free-surface degrees of freedom p * elements_r
-  int total_dofs = 0;    ///< unknowns after removing the axis (Phi = 0 there for m = 1)
+  std::int64_t elements_r = 0;    ///< elements along the bottom/free-surface direction
+  std::int64_t elements_z = 0;    ///< elements along the axis/side-wall direction
+  int order = 0;                  ///< polynomial order p
+  std::int64_t surface_dofs = 0;  ///< free-surface degrees of freedom p * elements_r
+  std::int64_t total_dofs = 0;    ///< unknowns after removing the axis (Phi = 0 there for m = 1)
+  /// Estimated peak memory of the solver's dense matrices and assembly [bytes] (at most
+  /// kFeMaxMemoryGiB GiB: mesh_size() refuses larger meshes).
+  std::int64_t memory_bytes = 0;
 };
 
 namespace detail {
@@ -117,7 +128,7 @@ inline void lagrange(const std::vector<double>& nodes, double s, double* n, doub
 struct WetPiece {
   WallPiece piece;
   double t0 = 0.0, t1 = 1.0;
-  int elements = 1;
+  std::int64_t elements = 1;
 };
 
 /// The structured mesh of the liquid's meridian domain (nodes (p nx + 1) x (p ny + 1)).
@@ -129,9 +140,11 @@ struct Mesh {
   [[nodiscard]] int rows() const { return p * ny + 1; }
 };
 
-/// Splits the wetted wall into elements and decides nx, ny (no node coordinates yet).
+/// Splits the wetted wall into elements and decides nx, ny (no node coordinates yet). Counts in
+/// 64 bits: with any int options they stay below max_wall_factor * surface_elements + the number
+/// of pieces < 2^63.
 inline std::vector<WetPiece> plan_wall(const TankShape& shape, double h, const FeOptions& o,
-                                       int& nx, int& ny) {
+                                       std::int64_t& nx, std::int64_t& ny) {
   std::vector<WetPiece> wet;
   for (const auto& pc : shape.pieces()) {
     if (pc.flat()) {
@@ -148,10 +161,10 @@ inline std::vector<WetPiece> plan_wall(const TankShape& shape, double h, const F
   double hs = rf / o.surface_elements;
   const double cap = static_cast<double>(o.max_wall_factor) * o.surface_elements;
   if (total / hs > cap) hs = total / cap;
-  int nw = 0;
-  std::vector<int> junction;  // cumulative element count at the end of each piece
+  std::int64_t nw = 0;
+  std::vector<std::int64_t> junction;  // cumulative element count at the end of each piece
   for (auto& w : wet) {
-    w.elements = std::max(1, static_cast<int>(std::lround(w.piece.length(w.t0, w.t1) / hs)));
+    w.elements = std::max<std::int64_t>(1, std::llround(w.piece.length(w.t0, w.t1) / hs));
     nw += w.elements;
     junction.push_back(nw);
   }
@@ -160,10 +173,10 @@ inline std::vector<WetPiece> plan_wall(const TankShape& shape, double h, const F
     nw = 2;
     junction.back() = nw;
   }
-  nx = static_cast<int>(std::lround(nw * rf / (rf + h)));
-  nx = std::clamp(nx, 1, nw - 1);
+  nx = std::llround(static_cast<double>(nw) * rf / (rf + h));
+  nx = std::clamp<std::int64_t>(nx, 1, nw - 1);
   // Snap the bottom/side split to a corner of the wall (e.g. the cylinder's bottom edge).
-  int best = -1;
+  std::int64_t best = -1;
   for (std::size_t k = 0; k + 1 < wet.size(); ++k) {
     const auto& a = wet[k];
     const auto& b = wet[k + 1];
@@ -173,8 +186,9 @@ inline std::vector<WetPiece> plan_wall(const TankShape& shape, double h, const F
     const double ta = std::atan2(a1.z - a0.z, a1.r - a0.r);
     const double tb = std::atan2(b1.z - b0.z, b1.r - b0.r);
     const double kink = std::abs(std::remainder(tb - ta, 2.0 * std::numbers::pi));
-    const int c = junction[k];
-    if (kink > 0.3 && c >= 1 && c <= nw - 1 && std::abs(c - nx) <= std::max(1, nw / 4) &&
+    const std::int64_t c = junction[k];
+    if (kink > 0.3 && c >= 1 && c <= nw - 1 &&
+        std::abs(c - nx) <= std::max<std::int64_t>(1, nw / 4) &&
         (best < 0 || std::abs(c - nx) < std::abs(best - nx)))
       best = c;
   }
@@ -184,11 +198,15 @@ inline std::vector<WetPiece> plan_wall(const TankShape& shape, double h, const F
 }
 
 /// Builds the node coordinates: the wall (bottom edge then side edge), the axis, the free
-/// surface, and the interior by discrete transfinite (Coons) interpolation.
+/// surface, and the interior by discrete transfinite (Coons) interpolation. For a mesh that
+/// mesh_size() accepted (its counts fit in int).
 inline Mesh build_mesh(const TankShape& shape, double h, const FeOptions& o) {
   Mesh m;
   m.p = o.order;
-  const std::vector<WetPiece> wet = plan_wall(shape, h, o, m.nx, m.ny);
+  std::int64_t nx = 0, ny = 0;
+  const std::vector<WetPiece> wet = plan_wall(shape, h, o, nx, ny);
+  m.nx = static_cast<int>(nx);
+  m.ny = static_cast<int>(ny);
   m.s = lobatto_nodes(m.p);
   const int p = m.p;
   std::vector<MeridianPoint> wall;
@@ -243,17 +261,42 @@ inline void validate_options(const FeOptions& o) {
 
 }  // namespace detail
 
-/// The mesh size the solver will use for a fill height h [m] (validates shape-independent
-/// options and the fill height).
+/// The mesh size the solver will use for a fill height h [m] (validates the options, the fill
+/// height and the memory the mesh needs: std::invalid_argument naming
+/// FeOptions.surface_elements, with the estimate in GiB, beyond kFeMaxMemoryGiB).
 inline MeshSize mesh_size(const TankShape& shape, double fill_height,
                           const FeOptions& options = {}) {
   detail::validate_options(options);
   shape.validate_fill_height(fill_height);
+  std::int64_t nx = 0, ny = 0;
+  detail::plan_wall(shape, fill_height, options, nx, ny);
+  // The estimate in floating point (the products of the counts may exceed 64 bits): doubles of
+  // K_IF and X (ni x nf), of the free-surface matrices (K_FF, S, its transpose sum, M,
+  // K_IF^T X, the eigenvectors and the solver's copies: 8 nf x nf), the assembly triplets (16
+  // bytes, (p + 1)^4 per element) and the node coordinates.
+  const double p = options.order, fx = static_cast<double>(nx), fy = static_cast<double>(ny);
+  const double nf = p * fx, ni = p * fx * p * fy;
+  const double bytes = 8.0 * (2.0 * ni * nf + 8.0 * nf * nf) +
+                       16.0 * fx * fy * std::pow(p + 1.0, 4) +
+                       16.0 * (p * fx + 1.0) * (p * fy + 1.0);
+  const double gib = bytes / (1024.0 * 1024.0 * 1024.0);
+  if (!(gib <= kFeMaxMemoryGiB)) {
+    char what[512];
+    std::snprintf(what, sizeof what,
+                  "gives a mesh of %.4g x %.4g elements of order %d (%.4g unknowns, %.4g on the "
+                  "free surface) that needs about %.3g GiB, more than the bound of %g GiB "
+                  "(tanks::kFeMaxMemoryGiB; dense K_IF and X: 2 x %.4g x %.4g doubles); lower "
+                  "FeOptions.surface_elements or FeOptions.order",
+                  fx, fy, options.order, ni + nf, nf, gib, kFeMaxMemoryGiB, ni, nf);
+    throw_invalid("FeOptions.surface_elements", options.surface_elements, what);
+  }
   MeshSize s;
-  detail::plan_wall(shape, fill_height, options, s.elements_r, s.elements_z);
+  s.elements_r = nx;
+  s.elements_z = ny;
   s.order = options.order;
-  s.surface_dofs = options.order * s.elements_r;
-  s.total_dofs = (options.order * s.elements_r) * (options.order * s.elements_z + 1);
+  s.surface_dofs = options.order * nx;
+  s.total_dofs = (options.order * nx) * (options.order * ny + 1);
+  s.memory_bytes = static_cast<std::int64_t>(bytes);
   return s;
 }
 
@@ -270,7 +313,7 @@ inline EquivalentModel axisymmetric_model(const TankShape& shape, double fill_he
                                           const FeOptions& options = {}) {
   detail::validate_liquid(acceleration, density, n_modes);
   const MeshSize size = mesh_size(shape, fill_height, options);
-  if (4 * n_modes > size.surface_dofs)
+  if (4 * std::int64_t{n_modes} > size.surface_dofs)
     throw_invalid("n_modes", n_modes,
                   std::string("must be <= ")
                       .append(std::to_string(size.surface_dofs / 4))
@@ -459,6 +502,7 @@ inline EquivalentModel axisymmetric_model(const TankShape& shape, double fill_he
   const Eigen::VectorXd psiF = S.ldlt().solve(gtil - mr);
   e.rotation_inertia = j_imp + density * gtil.dot(psiF);
   detail::complete_fixed_part(e);
+  detail::check_model_finite(e, "tanks::axisymmetric_model");
   return e;
 }
 

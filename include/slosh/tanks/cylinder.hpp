@@ -10,6 +10,7 @@
 
 #include "slosh/core/errors.hpp"
 #include "slosh/tanks/equivalent.hpp"
+#include "slosh/tanks/geometry.hpp"
 
 namespace slosh::tanks {
 
@@ -18,9 +19,21 @@ namespace slosh::tanks {
 /// estimate (s - 1/4) pi - 7 / (8 (s - 1/4) pi), safeguarded by bisection in a bracket of width
 /// 0.8 around it; std::cyl_bessel_j from <cmath>. Each root is computed on its own, once per
 /// thread (a cache: cylinder_model() needs the first 1000 at every call, e.g. the samples of a
-/// tanks::PropellantTable).
+/// tanks::PropellantTable). At most kMaxBesselZeros roots (std::invalid_argument beyond).
+inline std::vector<double> bessel_j1_prime_zeros(int n);
+
+/// Number of roots used for the infinite series of the cylinder (tail < 1e-7 relative), and the
+/// most modes cylinder_model() keeps: mode 1000 has a wavelength of about R / 500, where surface
+/// tension and viscosity, absent from this model, dominate.
+inline constexpr int kCylinderSeriesTerms = 1000;
+
+/// The most roots bessel_j1_prime_zeros() computes (100 times the series of the cylinder; each
+/// root costs a few Bessel evaluations and stays in a per-thread cache of 8 bytes a root).
+inline constexpr int kMaxBesselZeros = 100 * kCylinderSeriesTerms;
+
 inline std::vector<double> bessel_j1_prime_zeros(int n) {
   if (n < 1) throw_invalid("n", n, "must be >= 1");
+  if (n > kMaxBesselZeros) throw_invalid("n", n, "must be <= 100000 (tanks::kMaxBesselZeros)");
   auto f = [](double x) { return std::cyl_bessel_j(0.0, x) - std::cyl_bessel_j(1.0, x) / x; };
   thread_local std::vector<double> roots;
   if (static_cast<int>(roots.size()) >= n)
@@ -53,22 +66,26 @@ inline std::vector<double> bessel_j1_prime_zeros(int n) {
   return roots;
 }
 
-/// Number of roots used for the infinite series of the cylinder (tail < 1e-7 relative).
-inline constexpr int kCylinderSeriesTerms = 1000;
-
 /// Closed-form equivalent model of an upright circular cylinder of radius R [m] with a flat
 /// bottom, filled to depth h [m], axial acceleration a [m/s^2], density rho [kg/m^3], keeping
 /// the lowest n_modes lateral modes (docs/tanks.md, "cylinder"):
 ///   lambda_n = (xi_n / R) tanh(xi_n h / R),  m_n = 2 pi rho R^3 tanh(xi_n h/R) / (xi_n
 ///   (xi_n^2-1)), z_n = h - (2R/xi_n) tanh(xi_n h / (2R)),  l_n = 1 / lambda_n,  hinge z_n + l_n,
 /// and the rotation coefficient J (about the liquid centre, rigid-lid potential) as a series.
+/// R and h must be tank dimensions (require_tank_dimension: [1e-6 m, 1000 m]), 1 <= n_modes <=
+/// kCylinderSeriesTerms; std::invalid_argument naming the field otherwise, before any work.
 inline EquivalentModel cylinder_model(double radius, double fill_height, double acceleration,
                                       double density, int n_modes) {
-  require_positive("radius", radius);
-  require_positive("fill_height", fill_height);
+  require_tank_dimension("radius", radius);
+  require_tank_dimension("fill_height", fill_height);
   detail::validate_liquid(acceleration, density, n_modes);
+  if (n_modes > kCylinderSeriesTerms)
+    throw_invalid("n_modes", n_modes,
+                  "must be <= 1000 for the closed form (tanks::kCylinderSeriesTerms, the terms of "
+                  "its series; higher modes are shorter than R / 500, where surface tension and "
+                  "viscosity dominate)");
   const double R = radius, h = fill_height, pi = std::numbers::pi;
-  const int terms = std::max(kCylinderSeriesTerms, n_modes);
+  const int terms = kCylinderSeriesTerms;
   const std::vector<double> xi = bessel_j1_prime_zeros(terms);
 
   EquivalentModel e;
@@ -121,6 +138,7 @@ inline EquivalentModel cylinder_model(double radius, double fill_height, double 
   detail::complete_fixed_part(all);
   e.impulsive = all.fixed;
   detail::complete_fixed_part(e);
+  detail::check_model_finite(e, "tanks::cylinder_model");
   return e;
 }
 
@@ -133,8 +151,8 @@ inline EquivalentModel cylinder_model(double radius, double fill_height, double 
 /// 4.98 sqrt(Ga) (NASA SP-106, ch. 4). Use for Ga ~ 1e-7 .. 1e-4 (the range of the experiments).
 inline double viscous_damping_ratio(double radius, double fill_height, double kinematic_viscosity,
                                     double acceleration) {
-  require_positive("radius", radius);
-  require_positive("fill_height", fill_height);
+  require_tank_dimension("radius", radius);
+  require_tank_dimension("fill_height", fill_height);
   require_positive("kinematic_viscosity", kinematic_viscosity);
   require_positive("acceleration", acceleration);
   const double ga = kinematic_viscosity / (std::pow(radius, 1.5) * std::sqrt(acceleration));

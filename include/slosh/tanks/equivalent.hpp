@@ -117,6 +117,9 @@ struct EquivalentModel {
   /// FixedMass needs I0 >= 0; use `fixed` directly to see the value.
   [[nodiscard]] FixedMass fixed_mass(double x_bottom) const {
     require_finite("x_bottom", x_bottom);
+    require_finite("EquivalentModel.fixed.mass", fixed.mass);
+    require_finite("EquivalentModel.fixed.position", fixed.position);
+    require_finite("EquivalentModel.fixed.inertia", fixed.inertia);
     if (!(fixed.inertia >= 0.0))
       throw_invalid("EquivalentModel.fixed.inertia", fixed.inertia,
                     "must be >= 0 for a library FixedMass (the potential-flow I_0 is negative at "
@@ -158,6 +161,42 @@ inline void complete_fixed_part(EquivalentModel& e) {
   const double depth = e.fill_height;
   e.low_fill = depth < EquivalentModel::kLowFillRatio * e.free_surface_radius;
   e.amplitude_bound = EquivalentModel::kAmplitudeFraction * e.free_surface_radius;
+}
+
+/// Throws NumericalError when a solver's model is not finite (e.g. a density near the largest
+/// double): the liquid, every retained mode and the fixed and impulsive parts.
+inline void check_model_finite(const EquivalentModel& e, const char* solver) {
+  auto check = [&](const char* what, double v) {
+    if (!std::isfinite(v))
+      throw NumericalError(std::string(solver)
+                               .append(": the model is not finite, ")
+                               .append(what)
+                               .append(" = ")
+                               .append(slosh::detail::format_value(v))
+                               .append(" (fill_height = ")
+                               .append(slosh::detail::format_value(e.fill_height))
+                               .append(" m, density = ")
+                               .append(slosh::detail::format_value(e.density))
+                               .append(" kg/m^3, acceleration = ")
+                               .append(slosh::detail::format_value(e.acceleration))
+                               .append(" m/s^2)"));
+  };
+  check("liquid_mass", e.liquid_mass);
+  check("liquid_centroid", e.liquid_centroid);
+  check("frozen_inertia", e.frozen_inertia);
+  check("rotation_inertia", e.rotation_inertia);
+  for (const auto& md : e.modes) {
+    check("modes[].lambda", md.lambda);
+    check("modes[].omega", md.omega);
+    check("modes[].mass", md.mass);
+    check("modes[].position", md.position);
+    check("modes[].pendulum_length", md.pendulum_length);
+  }
+  check("fixed.mass", e.fixed.mass);
+  check("fixed.position", e.fixed.position);
+  check("fixed.inertia", e.fixed.inertia);
+  check("impulsive.mass", e.impulsive.mass);
+  check("impulsive.inertia", e.impulsive.inertia);
 }
 
 /// Validates the common physical inputs before any computation.

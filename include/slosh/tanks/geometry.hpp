@@ -7,11 +7,42 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "slosh/core/errors.hpp"
 
 namespace slosh::tanks {
+
+/// Smallest tank dimension the tanks module accepts (a radius, a length, a head height, the
+/// height of a profile, the fill height of the closed-form cylinder) [m]: below a micrometre the
+/// liquid is held by surface tension, not by the axial acceleration, and the linear sloshing
+/// theory of this module does not apply (docs/tanks.md, "Plausibility bounds").
+inline constexpr double kMinTankDimension = 1e-6;
+/// Largest tank dimension [m]: the library's bound on any length or position,
+/// kMaxPlausibleLength = 1000 m (a launcher is under 100 m long; a larger value is a unit slip).
+/// Within [kMinTankDimension, kMaxTankDimension] the liquid's mass and inertia stay finite for
+/// any finite density below 1e280 kg/m^3.
+inline constexpr double kMaxTankDimension = kMaxPlausibleLength;
+
+/// Requires a finite tank dimension in [kMinTankDimension, kMaxTankDimension] [m]; throws
+/// std::invalid_argument naming the field, the value and the bound.
+inline void require_tank_dimension(std::string_view field, double value) {
+  require_positive(field, value);
+  if (!(value >= kMinTankDimension && value <= kMaxTankDimension))
+    throw_invalid(field, value,
+                  "is implausible: a tank dimension must be in [1e-6 m, 1000 m] (SI units, "
+                  "metres; tanks::kMinTankDimension, tanks::kMaxTankDimension)");
+}
+
+/// As require_tank_dimension, but 0 is allowed (e.g. no cylindrical part between two heads).
+inline void require_tank_dimension_or_zero(std::string_view field, double value) {
+  require_non_negative(field, value);
+  if (value != 0.0 && !(value >= kMinTankDimension && value <= kMaxTankDimension))
+    throw_invalid(field, value,
+                  "is implausible: must be 0 or in [1e-6 m, 1000 m] (SI units, metres; "
+                  "tanks::kMinTankDimension, tanks::kMaxTankDimension)");
+}
 
 /// A point of the meridian plane: axial height z above the tank bottom and radius r.
 struct MeridianPoint {
@@ -117,8 +148,8 @@ class TankShape {
   /// Upright circular cylinder of radius R [m] with a flat bottom and a straight wall of length
   /// H [m] (the top is not modelled; a fill up to h = H is allowed).
   static TankShape cylinder(double radius, double length) {
-    require_positive("cylinder.radius", radius);
-    require_positive("cylinder.length", length);
+    require_tank_dimension("cylinder.radius", radius);
+    require_tank_dimension("cylinder.length", length);
     TankShape s;
     s.name_ = "cylinder";
     s.pieces_.push_back(line(0.0, 0.0, 0.0, radius));
@@ -128,22 +159,22 @@ class TankShape {
   }
   /// Sphere of radius R [m].
   static TankShape sphere(double radius) {
-    require_positive("sphere.radius", radius);
+    require_tank_dimension("sphere.radius", radius);
     TankShape s = headed("sphere", radius, 0.0, radius);
     return s;
   }
   /// Cylinder of radius R [m] and straight length Lc >= 0 [m] between two hemispherical heads.
   static TankShape capsule(double radius, double cylinder_length) {
-    require_positive("capsule.radius", radius);
-    require_non_negative("capsule.cylinder_length", cylinder_length);
+    require_tank_dimension("capsule.radius", radius);
+    require_tank_dimension_or_zero("capsule.cylinder_length", cylinder_length);
     return headed("capsule", radius, cylinder_length, radius);
   }
   /// Cylinder of radius R [m] and straight length Lc >= 0 [m] between two elliptical (semi-
   /// ellipsoidal) heads of axial height b [m] (b = R: hemispheres).
   static TankShape elliptical_heads(double radius, double cylinder_length, double head_height) {
-    require_positive("elliptical_heads.radius", radius);
-    require_non_negative("elliptical_heads.cylinder_length", cylinder_length);
-    require_positive("elliptical_heads.head_height", head_height);
+    require_tank_dimension("elliptical_heads.radius", radius);
+    require_tank_dimension_or_zero("elliptical_heads.cylinder_length", cylinder_length);
+    require_tank_dimension("elliptical_heads.head_height", head_height);
     return headed("elliptical_heads", radius, cylinder_length, head_height);
   }
   /// A user meridian profile: points (z, r) from the bottom up, joined by straight lines.
@@ -152,7 +183,9 @@ class TankShape {
   /// point on the axis (r = 0: the bottom is closed); z strictly increasing, except that the
   /// first segment may be flat (a flat bottom); r > 0 at every interior point; the last point
   /// either on the axis (a closed top) or off it (an open top, fill up to the last z). Heights
-  /// are re-measured from the first point, which becomes the tank bottom z = 0.
+  /// are re-measured from the first point, which becomes the tank bottom z = 0. Plausibility
+  /// (docs/tanks.md): every r and every height above the first point at most kMaxTankDimension,
+  /// the tank height and its largest radius at least kMinTankDimension.
   static TankShape profile(const std::vector<MeridianPoint>& points) {
     if (points.size() < 2)
       throw_invalid("profile.size", static_cast<double>(points.size()), "must be >= 2");
@@ -176,6 +209,28 @@ class TankShape {
     }
     if (points.size() == 2 && points[1].z == points[0].z)
       throw_invalid("profile[1].z", points[1].z, "a flat bottom alone encloses no volume");
+    double r_max = 0.0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const std::string f = indexed("profile", static_cast<long>(i));
+      if (!(points[i].z - points[0].z <= kMaxTankDimension))
+        throw_invalid(std::string(f).append(".z"), points[i].z,
+                      "is implausible: the tank height above the first point must be <= 1000 m "
+                      "(SI units, metres; tanks::kMaxTankDimension)");
+      if (!(points[i].r <= kMaxTankDimension))
+        throw_invalid(std::string(f).append(".r"), points[i].r,
+                      "is implausible: must be <= 1000 m (SI units, metres; "
+                      "tanks::kMaxTankDimension)");
+      r_max = std::max(r_max, points[i].r);
+    }
+    const std::string last = indexed("profile", static_cast<long>(points.size() - 1));
+    if (!(points.back().z - points[0].z >= kMinTankDimension))
+      throw_invalid(std::string(last).append(".z"), points.back().z,
+                    "is implausible: the tank height above the first point must be >= 1e-6 m "
+                    "(tanks::kMinTankDimension)");
+    if (!(r_max >= kMinTankDimension))
+      throw_invalid("profile.max_radius", r_max,
+                    "is implausible: the largest radius must be >= 1e-6 m "
+                    "(tanks::kMinTankDimension)");
     TankShape s;
     s.name_ = "profile";
     const double z0 = points[0].z;
@@ -204,19 +259,21 @@ class TankShape {
     return r;
   }
 
-  /// Wall radius R(z) at height z in [0, height()] [m].
+  /// Wall radius R(z) at height z in [0, height()] [m] (z below 0: R(0); above the top: the top
+  /// radius). Throws std::invalid_argument for a non-finite z.
   [[nodiscard]] double radius_at(double z) const {
-    for (const auto& p : pieces_) {
-      if (p.flat()) continue;
-      if (z <= p.z_end()) return std::sqrt(p.radius_squared(std::max(z, p.z_begin())));
-    }
-    return pieces_.back().at(1.0).r;
+    require_finite("TankShape.radius_at.z", z);
+    return radius_unchecked(z);
   }
 
-  /// Liquid volume below the fill height h [m^3] (h clamped to [0, height()]).
-  [[nodiscard]] double volume(double h) const { return liquid(h).volume; }
+  /// Liquid volume below the fill height h [m^3] (h clamped to [0, height()]). Throws
+  /// std::invalid_argument for a non-finite h.
+  [[nodiscard]] double volume(double h) const {
+    require_finite("TankShape.volume.h", h);
+    return liquid_unchecked(h).volume;
+  }
   /// Total tank volume [m^3].
-  [[nodiscard]] double capacity() const { return volume(height()); }
+  [[nodiscard]] double capacity() const { return liquid_unchecked(height()).volume; }
 
   /// Fill height h [m] holding the volume V [m^3], 0 <= V <= capacity() (the inverse of
   /// volume(); Newton steps dV/dh = pi R(h)^2 safeguarded by bisection).
@@ -232,12 +289,12 @@ class TankShape {
     double hi = height();
     double h = hi * (v / cap);
     for (int it = 0; it < 200; ++it) {
-      const double f = volume(h) - v;
+      const double f = liquid_unchecked(h).volume - v;
       if (f > 0.0)
         hi = h;
       else
         lo = h;
-      const double area = std::numbers::pi * std::pow(radius_at(h), 2);
+      const double area = std::numbers::pi * std::pow(radius_unchecked(h), 2);
       double next = area > 0.0 ? h - f / area : 0.5 * (lo + hi);
       if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
       if (std::abs(next - h) <= 1e-15 * height()) return next;
@@ -264,14 +321,30 @@ class TankShape {
                     std::string("must be <= the tank height ")
                         .append(slosh::detail::format_value(height()))
                         .append(" m"));
-    if (!(radius_at(h) > 0.0))
+    if (!(radius_unchecked(h) > 0.0))
       throw_invalid("fill_height", h,
                     "must leave a free surface of positive radius (not at a closed end)");
   }
 
   /// Volume, centroid and second moments of the liquid below h (exact Gauss quadrature: R^2 is
-  /// a polynomial of degree <= 2 in z on every piece).
+  /// a polynomial of degree <= 2 in z on every piece; h clamped to [0, height()]). Throws
+  /// std::invalid_argument for a non-finite h.
   [[nodiscard]] LiquidGeometry liquid(double h) const {
+    require_finite("TankShape.liquid.h", h);
+    return liquid_unchecked(h);
+  }
+
+ private:
+  // radius_at() and liquid() for a finite argument (the public functions check it): the inner
+  // loop of height_at_volume(), which its own check covers.
+  [[nodiscard]] double radius_unchecked(double z) const {
+    for (const auto& p : pieces_) {
+      if (p.flat()) continue;
+      if (z <= p.z_end()) return std::sqrt(p.radius_squared(std::max(z, p.z_begin())));
+    }
+    return pieces_.back().at(1.0).r;
+  }
+  [[nodiscard]] LiquidGeometry liquid_unchecked(double h) const {
     static constexpr double x[3] = {-0.7745966692414834, 0.0, 0.7745966692414834};
     static constexpr double w[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
     h = std::clamp(h, 0.0, height());
@@ -296,13 +369,12 @@ class TankShape {
     g.fill_height = h;
     g.volume = v;
     g.centroid = v > 0.0 ? q / v : 0.0;
-    g.free_surface_radius = radius_at(h);
+    g.free_surface_radius = radius_unchecked(h);
     g.pitch_moment_about_centroid = zz - v * g.centroid * g.centroid + yy;
     g.free_surface_moment = std::numbers::pi * std::pow(g.free_surface_radius, 4) / 4.0;
     return g;
   }
 
- private:
   static WallPiece line(double z0, double r0, double z1, double r1) {
     WallPiece p;
     p.z0 = z0;

@@ -294,7 +294,10 @@ class PropellantTable {
   }
   /// The exact model at liquid mass m (the sampled model at h(m), acceleration a): what the
   /// table interpolates, for checks and reports. Allocates; not for the right-hand side.
+  /// Throws std::invalid_argument for a non-finite m or an acceleration that is not > 0.
   EquivalentModel exact(double m, double acceleration) const {
+    require_positive("PropellantTable.exact.m", m);
+    require_positive("PropellantTable.exact.acceleration", acceleration);
     EquivalentModel e = model_(height(m));
     for (auto& md : e.modes) {
       md.lambda /= e.acceleration;
