@@ -59,3 +59,24 @@ def test_a_vehicle_from_a_tank_flies():
     pend = e.pendulum_modes(-0.3)
     assert pend[0].a == pytest.approx(e.modes[0].pendulum_length)
     assert isinstance(np.asarray([m.m for m in pend]), np.ndarray)
+
+
+def test_absurd_input_is_refused_by_name():
+    # issue #26: volume(nan) returned the full capacity; radius_at(nan) and liquid(nan) likewise.
+    s = tanks.TankShape.sphere(1.0)
+    with pytest.raises(slosh.ValidationError, match=r"^TankShape\.volume\.h = nan: must be finite"):
+        s.volume(float("nan"))
+    with pytest.raises(slosh.ValidationError, match=r"^TankShape\.radius_at\.z = inf: must be finite"):
+        s.radius_at(float("inf"))
+    with pytest.raises(slosh.ValidationError, match=r"^TankShape\.liquid\.h = nan: must be finite"):
+        s.liquid(float("nan"))
+    # tank dimensions in [1e-6 m, 1000 m]
+    with pytest.raises(slosh.ValidationError, match=r"^sphere\.radius = 1e\+300: is implausible.*1000 m"):
+        tanks.TankShape.sphere(1e300)
+    with pytest.raises(slosh.ValidationError, match=r"^radius = 1e-300: is implausible.*1e-6 m"):
+        tanks.cylinder_model(1e-300, 1.0, 1.0, 1000.0, 1)
+    # the closed form keeps at most 1000 modes; a mesh beyond 8 GiB is refused before allocating
+    with pytest.raises(slosh.ValidationError, match=r"^n_modes = 1e\+09: must be <= 1000"):
+        tanks.cylinder_model(1.0, 1.0, 1.0, 1000.0, 10**9)
+    with pytest.raises(slosh.ValidationError, match=r"^FeOptions\.surface_elements = 40000: .*GiB"):
+        tanks.axisymmetric_model(s, 1.0, 1.0, 1000.0, 1, tanks.FeOptions(surface_elements=40000))
