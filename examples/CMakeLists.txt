@@ -116,8 +116,7 @@ endif()
 add_executable(excitation_sweep excitation_sweep.cpp)
 target_link_libraries(excitation_sweep PRIVATE slosh::compiled slosh::cvode slosh_warnings CLI11::CLI11)
 target_compile_definitions(excitation_sweep PRIVATE
-  SLOSH_EXCITATION_GP="${CMAKE_CURRENT_SOURCE_DIR}/plots/excitation.gp"
-  SLOSH_EXCITATION_DEFAULT_OUT="${SLOSH_RESULTS_DIR}/excitation")
+  SLOSH_EXCITATION_GP="${CMAKE_CURRENT_SOURCE_DIR}/plots/excitation.gp")
 if(SLOSH_BUILD_TESTS)
   add_test(NAME example.excitation_sweep
            COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:excitation_sweep>

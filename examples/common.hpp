@@ -133,7 +133,7 @@ inline void add_common_options(CLI::App& app, CommonOptions& o,
       ->check(finite_number(0.0, 1.0, true));
   app.add_option("--atol", o.atol, "CVODE absolute tolerance (state units)")
       ->capture_default_str()
-      ->check(finite_number(0.0, 1.0, false));
+      ->check(finite_number(0.0, 1.0, true));
   app.add_option("--dt", o.dt,
                  "output spacing after t = 60 s [s] (before: log-spaced from 1e-7 s to 1 s, then "
                  "every 0.05 s)")
@@ -464,8 +464,11 @@ inline bool maybe_plot(const CommonOptions& o, const std::string& script,
 // Program skeleton
 // ------------------------------------------------------------------------------------------
 
-/// Creates the output directory (after validation). Throws std::runtime_error.
+/// Creates the output directory, after validating the CVODE options the runs will use (a
+/// refused run leaves no output folder behind). Throws std::invalid_argument naming the bad
+/// option, std::runtime_error when the directory cannot be made.
 inline void make_out_dir(const CommonOptions& o) {
+  slosh::detail::validate_options_static(simulation_options(o, 1.0).cvode);
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   if (ec || !fs::is_directory(o.out_dir))

@@ -121,11 +121,18 @@ int main(int argc, char** argv) {
       "excitation_{lateral,pitch}.png."};
   app.set_version_flag("--version", std::string("slosh ") + SLOSH_VERSION_STRING);
   slosh::remove_temporaries_on_signals();  // no .tmp file left behind by Ctrl-C or a kill
-  std::string out = SLOSH_EXCITATION_DEFAULT_OUT;
+  // Like the other reproduction programs: under $SLOSH_RESULTS_DIR, else under ./results (not a
+  // path fixed when the program was built).
+  const char* results = std::getenv("SLOSH_RESULTS_DIR");
+  std::string out =
+      std::string(results != nullptr && *results != '\0' ? results : "results") + "/excitation";
   int points = 400;
   double damping_scale = 1.0;
   bool no_plots = false;
-  app.add_option("--out", out, "output directory (created if missing)")->capture_default_str();
+  app.add_option("--out", out,
+                 "output directory (created if missing; default $SLOSH_RESULTS_DIR/excitation or "
+                 "results/excitation)")
+      ->capture_default_str();
   app.add_option("--points", points, "number of frequencies, geometric from 0.02 to 3 omega_1")
       ->check(CLI::Range(2, 1000000))
       ->capture_default_str();

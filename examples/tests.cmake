@@ -66,6 +66,7 @@ slosh_example_bad(two_mass_lyapunov bad_controller "controller" --controller lqr
 slosh_example_bad(two_mass_lyapunov bad_tuning "tuning" --tuning thesis,fast)
 slosh_example_bad(two_mass_lyapunov gains_count "limited-gains" --limited-gains 1,2,3)
 slosh_example_bad(two_mass_lyapunov dt_beyond_t_end "dt" --t-end 1 --dt 2)
+slosh_example_bad(two_mass_lyapunov atol_zero "atol: value 0 must be > 0" --atol 0)
 add_test(NAME example.two_mass_lyapunov.help COMMAND two_mass_lyapunov --help)
 set_tests_properties(example.two_mass_lyapunov.help PROPERTIES PASS_REGULAR_EXPRESSION "--gimbal-limit")
 

@@ -8,6 +8,7 @@
 // |L| in dB, unwrapped phase in deg: Bode and Nichols data of the return ratio L) and
 // poles_<case>.csv (closed-loop poles labelled rigid / slosh n with damping and |L| at the
 // mode). Prints the margins table.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -48,12 +49,28 @@ template <class V, class P>
 void along_burn(std::ostringstream& csv, const std::string& name, const V& vehicle, const P& policy,
                 const Eigen::VectorXd& trim, double v_end, const MarginOptions& opt);
 
+/// A value in the CSV files: the shortest decimal form that reads back to the same double
+/// (17 significant digits at most, as everywhere else in the library's output); "" for NaN.
 std::string num(double v) {
   if (std::isnan(v)) return "";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return detail::format_value(v);
+}
+
+/// A value on the console and in descriptions: 6 significant digits.
+std::string brief(double v) {
+  if (std::isnan(v)) return "undefined";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
+}
+
+/// A value in a case name, which names files (loop_<case>.m must run by name in MATLAB/Octave,
+/// loop_<case>.py import in Python): the decimal point written as 'p', e.g. 0.5 -> "0p5".
+std::string name_num(double v) {
+  std::string s = brief(v);
+  std::replace(s.begin(), s.end(), '.', 'p');
+  return s;
 }
 
 std::string quoted(const std::string& s) { return "\"" + s + "\""; }
@@ -198,8 +215,8 @@ int main(int argc, char** argv) {
     for (const double w : {0.5, 2.0}) {
       const PdAttitude pd = PdAttitude::tuned(two, trim, w, 0.7);
       analyse_both(
-          rows, "two_mass_pd_w" + num(w),
-          "PdAttitude::tuned(omega = " + num(w) + " rad/s, zeta = 0.7), Table 3.1, 2 masses", two,
+          rows, "two_mass_pd_w" + name_num(w),
+          "PdAttitude::tuned(omega = " + brief(w) + " rad/s, zeta = 0.7), Table 3.1, 2 masses", two,
           pd, trim, opt, out);
     }
     {  // PID (integral pole at 0.3 omega): its integral is a state of pid.plant().
@@ -207,10 +224,10 @@ int main(int argc, char** argv) {
       const std::string d =
           "tuned_pid_attitude(omega = 0.5 rad/s, zeta = 0.7, r = 0.3), Table 3.1, 2 masses";
       rows.push_back(
-          analyse("two_mass_pid_w0.5", d, pid.plant(), pid, pid.initial_state(trim), opt, out));
+          analyse("two_mass_pid_w0p5", d, pid.plant(), pid, pid.initial_state(trim), opt, out));
       const FrozenFuel<decltype(two)> rigid(two);
       const PidAttitude rigid_pid(rigid, pid.gains());
-      rows.push_back(analyse("two_mass_pid_w0.5_rigid", d + ", fuel frozen (no slosh)",
+      rows.push_back(analyse("two_mass_pid_w0p5_rigid", d + ", fuel frozen (no slosh)",
                              rigid_pid.plant(), rigid_pid,
                              rigid_pid.initial_state(Eigen::VectorXd(trim.head(4))), opt, out));
     }
@@ -239,12 +256,12 @@ int main(int argc, char** argv) {
           << disk(m.disk_alpha) << ',' << disk(m.disk_gain_low) << ',' << disk(m.disk_gain_high)
           << ',' << disk(m.disk_phase_deg) << ',' << quoted(m.undefined_reason) << '\n';
       std::cout << "  " << r.description << "\n    GM "
-                << (m.classical_defined ? num(m.gain_margin) : "undefined") << ", PM "
+                << (m.classical_defined ? brief(m.gain_margin) : "undefined") << ", PM "
                 << (!m.classical_defined             ? std::string("undefined")
                     : std::isinf(m.phase_margin_deg) ? std::string("inf (no gain crossover)")
-                                                     : num(m.phase_margin_deg) + " deg at " +
-                                                           num(m.phase_margin_omega) + " rad/s")
-                << ", disk alpha " << (m.disk_defined ? num(m.disk_alpha) : "undefined")
+                                                     : brief(m.phase_margin_deg) + " deg at " +
+                                                           brief(m.phase_margin_omega) + " rad/s")
+                << ", disk alpha " << (m.disk_defined ? brief(m.disk_alpha) : "undefined")
                 << (m.undefined_reason.empty() ? "" : "\n    (" + m.undefined_reason + ")") << '\n';
     }
     detail::write_atomically(out / "margins.csv", csv.str());
@@ -257,7 +274,7 @@ int main(int argc, char** argv) {
     const Eigen::VectorXd pref = samples::pendulum_lqr_reference();
     along_burn(burn, "pendulum_lqr", pendulum, lqr, pref,
                pref(state_index::kVx) + pendulum.nominal_axial_acceleration() * pp.burn_time, opt);
-    along_burn(burn, "two_mass_pd_w0.5", two, PdAttitude::tuned(two, trim, 0.5, 0.7), trim,
+    along_burn(burn, "two_mass_pd_w0p5", two, PdAttitude::tuned(two, trim, 0.5, 0.7), trim,
                trim(state_index::kVx) + two.nominal_axial_acceleration() * preset.burn_time, opt);
     detail::write_atomically(out / "margins_along_burn.csv", burn.str());
     std::cout << "wrote " << (out / "margins.csv").string()

@@ -147,6 +147,18 @@ TEST(StateSpace, ExportsRoundTripAndFilesAreAtomic) {
   std::stringstream back;
   back << in.rdbuf();
   EXPECT_EQ(back.str(), json);
+  // A stem whose .m file MATLAB/Octave could not run by name (a dot, a leading digit, a dash)
+  // is refused before any file is written.
+  for (const char* bad : {"loop_pd_w0.5", "2mass", "two-mass", ""}) {
+    try {
+      write_state_space(ss, dir / bad);
+      ADD_FAILURE() << "no exception for '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("'") + bad + "'"), std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("MATLAB/Octave and Python name"), std::string::npos);
+    }
+  }
   // Into a directory that does not exist: an error naming the file, and nothing left behind.
   try {
     write_state_space(ss, dir / "missing" / "x");

@@ -14,12 +14,14 @@
 
 #include "slosh/analysis/loop_analysis.hpp"
 #include "slosh/analysis/state_space.hpp"
+#include "slosh/control/actuator_errors.hpp"
 #include "slosh/control/callable_policy.hpp"
 #include "slosh/control/limited.hpp"
 #include "slosh/control/pd_attitude.hpp"
 #include "slosh/control/pid_attitude.hpp"
 #include "slosh/cvode.hpp"
 #include "slosh/models/plants/frozen_fuel.hpp"
+#include "slosh/tanks/depletion.hpp"
 #include "support/instances/closed_loops.hpp"  // build-time device: shared instantiations
 
 namespace slosh {
@@ -50,6 +52,69 @@ SimulationOptions options(double stop) {
 
 double normwise_relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).norm() / b.norm();
+}
+
+// Every policy adapter takes a policy written for double states only (issue #26: Limited,
+// ActuatorErrors, OnFrozenFuel and OnDepletingVehicle of a plain lambda failed to compile deep
+// inside the AD instantiation, because their unconstrained call operators claimed to accept AD
+// states). Now an adapter is differentiable exactly when what it wraps is.
+using TwoMassDepleting = tanks::DepletingVehicle<MassSpringElement, 2>;
+static_assert(!DifferentiablePolicy<Limited<PdLambda>>);
+static_assert(DifferentiablePolicy<Limited<PdAttitude>>);
+static_assert(!DifferentiablePolicy<ActuatorErrors<PdLambda>>);
+static_assert(DifferentiablePolicy<ActuatorErrors<PdAttitude>>);
+static_assert(!DifferentiablePolicy<OnFrozenFuel<TwoMass, PdLambda>>);
+static_assert(DifferentiablePolicy<OnFrozenFuel<TwoMass, PdAttitude>>);
+static_assert(!DifferentiablePolicy<tanks::OnDepletingVehicle<MassSpringElement, 2, PdLambda>>);
+static_assert(DifferentiablePolicy<tanks::OnDepletingVehicle<MassSpringElement, 2, PdAttitude>>);
+static_assert(!ClosedLoop<TwoMass, Limited<PdLambda>>::kDifferentiable);
+static_assert(
+    !ClosedLoop<TwoMassDepleting,
+                tanks::OnDepletingVehicle<MassSpringElement, 2, PdLambda>>::kDifferentiable);
+
+TEST(CallablePolicy, EveryAdapterTakesAPlainLambda) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const double limit = 5.0 * presets::kDeg;
+  const PdAttitude pd = PdAttitude::tuned(v, preset.x0, 0.5, 0.7, limit);
+  const PdLambda lambda = pd_lambda(pd.kp(), pd.kd(), limit);
+  // Limited and ActuatorErrors of the lambda fly with the difference quotient, like the same
+  // adapters of the differentiable law (AD), to the integration tolerance.
+  const ActuatorLimits limits{2.0 * presets::kDeg, 100.0};
+  const ActuatorErrorParameters errors{.delta_bias = 1e-3, .delta_scale = 1.1};
+  const auto compare = [&](const Trajectory& dq, const Trajectory& ad, const char* what) {
+    EXPECT_EQ(dq.stats.jacobian, "difference quotient (CVODE)") << what;
+    EXPECT_EQ(ad.stats.jacobian, "automatic differentiation (slosh::Dual<8>)") << what;
+    ASSERT_EQ(dq.size(), ad.size()) << what;
+    for (std::size_t k = 0; k < ad.size(); ++k)
+      EXPECT_LT(normwise_relative(dq.x[k], ad.x[k]), 1e-6) << what << ", t = " << ad.t[k];
+  };
+  compare(simulate(v, Limited(lambda, limits), preset.x0, options(20.0)),
+          simulate(v, Limited(pd, limits), preset.x0, options(20.0)), "Limited");
+  compare(simulate(v, ActuatorErrors(lambda, errors), preset.x0, options(20.0)),
+          simulate(v, ActuatorErrors(pd, errors), preset.x0, options(20.0)), "ActuatorErrors");
+  // The lambda's saturation shows through Limited: the command stays inside the limit.
+  const Trajectory limited = simulate(v, Limited(lambda, limits), preset.x0, options(20.0));
+  for (const PolicySample& s : limited.policy)
+    EXPECT_LE(std::abs(s.command.delta), limits.delta_max);
+  // OnFrozenFuel: the lambda sees the vehicle's state with the slosh at rest.
+  const FrozenFuel<TwoMass> rigid(v);
+  const Eigen::VectorXd xr = preset.x0.head(4);
+  const Trajectory frozen = simulate(rigid, OnFrozenFuel(rigid, lambda), xr, options(20.0));
+  EXPECT_EQ(frozen.stats.jacobian, "difference quotient (CVODE)");
+  EXPECT_LT(std::abs(frozen.x.back()(state_index::kTheta)),
+            std::abs(preset.x0(state_index::kTheta)));
+  // OnDepletingVehicle: the lambda sees every state but the liquid mass.
+  const tanks::PropellantTable table =
+      tanks::PropellantTable::cylinder(/*R=*/0.5, /*L=*/0.8, 1000.0, /*modes=*/2, 8.0, 406.0);
+  const TwoMassDepleting plant(preset.parameters.body, table,
+                               tanks::PropellantFlow::engine(preset.parameters.body.F, 315.0),
+                               /*x_bottom=*/-0.3);
+  const auto on = tanks::OnDepletingVehicle<MassSpringElement, 2, PdLambda>(plant, lambda);
+  const Trajectory draining =
+      simulate(plant, on, plant.initial_state(preset.x0, 406.0), options(20.0));
+  EXPECT_EQ(draining.stats.jacobian, "difference quotient (CVODE)");
+  EXPECT_LT(draining.x.back()(plant.state_size() - 1), 406.0);  // the liquid drains
 }
 
 // The same PD law as a differentiable struct (AD Jacobian) and as a double-only lambda (CVODE's

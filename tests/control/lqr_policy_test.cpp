@@ -23,8 +23,9 @@ LqrDesign pendulum_design() { return samples::pendulum_lqr_design(); }
 
 // Section 4.2.1 with Q = I, R = diag(10, 0.01) on our (unrounded) A and B. The closed-loop
 // eigenvalues are the printed ones to their rounding. The delta row of K is the printed one to
-// its rounding; the M row differs by ~2 %, because the thesis solved the Riccati equation with
-// B rounded to 4 decimals (B(2,2) printed 0.0014 for 0.0013747) and that row is 100 B(:,2)^T S.
+// its rounding; the M row differs by ~2 % in its first three entries and by 13 % in K(2,4)
+// (0.0764 against 0.0878), because the thesis solved the Riccati equation with B rounded to 4
+// decimals (B(2,2) printed 0.0014 for 0.0013747) and that row is 100 B(:,2)^T S.
 TEST(LqrPolicy, PendulumSection421) {
   const auto d = pendulum_design();
   const Eigen::Matrix<double, 2, 4> K_printed = samples::printed_pendulum_lqr_K();

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <span>
+#include <stdexcept>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -103,6 +105,31 @@ TEST(LinearModes, FreeFreeSingleModeClosedForm) {
 
 // A mass-spring mode with k = m a_x / a at L = b - a (c = eps / a^2, point masses) and a
 // pendulum of length a hinged at b are the same linear system: equal vehicle poles with thrust.
+// linearize() takes braced lists of states and inputs (issue #26), alone or next to a span,
+// and gives what the span form gives; a bad index in a braced list is refused like in a span.
+TEST(LinearModes, LinearizeTakesBracedLists) {
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const Inputs<double> u0{0.01, 5.0};
+  const std::vector<Eigen::Index> states{2, 3, 4};
+  const std::vector<InputChannel> inputs{InputChannel::kDelta, InputChannel::kMoment};
+  const LinearModel ref =
+      linearize(v, preset.x0, u0, states, std::span<const InputChannel>(inputs));
+  for (const LinearModel& lm :
+       {linearize(v, preset.x0, u0, {2, 3, 4}, {InputChannel::kDelta, InputChannel::kMoment}),
+        linearize(v, preset.x0, u0, states, {InputChannel::kDelta, InputChannel::kMoment}),
+        linearize(v, preset.x0, u0, {2, 3, 4}, std::span<const InputChannel>(inputs))}) {
+    EXPECT_EQ(lm.A, ref.A);
+    EXPECT_EQ(lm.B, ref.B);
+    EXPECT_EQ(lm.states, ref.states);
+    EXPECT_EQ(lm.inputs, ref.inputs);
+  }
+  EXPECT_EQ(ref.B.cols(), 2);
+  EXPECT_EQ(linearize(v, preset.x0, u0, {2, 3}, {}).B.cols(), 0);
+  EXPECT_THROW((void)linearize(v, preset.x0, u0, {2, 99}, {InputChannel::kDelta}),
+               std::invalid_argument);
+}
+
 TEST(LinearModes, MassSpringAndPendulumEquivalent) {
   const RigidBody body{600.0, 720.0, 2300.0, 0.3, 0.2};
   const FixedMass fixed{50.0, 4.0, 0.05};

@@ -2,6 +2,8 @@
 // StateSpace out: JSON, CSV, and MATLAB/Octave and Python scripts that rebuild the model.
 #pragma once
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -194,8 +196,25 @@ inline std::string to_python(const StateSpace& ss) {
 }
 
 /// Writes the model: `<stem>.json`, `<stem>_A.csv` ... `<stem>_D.csv`, `<stem>.m` and
-/// `<stem>.py` (each file complete or absent). @throws std::runtime_error naming the file.
+/// `<stem>.py` (each file complete or absent). The file name of `stem` must be a MATLAB/Octave
+/// and Python name (a letter, then letters, digits or underscores; at most 63 characters), so
+/// that `<stem>.m` can be run and `<stem>.py` imported by name.
+/// @throws std::invalid_argument for a stem that is no such name, before writing anything;
+///         std::runtime_error naming the file when writing fails.
 inline void write_state_space(const StateSpace& ss, const std::filesystem::path& stem) {
+  const std::string name = stem.filename().string();
+  const bool identifier = !name.empty() && name.size() <= 63 &&
+                          std::isalpha(static_cast<unsigned char>(name.front())) &&
+                          std::all_of(name.begin(), name.end(), [](char c) {
+                            return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+                          });
+  if (!identifier) {
+    throw std::invalid_argument(
+        "write_state_space: stem file name '" + name +
+        "': must be a MATLAB/Octave and Python name (a letter, then letters, digits or "
+        "underscores; at most 63 characters), so that the .m file runs and the .py file "
+        "imports by name (e.g. 'loop_pd_w0p5' for 'loop_pd_w0.5')");
+  }
   ss.validate();
   const std::string base = stem.string();
   detail::write_atomically(base + ".json", to_json(ss));

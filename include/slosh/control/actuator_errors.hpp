@@ -48,7 +48,8 @@ class ActuatorErrors {
   }
 
   template <class D>
-  Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+  requires PhysicalPolicyFor<P, Eigen::MatrixBase<D>> Inputs<typename D::Scalar>
+  operator()(double t, const Eigen::MatrixBase<D>& x) const {
     Inputs<typename D::Scalar> u = policy_(t, x);
     u.delta = u.delta * errors_.delta_scale + errors_.delta_bias;
     u.M = u.M * errors_.moment_scale + errors_.moment_bias;

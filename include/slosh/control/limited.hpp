@@ -27,7 +27,8 @@ class Limited {
   }
 
   template <class D>
-  Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+  requires PhysicalPolicyFor<P, Eigen::MatrixBase<D>> Inputs<typename D::Scalar>
+  operator()(double t, const Eigen::MatrixBase<D>& x) const {
     using S = typename D::Scalar;
     const Inputs<S> u = policy_(t, x);
     return {clamp_symmetric<S>(u.delta, limits_.delta_max),

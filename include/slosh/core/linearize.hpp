@@ -2,6 +2,7 @@
 // Jacobians by forward-mode automatic differentiation (Eigen's AutoDiff module).
 #pragma once
 
+#include <initializer_list>
 #include <span>
 #include <string>
 #include <vector>
@@ -121,6 +122,32 @@ LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Input
   lm.states.assign(states.begin(), states.end());
   lm.inputs.assign(inputs.begin(), inputs.end());
   return lm;
+}
+
+/// linearize() with braced lists, e.g. `linearize(v, x0, u0, {2, 3}, {InputChannel::kDelta})`
+/// (std::span takes no braced list): the same linearization, the lists as given.
+template <Plant Model>
+LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Inputs<double>& u0,
+                      std::initializer_list<Eigen::Index> states,
+                      std::initializer_list<InputChannel> inputs) {
+  return linearize(model, x0, u0, std::span<const Eigen::Index>(states.begin(), states.size()),
+                   std::span<const InputChannel>(inputs.begin(), inputs.size()));
+}
+/// linearize() with the states as a container or span and the inputs as a braced list.
+template <Plant Model>
+LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Inputs<double>& u0,
+                      std::span<const Eigen::Index> states,
+                      std::initializer_list<InputChannel> inputs) {
+  return linearize(model, x0, u0, states,
+                   std::span<const InputChannel>(inputs.begin(), inputs.size()));
+}
+/// linearize() with the states as a braced list and the inputs as a container or span.
+template <Plant Model>
+LinearModel linearize(const Model& model, const Eigen::VectorXd& x0, const Inputs<double>& u0,
+                      std::initializer_list<Eigen::Index> states,
+                      std::span<const InputChannel> inputs) {
+  return linearize(model, x0, u0, std::span<const Eigen::Index>(states.begin(), states.size()),
+                   inputs);
 }
 
 }  // namespace slosh

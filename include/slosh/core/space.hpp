@@ -27,6 +27,12 @@ struct TransformedInputs {
   Scalar u2{0};  ///< theta_ddot [rad/s^2]
 };
 
+/// R is inputs in the scalar S: Inputs<S> or TransformedInputs<S> (what a policy returns for
+/// states of scalar S; a policy written for double states returns Inputs<double> for any S).
+template <class R, class S>
+concept InputsIn =
+    std::convertible_to<R, Inputs<S>> || std::convertible_to<R, TransformedInputs<S>>;
+
 /// The pitch plane (thesis chapters 3 and 4): the rigid body has one configuration coordinate
 /// (theta) and three generalized speeds nu = (v_x, v_z, theta_dot), the body-axis velocity of
 /// the reference point O (the tank centre) and the pitch rate. Its rigid states lead every

@@ -50,6 +50,22 @@ concept DifferentiablePolicy = Policy<P> &&
       std::convertible_to<decltype(p(t, xf)), TransformedInputs<detail::PolicyDual>>;
 };
 
+/// A policy that gives inputs in the scalar of the state for states of type X (an Eigen
+/// expression): Inputs<X::Scalar> or TransformedInputs<X::Scalar>. The policy adapters
+/// (Limited, ActuatorErrors, OnFrozenFuel, OnDepletingVehicle) constrain their call operators
+/// with it, so that an adapter of a policy written for double states only (a plain lambda) is
+/// not a DifferentiablePolicy either and the closed loop takes difference quotients.
+template <class P, class X>
+concept PolicyFor = requires(const P& p, double t, const X& x) {
+  requires InputsIn<decltype(p(t, x)), typename X::Scalar>;
+};
+
+/// PolicyFor with physical inputs: Inputs<X::Scalar>.
+template <class P, class X>
+concept PhysicalPolicyFor = requires(const P& p, double t, const X& x) {
+  { p(t, x) } -> std::convertible_to<Inputs<typename X::Scalar>>;
+};
+
 /// A policy whose output is the physical inputs of a slosh::Vehicle.
 template <class P>
 concept PhysicalPolicy = Policy<P> && requires(const P& p, double t, const Eigen::VectorXd& x) {

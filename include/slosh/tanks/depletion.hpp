@@ -391,7 +391,10 @@ class OnDepletingVehicle {
  public:
   OnDepletingVehicle(const DepletingVehicle<Element, N>& plant, const P& policy)
       : plant_(&plant), policy_(policy) {}
+  /// Constrained to what the policy accepts (PolicyFor the vehicle's part of the state): an
+  /// adapter of a policy written for double states only is not differentiable either.
   template <class D>
+  requires PolicyFor<P, decltype(std::declval<const Eigen::MatrixBase<D>&>().head(0))>
   auto operator()(double t, const Eigen::MatrixBase<D>& x) const {
     return policy_(t, plant_->vehicle_state(x));
   }

@@ -5,6 +5,7 @@
 
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -115,8 +116,13 @@ class OnFrozenFuel {
  public:
   OnFrozenFuel(const FrozenFuel<V>& plant, const P& policy) : plant_(&plant), policy_(policy) {}
 
+  /// Constrained to what the policy accepts (InputsIn the state's scalar): an adapter of a
+  /// policy written for double states only is not differentiable either (ode/policy.hpp,
+  /// PolicyFor).
   template <class D>
-  auto operator()(double t, const Eigen::MatrixBase<D>& x) const {
+  requires InputsIn <
+      std::invoke_result_t<const P&, double, Eigen::Matrix<typename D::Scalar, Eigen::Dynamic, 1>>,
+  typename D::Scalar > auto operator()(double t, const Eigen::MatrixBase<D>& x) const {
     return policy_(t, plant_->vehicle_state(x));
   }
 
