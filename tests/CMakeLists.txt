@@ -104,6 +104,9 @@ add_test(NAME house.include_rules COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PRO
          -P "${PROJECT_SOURCE_DIR}/cmake/check_include_rules.cmake")
 # Monte Carlo campaigns (include/slosh/campaign, docs/campaigns.md).
 slosh_add_test(campaign_test SOURCES campaign/campaign_test.cpp LIBS slosh_instances)
+# The draws over full 64-bit seeds, runs and streams against an independent Philox
+# (tests/reference/make_campaign_random_reference.py); no integration, no slosh_instances.
+slosh_add_test(campaign_random_test SOURCES campaign/random_test.cpp)
 # Tank geometry to equivalent models (include/slosh/tanks, docs/tanks.md).
 add_subdirectory(tanks)
 
