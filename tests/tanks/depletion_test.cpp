@@ -378,6 +378,31 @@ TEST(Depletion, ReadmeSnippetRunsToBurnOut) {
               (406.0 - plant.residual_mass()) / (body.F / (315.0 * kStandardGravity)), 1e-6);
 }
 
+// Standard gravity and the engine's mass flow against literals, not against the library's own
+// constant (every other depletion test derives its expected flow from kStandardGravity, so a
+// mistyped constant would pass them).
+TEST(Depletion, EngineFlowUsesTheStandardGravityLiteral) {
+  // g_n = 9.80665 m/s^2 exactly: the standard acceleration of free fall of the declaration of
+  // the 3rd CGPM (1901), "980.665 cm/s^2", restated in ISO 80000-3 (under acceleration of free
+  // fall: "standard acceleration of free fall g_n = 9.806 65 m/s^2").
+  EXPECT_EQ(kStandardGravity, 9.80665);
+  // The AVUM engine of thesis Table 3.1 with I_sp = 315 s: q = F / (I_sp g_n)
+  //   = 2450 N / (315 s * 9.80665 m/s^2) = 2450 / 3089.09475 kg/s = 0.79311261009394... kg/s
+  // (the digits from an independent evaluation, Python 3.11: 2450 / (315 * 9.80665)). With
+  // 9.80655 it would be 0.79312069767..., 1.0e-5 relative: far outside the 1e-12 here.
+  constexpr double kExpectedQ = 0.7931126100939443;  // kg/s
+  EXPECT_NEAR(2450.0 / (315.0 * 9.80665), kExpectedQ, 1e-15);
+  const PropellantFlow engine = PropellantFlow::engine(2450.0, 315.0);
+  EXPECT_NEAR(engine.rate(0.0), kExpectedQ, 1e-12 * kExpectedQ);
+  EXPECT_NEAR(engine.rate(400.0), kExpectedQ, 1e-12 * kExpectedQ);
+  // The depleting vehicle drains its liquid at that rate: d(m_F)/dt = -q in its derivative.
+  const auto dv = plant(engine);
+  const Eigen::VectorXd x = dv.initial_state(vehicle_x0(), 300.0);
+  Eigen::VectorXd xdot(dv.state_size());
+  dv.derivative(10.0, x, Inputs<double>{0.01, 5.0}, xdot);
+  EXPECT_NEAR(xdot(dv.mass_index()), -kExpectedQ, 1e-12 * kExpectedQ);
+}
+
 // A reporting policy (the report of an ExactInversion law: flags and columns).
 struct Reporting {
   template <class D>
