@@ -69,6 +69,8 @@ slosh_add_test(mixed_vehicle_reference_test SOURCES models/mixed_vehicle_referen
                LIBS slosh::cvode)
 slosh_add_test(two_coordinate_element_test SOURCES models/two_coordinate_element_test.cpp
                LIBS slosh::cvode)
+# The sign of a pendulum's hinge offset b against closed forms (mass centre, spinning vehicle).
+slosh_add_test(pendulum_hinge_test SOURCES models/pendulum_hinge_test.cpp)
 get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME element_contract.message
          COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"

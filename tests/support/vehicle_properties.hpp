@@ -2,7 +2,7 @@
 // The vehicle property suite, a type-parameterized GoogleTest suite run over every vehicle kind
 // and size: energy and momentum conservation, monotone dissipation, the power and impulse
 // balances of thrust and moment, a symmetric positive definite mass matrix, AD Jacobians against
-// finite differences, rigid translation at rest.
+// finite differences, rigid translation at rest, rest positions against the kinematics.
 //
 // A configuration C provides `using V = <vehicle type>;`, `static V make(bool damped, double F)`
 // and `static constexpr double kEta` (the scale of random slosh coordinates), optionally
@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
@@ -234,6 +235,38 @@ TYPED_TEST_P(VehicleProperties, UniformAccelerationAtRest) {
   EXPECT_NEAR(xd.tail(v.state_size() - 1).norm(), 0.0, 1e-12);
 }
 
-REGISTER_TYPED_TEST_SUITE_P(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping, DampingRemovesEnergyMonotonically, EnergyRateEqualsMinusDissipation, PowerAndImpulseOfThrustAndMoment, MassMatrixSymmetricPositiveDefinite, AutodiffJacobianMatchesFiniteDifferences, UniformAccelerationAtRest);
+// The rest position every element reports (rest_x, summed into fuel_first_moment_at_rest())
+// is where its own kinematics put its point at zero coordinates, and that point is on the axis
+// (z = 0): per element, and for the whole fuel against its mass centre at the zero state (which
+// the vehicle computes from the kinematics). Without this, a wrong rest_x (e.g. a pendulum's
+// b - a written b + a) is seen only by the mass-spring vehicles' checks of the first moment.
+TYPED_TEST_P(VehicleProperties, RestPositionIsTheKinematicsAtZeroCoordinates) {
+  const auto v = TypeParam::make(true, 2400.0);
+  double first_moment = v.fixed().m0 * v.fixed().L0;
+  Eigen::Index elements = 0;
+  v.fuel().for_each_element(
+      [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index n, Eigen::Index) {
+        ElementVector<double, E::kDof> zero{};
+        if constexpr (E::kDof > 1) zero.setZero();
+        const auto kin = E::kinematics(p, zero);
+        EXPECT_EQ(E::rest_x(p), kin.x) << "element " << n;
+        EXPECT_EQ(kin.z, 0.0) << "element " << n;
+        first_moment += E::mass(p) * kin.x;
+        ++elements;
+      });
+  EXPECT_EQ(elements, v.mode_count());
+  const double scale = v.fuel_mass() * 1.0;  // kg m: 1 m arm
+  EXPECT_NEAR(v.fuel_first_moment_at_rest(), first_moment, 1e-14 * scale);
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(v.state_size());
+  const Eigen::Vector2d centre = v.fuel_mass_centre(x0);
+  EXPECT_NEAR(v.fuel_mass() * centre(0), v.fuel_first_moment_at_rest(), 1e-13 * scale);
+  EXPECT_NEAR(centre(1), 0.0, 1e-15);
+}
+
+REGISTER_TYPED_TEST_SUITE_P(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping,
+                            DampingRemovesEnergyMonotonically, EnergyRateEqualsMinusDissipation,
+                            PowerAndImpulseOfThrustAndMoment, MassMatrixSymmetricPositiveDefinite,
+                            AutodiffJacobianMatchesFiniteDifferences, UniformAccelerationAtRest,
+                            RestPositionIsTheKinematicsAtZeroCoordinates);
 
 }  // namespace slosh::test
