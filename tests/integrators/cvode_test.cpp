@@ -144,6 +144,48 @@ TEST_P(cvodeAccuracy, GlobalErrorFollowsTolerance) {
   }
 }
 
+// rtol and atol reach CVODE as given (relative and absolute). CVODE weighs the local error of
+// state i by 1 / (rtol |x_i| + atol). For a linear problem, scaling the initial state by s and
+// atol by s scales that weight by exactly 1/s and leaves every weighted norm, hence every step,
+// unchanged, so the solution is s times the unscaled one with the same step count; with s a
+// power of 2 the scaling is exact in binary arithmetic. This holds only if the tolerance given
+// as atol is the absolute one: with the two exchanged, the scaled run's relative tolerance
+// would be s * atol (here up to 1e2) and its step count would differ by a factor of ten or
+// more. Both regimes: atol dominant (rtol |x| << atol) and rtol dominant (atol << rtol |x|).
+// GlobalErrorFollowsTolerance does not see an exchange: with atol = 1e-3 rtol on O(1) states
+// the exchanged pair controls the error about as tightly.
+TEST_P(cvodeAccuracy, TolerancesAreRelativeAndAbsoluteAsGiven) {
+  const Oscillator p;
+  constexpr double s = 0x1.0p20;  // 2^20 ~ 1e6
+  struct Tolerances {
+    double rtol, atol;
+  };
+  for (const Tolerances tol : {Tolerances{1e-8, 1e-4}, Tolerances{1e-5, 1e-12}}) {
+    const CvodeOptions unscaled{.method = GetParam().method,
+                                .iteration = GetParam().iteration,
+                                .rtol = tol.rtol,
+                                .atol = tol.atol,
+                                .stop_time = 10.0,
+                                .output = OutputGrid{.count = 10}};
+    CvodeOptions scaled = unscaled;
+    scaled.atol = s * tol.atol;
+    const slosh::Trajectory a = slosh::simulate_collect(p, 0.0, initial(), unscaled);
+    const slosh::Trajectory b = slosh::simulate_collect(p, 0.0, Vec(s * initial()), scaled);
+    ASSERT_EQ(a.t.size(), b.t.size()) << "rtol " << tol.rtol << ", atol " << tol.atol;
+    EXPECT_EQ(b.stats.steps, a.stats.steps) << "rtol " << tol.rtol << ", atol " << tol.atol;
+    for (std::size_t k = 0; k < a.t.size(); ++k) {
+      EXPECT_LE(max_abs_error(b.x[k], s * a.x[k]), 1e-13 * s)
+          << "t = " << a.t[k] << ", rtol " << tol.rtol << ", atol " << tol.atol;
+    }
+    // And the error follows the tolerance that governs: about atol (first case) or rtol times
+    // the amplitude (second case), within the factor 100 of GlobalErrorFollowsTolerance.
+    double err = 0.0;
+    for (std::size_t k = 0; k < a.t.size(); ++k)
+      err = std::max(err, max_abs_error(a.x[k], p.exact(a.t[k])));
+    EXPECT_LT(err, 100.0 * std::max(tol.atol, tol.rtol)) << "rtol " << tol.rtol;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Methods, cvodeAccuracy,
     ::testing::Values(
