@@ -69,6 +69,8 @@ slosh_add_test(mixed_vehicle_reference_test SOURCES models/mixed_vehicle_referen
                LIBS slosh::cvode)
 slosh_add_test(two_coordinate_element_test SOURCES models/two_coordinate_element_test.cpp
                LIBS slosh::cvode)
+# The sign of a pendulum's hinge offset b against closed forms (mass centre, spinning vehicle).
+slosh_add_test(pendulum_hinge_test SOURCES models/pendulum_hinge_test.cpp)
 get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME element_contract.message
          COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"
@@ -104,6 +106,9 @@ add_test(NAME house.include_rules COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PRO
          -P "${PROJECT_SOURCE_DIR}/cmake/check_include_rules.cmake")
 # Monte Carlo campaigns (include/slosh/campaign, docs/campaigns.md).
 slosh_add_test(campaign_test SOURCES campaign/campaign_test.cpp LIBS slosh_instances)
+# The draws over full 64-bit seeds, runs and streams against an independent Philox
+# (tests/reference/make_campaign_random_reference.py); no integration, no slosh_instances.
+slosh_add_test(campaign_random_test SOURCES campaign/random_test.cpp)
 # Tank geometry to equivalent models (include/slosh/tanks, docs/tanks.md).
 add_subdirectory(tanks)
 
