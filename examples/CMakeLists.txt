@@ -128,7 +128,7 @@ endif()
 add_executable(tvc_margins tvc_margins.cpp)
 target_link_libraries(tvc_margins PRIVATE slosh::compiled slosh_warnings CLI11::CLI11)
 target_compile_definitions(tvc_margins PRIVATE
-  SLOSH_MARGINS_GP="${CMAKE_CURRENT_SOURCE_DIR}/plots/margins.gp")
+  SLOSH_MARGINS_GP_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
 if(SLOSH_BUILD_TESTS)
   # Exit status 0: every case analysed, every file and (with gnuplot) every plot written.
   add_test(NAME example.tvc_margins
@@ -148,7 +148,7 @@ add_executable(tank_modes tank_modes.cpp)
 target_link_libraries(tank_modes PRIVATE slosh::slosh slosh_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(tank_modes PRIVATE
-  SLOSH_TANK_MODES_GP="${CMAKE_CURRENT_SOURCE_DIR}/plots/tank_modes.gp")
+  SLOSH_TANK_MODES_GP_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
 if(SLOSH_BUILD_TESTS)
   # (a) the closed-form cylinder at h/R = 1 (half of a 2R-tall cylinder): lambda_1 = omega_1^2 R/a
   #     = xi_1 tanh(xi_1 h/R) with xi_1 = 1.8411838 (first zero of J1') = 1.75079757 (docs/tanks.md).
@@ -347,4 +347,14 @@ if(SLOSH_BUILD_TESTS)
              "MPI not installed (apt-get install libopenmpi-dev openmpi-bin): example.campaign.mpi skipped")
     set_tests_properties(example.campaign.mpi PROPERTIES SKIP_REGULAR_EXPRESSION "skipped")
   endif()
+endif()
+
+# The command-line programs a user runs on their own tanks, loops and campaigns are installed
+# with the headers (`cmake --install`): <prefix>/bin/{tank_modes,tvc_margins,slosh_campaign} and
+# their gnuplot scripts in <prefix>/share/slosh/plots (examples/plot_scripts.hpp finds them
+# there). The reproduction programs stay in the build tree.
+if(SLOSH_INSTALL)
+  install(TARGETS tank_modes tvc_margins slosh_campaign RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+  install(FILES plots/tank_modes.gp plots/margins.gp plots/campaign.gp
+          DESTINATION "${CMAKE_INSTALL_DATADIR}/slosh/plots")
 endif()

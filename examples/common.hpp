@@ -42,6 +42,7 @@
 #include <CLI/CLI.hpp>
 
 #include "instances/closed_loops.hpp"  // build-time device: shared instantiations
+#include "plot_scripts.hpp"
 #include "slosh/campaign/metrics.hpp"
 #include "slosh/cvode.hpp"
 #include "summary.hpp"
@@ -420,7 +421,7 @@ inline bool gnuplot_available() { return run_program({"gnuplot", "-e", "exit"}) 
 inline bool plot(const std::string& script, const fs::path& dir,
                  const std::vector<std::string>& runs,
                  const std::vector<std::pair<std::string, std::string>>& vars = {}) {
-  const fs::path path = fs::path(SLOSH_EXAMPLES_PLOTS_DIR) / script;
+  const fs::path path = plot_script(script, SLOSH_EXAMPLES_PLOTS_DIR);
   if (!fs::exists(path)) {
     std::cerr << "error: gnuplot script " << path << " not found\n";
     return false;

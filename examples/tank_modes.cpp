@@ -36,6 +36,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "plot_scripts.hpp"
 #include "shell_quote.hpp"
 
 #include "slosh/core/files.hpp"
@@ -45,8 +46,8 @@
 #include "slosh/tanks/geometry.hpp"
 #include "slosh/version.hpp"
 
-#ifndef SLOSH_TANK_MODES_GP
-#define SLOSH_TANK_MODES_GP "examples/plots/tank_modes.gp"
+#ifndef SLOSH_TANK_MODES_GP_DIR
+#define SLOSH_TANK_MODES_GP_DIR "examples/plots"
 #endif
 
 namespace fs = std::filesystem;
@@ -523,7 +524,7 @@ int run_sweep(const Tank& t, const Options& o) {
     std::cout << "gnuplot not found: plots skipped (the CSV file is complete)\n";
     return 0;
   }
-  const fs::path script(SLOSH_TANK_MODES_GP);
+  const fs::path script = slosh::examples::plot_script("tank_modes.gp", SLOSH_TANK_MODES_GP_DIR);
   if (!fs::exists(script)) {
     std::cerr << "tank_modes: error: gnuplot script " << script.string() << " not found\n";
     return 1;

@@ -22,6 +22,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
+#include "plot_scripts.hpp"
 #include "shell_quote.hpp"
 
 #include "slosh/analysis/loop_analysis.hpp"
@@ -141,10 +142,11 @@ bool plot(const std::filesystem::path& out, const std::vector<Row>& rows) {
   const std::filesystem::path tmp = out / ".tvc_margins.tmp";
   std::filesystem::remove_all(tmp);
   std::filesystem::create_directories(tmp);
-  const std::string cmd = "gnuplot -e " +
-                          shell_quote("datadir='" + out.string() + "'; outdir='" + tmp.string() +
-                                      "'; runs='" + runs + "'") +
-                          " " + shell_quote(SLOSH_MARGINS_GP);
+  const std::string cmd =
+      "gnuplot -e " +
+      shell_quote("datadir='" + out.string() + "'; outdir='" + tmp.string() + "'; runs='" + runs +
+                  "'") +
+      " " + shell_quote(slosh::examples::plot_script("margins.gp", SLOSH_MARGINS_GP_DIR).string());
   const int rc = std::system(cmd.c_str());
   bool ok = rc == 0;
   for (const Row& r : rows) {

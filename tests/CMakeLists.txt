@@ -39,7 +39,9 @@ slosh_add_test(riccati_test SOURCES control/riccati_test.cpp)
 slosh_add_test(lqr_test SOURCES control/lqr_test.cpp)
 slosh_add_test(controllability_test SOURCES control/controllability_test.cpp)
 slosh_add_test(linear_modes_test SOURCES models/linear_modes_test.cpp)
-slosh_add_test(validation_test SOURCES models/validation_test.cpp)
+# validation_test also holds the sign of a pendulum's hinge offset b against closed forms (mass
+# centre, spinning vehicle): models/pendulum_hinge_test.cpp (one executable: CI time).
+slosh_add_test(validation_test SOURCES models/validation_test.cpp models/pendulum_hinge_test.cpp)
 slosh_add_test(simulate_test SOURCES integrators/simulate_test.cpp LIBS slosh_instances)
 slosh_add_test(no_malloc_test SOURCES integrators/no_malloc_test.cpp LIBS slosh::cvode NO_PCH)
 slosh_add_test(actuation_test SOURCES control/actuation_test.cpp)
@@ -69,8 +71,6 @@ slosh_add_test(mixed_vehicle_reference_test SOURCES models/mixed_vehicle_referen
                LIBS slosh::cvode)
 slosh_add_test(two_coordinate_element_test SOURCES models/two_coordinate_element_test.cpp
                LIBS slosh::cvode)
-# The sign of a pendulum's hinge offset b against closed forms (mass centre, spinning vehicle).
-slosh_add_test(pendulum_hinge_test SOURCES models/pendulum_hinge_test.cpp)
 get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME element_contract.message
          COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"
@@ -105,10 +105,10 @@ set_tests_properties(policy_contract.shape_message PROPERTIES
 add_test(NAME house.include_rules COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
          -P "${PROJECT_SOURCE_DIR}/cmake/check_include_rules.cmake")
 # Monte Carlo campaigns (include/slosh/campaign, docs/campaigns.md).
-slosh_add_test(campaign_test SOURCES campaign/campaign_test.cpp LIBS slosh_instances)
-# The draws over full 64-bit seeds, runs and streams against an independent Philox
-# (tests/reference/make_campaign_random_reference.py); no integration, no slosh_instances.
-slosh_add_test(campaign_random_test SOURCES campaign/random_test.cpp)
+# campaign/random_test.cpp: the draws over full 64-bit seeds, runs and streams against an
+# independent Philox (tests/reference/make_campaign_random_reference.py).
+slosh_add_test(campaign_test SOURCES campaign/campaign_test.cpp campaign/random_test.cpp
+               LIBS slosh_instances)
 # Tank geometry to equivalent models (include/slosh/tanks, docs/tanks.md).
 add_subdirectory(tanks)
 

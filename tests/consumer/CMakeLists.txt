@@ -64,6 +64,15 @@ if(SLOSH_INSTALL)
   set_tests_properties(slosh.consumer.install PROPERTIES
                        LABELS consumer TIMEOUT 300 FIXTURES_SETUP slosh_consumer_prefix)
 
+  # ... the command-line programs it installed run from there and find their plot scripts ...
+  if(SLOSH_BUILD_EXAMPLES)
+    add_test(NAME slosh.consumer.installed_programs
+             COMMAND "${CMAKE_COMMAND}" "-DPREFIX=${_slosh_prefix}"
+                     "-DWORK=${CMAKE_CURRENT_BINARY_DIR}/installed_programs"
+                     -P "${CMAKE_CURRENT_SOURCE_DIR}/installed_programs.cmake")
+    set_tests_properties(slosh.consumer.installed_programs PROPERTIES
+                         LABELS consumer TIMEOUT 120 FIXTURES_REQUIRED slosh_consumer_prefix)
+  endif()
   # ... then find_package(slosh 0.1 REQUIRED COMPONENTS cvode) from that prefix.
   if(SLOSH_WITH_CVODE)
     slosh_consumer_test(find_package.cvode FIXTURE ARGS ${_slosh_find_common}
