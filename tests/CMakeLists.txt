@@ -106,6 +106,8 @@ add_test(NAME house.include_rules COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PRO
 slosh_add_test(campaign_test SOURCES campaign/campaign_test.cpp LIBS slosh_instances)
 # Tank geometry to equivalent models (include/slosh/tanks, docs/tanks.md).
 add_subdirectory(tanks)
+# Every ```cpp block of README.md and docs/*.md compiled, and run where it runs (docs.snippets.*).
+add_subdirectory(docs)
 
 # --- Campaign files and MPI campaigns (include/slosh/campaign/spec_json.hpp, mpi.hpp) ----------
 # campaign.spec_json.*: JSON campaign specifications (nlohmann-json: apt-get install
