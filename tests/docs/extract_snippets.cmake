@@ -15,7 +15,10 @@
 # check: parses every Markdown file and fails (FATAL_ERROR) listing every block without a
 # marker, every malformed marker and every unknown prelude. generate: the same checks as
 # warnings, then writes OUTPUT (only when its content changes, so a reconfigure does not
-# rebuild) and LIST_FILE, which sets SLOSH_DOC_SNIPPETS_RUN to the ids of the `run` snippets.
+# rebuild), <dir of OUTPUT>/alone/<id>.cpp for each snippet that writes #include lines (it
+# alone with its preludes and only their includes), and LIST_FILE, which sets
+# SLOSH_DOC_SNIPPETS_RUN to the ids of the `run` snippets and SLOSH_DOC_SNIPPETS_ALONE to those
+# of the alone files.
 #
 # The generated file: #include <gtest/gtest.h>, then every #include line of the snippets and
 # preludes (in order of first appearance, once each), then per snippet
@@ -28,7 +31,7 @@
 # `int main(` becomes `int snippet_main(` (with `return 0;` before its closing brace, as main()
 # has implicitly) and snippet() returns its value. The other lines
 # form the body of snippet(), which returns 0. Each `run` snippet is a GoogleTest case
-# DocSnippets.<id> expecting snippet() == 0 (an exception fails it). #line directives name the
+# DocSnippets.<id> expecting snippet() == 0 (an exception fails it, naming the doc and line). #line directives name the
 # Markdown file and line (and the prelude file), so a compiler error points at the doc.
 # Limits: braces are counted outside "strings", 'chars', // comments and one-line /* */
 # comments only; a multi-line /* */ comment at depth 0 is not recognized.
@@ -91,6 +94,7 @@ set(_includes "")       # every #include line, once
 set(_snippets_text "")  # the namespaces
 set(_tests_text "")     # the TEST cases
 set(_run_ids "")
+set(_alone_ids "")
 set(_n_run 0)
 set(_n_compile 0)
 set(_n_skip 0)
@@ -114,6 +118,10 @@ macro(_add_include text)
   if(_found EQUAL -1)
     list(APPEND _includes "${_inc}")
   endif()
+  list(FIND _snip_includes "${_inc}" _found)
+  if(_found EQUAL -1)
+    list(APPEND _snip_includes "${_inc}")
+  endif()
 endmacro()
 
 # Splits code lines (list <lines_var>, first line number <first>, from <file>) into hoisted
@@ -125,12 +133,14 @@ macro(_split_code lines_var first file)
   set(_body_next "")
   set(_has_main FALSE)
   set(_in_main FALSE)
+  set(_own_includes FALSE)
   set(_depth 0)
   set(_hoisting FALSE)
   set(_ln ${first})
   foreach(_l IN LISTS ${lines_var})
     if(_l MATCHES "^[ \t]*#[ \t]*include[ \t]")
       _add_include("${_l}")
+      set(_own_includes TRUE)
     else()
       _brace_delta("${_l}" _delta)
       if(NOT _hoisting AND _depth EQUAL 0 AND _l MATCHES
@@ -228,6 +238,7 @@ macro(_add_snippet file rel fence_ln lines_var)
     math(EXPR _n_${_kind} "${_n_${_kind}} + 1")
     set(_snippet "")
     set(_snippet_next "")
+    set(_snip_includes "")
     foreach(_p IN LISTS _preludes)
       _emit_prelude(${_p})
     endforeach()
@@ -236,22 +247,32 @@ macro(_add_snippet file rel fence_ln lines_var)
     if(NOT _preludes STREQUAL "")
       string(REPLACE ";" "," _preludes_note " prelude=${_preludes}")
     endif()
-    string(APPEND _snippets_text
-           "\n// ${rel}:${fence_ln} (${_kind}${_preludes_note})\n"
-           "namespace slosh_doc_snippets::${_id} {\n"
-           "${_snippet}${_hoist}"
+    set(_ns "\n// ${rel}:${fence_ln} (${_kind}${_preludes_note})\n")
+    string(APPEND _ns "namespace slosh_doc_snippets::${_id} {\n${_snippet}${_hoist}"
            "int snippet() {\n${_body}")
     if(_has_main)
-      string(APPEND _snippets_text "  return snippet_main();\n}\n")
+      string(APPEND _ns "  return snippet_main();\n}\n")
     else()
-      string(APPEND _snippets_text "  return 0;\n}\n")
+      string(APPEND _ns "  return 0;\n}\n")
     endif()
-    string(APPEND _snippets_text "}  // namespace slosh_doc_snippets::${_id}\n")
+    string(APPEND _ns "}  // namespace slosh_doc_snippets::${_id}\n")
+    string(APPEND _snippets_text "${_ns}")
+    # A snippet that writes #include lines claims to name its headers: it alone, with its
+    # preludes, for the docs.snippets.alone.<id> checks.
+    if(_own_includes)
+      list(APPEND _alone_ids "${_id}")
+      set(_alone_${_id} "${_snip_includes}")
+      set(_alone_${_id}_text "${_ns}")
+    endif()
     if(_kind STREQUAL "run")
       list(APPEND _run_ids "${_id}")
       string(APPEND _tests_text
-             "TEST(DocSnippets, ${_id}) {  // ${rel}:${fence_ln}\n"
-             "  EXPECT_EQ(slosh_doc_snippets::${_id}::snippet(), 0);\n}\n")
+             "TEST(DocSnippets, ${_id}) {\n"
+             "  try {\n"
+             "    EXPECT_EQ(slosh_doc_snippets::${_id}::snippet(), 0) << \"the snippet at ${rel}:${fence_ln}\";\n"
+             "  } catch (const std::exception& e) {\n"
+             "    ADD_FAILURE() << \"the snippet at ${rel}:${fence_ln} threw: \" << e.what();\n"
+             "  }\n}\n")
     endif()
   endif()
 endmacro()
@@ -357,14 +378,36 @@ string(REGEX MATCHALL "\n" _newlines "${_out}")
 list(LENGTH _newlines _n_lines)
 math(EXPR _n_lines "${_n_lines} + 2")
 string(APPEND _out "#line ${_n_lines} \"${OUTPUT}\"\n${_tests_text}")
-string(REPLACE "${_SC}EMPTY" "" _out "${_out}")
-string(REPLACE "${_SC}" ";" _out "${_out}")
-string(REPLACE "${_LB}" "[" _out "${_out}")
-string(REPLACE "${_RB}" "]" _out "${_out}")
-string(REPLACE "${_BS}" "\\" _out "${_out}")
-file(WRITE "${OUTPUT}.tmp" "${_out}")
-file(COPY_FILE "${OUTPUT}.tmp" "${OUTPUT}" ONLY_IF_DIFFERENT)
-file(REMOVE "${OUTPUT}.tmp")
-file(WRITE "${LIST_FILE}.tmp" "# Generated by tests/docs/extract_snippets.cmake.\nset(SLOSH_DOC_SNIPPETS_RUN ${_run_ids})\n")
-file(COPY_FILE "${LIST_FILE}.tmp" "${LIST_FILE}" ONLY_IF_DIFFERENT)
-file(REMOVE "${LIST_FILE}.tmp")
+# Writes <text> (placeholders restored) to <path> when its content changes.
+function(_write_if_changed path text)
+  string(REPLACE "${_SC}EMPTY" "" text "${text}")
+  string(REPLACE "${_SC}" ";" text "${text}")
+  string(REPLACE "${_LB}" "[" text "${text}")
+  string(REPLACE "${_RB}" "]" text "${text}")
+  string(REPLACE "${_BS}" "\\" text "${text}")
+  file(WRITE "${path}.tmp" "${text}")
+  file(COPY_FILE "${path}.tmp" "${path}" ONLY_IF_DIFFERENT)
+  file(REMOVE "${path}.tmp")
+endfunction()
+_write_if_changed("${OUTPUT}" "${_out}")
+
+# One file per snippet that writes its own #include lines: its includes and its preludes'
+# only, so an include it forgets is not hidden by another snippet's.
+get_filename_component(_alone_dir "${OUTPUT}" DIRECTORY)
+set(_alone_dir "${_alone_dir}/alone")
+file(MAKE_DIRECTORY "${_alone_dir}")
+foreach(_id IN LISTS _alone_ids)
+  set(_a "// Generated by tests/docs/extract_snippets.cmake: one snippet alone, do not edit.\n")
+  foreach(_inc IN LISTS _alone_${_id})
+    string(APPEND _a "${_inc}\n")
+  endforeach()
+  string(APPEND _a "#if defined(__clang__)\n#pragma clang diagnostic ignored \"-Wunknown-warning-option\"\n#endif\n"
+         "#pragma GCC diagnostic ignored \"-Wunused-variable\"\n"
+         "#pragma GCC diagnostic ignored \"-Wunused-but-set-variable\"\n"
+         "#pragma GCC diagnostic ignored \"-Wunused-parameter\"\n"
+         "#pragma GCC diagnostic ignored \"-Wunused-local-typedefs\"\n"
+         "${_alone_${_id}_text}")
+  _write_if_changed("${_alone_dir}/${_id}.cpp" "${_a}")
+endforeach()
+_write_if_changed("${LIST_FILE}"
+  "# Generated by tests/docs/extract_snippets.cmake.\nset(SLOSH_DOC_SNIPPETS_RUN ${_run_ids})\nset(SLOSH_DOC_SNIPPETS_ALONE ${_alone_ids})\n")
