@@ -111,6 +111,8 @@ slosh_add_test(campaign_test SOURCES campaign/campaign_test.cpp campaign/random_
                LIBS slosh_instances)
 # Tank geometry to equivalent models (include/slosh/tanks, docs/tanks.md).
 add_subdirectory(tanks)
+# Every ```cpp block of README.md and docs/*.md compiled, and run where it runs (docs.snippets.*).
+add_subdirectory(docs)
 
 # --- Campaign files and MPI campaigns (include/slosh/campaign/spec_json.hpp, mpi.hpp) ----------
 # campaign.spec_json.*: JSON campaign specifications (nlohmann-json: apt-get install
