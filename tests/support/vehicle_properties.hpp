@@ -70,8 +70,7 @@ TYPED_TEST_P(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping
     double worst_e = 0.0, worst_p = 0.0, worst_h = 0.0;
     // 100 s of RK4 (5 s under a sanitizer: support/sanitized.hpp).
     test::rk4_integrate(
-        free_rhs(v), x0, h, test::sanitized_steps(steps),
-        [&](long i, const Eigen::VectorXd& x) {
+        free_rhs(v), x0, h, test::sanitized_steps(steps), [&](long i, const Eigen::VectorXd& x) {
           if (i % std::lround(0.05 / h) != 0) return;
           worst_e = std::max(worst_e, std::abs(v.energy(x) - E0) / E0);
           const auto P = v.momentum(x);
@@ -182,7 +181,8 @@ TYPED_TEST_P(VehicleProperties, MassMatrixSymmetricPositiveDefinite) {
   const auto v = TypeParam::make(true, 1000.0);
   std::mt19937 rng(17);
   for (int trial = 0; trial < 20; ++trial) {
-    const Eigen::VectorXd x = samples::random_state(v.coordinate_count(), rng, 3.0 * TypeParam::kEta);
+    const Eigen::VectorXd x =
+        samples::random_state(v.coordinate_count(), rng, 3.0 * TypeParam::kEta);
     const Eigen::MatrixXd M = v.mass_matrix(x);
     ASSERT_EQ(M.rows(), 3 + v.coordinate_count());
     EXPECT_LE((M - M.transpose()).norm(), 1e-14 * M.norm());

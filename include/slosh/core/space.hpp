@@ -27,8 +27,9 @@ struct TransformedInputs {
   Scalar u2{0};  ///< theta_ddot [rad/s^2]
 };
 
-/// R is inputs in the scalar S: Inputs<S> or TransformedInputs<S> (what a policy returns for
-/// states of scalar S; a policy written for double states returns Inputs<double> for any S).
+/// R is inputs in the scalar S: `Inputs<S>` or `TransformedInputs<S>` (what a policy returns
+/// for states of scalar S; a policy written for double states returns `Inputs<double>` for any
+/// S).
 template <class R, class S>
 concept InputsIn =
     std::convertible_to<R, Inputs<S>> || std::convertible_to<R, TransformedInputs<S>>;

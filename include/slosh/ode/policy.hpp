@@ -51,7 +51,7 @@ concept DifferentiablePolicy = Policy<P> &&
 };
 
 /// A policy that gives inputs in the scalar of the state for states of type X (an Eigen
-/// expression): Inputs<X::Scalar> or TransformedInputs<X::Scalar>. The policy adapters
+/// expression): `Inputs<X::Scalar>` or `TransformedInputs<X::Scalar>`. The policy adapters
 /// (Limited, ActuatorErrors, OnFrozenFuel, OnDepletingVehicle) constrain their call operators
 /// with it, so that an adapter of a policy written for double states only (a plain lambda) is
 /// not a DifferentiablePolicy either and the closed loop takes difference quotients.
@@ -60,7 +60,7 @@ concept PolicyFor = requires(const P& p, double t, const X& x) {
   requires InputsIn<decltype(p(t, x)), typename X::Scalar>;
 };
 
-/// PolicyFor with physical inputs: Inputs<X::Scalar>.
+/// PolicyFor with physical inputs: `Inputs<X::Scalar>`.
 template <class P, class X>
 concept PhysicalPolicyFor = requires(const P& p, double t, const X& x) {
   { p(t, x) } -> std::convertible_to<Inputs<typename X::Scalar>>;
