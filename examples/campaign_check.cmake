@@ -87,7 +87,8 @@ elseif(MODE STREQUAL "bad")
       "sd|{\"scenario\": \"two_mass_lyapunov\", \"dispersions\": {\"body.F\": {\"normal\": {\"sd\": -1}}}}|sd = -1"
       "range|{\"scenario\": \"two_mass_lyapunov\", \"dispersions\": {\"body.F\": {\"uniform\": {\"min\": 5, \"max\": 5}}}}|empty range"
       "truncation|{\"scenario\": \"two_mass_lyapunov\", \"dispersions\": {\"body.F\": {\"normal\": {\"mean\": 0, \"sd\": 1, \"min\": 50, \"max\": 60}}}}|excludes every value"
-      "scenario|{\"scenario\": \"three_mass\"}|scenario = 'three_mass'")
+      "scenario|{\"scenario\": \"three_mass\"}|scenario = 'three_mass'"
+      "fixed|{\"scenario\": \"two_mass_lyapunov\", \"dispersions\": {\"modes[0].zeta\": {\"fixed\": -0.1}}}|fixed\\.json: .*no run could fly")
   foreach(c IN LISTS cases)
     string(REPLACE "|" ";" parts "${c}")
     list(GET parts 0 name)
@@ -99,6 +100,12 @@ elseif(MODE STREQUAL "bad")
       message(FATAL_ERROR "${name}: expected '${expect}' and no output directory:\n${log}")
     endif()
   endforeach()
+  # 2^64 does not fit the seed: refused, not clamped to 2^64 - 1.
+  run_campaign(log 2 "${EXE}" --spec "${SPEC}" --runs 3 --seed 18446744073709551616
+               --out "${OUT}/seed")
+  if(NOT log MATCHES "seed.*must be <= 2\\^64 - 1" OR EXISTS "${OUT}/seed")
+    message(FATAL_ERROR "--seed 2^64: ${log}")
+  endif()
   run_campaign(log 2 "${EXE}" --spec "${SPEC}" --runs 0 --out "${OUT}/zero")
   if(NOT log MATCHES "--runs = 0" OR EXISTS "${OUT}/zero")
     message(FATAL_ERROR "--runs 0: ${log}")

@@ -14,9 +14,11 @@
 #include "instances/campaign_loops.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdint>
 #include <iostream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -89,8 +91,32 @@ Campaign prepare(const Options& o) {
   const auto& names = sc::metric_names();
   if (std::find(names.begin(), names.end(), o.worst_by) == names.end())
     throw std::invalid_argument("--worst-by = " + o.worst_by + ": not a metric (see runs.csv)");
+  // The checks run_campaign() makes, here so that a bad specification (e.g. a `fixed` value no
+  // model accepts) is exit status 2 like every other bad input, naming the file.
+  try {
+    sc::validate_campaign(c.scenario, c.spec, c.options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(o.spec + ": " + e.what());
+  }
   sc::check_output_directory(o.out, "--out");
   return c;
+}
+
+/// CLI11 check of an unsigned 64-bit integer written in decimal: refuses what does not fit
+/// (CLI11's own conversion clamps 2^64 to 2^64 - 1) and anything that is not digits.
+CLI::Validator uint64_decimal() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        std::uint64_t v = 0;
+        const char* end = s.data() + s.size();
+        const auto r = std::from_chars(s.data(), end, v);
+        if (r.ec == std::errc::result_out_of_range)
+          return "value " + s + " must be <= 2^64 - 1 = 18446744073709551615";
+        if (r.ec != std::errc{} || r.ptr != end || s.empty())
+          return "'" + s + "' is not an integer in 0 .. 2^64 - 1";
+        return {};
+      },
+      "INTEGER in [0, 2^64 - 1]");
 }
 
 /// The `count` runs with the largest |worst_by|, failed runs first (their trajectory up to the
@@ -252,7 +278,7 @@ int main(int argc, char** argv) {
   app.add_option("--runs", o.runs, "number of runs (default: the file's \"runs\")");
   app.add_option("--seed", o.seed,
                  "the campaign's seed, 0 .. 2^64 - 1 (default: the file's \"seed\", else 0)")
-      ->check(slosh::examples::finite_number(0.0, slosh::examples::kInf, false));
+      ->check(uint64_decimal());
   app.add_option("--threads", o.threads, "worker threads per process (0: one per core)")
       ->check(slosh::examples::finite_number(0.0, slosh::examples::kInf, false))
       ->capture_default_str();
