@@ -238,7 +238,15 @@ TEST(CampaignMetrics, FromAHandMadeTrajectory) {
   EXPECT_EQ(m.settle_theta_s, 2.0);  // |theta| <= 0.1 deg from sample 2 on
   EXPECT_EQ(m.settle_vz_s, 2.0);     // |v_z| <= 0.1 m/s from sample 2 on
   EXPECT_EQ(completed_status(m, false), RunStatus::kModelValidityExceeded);
-  EXPECT_EQ(completed_status(m, true), RunStatus::kBurnOut);
+  // A burn-out does not hide a breach of the bound, nor an infeasible command (issue #26).
+  EXPECT_EQ(completed_status(m, true), RunStatus::kModelValidityExceeded);
+  RunMetrics inside = m;
+  inside.out_of_bounds_s = 0.0;
+  inside.peak_slosh_ratio = 0.9;
+  EXPECT_EQ(completed_status(inside, true), RunStatus::kInfeasibleCommand);
+  inside.infeasible_s = 0.0;
+  EXPECT_EQ(completed_status(inside, true), RunStatus::kBurnOut);
+  EXPECT_EQ(completed_status(inside, false), RunStatus::kOk);
   const RunMetrics back = metrics_from_values(metric_values(m));
   const std::vector<double> a = metric_values(back), b = metric_values(m);
   for (std::size_t i = 0; i < a.size(); ++i)

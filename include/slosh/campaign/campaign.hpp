@@ -252,6 +252,8 @@ inline RunRecord run_one(const Scenario& s, const DispersionSpec& spec, std::uin
     else if (r.status == RunStatus::kInfeasibleCommand)
       r.reason =
           "no real gimbal angle for " + slosh::detail::format_value(r.metrics.infeasible_s) + " s";
+    if (out.burned_out && r.status != RunStatus::kBurnOut)
+      r.reason += "; then burn-out at t = " + slosh::detail::format_value(r.metrics.t_end) + " s";
     if (!std::isfinite(r.metrics.t_end))
       throw NumericalError("the run's last time is " +
                            slosh::detail::format_value(r.metrics.t_end));

@@ -20,7 +20,8 @@
 
 namespace slosh::campaign {
 
-/// How a run ended, from the most to the least severe (a run has the first that applies).
+/// How a run ended, in the order of the outputs. A run that failed has the status of its failure;
+/// a completed run the first of completed_status() that applies.
 enum class RunStatus {
   kOk = 0,                 ///< reached the end inside the model's validity, every command realized
   kInfeasibleCommand,      ///< some sample asked for a gimbal angle no real angle realizes
@@ -178,12 +179,14 @@ double settling_time(const Trajectory& tr, double tol, Value&& value) {
   return compute_metrics(tr, o, layout.coordinate_count());
 }
 
-/// The status of a run that completed (no exception): burn-out when `burned_out`, then
-/// model-validity exceeded, then infeasible command, else ok.
+/// The status of a run that completed (no exception): model-validity exceeded, then infeasible
+/// command, then burn-out when `burned_out`, else ok. A breach of the slosh bound or a command
+/// no gimbal angle realizes is a verdict on the run that a burn-out must not hide (issue #26:
+/// draining runs that breached the bound were reported as burn_out only).
 [[nodiscard]] inline RunStatus completed_status(const RunMetrics& m, bool burned_out) {
-  if (burned_out) return RunStatus::kBurnOut;
   if (m.out_of_bounds_s > 0.0 || m.peak_slosh_ratio > 1.0) return RunStatus::kModelValidityExceeded;
   if (m.infeasible_s > 0.0) return RunStatus::kInfeasibleCommand;
+  if (burned_out) return RunStatus::kBurnOut;
   return RunStatus::kOk;
 }
 
