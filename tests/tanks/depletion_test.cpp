@@ -355,6 +355,35 @@ TEST(Depletion, JetDampingOpposesThePitchRate) {
             << " with\n";
 }
 
+// A table whose end cubic, continued one spacing below min_mass (where the integrator's trial
+// steps may reach), gives an invalid vehicle is refused naming the liquid mass, the table and
+// the remedy, not only the bare vehicle field (issue #26: "modes[0].m = -184: must be > 0").
+TEST(Depletion, ACoarseTableIsRefusedNamingTheMassAndTheTable) {
+  const double capacity = 1000.0 * std::numbers::pi * 0.25 * 0.8;  // R = 0.5 m, L = 0.8 m
+  const PropellantTable coarse =
+      PropellantTable::cylinder(0.5, 0.8, 1000.0, 2, 0.01 * capacity, 0.95 * capacity, 5);
+  try {
+    (void)DepletingVehicle<MassSpringElement, 2>(
+        dry_body(), coarse, PropellantFlow::engine(dry_body().F, 315.0), kXBottom);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("propellant table's model at the liquid mass m_F = "), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("one sample spacing below its min_mass = "), std::string::npos) << what;
+    EXPECT_NE(what.find("modes[0].m = "), std::string::npos) << what;
+    EXPECT_NE(what.find("sample the table more finely"), std::string::npos) << what;
+  }
+  // The same tank sampled finely is a valid plant.
+  const PropellantTable fine =
+      PropellantTable::cylinder(0.5, 0.8, 1000.0, 2, 0.01 * capacity, 0.95 * capacity, 257);
+  const auto make_fine = [&] {
+    return DepletingVehicle<MassSpringElement, 2>(
+        dry_body(), fine, PropellantFlow::engine(dry_body().F, 315.0), kXBottom);
+  };
+  EXPECT_NO_THROW((void)make_fine());
+}
+
 TEST(Depletion, ReadmeSnippetRunsToBurnOut) {
   // README.md, "From tank geometry to a simulation", the depletion snippet (MyPolicy = Pd).
   namespace tk = slosh::tanks;

@@ -10,6 +10,7 @@
 #include <functional>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -121,13 +122,31 @@ class DepletingVehicle {
     // Every sample of the table must give a valid vehicle (the checked constructor names the
     // field); between samples the hot path checks the few conditions that can fail.
     // (From one spacing below the table to one above: model_mass() reaches that far.)
+    // A refusal names the liquid mass and the table (the bare vehicle message, e.g.
+    // "modes[0].m = -184: must be > 0", names neither).
     for (double m = table_.min_mass() - table_.spacing();
          m <= table_.max_mass() + 1.5 * table_.spacing(); m += table_.spacing()) {
       const double mm = std::min(m, table_.max_mass() + table_.spacing());
-      const Parts p = parts(mm);
-      (void)VehicleType(p.body, p.fixed,
-                        std::span<const Parameters>(p.modes.data(), p.modes.size()),
-                        kFixedRequired);
+      try {
+        const Parts p = parts(mm);
+        (void)VehicleType(p.body, p.fixed,
+                          std::span<const Parameters>(p.modes.data(), p.modes.size()),
+                          kFixedRequired);
+      } catch (const std::invalid_argument& e) {
+        const std::string where =
+            mm < table_.min_mass() ? " (one sample spacing below its min_mass = " +
+                                         slosh::detail::format_value(table_.min_mass()) +
+                                         " kg, where the integrator's trial steps may reach)"
+            : mm > table_.max_mass() ? " (one sample spacing above its max_mass = " +
+                                           slosh::detail::format_value(table_.max_mass()) +
+                                           " kg, where the integrator's trial steps may reach)"
+                                     : std::string();
+        throw std::invalid_argument(
+            "DepletingVehicle: the propellant table's model at the liquid mass m_F = " +
+            slosh::detail::format_value(mm) + " kg" + where + " gives no valid vehicle: " +
+            e.what() + "; sample the table more finely (its spacing is " +
+            slosh::detail::format_value(table_.spacing()) + " kg)");
+      }
     }
   }
 
