@@ -309,6 +309,34 @@ message(STATUS "exit status ${rc} as expected: ${err}")
   slosh_tank_modes_test(bad.sweep_density 1 "--density = -1000: must be > 0"
     ARGS --shape capsule --radius 1 --sweep-fill 3 --density -1000 --out "${_tm_dir}/bad_sweep"
     ABSENT "${_tm_dir}/bad_sweep" REMOVE "${_tm_dir}/bad_sweep")
+  # Absurd input refused up front, naming the option (issue #26); each case must end within
+  # seconds (before: --modes 1000000000 ran until killed).
+  # Before: "--modes = 3: must be <= <nonsense>, a quarter of ..." (a 32-bit overflow).
+  slosh_tank_modes_test(bound.fe_elements_huge 1
+    "--fe-elements = 2147483647: gives a mesh .* needs about .* GiB, more than the bound of 8 GiB.*lower --fe-elements or --fe-order"
+    ARGS --shape sphere --radius 1 --fill-fraction 0.5 --fe-elements 2147483647)
+  slosh_tank_modes_test(bound.fe_elements_40000 1 "--fe-elements = 40000: .*GiB"
+    ARGS --shape capsule --radius 1 --fill-fraction 0.5 --fe-elements 40000)
+  # Before: ran until killed (one-fill and sweep).
+  slosh_tank_modes_test(bound.modes_huge_closed 1 "--modes = 1e\\+09: must be <= 1000 for the closed form"
+    ARGS --shape cylinder --radius 1 --fill-fraction 0.5 --modes 1000000000)
+  slosh_tank_modes_test(bound.modes_huge_sweep 1 "--modes = 1e\\+09: must be <= 1000"
+    ARGS --shape cylinder --radius 1 --sweep-fill 3 --modes 1000000000 --out "${_tm_dir}/bounds/sweep"
+    ABSENT "${_tm_dir}/bounds/sweep" REMOVE "${_tm_dir}/bounds/sweep")
+  slosh_tank_modes_test(bound.modes_huge_fe 1 "--modes = 1e\\+09: must be <= [0-9]+, a quarter"
+    ARGS --shape sphere --radius 1 --fill-fraction 0.5 --modes 1000000000)
+  slosh_tank_modes_test(bound.help_names_the_bounds 0 "at most 1000.*8 GiB" ARGS --help)
+  # Before: m_F = inf and a NaN inertia, exit status 0.
+  slosh_tank_modes_test(bound.radius_huge 1 "--radius = 1e\\+300: is implausible: .*\\[1e-6 m, 1000 m\\]"
+    ARGS --shape cylinder --radius 1e300 --fill-fraction 0.5)
+  slosh_tank_modes_test(bound.radius_tiny 1 "--radius = 1e-300: is implausible: .*\\[1e-6 m, 1000 m\\]"
+    ARGS --shape sphere --radius 1e-300 --fill-fraction 0.5)
+  slosh_tank_modes_test(bound.length_huge 1 "--length = 1e\\+300: is implausible"
+    ARGS --shape capsule --radius 1 --length 1e300 --fill-fraction 0.5)
+  foreach(_bound fe_elements_huge fe_elements_40000 modes_huge_closed modes_huge_sweep
+                 modes_huge_fe help_names_the_bounds radius_huge radius_tiny length_huge)
+    set_tests_properties(example.tank_modes.bound.${_bound} PROPERTIES TIMEOUT 20)
+  endforeach()
 endif()
 
 # Monte Carlo dispersion campaigns (issue #15, docs/campaigns.md): slosh_campaign, on threads,
