@@ -232,10 +232,87 @@ struct Run {
   std::string description;  ///< one line: controller, tuning, limits
   Trajectory traj;
   std::string stop_note;  ///< why it stopped before --t-end (event), empty otherwise
+  /// Empty when the run's verdict stands at a 10x tighter tolerance (check_verdict()); else why
+  /// it does not: the run then gets no verdict and no stop note is claimed.
+  std::string unresolved;
 };
+
+/// Whether the run ends with v_z and theta regulated: at most 2 % of their initial values left.
+inline std::pair<bool, bool> regulated(const Trajectory& tr) {
+  const Eigen::VectorXd &x0 = tr.x.front(), &x = tr.x.back();
+  const auto ok = [](double end, double start) {
+    return start != 0.0 ? std::abs(end / start) <= 0.02 : true;
+  };
+  return {ok(x(state_index::kVz), x0(state_index::kVz)),
+          ok(x(state_index::kTheta), x0(state_index::kTheta))};
+}
+
+/// The events that stopped a run (index of each root that fired at its last root event).
+inline std::vector<std::size_t> stop_events(const Trajectory& tr) {
+  std::vector<std::size_t> fired;
+  if (tr.root_events.empty()) return fired;
+  const auto& d = tr.root_events.back().directions;
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d[i] != 0) fired.push_back(i);
+  return fired;
+}
+
+/// Compares a run with its check run, the same run flown at a 10x tighter tolerance
+/// (tighter_tolerances()): the verdict stands when both stop at the same events and agree on
+/// what the verdict is made of (campaign::verdict_difference(): the end time, final attitude and
+/// v_z, slosh, actuator peaks and saturated time) and on regulation. Otherwise sets
+/// r.unresolved to the difference (docs/theory.md, "Is a run resolved?"). `slosh_bound` is in
+/// the state's units (the simulation's bound).
+inline void check_verdict(Run& r, const Trajectory& check, double slosh_bound) {
+  const Eigen::Index nm = (r.traj.x.back().size() - 4) / 2;
+  const Eigen::Index nc = (check.x.back().size() - 4) / 2;
+  const campaign::RunMetrics a = campaign::compute_metrics(r.traj, campaign::MetricOptions{}, nm);
+  const campaign::RunMetrics b = campaign::compute_metrics(check, campaign::MetricOptions{}, nc);
+  const auto fired = [](const std::vector<std::size_t>& e) {
+    std::string s;
+    for (std::size_t i : e) s += (s.empty() ? "" : ", ") + std::to_string(i);
+    return e.empty() ? std::string("none") : "event " + s;
+  };
+  if (stop_events(r.traj) != stop_events(check)) {
+    r.unresolved = "it stops at " + fired(stop_events(r.traj)) + " here, at " +
+                   fired(stop_events(check)) + " at a 10x tighter tolerance";
+    return;
+  }
+  campaign::VerdictTolerances tol;
+  tol.duration = campaign::max_sample_interval(r.traj);
+  if (std::isfinite(slosh_bound)) tol.slosh = 1e-3 * slosh_bound;
+  tol.end_slosh = stop_events(r.traj).empty();  // the verdict omits it after an event
+  r.unresolved = campaign::verdict_difference(a, b, tol);
+  if (!r.unresolved.empty()) return;
+  if (regulated(r.traj) != regulated(check))
+    r.unresolved = "v_z and theta regulated (<= 2 % left) here differ from the tighter run";
+}
+
+/// Flies `fly(options)` at `sim` and at tighter_tolerances(sim), and returns the run with its
+/// verdict checked (check_verdict()). `note(trajectory)` gives the stop note (empty: none).
+template <class Fly, class Note>
+Run checked_run(std::string name, std::string plant, std::string description,
+                const SimulationOptions& sim, Fly&& fly, Note&& note) {
+  Run r{std::move(name), std::move(plant), std::move(description), fly(sim), "", ""};
+  r.stop_note = note(r.traj);
+  check_verdict(r, fly(tighter_tolerances(sim)), sim.slosh_bound);
+  return r;
+}
+
+/// checked_run() of a run without a stop note.
+template <class Fly>
+Run checked_run(std::string name, std::string plant, std::string description,
+                const SimulationOptions& sim, Fly&& fly) {
+  return checked_run(std::move(name), std::move(plant), std::move(description), sim,
+                     std::forward<Fly>(fly), [](const Trajectory&) { return std::string(); });
+}
 
 /// Time during which `flag(k)` holds (the library's metric, slosh/campaign/metrics.hpp).
 using campaign::flagged_time;
+
+/// Largest relative energy-balance residual (Trajectory::energy_balance) for which an example
+/// states a verdict about its run.
+inline constexpr double kResolvedResidual = 1e-5;
 
 /// Summary of a run; `slosh_scale` converts state units to the reported ones (1/kDeg for
 /// pendulum angles), `slosh_bound` is in reported units.
@@ -267,18 +344,50 @@ inline SummaryRow summarize(const Run& r, double slosh_scale, double slosh_bound
   s.rhs_calls = m.rhs_calls;
   s.wall_s = tr.stats.wall_time_seconds;
   s.energy_residual = m.energy_residual;
+  const EnergyBalance& b = tr.energy_balance;
+  s.unresolved =
+      !r.unresolved.empty() || (b.available && !(b.max_relative_residual <= kResolvedResidual));
   return s;
 }
 
-/// Largest relative energy-balance residual (Trajectory::energy_balance) for which an example
-/// states a verdict about its run.
-inline constexpr double kResolvedResidual = 1e-5;
-
 /// What a run achieves, in words: final v_z and theta, slosh amplitude against the bound, the
-/// actuators' saturated and infeasible time.
+/// actuators' saturated and infeasible time. A run whose energy balance is off (more than
+/// kResolvedResidual) or whose verdict changes at a 10x tighter tolerance (Run::unresolved) gets
+/// UNRESOLVED instead: no verdict, no stop note, only the reason and its accuracy.
 inline std::string verdict(const Run& r, const SummaryRow& s) {
   std::ostringstream os;
   os << r.name << " (" << r.description << "):\n";
+  // A verdict needs a resolved run. The energy balance E(t) - E(0) - W(t) is the integration
+  // error: 1e-5 of the energy in play (E ~ 6e9 J for the AVUM cases: 6e4 J) is 0.4 % of the
+  // transverse kinetic energy at the start (v_z = 150 m/s), below what the verdict's 2 %
+  // thresholds distinguish; the default tolerances give 1e-14 to 3e-6, --rtol 1 gives 3e-2.
+  // A small residual is necessary, not sufficient (a coarse run can conserve energy and still
+  // be wrong): the verdict must also stand at a 10x tighter tolerance (check_verdict()).
+  const EnergyBalance& b = r.traj.energy_balance;
+  const auto accuracy = [&] {
+    os << "  accuracy: energy balance ";
+    if (b.available) {
+      os << "max |E(t) - E(0) - W(t)| = " << fmt(b.max_abs_residual, 3) << " J, "
+         << fmt(b.max_relative_residual, 2) << " of the energy in play.\n";
+    } else {
+      os << "not available (" << b.note << ").\n";
+    }
+  };
+  if (b.available && !(b.max_relative_residual <= kResolvedResidual)) {
+    os << "  by t = " << fmt(s.t_reached)
+       << " s -> UNRESOLVED at this tolerance: the energy balance is off by "
+       << fmt(b.max_relative_residual, 2) << " of the energy in play (> "
+       << fmt(kResolvedResidual, 2) << "); no verdict: rerun with a smaller --rtol/--atol.\n";
+    accuracy();
+    return os.str();
+  }
+  if (!r.unresolved.empty()) {
+    os << "  by t = " << fmt(s.t_reached)
+       << " s -> UNRESOLVED at this tolerance: the verdict changes at a 10x tighter one ("
+       << r.unresolved << "); no verdict: rerun with a smaller --rtol/--atol.\n";
+    accuracy();
+    return os.str();
+  }
   if (!r.stop_note.empty())
     os << "  stopped at t = " << fmt(s.t_reached) << " s: " << r.stop_note << "\n";
   const Eigen::VectorXd& x0 = r.traj.x.front();
@@ -289,32 +398,16 @@ inline std::string verdict(const Run& r, const SummaryRow& s) {
   os << "  by t = " << fmt(s.t_reached) << " s: v_z = " << fmt(s.v_z) << " m/s (from " << fmt(vz0)
      << ", " << fmt(left(s.v_z, vz0), 3) << " % left), theta = " << fmt(s.theta_deg)
      << " deg (from " << fmt(th0) << ", " << fmt(left(s.theta_deg, th0), 3) << " % left)";
-  const bool vz_ok = left(s.v_z, vz0) <= 2.0, th_ok = left(s.theta_deg, th0) <= 2.0;
-  // A verdict needs a resolved run: the energy balance E(t) - E(0) - W(t) is the integration
-  // error. 1e-5 of the energy in play (E ~ 6e9 J for the AVUM cases: 6e4 J) is 0.4 % of the
-  // transverse kinetic energy at the start (v_z = 150 m/s), below what the verdict's 2 %
-  // thresholds distinguish; the default tolerances give 1e-14 to 3e-6, --rtol 1 gives 3e-2.
-  const EnergyBalance& b = r.traj.energy_balance;
-  const bool resolved = !b.available || b.max_relative_residual <= kResolvedResidual;
-  if (!resolved) {
-    os << " -> UNRESOLVED at this tolerance: the energy balance is off by "
-       << fmt(b.max_relative_residual, 2) << " of the energy in play (> "
-       << fmt(kResolvedResidual, 2) << "); no verdict: rerun with a smaller --rtol/--atol.\n";
-  } else {
-    os << " -> "
-       << (vz_ok && th_ok ? "both regulated (<= 2 % left)"
-           : vz_ok        ? "v_z regulated, theta not (<= 2 % left)"
-           : th_ok        ? "theta regulated, v_z not (<= 2 % left)"
-                          : "neither regulated (<= 2 % left)")
-       << ".\n";
-  }
-  os << "  accuracy: energy balance ";
-  if (b.available) {
-    os << "max |E(t) - E(0) - W(t)| = " << fmt(b.max_abs_residual, 3) << " J, "
-       << fmt(b.max_relative_residual, 2) << " of the energy in play.\n";
-  } else {
-    os << "not available (" << b.note << ").\n";
-  }
+  const auto [vz_ok, th_ok] = regulated(r.traj);
+  os << " -> "
+     << (vz_ok && th_ok ? "both regulated (<= 2 % left)"
+         : vz_ok        ? "v_z regulated, theta not (<= 2 % left)"
+         : th_ok        ? "theta regulated, v_z not (<= 2 % left)"
+                        : "neither regulated (<= 2 % left)")
+     << ".\n";
+  accuracy();
+  os << "  checked: the verdict stands at a 10x tighter tolerance (same events, end values, slosh "
+        "and actuator figures within 1 %).\n";
   const auto inertial_z = [](const Eigen::VectorXd& x) {
     return -std::sin(x(state_index::kTheta)) * x(state_index::kVx) +
            std::cos(x(state_index::kTheta)) * x(state_index::kVz);
@@ -332,15 +425,34 @@ inline std::string verdict(const Run& r, const SummaryRow& s) {
   } else {
     os << ": within";
   }
-  os << "; at the end " << fmt(s.slosh_end, 3) << " " << s.slosh_unit << ".\n";
+  // After an event (|theta| = 90 deg, burn-out) the final slosh is not judged (check_verdict()).
+  if (stop_events(r.traj).empty())
+    os << "; at the end " << fmt(s.slosh_end, 3) << " " << s.slosh_unit;
+  os << ".\n";
   const double span = s.t_reached > 0 ? s.t_reached : 1.0;
   os << "  actuators: max |delta| = " << fmt(s.peak_delta_deg, 3)
-     << " deg, max |M| = " << fmt(s.peak_M, 3) << " N m; saturated " << fmt(s.saturated_s, 4)
-     << " s (" << fmt(100.0 * s.saturated_s / span, 3) << " %), infeasible "
-     << fmt(s.infeasible_s, 3) << " s";
+     << " deg, max |M| = " << fmt(s.peak_M, 3) << " N m; saturated ";
+  if (std::isnan(s.saturated_s))
+    os << "not reported (the policy does not report its limits)";
+  else
+    os << fmt(s.saturated_s, 4) << " s (" << fmt(100.0 * s.saturated_s / span, 3) << " %)";
+  os << ", infeasible ";
+  if (std::isnan(s.infeasible_s))
+    os << "not reported";
+  else
+    os << fmt(s.infeasible_s, 3) << " s";
   if (s.infeasible_s > 0) os << " (no real gimbal angle gives the commanded u1: not flyable)";
   os << ".\n";
   return os.str();
+}
+
+/// The status of a run's metadata: complete, stopped: <note>, or unresolved: <why>.
+inline std::string run_status(const Run& r) {
+  if (!r.unresolved.empty()) return "unresolved: " + r.unresolved;
+  const EnergyBalance& b = r.traj.energy_balance;
+  if (b.available && !(b.max_relative_residual <= kResolvedResidual))
+    return "unresolved: the energy balance is off by " + fmt(b.max_relative_residual, 2);
+  return r.stop_note.empty() ? std::string("complete") : "stopped: " + r.stop_note;
 }
 
 /// Writes the run's CSV with the library's write_csv() (t, state, delta, M, delta_cmd, M_cmd,
@@ -357,11 +469,7 @@ inline void write_run_csv(const fs::path& dir, const Run& r, double rtol, double
   }
   write_csv(
       (dir / (r.name + ".csv")).string(), t,
-      CsvMetadata{.model = r.description,
-                  .status = r.stop_note.empty() ? std::string("complete")
-                                                : std::string("stopped: ").append(r.stop_note),
-                  .rtol = rtol,
-                  .atol = atol});
+      CsvMetadata{.model = r.description, .status = run_status(r), .rtol = rtol, .atol = atol});
 }
 
 /// Writes summary_<program>.csv.

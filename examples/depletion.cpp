@@ -155,13 +155,10 @@ void write_depletion_csv(const se::fs::path& dir, const DepletionRun& d, double 
     e << p.extra, d.derived[k], t.slosh_out_of_bounds[k] ? 1.0 : 0.0;
     p.extra = std::move(e);
   }
-  write_csv((dir / (d.run.name + ".csv")).string(), t,
-            CsvMetadata{.model = d.run.description,
-                        .status = d.run.stop_note.empty()
-                                      ? std::string("complete")
-                                      : std::string("stopped: ").append(d.run.stop_note),
-                        .rtol = rtol,
-                        .atol = atol});
+  write_csv(
+      (dir / (d.run.name + ".csv")).string(), t,
+      CsvMetadata{
+          .model = d.run.description, .status = se::run_status(d.run), .rtol = rtol, .atol = atol});
 }
 
 /// Peak |delta| [deg] over a run.
@@ -295,31 +292,56 @@ std::vector<std::string> fly(const std::string& stem, const std::string& descrip
     lost(d, 1);
     derive(depleting, d);
   };
+  // Each run is flown again at a 10x tighter tolerance: its verdict (burn-out or loss of
+  // attitude and when, slosh, actuators) stands only if the check run agrees (se::check_verdict).
+  const auto check = [&](DepletionRun& d, const Trajectory& tighter) {
+    se::check_verdict(d.run, tighter, sim.slosh_bound);
+  };
   {
     const tk::OnDepletingVehicle<Element, N, P> pol(constant, policy);
-    runs[0].run = se::Run{stem + "_constant", "physical",
+    const auto fly_c = [&](const SimulationOptions& s) {
+      return simulate(constant, pol, constant.initial_state(x0v, m_F0), s);
+    };
+    runs[0].run = se::Run{stem + "_constant",
+                          "physical",
                           description + "; constant mass (the tank at t = 0, no flow)",
-                          simulate(constant, pol, constant.initial_state(x0v, m_F0), sim), ""};
+                          fly_c(sim),
+                          "",
+                          ""};
     lost(runs[0], 0);
     derive(constant, runs[0]);
+    check(runs[0], fly_c(tighter_tolerances(sim)));
   }
   {
     const tk::OnDepletingVehicle<Element, N, P> pol(depleting, policy);
-    runs[1].run =
-        se::Run{stem + "_depleting", "physical",
-                description + "; depleting, " + depleting.flow().description(),
-                simulate(depleting, pol, depleting.initial_state(x0v, m_F0), sim_burn), ""};
+    const auto fly_d = [&](const SimulationOptions& s) {
+      return simulate(depleting, pol, depleting.initial_state(x0v, m_F0), s);
+    };
+    runs[1].run = se::Run{stem + "_depleting",
+                          "physical",
+                          description + "; depleting, " + depleting.flow().description(),
+                          fly_d(sim_burn),
+                          "",
+                          ""};
     burned(runs[1]);
+    check(runs[1], fly_d(tighter_tolerances(sim_burn)));
   }
   if constexpr (!std::is_same_v<Q, std::nullptr_t>) {
     if (scheduled != nullptr) {
       runs.emplace_back();
       headings.emplace_back("depleting, scheduled");
-      runs[2].run = se::Run{
-          stem + "_scheduled", "physical",
-          scheduled_description + "; depleting, " + depleting.flow().description(),
-          simulate(depleting, *scheduled, depleting.initial_state(x0v, m_F0), sim_burn), ""};
+      const auto fly_s = [&](const SimulationOptions& s) {
+        return simulate(depleting, *scheduled, depleting.initial_state(x0v, m_F0), s);
+      };
+      runs[2].run =
+          se::Run{stem + "_scheduled",
+                  "physical",
+                  scheduled_description + "; depleting, " + depleting.flow().description(),
+                  fly_s(sim_burn),
+                  "",
+                  ""};
       burned(runs[2]);
+      check(runs[2], fly_s(tighter_tolerances(sim_burn)));
     }
   }
   const double t_c = runs[0].run.traj.t.back();
@@ -373,6 +395,12 @@ std::vector<std::string> fly(const std::string& stem, const std::string& descrip
   se::print_summary_table(std::cout, t);
   for (std::size_t k = 1; k < runs.size(); ++k) {
     const tk::DepletionStatus sd = tk::depletion_status(depleting, runs[k].run.traj);
+    if (se::run_status(runs[k].run).starts_with("unresolved")) {
+      std::cout << runs[k].run.name << ": burn-out UNRESOLVED at this tolerance ("
+                << se::run_status(runs[k].run).substr(12)
+                << "); no verdict: rerun with a smaller --rtol/--atol\n";
+      continue;
+    }
     std::cout << runs[k].run.name << ": burn-out "
               << (sd.burned_out ? "at t = " + num(sd.burnout_time, 10) + " s"
                                 : "NOT reached (" +
@@ -385,7 +413,7 @@ std::vector<std::string> fly(const std::string& stem, const std::string& descrip
                 << num(std::abs(sd.burnout_time - b.burnout) / b.burnout, 3);
     std::cout << "\n";
   }
-  if (t_c < o.t_end * (1.0 - 1e-12))
+  if (t_c < o.t_end * (1.0 - 1e-12) && !se::run_status(runs[0].run).starts_with("unresolved"))
     std::cout << "warning: the constant-mass run stopped at t = " << t_c << " s\n";
 
   out.kv.emplace_back(key + "_burnout_analytic_s", b.burnout);
@@ -394,9 +422,12 @@ std::vector<std::string> fly(const std::string& stem, const std::string& descrip
   out.kv.emplace_back(key + "_nonfinite", static_cast<double>(nonfinite));
   for (const DepletionRun& d : runs) {
     const std::string sfx = d.run.name.substr(stem.size());
+    // An unresolved run has no verdict: its burn-out and attitude flags are NaN.
+    const bool judged = !se::run_status(d.run).starts_with("unresolved");
+    const double nan = std::numeric_limits<double>::quiet_NaN();
     if (&d != &runs[0]) {
       const tk::DepletionStatus sd = tk::depletion_status(depleting, d.run.traj);
-      out.kv.emplace_back(key + sfx + "_burned_out", sd.burned_out ? 1.0 : 0.0);
+      out.kv.emplace_back(key + sfx + "_burned_out", !judged ? nan : sd.burned_out ? 1.0 : 0.0);
       out.kv.emplace_back(
           key + sfx + "_burnout_time_s",
           sd.burned_out ? sd.burnout_time : std::numeric_limits<double>::quiet_NaN());
@@ -406,7 +437,9 @@ std::vector<std::string> fly(const std::string& stem, const std::string& descrip
       out.kv.emplace_back(key + sfx + "_final_mass_kg", sd.final_mass);
     }
     out.kv.emplace_back(key + sfx + "_attitude_lost",
-                        d.run.stop_note.find("attitude lost") != std::string::npos ? 1.0 : 0.0);
+                        !judged                                                      ? nan
+                        : d.run.stop_note.find("attitude lost") != std::string::npos ? 1.0
+                                                                                     : 0.0);
     out.kv.emplace_back(key + sfx + "_t_reached_s", d.run.traj.t.back());
     out.kv.emplace_back(key + sfx + "_peak_delta_deg", peak_delta_deg(d.run.traj));
     out.kv.emplace_back(key + sfx + "_peak_slosh", d.run.traj.max_abs_slosh * slosh_scale);

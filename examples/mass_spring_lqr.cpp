@@ -275,19 +275,21 @@ int main(int argc, char** argv) {
     se::Reporter rep(o, "mass_spring_lqr", 1.0, "m");
     std::vector<std::string> plotted;
     if (o.controller == "none" || o.controller == "all") {
-      se::Run r{"two_mass_none", "physical", "open loop, delta = 0, M = 0",
-                simulate(vehicle, FixedInputs{}, preset.x0, sim), ""};
+      const se::Run r = se::checked_run("two_mass_none", "physical", "open loop, delta = 0, M = 0",
+                                        sim, [&](const SimulationOptions& s) {
+                                          return simulate(vehicle, FixedInputs{}, preset.x0, s);
+                                        });
       rep.add(r);
       plotted.push_back(r.name);
     }
     if (o.controller == "lqr" || o.controller == "all") {
       const slosh::Limited<SteeringLqr> policy(SteeringLqr(designs.front()), limits);
-      se::Run r{"two_mass_lqr_ours", "physical",
-                "OUR LQR (inertial transverse velocity Z as a state), physical plant, "
-                "|delta| <= " +
-                    se::fmt(o.gimbal_limit_deg) + " deg, |M| <= " + se::fmt(o.moment_limit) +
-                    " N m",
-                simulate(vehicle, policy, preset.x0, sim), ""};
+      const se::Run r = se::checked_run(
+          "two_mass_lqr_ours", "physical",
+          "OUR LQR (inertial transverse velocity Z as a state), physical plant, "
+          "|delta| <= " +
+              se::fmt(o.gimbal_limit_deg) + " deg, |M| <= " + se::fmt(o.moment_limit) + " N m",
+          sim, [&](const SimulationOptions& s) { return simulate(vehicle, policy, preset.x0, s); });
       double peak = 0.0, t_peak = 0.0;
       for (std::size_t k = 0; k < r.traj.size(); ++k) {
         if (std::abs(r.traj.x[k](2)) > peak) {

@@ -120,27 +120,33 @@ int mass_spring_lyapunov_main(int argc, char** argv, const std::string& case_nam
     Reporter rep(c, case_name + "_lyapunov", 1.0, "m");
     std::vector<std::string> plotted;
     if (none) {
-      Run r{case_name + "_none", "physical", "open loop, delta = 0, M = 0",
-            simulate(vehicle, FixedInputs{}, preset.x0, sim), ""};
+      const Run r = checked_run(case_name + "_none", "physical", "open loop, delta = 0, M = 0", sim,
+                                [&](const SimulationOptions& s) {
+                                  return simulate(vehicle, FixedInputs{}, preset.x0, s);
+                                });
       rep.add(r);
       plotted.push_back(r.name);
     }
     if (lyap && wants("thesis")) {
       const MassSpringLyapunov law(thesis, MassSpringLaw::kCorrected);
-      Run r{case_name + "_lyapunov_thesis", "ideal",
-            "thesis gains, corrected law, ideal transformed-input plant (delta, M computed, not "
-            "limited)",
-            simulate_commanded_acceleration(vehicle, law, preset.x0, sim), ""};
+      const Run r = checked_run(
+          case_name + "_lyapunov_thesis", "ideal",
+          "thesis gains, corrected law, ideal transformed-input plant (delta, M computed, not "
+          "limited)",
+          sim, [&](const SimulationOptions& s) {
+            return simulate_commanded_acceleration(vehicle, law, preset.x0, s);
+          });
       rep.add(r);
       plotted.push_back(r.name);
     }
     if (lyap && wants("limited")) {
       const ExactInversion act(vehicle, MassSpringLyapunov(lim, MassSpringLaw::kCorrected), limits,
                                OnLimit::kSaturate);
-      Run r{case_name + "_lyapunov_limited", "physical",
-            "our tuning, corrected law, physical plant, |delta| <= " + fmt(c.gimbal_limit_deg) +
-                " deg, |M| <= " + fmt(c.moment_limit) + " N m (saturate)",
-            simulate(vehicle, act, preset.x0, sim), ""};
+      const Run r = checked_run(
+          case_name + "_lyapunov_limited", "physical",
+          "our tuning, corrected law, physical plant, |delta| <= " + fmt(c.gimbal_limit_deg) +
+              " deg, |M| <= " + fmt(c.moment_limit) + " N m (saturate)",
+          sim, [&](const SimulationOptions& s) { return simulate(vehicle, act, preset.x0, s); });
       rep.add(r);
       plotted.push_back(r.name);
     }
@@ -150,12 +156,20 @@ int mass_spring_lyapunov_main(int argc, char** argv, const std::string& case_nam
       s.events.push_back([](double, const Eigen::Ref<const Eigen::VectorXd>& x) {
         return std::numbers::pi / 2 - std::abs(x(state_index::kTheta));
       });
-      Run r{case_name + "_lyapunov_printed", "ideal",
-            "thesis gains, law (3.43) as printed (u2 = 5 theta + 20 theta_dot), ideal plant, "
-            "stopped at |theta| = 90 deg",
-            simulate_commanded_acceleration(vehicle, law, preset.x0, s), ""};
-      if (!r.traj.root_times.empty())
-        r.stop_note = "|theta| reached 90 deg: the printed law diverges";
+      const Run r = checked_run(
+          case_name + "_lyapunov_printed", "ideal",
+          "thesis gains, law (3.43) as printed (u2 = 5 theta + 20 theta_dot), ideal plant, "
+          "stopped at |theta| = 90 deg",
+          s,
+          [&](const SimulationOptions& so) {
+            return simulate_commanded_acceleration(vehicle, law, preset.x0, so);
+          },
+          [](const Trajectory& tr) {
+            return tr.root_times.empty() ? std::string()
+                                         : std::string(
+                                               "|theta| reached 90 deg: the printed law "
+                                               "diverges");
+          });
       rep.add(r);  // not plotted: it lasts a fraction of a second
     }
     rep.finish();

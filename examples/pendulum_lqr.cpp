@@ -145,18 +145,20 @@ int main(int argc, char** argv) {
     se::Reporter rep(o, "pendulum_lqr", 1.0 / se::kDeg, "deg");
     std::vector<std::string> plotted;
     if (o.controller == "none" || o.controller == "all") {
-      se::Run r{"pendulum_none", "physical", "open loop, delta = 0, M = 0",
-                simulate(vehicle, FixedInputs{}, preset.x0, sim), ""};
+      const se::Run r = se::checked_run("pendulum_none", "physical", "open loop, delta = 0, M = 0",
+                                        sim, [&](const SimulationOptions& s) {
+                                          return simulate(vehicle, FixedInputs{}, preset.x0, s);
+                                        });
       rep.add(r);
       plotted.push_back(r.name);
     }
     if (o.controller == "lqr" || o.controller == "all") {
       const slosh::Limited<LqrPolicy> policy(LqrPolicy(d), limits);
-      se::Run r{"pendulum_lqr_thesis", "physical",
-                "thesis LQR (Q = I, R = diag(10, 0.01)), physical plant, |delta| <= " +
-                    se::fmt(o.gimbal_limit_deg) + " deg, |M| <= " + se::fmt(o.moment_limit) +
-                    " N m",
-                simulate(vehicle, policy, preset.x0, sim), ""};
+      const se::Run r = se::checked_run(
+          "pendulum_lqr_thesis", "physical",
+          "thesis LQR (Q = I, R = diag(10, 0.01)), physical plant, |delta| <= " +
+              se::fmt(o.gimbal_limit_deg) + " deg, |M| <= " + se::fmt(o.moment_limit) + " N m",
+          sim, [&](const SimulationOptions& s) { return simulate(vehicle, policy, preset.x0, s); });
       const double th = settling_time(r.traj, state_index::kTheta, 1e-3 * std::abs(preset.x0(2)));
       const double ps = settling_time(r.traj, 4, 1e-3 * std::abs(preset.x0(4)));
       const Eigen::VectorXd& x0 = preset.x0;

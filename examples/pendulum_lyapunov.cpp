@@ -73,26 +73,31 @@ int main(int argc, char** argv) {
     std::vector<std::string> plotted;
     const bool lyap = o.controller == "lyapunov" || o.controller == "all";
     if (o.controller == "none" || o.controller == "all") {
-      se::Run r{"pendulum_none", "physical", "open loop, delta = 0, M = 0",
-                simulate(vehicle, FixedInputs{}, preset.x0, sim), ""};
+      const se::Run r = se::checked_run("pendulum_none", "physical", "open loop, delta = 0, M = 0",
+                                        sim, [&](const SimulationOptions& s) {
+                                          return simulate(vehicle, FixedInputs{}, preset.x0, s);
+                                        });
       rep.add(r);
       plotted.push_back(r.name);
     }
     if (lyap && wants("ideal")) {
-      se::Run r{"pendulum_lyapunov_thesis_ideal", "ideal",
-                "thesis gains, corrected V, ideal transformed-input plant (delta, M computed, not "
-                "limited)",
-                simulate_commanded_acceleration(vehicle, law, preset.x0, sim), ""};
+      const se::Run r = se::checked_run(
+          "pendulum_lyapunov_thesis_ideal", "ideal",
+          "thesis gains, corrected V, ideal transformed-input plant (delta, M computed, not "
+          "limited)",
+          sim, [&](const SimulationOptions& s) {
+            return simulate_commanded_acceleration(vehicle, law, preset.x0, s);
+          });
       rep.add(r);
       plotted.push_back(r.name);
     }
     if (lyap && wants("limited")) {
       const ExactInversion act(vehicle, law, limits, OnLimit::kSaturate);
-      se::Run r{
+      const se::Run r = se::checked_run(
           "pendulum_lyapunov_thesis_limited", "physical",
           "thesis gains, corrected V, physical plant, |delta| <= " + se::fmt(o.gimbal_limit_deg) +
               " deg, |M| <= " + se::fmt(o.moment_limit) + " N m (saturate)",
-          simulate(vehicle, act, preset.x0, sim), ""};
+          sim, [&](const SimulationOptions& s) { return simulate(vehicle, act, preset.x0, s); });
       rep.add(r);
       plotted.push_back(r.name);
     }

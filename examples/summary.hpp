@@ -37,6 +37,9 @@ struct SummaryRow {
   /// The run's energy balance: max |E(t) - E(0) - W(t)| / max(|E|, |W|) (NaN if the plant has
   /// none, e.g. the commanded-acceleration runs): its integration error, relative.
   double energy_residual = std::numeric_limits<double>::quiet_NaN();
+  /// The run's verdict did not stand at a 10x tighter tolerance (or its energy balance is off):
+  /// the table marks the run, its verdict says UNRESOLVED and gives none.
+  bool unresolved = false;
 };
 
 /// Column names of the summary CSV (units in the names).
@@ -101,7 +104,10 @@ inline std::vector<std::string> table_header() {
 
 /// One printed row.
 inline std::vector<std::string> table_row(const SummaryRow& s) {
-  return {s.run,
+  const auto reported = [](double v, int digits) {
+    return std::isnan(v) ? std::string("not reported") : fmt(v, digits);
+  };
+  return {s.unresolved ? s.run + " (UNRESOLVED)" : s.run,
           s.plant,
           fmt(s.t_reached, 6),
           fmt(s.v_x, 6),
@@ -113,8 +119,8 @@ inline std::vector<std::string> table_row(const SummaryRow& s) {
           fmt(s.out_of_bounds_s, 3),
           fmt(s.peak_delta_deg, 3),
           fmt(s.peak_M, 3),
-          fmt(s.saturated_s, 4),
-          fmt(s.infeasible_s, 3),
+          reported(s.saturated_s, 4),
+          reported(s.infeasible_s, 3),
           std::to_string(s.steps),
           std::to_string(s.rhs_calls),
           fmt(s.wall_s, 2),

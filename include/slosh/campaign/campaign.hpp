@@ -66,6 +66,13 @@ struct Scenario {
   /// Times of the envelope samples (theta, delta, slosh amplitude per run) [s], increasing.
   std::vector<double> envelope_times;
   std::function<RunOutcome(std::span<const double> values)> run;
+  /// Optional, and set by the built-in scenarios (ScenarioOptions::check_verdicts): the same run
+  /// flown at a 10x tighter tolerance. run_one() then flies it too and reports a run whose status
+  /// or judged metrics change (verdict_difference()) as RunStatus::kUnresolved, so that no
+  /// verdict comes from a run too coarse to give it (issue #26; docs/theory.md). It roughly
+  /// doubles a campaign's cost. Without it the statuses are not checked this way (the energy
+  /// residual is still recorded), and the campaign's summary says so.
+  std::function<RunOutcome(std::span<const double> values)> check;
   /// Optional: checks a set of values without flying (builds the model and throws
   /// std::invalid_argument naming the parameter, e.g. "modes[0].zeta = -0.1: must be >= 0").
   /// validate_campaign() calls it with the nominal values and every `fixed` dispersion applied,
@@ -113,8 +120,9 @@ struct RunRecord {
   std::vector<float> envelope;
 
   /// True for the statuses of a run that reached its end (ok, infeasible command, model validity
-  /// exceeded, burn-out): its metrics enter the statistics.
-  [[nodiscard]] bool completed() const { return has_metrics; }
+  /// exceeded, burn-out): its metrics enter the statistics. An unresolved run has metrics (in
+  /// runs.csv, for diagnosis) but is not completed: its verdict is not known.
+  [[nodiscard]] bool completed() const { return has_metrics && status != RunStatus::kUnresolved; }
 };
 
 /// Progress of a campaign, reported to CampaignOptions::progress.
@@ -157,6 +165,8 @@ struct CampaignResult {
   bool partial = false;                  ///< stopped before every requested run finished
   std::vector<RunRecord> records;        ///< the finished runs, by increasing index
   std::vector<double> envelope_times;
+  /// Each run's verdict was checked against its check run (Scenario::check was set).
+  bool verdicts_checked = false;
   int threads = 1;
   int processes = 1;
   double wall_s = 0.0;
@@ -212,6 +222,28 @@ inline std::vector<float> envelope_of(const Scenario& s, const Trajectory& tr) {
   return e;
 }
 
+/// Flies the scenario's check run (Scenario::check) and compares it with the run: returns why
+/// the verdict is unresolved (a different status, a judged metric that moved, or a check run
+/// that failed), or an empty string when it stands.
+inline std::string check_verdict(const Scenario& s, std::span<const double> values,
+                                 const RunOutcome& out, const RunMetrics& m, RunStatus status) {
+  RunOutcome chk;
+  try {
+    chk = s.check(values);
+  } catch (const std::exception& e) {
+    return std::string("the check run at a 10x tighter tolerance failed: ") + e.what();
+  }
+  const RunMetrics mc = compute_metrics(chk.trajectory, s.metrics, s.modes);
+  const RunStatus sc = completed_status(mc, chk.burned_out);
+  if (sc != status)
+    return std::string("status ") + status_name(status) + " here, " + status_name(sc) +
+           " at a 10x tighter tolerance";
+  VerdictTolerances tol;
+  tol.duration = max_sample_interval(out.trajectory);
+  if (std::isfinite(s.metrics.slosh_bound)) tol.slosh = 1e-3 * s.metrics.slosh_bound;
+  return verdict_difference(m, mc, tol);
+}
+
 }  // namespace detail
 
 /// Flies run `index` of a campaign and records it; never throws for a failing run (the failure
@@ -257,6 +289,13 @@ inline RunRecord run_one(const Scenario& s, const DispersionSpec& spec, std::uin
     if (!std::isfinite(r.metrics.t_end))
       throw NumericalError("the run's last time is " +
                            slosh::detail::format_value(r.metrics.t_end));
+    if (s.check) {
+      const std::string why = detail::check_verdict(s, values, out, r.metrics, r.status);
+      if (!why.empty()) {
+        r.status = RunStatus::kUnresolved;
+        r.reason = "no verdict: " + why;
+      }
+    }
     record_partial(out.trajectory);
   } catch (const IntegrationFailure& e) {
     fail(RunStatus::kIntegrationFailure, e.what());
@@ -338,6 +377,7 @@ inline CampaignResult run_campaign(const Scenario& s, const DispersionSpec& spec
 
   CampaignResult res;
   res.scenario = s.name;
+  res.verdicts_checked = static_cast<bool>(s.check);
   res.seed = o.seed;
   for (const Dispersion& d : spec.items()) {
     res.dispersed.push_back(d.parameter);

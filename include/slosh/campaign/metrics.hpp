@@ -11,9 +11,12 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <tuple>
+#include <vector>
 
 #include <Eigen/Core>
 
+#include "slosh/core/errors.hpp"
 #include "slosh/core/state.hpp"
 #include "slosh/core/state_layout.hpp"
 #include "slosh/integrators/result.hpp"
@@ -27,16 +30,20 @@ enum class RunStatus {
   kInfeasibleCommand,      ///< some sample asked for a gimbal angle no real angle realizes
   kModelValidityExceeded,  ///< some |eta_n| beyond the scenario's slosh bound
   kBurnOut,                ///< the propellant ran out before the end (a depleting plant's event)
-  kIntegrationFailure,     ///< CVODE failed (flag and time in the record)
-  kInvalidParameters,      ///< the drawn values make no valid model (e.g. a negative mass)
-  kError,                  ///< any other exception thrown by the run
+  /// The verdict changes when the run is flown again at a 10x tighter tolerance (the scenario's
+  /// check run, Scenario::check): the run is too coarse to judge, so it has no verdict and its
+  /// metrics do not enter the statistics (verdict_difference(), docs/theory.md).
+  kUnresolved,
+  kIntegrationFailure,  ///< CVODE failed (flag and time in the record)
+  kInvalidParameters,   ///< the drawn values make no valid model (e.g. a negative mass)
+  kError,               ///< any other exception thrown by the run
 };
 
 /// Number of RunStatus values.
-inline constexpr int kRunStatusCount = 7;
+inline constexpr int kRunStatusCount = 8;
 
 /// The status's name in the outputs: ok, infeasible_command, model_validity_exceeded,
-/// burn_out, integration_failure, invalid_parameters, error.
+/// burn_out, unresolved, integration_failure, invalid_parameters, error.
 [[nodiscard]] inline const char* status_name(RunStatus s) {
   switch (s) {
     case RunStatus::kOk:
@@ -47,6 +54,8 @@ inline constexpr int kRunStatusCount = 7;
       return "model_validity_exceeded";
     case RunStatus::kBurnOut:
       return "burn_out";
+    case RunStatus::kUnresolved:
+      return "unresolved";
     case RunStatus::kIntegrationFailure:
       return "integration_failure";
     case RunStatus::kInvalidParameters:
@@ -82,8 +91,11 @@ struct RunMetrics {
   double peak_delta_deg = 0;  ///< max |gimbal angle the vehicle felt| [deg] (felt_inputs():
                               ///< behind a rate-limited servo, its actual angle)
   double peak_moment = 0;     ///< max |pitching moment the vehicle felt| [N m]
-  double saturated_s = 0;     ///< time in which a limit changed the command [s]
-  double infeasible_s = 0;    ///< time in which the command had no real gimbal angle [s]
+  /// Time in which a limit changed the command [s]; NaN ("not reported") when the policy does
+  /// not report its limits (Trajectory::limits_reported: e.g. a plain lambda that clamps itself).
+  double saturated_s = 0;
+  /// Time in which the command had no real gimbal angle [s]; NaN as saturated_s.
+  double infeasible_s = 0;
   /// Time after which |theta| stays within MetricOptions::theta_tolerance [s] (0 if it always
   /// was; NaN if it is outside at the last sample).
   double settle_theta_s = 0;
@@ -157,7 +169,9 @@ double settling_time(const Trajectory& tr, double tol, Value&& value) {
     m.peak_delta_deg = std::max(m.peak_delta_deg, std::abs(felt.delta) * deg);
     m.peak_moment = std::max(m.peak_moment, std::abs(felt.M));
   }
-  if (tr.policy.size() == tr.size()) {
+  if (!tr.limits_reported) {
+    m.saturated_s = m.infeasible_s = std::numeric_limits<double>::quiet_NaN();
+  } else if (tr.policy.size() == tr.size()) {
     m.saturated_s = flagged_time(tr, [&](std::size_t k) { return tr.policy[k].saturated; });
     m.infeasible_s = flagged_time(tr, [&](std::size_t k) { return tr.policy[k].infeasible; });
   }
@@ -188,6 +202,89 @@ double settling_time(const Trajectory& tr, double tol, Value&& value) {
   if (m.infeasible_s > 0.0) return RunStatus::kInfeasibleCommand;
   if (burned_out) return RunStatus::kBurnOut;
   return RunStatus::kOk;
+}
+
+/// How closely a run and its check run (the same run at a 10x tighter tolerance) must agree for
+/// the run's verdict to stand (verdict_difference()). A quantity a and its check value b agree
+/// when |a - b| <= relative max(|a|, |b|) + the quantity's floor.
+struct VerdictTolerances {
+  /// Relative agreement of every judged quantity: 1 %, finer than the 2 % thresholds the
+  /// examples' verdicts distinguish and than the 3 significant digits they print.
+  double relative = 1e-2;
+  /// Agreement of the end time, where an event (burn-out, loss of attitude) stops a run:
+  /// |a - b| <= 1e-3 max(|a|, |b|) + end_time [s]. Root finding places an event to within the
+  /// integration error, far inside this.
+  double end_time = 1e-3;
+  /// Floor of the durations (saturated, infeasible, beyond the bound) [s]:
+  /// they are sums of sample intervals, so a switch that moves past a sample changes them by one
+  /// interval. Give the largest output interval (max_sample_interval()).
+  double duration = 0.0;
+  double angle_deg = 1e-3;  ///< floor of the attitude and gimbal angles [deg]
+  double velocity = 1e-3;   ///< floor of the transverse velocity [m/s]
+  double slosh = 1e-6;      ///< floor of the slosh amplitudes [m or rad]
+  double moment = 1e-3;     ///< floor of the pitching moment [N m]
+  /// Judge the slosh amplitude at the end. Not meaningful where an event stops a diverging run
+  /// (|theta| = 90 deg): there the slosh changes by tens of percent within the event time's own
+  /// error, so a program that stops runs at such events sets it false and does not report it.
+  bool end_slosh = true;
+};
+
+/// The largest interval between two samples of a trajectory [s] (0 with fewer than 2 samples).
+[[nodiscard]] inline double max_sample_interval(const Trajectory& tr) {
+  double h = 0.0;
+  for (std::size_t k = 0; k + 1 < tr.size(); ++k) h = std::max(h, tr.t[k + 1] - tr.t[k]);
+  return h;
+}
+
+/// Whether a run's verdict stands: compares the metrics a verdict is made of (the end time, the
+/// final attitude and transverse velocity, the peak and final slosh, the time beyond the slosh
+/// bound, the peak gimbal angle and moment, the saturated and infeasible time, and whether each
+/// of the last three happened at all) between the run and its check run, flown again at a
+/// tighter tolerance. Returns an empty string when they agree, else the first difference,
+/// named ("peak_slosh: 1.01 here, 0.152 at the tighter tolerance"). A NaN ("not reported")
+/// agrees with NaN only. The energy residual is not compared: it is necessary, not sufficient
+/// (issue #26); docs/theory.md, "Is a run resolved?", gives the argument.
+[[nodiscard]] inline std::string verdict_difference(const RunMetrics& run, const RunMetrics& check,
+                                                    const VerdictTolerances& tol = {}) {
+  const auto differs_by = [](double a, double b, double relative, double floor) {
+    if (std::isnan(a) || std::isnan(b)) return std::isnan(a) != std::isnan(b);
+    if (std::isinf(a) || std::isinf(b)) return a != b;
+    return std::abs(a - b) > relative * std::max(std::abs(a), std::abs(b)) + floor;
+  };
+  const auto differs = [&](double a, double b, double floor) {
+    return differs_by(a, b, tol.relative, floor);
+  };
+  const auto say = [](const char* name, double a, double b) {
+    return std::string(name) + ": " + slosh::detail::format_value(a) + " here, " +
+           slosh::detail::format_value(b) + " at the tighter tolerance";
+  };
+  const auto happened = [](double d) { return d > 0.0; };
+  for (const auto& [name, a, b] :
+       {std::tuple{"out_of_bounds_s", run.out_of_bounds_s, check.out_of_bounds_s},
+        std::tuple{"infeasible_s", run.infeasible_s, check.infeasible_s},
+        std::tuple{"saturated_s", run.saturated_s, check.saturated_s}})
+    if (!std::isnan(a) && !std::isnan(b) && happened(a) != happened(b)) return say(name, a, b);
+  if (differs_by(run.t_end, check.t_end, 1e-3, tol.end_time))
+    return say("t_end_s", run.t_end, check.t_end);
+  const struct {
+    const char* name;
+    double a, b, floor;
+  } judged[] = {
+      {"theta_end_deg", run.theta_end_deg, check.theta_end_deg, tol.angle_deg},
+      {"v_z_end_mps", run.v_z_end, check.v_z_end, tol.velocity},
+      {"peak_slosh", run.peak_slosh, check.peak_slosh, tol.slosh},
+      {"slosh_end", run.slosh_end, check.slosh_end, tol.slosh},
+      {"out_of_bounds_s", run.out_of_bounds_s, check.out_of_bounds_s, tol.duration},
+      {"peak_delta_deg", run.peak_delta_deg, check.peak_delta_deg, tol.angle_deg},
+      {"peak_moment_Nm", run.peak_moment, check.peak_moment, tol.moment},
+      {"saturated_s", run.saturated_s, check.saturated_s, tol.duration},
+      {"infeasible_s", run.infeasible_s, check.infeasible_s, tol.duration},
+  };
+  for (const auto& q : judged) {
+    if (!tol.end_slosh && std::string_view(q.name) == "slosh_end") continue;
+    if (differs(q.a, q.b, q.floor)) return say(q.name, q.a, q.b);
+  }
+  return {};
 }
 
 /// The metrics' names in the outputs (CSV columns, JSON keys), with their units, in the order of

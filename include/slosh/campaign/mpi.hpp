@@ -215,6 +215,7 @@ inline CampaignResult run_campaign(MPI_Comm comm, const Scenario& s, const Dispe
       mine = campaign::run_campaign(s, spec, local);
     } else {  // more ranks than runs: nothing to fly here
       mine.scenario = s.name;
+      mine.verdicts_checked = static_cast<bool>(s.check);
       mine.seed = o.seed;
       for (const Dispersion& d : spec.items()) {
         mine.dispersed.push_back(d.parameter);
@@ -290,6 +291,7 @@ inline CampaignResult run_campaign(MPI_Comm comm, const Scenario& s, const Dispe
   // 5. Root: every record, by index, as one process would have them.
   CampaignResult res;
   res.scenario = s.name;
+  res.verdicts_checked = static_cast<bool>(s.check);
   res.seed = o.seed;
   res.dispersed = std::move(mine.dispersed);
   res.dispersions = std::move(mine.dispersions);

@@ -181,10 +181,11 @@ inline void check_output_directory(const std::filesystem::path& dir,
 }
 
 /// summary.json: the campaign (scenario, seed, runs requested/finished/completed, partial,
-/// threads, processes, wall time, runs/s, library version), the dispersions, the counts by
-/// status, the failed runs with their reasons, and for every metric its count, missing, mean,
-/// sd, min, max, p01..p99, worst_runs (largest |value| first), most_influential parameter and
-/// its rank_correlation.
+/// verdicts_checked (each status confirmed by a check run at a 10x tighter tolerance), threads,
+/// processes, wall time, runs/s, library version), the dispersions, the counts by status, the
+/// failed runs with their reasons, and for every metric its count, missing, mean, sd, min, max,
+/// p01..p99, worst_runs (largest |value| first), most_influential parameter and its
+/// rank_correlation.
 [[nodiscard]] inline std::string summary_json(const CampaignResult& r, const CampaignSummary& s,
                                               std::string_view description = {}) {
   using detail::json_num;
@@ -195,9 +196,10 @@ inline void check_output_directory(const std::filesystem::path& dir,
   if (!description.empty()) os << ",\n  \"description\": " << json_str(description);
   os << ",\n  \"seed\": " << r.seed << ",\n  \"runs_requested\": " << s.requested
      << ",\n  \"runs_finished\": " << s.finished << ",\n  \"runs_completed\": " << s.completed
-     << ",\n  \"partial\": " << (s.partial ? "true" : "false") << ",\n  \"threads\": " << r.threads
-     << ",\n  \"processes\": " << r.processes << ",\n  \"wall_s\": " << json_num(r.wall_s)
-     << ",\n  \"runs_per_s\": "
+     << ",\n  \"partial\": " << (s.partial ? "true" : "false")
+     << ",\n  \"verdicts_checked\": " << (r.verdicts_checked ? "true" : "false")
+     << ",\n  \"threads\": " << r.threads << ",\n  \"processes\": " << r.processes
+     << ",\n  \"wall_s\": " << json_num(r.wall_s) << ",\n  \"runs_per_s\": "
      << json_num(r.wall_s > 0 ? static_cast<double>(s.finished) / r.wall_s : NAN)
      << ",\n  \"dispersions\": [";
   for (std::size_t i = 0; i < r.dispersed.size(); ++i)

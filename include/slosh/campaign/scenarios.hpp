@@ -61,6 +61,10 @@ struct ScenarioOptions {
   double atol = 1e-10;                                ///< CVODE absolute tolerance
   bool energy_balance = true;  ///< integrate the energy balance (the run's accuracy residual)
   long max_steps = 500000;     ///< CVODE steps between two output times
+  /// Fly each run again at a 10x tighter tolerance (rtol / 10, atol / 10) and report a run whose
+  /// verdict changes as unresolved (Scenario::check; about 2.5x the cost of a campaign). false
+  /// gives unchecked statuses, marked so in summary.json ("verdicts_checked": false).
+  bool check_verdicts = true;
 };
 
 /// Throws std::invalid_argument naming the field, value and rule.
@@ -245,21 +249,24 @@ Scenario mass_spring_lyapunov_scenario(const presets::Preset<MassSpringParameter
     validate(gv);
     return gv;
   };
+  const SimulationOptions sim_check = tighter_tolerances(sim);
   s.validate = [=](std::span<const double> v) {
     (void)make_vehicle<N>(plant_of(v));
     (void)gains_of(v);
     validate(detail::errors_of(c, v));
     validate(ActuatorLimits{v[c.delta_max], v[c.moment_max]});
   };
-  s.run = [=](std::span<const double> v) {
+  const auto fly = [=](std::span<const double> v, const SimulationOptions& so) {
     const MassSpringVehicle<N> plant = make_vehicle<N>(plant_of(v));
     const ActuatorErrors<ExactInversion<MassSpringVehicle<N>, MassSpringLyapunov>> policy(
         ExactInversion<MassSpringVehicle<N>, MassSpringLyapunov>(
             *nominal, MassSpringLyapunov(gains_of(v), MassSpringLaw::kCorrected),
             ActuatorLimits{v[c.delta_max], v[c.moment_max]}, OnLimit::kSaturate),
         detail::errors_of(c, v));
-    return RunOutcome{simulate(plant, policy, detail::state_of(c, v), sim), false};
+    return RunOutcome{simulate(plant, policy, detail::state_of(c, v), so), false};
   };
+  s.run = [=](std::span<const double> v) { return fly(v, sim); };
+  if (o.check_verdicts) s.check = [=](std::span<const double> v) { return fly(v, sim_check); };
   return s;
 }
 
@@ -306,13 +313,14 @@ inline Scenario pendulum_lqr_scenario(const ScenarioOptions& o = {}) {
     q.pendulums = {{v[pend[0]], v[pend[1]], v[pend[2]], v[pend[3]], v[pend[4]]}};
     return q;
   };
+  const SimulationOptions sim_check = tighter_tolerances(sim);
   s.validate = [=](std::span<const double> v) {
     (void)make_vehicle<1>(plant_of(v));
     require_positive("controller.gain_scale", v[gain]);
     validate(detail::errors_of(c, v));
     validate(ActuatorLimits{v[c.delta_max], v[c.moment_max]});
   };
-  s.run = [=](std::span<const double> v) {
+  const auto fly = [=](std::span<const double> v, const SimulationOptions& so) {
     const PendulumVehicle<1> plant = make_vehicle<1>(plant_of(v));
     require_positive("controller.gain_scale", v[gain]);
     LqrDesign d = *design;
@@ -320,8 +328,10 @@ inline Scenario pendulum_lqr_scenario(const ScenarioOptions& o = {}) {
     const ActuatorErrors<Limited<LqrPolicy>> policy(
         Limited<LqrPolicy>(LqrPolicy(d), ActuatorLimits{v[c.delta_max], v[c.moment_max]}),
         detail::errors_of(c, v));
-    return RunOutcome{simulate(plant, policy, detail::state_of(c, v), sim), false};
+    return RunOutcome{simulate(plant, policy, detail::state_of(c, v), so), false};
   };
+  s.run = [=](std::span<const double> v) { return fly(v, sim); };
+  if (o.check_verdicts) s.check = [=](std::span<const double> v) { return fly(v, sim_check); };
   return s;
 }
 

@@ -42,6 +42,9 @@ inline void validate(const ActuatorErrorParameters& e) {
 template <PhysicalPolicy P>
 class ActuatorErrors {
  public:
+  /// Its samples say when a limit acted only if the wrapped policy's do (reports_limits()).
+  static constexpr bool kReportsLimits = reports_limits<P>();
+
   ActuatorErrors(P policy, ActuatorErrorParameters errors)
       : policy_(std::move(policy)), errors_(errors) {
     validate(errors_);

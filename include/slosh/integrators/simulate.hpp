@@ -50,6 +50,22 @@ struct SimulationOptions {
   bool energy_balance = true;
 };
 
+/// The options of a run's check run: the same run with rtol, atol and atol_vector divided by
+/// `factor` (default 10). The examples and the built-in campaign scenarios fly it beside every
+/// run whose verdict they print, and print none where the two differ (campaign::
+/// verdict_difference(); docs/theory.md, "Is a run resolved?").
+/// @throws std::invalid_argument when factor is not finite and > 1.
+[[nodiscard]] inline SimulationOptions tighter_tolerances(const SimulationOptions& o,
+                                                          double factor = 10.0) {
+  if (!(factor > 1.0) || !std::isfinite(factor))
+    throw_invalid("tighter_tolerances: factor", factor, "must be finite and > 1");
+  SimulationOptions t = o;
+  t.cvode.rtol /= factor;
+  t.cvode.atol /= factor;
+  if (t.cvode.atol_vector) *t.cvode.atol_vector /= factor;
+  return t;
+}
+
 /// Column names of the state of a plant (Plant::state_names()): v_x, v_z, theta, theta_dot,
 /// then eta_1..eta_N named by the element kind (s_n or psi_n), their rates, then the plant's
 /// own states (e.g. `gimbal_angle` of a RateLimitedGimbal).
@@ -109,6 +125,7 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
   Trajectory traj;
   traj.names = state_names(vehicle);
   traj.extra_names = policy_extra_names(policy);
+  traj.limits_reported = reports_limits<P>();
   if (!(options.slosh_bound > 0.0))
     throw_invalid("SimulationOptions.slosh_bound", options.slosh_bound,
                   "must be > 0 (infinity: no check)");

@@ -120,6 +120,21 @@ PolicySample sample_policy(const P& policy, double t, const Eigen::VectorXd& x) 
   }
 }
 
+/// Whether a policy's samples say when a limit acted (PolicySample::saturated) and when no real
+/// gimbal angle realized the command (PolicySample::infeasible). A ReportingPolicy does, unless
+/// it declares `static constexpr bool kReportsLimits = false` (an adapter around a policy that
+/// does not: ActuatorErrors, OnFrozenFuel, OnDepletingVehicle forward their policy's answer);
+/// a plain callable does not: the saturation time of a lambda that clamps itself is "not
+/// reported" (Trajectory::limits_reported, RunMetrics::saturated_s NaN), not 0.
+template <class P>
+[[nodiscard]] constexpr bool reports_limits() {
+  if constexpr (requires { P::kReportsLimits; }) {
+    return static_cast<bool>(P::kReportsLimits);
+  } else {
+    return ReportingPolicy<P>;
+  }
+}
+
 /// Names of a policy's extra columns (empty unless it is a ReportingPolicy).
 template <Policy P>
 std::vector<std::string> policy_extra_names(const P& policy) {

@@ -113,7 +113,11 @@ struct Trajectory {
   std::vector<double> work;             ///< W(t_k) [J] per sample (simulate(), when available)
   std::vector<double> energy_residual;  ///< r(t_k) = E(t_k) - E(0) - W(t_k) [J] per sample
   EnergyBalance energy_balance;         ///< summary of energy_residual (simulate())
-  IntegratorStats stats;                ///< integrator statistics at the end (or at the failure)
+  /// Whether the policy reported its limits (reports_limits()): false for a plain callable, whose
+  /// PolicySample::saturated and infeasible are false whatever it did (the metrics then say "not
+  /// reported"). True for a trajectory made otherwise.
+  bool limits_reported = true;
+  IntegratorStats stats;  ///< integrator statistics at the end (or at the failure)
 
   /// Number of samples.
   [[nodiscard]] std::size_t size() const { return t.size(); }

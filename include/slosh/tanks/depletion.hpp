@@ -408,6 +408,9 @@ class DepletingVehicle {
 template <class Element, int N, class P>
 class OnDepletingVehicle {
  public:
+  /// Its samples say when a limit acted only if the wrapped policy's do (reports_limits()).
+  static constexpr bool kReportsLimits = reports_limits<P>();
+
   OnDepletingVehicle(const DepletingVehicle<Element, N>& plant, const P& policy)
       : plant_(&plant), policy_(policy) {}
   /// Constrained to what the policy accepts (PolicyFor the vehicle's part of the state): an
