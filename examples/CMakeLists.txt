@@ -47,6 +47,22 @@ if(SLOSH_BUILD_TESTS)
   set_tests_properties(example.verdict_needs_a_resolved_run PROPERTIES
     PASS_REGULAR_EXPRESSION "UNRESOLVED at this tolerance"
     FAIL_REGULAR_EXPRESSION "[(]<= 2 % left[)]")
+  # Issue #26: no wrong verdict at any tolerance. Each program at --rtol 1, 0.1, 1e-2 and 1e-3:
+  # every run says UNRESOLVED (and nothing else of a verdict), or gives the converged run's
+  # verdict (examples/tests/verdict_at_any_tolerance.py). The energy gate alone let
+  # two_mass_lyapunov --rtol 0.1 call 1.01 m of slosh EXCEEDED (converged: 0.15 m, within) and
+  # depletion --rtol 1 --atol 1 report a burn-out where the converged run loses attitude.
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    foreach(prog IN LISTS SLOSH_REPRODUCTION_PROGRAMS)
+      add_test(NAME example.${prog}.verdict_at_any_tolerance
+               COMMAND "${Python3_EXECUTABLE}"
+                       "${CMAKE_CURRENT_SOURCE_DIR}/tests/verdict_at_any_tolerance.py"
+                       $<TARGET_FILE:${prog}> "${CMAKE_CURRENT_BINARY_DIR}/verdict-${prog}"
+                       1:1 0.1:1e-10 1e-2:1e-10 1e-3:1e-10)
+      set_tests_properties(example.${prog}.verdict_at_any_tolerance PROPERTIES TIMEOUT 300)
+    endforeach()
+  endif()
 endif()
 
 # Collects every summary_*.csv of a results directory into one table (summary.md, summary.csv).

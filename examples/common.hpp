@@ -278,9 +278,7 @@ inline void check_verdict(Run& r, const Trajectory& check, double slosh_bound) {
                    fired(stop_events(check)) + " at a 10x tighter tolerance";
     return;
   }
-  campaign::VerdictTolerances tol;
-  tol.duration = campaign::max_sample_interval(r.traj);
-  if (std::isfinite(slosh_bound)) tol.slosh = 1e-3 * slosh_bound;
+  campaign::VerdictTolerances tol = campaign::verdict_tolerances_for(r.traj, slosh_bound);
   tol.end_slosh = stop_events(r.traj).empty();  // the verdict omits it after an event
   r.unresolved = campaign::verdict_difference(a, b, tol);
   if (!r.unresolved.empty()) return;
@@ -312,7 +310,7 @@ using campaign::flagged_time;
 
 /// Largest relative energy-balance residual (Trajectory::energy_balance) for which an example
 /// states a verdict about its run.
-inline constexpr double kResolvedResidual = 1e-5;
+inline constexpr double kResolvedResidual = campaign::kMaxResolvedEnergyResidual;
 
 /// Summary of a run; `slosh_scale` converts state units to the reported ones (1/kDeg for
 /// pendulum angles), `slosh_bound` is in reported units.

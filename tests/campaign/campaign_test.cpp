@@ -670,4 +670,204 @@ TEST(CampaignScenarios, DispersedAvumCampaignsAreReproducibleAndPhysical) {
   for (const RunRecord& rec : pr.records) EXPECT_EQ(rec.status, RunStatus::kOk) << rec.reason;
 }
 
+// --- Verdicts checked at a tighter tolerance (issue #26) ---------------------------------------
+
+// Hand-made metrics: what verdict_difference() judges and the floors it allows.
+TEST(CampaignVerdicts, VerdictDifferenceNamesWhatMoved) {
+  RunMetrics a;
+  a.t_end = 660.0;
+  a.theta_end_deg = 0.1603;
+  a.v_z_end = -41.71;
+  a.peak_slosh = 0.15;
+  a.slosh_end = 0.0104;
+  a.peak_delta_deg = 5.0;
+  a.peak_moment = 249.0;
+  a.saturated_s = 3.85;
+  EXPECT_EQ(verdict_difference(a, a), "");
+  // The issue's coarse run: 1.01 m of slosh and 10.1 s saturated where the converged run has
+  // 0.15 m and 3.85 s (two_mass_lyapunov --tuning limited --rtol 0.1).
+  RunMetrics b = a;
+  b.peak_slosh = 1.01;
+  EXPECT_NE(verdict_difference(b, a).find("peak_slosh: 1.01 here, 0.15 at the tighter"),
+            std::string::npos)
+      << verdict_difference(b, a);
+  b = a;
+  b.out_of_bounds_s = 19.0;  // beyond the bound here, never there: named first, as a change
+  b.peak_slosh = 1.01;
+  EXPECT_EQ(verdict_difference(b, a).rfind("out_of_bounds_s:", 0), 0u);
+  // Within 1 % (and the floors) the verdict stands; beyond it, not.
+  b = a;
+  b.v_z_end = a.v_z_end * 1.009;
+  b.peak_moment = 249.0 * 0.992;
+  EXPECT_EQ(verdict_difference(b, a), "");
+  b.theta_end_deg = a.theta_end_deg * 1.02;
+  EXPECT_EQ(verdict_difference(b, a).rfind("theta_end_deg:", 0), 0u);
+  // Durations: a switch that moves past one sample changes them by one interval.
+  VerdictTolerances tol;
+  tol.duration = 0.5;
+  b = a;
+  b.saturated_s = 3.85 + 0.5;
+  EXPECT_EQ(verdict_difference(b, a, tol), "");
+  b.saturated_s = 3.85 + 0.6;
+  EXPECT_EQ(verdict_difference(b, a, tol).rfind("saturated_s:", 0), 0u);
+  // Saturated at all here, never there: a different verdict, whatever the floor.
+  b = a;
+  a.saturated_s = 0.0;
+  b.saturated_s = 0.3;
+  EXPECT_EQ(verdict_difference(b, a, tol).rfind("saturated_s:", 0), 0u);
+  // The end time (an event: burn-out, loss of attitude) to 1e-3 relative.
+  b = a;
+  b.t_end = 660.0 * (1 - 2e-3);
+  EXPECT_EQ(verdict_difference(b, a).rfind("t_end_s:", 0), 0u);
+  // "Not reported" (NaN) agrees with itself only.
+  b = a;
+  a.saturated_s = b.saturated_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(verdict_difference(b, a), "");
+  b.saturated_s = 0.0;
+  EXPECT_EQ(verdict_difference(b, a).rfind("saturated_s:", 0), 0u);
+  // The final slosh is judged unless the program says it stops runs at diverging events.
+  b = a;
+  b.slosh_end = 0.02;
+  EXPECT_EQ(verdict_difference(b, a).rfind("slosh_end:", 0), 0u);
+  tol.end_slosh = false;
+  EXPECT_EQ(verdict_difference(b, a, tol), "");
+  EXPECT_EQ(status_name(RunStatus::kUnresolved), std::string("unresolved"));
+}
+
+// A scenario whose check run disagrees: the run is unresolved, keeps its metrics for runs.csv,
+// stays out of the statistics, and summary.json says the verdicts were checked.
+TEST(CampaignVerdicts, AnUnresolvedRunHasNoVerdictAndStaysOutOfTheStatistics) {
+  Scenario s = synthetic();
+  const auto run = s.run;
+  // The check run "converges" to half the amplitude for a > 1.2: those runs are too coarse.
+  s.check = [run](std::span<const double> v) {
+    std::vector<double> w(v.begin(), v.end());
+    if (w[0] > 1.2) w[0] *= 0.5;
+    return run(w);
+  };
+  DispersionSpec spec;
+  spec.add("a", Distribution::uniform(0.5, 2.0));
+  CampaignOptions o;
+  o.runs = 40;
+  o.seed = 7;
+  o.threads = 2;
+  const CampaignResult r = run_campaign(s, spec, o);
+  EXPECT_TRUE(r.verdicts_checked);
+  std::size_t unresolved = 0;
+  for (const RunRecord& rec : r.records) {
+    if (rec.drawn[0] > 1.2) {
+      ++unresolved;
+      EXPECT_EQ(rec.status, RunStatus::kUnresolved) << rec.index;
+      EXPECT_TRUE(rec.has_metrics);
+      EXPECT_FALSE(rec.completed());
+      EXPECT_EQ(rec.reason.rfind("no verdict: ", 0), 0u) << rec.reason;
+    } else {
+      EXPECT_EQ(rec.status, RunStatus::kOk) << rec.index << " " << rec.reason;
+      EXPECT_TRUE(rec.completed());
+    }
+  }
+  ASSERT_GT(unresolved, 5u);
+  const CampaignSummary sum = summarize(r);
+  EXPECT_EQ(sum.status_counts[static_cast<int>(RunStatus::kUnresolved)], unresolved);
+  EXPECT_EQ(sum.completed, r.records.size() - unresolved);
+  EXPECT_EQ(sum.metrics.front().stats.count, r.records.size() - unresolved);
+  EXPECT_NE(runs_csv(r).find(",unresolved,"), std::string::npos);
+  EXPECT_NE(summary_json(r, sum).find("\"verdicts_checked\": true"), std::string::npos);
+  EXPECT_NE(summary_json(r, sum).find("\"unresolved\": " + std::to_string(unresolved)),
+            std::string::npos);
+  // Without a check run: the same campaign is unchecked, and says so.
+  s.check = nullptr;
+  const CampaignResult u = run_campaign(s, spec, o);
+  EXPECT_FALSE(u.verdicts_checked);
+  EXPECT_NE(summary_json(u, summarize(u)).find("\"verdicts_checked\": false"), std::string::npos);
+  // A check run that fails: no verdict either.
+  s.check = [](std::span<const double>) -> RunOutcome {
+    throw std::runtime_error("CVODE gave up");
+  };
+  const RunRecord f = run_one(s, spec, 7, 0);
+  EXPECT_EQ(f.status, RunStatus::kUnresolved);
+  EXPECT_NE(f.reason.find("CVODE gave up"), std::string::npos) << f.reason;
+}
+
+// The AVUM scenarios at rtol 1, 0.3, 0.1, 1e-2 and 1e-3 (atol 1e-10, and 1e-6 and 1): the
+// nominal run is unresolved or has the converged run's status and judged metrics (within 3 %:
+// the check allows 1 % against a 10x tighter run). Unchecked, the two-mass run at rtol 0.3
+// reports model_validity_exceeded (converged: ok), and at rtol 0.1, atol 1e-6 a peak slosh of
+// 0.32 m (converged: 0.15 m) with an energy residual of 2.5e-7.
+TEST(CampaignVerdicts, NoWrongVerdictAtAnyToleranceOnTheAvumScenarios) {
+  for (const bool pendulum : {false, true}) {
+    const auto make = [&](double rtol, double atol) {
+      ScenarioOptions so;
+      so.rtol = rtol;
+      so.atol = atol;
+      return pendulum ? pendulum_lqr_scenario(so) : two_mass_lyapunov_scenario(so);
+    };
+    const DispersionSpec none;
+    slosh::Trajectory ref_traj;
+    const RunRecord ref = run_one(make(1e-8, 1e-10), none, 1, 0, false, &ref_traj);
+    ASSERT_TRUE(ref.completed()) << ref.reason;
+    VerdictTolerances tol = verdict_tolerances_for(ref_traj, 0.5);
+    tol.relative = 0.03;
+    std::vector<std::pair<double, double>> tols;
+    for (double rtol : {1.0, 0.3, 0.1, 1e-2, 1e-3})
+      for (double atol : {1e-10, 1e-6, 1.0}) tols.emplace_back(rtol, atol);
+    for (const auto& [rtol, atol] : tols) {
+      const RunRecord rec = run_one(make(rtol, atol), none, 1, 0);
+      SCOPED_TRACE((pendulum ? "pendulum_lqr rtol " : "two_mass_lyapunov rtol ") +
+                   std::to_string(rtol) + " atol " + std::to_string(atol) + ": " +
+                   status_name(rec.status) + " " + rec.reason);
+      if (rec.status == RunStatus::kUnresolved) continue;
+      ASSERT_TRUE(rec.completed());
+      EXPECT_EQ(rec.status, ref.status);
+      EXPECT_EQ(verdict_difference(rec.metrics, ref.metrics, tol), "");
+    }
+    if (!pendulum) {
+      ScenarioOptions unchecked;
+      unchecked.rtol = 0.3;
+      unchecked.check_verdicts = false;  // no check run: a wrong verdict, if not for the gate
+      unchecked.energy_balance = false;  // ... on the energy balance
+      EXPECT_EQ(run_one(two_mass_lyapunov_scenario(unchecked), none, 1, 0).status,
+                RunStatus::kModelValidityExceeded);
+      EXPECT_EQ(run_one(make(0.3, 1e-10), none, 1, 0).status, RunStatus::kUnresolved);
+      unchecked.rtol = 0.1;
+      unchecked.atol = 1e-6;
+      unchecked.energy_balance = true;
+      const RunRecord wrong = run_one(two_mass_lyapunov_scenario(unchecked), none, 1, 0);
+      EXPECT_EQ(wrong.status, RunStatus::kOk);  // residual 2.5e-7: the gate lets it pass
+      EXPECT_GT(wrong.metrics.peak_slosh, 2.0 * ref.metrics.peak_slosh);
+      const RunRecord checked = run_one(make(0.1, 1e-6), none, 1, 0);
+      EXPECT_EQ(checked.status, RunStatus::kUnresolved);
+      EXPECT_NE(checked.reason.find("peak_slosh"), std::string::npos) << checked.reason;
+    }
+  }
+}
+
+// Saturation that the library cannot see is "not reported" (NaN), not 0.
+TEST(CampaignVerdicts, SaturationOfAPolicyThatDoesNotReportItsLimitsIsNotReported) {
+  const auto v = slosh::make_vehicle<2>(slosh::presets::avum_two_mass().parameters);
+  const Eigen::VectorXd x0 = slosh::presets::avum_two_mass().x0;
+  const double dmax = 5.0 * std::numbers::pi / 180.0;
+  // A lambda that clamps itself: saturated all the time, but it cannot say so.
+  const auto clamps = [dmax](double, const Eigen::VectorXd& x) {
+    return slosh::Inputs<double>{std::clamp(-0.5 * x(2) - 0.5 * x(3), -dmax, dmax), 0.0};
+  };
+  static_assert(!slosh::reports_limits<decltype(clamps)>());
+  static_assert(!slosh::reports_limits<slosh::ActuatorErrors<decltype(clamps)>>());
+  static_assert(slosh::reports_limits<slosh::Limited<decltype(clamps)>>());
+  slosh::SimulationOptions sim;
+  sim.cvode.stop_time = 5.0;
+  sim.cvode.output = slosh::OutputGrid{0.5};
+  const slosh::Trajectory tr = slosh::simulate(v, clamps, x0, sim);
+  EXPECT_FALSE(tr.limits_reported);
+  const RunMetrics m = compute_metrics(tr, MetricOptions{}, 2);
+  EXPECT_TRUE(std::isnan(m.saturated_s));
+  EXPECT_TRUE(std::isnan(m.infeasible_s));
+  EXPECT_EQ(completed_status(m, false), RunStatus::kOk);
+  // Behind Limited, the limits are the library's: measured.
+  const slosh::Limited<decltype(clamps)> limited(clamps, {dmax, 300.0});
+  const slosh::Trajectory tl = slosh::simulate(v, limited, x0, sim);
+  EXPECT_TRUE(tl.limits_reported);
+  EXPECT_FALSE(std::isnan(compute_metrics(tl, MetricOptions{}, 2).saturated_s));
+}
+
 }  // namespace

@@ -238,10 +238,7 @@ inline std::string check_verdict(const Scenario& s, std::span<const double> valu
   if (sc != status)
     return std::string("status ") + status_name(status) + " here, " + status_name(sc) +
            " at a 10x tighter tolerance";
-  VerdictTolerances tol;
-  tol.duration = max_sample_interval(out.trajectory);
-  if (std::isfinite(s.metrics.slosh_bound)) tol.slosh = 1e-3 * s.metrics.slosh_bound;
-  return verdict_difference(m, mc, tol);
+  return verdict_difference(m, mc, verdict_tolerances_for(out.trajectory, s.metrics.slosh_bound));
 }
 
 }  // namespace detail
@@ -289,12 +286,18 @@ inline RunRecord run_one(const Scenario& s, const DispersionSpec& spec, std::uin
     if (!std::isfinite(r.metrics.t_end))
       throw NumericalError("the run's last time is " +
                            slosh::detail::format_value(r.metrics.t_end));
-    if (s.check) {
-      const std::string why = detail::check_verdict(s, values, out, r.metrics, r.status);
-      if (!why.empty()) {
-        r.status = RunStatus::kUnresolved;
-        r.reason = "no verdict: " + why;
-      }
+    // No verdict from a run too coarse to give one: an energy balance that is off, or a check
+    // run (Scenario::check) that disagrees (docs/theory.md, section 12).
+    std::string why;
+    if (r.metrics.energy_residual > kMaxResolvedEnergyResidual)
+      why = "the energy balance is off by " +
+            slosh::detail::format_value(r.metrics.energy_residual) +
+            " of the energy in play (> 1e-5)";
+    else if (s.check)
+      why = detail::check_verdict(s, values, out, r.metrics, r.status);
+    if (!why.empty()) {
+      r.status = RunStatus::kUnresolved;
+      r.reason = "no verdict: " + why;
     }
     record_partial(out.trajectory);
   } catch (const IntegrationFailure& e) {

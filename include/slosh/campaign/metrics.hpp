@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -217,7 +218,7 @@ struct VerdictTolerances {
   double end_time = 1e-3;
   /// Floor of the durations (saturated, infeasible, beyond the bound) [s]:
   /// they are sums of sample intervals, so a switch that moves past a sample changes them by one
-  /// interval. Give the largest output interval (max_sample_interval()).
+  /// interval. verdict_tolerances_for() gives switch_interval().
   double duration = 0.0;
   double angle_deg = 1e-3;  ///< floor of the attitude and gimbal angles [deg]
   double velocity = 1e-3;   ///< floor of the transverse velocity [m/s]
@@ -229,11 +230,44 @@ struct VerdictTolerances {
   bool end_slosh = true;
 };
 
-/// The largest interval between two samples of a trajectory [s] (0 with fewer than 2 samples).
-[[nodiscard]] inline double max_sample_interval(const Trajectory& tr) {
+/// The largest sample interval next to a switch of a judged flag (saturated, infeasible, beyond
+/// the slosh bound) [s]: how much a duration summed over samples changes when one switch moves
+/// past a sample (0 when no flag switches).
+[[nodiscard]] inline double switch_interval(const Trajectory& tr) {
+  const bool policy = tr.policy.size() == tr.size();
+  const bool bound = tr.slosh_out_of_bounds.size() == tr.size();
+  const auto flags = [&](std::size_t k) {
+    return std::array<bool, 3>{policy && tr.policy[k].saturated, policy && tr.policy[k].infeasible,
+                               bound && tr.slosh_out_of_bounds[k]};
+  };
   double h = 0.0;
-  for (std::size_t k = 0; k + 1 < tr.size(); ++k) h = std::max(h, tr.t[k + 1] - tr.t[k]);
+  for (std::size_t k = 1; k < tr.size(); ++k) {
+    if (flags(k) == flags(k - 1)) continue;
+    h = std::max(h, tr.t[k] - tr.t[k - 1]);
+    if (k + 1 < tr.size()) h = std::max(h, tr.t[k + 1] - tr.t[k]);
+  }
   return h;
+}
+
+/// The energy residual (RunMetrics::energy_residual) above which a run is not resolved,
+/// whatever its check run says: 1e-5 of the energy in play (for the AVUM cases, E ~ 6e9 J, that
+/// is 6e4 J, 0.4 % of the transverse kinetic energy at the start), below what the verdicts'
+/// 2 % thresholds distinguish. Necessary, not sufficient (docs/theory.md, section 12).
+inline constexpr double kMaxResolvedEnergyResidual = 1e-5;
+
+/// The tolerances for judging a run whose trajectory is `tr` (verdict_difference()): durations
+/// to the largest sample interval next to a switch of a flag (switch_interval()), the slosh to 1e-3
+/// of the bound (when finite), the final transverse velocity to 1e-4 of its initial value (at least
+/// 1e-3 m/s: the verdicts judge v_z against its start, e.g. "2 % left", so a residual of 0.8 m/s
+/// out of 350 m/s that moves by 0.03 m/s is resolved).
+[[nodiscard]] inline VerdictTolerances verdict_tolerances_for(
+    const Trajectory& tr, double slosh_bound = std::numeric_limits<double>::infinity()) {
+  VerdictTolerances tol;
+  tol.duration = switch_interval(tr);
+  if (std::isfinite(slosh_bound) && slosh_bound > 0) tol.slosh = 1e-3 * slosh_bound;
+  if (tr.size() > 0 && tr.x.front().size() > Planar::kVz)
+    tol.velocity = std::max(tol.velocity, 1e-4 * std::abs(tr.x.front()(Planar::kVz)));
+  return tol;
 }
 
 /// Whether a run's verdict stands: compares the metrics a verdict is made of (the end time, the
