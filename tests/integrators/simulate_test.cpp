@@ -398,6 +398,48 @@ TEST(EnergyBalance, ConservativeRunAtTheDefaultTolerances) {
   EXPECT_LT(residual(100.0, 1e-10), 0.5 * r100);
 }
 
+// The issue's conservative case (issue #26): the undamped two-mass vehicle without thrust, at
+// rest and spinning at 0.5 rad/s, so that the energy in play is the rotation's and the slosh's
+// (not the axial kinetic energy, which hides the drift). The default BDF drifts 6.6e-7 over 100 s
+// and 5.5e-6 over 660 s; conservative_options() (Adams, rtol 1e-11) reaches the goal of < 1e-8
+// and < 1e-7 (measured 1.6e-11 and 1.3e-10) in fewer steps, and conserves both momenta. The
+// Table 4.1 pendulum alike (measured 3.1e-11, 2.1e-10).
+TEST(EnergyBalance, ConservativeOptionsConserve) {
+  const auto check = [](const auto& v, Eigen::VectorXd x0, const char* name) {
+    SCOPED_TRACE(name);
+    x0(state_index::kVx) = x0(state_index::kVz) = 0.0;
+    x0(state_index::kThetaDot) = 0.5;  // [rad/s]
+    for (const double stop : {100.0, 660.0}) {
+      SimulationOptions d;
+      d.cvode.stop_time = stop;
+      const Trajectory def = simulate(v, FixedInputs{}, x0, d);
+      const Trajectory tr = simulate(v, FixedInputs{}, x0, conservative_options(stop));
+      ASSERT_TRUE(tr.energy_balance.available);
+      EXPECT_LT(tr.energy_balance.max_relative_residual, stop < 200 ? 1e-8 : 1e-7) << stop;
+      EXPECT_GT(def.energy_balance.max_relative_residual, stop < 200 ? 1e-8 : 1e-7) << stop;
+      EXPECT_LT(tr.stats.steps, def.stats.steps);
+      // The invariants, computed from the states (independent of the balance's quadrature).
+      const auto m0 = v.momentum(tr.x.front()), m1 = v.momentum(tr.x.back());
+      EXPECT_LT((m1.inertial - m0.inertial).norm(), 1e-8 * m0.inertial.norm()) << stop;
+      EXPECT_LT(std::abs(m1.angular_about_com - m0.angular_about_com),
+                1e-9 * std::abs(m0.angular_about_com))
+          << stop;
+      const double e0 = v.energy(tr.x.front()), e1 = v.energy(tr.x.back());
+      EXPECT_LT(std::abs(e1 - e0), (stop < 200 ? 1e-8 : 1e-7) * std::abs(e0)) << stop;
+    }
+  };
+  const auto preset = presets::avum_two_mass();
+  auto p = preset.parameters;
+  p.body.F = 0.0;
+  for (auto& m : p.modes) m.c = 0.0;
+  check(make_vehicle<2>(p), preset.x0, "two-mass");
+  const auto pp = presets::pendulum_table_4_1();
+  auto q = pp.parameters;
+  q.body.F = 0.0;
+  for (auto& m : q.pendulums) m.epsilon = 0.0;
+  check(make_vehicle<1>(q), pp.x0, "pendulum");
+}
+
 // With thrust, gimbal, moment and damping the energy changes by the work done: on a PD-held
 // burn with a rate-damping moment the balance closes to the integration error, many orders
 // below the energy change. (A vehicle left to tumble under a

@@ -69,9 +69,10 @@ struct Scenario {
   /// Optional, and set by the built-in scenarios (ScenarioOptions::check_verdicts): the same run
   /// flown at a 10x tighter tolerance. run_one() then flies it too and reports a run whose status
   /// or judged metrics change (verdict_difference()) as RunStatus::kUnresolved, so that no
-  /// verdict comes from a run too coarse to give it (issue #26; docs/theory.md). It roughly
-  /// doubles a campaign's cost. Without it the statuses are not checked this way (the energy
-  /// residual is still recorded), and the campaign's summary says so.
+  /// verdict comes from a run too coarse to give it (issue #26; docs/theory.md, section 12). It
+  /// makes a campaign about 2.5x as costly. Without it only the energy gate applies (a residual
+  /// above kMaxResolvedEnergyResidual is unresolved), and summary.json says
+  /// "verdicts_checked": false.
   std::function<RunOutcome(std::span<const double> values)> check;
   /// Optional: checks a set of values without flying (builds the model and throws
   /// std::invalid_argument naming the parameter, e.g. "modes[0].zeta = -0.1: must be >= 0").

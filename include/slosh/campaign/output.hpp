@@ -135,7 +135,8 @@ inline void check_output_directory(const std::filesystem::path& dir,
       os << ',' << (std::isnan(d) ? std::string() : num(d));
     }
     const std::vector<double> m = metric_values(rec.metrics);
-    for (double v : m) os << ',' << (rec.has_metrics ? num(v) : std::string());
+    // An empty field: no metrics, or a metric that is NaN (not settled, not reported).
+    for (double v : m) os << ',' << (rec.has_metrics && !std::isnan(v) ? num(v) : std::string());
     os << ',' << detail::csv_field(rec.reason) << '\n';
   }
   return os.str();

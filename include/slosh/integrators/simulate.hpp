@@ -50,6 +50,24 @@ struct SimulationOptions {
   bool energy_balance = true;
 };
 
+/// Options for a conservative run (no thrust, no damping: a coasting or spinning vehicle whose
+/// energy and momenta are invariants), to `stop_time` [s]: Adams-Moulton formulas (orders up to
+/// 12; such a run is not stiff, the slosh modes are undamped oscillators) at rtol 1e-11 and atol
+/// 1e-13. Measured on the undamped two-mass AVUM vehicle without thrust, at rest and spinning at
+/// 0.5 rad/s (test EnergyBalance.ConservativeOptionsConserve): the energy balance drifts
+/// 1.6e-11 of the energy over 100 s and 1.3e-10 over 660 s, in half the steps of the default
+/// BDF at rtol 1e-8, which drifts 6.6e-7 and 5.5e-6; linear and angular momentum drift below
+/// 2e-9 of their magnitude (the pendulum of Table 4.1 alike). Other fields are the defaults
+/// (output at every step unless set).
+[[nodiscard]] inline SimulationOptions conservative_options(double stop_time) {
+  SimulationOptions o;
+  o.cvode.method = CvodeMethod::Adams;
+  o.cvode.rtol = 1e-11;
+  o.cvode.atol = 1e-13;
+  o.cvode.stop_time = stop_time;
+  return o;
+}
+
 /// The options of a run's check run: the same run with rtol, atol and atol_vector divided by
 /// `factor` (default 10). The examples and the built-in campaign scenarios fly it beside every
 /// run whose verdict they print, and print none where the two differ (campaign::
