@@ -133,6 +133,26 @@ if(SLOSH_BUILD_TESTS)
   # Exit status 0: every case analysed, every file and (with gnuplot) every plot written.
   add_test(NAME example.tvc_margins
            COMMAND tvc_margins --out "${CMAKE_CURRENT_BINARY_DIR}/tvc_margins_check")
+  # Absurd grids refused up front, naming the option, the value and the bound (issue #26;
+  # before: --points 100000000 wrote 10.9 GB in 10 minutes). Each must end within seconds.
+  foreach(_points 100000000 1e8 1000001)
+    add_test(NAME example.tvc_margins.bound.points_${_points}
+             COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:tvc_margins>
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/tvc_margins_bound_${_points}
+                     "-DARGS=--points;${_points}"
+                     "-DPATTERN=--points: value ${_points} must be an integer in \\[2, 1000000\\]"
+                     -P "${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_failure.cmake")
+    set_tests_properties(example.tvc_margins.bound.points_${_points} PROPERTIES TIMEOUT 20)
+  endforeach()
+  add_test(NAME example.tvc_margins.bound.help COMMAND tvc_margins --help)
+  set_tests_properties(example.tvc_margins.bound.help PROPERTIES
+    PASS_REGULAR_EXPRESSION "replaces the set of files.*at most 1e6")
+  # Output sets (issue #26): SIGTERM at a few moments, gnuplot included, leaves the previous set,
+  # no temporary and no gnuplot (examples/tests/output_check.sh).
+  add_test(NAME example.output.term_tvc
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/output_check.sh" term_tvc
+                   $<TARGET_FILE:tvc_margins> "${CMAKE_CURRENT_BINARY_DIR}/output_term_tvc")
+  set_tests_properties(example.output.term_tvc PROPERTIES TIMEOUT 120)
 endif()
 
 # Equivalent slosh models of a tank from its shape and fill (docs/tanks.md, "The tank_modes
@@ -333,6 +353,14 @@ message(STATUS "exit status ${rc} as expected: ${err}")
     ARGS --shape sphere --radius 1e-300 --fill-fraction 0.5)
   slosh_tank_modes_test(bound.length_huge 1 "--length = 1e\\+300: is implausible"
     ARGS --shape capsule --radius 1 --length 1e300 --fill-fraction 0.5)
+  # Output sets (issue #26): a sweep leaves no PNG of an earlier sweep of its name; SIGXFSZ part-way
+  # (ulimit -f) leaves the previous sweep and no temporary (examples/tests/output_check.sh).
+  foreach(_mode stale_tank xfsz_tank)
+    add_test(NAME example.output.${_mode}
+             COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/output_check.sh" ${_mode}
+                     $<TARGET_FILE:tank_modes> "${CMAKE_CURRENT_BINARY_DIR}/output_${_mode}")
+    set_tests_properties(example.output.${_mode} PROPERTIES TIMEOUT 120)
+  endforeach()
   foreach(_bound fe_elements_huge fe_elements_40000 modes_huge_closed modes_huge_sweep
                  modes_huge_fe help_names_the_bounds radius_huge radius_tiny length_huge)
     set_tests_properties(example.tank_modes.bound.${_bound} PROPERTIES TIMEOUT 20)
@@ -360,6 +388,37 @@ if(SLOSH_BUILD_TESTS)
                      -P "${_campaign_check}")
   endforeach()
   set_tests_properties(example.campaign.run example.campaign.interrupt PROPERTIES PROCESSORS 2)
+  # Output sets (issue #26): a rerun leaves nothing of the previous campaign; SIGXFSZ part-way and
+  # SIGTERM while gnuplot runs leave the previous set, no temporary and no gnuplot.
+  foreach(_mode stale_campaign xfsz_campaign term_campaign)
+    add_test(NAME example.output.${_mode}
+             COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/tests/output_check.sh" ${_mode}
+                     $<TARGET_FILE:slosh_campaign> "${CMAKE_CURRENT_BINARY_DIR}/output_${_mode}"
+                     "${_campaign_spec}")
+    set_tests_properties(example.output.${_mode} PROPERTIES TIMEOUT 120 PROCESSORS 2)
+  endforeach()
+  # Absurd run counts refused before the first run, naming the option or the file's field, the
+  # value and the bound (issue #26; before: --runs 1e9 ran until killed).
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/campaign_bound_runs.json"
+       "{\"scenario\": \"two_mass_lyapunov\", \"runs\": 100000000}\n")
+  function(slosh_campaign_bound name pattern)
+    add_test(NAME example.campaign.bound.${name}
+             COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:slosh_campaign>
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/campaign_bound_${name}
+                     "-DARGS=${ARGN}" "-DPATTERN=${pattern}"
+                     -P "${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_failure.cmake")
+    set_tests_properties(example.campaign.bound.${name} PROPERTIES TIMEOUT 20)
+  endfunction()
+  slosh_campaign_bound(runs_1e9 "--runs: value 1e9 must be an integer in .1, 10000000."
+                       --spec "${_campaign_spec}" --runs 1e9)
+  slosh_campaign_bound(runs_envelopes
+                       "--runs = 2000000: must be <= 1000000 with envelopes.*--no-envelopes"
+                       --spec "${_campaign_spec}" --runs 2000000)
+  slosh_campaign_bound(runs_file "campaign_bound_runs.json: runs = 100000000: must be <= 10000000"
+                       --spec "${CMAKE_CURRENT_BINARY_DIR}/campaign_bound_runs.json")
+  add_test(NAME example.campaign.bound.help COMMAND slosh_campaign --help)
+  set_tests_properties(example.campaign.bound.help PROPERTIES
+    PASS_REGULAR_EXPRESSION "at most 1e7, 1e6 with envelopes")
   if(SLOSH_HAVE_MPI)
     # Open MPI refuses more ranks than cores without --oversubscribe, and root without the
     # two variables (CI runs as root).

@@ -394,23 +394,11 @@ inline std::string gnuplot_quote(const std::string& s) {
   return q + "'";
 }
 
-/// Runs an external program (no shell) and returns its exit status (127: not found).
+/// Runs an external program (no shell) and returns its exit status (127: not found), in a
+/// process group of its own that the library's signal handler ends and waits for before the
+/// program exits (slosh::run_child_process, slosh/core/signals.hpp).
 inline int run_program(const std::vector<std::string>& argv) {
-  std::cout.flush();
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    execvp(args[0], args.data());
-    _exit(127);
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return slosh::run_child_process(argv);
 }
 
 /// Is gnuplot on the PATH?

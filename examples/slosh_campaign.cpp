@@ -9,12 +9,17 @@
 // Writes runs.csv, summary.json, envelopes.csv, sensitivity.csv, trajectories/run_<k>.csv of
 // the --save-trajectories worst runs (re-flown from their draws), and PNGs (gnuplot,
 // examples/plots/campaign.gp). Every input is checked before the first run; a bad one is one
-// line on stderr, exit status 2, nothing written. The first SIGINT/SIGTERM stops handing out
-// runs: the finished ones are written and the summary is marked partial (exit status 130).
+// line on stderr, exit status 2, nothing written. The outputs are one set (slosh::OutputSet):
+// written into a staging folder in --out and moved into place together, replacing every file
+// of the previous campaign the program owns. The first SIGINT/SIGTERM stops handing out runs:
+// the finished ones are written and the summary is marked partial (exit status 130); a second
+// one, SIGHUP, SIGXFSZ, or any signal after the runs, ends gnuplot, removes the staging folder
+// and exits with 128 + signal, leaving the previous set.
 #include "instances/campaign_loops.hpp"
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <iostream>
 #include <string>
@@ -64,6 +69,47 @@ sc::Scenario make_scenario(const std::string& name, const sc::ScenarioOptions& s
                               "': unknown (known: two_mass_lyapunov, pendulum_lqr)");
 }
 
+/// The scenarios make_scenario() knows (their names lead the PNG names).
+const std::vector<std::string>& scenario_names() {
+  static const std::vector<std::string> names = {"two_mass_lyapunov", "pendulum_lqr"};
+  return names;
+}
+
+/// The files slosh_campaign owns in --out (slosh::OutputSet): every run replaces all of them,
+/// so nothing of an earlier campaign (its envelopes, trajectories or plots) stays beside the
+/// new results. Files matching none of these are left alone.
+std::vector<std::string> owned_files() {
+  std::vector<std::string> owned = sc::result_files();
+  owned.insert(owned.end(), {"trajectories/run_*.csv", "trajectories/run_*.csv.meta.json"});
+  for (const std::string& s : scenario_names())
+    for (const char* kind : {"_hist_*.png", "_envelope_*.png", "_scatter_*.png"})
+      owned.push_back(s + kind);
+  return owned;
+}
+
+/// Most runs of one campaign. Each run keeps a record in memory until the end (its draws, 14
+/// metrics, a status: about 0.4 kB) and writes a row of runs.csv (about 0.4 kB): 10^7 runs
+/// are about 4 GB of each, and at the measured 100 to 300 runs/s on two cores days of work.
+/// With envelopes (the default) each run also keeps 3.9 kB of samples: 10^6 runs are 3.9 GB.
+/// More is refused before the first run (issue #26: --runs 1e9 ran until killed).
+constexpr long kMaxRuns = 10'000'000;
+constexpr long kMaxRunsWithEnvelopes = 1'000'000;
+
+/// Refuses a run count beyond the bounds, naming where it comes from.
+void check_run_count(long runs, const std::string& field, bool envelopes) {
+  if (runs > kMaxRuns)
+    throw std::invalid_argument(field + " = " + std::to_string(runs) +
+                                ": must be <= " + std::to_string(kMaxRuns) +
+                                " (the run records and runs.csv grow by about 0.4 kB a run each)");
+  if (envelopes && runs > kMaxRunsWithEnvelopes)
+    throw std::invalid_argument(
+        field + " = " + std::to_string(runs) +
+        ": must be <= " + std::to_string(kMaxRunsWithEnvelopes) +
+        " with envelopes (3.9 kB of samples a run kept in memory); give --no-envelopes for up "
+        "to " +
+        std::to_string(kMaxRuns));
+}
+
 /// Everything a run of the program needs, checked.
 struct Campaign {
   sc::Scenario scenario;
@@ -81,6 +127,8 @@ Campaign prepare(const Options& o) {
   c.scenario = make_scenario(file.scenario, so, o.spec);
   c.spec = sc::make_spec(file, c.scenario);
   c.options.runs = o.runs > 0 ? o.runs : file.runs.value_or(0);
+  check_run_count(static_cast<long>(c.options.runs), o.runs > 0 ? "--runs" : o.spec + ": runs",
+                  !o.no_envelopes);
   if (c.options.runs <= 0 && o.indices.empty())
     throw std::invalid_argument(
         "--runs: not given (neither on the command line nor as \"runs\" in " + o.spec + ")");
@@ -117,6 +165,30 @@ CLI::Validator uint64_decimal() {
         return {};
       },
       "INTEGER in [0, 2^64 - 1]");
+}
+
+/// CLI11 check of --runs: an integer in [1, kMaxRuns], in decimal or as 1e5 (rewritten as a
+/// plain integer for the conversion); 0 passes, for main()'s "--runs = 0: must be > 0". The
+/// bound with envelopes is checked in prepare().
+CLI::Validator runs_check() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        const std::string rule = "must be an integer in [1, " + std::to_string(kMaxRuns) +
+                                 "] (the run records and runs.csv grow by about 0.4 kB a run each)";
+        double v = 0.0;
+        std::size_t pos = 0;
+        try {
+          v = std::stod(s, &pos);
+        } catch (const std::exception&) {
+          pos = 0;
+        }
+        if (pos != s.size() || s.empty() || !std::isfinite(v) || v != std::floor(v) || v < 0 ||
+            v > static_cast<double>(kMaxRuns))
+          return "value " + s + " " + rule;
+        s = std::to_string(static_cast<long>(v));
+        return {};
+      },
+      "INTEGER in [1, " + std::to_string(kMaxRuns) + "]");
 }
 
 /// The `count` runs with the largest |worst_by|, failed runs first (their trajectory up to the
@@ -177,9 +249,9 @@ void print_summary(const sc::CampaignResult& r, const sc::CampaignSummary& s,
 
 /// Re-flies the selected runs from their draws and writes their trajectories.
 void save_trajectories(const Campaign& c, const std::vector<std::uint64_t>& runs,
-                       const fs::path& dir) {
+                       const slosh::OutputSet& set) {
   if (runs.empty()) return;
-  fs::create_directories(dir / "trajectories");
+  fs::create_directories(set.path("trajectories"));
   for (const std::uint64_t k : runs) {
     slosh::Trajectory tr;
     const sc::RunRecord rec = sc::run_one(c.scenario, c.spec, c.options.seed, k, false, &tr);
@@ -193,10 +265,10 @@ void save_trajectories(const Campaign& c, const std::vector<std::uint64_t>& runs
     meta.status = rec.status == sc::RunStatus::kOk
                       ? "complete"
                       : std::string(sc::status_name(rec.status)) + ": " + rec.reason;
-    const fs::path path = dir / "trajectories" / ("run_" + std::to_string(k) + ".csv");
-    slosh::write_csv(path.string(), tr, meta);
+    const fs::path file = fs::path("trajectories") / ("run_" + std::to_string(k) + ".csv");
+    slosh::write_csv(set.path(file).string(), tr, meta);
     std::cout << "  trajectory of run " << k << " (" << sc::status_name(rec.status)
-              << "): " << path.string() << "\n";
+              << "): " << (set.dir() / file).string() << "\n";
   }
 }
 
@@ -231,25 +303,36 @@ int run(const Options& o, int rank, int size,
   c.options.stop = &sc::interrupt_flag();
   if (rank == 0 && !o.quiet) c.options.progress = sc::TerminalProgress();
   const sc::CampaignResult r = fly(c);
+  // From here on every signal ends the program (children ended, staging removed): the
+  // results are written as one set, or not at all.
+  slosh::set_interrupt_flag(nullptr);
   if (rank != 0) return 0;
   const sc::CampaignSummary s = sc::summarize(r);
-  sc::write_results(o.out, r, s, c.scenario.description);
-  std::cout << "results: " << o.out
-            << "/{runs.csv, summary.json, envelopes.csv, sensitivity.csv}\n";
+  slosh::OutputSet set(o.out, "slosh_campaign", owned_files());
+  sc::write_results(set, r, s, c.scenario.description);
   if (!o.quiet) print_summary(r, s, c.scenario.slosh_unit);
-  if (o.save > 0 && !s.partial) save_trajectories(c, worst_runs(r, o.worst_by, o.save), o.out);
-  bool plots_ok = true;
+  if (o.save > 0 && !s.partial) save_trajectories(c, worst_runs(r, o.worst_by, o.save), set);
+  bool plots_ok = true, plotted = false;
   if (!o.no_plots && !s.partial) {
     if (!slosh::examples::gnuplot_available()) {
       std::cout << "gnuplot not found: plots skipped (install gnuplot-nox)\n";
     } else {
       plots_ok = slosh::examples::plot(
-          "campaign.gp", o.out, {},
+          "campaign.gp", set.staging(), {},
           {{"campaign", slosh::examples::gnuplot_quote(r.scenario)},
            {"slosh_unit", slosh::examples::gnuplot_quote(c.scenario.slosh_unit)}});
-      if (plots_ok) std::cout << "plots: " << o.out << "/" << r.scenario << "_*.png\n";
+      plotted = plots_ok;
+      if (!plots_ok) {  // no half set of plots: the CSV files go in without them
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(set.staging(), ec))
+          if (e.path().extension() == ".png") fs::remove(e.path(), ec);
+      }
     }
   }
+  set.commit();
+  std::cout << "results: " << o.out
+            << "/{runs.csv, summary.json, envelopes.csv, sensitivity.csv}\n";
+  if (plotted) std::cout << "plots: " << o.out << "/" << r.scenario << "_*.png\n";
   if (s.partial) {
     std::cout << "interrupted: " << s.finished << " of " << s.requested
               << " runs written; summary.json says \"partial\": true\n";
@@ -275,14 +358,23 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("slosh ") + SLOSH_VERSION_STRING);
   Options o;
   app.add_option("--spec", o.spec, "campaign specification (JSON, docs/campaigns.md)")->required();
-  app.add_option("--runs", o.runs, "number of runs (default: the file's \"runs\")");
+  app.add_option("--runs", o.runs,
+                 "number of runs, at most 1e7, 1e6 with envelopes (default: the file's "
+                 "\"runs\")")
+      ->check(runs_check());
   app.add_option("--seed", o.seed,
                  "the campaign's seed, 0 .. 2^64 - 1 (default: the file's \"seed\", else 0)")
       ->check(uint64_decimal());
   app.add_option("--threads", o.threads, "worker threads per process (0: one per core)")
       ->check(slosh::examples::finite_number(0.0, slosh::examples::kInf, false))
       ->capture_default_str();
-  app.add_option("--out", o.out, "output directory")->capture_default_str();
+  app.add_option("--out", o.out,
+                 "output directory. Each campaign replaces the files slosh_campaign owns there "
+                 "(runs.csv, summary.json, envelopes.csv, sensitivity.csv, "
+                 "trajectories/run_*.csv, the <scenario>_*.png plots) as a whole: a failed or "
+                 "killed campaign leaves the previous set complete, a finished one leaves "
+                 "nothing of it; other files are left alone")
+      ->capture_default_str();
   app.add_option("--save-trajectories", o.save,
                  "write the trajectories of the K worst runs (by --worst-by; failed runs first)")
       ->check(slosh::examples::finite_number(0.0, slosh::examples::kInf, false));

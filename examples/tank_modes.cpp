@@ -10,7 +10,8 @@
 // Sweep (--sweep-fill K): K fill fractions from 0.05 to 0.95; writes tank_<name>.csv into --out
 // and, unless --no-plots or when gnuplot is missing, tank_<name>_frequency.png and
 // tank_<name>_mass_fraction.png made by examples/plots/tank_modes.gp. Nothing is half-written:
-// every fill is computed first; files are written under temporary names and renamed at the end.
+// every fill is computed first; the CSV and PNGs are written into a staging folder in --out and
+// moved into place together (slosh::OutputSet), replacing the previous sweep of that name.
 //
 // Errors (bad option values, a fill outside the tank, an unreadable or invalid profile file):
 // one line on stderr naming the option and the value, exit status 1.
@@ -37,7 +38,6 @@
 #include <nlohmann/json.hpp>
 
 #include "plot_scripts.hpp"
-#include "shell_quote.hpp"
 
 #include "slosh/core/files.hpp"
 #include "slosh/tanks/axisymmetric.hpp"
@@ -52,7 +52,6 @@
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-using slosh::examples::shell_quote;
 using namespace slosh::tanks;
 
 namespace {
@@ -438,20 +437,6 @@ std::string model_table(const Tank& t, const Options& o, const EquivalentModel& 
 
 // --- sweep ---------------------------------------------------------------------------------------
 
-/// Writes `text` to `path` + ".tmp" and returns that name (renamed by the caller).
-fs::path write_tmp(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-  f << text;
-  f.close();
-  if (!f) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw std::runtime_error(std::string("cannot write ").append(path.string()));
-  }
-  return tmp;
-}
-
 /// A string for a single-quoted gnuplot string ('' stands for ').
 std::string gp_string(const std::string& s) {
   std::string q = "'";
@@ -506,35 +491,49 @@ std::string sweep_csv(const Tank& t, const Options& o) {
   return os.str();
 }
 
-/// The sweep: CSV, then the plots. Returns the exit status.
+/// The sweep: CSV, then the plots, as one output set (slosh::OutputSet): tank_<name>.csv and its
+/// two PNGs are written into a staging folder inside --out and moved into place together,
+/// replacing the previous sweep of that name (a stale PNG of an earlier sweep included). A
+/// failed write or a signal leaves the previous set and no temporary. Returns the exit status.
 int run_sweep(const Tank& t, const Options& o) {
   const std::string name = o.name.empty() ? o.shape : o.name;
   const std::string csv = sweep_csv(t, o);
   const fs::path dir(o.out);
-  fs::create_directories(dir);
-  const fs::path csv_path = dir / ("tank_" + name + ".csv");
-  fs::rename(write_tmp(csv_path, csv), csv_path);
+  const std::string csv_name = "tank_" + name + ".csv";
+  const std::vector<std::string> pngs = {"tank_" + name + "_frequency.png",
+                                         "tank_" + name + "_mass_fraction.png"};
+  slosh::OutputSet set(dir, "tank_modes_" + name, {csv_name, pngs[0], pngs[1]});
+  set.write(csv_name, csv);
   std::cout << "tank: " << t.description << "; a = " << num(o.acceleration)
             << " m/s^2, rho = " << num(o.density) << " kg/m^3, " << o.modes << " modes, "
             << (closed_form(o) ? "closed form" : "finite elements") << ", " << o.sweep
-            << " fill fractions from " << num(kSweepLow) << " to " << num(kSweepHigh) << '\n'
-            << "wrote " << csv_path.string() << '\n';
-  if (o.no_plots) return 0;
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+            << " fill fractions from " << num(kSweepLow) << " to " << num(kSweepHigh) << '\n';
+  const auto finish = [&](bool with_plots) {
+    set.commit();
+    std::cout << "wrote " << (dir / csv_name).string() << '\n';
+    if (with_plots)
+      for (const auto& p : pngs) std::cout << "wrote " << (dir / p).string() << '\n';
+  };
+  if (o.no_plots) {
+    finish(false);
+    return 0;
+  }
+  if (slosh::run_child_process({"gnuplot", "-e", "exit"}) != 0) {
     std::cout << "gnuplot not found: plots skipped (the CSV file is complete)\n";
+    finish(false);
     return 0;
   }
   const fs::path script = slosh::examples::plot_script("tank_modes.gp", SLOSH_TANK_MODES_GP_DIR);
   if (!fs::exists(script)) {
+    finish(false);
     std::cerr << "tank_modes: error: gnuplot script " << script.string() << " not found\n";
     return 1;
   }
-  const fs::path tmpdir = dir / (".tank_modes_" + name + ".tmp");
-  fs::remove_all(tmpdir);
+  const fs::path tmpdir = set.path(".plots");
   fs::create_directories(tmpdir);
   const std::string vars =
       std::string("datadir=")
-          .append(gp_string(dir.string()))
+          .append(gp_string(set.staging().string()))
           .append("; outdir=")
           .append(gp_string(tmpdir.string()))
           .append("; name=")
@@ -543,26 +542,18 @@ int run_sweep(const Tank& t, const Options& o) {
           .append(std::to_string(o.modes))
           .append("; title=")
           .append(gp_string(t.description + ", a = " + num(o.acceleration) + " m/s^2"));
-  const std::string cmd = std::string("gnuplot -e ")
-                              .append(shell_quote(vars))
-                              .append(" ")
-                              .append(shell_quote(script.string()));
-  const int rc = std::system(cmd.c_str());
-  const std::vector<std::string> pngs = {"tank_" + name + "_frequency.png",
-                                         "tank_" + name + "_mass_fraction.png"};
+  const int rc = slosh::run_child_process({"gnuplot", "-e", vars, script.string()});
   bool ok = rc == 0;
   for (const auto& p : pngs) ok = ok && fs::exists(tmpdir / p) && fs::file_size(tmpdir / p) > 0;
+  if (ok)
+    for (const auto& p : pngs) fs::rename(tmpdir / p, set.path(p));
+  fs::remove_all(tmpdir);
+  finish(ok);
   if (!ok) {
-    fs::remove_all(tmpdir);
     std::cerr << "tank_modes: error: gnuplot failed (exit status " << rc
               << "); the CSV file is complete\n";
     return 1;
   }
-  for (const auto& p : pngs) {
-    fs::rename(tmpdir / p, dir / p);
-    std::cout << "wrote " << (dir / p).string() << '\n';
-  }
-  fs::remove_all(tmpdir);
   return 0;
 }
 
@@ -620,7 +611,8 @@ int main(int argc, char** argv) {
       "Exit status: 0 success, 1 invalid input or failure.\n");
   app.set_version_flag("--version",
                        std::string("tank_modes (slosh ").append(SLOSH_VERSION_STRING).append(")"));
-  slosh::remove_temporaries_on_signals();  // no .tmp file left behind by Ctrl-C or a kill
+  // SIGINT/SIGTERM/SIGHUP/SIGXFSZ: gnuplot ended, the staging folder removed, exit 128 + signal.
+  slosh::remove_temporaries_on_signals();
   Options o;
   app.add_option("--shape", o.shape, "tank shape")
       ->required()
@@ -672,7 +664,11 @@ int main(int argc, char** argv) {
   json->excludes(csv);
   json->excludes(sweep);
   csv->excludes(sweep);
-  app.add_option("--out", o.out, "sweep: output directory (created)")
+  app.add_option("--out", o.out,
+                 "sweep: output directory (created). A sweep replaces tank_<name>.csv and its "
+                 "two PNGs there as a whole: a failed or interrupted sweep leaves the previous "
+                 "ones complete, a finished one leaves no PNG of an earlier sweep of that name; "
+                 "other files are left alone")
       ->capture_default_str()
       ->needs(sweep);
   app.add_option("--name", o.name, "sweep: file stem, tank_<name>.csv (default: the shape)")

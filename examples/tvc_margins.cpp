@@ -23,7 +23,6 @@
 
 #include <cstdlib>
 #include "plot_scripts.hpp"
-#include "shell_quote.hpp"
 
 #include "slosh/analysis/loop_analysis.hpp"
 #include "slosh/analysis/state_space_io.hpp"
@@ -34,8 +33,6 @@
 #include "slosh/version.hpp"
 
 namespace {
-
-using slosh::examples::shell_quote;
 
 using namespace slosh;
 
@@ -131,23 +128,23 @@ void along_burn(std::ostringstream& csv, const std::string& name, const V& vehic
   }
 }
 
-/// Runs examples/plots/margins.gp on the Bode data; false (and why) on failure.
-bool plot(const std::filesystem::path& out, const std::vector<Row>& rows) {
-  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+/// Runs examples/plots/margins.gp on the Bode data in `staging` (the output set's staging
+/// folder), the PNGs joining the set only when gnuplot made them all; false (and why) on
+/// failure. gnuplot runs as a child the signal handler ends (slosh::run_child_process).
+bool plot(const std::filesystem::path& staging, const std::vector<Row>& rows) {
+  if (slosh::run_child_process({"gnuplot", "-e", "exit"}) != 0) {
     std::cout << "gnuplot not found: plots skipped\n";
     return true;
   }
   std::string runs;
   for (const Row& r : rows) runs += (runs.empty() ? "" : " ") + r.name;
-  const std::filesystem::path tmp = out / ".tvc_margins.tmp";
+  const std::filesystem::path tmp = staging / ".plots";
   std::filesystem::remove_all(tmp);
   std::filesystem::create_directories(tmp);
-  const std::string cmd =
-      "gnuplot -e " +
-      shell_quote("datadir='" + out.string() + "'; outdir='" + tmp.string() + "'; runs='" + runs +
-                  "'") +
-      " " + shell_quote(slosh::examples::plot_script("margins.gp", SLOSH_MARGINS_GP_DIR).string());
-  const int rc = std::system(cmd.c_str());
+  const int rc = slosh::run_child_process(
+      {"gnuplot", "-e",
+       "datadir='" + staging.string() + "'; outdir='" + tmp.string() + "'; runs='" + runs + "'",
+       slosh::examples::plot_script("margins.gp", SLOSH_MARGINS_GP_DIR).string()});
   bool ok = rc == 0;
   for (const Row& r : rows) {
     for (const char* kind : {"bode_", "nichols_"}) {
@@ -157,12 +154,53 @@ bool plot(const std::filesystem::path& out, const std::vector<Row>& rows) {
   }
   if (ok) {
     for (const auto& e : std::filesystem::directory_iterator(tmp))
-      std::filesystem::rename(e.path(), out / e.path().filename());
+      std::filesystem::rename(e.path(), staging / e.path().filename());
   }
   std::filesystem::remove_all(tmp);
   if (!ok)
     std::cerr << "error: gnuplot failed (exit status " << rc << "); the CSV files are complete\n";
   return ok;
+}
+
+/// The files tvc_margins owns in --out (slosh::OutputSet): every run replaces all of them, so
+/// no case, plot or state-space export of an earlier run stays beside the new results.
+const std::vector<std::string>& owned_files() {
+  static const std::vector<std::string> owned = {
+      "margins.csv", "margins_along_burn.csv", "bode_*.csv", "poles_*.csv",
+      "loop_*.json", "loop_*_[ABCD].csv",      "loop_*.m",   "loop_*.py",
+      "bode_*.png",  "nichols_*.png"};
+  return owned;
+}
+
+/// Largest --points. The default grid is 1201 points, 200 per decade over 1e-3 to 1e3 rad/s.
+/// 10^6 points are 1.7e5 per decade there, a relative step of 1.4e-5: a resonance of damping
+/// ratio zeta is 2 zeta omega wide at half power, so this still puts points inside resonances
+/// of zeta down to about 1e-5. Each point is a row in each of the 12 Bode CSV files (about 110
+/// bytes: 1.3 GB at 10^6). More only fills the disk (10^8 points wrote 10.9 GB
+/// in 10 minutes, issue #26).
+constexpr long kMaxPoints = 1'000'000;
+
+/// CLI11 check of --points: an integer in [2, kMaxPoints], in decimal or as 1e5; rewritten as a
+/// plain integer for the conversion.
+CLI::Validator points_check() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        const std::string rule = "must be an integer in [2, " + std::to_string(kMaxPoints) +
+                                 "] (the Bode grid; more only fills the disk)";
+        double v = 0.0;
+        std::size_t pos = 0;
+        try {
+          v = std::stod(s, &pos);
+        } catch (const std::exception&) {
+          pos = 0;
+        }
+        if (pos != s.size() || s.empty() || !std::isfinite(v) || v != std::floor(v) || v < 2 ||
+            v > static_cast<double>(kMaxPoints))
+          return "value " + s + " " + rule;
+        s = std::to_string(static_cast<long>(v));
+        return {};
+      },
+      "INTEGER in [2, " + std::to_string(kMaxPoints) + "]");
 }
 
 /// The case with slosh, then the same controller on the same vehicle with its fuel frozen
@@ -182,19 +220,32 @@ void analyse_both(std::vector<Row>& rows, const std::string& name, const std::st
 int main(int argc, char** argv) {
   CLI::App app{"Stability margins of the TVC loop with slosh (docs/control.md, section 8)"};
   app.set_version_flag("--version", std::string("slosh ") + SLOSH_VERSION_STRING);
-  slosh::remove_temporaries_on_signals();  // no .tmp file left behind by Ctrl-C or a kill
+  // SIGINT/SIGTERM/SIGHUP/SIGXFSZ: gnuplot ended, the staging folder removed, exit 128 + signal.
+  slosh::remove_temporaries_on_signals();
   std::filesystem::path out = "results/margins";
   MarginOptions opt;
-  app.add_option("--out", out, "output directory (created)")->capture_default_str();
+  app.add_option("--out", out,
+                 "output directory (created). Each run replaces the set of files tvc_margins "
+                 "owns there (margins*.csv, bode_*, poles_*, nichols_*.png, loop_*) as a whole: "
+                 "a failed or interrupted run leaves the previous set complete, a finished one "
+                 "leaves nothing of it; other files are left alone")
+      ->capture_default_str();
   app.add_option("--omega-min", opt.omega_min, "lowest frequency [rad/s]")->capture_default_str();
   app.add_option("--omega-max", opt.omega_max, "highest frequency [rad/s]")->capture_default_str();
-  app.add_option("--points", opt.points, "grid points (logarithmic)")->capture_default_str();
+  app.add_option("--points", opt.points,
+                 "grid points (logarithmic), at most 1e6 (1.7e5 per decade over the default "
+                 "range)")
+      ->capture_default_str()
+      ->check(points_check());
   bool no_plots = false;
   app.add_flag("--no-plots", no_plots, "write the CSV files only (no gnuplot)");
   CLI11_PARSE(app, argc, argv);
 
   try {
-    std::filesystem::create_directories(out);
+    // Every file goes into the set's staging folder; commit() swaps it for the previous set.
+    slosh::OutputSet set(out, "tvc_margins", owned_files());
+    const std::filesystem::path final_out = out;
+    out = set.staging();
     std::vector<Row> rows;
 
     // Section 4.2.1: the pendulum LQR at its design point (v_x = 10 000 m/s, all else 0).
@@ -279,9 +330,11 @@ int main(int argc, char** argv) {
     along_burn(burn, "two_mass_pd_w0p5", two, PdAttitude::tuned(two, trim, 0.5, 0.7), trim,
                trim(state_index::kVx) + two.nominal_axial_acceleration() * preset.burn_time, opt);
     detail::write_atomically(out / "margins_along_burn.csv", burn.str());
-    std::cout << "wrote " << (out / "margins.csv").string()
-              << ", margins_along_burn.csv, bode_*.csv, poles_*.csv\n";
-    if (!no_plots && !plot(out, rows)) return 1;
+    const bool plots_ok = no_plots || plot(out, rows);
+    set.commit();
+    std::cout << "wrote " << (final_out / "margins.csv").string()
+              << ", margins_along_burn.csv, bode_*.csv, poles_*.csv, loop_*\n";
+    if (!plots_ok) return 1;
   } catch (const std::exception& e) {
     std::cerr << "tvc_margins: " << e.what() << '\n';
     return 1;

@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: MIT
 // StateSpace: open loop, closed loop and the loop broken at the actuator, checked against
 // finite differences, the closed loop's own AD Jacobian and the LQR gain; the exports.
+#include <sys/resource.h>
+
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -187,6 +192,51 @@ TEST(StateSpace, ExportsRoundTripAndFilesAreAtomic) {
   bad = ss;
   bad.A(1, 2) = std::nan("");
   EXPECT_THROW(bad.validate(), std::invalid_argument);
+}
+
+// A write that fails part-way (a file size limit the .json fits under and the _A.csv does not)
+// leaves the previous export of the stem complete and untouched, and no temporary (issue #26).
+// Before: the new .json stood beside the old _A.csv ... .py.
+TEST(StateSpaceDeathTest, AnExportFailingPartWayLeavesThePreviousOne) {
+  namespace fs = std::filesystem;
+  const auto preset = presets::avum_two_mass();
+  const auto v = make_vehicle<2>(preset.parameters);
+  const StateSpace previous = open_loop_state_space(v, preset.x0);
+  StateSpace big = previous;  // long state names: twice per row and column in _A.csv
+  for (Signal& st : big.states) st.name = std::string(3000, 'x') + st.name;
+  const std::size_t json_size = to_json(big).size(), a_size = to_csv(big, 'A').size();
+  ASSERT_LT(json_size + 1000, a_size);
+  const auto dir = fs::temp_directory_path() / "slosh_state_space_partial_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  write_state_space(previous, dir / "plant");
+  const auto snapshot = [&dir] {
+    std::map<std::string, std::string> files;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) {
+      std::ifstream in(e.path(), std::ios::binary);
+      files[fs::relative(e.path(), dir).string()] =
+          e.is_directory() ? "<dir>" : std::string(std::istreambuf_iterator<char>(in), {});
+    }
+    return files;
+  };
+  const auto before = snapshot();
+  ASSERT_EQ(before.size(), 7U);
+  const rlim_t limit = static_cast<rlim_t>((json_size + a_size) / 2);
+  EXPECT_EXIT(
+      {
+        std::signal(SIGXFSZ, SIG_IGN);  // the write fails with EFBIG instead
+        const rlimit rl{limit, limit};
+        setrlimit(RLIMIT_FSIZE, &rl);
+        try {
+          write_state_space(big, dir / "plant");
+        } catch (const std::runtime_error&) {
+          std::_Exit(3);
+        }
+        std::_Exit(0);
+      },
+      testing::ExitedWithCode(3), "");
+  EXPECT_EQ(snapshot(), before);  // the same seven files, byte for byte, and nothing else
+  fs::remove_all(dir);
 }
 
 }  // namespace

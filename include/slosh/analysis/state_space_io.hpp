@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -196,9 +197,12 @@ inline std::string to_python(const StateSpace& ss) {
 }
 
 /// Writes the model: `<stem>.json`, `<stem>_A.csv` ... `<stem>_D.csv`, `<stem>.m` and
-/// `<stem>.py` (each file complete or absent). The file name of `stem` must be a MATLAB/Octave
-/// and Python name (a letter, then letters, digits or underscores; at most 63 characters), so
-/// that `<stem>.m` can be run and `<stem>.py` imported by name.
+/// `<stem>.py`, as one set (slosh::OutputSet): the seven files are written into a staging
+/// folder beside them and moved into place together, so a failed write (disk full) leaves the
+/// previous export of that stem complete and untouched, and no temporary. The folder of `stem`
+/// must exist. The file name of `stem` must be a MATLAB/Octave and Python name (a letter, then
+/// letters, digits or underscores; at most 63 characters), so that `<stem>.m` can be run and
+/// `<stem>.py` imported by name.
 /// @throws std::invalid_argument for a stem that is no such name, before writing anything;
 ///         std::runtime_error naming the file when writing fails.
 inline void write_state_space(const StateSpace& ss, const std::filesystem::path& stem) {
@@ -216,12 +220,20 @@ inline void write_state_space(const StateSpace& ss, const std::filesystem::path&
         "imports by name (e.g. 'loop_pd_w0p5' for 'loop_pd_w0.5')");
   }
   ss.validate();
-  const std::string base = stem.string();
-  detail::write_atomically(base + ".json", to_json(ss));
-  for (char m : {'A', 'B', 'C', 'D'})
-    detail::write_atomically(base + "_" + m + ".csv", to_csv(ss, m));
-  detail::write_atomically(base + ".m", to_matlab(ss));
-  detail::write_atomically(base + ".py", to_python(ss));
+  const std::filesystem::path dir = stem.has_parent_path() ? stem.parent_path() : ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw std::runtime_error("cannot write " + stem.string() +
+                             ".json: no such directory: " + dir.string());
+  const std::vector<std::string> files = {name + ".json",  name + "_A.csv", name + "_B.csv",
+                                          name + "_C.csv", name + "_D.csv", name + ".m",
+                                          name + ".py"};
+  OutputSet set(dir, name + ".state_space", files);
+  set.write(files[0], to_json(ss));
+  for (int k = 0; k < 4; ++k) set.write(files[1 + k], to_csv(ss, "ABCD"[k]));
+  set.write(files[5], to_matlab(ss));
+  set.write(files[6], to_python(ss));
+  set.commit();
 }
 
 }  // namespace slosh

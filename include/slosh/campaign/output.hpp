@@ -2,7 +2,8 @@
 // Campaign outputs: runs.csv (one row per run: status, drawn values, metrics), summary.json
 // (statistics, failure counts, worst runs, sensitivity ranking), envelopes.csv (percentile
 // bands over time) and sensitivity.csv; the output-directory check; the SIGINT stop flag and a
-// terminal progress line. Every file is written atomically (complete or absent).
+// terminal progress line. The files are written as one set (complete or absent, never mixed with
+// an earlier campaign's: slosh::OutputSet).
 #pragma once
 
 #include <unistd.h>
@@ -19,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include "slosh/campaign/campaign.hpp"
 #include "slosh/core/files.hpp"
@@ -232,18 +234,35 @@ inline void check_output_directory(const std::filesystem::path& dir,
   return os.str();
 }
 
+/// The files write_results() writes and owns in a campaign's output folder.
+inline const std::vector<std::string>& result_files() {
+  static const std::vector<std::string> files = {"runs.csv", "summary.json", "envelopes.csv",
+                                                 "sensitivity.csv"};
+  return files;
+}
+
+/// Writes runs.csv, summary.json, sensitivity.csv and (with envelope times) envelopes.csv into
+/// the staging folder of `set` (committed by the caller, with whatever else belongs to the
+/// campaign's output: trajectories, plots).
+/// @throws std::runtime_error naming the file that cannot be written.
+inline void write_results(const OutputSet& set, const CampaignResult& r, const CampaignSummary& s,
+                          std::string_view description = {}) {
+  set.write("runs.csv", runs_csv(r));
+  if (!s.envelope_times.empty()) set.write("envelopes.csv", envelopes_csv(s));
+  set.write("sensitivity.csv", sensitivity_csv(r, s));
+  set.write("summary.json", summary_json(r, s, description));
+}
+
 /// Writes runs.csv, summary.json, sensitivity.csv and (with envelope times) envelopes.csv to
-/// `dir`, creating it; each file atomically.
+/// `dir`, creating it, as one set (slosh::OutputSet owning result_files()): they replace the
+/// previous campaign's together (an envelopes.csv of an earlier campaign does not stay beside
+/// results without envelopes), and a failed write leaves the previous files untouched.
 /// @throws std::runtime_error naming the file that cannot be written.
 inline void write_results(const std::filesystem::path& dir, const CampaignResult& r,
                           const CampaignSummary& s, std::string_view description = {}) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
-  write_file_atomically(dir / "runs.csv", runs_csv(r));
-  if (!s.envelope_times.empty()) write_file_atomically(dir / "envelopes.csv", envelopes_csv(s));
-  write_file_atomically(dir / "sensitivity.csv", sensitivity_csv(r, s));
-  write_file_atomically(dir / "summary.json", summary_json(r, s, description));
+  OutputSet set(dir, "campaign", result_files());
+  write_results(set, r, s, description);
+  set.commit();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -256,22 +275,12 @@ inline std::atomic<bool>& interrupt_flag() {
   return flag;
 }
 
-namespace detail {
-extern "C" inline void campaign_interrupt_handler(int sig) {
-  if (interrupt_flag().exchange(true)) {  // the second signal ends the program as usual
-    std::signal(sig, SIG_DFL);
-    std::raise(sig);
-  }
-}
-}  // namespace detail
-
 /// Makes the first SIGINT or SIGTERM set interrupt_flag() (the campaign starts no new run, the
-/// runs in progress finish, and the results are written marked partial); a second one ends the
-/// program with the signal's default action.
-inline void stop_on_interrupt() {
-  std::signal(SIGINT, detail::campaign_interrupt_handler);
-  std::signal(SIGTERM, detail::campaign_interrupt_handler);
-}
+/// runs in progress finish, and the results are written marked partial); a second one, or
+/// SIGHUP or SIGXFSZ, ends the program as slosh::install_signal_handlers() says (children
+/// ended, temporaries removed, exit status 128 + signal). The library's one signal handler
+/// (slosh/core/signals.hpp); `slosh::set_interrupt_flag(nullptr)` ends this mode.
+inline void stop_on_interrupt() { set_interrupt_flag(&interrupt_flag()); }
 
 /// A progress line for CampaignOptions::progress: "  1200/10000 runs  85.3 runs/s  ETA 1 min
 /// 43 s", rewritten in place on a terminal (stderr). Silent when stderr is not a terminal, so
