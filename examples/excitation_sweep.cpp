@@ -29,8 +29,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "shell_quote.hpp"
-
 #include "slosh/core/files.hpp"
 #include "slosh/excitation/frequency_response.hpp"
 #include "slosh/excitation/tank.hpp"
@@ -48,7 +46,6 @@ using namespace slosh::excitation;
 
 namespace {
 
-using slosh::examples::shell_quote;
 
 // CSV columns. Units per unit excitation amplitude (X0 = 1 m lateral, psi0 = 1 rad pitch):
 //   omega            excitation frequency Omega [rad/s]
@@ -96,21 +93,6 @@ std::string sweep_csv(const Params& params, Axis axis, const std::vector<double>
   return os.str();
 }
 
-// Writes `content` to `path` + ".tmp"; returns the temporary path.
-fs::path write_tmp(const fs::path& path, const std::string& content) {
-  fs::path tmp = path;
-  tmp += ".tmp";
-  std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-  f << content;
-  f.close();
-  if (!f) {  // e.g. the disk is full: leave no partial temporary behind
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    throw std::runtime_error(std::string("cannot write ").append(path.string()));
-  }
-  return tmp;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -120,7 +102,8 @@ int main(int argc, char** argv) {
       "Writes mass_spring_{lateral,pitch}.csv, pendulum_{lateral,pitch}.csv and, with gnuplot, "
       "excitation_{lateral,pitch}.png."};
   app.set_version_flag("--version", std::string("slosh ") + SLOSH_VERSION_STRING);
-  slosh::remove_temporaries_on_signals();  // no .tmp file left behind by Ctrl-C or a kill
+  // SIGINT/SIGTERM/SIGHUP/SIGXFSZ: gnuplot ended, the staging folder removed, exit 128 + signal.
+  slosh::remove_temporaries_on_signals();
   // Like the other reproduction programs: under $SLOSH_RESULTS_DIR, else under ./results (not a
   // path fixed when the program was built).
   const char* results = std::getenv("SLOSH_RESULTS_DIR");
@@ -131,7 +114,9 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   app.add_option("--out", out,
                  "output directory (created if missing; default $SLOSH_RESULTS_DIR/excitation or "
-                 "results/excitation)")
+                 "results/excitation). A run replaces the four CSV files and two PNGs there as a "
+                 "whole: a failed or interrupted run leaves the previous ones complete; other "
+                 "files are left alone")
       ->capture_default_str();
   app.add_option("--points", points, "number of frequencies, geometric from 0.02 to 3 omega_1")
       ->check(CLI::Range(2, 1000000))
@@ -173,53 +158,55 @@ int main(int argc, char** argv) {
         {"pendulum_pitch.csv", sweep_csv(pp, Axis::kPitch, omegas, w1)},
     };
 
+    // One output set (slosh::OutputSet): the four CSV files and the two PNGs are written into a
+    // staging folder in --out and moved into place together, replacing the previous run's.
     const fs::path dir(out);
-    fs::create_directories(dir);
-    std::vector<std::pair<fs::path, fs::path>> renames;
-    try {
-      for (const File& f : files)
-        renames.emplace_back(write_tmp(dir / f.name, f.content), dir / f.name);
-    } catch (...) {
-      for (const auto& r : renames) fs::remove(r.first);
-      throw;
-    }
-    for (const auto& [tmp, final_path] : renames) fs::rename(tmp, final_path);
+    const std::vector<std::string> pngs = {"excitation_lateral.png", "excitation_pitch.png"};
+    std::vector<std::string> owned = pngs;
+    for (const File& f : files) owned.push_back(f.name);
+    slosh::OutputSet set(dir, "excitation_sweep", owned);
+    for (const File& f : files) set.write(f.name, f.content);
     std::cout << "natural frequencies: omega_1 = " << wn(0) << " rad/s, omega_2 = " << wn(1)
               << " rad/s; fuel mass m_f = " << ms.m0 + ms.modes[0].m + ms.modes[1].m << " kg\n";
-    for (const File& f : files) std::cout << "wrote " << (dir / f.name).string() << '\n';
+    const auto finish = [&](bool with_plots) {
+      set.commit();
+      for (const File& f : files) std::cout << "wrote " << (dir / f.name).string() << '\n';
+      if (with_plots)
+        for (const auto& p : pngs) std::cout << "wrote " << (dir / p).string() << '\n';
+    };
 
-    if (no_plots) return 0;
-    if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    if (no_plots) {
+      finish(false);
+      return 0;
+    }
+    if (slosh::run_child_process({"gnuplot", "-e", "exit"}) != 0) {
       std::cout << "gnuplot not found: plots skipped\n";
+      finish(false);
       return 0;
     }
     const fs::path script(SLOSH_EXCITATION_GP);
     if (!fs::exists(script)) {
+      finish(false);
       std::cerr << "error: gnuplot script " << script << " not found\n";
       return 1;
     }
-    const fs::path tmpdir = dir / ".excitation_sweep.tmp";
-    fs::remove_all(tmpdir);
+    const fs::path tmpdir = set.path(".plots");
     fs::create_directories(tmpdir);
-    const std::string cmd =
-        "gnuplot -e " +
-        shell_quote("datadir='" + dir.string() + "'; outdir='" + tmpdir.string() +
-                    "'; ratio2=" + std::to_string(wn(1) / w1)) +
-        " " + shell_quote(script.string());
-    const int rc = std::system(cmd.c_str());
-    const std::vector<std::string> pngs = {"excitation_lateral.png", "excitation_pitch.png"};
+    const int rc =
+        slosh::run_child_process({"gnuplot", "-e",
+                                  "datadir='" + set.staging().string() + "'; outdir='" +
+                                      tmpdir.string() + "'; ratio2=" + std::to_string(wn(1) / w1),
+                                  script.string()});
     bool ok = rc == 0;
     for (const auto& p : pngs) ok = ok && fs::exists(tmpdir / p) && fs::file_size(tmpdir / p) > 0;
+    if (ok)
+      for (const auto& p : pngs) fs::rename(tmpdir / p, set.path(p));
+    fs::remove_all(tmpdir);
+    finish(ok);
     if (!ok) {
-      fs::remove_all(tmpdir);
       std::cerr << "error: gnuplot failed (exit status " << rc << "); the CSV files are complete\n";
       return 1;
     }
-    for (const auto& p : pngs) {
-      fs::rename(tmpdir / p, dir / p);
-      std::cout << "wrote " << (dir / p).string() << '\n';
-    }
-    fs::remove_all(tmpdir);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <sstream>
@@ -211,7 +212,7 @@ TEST(StateSpaceDeathTest, AnExportFailingPartWayLeavesThePreviousOne) {
   fs::create_directories(dir);
   write_state_space(previous, dir / "plant");
   const auto snapshot = [&dir] {
-    std::map<std::string, std::string> files;
+    std::map<std::string, std::string> files;  // name -> size and hash of the contents
     for (const auto& e : fs::recursive_directory_iterator(dir)) {
       std::ifstream in(e.path(), std::ios::binary);
       files[fs::relative(e.path(), dir).string()] =
@@ -225,7 +226,8 @@ TEST(StateSpaceDeathTest, AnExportFailingPartWayLeavesThePreviousOne) {
   EXPECT_EXIT(
       {
         std::signal(SIGXFSZ, SIG_IGN);  // the write fails with EFBIG instead
-        const rlimit rl{limit, limit};
+        rlimit rl;
+        rl.rlim_cur = rl.rlim_max = limit;
         setrlimit(RLIMIT_FSIZE, &rl);
         try {
           write_state_space(big, dir / "plant");

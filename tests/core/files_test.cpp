@@ -137,7 +137,8 @@ TEST(OutputSetDeathTest, AFailedWriteLeavesThePreviousSet) {
   EXPECT_EXIT(
       {
         std::signal(SIGXFSZ, SIG_IGN);
-        const rlimit rl{1000, 1000};
+        rlimit rl;
+        rl.rlim_cur = rl.rlim_max = 1000;
         setrlimit(RLIMIT_FSIZE, &rl);
         try {
           OutputSet set(dir, "prog", {"a.csv", "b.csv"});
