@@ -87,26 +87,28 @@ std::vector<std::string> owned_files() {
   return owned;
 }
 
-/// Most runs of one campaign. Each run keeps a record in memory until the end (its draws, 14
-/// metrics, a status: about 0.4 kB) and writes a row of runs.csv (about 0.4 kB): 10^7 runs
-/// are about 4 GB of each, and at the measured 100 to 300 runs/s on two cores days of work.
-/// With envelopes (the default) each run also keeps 3.9 kB of samples: 10^6 runs are 3.9 GB.
-/// More is refused before the first run (issue #26: --runs 1e9 ran until killed).
+/// Most runs of one campaign (docs/campaigns.md, sections 6.3 and 9). Rank 0 holds every run's
+/// record until the end: with --no-envelopes 10^6 runs peak at about 2.4 GB there and write a
+/// 0.6 GB runs.csv, so 10^7 runs are about 24 GB and 6 GB, and 30 h on a 2-core machine;
+/// beyond, split the campaign into index ranges (--indices). With envelopes (the default) each
+/// record also holds 3.9 kB of samples: 10^6 runs peak at about 6 GB. More is refused before
+/// the first run (issue #26: --runs 1e9 ran until killed).
 constexpr long kMaxRuns = 10'000'000;
 constexpr long kMaxRunsWithEnvelopes = 1'000'000;
 
 /// Refuses a run count beyond the bounds, naming where it comes from.
 void check_run_count(long runs, const std::string& field, bool envelopes) {
   if (runs > kMaxRuns)
-    throw std::invalid_argument(field + " = " + std::to_string(runs) +
-                                ": must be <= " + std::to_string(kMaxRuns) +
-                                " (the run records and runs.csv grow by about 0.4 kB a run each)");
+    throw std::invalid_argument(
+        field + " = " + std::to_string(runs) + ": must be <= " + std::to_string(kMaxRuns) +
+        " (rank 0 keeps every run's record: about 2.4 GB per 10^6 runs; split larger campaigns "
+        "with --indices)");
   if (envelopes && runs > kMaxRunsWithEnvelopes)
     throw std::invalid_argument(
         field + " = " + std::to_string(runs) +
         ": must be <= " + std::to_string(kMaxRunsWithEnvelopes) +
-        " with envelopes (3.9 kB of samples a run kept in memory); give --no-envelopes for up "
-        "to " +
+        " with envelopes (3.9 kB of samples a run kept in memory, about 6 GB per 10^6 runs); "
+        "give --no-envelopes for up to " +
         std::to_string(kMaxRuns));
 }
 
@@ -173,8 +175,10 @@ CLI::Validator uint64_decimal() {
 CLI::Validator runs_check() {
   return CLI::Validator(
       [](std::string& s) -> std::string {
-        const std::string rule = "must be an integer in [1, " + std::to_string(kMaxRuns) +
-                                 "] (the run records and runs.csv grow by about 0.4 kB a run each)";
+        const std::string rule =
+            "must be an integer in [1, " + std::to_string(kMaxRuns) +
+            "] (rank 0 keeps every run's record: about 2.4 GB per 10^6 runs; split larger "
+            "campaigns with --indices)";
         double v = 0.0;
         std::size_t pos = 0;
         try {
