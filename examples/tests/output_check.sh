@@ -114,8 +114,8 @@ case $mode in
       second=("$exe" "${small[@]}" --seed 9 --no-plots --out "$out/x")
       limit=16
     else
-      first=("$exe" --shape sphere --radius 1 --sweep-fill 4 --no-plots --out "$out/x")
-      second=("$exe" --shape sphere --radius 1 --sweep-fill 400 --modes 3 --no-plots --out "$out/x")
+      first=("$exe" --shape cylinder --radius 1 --sweep-fill 4 --no-plots --out "$out/x")
+      second=("$exe" --shape cylinder --radius 1 --sweep-fill 400 --modes 3 --no-plots --out "$out/x")
       limit=8
     fi
     "${first[@]}" >"$out.log" 2>&1 || fail "first run: exit status $? ($(cat "$out.log"))"
