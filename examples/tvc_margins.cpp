@@ -7,7 +7,10 @@
 // crossover frequencies, and why a margin is undefined), bode_<case>.csv (omega, Re L, Im L,
 // |L| in dB, unwrapped phase in deg: Bode and Nichols data of the return ratio L) and
 // poles_<case>.csv (closed-loop poles labelled rigid / slosh n with damping and |L| at the
-// mode). Prints the margins table.
+// mode). Prints the margins table. The files (and the PNGs, with gnuplot) are one set
+// (slosh::OutputSet): written into a staging folder in --out and moved into place together,
+// replacing every file of the previous run tvc_margins owns (owned_files()); a failed write or a
+// signal leaves the previous set and no temporary, and gnuplot is ended with the program.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

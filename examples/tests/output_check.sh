@@ -108,7 +108,7 @@ case $mode in
     ;;
   xfsz_campaign | xfsz_tank)
     if [ "$mode" = xfsz_campaign ]; then
-      # runs.csv of 8 runs is about 4 kB, envelopes.csv about 30 kB: 16 kB lets runs.csv through
+      # runs.csv of 8 runs is about 5 kB, envelopes.csv about 60 kB: 16 kB lets runs.csv through
       # and stops in envelopes.csv (before: the new runs.csv beside the old summary.json).
       first=("$exe" "${small[@]}" --no-plots --out "$out/x")
       second=("$exe" "${small[@]}" --seed 9 --no-plots --out "$out/x")

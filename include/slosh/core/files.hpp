@@ -212,7 +212,8 @@ class OutputSet {
     if (!error.empty()) throw std::runtime_error(error);
   }
 
-  /// The files of the output folder an owned pattern matches (the previous run's).
+  /// The files of the output folder an owned pattern matches (the previous run's): regular
+  /// files and links, not folders, not hidden entries.
   [[nodiscard]] std::vector<std::filesystem::path> owned_files() const {
     namespace fs = std::filesystem;
     std::vector<fs::path> out;
@@ -224,7 +225,8 @@ class OutputSet {
       for (auto it = fs::directory_iterator(folder, ec); !ec && it != fs::directory_iterator();
            it.increment(ec)) {
         const std::string f = it->path().filename().string();
-        if (f.starts_with(".")) continue;  // the temporaries (and hidden files) are not results
+        if (f.starts_with(".")) continue;    // the temporaries (and hidden files) are not results
+        if (it->is_directory(ec)) continue;  // a program owns files, never a folder of yours
         if (::fnmatch(name.c_str(), f.c_str(), FNM_PERIOD) == 0 &&
             std::find(out.begin(), out.end(), it->path()) == out.end())
           out.push_back(it->path());
