@@ -144,11 +144,15 @@ $(snapshot "$out/x")"
   term_campaign)
     "$exe" "${small[@]}" --out "$out/c" >"$out.log" 2>&1 || fail "first run: exit status $?"
     before=$(snapshot "$out/c")
-    signal_run gnuplot TERM "$exe" "${small[@]}" --seed 5 --out "$out/c"
-    [ $rc -eq 143 ] || fail "SIGTERM while gnuplot runs: exit status $rc, expected 143 ($(cat "$out.log"))"
-    [ "$(snapshot "$out/c")" = "$before" ] || fail "SIGTERM while gnuplot runs: the set changed"
-    no_temporaries "$out/c"
-    no_children "$out/c"
+    if command -v gnuplot >/dev/null; then
+      signal_run gnuplot TERM "$exe" "${small[@]}" --seed 5 --out "$out/c"
+      [ $rc -eq 143 ] || fail "SIGTERM while gnuplot runs: exit status $rc, expected 143 ($(cat "$out.log"))"
+      [ "$(snapshot "$out/c")" = "$before" ] || fail "SIGTERM while gnuplot runs: the set changed"
+      no_temporaries "$out/c"
+      no_children "$out/c"
+    else
+      echo "gnuplot not installed: the SIGTERM-while-plotting case is skipped"
+    fi
     signal_run 1 HUP "$exe" --spec "$spec" --runs 2000 --threads 2 --quiet --seed 5 --out "$out/c"
     [ $rc -eq 129 ] || fail "SIGHUP during the runs: exit status $rc, expected 129 ($(cat "$out.log"))"
     [ "$(snapshot "$out/c")" = "$before" ] || fail "SIGHUP: the set changed"
