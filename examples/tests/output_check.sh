@@ -142,10 +142,12 @@ $(snapshot "$out/x")"
     done
     ;;
   term_campaign)
-    "$exe" "${small[@]}" --out "$out/c" >"$out.log" 2>&1 || fail "first run: exit status $?"
+    # With trajectories: the staging folder the signal must remove has a folder in it.
+    "$exe" "${small[@]}" --save-trajectories 2 --out "$out/c" >"$out.log" 2>&1 ||
+      fail "first run: exit status $?"
     before=$(snapshot "$out/c")
     if command -v gnuplot >/dev/null; then
-      signal_run gnuplot TERM "$exe" "${small[@]}" --seed 5 --out "$out/c"
+      signal_run gnuplot TERM "$exe" "${small[@]}" --seed 5 --save-trajectories 2 --out "$out/c"
       [ $rc -eq 143 ] || fail "SIGTERM while gnuplot runs: exit status $rc, expected 143 ($(cat "$out.log"))"
       [ "$(snapshot "$out/c")" = "$before" ] || fail "SIGTERM while gnuplot runs: the set changed"
       no_temporaries "$out/c"
