@@ -46,7 +46,6 @@ using namespace slosh::excitation;
 
 namespace {
 
-
 // CSV columns. Units per unit excitation amplitude (X0 = 1 m lateral, psi0 = 1 rad pitch):
 //   omega            excitation frequency Omega [rad/s]
 //   omega_ratio      Omega / omega_1 (omega_1 = first natural frequency, 2.4537 rad/s)
