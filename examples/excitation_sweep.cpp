@@ -11,8 +11,9 @@
 // g = 9.81 m/s^2 (slosh::excitation::avum_mass_spring_tank) and its pendulum equivalent
 // (avum_pendulum_tank). Responses are per unit amplitude: X0 = 1 m, psi0 = 1 rad.
 //
-// Nothing is half-written: everything is computed first, every file is written under a
-// temporary name and renamed only when all of them are complete.
+// Nothing is half-written: everything is computed first; the six files are one set
+// (slosh::OutputSet), written into a staging folder in --out and moved into place together,
+// replacing the previous run's six; a failed write or a signal leaves the previous ones.
 #include <cmath>
 #include <complex>
 #include <cstdlib>
