@@ -411,6 +411,9 @@ if(SLOSH_BUILD_TESTS)
   endfunction()
   slosh_campaign_bound(runs_1e9 "--runs: value 1e9 must be an integer in .1, 10000000."
                        --spec "${_campaign_spec}" --runs 1e9)
+  slosh_campaign_bound(runs_1000000000
+                       "--runs: value 1000000000 must be an integer in .1, 10000000."
+                       --spec "${_campaign_spec}" --runs 1000000000)
   slosh_campaign_bound(runs_envelopes
                        "--runs = 2000000: must be <= 1000000 with envelopes.*--no-envelopes"
                        --spec "${_campaign_spec}" --runs 2000000)
