@@ -193,14 +193,45 @@ TEST(Depletion, BurnOutStopsTheRunAtTheResidual) {
   EXPECT_FALSE(s.left_table);
   // Liquid lower than the table's range is refused by name, not extrapolated silently.
   expect_invalid([&] { (void)dv.vehicle_at(0.5 * dv.table().min_mass()); }, "liquid mass");
+}
 
-  // Without the event the run goes on past the table (the integrator's steps are long enough
-  // to overshoot it by far) with the end values held, and the status says so.
-  const Trajectory on_and_on =
-      simulate(dv, on, dv.initial_state(vehicle_x0(), kM0), options(660.0));
-  ASSERT_EQ(on_and_on.t.back(), 660.0);
-  EXPECT_TRUE(depletion_status(dv, on_and_on).left_table);
-  for (const auto& x : on_and_on.x) EXPECT_TRUE(x.allFinite());
+TEST(Depletion, BurnOutStopsTheRunEvenWithoutTheEvent) {
+  // Issue #26: a run given no burn-out event used to go on to 660 s with -117.5 kg of
+  // propellant in the state. The closed loop now adds the plant's burn-out event itself
+  // (DepletingVehicle::required_events()), after the events it was given.
+  const PropellantFlow flow = PropellantFlow::engine(dry_body().F, 315.0);
+  const auto dv = plant(flow);
+  const auto on = OnDepletingVehicle<MassSpringElement, 2, Pd>(dv, Pd{});
+  const Eigen::VectorXd x0 = dv.initial_state(vehicle_x0(), kM0);
+  const Trajectory given = simulate(dv, on, x0, options(660.0, {dv.burnout_event()}));
+  const Trajectory forgotten = simulate(dv, on, x0, options(660.0));
+  ASSERT_LT(forgotten.t.back(), 660.0);
+  const DepletionStatus s = depletion_status(dv, forgotten);
+  ASSERT_TRUE(s.burned_out);
+  EXPECT_FALSE(s.left_table);
+  EXPECT_NEAR(s.final_mass, dv.residual_mass(), 1e-6);
+  for (const auto& x : forgotten.x) EXPECT_GE(x(8), dv.residual_mass() - 1e-6);
+  // The same run as with the event given: one event either way, so bit for bit.
+  ASSERT_EQ(forgotten.t.size(), given.t.size());
+  EXPECT_EQ(forgotten.t.back(), given.t.back());
+  EXPECT_EQ(forgotten.x.back(), given.x.back());
+  ASSERT_EQ(forgotten.root_events.size(), 1U);
+  EXPECT_EQ(forgotten.root_events[0].directions, given.root_events[0].directions);
+
+  // With another event first, the burn-out comes after it (index 1) and the status finds it.
+  const EventFunction never = [](double, const Eigen::Ref<const Eigen::VectorXd>&) { return 1.0; };
+  const Trajectory other = simulate(dv, on, x0, options(660.0, {never}));
+  ASSERT_EQ(other.root_events.size(), 1U);
+  EXPECT_EQ(other.root_events[0].directions, (std::vector<int>{0, -1}));
+  EXPECT_EQ(other.t.back(), given.t.back());
+  EXPECT_TRUE(depletion_status(dv, other).burned_out);
+  EXPECT_TRUE(depletion_status(dv, other, 1).burned_out);
+  EXPECT_FALSE(depletion_status(dv, other, 0).burned_out);
+
+  // A run that records the burn-out and goes on is refused up front.
+  SimulationOptions on_and_on = options(660.0);
+  on_and_on.cvode.stop_at_root = false;
+  expect_invalid([&] { (void)simulate(dv, on, x0, on_and_on); }, "cvode.stop_at_root");
 }
 
 // --- the parameter functions ---------------------------------------------------------------------

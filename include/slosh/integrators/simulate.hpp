@@ -104,6 +104,14 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
   vehicle.check_state(x0, "x0");
   detail::validate_options_static(options.cvode);
   check_trajectory_fits(options.cvode, 0.0, vehicle.state_size());
+  if constexpr (ClosedLoop<V, P>::kRequiredEvents) {
+    // E.g. a DepletingVehicle's burn-out: past it the run would go on with a negative liquid mass.
+    if (!options.cvode.stop_at_root)
+      throw_invalid("cvode.stop_at_root", 0.0,
+                    "must be true for a plant with required stop events (a DepletingVehicle's "
+                    "burn-out, added by the closed loop: a run that went on past it would fly "
+                    "with the liquid mass below the propellant table)");
+  }
   ClosedLoop<V, P> loop(vehicle, policy, options.events);
   loop.set_energy_balance(options.energy_balance);
   Trajectory traj;

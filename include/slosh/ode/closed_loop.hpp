@@ -3,6 +3,7 @@
 // forward automatic differentiation. Eigen only (no SUNDIALS): usable with any stepper.
 #pragma once
 
+#include <concepts>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -130,12 +131,26 @@ class ClosedLoop {
   /// @param plant   The plant (a vehicle or any other Plant); held by pointer, must outlive
   ///                 the loop.
   /// @param policy  The policy (copied).
-  /// @param events  Event functions g_i(t, x) (copied); their zero crossings are roots.
+  /// @param events  Event functions g_i(t, x) (copied); their zero crossings are roots. A
+  ///                 plant with `required_events(events)` (the events every run of it needs,
+  ///                 e.g. tanks::DepletingVehicle's burn-out) has those it returns appended
+  ///                 after them, so that they cannot be forgotten (issue #26).
   ClosedLoop(const V& plant, const P& policy, std::vector<EventFunction> events = {})
       : plant_(&plant),
         policy_(policy),
         events_(std::move(events)),
-        share_terms_(detail::policy_models_plant(plant, policy_)) {}
+        share_terms_(detail::policy_models_plant(plant, policy_)) {
+    if constexpr (kRequiredEvents) {
+      for (EventFunction& e : plant.required_events(std::as_const(events_)))
+        events_.push_back(std::move(e));
+    }
+  }
+  /// True when the plant requires events of every run (`required_events(given)`): a stepper
+  /// must stop at them (simulate() refuses `cvode.stop_at_root = false`).
+  static constexpr bool kRequiredEvents =
+      requires(const V& v, const std::vector<EventFunction>& given) {
+    { v.required_events(given) } -> std::convertible_to<std::vector<EventFunction>>;
+  };
   /// Temporaries are rejected: the loop would hold a dangling pointer.
   ClosedLoop(const V&&, const P&, std::vector<EventFunction> = {}) = delete;
 

@@ -32,6 +32,18 @@
 
 namespace slosh::tanks {
 
+/// The burn-out event of a DepletingVehicle, g(t, x) = x(index) - residual [kg]: the liquid
+/// mass above the unusable residual (DepletingVehicle::burnout_event()). A named type, so that
+/// DepletingVehicle::required_events() recognises it among a run's events.
+struct BurnoutEvent {
+  double residual = 0.0;   ///< the burn-out mass [kg]
+  Eigen::Index index = 0;  ///< the liquid mass's index in the state
+  double operator()(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    return x(index) - residual;
+  }
+  bool operator==(const BurnoutEvent&) const = default;
+};
+
 /// Options of a DepletingVehicle.
 struct DepletionOptions {
   /// Burn-out: the integration's burn-out event fires when the liquid reaches this mass [kg]
@@ -289,14 +301,21 @@ class DepletingVehicle {
     return p;
   }
 
-  /// The burn-out event g(t, x) = m_F - residual_mass: with slosh::simulate() (which stops at
-  /// the first root by default) the run ends when the usable propellant is gone.
-  EventFunction burnout_event() const {
-    const double residual = residual_mass();
-    const Eigen::Index i = mass_index();
-    return [residual, i](double, const Eigen::Ref<const Eigen::VectorXd>& x) {
-      return x(i) - residual;
-    };
+  /// The burn-out event g(t, x) = m_F - residual_mass (a BurnoutEvent): the run ends when the
+  /// usable propellant is gone. The closed loop adds it itself when the events it is given do
+  /// not hold it (required_events()), so a run cannot fly past burn-out; passing it in
+  /// SimulationOptions::events places it at a chosen index of Trajectory::root_events.
+  EventFunction burnout_event() const { return BurnoutEvent{residual_mass(), mass_index()}; }
+
+  /// The events every run of this plant needs (issue #26): the burn-out event, unless `given`
+  /// holds it already (a BurnoutEvent of this residual and state index). ClosedLoop appends
+  /// them to its events and simulate() refuses `cvode.stop_at_root = false`: without them a run
+  /// would go on past the table with a negative liquid mass.
+  std::vector<EventFunction> required_events(const std::vector<EventFunction>& given) const {
+    const BurnoutEvent mine{residual_mass(), mass_index()};
+    for (const EventFunction& e : given)
+      if (const auto* b = e.template target<BurnoutEvent>(); b != nullptr && *b == mine) return {};
+    return {EventFunction(mine)};
   }
 
   /// The vehicle's part of a state (every entry but the liquid mass), for policies.
@@ -379,8 +398,8 @@ class DepletingVehicle {
   // (C1 at the ends, the end cubics continued at most one spacing). The integrator's trial steps
   // may overshoot the burn-out mass (even below zero for long steps) before the burn-out event
   // stops the run at the residual, which lies inside the table; the right-hand side stays smooth
-  // and valid there. A run without that event goes on with the parameters near their end values
-  // (DepletionStatus::left_table). A non-finite mass is an error.
+  // and valid there. (Every closed loop has that event: required_events().) A non-finite mass
+  // is an error.
   double model_mass(double m, double t) const {
     if (!std::isfinite(m)) {
       throw NumericalError(std::string("DepletingVehicle: the liquid mass is ")
@@ -438,15 +457,19 @@ struct DepletionStatus {
   double initial_mass = 0.0;  ///< liquid mass at the first sample [kg]
   double final_mass = 0.0;    ///< at the last sample [kg]
   double final_time = 0.0;    ///< last sample [s]
-  /// The run went on below the table's min_mass (no burn-out event): the fuel parameters were
-  /// held at their values there.
+  /// The run went on below the table's min_mass: the fuel parameters were held at their values
+  /// there. (simulate() stops every run at burn-out, DepletingVehicle::required_events(); a run
+  /// integrated some other way may still get there.)
   bool left_table = false;
 };
 
-/// The status of a trajectory of `plant` whose burn-out event is events[event_index].
+/// The status of a trajectory of `plant`. Its burn-out event is events[event_index]; with the
+/// default -1, wherever it is (given in SimulationOptions::events or appended by the closed
+/// loop, DepletingVehicle::required_events()): the first root event whose sample has the
+/// liquid mass at the residual (to 1e-6 kg plus 1e-9 of the residual).
 template <class Element, int N, class Traj>
 DepletionStatus depletion_status(const DepletingVehicle<Element, N>& plant, const Traj& traj,
-                                 int event_index = 0) {
+                                 int event_index = -1) {
   DepletionStatus s;
   if (traj.t.empty()) return s;
   const Eigen::Index i = plant.mass_index();
@@ -454,9 +477,23 @@ DepletionStatus depletion_status(const DepletingVehicle<Element, N>& plant, cons
   s.final_mass = traj.x.back()(i);
   s.final_time = traj.t.back();
   for (const auto& x : traj.x) s.left_table = s.left_table || x(i) < plant.table().min_mass();
+  const double residual = plant.residual_mass();
+  const double tol = 1e-6 + 1e-9 * std::abs(residual);
+  const auto at_residual = [&](double t) {
+    for (std::size_t k = traj.t.size(); k-- > 0;)
+      if (traj.t[k] == t) return std::abs(traj.x[k](i) - residual) <= tol;
+    return false;
+  };
   for (const auto& e : traj.root_events) {
-    const auto k = static_cast<std::size_t>(event_index);
-    if (k < e.directions.size() && e.directions[k] != 0 && !s.burned_out) {
+    bool fired = false;
+    if (event_index >= 0) {
+      const auto k = static_cast<std::size_t>(event_index);
+      fired = k < e.directions.size() && e.directions[k] != 0;
+    } else {
+      for (const int d : e.directions) fired = fired || d != 0;
+      fired = fired && at_residual(e.t);
+    }
+    if (fired && !s.burned_out) {
       s.burned_out = true;
       s.burnout_time = e.t;
     }
