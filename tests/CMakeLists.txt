@@ -42,7 +42,8 @@ slosh_add_test(linear_modes_test SOURCES models/linear_modes_test.cpp)
 # validation_test also holds the sign of a pendulum's hinge offset b against closed forms (mass
 # centre, spinning vehicle): models/pendulum_hinge_test.cpp (one executable: CI time).
 slosh_add_test(validation_test SOURCES models/validation_test.cpp models/pendulum_hinge_test.cpp)
-slosh_add_test(simulate_test SOURCES integrators/simulate_test.cpp LIBS slosh_instances)
+slosh_add_test(simulate_test SOURCES integrators/simulate_test.cpp integrators/plausibility_test.cpp
+               LIBS slosh_instances)
 slosh_add_test(no_malloc_test SOURCES integrators/no_malloc_test.cpp LIBS slosh::cvode NO_PCH)
 slosh_add_test(actuation_test SOURCES control/actuation_test.cpp)
 slosh_add_test(lyapunov_test SOURCES control/lyapunov_test.cpp LIBS slosh_instances)

@@ -457,6 +457,30 @@ TEST(CampaignRunner, AFixedValueNoModelAcceptsIsRefusedBeforeAnyRun) {
   EXPECT_EQ(r.records.size(), 3u);
 }
 
+TEST(CampaignRunner, AnImplausibleDrawIsAnInvalidParametersRun) {
+  // Issue #26: a dispersed thrust of 1e12 N flew (a run of 8 minutes that held off SIGINT).
+  // Beyond the plausibility bound (RigidBody.F <= 1e9 N) a drawn value makes no valid model:
+  // the run's status is invalid_parameters with the validation message, as for a negative mass
+  // (docs/campaigns.md, section 4), and a fixed one is refused before any run.
+  slosh::campaign::ScenarioOptions so;
+  so.t_end = 1.0;
+  const Scenario s = two_mass_lyapunov_scenario(so);
+  CampaignOptions o;
+  o.runs = 2;
+  o.threads = 1;
+  const CampaignResult r =
+      run_campaign(s, DispersionSpec{}.add("body.F", Distribution::uniform(1e12, 2e12)), o);
+  ASSERT_EQ(r.records.size(), 2u);
+  for (const RunRecord& rec : r.records) {
+    EXPECT_EQ(rec.status, RunStatus::kInvalidParameters) << rec.reason;
+    EXPECT_NE(rec.reason.find("RigidBody.F = "), std::string::npos) << rec.reason;
+    EXPECT_NE(rec.reason.find("<= 1e9 N"), std::string::npos) << rec.reason;
+  }
+  slosh::test::expect_invalid(
+      [&] { (void)run_campaign(s, DispersionSpec{}.add("body.F", Distribution::fixed(1e12)), o); },
+      {"RigidBody.F = 1e+12", "<= 1e9 N"});
+}
+
 TEST(CampaignRunner, StopsOnRequestWithCompleteRecords) {
   Scenario s = synthetic();
   std::atomic<bool> stop{false};

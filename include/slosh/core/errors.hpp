@@ -77,6 +77,34 @@ inline void require_plausible_length(std::string_view field, double value) {
                   "a launcher is under 100 m long)");
 }
 
+/// The largest thrust a model may have [N] (issue #26): the largest engines ever built give
+/// about 8e6 N (F-1, RD-171), whole first stages about 4e7 N, so a value beyond 1e9 N is a unit
+/// slip or a typo. (A dispersed thrust of 1e12 N made a run so stiff that it took 8 minutes and
+/// held off SIGINT.)
+inline constexpr double kMaxPlausibleThrust = 1e9;
+
+/// The largest gimbal angle [rad]: pi/2. A thrust turned by more than 90 degrees from the axis
+/// is not a gimbal (and cos, sin of a huge angle are meaningless: 1e300 rad flew silently).
+inline constexpr double kMaxGimbalAngle = 1.5707963267948966;
+
+/// Requires a finite thrust 0 <= value <= kMaxPlausibleThrust [N].
+inline void require_plausible_thrust(std::string_view field, double value) {
+  require_non_negative(field, value);
+  if (!(value <= kMaxPlausibleThrust))
+    throw_invalid(field, value,
+                  "is implausible: must be <= 1e9 N (SI units, newtons; the largest engines give "
+                  "about 8e6 N)");
+}
+
+/// Requires a finite gimbal angle with |value| <= kMaxGimbalAngle = pi/2 [rad].
+inline void require_gimbal_angle(std::string_view field, double value) {
+  require_finite(field, value);
+  if (!(std::abs(value) <= kMaxGimbalAngle))
+    throw_invalid(field, value,
+                  "must satisfy |delta| <= pi/2 rad (SI units, radians; a gimbal beyond 90 deg is "
+                  "not a gimbal)");
+}
+
 /// Indexed field name, e.g. indexed("m", 2) == "m[2]".
 inline std::string indexed(std::string_view field, long index) {
   std::string s(field);

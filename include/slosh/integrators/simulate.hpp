@@ -148,6 +148,16 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
                                .append(detail::format_value(sample.command.M))
                                .append(" N m"));
     }
+    if (!(std::abs(sample.command.delta) <= kMaxGimbalAngle)) {
+      // A finite but absurd angle (1e300 rad flew silently, issue #26): the run fails here, as
+      // for a non-finite one. A limited policy (Limited, ExactInversion) clamps before this.
+      throw NumericalError(std::string("the policy returned the gimbal angle delta = ")
+                               .append(detail::format_value(sample.command.delta))
+                               .append(" rad at t = ")
+                               .append(detail::format_value(t))
+                               .append(" s: |delta| must be <= pi/2 rad (a gimbal beyond 90 deg "
+                                       "is not a gimbal; limit the policy, e.g. with Limited)"));
+    }
     if constexpr (kBalance) {
       if (balance.available) {
         const double E = vehicle.energy(x), W = cvode.quadratures()(0);

@@ -81,7 +81,7 @@ class RateLimitedGimbal {
                         " (vehicle state + gimbal angle)");
     }
     vehicle_->check_state(x.head(vehicle_->state_size()), what);
-    require_finite(std::string(what) + "[gimbal_angle]", scalar_value(x(state_size() - 1)));
+    require_gimbal_angle(std::string(what) + "[gimbal_angle]", scalar_value(x(state_size() - 1)));
   }
 
   /// The vehicle's mechanical energy [J] (the servo stores none).
