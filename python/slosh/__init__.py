@@ -78,6 +78,20 @@ _CVODE_FIELDS = (
 )
 
 
+def _real(name, value):
+    """A real number (int or float, NumPy's included), or ValidationError naming the argument:
+    float() would take "660" and refuse 1j with a bare TypeError (issue #26)."""
+    import numbers
+
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        error = ValidationError(
+            f"{name} = {value!r}: must be a real number (int or float; got {type(value).__name__})"
+        )
+        error.field = name
+        raise error
+    return float(value)
+
+
 def _enum(name, value):
     cls, by_name = _ENUMS[name]
     if isinstance(value, cls):
@@ -144,9 +158,9 @@ def simulation_options(
         if value is not None:
             setattr(c, key, _enum(key, value))
     if atol_vector is not None:
-        c.atol_vector = atol_vector
+        c.atol_vector = _slosh._real_array("atol_vector", atol_vector, 1)
     if t_final is not None:
-        c.stop_time = float(t_final)
+        c.stop_time = _real("t_final", t_final)
     chosen = [
         name
         for name, value in (
@@ -163,16 +177,16 @@ def simulation_options(
             f"{', '.join(chosen)})"
         )
     if dt is not None:
-        c.output = CvodeGrid(dt=float(dt))
+        c.output = CvodeGrid(dt=_real("dt", dt))
     elif count is not None:
         c.output = CvodeGrid(count=int(count))
     elif output_times is not None:
-        c.output = CvodeTimes([float(t) for t in output_times])
+        c.output = CvodeTimes(_slosh._real_array("output_times", output_times, 1))
     elif every_step:
         c.output = CvodeEveryStep()
     opt.cvode = c
     if slosh_bound is not None:
-        opt.slosh_bound = float(slosh_bound)
+        opt.slosh_bound = _real("slosh_bound", slosh_bound)
     if energy_balance is not None:
         opt.energy_balance = bool(energy_balance)
     return opt

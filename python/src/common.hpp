@@ -16,6 +16,7 @@
 #include <variant>
 #include <vector>
 
+#include "arrays.hpp"
 #include "core.hpp"
 
 // The mode lists are bound as Python sequences of references (slosh.MassSpringModeList,

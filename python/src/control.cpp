@@ -69,11 +69,11 @@ void callable_policy(Cls& cls) {
   using P = typename Cls::type;
   cls.def(
          "__call__",
-         [](const P& p, double t, const Eigen::VectorXd& x) -> Inputs<double> { return p(t, x); },
+         [](const P& p, double t, const Vec<"x">& x) -> Inputs<double> { return p(t, x.value); },
          py::arg("t"), py::arg("x"), "The inputs (delta [rad], M [N m]) at time t [s], state x.")
       .def(
           "report",
-          [](const P& p, double t, const Eigen::VectorXd& x) { return sample_policy(p, t, x); },
+          [](const P& p, double t, const Vec<"x">& x) { return sample_policy(p, t, x.value); },
           py::arg("t"), py::arg("x"), "The PolicySample at (t, x): requested, command, flags.")
       .def_property_readonly("extra_names", [](const P& p) { return policy_extra_names(p); });
 }
@@ -124,8 +124,9 @@ void bind_control(py::module_& m) {
       .def_readonly("relative_residual", &LqrResult::relative_residual);
   m.def(
       "lqr",
-      [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-         const Eigen::MatrixXd& R) { return lqr(A, B, Q, R); },
+      [](const Mat<"A">& A, const Mat<"B">& B, const Mat<"Q">& Q, const Mat<"R">& R) {
+        return lqr(A.value, B.value, Q.value, R.value);
+      },
       py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"),
       "Infinite-horizon continuous LQR of dx/dt = A x + B u, cost int x'Qx + u'Ru dt. Raises "
       "ValidationError for bad shapes or weights, (A, B) not stabilizable, (A, Q) not "
@@ -161,12 +162,12 @@ void bind_control(py::module_& m) {
       .def("__str__", [](const ControllabilityReport& r) { return to_string(r); });
   m.def(
       "controllability",
-      [](const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::VectorXd& state_scale,
-         const Eigen::VectorXd& input_scale) {
+      [](const Mat<"A">& A, const Mat<"B">& B, const Vec<"state_scale">& state_scale,
+         const Vec<"input_scale">& input_scale) {
         ControllabilityOptions o;
-        o.state_scale = state_scale;
-        o.input_scale = input_scale;
-        return controllability(A, B, o);
+        o.state_scale = state_scale.value;
+        o.input_scale = input_scale.value;
+        return controllability(A.value, B.value, o);
       },
       py::arg("A"), py::arg("B"), py::arg("state_scale") = Eigen::VectorXd(),
       py::arg("input_scale") = Eigen::VectorXd(),
@@ -184,6 +185,8 @@ void bind_control(py::module_& m) {
   auto fixed = py::class_<FixedInputs>(m, "FixedInputs", "Constant inputs (the policy 'none').");
   fixed
       .def(py::init([](double delta, double M) {
+             require_gimbal_angle("FixedInputs.delta", delta);  // |delta| <= pi/2 (issue #26)
+             require_finite("FixedInputs.M", M);
              return FixedInputs{delta, M};
            }),
            py::arg("delta") = 0.0, py::arg("M") = 0.0)
@@ -291,8 +294,8 @@ void bind_control(py::module_& m) {
     using P = typename std::decay_t<decltype(cls)>::type;
     cls.def(
            "__call__",
-           [](const P& p, double t, const Eigen::VectorXd& x) -> TransformedInputs<double> {
-             return p(t, x);
+           [](const P& p, double t, const Vec<"x">& x) -> TransformedInputs<double> {
+             return p(t, x.value);
            },
            py::arg("t"), py::arg("x"), "The transformed inputs (u1 [m/s^2], u2 [rad/s^2]).")
         .def("V", &P::V, py::arg("x"), "the Lyapunov function")
@@ -341,15 +344,15 @@ void bind_control(py::module_& m) {
       .def_property_readonly("limits", &PyActuated::limits)
       .def(
           "__call__",
-          [](const PyActuated& a, double t, const Eigen::VectorXd& x) {
-            return std::visit([&](const auto& q) -> Inputs<double> { return q(t, x); },
+          [](const PyActuated& a, double t, const Vec<"x">& x) {
+            return std::visit([&](const auto& q) -> Inputs<double> { return q(t, x.value); },
                               a.variant());
           },
           py::arg("t"), py::arg("x"))
       .def(
           "report",
-          [](const PyActuated& a, double t, const Eigen::VectorXd& x) {
-            return std::visit([&](const auto& q) { return q.report(t, x); }, a.variant());
+          [](const PyActuated& a, double t, const Vec<"x">& x) {
+            return std::visit([&](const auto& q) { return q.report(t, x.value); }, a.variant());
           },
           py::arg("t"), py::arg("x"))
       .def_property_readonly("extra_names", [](const PyActuated& a) {

@@ -175,7 +175,9 @@ void bind_integration(py::module_& m) {
       .def_readwrite("dt", &OutputGrid::dt, "sample spacing [s]; 0 = not used")
       .def_readwrite("count", &OutputGrid::count, "number of equal intervals; 0 = not used");
   py::class_<OutputTimes>(m, "CvodeTimes", "Output at listed times [s] (strictly increasing).")
-      .def(py::init([](std::vector<double> times) { return OutputTimes{std::move(times)}; }),
+      .def(py::init([](const Vec<"times">& times) {
+             return OutputTimes{std::vector<double>(times.value.begin(), times.value.end())};
+           }),
            py::arg("times"))
       .def_readwrite("times", &OutputTimes::times, "requested output times [s]");
   py::class_<OutputEveryStep>(m, "CvodeEveryStep", "Output after every internal CVODE step.")
@@ -190,8 +192,12 @@ void bind_integration(py::module_& m) {
       .def_readwrite("rtol", &CvodeOptions::rtol, "relative tolerance, default 1e-8")
       .def_readwrite("atol", &CvodeOptions::atol,
                      "absolute tolerance in each state's units, default 1e-10")
-      .def_readwrite("atol_vector", &CvodeOptions::atol_vector,
-                     "per-state absolute tolerances (or None)")
+      .def_property(
+          "atol_vector", [](const CvodeOptions& o) { return o.atol_vector; },
+          [](CvodeOptions& o, const std::optional<Vec<"atol_vector">>& a) {
+            o.atol_vector = a ? std::optional<Eigen::VectorXd>(a->value) : std::nullopt;
+          },
+          "per-state absolute tolerances (or None)")
       .def_readwrite("max_steps", &CvodeOptions::max_steps,
                      "maximum internal steps between two output times, default 100000")
       .def_readwrite("max_order", &CvodeOptions::max_order, "maximum method order, 0 = default")
@@ -343,15 +349,23 @@ void bind_integration(py::module_& m) {
       .def("__len__", [](const PyTrajectory& t) { return t.get().size(); });
 
   m.def(
+      "_real_array",
+      [](const std::string& name, const py::handle& value, int ndim) {
+        return checked_array(name.c_str(), value, ndim);
+      },
+      py::arg("name"), py::arg("value"), py::arg("ndim"),
+      "Private: the checked conversion of every array argument (a float64 array of ndim "
+      "dimensions, or ValidationError naming `name`).");
+  m.def(
       "_simulate",
-      [](const py::object& vehicle, const py::object& policy, const Eigen::VectorXd& x0,
+      [](const py::object& vehicle, const py::object& policy, const Vec<"x0">& x0,
          SimulationOptions options, const py::list& events) {
         for (const py::handle e : events)
           options.events.push_back(make_event(py::reinterpret_borrow<py::object>(e)));
         if (py::isinstance<MassSpringV>(vehicle))
-          return run(vehicle.cast<const MassSpringV&>(), policy, x0, options);
+          return run(vehicle.cast<const MassSpringV&>(), policy, x0.value, options);
         if (py::isinstance<PendulumV>(vehicle))
-          return run(vehicle.cast<const PendulumV&>(), policy, x0, options);
+          return run(vehicle.cast<const PendulumV&>(), policy, x0.value, options);
         throw py::type_error("simulate: vehicle must be a MassSpringVehicle or a PendulumVehicle");
       },
       py::arg("vehicle"), py::arg("policy"), py::arg("x0"), py::arg("options"), py::arg("events"),

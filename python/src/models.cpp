@@ -187,9 +187,11 @@ void bind_models(py::module_& m) {
   py::class_<MsPreset>(m, "MassSpringPreset",
                        "A thesis parameter set with its initial state and burn time.")
       .def_readwrite("parameters", &MsPreset::parameters, "MassSpringParameters")
-      .def_readwrite("x0", &MsPreset::x0,
-                     "initial state [v_x, v_z, theta, theta_dot, s_1..s_N, s_1_dot..s_N_dot] "
-                     "(m/s, rad, rad/s, m, m/s)")
+      .def_property(
+          "x0", [](const MsPreset& p) { return p.x0; },
+          [](MsPreset& p, const Vec<"x0">& x0) { p.x0 = x0.value; },
+          "initial state [v_x, v_z, theta, theta_dot, s_1..s_N, s_1_dot..s_N_dot] "
+          "(m/s, rad, rad/s, m, m/s)")
       .def_readwrite("burn_time", &MsPreset::burn_time, "fuel burn time t_b [s]")
       .def_property_readonly(
           "source", [](const MsPreset& p) { return std::string(p.source); },
@@ -197,9 +199,11 @@ void bind_models(py::module_& m) {
   py::class_<PdPreset>(m, "PendulumPreset",
                        "A thesis parameter set with its initial state and burn time.")
       .def_readwrite("parameters", &PdPreset::parameters, "PendulumParameters")
-      .def_readwrite("x0", &PdPreset::x0,
-                     "initial state [v_x, v_z, theta, theta_dot, psi_1..psi_N, "
-                     "psi_1_dot..psi_N_dot] (m/s, rad, rad/s)")
+      .def_property(
+          "x0", [](const PdPreset& p) { return p.x0; },
+          [](PdPreset& p, const Vec<"x0">& x0) { p.x0 = x0.value; },
+          "initial state [v_x, v_z, theta, theta_dot, psi_1..psi_N, "
+          "psi_1_dot..psi_N_dot] (m/s, rad, rad/s)")
       .def_readwrite("burn_time", &PdPreset::burn_time, "fuel burn time t_b [s]")
       .def_property_readonly(
           "source", [](const PdPreset& p) { return std::string(p.source); },

@@ -62,7 +62,7 @@ Trajectory commanded(const V& v, const Law& law, const Eigen::VectorXd& x0,
 void bind_reference(py::module_& m) {
   m.def(
       "_simulate_commanded_acceleration",
-      [](const py::object& vehicle, const py::object& law, const Eigen::VectorXd& x0,
+      [](const py::object& vehicle, const py::object& law, const Vec<"x0">& x0,
          SimulationOptions options, const py::list& events) {
         for (const py::handle e : events)
           options.events.push_back(make_event(py::reinterpret_borrow<py::object>(e)));
@@ -71,8 +71,8 @@ void bind_reference(py::module_& m) {
           if (!py::isinstance<MassSpringLyapunov>(law))
             unsupported_commanded("a MassSpringVehicle needs a MassSpringLyapunov law");
           const auto& l = law.cast<const MassSpringLyapunov&>();
-          if (v.mode_count() == 2) return PyTrajectory(commanded<2>(v, l, x0, options));
-          if (v.mode_count() == 4) return PyTrajectory(commanded<4>(v, l, x0, options));
+          if (v.mode_count() == 2) return PyTrajectory(commanded<2>(v, l, x0.value, options));
+          if (v.mode_count() == 4) return PyTrajectory(commanded<4>(v, l, x0.value, options));
           unsupported_commanded("mode_count = " + std::to_string(v.mode_count()));
         }
         if (py::isinstance<PendulumV>(vehicle)) {
@@ -81,7 +81,8 @@ void bind_reference(py::module_& m) {
             unsupported_commanded("a PendulumVehicle needs a PendulumLyapunov law");
           if (v.mode_count() != 1)
             unsupported_commanded("mode_count = " + std::to_string(v.mode_count()));
-          return PyTrajectory(commanded<1>(v, law.cast<const PendulumLyapunov&>(), x0, options));
+          return PyTrajectory(
+              commanded<1>(v, law.cast<const PendulumLyapunov&>(), x0.value, options));
         }
         throw py::type_error(
             "simulate_commanded_acceleration: vehicle must be a MassSpringVehicle or a "
@@ -92,13 +93,13 @@ void bind_reference(py::module_& m) {
 
   m.def(
       "_reference_eom",
-      [](const std::string& preset, const Eigen::VectorXd& x, const Inputs<double>& u) {
+      [](const std::string& preset, const Vec<"x">& x, const Inputs<double>& u) {
         if (preset == "avum_two_mass")
-          return eom(make_vehicle<2>(presets::avum_two_mass().parameters), x, u);
+          return eom(make_vehicle<2>(presets::avum_two_mass().parameters), x.value, u);
         if (preset == "avum_four_mass")
-          return eom(make_vehicle<4>(presets::avum_four_mass().parameters), x, u);
+          return eom(make_vehicle<4>(presets::avum_four_mass().parameters), x.value, u);
         if (preset == "pendulum_table_4_1")
-          return eom(make_vehicle<1>(presets::pendulum_table_4_1().parameters), x, u);
+          return eom(make_vehicle<1>(presets::pendulum_table_4_1().parameters), x.value, u);
         throw std::invalid_argument("preset = '" + preset + "': not a preset name");
       },
       py::arg("preset"), py::arg("x"), py::arg("u") = Inputs<double>{},

@@ -80,46 +80,45 @@ void bind_vehicle(py::module_& m, const char* name, const char* doc, const char*
           "A zero state of the right size.")
       .def(
           "check_state",
-          [](const V& v, const Eigen::VectorXd& x, const std::string& what) {
-            v.check_state(x, what);
+          [](const V& v, const Vec<"x">& x, const std::string& what) {
+            v.check_state(x.value, what);
           },
           py::arg("x"), py::arg("name") = "state",
           "Raises ValidationError unless x has 4 + 2N finite entries.")
       .def(
           "derivative",
-          [](const V& v, const Eigen::VectorXd& x, const Inputs<double>& u) -> Eigen::VectorXd {
-            return v.derivative(x, u);
+          [](const V& v, const Vec<"x">& x, const Inputs<double>& u) -> Eigen::VectorXd {
+            return v.derivative(x.value, u);
           },
           py::arg("x"), py::arg("u") = Inputs<double>{}, derivative_doc.c_str())
       .def(
           "mass_matrix",
-          [](const V& v, const Eigen::VectorXd& x) -> Eigen::MatrixXd { return v.mass_matrix(x); },
+          [](const V& v, const Vec<"x">& x) -> Eigen::MatrixXd { return v.mass_matrix(x.value); },
           py::arg("x"), "M(eta) over nu = [v_x, v_z, theta_dot, eta_dot], T = nu^T M nu / 2")
       .def(
-          "kinetic_energy",
-          [](const V& v, const Eigen::VectorXd& x) { return v.kinetic_energy(x); }, py::arg("x"),
-          "T [J]")
+          "kinetic_energy", [](const V& v, const Vec<"x">& x) { return v.kinetic_energy(x.value); },
+          py::arg("x"), "T [J]")
       .def(
           "potential_energy",
-          [](const V& v, const Eigen::VectorXd& x) { return v.potential_energy(x); }, py::arg("x"),
+          [](const V& v, const Vec<"x">& x) { return v.potential_energy(x.value); }, py::arg("x"),
           "U of the slosh springs [J] (0 for pendulums)")
       .def(
-          "energy", [](const V& v, const Eigen::VectorXd& x) { return v.energy(x); }, py::arg("x"),
+          "energy", [](const V& v, const Vec<"x">& x) { return v.energy(x.value); }, py::arg("x"),
           "T + U [J]")
       .def(
           "power",
-          [](const V& v, const Eigen::VectorXd& x, const Inputs<double>& u) {
-            return v.power(x, u);
+          [](const V& v, const Vec<"x">& x, const Inputs<double>& u) {
+            return v.power(x.value, u);
           },
           py::arg("x"), py::arg("u") = Inputs<double>{}, "dE/dt under inputs u [W]")
       .def(
           "dissipation_power",
-          [](const V& v, const Eigen::VectorXd& x) { return v.dissipation_power(x); }, py::arg("x"),
+          [](const V& v, const Vec<"x">& x) { return v.dissipation_power(x.value); }, py::arg("x"),
           "power removed by the slosh dampers [W]")
       .def(
           "momentum",
-          [](const V& v, const Eigen::VectorXd& x) {
-            const auto p = v.momentum(x);
+          [](const V& v, const Vec<"x">& x) {
+            const auto p = v.momentum(x.value);
             py::dict d;
             d["body"] = Eigen::Vector2d(p.body);
             d["inertial"] = Eigen::Vector2d(p.inertial);
@@ -131,14 +130,14 @@ void bind_vehicle(py::module_& m, const char* name, const char* doc, const char*
           "mass centre [kg m^2/s]")
       .def(
           "fuel_mass_centre",
-          [](const V& v, const Eigen::VectorXd& x) -> Eigen::Vector2d {
-            return v.fuel_mass_centre(x);
+          [](const V& v, const Vec<"x">& x) -> Eigen::Vector2d {
+            return v.fuel_mass_centre(x.value);
           },
           py::arg("x"), "fuel mass centre in body axes from the tank centre [m]")
       .def(
           "reduced_rigid_dynamics",
-          [](const V& v, const Eigen::VectorXd& x) {
-            const auto r = v.reduced_rigid_dynamics(x);
+          [](const V& v, const Vec<"x">& x) {
+            const auto r = v.reduced_rigid_dynamics(x.value);
             return py::make_tuple(Eigen::Matrix3d(r.S), Eigen::Vector3d(r.c));
           },
           py::arg("x"),
@@ -153,11 +152,11 @@ void bind_vehicle(py::module_& m, const char* name, const char* doc, const char*
 
   m.def(
       "linearize",
-      [](const V& v, const Eigen::VectorXd& x0, const Inputs<double>& u0,
+      [](const V& v, const Vec<"x0">& x0, const Inputs<double>& u0,
          std::optional<std::vector<Eigen::Index>> states,
          std::optional<std::vector<InputChannel>> inputs) {
         const std::vector<InputChannel> both{InputChannel::kDelta, InputChannel::kMoment};
-        return linearize_vehicle(v, x0, u0, states ? *states : all_states(v.state_size()),
+        return linearize_vehicle(v, x0.value, u0, states ? *states : all_states(v.state_size()),
                                  inputs ? *inputs : both);
       },
       py::arg("vehicle"), py::arg("x0"), py::arg("u0") = Inputs<double>{},
@@ -167,51 +166,58 @@ void bind_vehicle(py::module_& m, const char* name, const char* doc, const char*
 
   m.def(
       "design_lqr",
-      [](const V& v, const Eigen::VectorXd& x_ref, const Inputs<double>& u_ref,
+      [](const V& v, const Vec<"x_ref">& x_ref, const Inputs<double>& u_ref,
          const std::vector<Eigen::Index>& states, const std::vector<InputChannel>& inputs,
-         const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R) {
-        return design_lqr_vehicle(v, x_ref, u_ref, states, inputs, Q, R);
+         const Mat<"Q">& Q, const Mat<"R">& R) {
+        return design_lqr_vehicle(v, x_ref.value, u_ref, states, inputs, Q.value, R.value);
       },
       py::arg("vehicle"), py::arg("x_ref"), py::arg("u_ref"), py::arg("states"), py::arg("inputs"),
       py::arg("Q"), py::arg("R"),
       "Linearizes at (x_ref, u_ref) over `states` and `inputs`, reports controllability and "
       "solves the LQR with weights Q and R: an LqrDesign.");
 
-  m.def("open_loop_state_space", &open_loop<V>, py::arg("vehicle"), py::arg("x0"),
-        py::arg("u0") = Inputs<double>{},
-        "The vehicle alone at (x0, u0): outputs = states (C = I, D = 0).");
+  m.def(
+      "open_loop_state_space",
+      [](const V& v, const Vec<"x0">& x0, const Inputs<double>& u0) {
+        return open_loop(v, x0.value, u0);
+      },
+      py::arg("vehicle"), py::arg("x0"), py::arg("u0") = Inputs<double>{},
+      "The vehicle alone at (x0, u0): outputs = states (C = I, D = 0).");
   m.def(
       "closed_loop_state_space",
-      [](const V& v, const py::object& policy, const Eigen::VectorXd& x0, double t0) {
-        return state_space(v, policy, x0, t0, true);
+      [](const V& v, const py::object& policy, const Vec<"x0">& x0, double t0) {
+        return state_space(v, policy, x0.value, t0, true);
       },
       py::arg("vehicle"), py::arg("policy"), py::arg("x0"), py::arg("t0") = 0.0,
       "The closed loop at (t0, x0) with an additive input at the actuator: A = A_p + B_p K, "
       "outputs = states then (delta, M).");
   m.def(
       "loop_at_actuator_state_space",
-      [](const V& v, const py::object& policy, const Eigen::VectorXd& x0, double t0) {
-        return state_space(v, policy, x0, t0, false);
+      [](const V& v, const py::object& policy, const Vec<"x0">& x0, double t0) {
+        return state_space(v, policy, x0.value, t0, false);
       },
       py::arg("vehicle"), py::arg("policy"), py::arg("x0"), py::arg("t0") = 0.0,
       "The loop broken at the actuator input: A = A_p, B = B_p, C = K = d policy/dx, D = 0.");
 
   auto pd = py::reinterpret_borrow<py::class_<PdAttitude>>(m.attr("PdAttitude"));
-  pd.def_static("tuned", &pd_tuned<V>, py::arg("vehicle"), py::arg("x"), py::arg("omega"),
-                py::arg("zeta"), py::arg("delta_max") = std::numbers::pi / 2,
-                py::arg("theta_ref") = 0.0,
-                "Gains kp = omega^2/b, kd = 2 zeta omega/b from b = d theta_ddot/d delta at x "
-                "(slosh eliminated): a rigid pitch loop of bandwidth omega [rad/s], damping zeta.");
+  pd.def_static(
+      "tuned",
+      [](const V& v, const Vec<"x">& x, double omega, double zeta, double delta_max,
+         double theta_ref) { return pd_tuned(v, x.value, omega, zeta, delta_max, theta_ref); },
+      py::arg("vehicle"), py::arg("x"), py::arg("omega"), py::arg("zeta"),
+      py::arg("delta_max") = std::numbers::pi / 2, py::arg("theta_ref") = 0.0,
+      "Gains kp = omega^2/b, kd = 2 zeta omega/b from b = d theta_ddot/d delta at x "
+      "(slosh eliminated): a rigid pitch loop of bandwidth omega [rad/s], damping zeta.");
 
   // The C++ side of the benchmark and of the GIL test: the same run as slosh.simulate() (the
   // same instantiation of slosh::simulate, the same options), timed in C++.
   m.def(
       "_time_cpp_run",
-      [](const V& v, const py::object& policy, const Eigen::VectorXd& x0,
+      [](const V& v, const py::object& policy, const Vec<"x0">& x0,
          const SimulationOptions& options, int repeats, bool release_gil) {
         auto p = builtin_policy<V>(policy);
         if (!p) throw py::type_error("_time_cpp_run: needs a built-in policy");
-        return time_builtin(v, *p, x0, options, repeats, release_gil);
+        return time_builtin(v, *p, x0.value, options, repeats, release_gil);
       },
       py::arg("vehicle"), py::arg("policy"), py::arg("x0"), py::arg("options"),
       py::arg("repeats") = 1, py::arg("release_gil") = true,
