@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -85,7 +86,7 @@ inline constexpr double kMaxPlausibleThrust = 1e9;
 
 /// The largest gimbal angle [rad]: pi/2. A thrust turned by more than 90 degrees from the axis
 /// is not a gimbal (and cos, sin of a huge angle are meaningless: 1e300 rad flew silently).
-inline constexpr double kMaxGimbalAngle = 1.5707963267948966;
+inline constexpr double kMaxGimbalAngle = std::numbers::pi / 2;
 
 /// Requires a finite thrust 0 <= value <= kMaxPlausibleThrust [N].
 inline void require_plausible_thrust(std::string_view field, double value) {

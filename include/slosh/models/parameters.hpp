@@ -15,10 +15,9 @@ namespace slosh {
 /// y. The origin is the tank centre. The vehicle mass centre lies at x = -h1 and the gimbaled
 /// thruster at x = -(h1 + h2).
 struct RigidBody {
-  double m = 0.0;  ///< dry vehicle mass [kg], > 0
-  double I = 0.0;  ///< pitch moment of inertia about the vehicle's own mass centre [kg m^2], > 0
-  double F =
-      0.0;  ///< thrust magnitude [N], in [0, kMaxPlausibleThrust = 1e9] (constant over the burn)
+  double m = 0.0;   ///< dry vehicle mass [kg], > 0
+  double I = 0.0;   ///< pitch moment of inertia about the vehicle's own mass centre [kg m^2], > 0
+  double F = 0.0;   ///< thrust magnitude [N], in [0, 1e9] (constant over the burn)
   double h1 = 0.0;  ///< tank centre to vehicle mass centre [m]: mass centre at x = -h1
   double h2 = 0.0;  ///< vehicle mass centre to thruster [m]: thruster at x = -(h1 + h2)
 };
