@@ -232,6 +232,10 @@ TEST(Depletion, BurnOutStopsTheRunEvenWithoutTheEvent) {
   SimulationOptions on_and_on = options(660.0);
   on_and_on.cvode.stop_at_root = false;
   expect_invalid([&] { (void)simulate(dv, on, x0, on_and_on); }, "cvode.stop_at_root");
+  // So is one that starts at or below the burn-out mass (the event would never cross zero).
+  const Eigen::VectorXd empty = dv.initial_state(vehicle_x0(), dv.residual_mass() - 1.0);
+  expect_invalid([&] { (void)simulate(dv, on, empty, options(660.0)); },
+                 {"x0: the plant's stop event g(0, x0) = -1", "burn-out mass"});
 }
 
 // --- the parameter functions ---------------------------------------------------------------------

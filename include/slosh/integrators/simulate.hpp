@@ -111,6 +111,15 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
                     "must be true for a plant with required stop events (a DepletingVehicle's "
                     "burn-out, added by the closed loop: a run that went on past it would fly "
                     "with the liquid mass below the propellant table)");
+    // A run that starts at or past such a stop would never see it cross zero and go on past it.
+    const std::vector<EventFunction> none;
+    for (const EventFunction& g : vehicle.required_events(none)) {
+      const double g0 = g(0.0, x0);
+      if (!(g0 > 0.0))
+        throw_invalid("x0: the plant's stop event g(0, x0)", g0,
+                      "must be > 0: the run starts at or past its stop (a DepletingVehicle: the "
+                      "liquid mass at or below its burn-out mass, residual_mass())");
+    }
   }
   ClosedLoop<V, P> loop(vehicle, policy, options.events);
   loop.set_energy_balance(options.energy_balance);
