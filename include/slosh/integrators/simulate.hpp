@@ -138,6 +138,23 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
   vehicle.check_state(x0, "x0");
   detail::validate_options_static(options.cvode);
   check_trajectory_fits(options.cvode, 0.0, vehicle.state_size());
+  if constexpr (ClosedLoop<V, P>::kRequiredEvents) {
+    // E.g. a DepletingVehicle's burn-out: past it the run would go on with a negative liquid mass.
+    if (!options.cvode.stop_at_root)
+      throw_invalid("cvode.stop_at_root", 0.0,
+                    "must be true for a plant with required stop events (a DepletingVehicle's "
+                    "burn-out, added by the closed loop: a run that went on past it would fly "
+                    "with the liquid mass below the propellant table)");
+    // A run that starts at or past such a stop would never see it cross zero and go on past it.
+    const std::vector<EventFunction> none;
+    for (const EventFunction& g : vehicle.required_events(none)) {
+      const double g0 = g(0.0, x0);
+      if (!(g0 > 0.0))
+        throw_invalid("x0: the plant's stop event g(0, x0)", g0,
+                      "must be > 0: the run starts at or past its stop (a DepletingVehicle: the "
+                      "liquid mass at or below its burn-out mass, residual_mass())");
+    }
+  }
   ClosedLoop<V, P> loop(vehicle, policy, options.events);
   loop.set_energy_balance(options.energy_balance);
   Trajectory traj;
@@ -174,6 +191,16 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
                                .append(" rad, M = ")
                                .append(detail::format_value(sample.command.M))
                                .append(" N m"));
+    }
+    if (!(std::abs(sample.command.delta) <= kMaxGimbalAngle)) {
+      // A finite but absurd angle (1e300 rad flew silently, issue #26): the run fails here, as
+      // for a non-finite one. A limited policy (Limited, ExactInversion) clamps before this.
+      throw NumericalError(std::string("the policy returned the gimbal angle delta = ")
+                               .append(detail::format_value(sample.command.delta))
+                               .append(" rad at t = ")
+                               .append(detail::format_value(t))
+                               .append(" s: |delta| must be <= pi/2 rad (a gimbal beyond 90 deg "
+                                       "is not a gimbal; limit the policy, e.g. with Limited)"));
     }
     if constexpr (kBalance) {
       if (balance.available) {
