@@ -7,7 +7,8 @@ UNRESOLVED (and then gives no verdict: no "regulated", no "EXCEEDED"/"within", n
 its verdict is the converged one: the same regulation phrase, the same slosh-bound verdict, the
 same stop note, the same burn-out line kind, and its figures (final v_z and theta, peak slosh,
 peak gimbal angle, saturated and infeasible time, stop and burn-out times) within 3 % of the
-converged ones (the program's own check allows 1 % against a 10x tighter run).
+converged ones plus a floor (the program's own check allows 1 % against a 10x tighter run; the
+final v_z is judged to 1e-4 of its initial value, as the library's verdict_tolerances_for()).
 
 usage: verdict_at_any_tolerance.py EXE OUT_DIR RTOL:ATOL [RTOL:ATOL ...] [-- EXTRA ARGS]
 """
@@ -76,6 +77,8 @@ def facts(block):
     for k, rx in nums.items():
         m = re.search(rx, block)
         f[k] = float(m.group(1)) if m else None
+    m = re.search(r"s: v_z = " + NUM + r" m/s \(from " + NUM, block)
+    f["v_z start"] = float(m.group(2)) if m else None
     return f
 
 
@@ -118,10 +121,15 @@ def main():
                 continue
             judged += 1
             fr, fg = facts(ref[name]), facts(b)
+            floors = dict(FLOORS)
+            if fr["v_z start"]:  # as the library: v_z to 1e-4 of its start (verdict_tolerances_for)
+                floors["v_z"] = max(floors["v_z"], 1e-4 * abs(fr["v_z start"]))
             for k in fr:
+                if k == "v_z start":
+                    continue
                 a, g = fr[k], fg[k]
                 if isinstance(a, float) and isinstance(g, float):
-                    if not close(a, g, FLOORS[k]):
+                    if not close(a, g, floors[k]):
                         problems.append(f"{where}: {k} {g} where the converged run has {a}")
                 elif a != g:
                     problems.append(f"{where}: {k} '{g}' where the converged run has '{a}'")

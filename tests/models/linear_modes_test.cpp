@@ -38,14 +38,17 @@ std::complex<double> damped_root(double J, double c, double k) {
   return (-c + std::sqrt(std::complex<double>(c * c - 4.0 * J * k))) / (2.0 * J);
 }
 
-// A vehicle far heavier than its fuel (m, I and F scaled by 1e8, so a_x is kept) holds its
+// A vehicle far heavier than its fuel (m, I and F scaled by 4e5, so a_x is kept; F = 9.8e8 N
+// stays within RigidBody's plausible thrust, 1e9 N) holds its
 // slosh elements as if fixed: mass-spring roots of m s'' + c s' + k s = 0, i.e.
 // omega_n^2 = k_n / m_n.
+constexpr double kHeavy = 4e5;
+
 TEST(LinearModes, MassSpringOnHeavyVehicleGivesSpringFrequencies) {
   auto p = samples::four_mass(true, 2450.0);
-  p.body.m *= 1e8;
-  p.body.I *= 1e8;
-  p.body.F *= 1e8;
+  p.body.m *= kHeavy;
+  p.body.I *= kHeavy;
+  p.body.F *= kHeavy;
   const auto v = make_vehicle<4>(p);
   const auto poles = oscillatory_poles(v, 3000.0);
   ASSERT_EQ(poles.size(), 4u);
@@ -62,9 +65,9 @@ TEST(LinearModes, MassSpringOnHeavyVehicleGivesSpringFrequencies) {
 // omega_n^2 = m_n a_n a_x / (I_n + m_n a_n^2), a_x = F / (m + m_f), whatever the hinge b_n.
 TEST(LinearModes, PendulumOnHeavyVehicleGivesPendulumFrequencies) {
   auto p = samples::three_pendulums(true, 2300.0);
-  p.body.m *= 1e8;
-  p.body.I *= 1e8;
-  p.body.F *= 1e8;
+  p.body.m *= kHeavy;
+  p.body.I *= kHeavy;
+  p.body.F *= kHeavy;
   const auto v = make_vehicle<3>(p);
   const double ax = v.nominal_axial_acceleration();
   const auto poles = oscillatory_poles(v, 3000.0);

@@ -115,7 +115,7 @@ TEST(TwoCoordinateElement, StateLayoutNamesEveryCoordinate) {
 // spring's sqrt(k / m) for every element (the independent closed forms; the coupling to a
 // 1e9 kg hub is of relative size 1e-8).
 TEST(TwoCoordinateElement, LinearizedFrequenciesArePendulumAndSpring) {
-  RigidBody hub{1e9, 1e9, 2e9, 0.5, 1.0};
+  RigidBody hub{1e9, 1e9, 1e9, 0.5, 1.0};  // F at RigidBody's plausible maximum, 1e9 N
   const auto p = two_sliding(false);
   const TwoSliding::V v(hub, kFixed, p, true);
   const double a = v.nominal_axial_acceleration();
