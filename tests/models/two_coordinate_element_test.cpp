@@ -86,9 +86,8 @@ TEST(TwoCoordinateElement, StateLayoutNamesEveryCoordinate) {
   EXPECT_EQ(v.coordinate_count(), 3);
   EXPECT_EQ(v.state_size(), 10);
   const StateLayout<> l = v.layout();
-  const std::vector<std::string> expected{"v_x",     "v_z",     "theta",     "theta_dot",
-                                          "s_1",     "phi_2",   "u_2",       "s_1_dot",
-                                          "phi_2_dot", "u_2_dot"};
+  const std::vector<std::string> expected{"v_x",   "v_z", "theta",   "theta_dot", "s_1",
+                                          "phi_2", "u_2", "s_1_dot", "phi_2_dot", "u_2_dot"};
   EXPECT_EQ(l.names(), expected);
   EXPECT_EQ(v.state_names(), expected);
   EXPECT_EQ(l.index_of("u_2"), 6);
