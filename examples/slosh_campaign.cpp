@@ -29,6 +29,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common.hpp"
+#include "integer_option.hpp"
 #include "slosh/campaign/campaign.hpp"
 #include "slosh/campaign/output.hpp"
 #include "slosh/campaign/scenarios.hpp"
@@ -173,26 +174,11 @@ CLI::Validator uint64_decimal() {
 /// plain integer for the conversion); 0 passes, for main()'s "--runs = 0: must be > 0". The
 /// bound with envelopes is checked in prepare().
 CLI::Validator runs_check() {
-  return CLI::Validator(
-      [](std::string& s) -> std::string {
-        const std::string rule =
-            "must be an integer in [1, " + std::to_string(kMaxRuns) +
-            "] (rank 0 keeps every run's record: about 2.4 GB per 10^6 runs; split larger "
-            "campaigns with --indices)";
-        double v = 0.0;
-        std::size_t pos = 0;
-        try {
-          v = std::stod(s, &pos);
-        } catch (const std::exception&) {
-          pos = 0;
-        }
-        if (pos != s.size() || s.empty() || !std::isfinite(v) || v != std::floor(v) || v < 0 ||
-            v > static_cast<double>(kMaxRuns))
-          return "value " + s + " " + rule;
-        s = std::to_string(static_cast<long>(v));
-        return {};
-      },
-      "INTEGER in [1, " + std::to_string(kMaxRuns) + "]");
+  return slosh::examples::integer_in_range(
+      0, kMaxRuns,
+      "(rank 0 keeps every run's record: about 2.4 GB per 10^6 runs; split larger campaigns "
+      "with --indices)",
+      1);
 }
 
 /// The `count` runs with the largest |worst_by|, failed runs first (their trajectory up to the

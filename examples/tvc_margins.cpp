@@ -25,6 +25,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdlib>
+#include "integer_option.hpp"
 #include "plot_scripts.hpp"
 
 #include "slosh/analysis/loop_analysis.hpp"
@@ -186,24 +187,8 @@ constexpr long kMaxPoints = 1'000'000;
 /// CLI11 check of --points: an integer in [2, kMaxPoints], in decimal or as 1e5; rewritten as a
 /// plain integer for the conversion.
 CLI::Validator points_check() {
-  return CLI::Validator(
-      [](std::string& s) -> std::string {
-        const std::string rule = "must be an integer in [2, " + std::to_string(kMaxPoints) +
-                                 "] (the Bode grid; more only fills the disk)";
-        double v = 0.0;
-        std::size_t pos = 0;
-        try {
-          v = std::stod(s, &pos);
-        } catch (const std::exception&) {
-          pos = 0;
-        }
-        if (pos != s.size() || s.empty() || !std::isfinite(v) || v != std::floor(v) || v < 2 ||
-            v > static_cast<double>(kMaxPoints))
-          return "value " + s + " " + rule;
-        s = std::to_string(static_cast<long>(v));
-        return {};
-      },
-      "INTEGER in [2, " + std::to_string(kMaxPoints) + "]");
+  return slosh::examples::integer_in_range(2, kMaxPoints,
+                                           "(the Bode grid; more only fills the disk)", 2);
 }
 
 /// The case with slosh, then the same controller on the same vehicle with its fuel frozen
