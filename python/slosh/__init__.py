@@ -20,14 +20,14 @@ C++ with the GIL released, or any Python callable ``policy(t, x) -> (delta, M)``
 from . import _slosh
 from ._slosh import *  # noqa: F401,F403  (the bound classes and functions)
 from ._slosh import (  # noqa: F401  (names used below, and the private reference helpers)
-    CvodeEveryStep,
-    CvodeGrid,
     CvodeIteration,
     CvodeJacobian,
     CvodeLinearSolver,
     CvodeMethod,
     CvodeOptions,
-    CvodeTimes,
+    OutputEveryStep,
+    OutputGrid,
+    OutputTimes,
     SimulationOptions,
     Trajectory,
     ValidationError,
@@ -177,13 +177,13 @@ def simulation_options(
             f"{', '.join(chosen)})"
         )
     if dt is not None:
-        c.output = CvodeGrid(dt=_real("dt", dt))
+        c.output = OutputGrid(dt=_real("dt", dt))
     elif count is not None:
-        c.output = CvodeGrid(count=int(count))
+        c.output = OutputGrid(count=int(count))
     elif output_times is not None:
-        c.output = CvodeTimes(_slosh._real_array("output_times", output_times, 1))
+        c.output = OutputTimes(_slosh._real_array("output_times", output_times, 1))
     elif every_step:
-        c.output = CvodeEveryStep()
+        c.output = OutputEveryStep()
     opt.cvode = c
     if slosh_bound is not None:
         opt.slosh_bound = _real("slosh_bound", slosh_bound)
@@ -295,3 +295,26 @@ Trajectory.column = _column
 Trajectory.table = _table
 Trajectory.to_dict = _to_dict
 Trajectory.__repr__ = _repr
+
+# Former names of the output schedules and the integrator counters (before the C++ names
+# OutputGrid, OutputTimes, OutputEveryStep and IntegratorStats were taken over, issue #29):
+# they still work, with a DeprecationWarning, for one minor version.
+_RENAMED = {
+    "CvodeGrid": "OutputGrid",
+    "CvodeTimes": "OutputTimes",
+    "CvodeEveryStep": "OutputEveryStep",
+    "CvodeStats": "IntegratorStats",
+}
+
+
+def __getattr__(name):
+    if name in _RENAMED:
+        import warnings
+
+        warnings.warn(
+            f"slosh.{name} is deprecated: use slosh.{_RENAMED[name]}",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return getattr(_slosh, _RENAMED[name])
+    raise AttributeError(f"module 'slosh' has no attribute '{name}'")

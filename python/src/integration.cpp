@@ -165,7 +165,7 @@ void bind_integration(py::module_& m) {
       .value("EIGEN_LU", CvodeLinearSolver::EigenLu, "Eigen's partial-pivoting LU (default)")
       .value("SUNDIALS_DENSE", CvodeLinearSolver::SundialsDense, "SUNDIALS' SUNLinSol_Dense");
 
-  py::class_<OutputGrid>(m, "CvodeGrid",
+  py::class_<OutputGrid>(m, "OutputGrid",
                          "Output on a uniform grid: spacing dt [s] or count intervals (one of "
                          "them).")
       .def(py::init([](double dt, long count) {
@@ -174,13 +174,13 @@ void bind_integration(py::module_& m) {
            py::arg("dt") = 0.0, py::arg("count") = 0)
       .def_readwrite("dt", &OutputGrid::dt, "sample spacing [s]; 0 = not used")
       .def_readwrite("count", &OutputGrid::count, "number of equal intervals; 0 = not used");
-  py::class_<OutputTimes>(m, "CvodeTimes", "Output at listed times [s] (strictly increasing).")
+  py::class_<OutputTimes>(m, "OutputTimes", "Output at listed times [s] (strictly increasing).")
       .def(py::init([](const Vec<"times">& times) {
              return OutputTimes{std::vector<double>(times.value.begin(), times.value.end())};
            }),
            py::arg("times"))
       .def_readwrite("times", &OutputTimes::times, "requested output times [s]");
-  py::class_<OutputEveryStep>(m, "CvodeEveryStep", "Output after every internal CVODE step.")
+  py::class_<OutputEveryStep>(m, "OutputEveryStep", "Output after every internal CVODE step.")
       .def(py::init<>());
 
   py::class_<CvodeOptions>(m, "CvodeOptions",
@@ -205,8 +205,8 @@ void bind_integration(py::module_& m) {
       .def_readwrite("max_step", &CvodeOptions::max_step, "maximum step [s], 0 = unlimited")
       .def_readwrite("stop_time", &CvodeOptions::stop_time, "final time [s] (must be set)")
       .def_readwrite("output", &CvodeOptions::output,
-                     "CvodeGrid, CvodeTimes or CvodeEveryStep (assign a whole object: the "
-                     "value read is a copy); default CvodeGrid(count=1000)")
+                     "OutputGrid, OutputTimes or OutputEveryStep (assign a whole object: the "
+                     "value read is a copy); default OutputGrid(count=1000)")
       .def_readwrite("jacobian", &CvodeOptions::jacobian, "CvodeJacobian, default AUTO")
       .def_readwrite("linear_solver", &CvodeOptions::linear_solver,
                      "CvodeLinearSolver, default EIGEN_LU")
@@ -230,7 +230,20 @@ void bind_integration(py::module_& m) {
       .def_readwrite("energy_balance", &SimulationOptions::energy_balance,
                      "integrate the work of thrust, moment and dampers (default True)");
 
-  py::class_<IntegratorStats>(m, "CvodeStats", "Integrator counters at the end (or the failure).")
+  m.def("conservative_options", &conservative_options, py::arg("stop_time"),
+        "Options for a conservative run (no thrust, no damping) to stop_time [s]: Adams at rtol "
+        "1e-11, atol 1e-13; the spinning two-mass vehicle drifts 1.6e-11 (100 s) and 1.3e-10 "
+        "(660 s) in energy instead of 6.6e-7 and 5.5e-6 at the defaults (C++ "
+        "slosh::conservative_options).");
+  m.def(
+      "tighter_tolerances",
+      [](const SimulationOptions& o, double factor) { return tighter_tolerances(o, factor); },
+      py::arg("options"), py::arg("factor") = 10.0,
+      "The same options with rtol, atol and atol_vector divided by factor (> 1): the check run "
+      "behind every verdict (docs/theory.md, section 12).");
+
+  py::class_<IntegratorStats>(m, "IntegratorStats",
+                              "Integrator counters at the end (or the failure).")
       .def_readonly("steps", &IntegratorStats::steps)
       .def_readonly("rhs_evals", &IntegratorStats::rhs_evals)
       .def_readonly("lin_rhs_evals", &IntegratorStats::lin_rhs_evals,
@@ -331,6 +344,10 @@ void bind_integration(py::module_& m) {
                              [](const PyTrajectory& t) { return t.get().root_events; })
       .def_property_readonly("max_abs_slosh",
                              [](const PyTrajectory& t) { return t.get().max_abs_slosh; })
+      .def_property_readonly(
+          "limits_reported", [](const PyTrajectory& t) { return t.get().limits_reported; },
+          "whether the policy reported its limits: False for a plain callable, whose "
+          "saturated/infeasible flags are False whatever it did (\"not reported\")")
       .def_property_readonly("first_out_of_bounds_time",
                              [](const PyTrajectory& t) { return t.get().first_out_of_bounds_time; })
       .def_property_readonly(

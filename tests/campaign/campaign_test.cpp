@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "slosh/campaign/campaign.hpp"
+#include "slosh/control/callable_policy.hpp"
 #include "slosh/campaign/output.hpp"
 #include "slosh/campaign/scenarios.hpp"
 #include "support/expect_invalid.hpp"
@@ -878,6 +879,13 @@ TEST(CampaignVerdicts, SaturationOfAPolicyThatDoesNotReportItsLimitsIsNotReporte
   static_assert(!slosh::reports_limits<decltype(clamps)>());
   static_assert(!slosh::reports_limits<slosh::ActuatorErrors<decltype(clamps)>>());
   static_assert(slosh::reports_limits<slosh::Limited<decltype(clamps)>>());
+  // Wrapped as a CallablePolicy (as the Python bindings wrap a Python callable): still not.
+  static_assert(!slosh::reports_limits<slosh::CallablePolicy<decltype(clamps)>>());
+  const auto says = [](double, const Eigen::Ref<const Eigen::VectorXd>&, slosh::PolicySample& s) {
+    s.saturated = true;
+    return slosh::Inputs<double>{0.0, 0.0};
+  };
+  static_assert(slosh::reports_limits<slosh::CallablePolicy<decltype(says)>>());
   slosh::SimulationOptions sim;
   sim.cvode.stop_time = 5.0;
   sim.cvode.output = slosh::OutputGrid{0.5};

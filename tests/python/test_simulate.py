@@ -190,7 +190,7 @@ def test_output_schedules_options_and_events(pendulum):
     assert len(every) == every.stats.steps + 1
     opts = slosh.SimulationOptions()
     opts.cvode.rtol = 1e-6
-    opts.cvode.output = slosh.CvodeGrid(dt=0.5)
+    opts.cvode.output = slosh.OutputGrid(dt=0.5)
     assert len(slosh.simulate(v, slosh.FixedInputs(), x0, 3.0, options=opts)) == 7
     # an event: the pendulum, released at psi = 15 deg, swings through psi = 0
     ev = slosh.simulate(v, slosh.FixedInputs(), x0, 60.0, events=[lambda t, x: x[4]])
@@ -221,3 +221,43 @@ def test_state_space_models(pendulum):
     np.testing.assert_allclose(py.A, cl.A, rtol=1e-6, atol=1e-9)
     brk = slosh.loop_at_actuator_state_space(v, lqr, x)
     np.testing.assert_allclose(brk.C, K, rtol=1e-12)
+
+
+def test_output_schedules_have_the_cpp_names_and_the_former_ones_warn():
+    # issue #29: the Python names are the C++ ones; the former Cvode* names warn.
+    assert slosh.OutputGrid(dt=0.5).dt == 0.5
+    assert list(slosh.OutputTimes([0.5, 1.0]).times) == [0.5, 1.0]
+    slosh.OutputEveryStep()
+    for old, new in [("CvodeGrid", "OutputGrid"), ("CvodeTimes", "OutputTimes"),
+                     ("CvodeEveryStep", "OutputEveryStep"), ("CvodeStats", "IntegratorStats")]:
+        with pytest.warns(DeprecationWarning, match=new):
+            assert getattr(slosh, old) is getattr(slosh, new)
+    with pytest.raises(AttributeError):
+        slosh.NoSuchName  # noqa: B018
+
+
+def test_conservative_options_conserve_and_lambdas_do_not_report_limits():
+    # The C++ EnergyBalance.ConservativeOptionsConserve case: the spinning two-mass vehicle at
+    # rest, without thrust and damping; the defaults drift 6.6e-7 over 100 s.
+    p = slosh.presets.avum_two_mass()
+    q = p.parameters
+    q.body.F = 0.0
+    modes = list(q.modes)
+    for m in modes:
+        m.c = 0.0
+    q.modes = modes
+    v = slosh.make_vehicle(q)
+    x0 = np.array(p.x0)
+    x0[0] = x0[1] = 0.0
+    x0[3] = 0.5
+    o = slosh.conservative_options(100.0)
+    assert o.cvode.method == slosh.CvodeMethod.ADAMS and o.cvode.rtol == 1e-11
+    tr = slosh.simulate(v, slosh.FixedInputs(0.0, 0.0), x0, options=o)
+    assert tr.energy_balance.max_relative_residual < 1e-8
+    t = slosh.tighter_tolerances(o)
+    assert t.cvode.rtol == pytest.approx(1e-12) and t.cvode.atol == pytest.approx(1e-14)
+    with pytest.raises(slosh.ValidationError):
+        slosh.tighter_tolerances(o, 1.0)
+    assert tr.limits_reported
+    lam = slosh.simulate(v, lambda t, x: (0.0, 0.0), x0, 1.0, dt=0.5)
+    assert not lam.limits_reported

@@ -36,6 +36,9 @@ template <class F>
 class CallablePolicy {
  public:
   static constexpr bool kReports = ReportingCallable<F>;
+  /// Only a ReportingCallable can say when a limit acted (reports_limits()): the saturated time
+  /// of a plain `f(t, x)` that clamps itself is "not reported", not 0.
+  static constexpr bool kReportsLimits = kReports;
 
   /// @param f the callable (copied). @param extra_names names of the values a ReportingCallable
   /// writes into `report.extra` (trajectory columns); their number is checked at every sample.
