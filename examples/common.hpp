@@ -312,6 +312,15 @@ using campaign::flagged_time;
 /// states a verdict about its run.
 inline constexpr double kResolvedResidual = campaign::kMaxResolvedEnergyResidual;
 
+/// Is the run's energy balance off by more than kResolvedResidual (no verdict at all)?
+inline bool energy_unresolved(const Run& r) {
+  const EnergyBalance& b = r.traj.energy_balance;
+  return b.available && !(b.max_relative_residual <= kResolvedResidual);
+}
+
+/// Does the run get no verdict: its energy balance is off, or its check run disagrees?
+inline bool unresolved(const Run& r) { return energy_unresolved(r) || !r.unresolved.empty(); }
+
 /// Summary of a run; `slosh_scale` converts state units to the reported ones (1/kDeg for
 /// pendulum angles), `slosh_bound` is in reported units.
 inline SummaryRow summarize(const Run& r, double slosh_scale, double slosh_bound,
@@ -342,9 +351,7 @@ inline SummaryRow summarize(const Run& r, double slosh_scale, double slosh_bound
   s.rhs_calls = m.rhs_calls;
   s.wall_s = tr.stats.wall_time_seconds;
   s.energy_residual = m.energy_residual;
-  const EnergyBalance& b = tr.energy_balance;
-  s.unresolved =
-      !r.unresolved.empty() || (b.available && !(b.max_relative_residual <= kResolvedResidual));
+  s.unresolved = unresolved(r);
   return s;
 }
 
@@ -371,7 +378,7 @@ inline std::string verdict(const Run& r, const SummaryRow& s) {
       os << "not available (" << b.note << ").\n";
     }
   };
-  if (b.available && !(b.max_relative_residual <= kResolvedResidual)) {
+  if (energy_unresolved(r)) {
     os << "  by t = " << fmt(s.t_reached)
        << " s -> UNRESOLVED at this tolerance: the energy balance is off by "
        << fmt(b.max_relative_residual, 2) << " of the energy in play (> "
@@ -447,9 +454,9 @@ inline std::string verdict(const Run& r, const SummaryRow& s) {
 /// The status of a run's metadata: complete, stopped: <note>, or unresolved: <why>.
 inline std::string run_status(const Run& r) {
   if (!r.unresolved.empty()) return "unresolved: " + r.unresolved;
-  const EnergyBalance& b = r.traj.energy_balance;
-  if (b.available && !(b.max_relative_residual <= kResolvedResidual))
-    return "unresolved: the energy balance is off by " + fmt(b.max_relative_residual, 2);
+  if (energy_unresolved(r))
+    return "unresolved: the energy balance is off by " +
+           fmt(r.traj.energy_balance.max_relative_residual, 2);
   return r.stop_note.empty() ? std::string("complete") : "stopped: " + r.stop_note;
 }
 

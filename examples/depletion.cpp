@@ -395,7 +395,7 @@ std::vector<std::string> fly(const std::string& stem, const std::string& descrip
   se::print_summary_table(std::cout, t);
   for (std::size_t k = 1; k < runs.size(); ++k) {
     const tk::DepletionStatus sd = tk::depletion_status(depleting, runs[k].run.traj);
-    if (se::run_status(runs[k].run).starts_with("unresolved")) {
+    if (se::unresolved(runs[k].run)) {
       std::cout << runs[k].run.name << ": burn-out UNRESOLVED at this tolerance ("
                 << se::run_status(runs[k].run).substr(12)
                 << "); no verdict: rerun with a smaller --rtol/--atol\n";
@@ -413,7 +413,7 @@ std::vector<std::string> fly(const std::string& stem, const std::string& descrip
                 << num(std::abs(sd.burnout_time - b.burnout) / b.burnout, 3);
     std::cout << "\n";
   }
-  if (t_c < o.t_end * (1.0 - 1e-12) && !se::run_status(runs[0].run).starts_with("unresolved"))
+  if (t_c < o.t_end * (1.0 - 1e-12) && !se::unresolved(runs[0].run))
     std::cout << "warning: the constant-mass run stopped at t = " << t_c << " s\n";
 
   out.kv.emplace_back(key + "_burnout_analytic_s", b.burnout);
@@ -423,7 +423,7 @@ std::vector<std::string> fly(const std::string& stem, const std::string& descrip
   for (const DepletionRun& d : runs) {
     const std::string sfx = d.run.name.substr(stem.size());
     // An unresolved run has no verdict: its burn-out and attitude flags are NaN.
-    const bool judged = !se::run_status(d.run).starts_with("unresolved");
+    const bool judged = !se::unresolved(d.run);
     const double nan = std::numeric_limits<double>::quiet_NaN();
     if (&d != &runs[0]) {
       const tk::DepletionStatus sd = tk::depletion_status(depleting, d.run.traj);

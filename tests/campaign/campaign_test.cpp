@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "slosh/campaign/campaign.hpp"
-#include "slosh/control/callable_policy.hpp"
 #include "slosh/campaign/output.hpp"
 #include "slosh/campaign/scenarios.hpp"
+#include "slosh/control/callable_policy.hpp"
 #include "support/expect_invalid.hpp"
 
 namespace {
