@@ -40,12 +40,28 @@ struct CvodeCoreBase {
   Eigen::Index n = 0;  ///< State dimension.
   int num_roots = 0;   ///< Number of root functions.
   int num_quad = 0;    ///< Number of quadratures.
-  Eigen::VectorXd x;   ///< State buffer; `y` wraps its memory (N_VMake_Serial).
-  Eigen::VectorXd q;   ///< Quadrature buffer; `yq` wraps it (empty without quadratures).
+  /// True when the quadratures ride in CVODE's state vector behind the state (slosh's
+  /// N_Vector, CvodeVector::Slosh): entries n .. n + num_quad - 1 of `y`.
+  bool carried = false;
+  /// True when `y` is slosh's N_Vector with its own storage (x and q are copies of its entries,
+  /// refreshed by sync()); false for NVECTOR_SERIAL, which wraps `x` itself.
+  bool own_vector = false;
+  Eigen::VectorXd x;  ///< State at the integrator's time (NVECTOR_SERIAL: `y` wraps it).
+  Eigen::VectorXd q;  ///< Quadratures at that time (`yq` wraps it for CVODES' quadratures).
+
+  // Error weights of slosh's N_Vector (error_weights()): 1 / (rtol |y_i| + atol_i) on the
+  // state, 1 / (quad_rtol |Q_j| + quad_atol) on carried quadratures.
+  double rtol = 0.0;
+  double atol = 0.0;
+  Eigen::VectorXd atol_vector;  ///< per-state atol (a copy of the options' vector) or empty
+  double quad_rtol = 0.0;
+  double quad_atol = 0.0;
+  long quad_evals = 0;  ///< evaluations of carried quadratures
 
   CallbackFault fault = CallbackFault::None;
   double fault_t = 0.0;
   Eigen::Index fault_index = 0;
+  Eigen::Index fault_rows = 0;  ///< rows of the Jacobian matrix a NonFiniteJacobian indexes
   double fault_value = 0.0;
   std::exception_ptr fault_exception;
   std::string cvode_message;  ///< Last CVODE error message (captured by the error handler).
@@ -59,6 +75,37 @@ struct CvodeCoreBase {
   UniqueSunLinSol LS;
   UniqueSunNonlinSol NLS;
   UniqueCvodeMem mem;
+
+  /// Copies the state (and carried quadratures) out of slosh's N_Vector into x (and q).
+  void sync() noexcept {
+    if (!own_vector) return;
+    const double* d = N_VGetArrayPointer(y.get());
+    for (Eigen::Index i = 0; i < n; ++i) x[i] = d[i];
+    if (carried)
+      for (int j = 0; j < num_quad; ++j) q[j] = d[n + j];
+  }
+
+  /// CVEwtFn of slosh's N_Vector: the weights CVODE's own scalar and vector tolerances give
+  /// (the same arithmetic: 1 / ((rtol |y_i|) + atol_i)), and the quadratures' on the passengers.
+  static int error_weights(N_Vector yv, N_Vector wv, void* user_data) noexcept {
+    const auto* self = static_cast<const CvodeCoreBase*>(user_data);
+    const double* y = N_VGetArrayPointer(yv);
+    double* w = N_VGetArrayPointer(wv);
+    const Eigen::Index n = self->n;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double tol =
+          self->rtol * std::abs(y[i]) + (self->atol_vector.size() > 0 ? self->atol_vector[i] : self->atol);
+      if (!(tol > 0.0)) return -1;
+      w[i] = 1.0 / tol;
+    }
+    const Eigen::Index len = static_cast<Eigen::Index>(N_VGetLength(yv));
+    for (Eigen::Index i = n; i < len; ++i) {
+      const double tol = self->quad_rtol * std::abs(y[i]) + self->quad_atol;
+      if (!(tol > 0.0)) return -1;
+      w[i] = 1.0 / tol;
+    }
+    return 0;
+  }
 
   void clear_fault() noexcept {
     fault = CallbackFault::None;
@@ -77,7 +124,8 @@ struct CvodeCoreBase {
         break;
       case CallbackFault::NonFiniteJacobian:
         os << "Jacobian produced a non-finite value at t = " << fault_t << " s, entry ("
-           << (n > 0 ? fault_index % n : 0) << ", " << (n > 0 ? fault_index / n : 0)
+           << (fault_rows > 0 ? fault_index % fault_rows : 0) << ", "
+           << (fault_rows > 0 ? fault_index / fault_rows : 0)
            << ") = " << fault_value;
         break;
       case CallbackFault::NonFiniteRoot:
@@ -155,9 +203,29 @@ struct CvodeCore : CvodeCoreBase {
     // the failing time for max_steps steps; now it gives up after max_convergence_failures.
     if (self->fault == CallbackFault::Exception) return -1;
     double* out = N_VGetArrayPointer(ydot);
+    const double* in = N_VGetArrayPointer(y);
     try {
-      const Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), self->n);
+      const Eigen::Map<const Eigen::VectorXd> x(in, self->n);
       Eigen::Map<Eigen::VectorXd> xdot(out, self->n);
+      if constexpr (OdeProblemWithQuadratures<P>) {
+        if (self->carried) {
+          // The carried quadratures' integrands; a problem with the fused form computes them
+          // with the terms of the same evaluation.
+          Eigen::Map<Eigen::VectorXd> qdot(out + self->n, self->num_quad);
+          if constexpr (requires { self->problem->rhs(t, x, xdot, qdot); }) {
+            self->problem->rhs(t, x, xdot, qdot);
+          } else {
+            self->problem->rhs(t, x, xdot);
+            self->problem->quadrature(t, x, qdot);
+          }
+          ++self->quad_evals;
+          if (self->record_non_finite(CallbackFault::NonFiniteRhs, t, out, self->n)) return -1;
+          return self->record_non_finite(CallbackFault::NonFiniteQuadrature, t, out + self->n,
+                                         self->num_quad)
+                     ? -1
+                     : 0;
+        }
+      }
       self->problem->rhs(t, x, xdot);
     } catch (...) {
       self->record_exception(t);
@@ -171,18 +239,23 @@ struct CvodeCore : CvodeCoreBase {
                       N_Vector /*tmp3*/) noexcept requires OdeProblemWithJacobian<P> {
     auto* self = static_cast<CvodeCore*>(user_data);
     double* data = SUNDenseMatrix_Data(Jac);
+    // With carried quadratures the matrix is (n + m) x (n + m); the problem's n x n Jacobian is
+    // its leading block (outer stride n + m). The quadratures' rows stay 0: their Newton
+    // correction is then the plain update with the integrands at the current iterate.
+    const auto rows = static_cast<Eigen::Index>(SUNDenseMatrix_Rows(Jac));
     try {
       const Eigen::Map<const Eigen::VectorXd> x(N_VGetArrayPointer(y), self->n);
-      Eigen::Map<Eigen::MatrixXd> J(data, self->n, self->n);  // column-major, like SUNDIALS
-      J.setZero();
-      self->problem->jacobian(t, x, J);
+      Eigen::Map<Eigen::MatrixXd>(data, rows, rows).setZero();
+      Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>> J(data, self->n, self->n,
+                                                             Eigen::OuterStride<>(rows));
+      self->problem->jacobian(t, x, J);  // column-major, like SUNDIALS
     } catch (...) {
       self->record_exception(t);
       return -1;
     }
-    return self->record_non_finite(CallbackFault::NonFiniteJacobian, t, data, self->n * self->n)
-               ? -1
-               : 0;
+    self->fault_rows = rows;
+    return self->record_non_finite(CallbackFault::NonFiniteJacobian, t, data, rows * rows) ? -1
+                                                                                            : 0;
   }
 
   static int roots(sunrealtype t, N_Vector y, sunrealtype* gout,

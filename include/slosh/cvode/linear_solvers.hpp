@@ -24,9 +24,13 @@ struct EigenLuContent {
   using Matrix = Eigen::Matrix<double, K, K>;
   using Vector = Eigen::Matrix<double, K, 1>;
 
-  explicit EigenLuContent(Eigen::Index size) : n(size), lu(size), work(size) {}
+  EigenLuContent(Eigen::Index size, Eigen::Index total_size)
+      : n(size), total(total_size), lu(size), work(size) {}
 
-  Eigen::Index n;
+  Eigen::Index n;      ///< the state block factored by the LU
+  Eigen::Index total;  ///< n plus the carried quadratures (rows solved by substitution)
+  const double* matrix = nullptr;  ///< the matrix of the last setup (its passenger rows)
+  bool coupled = false;  ///< some passenger row has off-diagonal entries (else x_i = b_i / a_ii)
   Eigen::PartialPivLU<Matrix> lu;
   Vector work;  ///< Solution buffer (the right-hand side and solution vectors may alias).
   sunindextype last_flag = SUNLS_SUCCESS;
@@ -51,22 +55,29 @@ int eigen_lu_setup(SUNLinearSolver s, SUNMatrix A) noexcept {
   auto* c = eigen_lu_content<K>(s);
   c->factored = false;
   if (A == nullptr || SUNMatGetID(A) != SUNMATRIX_DENSE ||
-      SUNDenseMatrix_Rows(A) != static_cast<sunindextype>(c->n) ||
-      SUNDenseMatrix_Columns(A) != static_cast<sunindextype>(c->n)) {
+      SUNDenseMatrix_Rows(A) != static_cast<sunindextype>(c->total) ||
+      SUNDenseMatrix_Columns(A) != static_cast<sunindextype>(c->total)) {
     return eigen_lu_fail(c, SUNLS_ILL_INPUT);
   }
   try {  // nothing below throws in normal use; a throwing eigen_assert must not escape noexcept
-    // SUNDIALS dense matrices are column-major and contiguous, like Eigen's default storage.
-    const Eigen::Map<const Eigen::Matrix<double, K, K>> a(SUNDenseMatrix_Data(A), c->n, c->n);
+    // SUNDIALS dense matrices are column-major and contiguous, like Eigen's default storage;
+    // the state block is the leading n x n one (outer stride total).
+    const Eigen::Map<const Eigen::Matrix<double, K, K>, 0, Eigen::OuterStride<>> a(
+        SUNDenseMatrix_Data(A), c->n, c->n, Eigen::OuterStride<>(c->total));
     c->lu.compute(a);
+    c->matrix = SUNDenseMatrix_Data(A);
+    c->coupled = false;
+    for (Eigen::Index i = c->n; i < c->total; ++i)
+      for (Eigen::Index j = 0; j < i; ++j) c->coupled = c->coupled || c->matrix[j * c->total + i] != 0.0;
   } catch (...) {
     return eigen_lu_fail(c, SUNLS_PACKAGE_FAIL_UNREC);
   }
   // Like SUNLinSol_Dense: a zero (or non-finite) pivot is a recoverable failure, reported with
   // the 1-based column, so that CVODE retries with a smaller step.
   const auto diag = c->lu.matrixLU().diagonal();
-  for (Eigen::Index j = 0; j < c->n; ++j) {
-    if (!(std::abs(diag(j)) > 0.0) || !std::isfinite(diag(j))) {
+  for (Eigen::Index j = 0; j < c->total; ++j) {
+    const double d = j < c->n ? diag(j) : c->matrix[j * c->total + j];
+    if (!(std::abs(d) > 0.0) || !std::isfinite(d)) {
       c->last_flag = static_cast<sunindextype>(j + 1);
       return SUNLS_LUFACT_FAIL;
     }
@@ -84,8 +95,8 @@ int eigen_lu_solve(SUNLinearSolver s, SUNMatrix /*A*/, N_Vector x, N_Vector b,
   double* const bp = N_VGetArrayPointer(b);
   double* const xp = N_VGetArrayPointer(x);
   if (bp == nullptr || xp == nullptr) return eigen_lu_fail(c, SUNLS_MEM_NULL);
-  if (N_VGetLength(b) != static_cast<sunindextype>(c->n) ||
-      N_VGetLength(x) != static_cast<sunindextype>(c->n)) {
+  if (N_VGetLength(b) != static_cast<sunindextype>(c->total) ||
+      N_VGetLength(x) != static_cast<sunindextype>(c->total)) {
     return eigen_lu_fail(c, SUNLS_ILL_INPUT);
   }
   try {
@@ -93,6 +104,15 @@ int eigen_lu_solve(SUNLinearSolver s, SUNMatrix /*A*/, N_Vector x, N_Vector b,
     Eigen::Map<Eigen::Matrix<double, K, 1>> sol(xp, c->n);
     c->work.noalias() = c->lu.solve(rhs);
     sol = c->work;
+    // Carried quadratures: the state does not depend on them, so the matrix is block lower
+    // triangular and their rows follow by forward substitution.
+    const Eigen::Index total = c->total;
+    for (Eigen::Index i = c->n; i < total; ++i) {
+      double r = bp[i];
+      if (c->coupled)
+        for (Eigen::Index j = 0; j < i; ++j) r -= c->matrix[j * total + i] * xp[j];
+      xp[i] = r / c->matrix[i * total + i];
+    }
   } catch (...) {
     return eigen_lu_fail(c, SUNLS_PACKAGE_FAIL_UNREC);
   }
@@ -109,17 +129,22 @@ int eigen_lu_free(SUNLinearSolver s) noexcept {
   return SUNLS_SUCCESS;
 }
 
-/// Creates the Eigen LU direct linear solver for n x n dense systems (the SUNMatrix given to
-/// CVodeSetLinearSolver must be a SUNDenseMatrix of that size). K is n at compile time, or
-/// Eigen::Dynamic. Returns nullptr when out of memory. Free it with SUNLinSolFree.
+/// Creates the Eigen LU direct linear solver for total x total dense systems (the SUNMatrix
+/// given to CVodeSetLinearSolver must be a SUNDenseMatrix of that size) whose leading n x n
+/// block is factored by the LU and whose last total - n rows (carried quadratures, on which
+/// nothing depends: the upper right block is zero) are solved by forward substitution. K is n
+/// at compile time, or Eigen::Dynamic. Returns nullptr when out of memory. Free it with
+/// SUNLinSolFree.
 template <int K>
-SUNLinearSolver make_eigen_lu_solver(Eigen::Index n, SUNContext ctx) noexcept {
+SUNLinearSolver make_eigen_lu_solver(Eigen::Index n, SUNContext ctx,
+                                     Eigen::Index total = -1) noexcept {
   static_assert(K == Eigen::Dynamic || K > 0, "K must be positive or Eigen::Dynamic");
-  if (n <= 0 || (K != Eigen::Dynamic && n != K)) return nullptr;
+  if (total < 0) total = n;
+  if (n <= 0 || total < n || (K != Eigen::Dynamic && n != K)) return nullptr;
   SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
   if (s == nullptr) return nullptr;
   try {
-    s->content = new EigenLuContent<K>(n);  // for dynamic K, Eigen's allocations may throw
+    s->content = new EigenLuContent<K>(n, total);  // dynamic K: Eigen's allocations may throw
   } catch (...) {
     SUNLinSolFreeEmpty(s);
     return nullptr;
@@ -134,7 +159,7 @@ SUNLinearSolver make_eigen_lu_solver(Eigen::Index n, SUNContext ctx) noexcept {
   s->ops->solve = &eigen_lu_solve<K>;
   s->ops->lastflag = [](SUNLinearSolver ls) noexcept { return eigen_lu_content<K>(ls)->last_flag; };
   s->ops->space = [](SUNLinearSolver ls, long* lenrw, long* leniw) noexcept {
-    const long size = static_cast<long>(eigen_lu_content<K>(ls)->n);
+    const long size = static_cast<long>(eigen_lu_content<K>(ls)->total);
     *lenrw = size * size + size;  // LU factors and the solution buffer
     *leniw = 2 * size;            // permutation and transpositions
     return SUNLS_SUCCESS;
@@ -143,19 +168,20 @@ SUNLinearSolver make_eigen_lu_solver(Eigen::Index n, SUNContext ctx) noexcept {
   return s;
 }
 
-/// Creates the linear solver `choice` for the n x n dense matrix `A` (a SUNDenseMatrix) and the
-/// state vector `y` of a problem of type P: SUNLinSol_Dense, or the Eigen LU, fixed-size when
+/// Creates the linear solver `choice` for the total x total dense matrix `A` (a
+/// SUNDenseMatrix; total = n plus the carried quadratures) and the vector `y` of a problem of
+/// type P with n states: SUNLinSol_Dense (the whole matrix), or the Eigen LU, fixed-size when
 /// P declares a kFixedSize equal to n (fixed_problem_size), else dynamic. Returns nullptr when
 /// out of memory. Free it with SUNLinSolFree.
 template <class P>
-SUNLinearSolver make_linear_solver(CvodeLinearSolver choice, Eigen::Index n, N_Vector y,
-                                   SUNMatrix A, SUNContext ctx) noexcept {
+SUNLinearSolver make_linear_solver(CvodeLinearSolver choice, Eigen::Index n, Eigen::Index total,
+                                   N_Vector y, SUNMatrix A, SUNContext ctx) noexcept {
   if (choice == CvodeLinearSolver::SundialsDense) return SUNLinSol_Dense(y, A, ctx);
   constexpr int k = fixed_problem_size<P>();
   if constexpr (k != Eigen::Dynamic) {  // a size() other than kFixedSize: dynamic LU
-    if (k == n) return make_eigen_lu_solver<k>(n, ctx);
+    if (k == n) return make_eigen_lu_solver<k>(n, ctx, total);
   }
-  return make_eigen_lu_solver<Eigen::Dynamic>(n, ctx);
+  return make_eigen_lu_solver<Eigen::Dynamic>(n, ctx, total);
 }
 
 }  // namespace slosh::detail

@@ -44,6 +44,19 @@ enum class CvodeLinearSolver {
   SundialsDense,  ///< SUNDIALS' own SUNLinSol_Dense (LAPACK-style GETRF/GETRS in C).
 };
 
+/// The N_Vector implementation CVODE computes with.
+enum class CvodeVector {
+  /// slosh's own (cvode/nvector.hpp): inline C++ operations compiled with the program, with
+  /// fixed-length loops for a problem of fixed size, CVODE's fused and vector-array
+  /// operations, no allocation after set-up; a problem's quadratures (simulate()'s work
+  /// integral) ride in the same vector behind the state, computed in the same right-hand side
+  /// evaluation. The same arithmetic as NVECTOR_SERIAL on the state. Default.
+  Slosh,
+  /// SUNDIALS' NVECTOR_SERIAL, with quadratures integrated by CVODES (CVodeQuadInit), as in
+  /// slosh 0.x: for comparison (benchmarks) and as a fallback.
+  Serial,
+};
+
 /// Options of slosh::Cvode. An aggregate: use designated initializers, e.g.
 /// `CvodeOptions{.rtol = 1e-6, .stop_time = 10.0}`. Every field is validated at construction;
 /// a violation throws std::invalid_argument naming the field, its value and the rule.
@@ -84,6 +97,8 @@ struct CvodeOptions {
   /// Dense linear solver of the Newton iteration (ignored with FixedPoint). Default EigenLu;
   /// both factor the same matrix I - gamma J with partial pivoting (docs/benchmarks.md).
   CvodeLinearSolver linear_solver = CvodeLinearSolver::EigenLu;
+  /// N_Vector implementation. Default Slosh (docs/benchmarks.md: its cost against Serial).
+  CvodeVector vector = CvodeVector::Slosh;
   /// integrate(): stop at the first root event (true) or record it and continue (false).
   /// Default true.
   bool stop_at_root = true;

@@ -34,8 +34,11 @@ inline IntegratorStats cvode_counters(const CvodeCoreBase& core, double t) {
   check(CVodeGetNumNonlinSolvConvFails(mem, &s.nonlinear_convergence_failures),
         "CVodeGetNumNonlinSolvConvFails");
   if (core.num_roots > 0) check(CVodeGetNumGEvals(mem, &s.root_fn_evals), "CVodeGetNumGEvals");
-  if (core.num_quad > 0)
+  if (core.carried) {
+    s.quadrature_evals = core.quad_evals;
+  } else if (core.num_quad > 0) {
     check(CVodeGetQuadNumRhsEvals(mem, &s.quadrature_evals), "CVodeGetQuadNumRhsEvals");
+  }
   check(CVodeGetLastStep(mem, &s.last_step), "CVodeGetLastStep");
   check(CVodeGetLastOrder(mem, &s.last_order), "CVodeGetLastOrder");
   check(CVodeGetCurrentTime(mem, &s.current_time), "CVodeGetCurrentTime");

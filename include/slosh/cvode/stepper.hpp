@@ -21,6 +21,7 @@
 #include "slosh/core/errors.hpp"
 #include "slosh/cvode/callbacks.hpp"
 #include "slosh/cvode/linear_solvers.hpp"
+#include "slosh/cvode/nvector.hpp"
 #include "slosh/cvode/options.hpp"
 #include "slosh/cvode/statistics.hpp"
 #include "slosh/cvode/sundials.hpp"
@@ -182,12 +183,15 @@ class Cvode {
     require_valid();
     detail::validate_options_at(options_, t0, core_->n);
     detail::validate_state(x0, core_->n);
-    core_->x = x0;
-    core_->clear_fault();
-    check(CVodeReInit(core_->mem.get(), t0, core_->y.get()), "CVodeReInit");
-    if (core_->num_quad > 0) {
-      core_->q.setZero();
-      check(CVodeQuadReInit(core_->mem.get(), core_->yq.get()), "CVodeQuadReInit");
+    Core& c = *core_;
+    c.x = x0;
+    c.clear_fault();
+    c.quad_evals = 0;
+    if (c.own_vector) load_vector();
+    check(CVodeReInit(c.mem.get(), t0, c.y.get()), "CVodeReInit");
+    if (c.num_quad > 0) {
+      c.q.setZero();
+      if (!c.carried) check(CVodeQuadReInit(c.mem.get(), c.yq.get()), "CVodeQuadReInit");
     }
     check(CVodeSetStopTime(core_->mem.get(), options_.stop_time), "CVodeSetStopTime");
     start_at(t0);
@@ -285,8 +289,19 @@ class Cvode {
     }
     c.ctx.reset(ctx);
 
-    c.y.reset(N_VMake_Serial(static_cast<sunindextype>(c.n), c.x.data(), ctx));
-    if (!c.y) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "N_VMake_Serial");
+    // slosh's N_Vector (its own storage; quadratures carried behind the state), or
+    // NVECTOR_SERIAL wrapping the state buffer.
+    c.own_vector = options_.vector == CvodeVector::Slosh;
+    c.carried = c.own_vector && num_quad > 0;
+    const Eigen::Index total = c.n + (c.carried ? num_quad : 0);
+    if (c.own_vector) {
+      c.y.reset(make_problem_vector(total));
+      if (!c.y) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "make_nvector");
+      load_vector();
+    } else {
+      c.y.reset(N_VMake_Serial(static_cast<sunindextype>(c.n), c.x.data(), ctx));
+      if (!c.y) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "N_VMake_Serial");
+    }
 
     c.mem.reset(CVodeCreate(options_.method == CvodeMethod::Bdf ? CV_BDF : CV_ADAMS, ctx));
     if (!c.mem) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "CVodeCreate");
@@ -297,7 +312,22 @@ class Cvode {
     check(CVodeSetUserData(mem, &c), "CVodeSetUserData");
     check(CVodeInit(mem, &Core::rhs, t0, c.y.get()), "CVodeInit");
 
-    if (options_.atol_vector) {
+    // The quadratures' tolerances: relative quadrature_rtol_factor() (default 10) times rtol,
+    // absolute quadrature_atol() (default 1).
+    double qatol = 1.0, qfactor = 10.0;
+    if constexpr (requires { problem.quadrature_atol(); }) qatol = problem.quadrature_atol();
+    if constexpr (requires { problem.quadrature_rtol_factor(); })
+      qfactor = problem.quadrature_rtol_factor();
+    if (c.own_vector) {
+      // slosh's vector: the weights of the scalar or vector tolerances, computed by
+      // error_weights() (the same numbers), with the carried quadratures' own.
+      c.rtol = options_.rtol;
+      c.atol = options_.atol;
+      if (options_.atol_vector) c.atol_vector = *options_.atol_vector;
+      c.quad_rtol = qfactor * options_.rtol;
+      c.quad_atol = qatol;
+      check(CVodeWFtolerances(mem, &detail::CvodeCoreBase::error_weights), "CVodeWFtolerances");
+    } else if (options_.atol_vector) {
       Eigen::VectorXd atol = *options_.atol_vector;  // CVODE copies it (CVodeSVtolerances)
       detail::UniqueNVector v(N_VMake_Serial(static_cast<sunindextype>(c.n), atol.data(), ctx));
       if (!v) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "N_VMake_Serial");
@@ -307,11 +337,11 @@ class Cvode {
     }
 
     if (options_.iteration == CvodeIteration::Newton) {
-      const auto nn = static_cast<sunindextype>(c.n);
+      const auto nn = static_cast<sunindextype>(total);
       c.A.reset(SUNDenseMatrix(nn, nn, ctx));
       if (!c.A) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNDenseMatrix");
-      c.LS.reset(
-          detail::make_linear_solver<P>(options_.linear_solver, c.n, c.y.get(), c.A.get(), ctx));
+      c.LS.reset(detail::make_linear_solver<P>(options_.linear_solver, c.n, total, c.y.get(),
+                                               c.A.get(), ctx));
       if (!c.LS) {
         fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL",
                    options_.linear_solver == CvodeLinearSolver::SundialsDense
@@ -350,23 +380,45 @@ class Cvode {
       if (num_roots > 0) check(CVodeRootInit(mem, num_roots, &Core::roots), "CVodeRootInit");
     }
     if constexpr (OdeProblemWithQuadratures<P>) {
-      if (num_quad > 0) {
+      // The quadratures take part in the error test (carried: through the norm of slosh's
+      // vector, the larger of the state's and theirs; CVODES: CVodeSetQuadErrCon, the same
+      // rule): without it, once the state settles and CVODE's steps grow to minutes, an
+      // uncontrolled quadrature drifts (the section 4.2.1 LQR burn lost 0.9 % of its work that
+      // way). Their tolerances are those above (docs/api.md, "Energy balance").
+      if (num_quad > 0 && !c.carried) {
         c.yq.reset(N_VMake_Serial(static_cast<sunindextype>(num_quad), c.q.data(), ctx));
         if (!c.yq) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "N_VMake_Serial");
         check(CVodeQuadInit(mem, &Core::quadrature, c.yq.get()), "CVodeQuadInit");
-        // The quadratures take part in the error test, with rtol 10x the state's and the
-        // problem's absolute tolerance (quadrature_atol(), default 1): without it, once the
-        // state settles and CVODE's steps grow, an uncontrolled quadrature can drift (the
-        // section 4.2.1 LQR burn lost 0.9 % of its work that way); with it the step count of
-        // the library's burns does not change (docs/api.md, "Energy balance").
-        double qatol = 1.0;
-        if constexpr (requires { problem.quadrature_atol(); }) qatol = problem.quadrature_atol();
         check(CVodeSetQuadErrCon(mem, SUNTRUE), "CVodeSetQuadErrCon");
-        check(CVodeQuadSStolerances(mem, 10.0 * options_.rtol, qatol), "CVodeQuadSStolerances");
+        check(CVodeQuadSStolerances(mem, qfactor * options_.rtol, qatol),
+              "CVodeQuadSStolerances");
       }
     }
 
     start_at(t0);
+  }
+
+  /// slosh's N_Vector for this problem: fixed-length operations when the problem's fixed size
+  /// (plus one carried quadrature, simulate()'s work) is the vector's length, else run-time.
+  N_Vector make_problem_vector(Eigen::Index total) const {
+    const auto len = static_cast<sunindextype>(total);
+    const auto states = static_cast<sunindextype>(core_->n);
+    SUNContext ctx = core_->ctx.get();
+    constexpr int k = detail::fixed_problem_size<P>();
+    if constexpr (k != Eigen::Dynamic) {
+      if (total == k) return detail::make_nvector<k>(len, states, ctx);
+      if (total == k + 1) return detail::make_nvector<k + 1>(len, states, ctx);
+    }
+    return detail::make_nvector<Eigen::Dynamic>(len, states, ctx);
+  }
+
+  /// Writes x (and zero quadratures) into slosh's N_Vector.
+  void load_vector() {
+    Core& c = *core_;
+    double* d = N_VGetArrayPointer(c.y.get());
+    for (Eigen::Index i = 0; i < c.n; ++i) d[i] = c.x[i];
+    if (c.carried)
+      for (int j = 0; j < c.num_quad; ++j) d[c.n + j] = 0.0;
   }
 
   /// Resets the bookkeeping for a (re)start at t0.
@@ -386,7 +438,8 @@ class Cvode {
     const int flag = CVode(c.mem.get(), t_out, c.y.get(), &tret, itask);
     if (flag < 0) fail_integration(flag);
     t_ = tret;
-    if (c.num_quad > 0) {
+    c.sync();
+    if (c.num_quad > 0 && !c.carried) {
       double tq = t_;
       check(CVodeGetQuad(c.mem.get(), &tq, c.yq.get()), "CVodeGetQuad");
     }
@@ -408,8 +461,13 @@ class Cvode {
     if (CVodeGetNumSteps(mem, &steps) == CV_SUCCESS && steps > 0 &&
         CVodeGetCurrentTime(mem, &tn) == CV_SUCCESS && std::isfinite(tn)) {
       // Interpolating at tn itself returns the last accepted state zn[0] exactly.
-      if (CVodeGetDky(mem, tn, 0, c.y.get()) == CV_SUCCESS) t_ = tn;
-      if (c.num_quad > 0 && CVodeGetQuadDky(mem, t_, 0, c.yq.get()) != CV_SUCCESS)
+      if (CVodeGetDky(mem, tn, 0, c.y.get()) == CV_SUCCESS) {
+        t_ = tn;
+        c.sync();
+      } else if (c.carried) {
+        c.q.setConstant(std::numeric_limits<double>::quiet_NaN());
+      }
+      if (c.num_quad > 0 && !c.carried && CVodeGetQuadDky(mem, t_, 0, c.yq.get()) != CV_SUCCESS)
         c.q.setConstant(std::numeric_limits<double>::quiet_NaN());
     } else {
       // No step accepted yet: CVODE may have used the output vector as scratch space.

@@ -303,6 +303,30 @@ class VehicleOf {
     }
   }
 
+  /// derivative(x, u, xdot) and power(x, u) with one evaluation of the input forces (the
+  /// closed loop's fused right-hand side with the work integral); returns the power [W].
+  template <class DX, class DXd>
+  typename DX::Scalar derivative_and_power(const Eigen::MatrixBase<DX>& x,
+                                           const Inputs<typename DX::Scalar>& u,
+                                           const Eigen::MatrixBase<DXd>& xdot_out) const {
+    using S = typename DX::Scalar;
+    const auto fused = [&](VehicleTerms<S, N>& t) {
+      compute(x, t);
+      const auto tau = input_forces(u);
+      const Eigen::Matrix<S, 3, 1> r = detail::solve_spd3(t.S, (t.c + tau).eval());
+      derivative_for_accelerations(t, x, r, xdot_out);
+      check_finite(x, u, xdot_out);
+      return tau(0) * x(Sp::kVx) + tau(1) * x(Sp::kVz) + tau(2) * x(Sp::kThetaDot) -
+             dissipation_power(x);
+    };
+    if constexpr (N == Eigen::Dynamic) {
+      return fused(scratch_terms<S>());
+    } else {
+      VehicleTerms<S, N> t;
+      return fused(t);
+    }
+  }
+
   /// Dynamic N: a per-thread workspace reused by the convenience entry points, so that they
   /// allocate only when N grows (fixed N keeps its workspace on the stack). The functions
   /// that use it do not call each other while it is in use.

@@ -90,6 +90,15 @@ void plant_derivative(const V& v, double t, const X& x, const U& u, Xd&& xdot) {
     v.derivative(x, u, xdot);
   }
 }
+/// v.power(t, x, u) for a time-varying plant, else v.power(x, u) [W].
+template <class V, class X, class U>
+double plant_power(const V& v, double t, const X& x, const U& u) {
+  if constexpr (requires { v.power(t, x, u); }) {
+    return v.power(t, x, u);
+  } else {
+    return v.power(x, u);
+  }
+}
 }  // namespace detail
 
 template <Plant V, class P>
@@ -248,15 +257,54 @@ class ClosedLoop {
   void set_energy_balance(bool on) { energy_balance_ = on && kEnergyBalance; }
   /// 1 when the work quadrature is on, else 0 (OdeProblemWithQuadratures).
   int num_quadratures() const { return energy_balance_ ? 1 : 0; }
-  /// Absolute tolerance of the work quadrature in CVODE's error test [J] (relative: 10 rtol).
+  /// Absolute tolerance of the work quadrature in CVODE's error test [J].
   static double quadrature_atol() { return 1e3; }
+  /// Relative tolerance of the work quadrature in CVODE's error test, as a multiple of rtol.
+  /// The work needs only to be as accurate as the energy the state's own error leaves, and the
+  /// error estimate of a quadrature of the power is far more pessimistic than its true error:
+  /// at 10 rtol (slosh 0.x) the work made CVODE take 10-12 % more steps at rtol 1e-6 and 1e-7
+  /// for no smaller residual. At 1e4 rtol it adds no step to the two- and four-mass burns and
+  /// one to three (of 350-1450) to the section 4.2.1 LQR burn at every rtol from 1e-6 to
+  /// 1e-10, with the same residual as at 10 rtol (docs/benchmarks.md). The control is still
+  /// needed: once the LQR burn's state settles CVODE's steps grow to minutes, and without it
+  /// (or at 3e4 rtol and rtol 1e-6) the work drifts by 0.3-0.9 %, which the energy-balance
+  /// tests catch.
+  static double quadrature_rtol_factor() { return 1e4; }
   /// q(0) = power(x, policy(t, x)) [W].
   void quadrature(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                   Eigen::Ref<Eigen::VectorXd> q) const {
-    if constexpr (requires { plant_->power(t, x, policy_(t, x)); }) {
-      q(0) = plant_->power(t, x, policy_(t, x));
-    } else if constexpr (kEnergyBalance) {
-      q(0) = plant_->power(x, policy_(t, x));
+    if constexpr (kEnergyBalance) q(0) = detail::plant_power(*plant_, t, x, policy_(t, x));
+  }
+  /// rhs() and quadrature() from one evaluation of the policy (and of the plant's terms when
+  /// the policy shares them): xdot = f(x, u), q(0) = power(x, u) with u = policy(t, x). The
+  /// form slosh::Cvode calls when it carries the work in its state vector.
+  void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot,
+           Eigen::Ref<Eigen::VectorXd> q) const {
+    if constexpr (!kEnergyBalance) {
+      rhs(t, x, xdot);
+    } else {
+      if constexpr (detail::SharesTerms<V, P, double>) {
+        if (share_terms_) {
+          typename V::template Terms<double> local;
+          auto& terms = workspace(local);
+          plant_->compute(x, terms);
+          const auto u = policy_(t, x, std::as_const(terms));
+          if constexpr (requires { plant_->derivative_and_power(std::as_const(terms), x, u, xdot); }) {
+            q(0) = plant_->derivative_and_power(std::as_const(terms), x, u, xdot);
+          } else {
+            plant_->derivative(terms, x, u, xdot);
+            q(0) = detail::plant_power(*plant_, t, x, u);
+          }
+          return;
+        }
+      }
+      const auto u = policy_(t, x);
+      if constexpr (requires { plant_->derivative_and_power(x, u, xdot); }) {
+        q(0) = plant_->derivative_and_power(x, u, xdot);
+      } else {
+        detail::plant_derivative(*plant_, t, x, u, xdot);
+        q(0) = detail::plant_power(*plant_, t, x, u);
+      }
     }
   }
 

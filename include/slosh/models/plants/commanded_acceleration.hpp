@@ -132,12 +132,43 @@ class CommandedAccelerationPlant {
   template <class DX>
   typename DX::Scalar power(const Eigen::MatrixBase<DX>& x,
                             const TransformedInputs<typename DX::Scalar>& u) const {
-    using S = typename DX::Scalar;
-    VehicleTerms<S, V::kCoordinates> terms;
+    VehicleTerms<typename DX::Scalar, V::kCoordinates> terms;
     vehicle_->compute(x, terms);
+    return power(terms, x, u);
+  }
+
+  /// The same from the vehicle's terms at x (the closed loop's fused evaluation, which has
+  /// them already).
+  template <class DX, class S>
+  S power(const VehicleTerms<S, V::kCoordinates>& terms, const Eigen::MatrixBase<DX>& x,
+          const TransformedInputs<S>& u) const {
     const Eigen::Matrix<S, 3, 1> tau = terms.S * body_accelerations(terms, x, u) - terms.c;
     return tau(0) * x(Planar::kVx) + tau(1) * x(Planar::kVz) + tau(2) * x(Planar::kThetaDot) -
            vehicle_->dissipation_power(x);
+  }
+
+  /// derivative(terms, x, u, xdot) and power(terms, x, u) with one evaluation of the body
+  /// accelerations (the closed loop's fused right-hand side with the work integral); returns
+  /// the power [W].
+  template <class DX, class S, class DXd>
+  S derivative_and_power(const VehicleTerms<S, V::kCoordinates>& terms,
+                         const Eigen::MatrixBase<DX>& x, const TransformedInputs<S>& u,
+                         const Eigen::MatrixBase<DXd>& xdot_out) const {
+    const Eigen::Matrix<S, 3, 1> r = body_accelerations(terms, x, u);
+    vehicle_->derivative_for_accelerations(terms, x, r, xdot_out);
+    const Eigen::Matrix<S, 3, 1> tau = terms.S * r - terms.c;
+    return tau(0) * x(Planar::kVx) + tau(1) * x(Planar::kVz) + tau(2) * x(Planar::kThetaDot) -
+           vehicle_->dissipation_power(x);
+  }
+
+  /// The same from x alone (one evaluation of the vehicle's terms).
+  template <class DX, class DXd>
+  typename DX::Scalar derivative_and_power(const Eigen::MatrixBase<DX>& x,
+                                           const TransformedInputs<typename DX::Scalar>& u,
+                                           const Eigen::MatrixBase<DXd>& xdot_out) const {
+    VehicleTerms<typename DX::Scalar, V::kCoordinates> terms;
+    vehicle_->compute(x, terms);
+    return derivative_and_power(terms, x, u, xdot_out);
   }
 
   /// The body accelerations (v_x_dot, v_z_dot, theta_ddot) the plant follows: v_x_dot of the
