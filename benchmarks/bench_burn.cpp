@@ -8,6 +8,7 @@
 // us_per_step, sims_per_s, rt_factor (660 s of flight per wall second) and err (normwise
 // relative error at 660 s against the rtol 1e-12 reference of the case).
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 #include <stdexcept>
 #include <string>
@@ -164,6 +165,47 @@ void library_vs_baseline(benchmark::State& st, const CvodeOptions& o) {
   st.counters["err_lib"] = relative_error(last_lib.x, ref);
   st.counters["err_base"] = relative_error(baseline_state(last_base), ref);
   st.counters["lib_vs_base"] = relative_error(last_lib.x, baseline_state(last_base));
+}
+
+/// The cost of the energy balance and of the N_Vector, per case and rtol (atol = rtol / 100),
+/// in one interleaved run: each iteration flies the burn with slosh's N_Vector (the default;
+/// the work carried in the state vector) with and without the energy balance, and with
+/// SUNDIALS' NVECTOR_SERIAL (the work a CVODES quadrature) with and without it.
+/// energy_balance_cost = slosh with / slosh without; vector_speedup = serial without / slosh
+/// without (the N_Vector work alone); speedup_vs_serial = serial with / slosh with (the default
+/// before and after); extra_steps = steps with - steps without (slosh's vector).
+void energy_balance_cost(benchmark::State& st, Case c, double rtol) {
+  CvodeOptions o = burn_options();
+  o.rtol = rtol;
+  o.atol = 1e-2 * rtol;
+  CvodeOptions serial = o;
+  serial.vector = slosh::CvodeVector::Serial;
+  const Eigen::VectorXd x0 = initial_state(c);
+  Totals on, off, son, soff;
+  long steps_on = 0, steps_off = 0;
+  for (auto _ : st) {
+    const LibraryRun a = run_library(c, o, x0, true);
+    const LibraryRun b = run_library(c, o, x0, false);
+    const LibraryRun sa = run_library(c, serial, x0, true);
+    const LibraryRun sb = run_library(c, serial, x0, false);
+    st.SetIterationTime(a.seconds + b.seconds + sa.seconds + sb.seconds);
+    on.add(a.seconds, a.stats.steps, a.stats.total_rhs_evals, a.stats.jac_evals);
+    off.add(b.seconds, b.stats.steps, b.stats.total_rhs_evals, b.stats.jac_evals);
+    son.add(sa.seconds, sa.stats.steps, sa.stats.total_rhs_evals, sa.stats.jac_evals);
+    soff.add(sb.seconds, sb.stats.steps, sb.stats.total_rhs_evals, sb.stats.jac_evals);
+    steps_on = a.stats.steps;
+    steps_off = b.stats.steps;
+  }
+  st.counters["energy_balance_cost"] = on.seconds / off.seconds;
+  st.counters["vector_speedup"] = soff.seconds / off.seconds;
+  st.counters["speedup_vs_serial"] = son.seconds / on.seconds;
+  st.counters["ms"] = 1e3 * on.seconds / on.sims;
+  st.counters["ms_no_eb"] = 1e3 * off.seconds / off.sims;
+  st.counters["serial_ms"] = 1e3 * son.seconds / son.sims;
+  st.counters["serial_ms_no_eb"] = 1e3 * soff.seconds / soff.sims;
+  st.counters["steps"] = static_cast<double>(steps_on);
+  st.counters["extra_steps"] = static_cast<double>(steps_on - steps_off);
+  st.counters["serial_steps"] = son.steps / son.sims;
 }
 
 /// Kernels of case (a) at the thesis initial state and at a settled state (t ~ 20 s of the
@@ -329,6 +371,16 @@ int register_all() {
         })
         ->UseManualTime()
         ->Unit(benchmark::kMillisecond);
+  }
+  // The energy balance and the N_Vector across the work-precision range.
+  for (Case c : {Case::kTwoMass, Case::kFourMass, Case::kPendulumLqr}) {
+    for (double rtol : {1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
+      char name[96];
+      std::snprintf(name, sizeof name, "energy_balance/%s/rtol:%.0e", case_name(c), rtol);
+      benchmark::RegisterBenchmark(name, energy_balance_cost, c, rtol)
+          ->UseManualTime()
+          ->Unit(benchmark::kMillisecond);
+    }
   }
   // A policy written for double states only (the differentiable one's bdf_ad and bdf_dq above
   // are its comparison, in the same run).

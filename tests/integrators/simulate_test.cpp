@@ -472,6 +472,56 @@ TEST(EnergyBalance, ClosesWithThrustMomentAndDamping) {
   EXPECT_LT(fine.energy_balance.max_relative_residual, 1e-11);
 }
 
+// The work rides in CVODE's state vector (slosh's N_Vector, CvodeVector::Slosh): across the
+// work-precision range (rtol 1e-6 .. 1e-10) the energy balance adds no step to the two-mass
+// burn, whose trajectory stays bit-identical to the run without it, and at most three to the
+// section 4.2.1 LQR burn (the work's error test caps CVODE's steps once the state has settled;
+// uncontrolled, that burn's work drifts by 0.3-0.9 %); the residual stays at the size the
+// CVODES quadrature of slosh 0.x gave (measured: 5.6e-8 .. 1.2e-11 for the LQR burn, 1.2e-7 ..
+// 4e-11 for the two-mass burn, twice the 2e-11 of slosh 0.x at rtol 1e-10). The Serial vector
+// flies the same states to the bit.
+TEST(EnergyBalance, CarriedWorkAddsNoStepsAndKeepsTheResidual) {
+  const auto p2 = presets::avum_two_mass();
+  const auto v2 = make_vehicle<2>(p2.parameters);
+  const MassSpringLyapunov law(thesis_mass_spring_gains());
+  const auto pp = presets::pendulum_table_4_1();
+  const auto vp = make_vehicle<1>(pp.parameters);
+  const LqrPolicy lqr(samples::pendulum_lqr_design(vp));
+  for (const double rtol : {1e-6, 1e-8, 1e-10}) {
+    auto options = [rtol](bool balance, CvodeVector vector) {
+      SimulationOptions o;
+      o.cvode.rtol = rtol;
+      o.cvode.atol = 1e-2 * rtol;
+      o.cvode.stop_time = 660.0;
+      o.cvode.output = OutputGrid{.dt = 0.0, .count = 20};
+      o.cvode.vector = vector;
+      o.energy_balance = balance;
+      return o;
+    };
+    const Trajectory on = simulate_commanded_acceleration(v2, law, p2.x0,
+                                                          options(true, CvodeVector::Slosh));
+    const Trajectory off = simulate_commanded_acceleration(v2, law, p2.x0,
+                                                           options(false, CvodeVector::Slosh));
+    const Trajectory serial = simulate_commanded_acceleration(
+        v2, law, p2.x0, options(false, CvodeVector::Serial));
+    EXPECT_EQ(on.stats.steps, off.stats.steps) << rtol;
+    EXPECT_EQ(on.x.back(), off.x.back()) << rtol;
+    EXPECT_EQ(serial.stats.steps, off.stats.steps) << rtol;
+    EXPECT_EQ(serial.x.back(), off.x.back()) << rtol;
+    EXPECT_GT(on.stats.quadrature_evals, 0);
+    // Measured 1.1e-7 (1e-6), 7.7e-10 (1e-8), 4.1e-11 (1e-10; the CVODES quadrature at 10 rtol
+    // gave 2.0e-11 there).
+    EXPECT_LT(on.energy_balance.max_relative_residual, rtol) << rtol;
+
+    const Trajectory lon = simulate(vp, lqr, pp.x0, options(true, CvodeVector::Slosh));
+    const Trajectory loff = simulate(vp, lqr, pp.x0, options(false, CvodeVector::Slosh));
+    EXPECT_GE(lon.stats.steps, loff.stats.steps) << rtol;
+    EXPECT_LE(lon.stats.steps, loff.stats.steps + 3) << rtol;
+    // Measured 5.6e-8 (1e-6), 1.5e-9 (1e-8), 1.2e-11 (1e-10); a drifting work gives 3e-3.
+    EXPECT_LT(lon.energy_balance.max_relative_residual, 0.2 * rtol) << rtol;
+  }
+}
+
 // Plants without an energy balance say so (FrozenFuel); the balance can be switched off; the
 // commanded-acceleration plant has one; a plant behind a
 // rate-limited gimbal has one (the vehicle's energy, the power under the actual gimbal angle).
