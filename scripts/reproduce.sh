@@ -13,6 +13,8 @@
 # Options: --update-docs  also copy the report's plots into docs/img/ and regenerate the
 #                         summary table of docs/reproduction.md
 # Idempotent: re-running reuses build/release and overwrites the results.
+# SLOSH_SUNDIALS=optimized: the same against SUNDIALS built with -O2 from Debian's source
+# (scripts/build-sundials.sh), in preset release-optsundials (build/release-optsundials).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -21,7 +23,7 @@ for arg in "$@"; do
   case "$arg" in
     --update-docs) update_docs=1 ;;
     -h | --help)
-      sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
+      sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'
       exit 0
       ;;
     *)
@@ -37,11 +39,16 @@ case "$results" in
   *) results="$(pwd)/$results" ;;
 esac
 
+preset=release
+if [ "${SLOSH_SUNDIALS:-debian}" = optimized ]; then
+  preset=release-optsundials
+fi
+
 start=$(date +%s)
 bash scripts/install-deps.sh
-bash scripts/configure.sh release -DSLOSH_RESULTS_DIR="$results"
+bash scripts/configure.sh "$preset" -DSLOSH_RESULTS_DIR="$results"
 mkdir -p "$results"
-cmake --build --preset release --target reproduce
+cmake --build --preset "$preset" --target reproduce
 
 if [ "$update_docs" -eq 1 ]; then
   mkdir -p docs/img
@@ -79,6 +86,6 @@ if [ "$update_docs" -eq 1 ]; then
   done
   echo "reproduce: copied $copied plots into docs/img/"
   # The summary table of docs/reproduction.md, section 3 (checked by ctest doc.reproduction_summary).
-  build/release/examples/reproduce_summary "$results" --update-doc docs/reproduction.md
+  "build/$preset/examples/reproduce_summary" "$results" --update-doc docs/reproduction.md
 fi
 echo "reproduce: results are in $results ($(($(date +%s) - start)) s in total)"
