@@ -55,8 +55,9 @@ if [ "$sundials" = optimized ]; then
   bash scripts/build-sundials.sh
   sundials_dir="$(bash scripts/build-sundials.sh --print-dir)"
   # On the command line, so that it wins over the preset's default and over a SUNDIALS_DIR
-  # cached by an earlier configure (with another SLOSH_SUNDIALS_PREFIX).
-  args+=("-DSUNDIALS_DIR=$sundials_dir")
+  # cached by an earlier configure (with another SLOSH_SUNDIALS_PREFIX). Installed programs
+  # find the libraries through the install RPATH (<prefix>/lib).
+  args+=("-DSUNDIALS_DIR=$sundials_dir" "-DCMAKE_INSTALL_RPATH=${sundials_dir%/cmake/sundials}")
 fi
 cmake --preset "$preset" "${args[@]}" "$@"
 if [ -n "$sundials_dir" ]; then
