@@ -17,9 +17,11 @@ set_target_properties(slosh_instances PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set(_slosh_py_package "${CMAKE_CURRENT_BINARY_DIR}/slosh")
 
 # The compiled core (src/core.hpp): closed loops, automatic differentiation and the tank solver
-# behind plain functions, without pybind11; one unit per vehicle kind.
+# behind plain functions, without pybind11; one unit per vehicle kind, and core_commanded.cpp:
+# the two-mass commanded-acceleration loop's RHS and Jacobian for benchmarks/python/bench_lsoda.py.
 add_library(slosh_python_core OBJECT
-  src/core_mass_spring.cpp src/core_pendulum.cpp src/core_callable.cpp src/core_tanks.cpp)
+  src/core_mass_spring.cpp src/core_pendulum.cpp src/core_callable.cpp src/core_tanks.cpp
+  src/core_commanded.cpp)
 set_target_properties(slosh_python_core PROPERTIES POSITION_INDEPENDENT_CODE ON
                       CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(slosh_python_core PRIVATE slosh::compiled slosh::cvode slosh_warnings)
@@ -115,3 +117,11 @@ add_test(NAME python.benchmark.smoke
                  --smoke)
 set_tests_properties(python.benchmark.smoke PROPERTIES ENVIRONMENT "${_slosh_py_env}"
                      LABELS python TIMEOUT 300)
+# scipy's LSODA against the library on the two-mass burn (benchmarks/python/bench_lsoda.py,
+# docs/benchmarks.md 0.6): one loose run each, about 1 s; skipped when the interpreter has no
+# scipy (the script exits 77).
+add_test(NAME python.benchmark.lsoda_smoke
+         COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/benchmarks/python/bench_lsoda.py"
+                 --smoke)
+set_tests_properties(python.benchmark.lsoda_smoke PROPERTIES ENVIRONMENT "${_slosh_py_env}"
+                     LABELS python TIMEOUT 60 SKIP_RETURN_CODE 77)

@@ -8,9 +8,13 @@
 //  - Private references for the tests and the benchmark: a preset's equations of motion on the
 //    fixed-N C++ vehicle, and the section 4.2.1 pendulum LQR flown as
 //    examples/pendulum_lqr.cpp flies it.
+//  - For the scipy LSODA benchmark (benchmarks/python/bench_lsoda.py): the two-mass closed loop
+//    of simulate_commanded_acceleration() as a right-hand side and Jacobian (core_commanded.cpp),
+//    and the same burn timed in C++.
 #include <string>
 
 #include "common.hpp"
+#include "core_commanded.hpp"
 #include "instances/closed_loops.hpp"  // the shared instantiations (simulate, design_lqr)
 #include "slosh/sample_models.hpp"
 
@@ -57,6 +61,18 @@ Trajectory commanded(const V& v, const Law& law, const Eigen::VectorXd& x0,
       "other cases on the physical plant: ExactInversion(vehicle, law, limits))");
 }
 
+/// x as a C-contiguous float64 array of CommandedTwoMassLoop::kStates entries: such an array
+/// as it is (what an integrator passes at every call), anything else through checked_array().
+py::array_t<double, py::array::c_style> loop_state(const py::handle& x) {
+  using Array = py::array_t<double, py::array::c_style>;
+  const Array a =
+      py::isinstance<Array>(x) ? py::reinterpret_borrow<Array>(x) : checked_array("x", x, 1);
+  if (a.ndim() != 1 || a.shape(0) != CommandedTwoMassLoop::kStates)
+    throw std::invalid_argument("x.size() = " + std::to_string(a.size()) + ": must be " +
+                                std::to_string(CommandedTwoMassLoop::kStates));
+  return a;
+}
+
 }  // namespace
 
 void bind_reference(py::module_& m) {
@@ -90,6 +106,56 @@ void bind_reference(py::module_& m) {
       },
       py::arg("vehicle"), py::arg("law"), py::arg("x0"), py::arg("options"), py::arg("events"),
       "The C++ simulate_commanded_acceleration(); use slosh.simulate_commanded_acceleration().");
+
+  py::class_<CommandedTwoMassLoop>(
+      m, "_CommandedTwoMassLoop",
+      "Private (benchmark): the closed loop that simulate_commanded_acceleration() integrates for "
+      "a MassSpringVehicle with 2 modes under a MassSpringLyapunov law (the fixed-N C++ loop, "
+      "compiled like the library's), as rhs(t, x) and its automatic-differentiation "
+      "jacobian(t, x), for an external integrator (benchmarks/python/bench_lsoda.py).")
+      .def(py::init<const MassSpringV&, const MassSpringLyapunov&>(), py::arg("vehicle"),
+           py::arg("law"))
+      .def(
+          "rhs",
+          [](const CommandedTwoMassLoop& loop, double t, const py::handle& x) {
+            const auto a = loop_state(x);
+            py::array_t<double> xdot(CommandedTwoMassLoop::kStates);
+            loop.rhs(t, a.data(), xdot.mutable_data());
+            return xdot;
+          },
+          py::arg("t"), py::arg("x"), "x_dot = f(t, x) (a new array of 8 entries)")
+      .def(
+          "jacobian",
+          [](const CommandedTwoMassLoop& loop, double t, const py::handle& x) {
+            const auto a = loop_state(x);
+            constexpr auto n = static_cast<py::ssize_t>(CommandedTwoMassLoop::kStates);
+            py::array_t<double> J({n, n});
+            loop.jacobian(t, a.data(), J.mutable_data());
+            return J;
+          },
+          py::arg("t"), py::arg("x"), "J[r, c] = d f_r / d x_c at (t, x) (a new 8 x 8 array)");
+
+  m.def(
+      "_time_cpp_commanded_acceleration",
+      [](const MassSpringV& v, const MassSpringLyapunov& law, const Vec<"x0">& x0,
+         const SimulationOptions& options, int repeats) {
+        if (v.mode_count() != 2)
+          unsupported_commanded("mode_count = " + std::to_string(v.mode_count()));
+        const auto fixed = fixed_vehicle<2>(v);
+        std::vector<Interval> times;
+        const GilRelease release;
+        for (int k = 0; k < repeats; ++k) {
+          const double start = steady_seconds();
+          { const Trajectory tr = simulate_commanded_acceleration(fixed, law, x0.value, options); }
+          times.emplace_back(start, steady_seconds());
+        }
+        return times;
+      },
+      py::arg("vehicle"), py::arg("law"), py::arg("x0"), py::arg("options"), py::arg("repeats") = 1,
+      "Private (benchmark): (start, end) times [s] on the C++ steady clock of `repeats` runs of "
+      "simulate_commanded_acceleration() for a MassSpringVehicle with 2 modes, on the fixed-N "
+      "vehicle and precompiled instantiation that slosh.simulate_commanded_acceleration() uses "
+      "(the vehicle converted once, outside the timed runs).");
 
   m.def(
       "_reference_eom",
