@@ -31,6 +31,7 @@ struct EigenLuContent {
   Eigen::Index total;  ///< n plus the carried quadratures (rows solved by substitution)
   const double* matrix = nullptr;  ///< the matrix of the last setup (its passenger rows)
   bool coupled = false;  ///< some passenger row has off-diagonal entries (else x_i = b_i / a_ii)
+  Eigen::Index rows = 0;  ///< rows of the last setup's matrix: total, or n (identity passengers)
   Eigen::PartialPivLU<Matrix> lu;
   Vector work;  ///< Solution buffer (the right-hand side and solution vectors may alias).
   sunindextype last_flag = SUNLS_SUCCESS;
@@ -54,20 +55,23 @@ template <int K>
 int eigen_lu_setup(SUNLinearSolver s, SUNMatrix A) noexcept {
   auto* c = eigen_lu_content<K>(s);
   c->factored = false;
+  // The matrix is total x total, or n x n when the carried rows are the identity's.
+  const sunindextype rows = A != nullptr ? SUNDenseMatrix_Rows(A) : 0;
   if (A == nullptr || SUNMatGetID(A) != SUNMATRIX_DENSE ||
-      SUNDenseMatrix_Rows(A) != static_cast<sunindextype>(c->total) ||
-      SUNDenseMatrix_Columns(A) != static_cast<sunindextype>(c->total)) {
+      (rows != static_cast<sunindextype>(c->total) && rows != static_cast<sunindextype>(c->n)) ||
+      SUNDenseMatrix_Columns(A) != rows) {
     return eigen_lu_fail(c, SUNLS_ILL_INPUT);
   }
+  c->rows = static_cast<Eigen::Index>(rows);
   try {  // nothing below throws in normal use; a throwing eigen_assert must not escape noexcept
     // SUNDIALS dense matrices are column-major and contiguous, like Eigen's default storage;
     // the state block is the leading n x n one (outer stride total).
     const Eigen::Map<const Eigen::Matrix<double, K, K>, 0, Eigen::OuterStride<>> a(
-        SUNDenseMatrix_Data(A), c->n, c->n, Eigen::OuterStride<>(c->total));
+        SUNDenseMatrix_Data(A), c->n, c->n, Eigen::OuterStride<>(c->rows));
     c->lu.compute(a);
     c->matrix = SUNDenseMatrix_Data(A);
     c->coupled = false;
-    for (Eigen::Index i = c->n; i < c->total; ++i)
+    for (Eigen::Index i = c->n; i < c->rows; ++i)
       for (Eigen::Index j = 0; j < i; ++j) c->coupled = c->coupled || c->matrix[j * c->total + i] != 0.0;
   } catch (...) {
     return eigen_lu_fail(c, SUNLS_PACKAGE_FAIL_UNREC);
@@ -75,8 +79,8 @@ int eigen_lu_setup(SUNLinearSolver s, SUNMatrix A) noexcept {
   // Like SUNLinSol_Dense: a zero (or non-finite) pivot is a recoverable failure, reported with
   // the 1-based column, so that CVODE retries with a smaller step.
   const auto diag = c->lu.matrixLU().diagonal();
-  for (Eigen::Index j = 0; j < c->total; ++j) {
-    const double d = j < c->n ? diag(j) : c->matrix[j * c->total + j];
+  for (Eigen::Index j = 0; j < c->rows; ++j) {
+    const double d = j < c->n ? diag(j) : c->matrix[j * c->rows + j];
     if (!(std::abs(d) > 0.0) || !std::isfinite(d)) {
       c->last_flag = static_cast<sunindextype>(j + 1);
       return SUNLS_LUFACT_FAIL;
@@ -106,12 +110,18 @@ int eigen_lu_solve(SUNLinearSolver s, SUNMatrix /*A*/, N_Vector x, N_Vector b,
     sol = c->work;
     // Carried quadratures: the state does not depend on them, so the matrix is block lower
     // triangular and their rows follow by forward substitution.
-    const Eigen::Index total = c->total;
-    for (Eigen::Index i = c->n; i < total; ++i) {
+    // (With an n x n matrix their rows are the identity's: x_i = b_i, already in place when x
+    // and b alias.)
+    const Eigen::Index rows = c->rows;
+    for (Eigen::Index i = c->n; i < c->total; ++i) {
+      if (rows == c->n) {
+        xp[i] = bp[i];
+        continue;
+      }
       double r = bp[i];
       if (c->coupled)
-        for (Eigen::Index j = 0; j < i; ++j) r -= c->matrix[j * total + i] * xp[j];
-      xp[i] = r / c->matrix[i * total + i];
+        for (Eigen::Index j = 0; j < i; ++j) r -= c->matrix[j * rows + i] * xp[j];
+      xp[i] = r / c->matrix[i * rows + i];
     }
   } catch (...) {
     return eigen_lu_fail(c, SUNLS_PACKAGE_FAIL_UNREC);
@@ -176,7 +186,17 @@ SUNLinearSolver make_eigen_lu_solver(Eigen::Index n, SUNContext ctx,
 template <class P>
 SUNLinearSolver make_linear_solver(CvodeLinearSolver choice, Eigen::Index n, Eigen::Index total,
                                    N_Vector y, SUNMatrix A, SUNContext ctx) noexcept {
-  if (choice == CvodeLinearSolver::SundialsDense) return SUNLinSol_Dense(y, A, ctx);
+  if (choice == CvodeLinearSolver::SundialsDense) {
+    // SUNLinSol_Dense accepts only NVECTOR_SERIAL-like vectors at creation (it reads their ID
+    // and length, keeps nothing) and then uses N_VGetArrayPointer and N_VScale, which slosh's
+    // vector has: it is created with a serial vector of the same length.
+    if (N_VGetVectorID(y) == SUNDIALS_NVEC_SERIAL) return SUNLinSol_Dense(y, A, ctx);
+    N_Vector like = N_VNewEmpty_Serial(N_VGetLength(y), ctx);
+    if (like == nullptr) return nullptr;
+    SUNLinearSolver s = SUNLinSol_Dense(like, A, ctx);
+    N_VDestroy(like);
+    return s;
+  }
   constexpr int k = fixed_problem_size<P>();
   if constexpr (k != Eigen::Dynamic) {  // a size() other than kFixedSize: dynamic LU
     if (k == n) return make_eigen_lu_solver<k>(n, ctx, total);

@@ -337,7 +337,12 @@ class Cvode {
     }
 
     if (options_.iteration == CvodeIteration::Newton) {
-      const auto nn = static_cast<sunindextype>(total);
+      // The matrix: n x n when CVODE never forms the carried quadratures' rows (the problem's
+      // Jacobian leaves them 0, so their rows of I - gamma J are the identity's, which the Eigen
+      // LU applies itself): less of CVODE's matrix work per setup. A difference-quotient
+      // Jacobian or SUNDIALS' dense solver needs the whole (n + m) x (n + m) matrix.
+      const bool block = analytic && options_.linear_solver == CvodeLinearSolver::EigenLu;
+      const auto nn = static_cast<sunindextype>(block ? c.n : total);
       c.A.reset(SUNDenseMatrix(nn, nn, ctx));
       if (!c.A) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "SUNDenseMatrix");
       c.LS.reset(detail::make_linear_solver<P>(options_.linear_solver, c.n, total, c.y.get(),

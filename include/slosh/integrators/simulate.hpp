@@ -45,8 +45,9 @@ struct SimulationOptions {
   double slosh_bound = std::numeric_limits<double>::infinity();
   /// Integrate the work of thrust, moment and dampers alongside the state and report the
   /// energy balance (Trajectory::energy_residual, energy_balance) when the plant has one.
-  /// Costs one policy and power evaluation per step and CVODES' quadrature bookkeeping, about
-  /// 0.5 us per step (+32 % on the two-mass burn, docs/benchmarks.md). Default true.
+  /// The work rides in CVODE's state vector, its integrand computed in the same right-hand side
+  /// evaluation: it costs 3-5 % of a burn and no steps (docs/benchmarks.md section 0.7; with
+  /// CvodeVector::Serial it is a CVODES quadrature, +32 %). Default true.
   bool energy_balance = true;
 };
 

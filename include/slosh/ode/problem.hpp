@@ -89,9 +89,12 @@ concept OdeProblemWithRoots = OdeProblem<P> &&
 /// An OdeProblem that also provides quadratures: integrals Q(t) = int_t0^t q(s, x(s)) ds that
 /// the integrator carries along the solution. `p.num_quadratures()` (read once, >= 0) and
 /// `p.quadrature(t, x, q)` writing q(t, x) into the Eigen::Ref<Eigen::VectorXd> q; optionally
-/// `p.quadrature_atol()` (default 1). slosh::Cvode integrates them with CVodeQuadInit, outside
-/// the corrector (Cvode::quadratures() holds Q at time()); a closed loop integrates the power
-/// of its inputs and dampers this way (the energy balance of simulate()).
+/// `p.quadrature_atol()` (default 1) and `p.quadrature_rtol_factor()` (their relative tolerance
+/// in CVODE's error test as a multiple of rtol, default 10). slosh::Cvode carries them in its
+/// state vector behind the state (CvodeVector::Slosh; a problem with the fused form
+/// `p.rhs(t, x, xdot, q)` computes them in the same evaluation) or integrates them with
+/// CVodeQuadInit (CvodeVector::Serial); Cvode::quadratures() holds Q at time(). A closed loop
+/// integrates the power of its inputs and dampers this way (the energy balance of simulate()).
 template <class P>
 concept OdeProblemWithQuadratures = OdeProblem<P> &&
     requires(P& p, double t, const Eigen::Ref<const Eigen::VectorXd>& x,

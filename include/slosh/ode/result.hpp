@@ -71,8 +71,9 @@ using CvodeRootEvent [[deprecated("use slosh::RootEvent")]] = RootEvent;
 
 /// The energy balance of a simulate() run: the residual r(t) = E(t) - E(0) - W(t), where E is
 /// the plant's mechanical energy and W the work of thrust, gimbal moment and dampers,
-/// W(t) = int_0^t power dt, integrated by CVODES alongside the state (a quadrature evaluated at
-/// every step's corrected state). Exact solutions have r = 0: r measures the integration error.
+/// W(t) = int_0^t power dt, integrated by CVODE with the state (carried in its state vector and
+/// computed in the same right-hand side evaluation; with CvodeVector::Serial a CVODES
+/// quadrature). Exact solutions have r = 0: r measures the integration error.
 struct EnergyBalance {
   /// False when the plant has no energy() and power() (FrozenFuel), or
   /// SimulationOptions::energy_balance is off; `note`
