@@ -261,15 +261,16 @@ class ClosedLoop {
   static double quadrature_atol() { return 1e3; }
   /// Relative tolerance of the work quadrature in CVODE's error test, as a multiple of rtol.
   /// The work needs only to be as accurate as the energy the state's own error leaves, and the
-  /// error estimate of a quadrature of the power is far more pessimistic than its true error:
-  /// at 10 rtol (slosh 0.x) the work made CVODE take 10-12 % more steps at rtol 1e-6 and 1e-7
-  /// for no smaller residual. At 1e4 rtol it adds no step to the two- and four-mass burns and
-  /// one to three (of 350-1450) to the section 4.2.1 LQR burn at every rtol from 1e-6 to
-  /// 1e-10, with the same residual as at 10 rtol (docs/benchmarks.md). The control is still
-  /// needed: once the LQR burn's state settles CVODE's steps grow to minutes, and without it
-  /// (or at 3e4 rtol and rtol 1e-6) the work drifts by 0.3-0.9 %, which the energy-balance
-  /// tests catch.
-  static double quadrature_rtol_factor() { return 1e4; }
+  /// error estimate of a quadrature of the power is far more pessimistic than its true error
+  /// while the state moves: at 10 rtol (slosh 0.x) the work made CVODE take 10-12 % more steps
+  /// at rtol 1e-6 and 1e-7 for no smaller residual. At 1e3 rtol the two- and four-mass burns
+  /// take the steps they take without the balance at rtol 1e-8 to 1e-10 (bit-identical
+  /// trajectories) and -2 % to +3 % of them at 1e-6 and 1e-7, the section 4.2.1 LQR burn one
+  /// to three more (of 350-1450), with the residual of the tighter control (docs/
+  /// benchmarks.md section 0.7). The control is needed once a run's state settles and CVODE's
+  /// steps grow to minutes: uncontrolled, the LQR burn's work drifts by 0.3-0.9 %; at 1e4 rtol
+  /// one of the 200 runs of the pendulum campaign drifts by 8e-6 of its energy (at 3e3 none).
+  static double quadrature_rtol_factor() { return 1e3; }
   /// q(0) = power(x, policy(t, x)) [W].
   void quadrature(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                   Eigen::Ref<Eigen::VectorXd> q) const {
