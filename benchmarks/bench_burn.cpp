@@ -8,8 +8,8 @@
 // us_per_step, sims_per_s, rt_factor (660 s of flight per wall second) and err (normwise
 // relative error at 660 s against the rtol 1e-12 reference of the case).
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>

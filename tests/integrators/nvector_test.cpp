@@ -80,9 +80,9 @@ void check_all_operations(sunindextype n) {
   auto M = [](auto& p) { return p.mine.get(); };
   auto S = [](auto& p) { return p.serial.get(); };
   // N_VLinearSum through every special case of NVECTOR_SERIAL, and aliased outputs.
-  const double coefficients[][2] = {{1, 1},   {1, -1},  {-1, 1},  {-1, -1},   {0.3, 1},
-                                    {1, 0.3}, {-1, 0.7}, {0.7, -1}, {0.4, 0.4}, {0.4, -0.4},
-                                    {0.3, 0.9}, {0.0, 0.5}};
+  const double coefficients[][2] = {{1, 1},     {1, -1},     {-1, 1},    {-1, -1},
+                                    {0.3, 1},   {1, 0.3},    {-1, 0.7},  {0.7, -1},
+                                    {0.4, 0.4}, {0.4, -0.4}, {0.3, 0.9}, {0.0, 0.5}};
   for (const auto& ab : coefficients) {
     N_VLinearSum(ab[0], M(x), ab[1], M(y), M(z));
     N_VLinearSum(ab[0], S(x), ab[1], S(y), S(z));

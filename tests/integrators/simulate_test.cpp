@@ -499,12 +499,12 @@ TEST(EnergyBalance, CarriedWorkAddsNoStepsAndKeepsTheResidual) {
       o.energy_balance = balance;
       return o;
     };
-    const Trajectory on = simulate_commanded_acceleration(v2, law, p2.x0,
-                                                          options(true, CvodeVector::Slosh));
-    const Trajectory off = simulate_commanded_acceleration(v2, law, p2.x0,
-                                                           options(false, CvodeVector::Slosh));
-    const Trajectory serial = simulate_commanded_acceleration(
-        v2, law, p2.x0, options(false, CvodeVector::Serial));
+    const Trajectory on =
+        simulate_commanded_acceleration(v2, law, p2.x0, options(true, CvodeVector::Slosh));
+    const Trajectory off =
+        simulate_commanded_acceleration(v2, law, p2.x0, options(false, CvodeVector::Slosh));
+    const Trajectory serial =
+        simulate_commanded_acceleration(v2, law, p2.x0, options(false, CvodeVector::Serial));
     if (rtol < 1e-7) {
       EXPECT_EQ(on.stats.steps, off.stats.steps) << rtol;
       EXPECT_EQ(on.x.back(), off.x.back()) << rtol;

@@ -93,8 +93,8 @@ struct CvodeCoreBase {
     double* w = N_VGetArrayPointer(wv);
     const Eigen::Index n = self->n;
     for (Eigen::Index i = 0; i < n; ++i) {
-      const double tol =
-          self->rtol * std::abs(y[i]) + (self->atol_vector.size() > 0 ? self->atol_vector[i] : self->atol);
+      const double tol = self->rtol * std::abs(y[i]) +
+                         (self->atol_vector.size() > 0 ? self->atol_vector[i] : self->atol);
       if (!(tol > 0.0)) return -1;
       w[i] = 1.0 / tol;
     }
@@ -125,8 +125,7 @@ struct CvodeCoreBase {
       case CallbackFault::NonFiniteJacobian:
         os << "Jacobian produced a non-finite value at t = " << fault_t << " s, entry ("
            << (fault_rows > 0 ? fault_index % fault_rows : 0) << ", "
-           << (fault_rows > 0 ? fault_index / fault_rows : 0)
-           << ") = " << fault_value;
+           << (fault_rows > 0 ? fault_index / fault_rows : 0) << ") = " << fault_value;
         break;
       case CallbackFault::NonFiniteRoot:
         os << "root function produced a non-finite value at t = " << fault_t << " s, component "
@@ -254,8 +253,7 @@ struct CvodeCore : CvodeCoreBase {
       return -1;
     }
     self->fault_rows = rows;
-    return self->record_non_finite(CallbackFault::NonFiniteJacobian, t, data, rows * rows) ? -1
-                                                                                            : 0;
+    return self->record_non_finite(CallbackFault::NonFiniteJacobian, t, data, rows * rows) ? -1 : 0;
   }
 
   static int roots(sunrealtype t, N_Vector y, sunrealtype* gout,

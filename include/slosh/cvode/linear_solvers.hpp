@@ -27,10 +27,10 @@ struct EigenLuContent {
   EigenLuContent(Eigen::Index size, Eigen::Index total_size)
       : n(size), total(total_size), lu(size), work(size) {}
 
-  Eigen::Index n;      ///< the state block factored by the LU
-  Eigen::Index total;  ///< n plus the carried quadratures (rows solved by substitution)
+  Eigen::Index n;                  ///< the state block factored by the LU
+  Eigen::Index total;              ///< n plus the carried quadratures (rows solved by substitution)
   const double* matrix = nullptr;  ///< the matrix of the last setup (its passenger rows)
-  bool coupled = false;  ///< some passenger row has off-diagonal entries (else x_i = b_i / a_ii)
+  bool coupled = false;   ///< some passenger row has off-diagonal entries (else x_i = b_i / a_ii)
   Eigen::Index rows = 0;  ///< rows of the last setup's matrix: total, or n (identity passengers)
   Eigen::PartialPivLU<Matrix> lu;
   Vector work;  ///< Solution buffer (the right-hand side and solution vectors may alias).
@@ -72,7 +72,8 @@ int eigen_lu_setup(SUNLinearSolver s, SUNMatrix A) noexcept {
     c->matrix = SUNDenseMatrix_Data(A);
     c->coupled = false;
     for (Eigen::Index i = c->n; i < c->rows; ++i)
-      for (Eigen::Index j = 0; j < i; ++j) c->coupled = c->coupled || c->matrix[j * c->total + i] != 0.0;
+      for (Eigen::Index j = 0; j < i; ++j)
+        c->coupled = c->coupled || c->matrix[j * c->rows + i] != 0.0;
   } catch (...) {
     return eigen_lu_fail(c, SUNLS_PACKAGE_FAIL_UNREC);
   }

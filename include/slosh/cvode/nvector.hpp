@@ -171,7 +171,8 @@ struct NVectorOps {
 #if defined(__GNUC__)
   __attribute__((always_inline))
 #endif
-  static inline void each(F&& f, V... v) noexcept {
+  static inline void
+  each(F&& f, V... v) noexcept {
     if constexpr (K == Eigen::Dynamic) {
       f(vec(v)...);
     } else {
@@ -183,7 +184,8 @@ struct NVectorOps {
 #if defined(__GNUC__)
   __attribute__((always_inline))
 #endif
-  static inline void each_fixed(F& f, P... p) noexcept {
+  static inline void
+  each_fixed(F& f, P... p) noexcept {
     if constexpr (kEven > 0) f(Eigen::Map<Eigen::Matrix<double, kEven, 1>>(p)...);
     if constexpr (K % 2 == 1) f(Eigen::Map<Eigen::Matrix<double, 1, 1>>(p + kEven)...);
   }
@@ -261,7 +263,8 @@ struct NVectorOps {
   static sunrealtype max_norm(N_Vector x) noexcept {
     const double* xd = data(x);
     double m = 0.0;
-    for (sunindextype i = 0, n = length(x); i < n; ++i) m = std::abs(xd[i]) > m ? std::abs(xd[i]) : m;
+    for (sunindextype i = 0, n = length(x); i < n; ++i)
+      m = std::abs(xd[i]) > m ? std::abs(xd[i]) : m;
     return m;
   }
   static sunrealtype min(N_Vector x) noexcept {
@@ -318,9 +321,9 @@ struct NVectorOps {
     const double* wd = data(w);
     const double state = std::sqrt(sum_squares(xd, wd, 0, s) / static_cast<double>(s));
     if (s == n) return state;
-    const double passengers = n - s == 1 ? std::abs(xd[s] * wd[s])
-                                          : std::sqrt(sum_squares(xd, wd, s, n) /
-                                                      static_cast<double>(n - s));
+    const double passengers =
+        n - s == 1 ? std::abs(xd[s] * wd[s])
+                   : std::sqrt(sum_squares(xd, wd, s, n) / static_cast<double>(n - s));
     return std::max(state, passengers);
   }
   static sunrealtype wrms_norm_mask(N_Vector x, N_Vector w, N_Vector id) noexcept {
@@ -385,8 +388,8 @@ struct NVectorOps {
     for (int k = 0; k < nvec; ++k) nrm[k] = wrms_norm_mask(X[k], W[k], id);
     return 0;
   }
-  static int scale_add_multi_array(int nvec, int nsum, sunrealtype* a, N_Vector* X,
-                                   N_Vector** Y, N_Vector** Z) noexcept {
+  static int scale_add_multi_array(int nvec, int nsum, sunrealtype* a, N_Vector* X, N_Vector** Y,
+                                   N_Vector** Z) noexcept {
     for (int i = 0; i < nvec; ++i)
       for (int j = 0; j < nsum; ++j) linear_sum(a[j], X[i], 1.0, Y[j][i], Z[j][i]);
     return 0;

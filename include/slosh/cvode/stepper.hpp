@@ -395,8 +395,7 @@ class Cvode {
         if (!c.yq) fail_setup(CV_MEM_FAIL, "CV_MEM_FAIL", "N_VMake_Serial");
         check(CVodeQuadInit(mem, &Core::quadrature, c.yq.get()), "CVodeQuadInit");
         check(CVodeSetQuadErrCon(mem, SUNTRUE), "CVodeSetQuadErrCon");
-        check(CVodeQuadSStolerances(mem, qfactor * options_.rtol, qatol),
-              "CVodeQuadSStolerances");
+        check(CVodeQuadSStolerances(mem, qfactor * options_.rtol, qatol), "CVodeQuadSStolerances");
       }
     }
 

@@ -290,7 +290,9 @@ class ClosedLoop {
           auto& terms = workspace(local);
           plant_->compute(x, terms);
           const auto u = policy_(t, x, std::as_const(terms));
-          if constexpr (requires { plant_->derivative_and_power(std::as_const(terms), x, u, xdot); }) {
+          if constexpr (requires {
+                          plant_->derivative_and_power(std::as_const(terms), x, u, xdot);
+                        }) {
             q(0) = plant_->derivative_and_power(std::as_const(terms), x, u, xdot);
           } else {
             plant_->derivative(terms, x, u, xdot);
