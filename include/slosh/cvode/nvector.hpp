@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <new>
 
 #include <Eigen/Core>
 
@@ -65,21 +64,22 @@ struct NVectorOps {
     N_Vector v = N_VNewEmpty(ctx);
     if (v == nullptr) return nullptr;
     install(v);
-    auto* c = new (std::nothrow) NVectorContent;
-    if (c == nullptr) {
+    // Plain new/delete (not the nothrow forms), so that a program that replaces the global
+    // operator new and delete (an allocation-counting test) allocates and frees through the
+    // same pair.
+    NVectorContent* c = nullptr;
+    try {
+      c = new NVectorContent;
+      c->length = len;
+      c->states = n_states;
+      if (allocate) {
+        c->data = new double[static_cast<std::size_t>(len)]();
+        c->owned = true;
+      }
+    } catch (...) {
+      delete c;
       N_VFreeEmpty(v);
       return nullptr;
-    }
-    c->length = len;
-    c->states = n_states;
-    if (allocate) {
-      c->data = new (std::nothrow) double[static_cast<std::size_t>(len)]();
-      if (c->data == nullptr) {
-        delete c;
-        N_VFreeEmpty(v);
-        return nullptr;
-      }
-      c->owned = true;
     }
     v->content = c;
     return v;
