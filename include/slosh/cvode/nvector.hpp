@@ -160,25 +160,39 @@ struct NVectorOps {
 
   // --- elementwise operations (the arithmetic of NVECTOR_SERIAL) ----------------------------
 
-  using Vec = Eigen::Matrix<double, K, 1>;
-  /// The entries as an Eigen vector (fixed size for fixed K).
-  static Eigen::Map<Vec> vec(N_Vector v) noexcept { return {data(v), length(v)}; }
+#if defined(__OPTIMIZE__)
+  static constexpr bool kPlainLoops = false;
+#else
+  // Unoptimized builds (the sanitizer preset's -O0) run Eigen's expression templates as
+  // thousands of uninlined calls per operation: there, one plain loop of the same arithmetic
+  // (the same entries, the same bits) runs the vector at NVECTOR_SERIAL's speed.
+  static constexpr bool kPlainLoops = true;
+#endif
 
-  /// Applies `f` to the vectors' entries as Eigen maps: for fixed K, first to the leading
-  /// even-length block (unrolled packet code), then, for odd K (a state of even size plus one
-  /// carried quadrature), to the last entry; for dynamic K to the whole vectors.
+  /// Applies `f` to the vectors' entries: with optimization, to Eigen array maps (for fixed K,
+  /// first the leading even-length block, unrolled packet code, then for odd K, a state of
+  /// even size plus one carried quadrature, the last entry; for dynamic K the whole vectors);
+  /// without, to each entry in turn. `f` is written once for both (array and scalar
+  /// arithmetic, entry by entry, round alike).
   template <class F, class... V>
 #if defined(__GNUC__)
   __attribute__((always_inline))
 #endif
   static inline void
-  each(F&& f, V... v) noexcept {
-    if constexpr (K == Eigen::Dynamic) {
-      f(vec(v)...);
+  each(F&& f, N_Vector first, V... v) noexcept {
+    if constexpr (kPlainLoops) {
+      double* z = data(first);
+      for (sunindextype i = 0, n = length(first); i < n; ++i) f(z[i], data(v)[i]...);
+    } else if constexpr (K == Eigen::Dynamic) {
+      f(arr(first), arr(v)...);
     } else {
       constexpr int kEven = K - K % 2;
-      each_fixed<kEven>(f, data(v)...);
+      each_fixed<kEven>(f, data(first), data(v)...);
     }
+  }
+  /// The entries as an Eigen array (fixed size for fixed K).
+  static Eigen::Map<Eigen::Array<double, K, 1>> arr(N_Vector v) noexcept {
+    return {data(v), length(v)};
   }
   template <int kEven, class F, class... P>
 #if defined(__GNUC__)
@@ -186,36 +200,49 @@ struct NVectorOps {
 #endif
   static inline void
   each_fixed(F& f, P... p) noexcept {
-    if constexpr (kEven > 0) f(Eigen::Map<Eigen::Matrix<double, kEven, 1>>(p)...);
-    if constexpr (K % 2 == 1) f(Eigen::Map<Eigen::Matrix<double, 1, 1>>(p + kEven)...);
+    if constexpr (kEven > 0) f(Eigen::Map<Eigen::Array<double, kEven, 1>>(p)...);
+    if constexpr (K % 2 == 1) f(Eigen::Map<Eigen::Array<double, 1, 1>>(p + kEven)...);
   }
 
   static void linear_sum(sunrealtype a, N_Vector x, sunrealtype b, N_Vector y,
                          N_Vector z) noexcept {
     if (a == b) {  // VScaleSum (a = b = 1 is VSum: the same bits)
-      each([a](auto zv, auto xv, auto yv) { zv = a * (xv + yv); }, z, x, y);
+      each([a](auto&& zv, auto xv, auto yv) { zv = a * (xv + yv); }, z, x, y);
     } else if (a == -b) {  // VScaleDiff (a = 1, b = -1 and a = -1, b = 1 are VDiff: the same)
-      each([a](auto zv, auto xv, auto yv) { zv = a * (xv - yv); }, z, x, y);
+      each([a](auto&& zv, auto xv, auto yv) { zv = a * (xv - yv); }, z, x, y);
     } else {  // the general case; axpy and VLin1/VLin2 (a or b = +-1) round alike
-      each([a, b](auto zv, auto xv, auto yv) { zv = a * xv + b * yv; }, z, x, y);
+      each([a, b](auto&& zv, auto xv, auto yv) { zv = a * xv + b * yv; }, z, x, y);
     }
   }
   static void constant(sunrealtype c, N_Vector z) noexcept {
-    each([c](auto zv) { zv.setConstant(c); }, z);
+    if constexpr (kPlainLoops) {
+      std::fill_n(data(z), length(z), c);
+    } else {
+      arr(z).setConstant(c);
+    }
   }
   static void prod(N_Vector x, N_Vector y, N_Vector z) noexcept {
-    vec(z) = vec(x).cwiseProduct(vec(y));
+    each([](auto&& zv, auto xv, auto yv) { zv = xv * yv; }, z, x, y);
   }
   static void div(N_Vector x, N_Vector y, N_Vector z) noexcept {
-    vec(z) = vec(x).cwiseQuotient(vec(y));
+    each([](auto&& zv, auto xv, auto yv) { zv = xv / yv; }, z, x, y);
   }
   static void scale(sunrealtype c, N_Vector x, N_Vector z) noexcept {
-    each([c](auto zv, auto xv) { zv = c * xv; }, z, x);
+    each([c](auto&& zv, auto xv) { zv = c * xv; }, z, x);
   }
-  static void abs(N_Vector x, N_Vector z) noexcept { vec(z) = vec(x).cwiseAbs(); }
-  static void inv(N_Vector x, N_Vector z) noexcept { vec(z) = vec(x).cwiseInverse(); }
+  static void abs(N_Vector x, N_Vector z) noexcept {
+    each(
+        [](auto&& zv, auto xv) {
+          using std::abs;
+          zv = abs(xv);
+        },
+        z, x);
+  }
+  static void inv(N_Vector x, N_Vector z) noexcept {
+    each([](auto&& zv, auto xv) { zv = 1.0 / xv; }, z, x);
+  }
   static void add_const(N_Vector x, sunrealtype b, N_Vector z) noexcept {
-    vec(z) = vec(x).array() + b;
+    each([b](auto&& zv, auto xv) { zv = xv + b; }, z, x);
   }
   static void compare(sunrealtype c, N_Vector x, N_Vector z) noexcept {
     const double* xd = data(x);
@@ -348,11 +375,11 @@ struct NVectorOps {
     for (int k = 1; k < nvec; ++k) {  // N_VLinearSum(c, x, 1, z, z) is an axpy in place
       const double ck = c[k];
       if (ck == 1.0) {
-        each([](auto zv, auto xv) { zv += xv; }, z, X[k]);
+        each([](auto&& zv, auto xv) { zv += xv; }, z, X[k]);
       } else if (ck == -1.0) {
-        each([](auto zv, auto xv) { zv -= xv; }, z, X[k]);
+        each([](auto&& zv, auto xv) { zv -= xv; }, z, X[k]);
       } else {
-        each([ck](auto zv, auto xv) { zv += ck * xv; }, z, X[k]);
+        each([ck](auto&& zv, auto xv) { zv += ck * xv; }, z, X[k]);
       }
     }
     return 0;
