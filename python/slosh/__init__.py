@@ -69,6 +69,7 @@ _CVODE_FIELDS = (
     "atol",
     "max_steps",
     "max_order",
+    "stability_limit_detection",
     "initial_step",
     "max_step",
     "stop_at_root",
@@ -207,7 +208,8 @@ def simulate(vehicle, policy, x0, t_final=None, *, events=(), **options):
     Options (keywords; defaults are the C++ library's): rtol (1e-8), atol (1e-10), atol_vector,
     method ('bdf' | 'adams'), iteration ('newton' | 'fixed_point'), jacobian ('auto' | 'analytic'
     | 'difference_quotient'), linear_solver ('eigen_lu' | 'sundials_dense'), max_steps (100000
-    per output interval), max_order, initial_step, max_step [s], stop_at_root; output: one of
+    per output interval), max_order, stability_limit_detection (False), initial_step, max_step
+    [s], stop_at_root; output: one of
     dt [s], count (intervals; default 1000), output_times [s], every_step=True; slosh_bound (m or
     rad), energy_balance (True); or options= a SimulationOptions / CvodeOptions to start from.
 

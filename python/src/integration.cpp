@@ -201,6 +201,8 @@ void bind_integration(py::module_& m) {
       .def_readwrite("max_steps", &CvodeOptions::max_steps,
                      "maximum internal steps between two output times, default 100000")
       .def_readwrite("max_order", &CvodeOptions::max_order, "maximum method order, 0 = default")
+      .def_readwrite("stability_limit_detection", &CvodeOptions::stability_limit_detection,
+                     "BDF stability-limit detection (default False)")
       .def_readwrite("initial_step", &CvodeOptions::initial_step, "initial step [s], 0 = estimated")
       .def_readwrite("max_step", &CvodeOptions::max_step, "maximum step [s], 0 = unlimited")
       .def_readwrite("stop_time", &CvodeOptions::stop_time, "final time [s] (must be set)")
@@ -259,6 +261,9 @@ void bind_integration(py::module_& m) {
       .def_readonly("quadrature_evals", &IntegratorStats::quadrature_evals)
       .def_readonly("root_events", &IntegratorStats::root_events)
       .def_readonly("warnings", &IntegratorStats::warnings)
+      .def_readonly("stability_limit_order_reductions",
+                    &IntegratorStats::stability_limit_order_reductions,
+                    "order reductions by BDF stability-limit detection")
       .def_readonly("last_step", &IntegratorStats::last_step, "[s]")
       .def_readonly("last_order", &IntegratorStats::last_order)
       .def_readonly("current_time", &IntegratorStats::current_time, "[s]")

@@ -255,6 +255,29 @@ TEST(cvode, StiffProblemBdfTakesFarFewerStepsThanAdams) {
   EXPECT_NEAR(bdf.x.back()[1], slow, 1e-8);
 }
 
+// Stability-limit detection reaches CVODE (its counter moves only when it is on) and keeps the
+// solution. A damped oscillator (zeta = 0.05) that has decayed below atol is where BDF's steps
+// at orders 3-5 grow to the formulas' stability limit on the complex pair: there CVODE's
+// detection lowers the order (9 times here at rtol 1e-6; independent of slosh's models).
+TEST(cvode, StabilityLimitDetectionLowersTheOrderOnlyWhenAsked) {
+  const Oscillator p{.omega = 2.0, .zeta = 0.05};
+  Vec x0(2);
+  x0 << 1.0, 0.0;
+  CvodeOptions opts{
+      .rtol = 1e-6, .atol = 1e-8, .stop_time = 200.0, .output = OutputGrid{.count = 4}};
+  const slosh::Trajectory off = slosh::simulate_collect(p, 0.0, x0, opts);
+  opts.stability_limit_detection = true;
+  const slosh::Trajectory on = slosh::simulate_collect(p, 0.0, x0, opts);
+  EXPECT_EQ(off.stats.stability_limit_order_reductions, 0);
+  EXPECT_GT(on.stats.stability_limit_order_reductions, 0);
+  EXPECT_NE(on.stats.steps, off.stats.steps);  // a different step sequence, both accurate:
+  for (std::size_t k = 0; k < on.t.size(); ++k) {
+    const Vec exact = p.exact(on.t[k]);
+    EXPECT_LT((on.x[k] - exact).lpNorm<Eigen::Infinity>(), 1e-5) << "t = " << on.t[k];
+    EXPECT_LT((off.x[k] - exact).lpNorm<Eigen::Infinity>(), 1e-5) << "t = " << off.t[k];
+  }
+}
+
 TEST(cvode, StatisticsAreConsistent) {
   const Oscillator p;
   Cvode cvode(p, 0.0, initial(), CvodeOptions{.stop_time = 5.0, .output = OutputGrid{.dt = 0.3}});
@@ -590,6 +613,9 @@ TEST(cvode, InvalidInputIsRejectedNamingTheField) {
   expect_invalid(make(CvodeOptions{.atol_vector = Vec::Constant(2, -1.0)}), "atol_vector[0]");
   expect_invalid(make(CvodeOptions{.max_steps = 0}), "max_steps");
   expect_invalid(make(CvodeOptions{.max_order = 6}), "max_order");
+  expect_invalid(
+      make(CvodeOptions{.method = CvodeMethod::Adams, .stability_limit_detection = true}),
+      "stability_limit_detection = 1: applies to the Bdf method only");
   expect_invalid(make(CvodeOptions{.initial_step = -1.0}), "initial_step");
   expect_invalid(make(CvodeOptions{.max_step = std::nan("")}), "max_step");
   expect_invalid(make(CvodeOptions{.stop_time = -1.0}), "stop_time");

@@ -46,6 +46,7 @@ struct CvodeCoreBase {
   /// True when `y` is slosh's N_Vector with its own storage (x and q are copies of its entries,
   /// refreshed by sync()); false for NVECTOR_SERIAL, which wraps `x` itself.
   bool own_vector = false;
+  bool stability_limit_detection = false;  ///< CVodeSetStabLimDet was called (its counter).
   Eigen::VectorXd x;  ///< State at the integrator's time (NVECTOR_SERIAL: `y` wraps it).
   Eigen::VectorXd q;  ///< Quadratures at that time (`yq` wraps it for CVODES' quadratures).
 

@@ -82,6 +82,13 @@ struct CvodeOptions {
   /// Maximum method order: 0 = CVODE default (5 for Bdf, 12 for Adams); else 1..5 (Bdf) or
   /// 1..12 (Adams). Default 0.
   int max_order = 0;
+  /// BDF stability-limit detection (CVodeSetStabLimDet): at orders 3..5 CVODE watches the
+  /// Nordsieck history for the growth that marks a step limited by the BDF formula's stability
+  /// on a lightly damped oscillatory mode rather than by accuracy, and lowers the order (the
+  /// count: IntegratorStats::stability_limit_order_reductions). Bdf only. Default false: it
+  /// saves steps where a lightly damped slosh mode is tracked loosely, but costs per step and
+  /// error elsewhere (docs/benchmarks.md section 0.8 measures where it pays).
+  bool stability_limit_detection = false;
   /// Initial step size [s]: 0 = estimated by CVODE; else finite and > 0. Default 0.
   double initial_step = 0.0;
   /// Maximum step size [s]: 0 = unlimited; else finite and > 0. Default 0.
@@ -126,6 +133,10 @@ inline void validate_options_static(const CvodeOptions& o) {
     throw_invalid("max_order", o.max_order,
                   o.method == CvodeMethod::Bdf ? "must be 0 (default) or 1..5 for Bdf"
                                                : "must be 0 (default) or 1..12 for Adams");
+  }
+  if (o.stability_limit_detection && o.method != CvodeMethod::Bdf) {
+    throw_invalid("stability_limit_detection", 1.0,
+                  "applies to the Bdf method only (CVodeSetStabLimDet): set it false for Adams");
   }
   require_non_negative("initial_step", o.initial_step);
   require_non_negative("max_step", o.max_step);

@@ -39,6 +39,10 @@ inline IntegratorStats cvode_counters(const CvodeCoreBase& core, double t) {
   } else if (core.num_quad > 0) {
     check(CVodeGetQuadNumRhsEvals(mem, &s.quadrature_evals), "CVodeGetQuadNumRhsEvals");
   }
+  if (core.stability_limit_detection) {
+    check(CVodeGetNumStabLimOrderReds(mem, &s.stability_limit_order_reductions),
+          "CVodeGetNumStabLimOrderReds");
+  }
   check(CVodeGetLastStep(mem, &s.last_step), "CVodeGetLastStep");
   check(CVodeGetLastOrder(mem, &s.last_order), "CVodeGetLastOrder");
   check(CVodeGetCurrentTime(mem, &s.current_time), "CVodeGetCurrentTime");

@@ -365,6 +365,10 @@ class Cvode {
 
     check(CVodeSetMaxNumSteps(mem, options_.max_steps), "CVodeSetMaxNumSteps");
     if (options_.max_order > 0) check(CVodeSetMaxOrd(mem, options_.max_order), "CVodeSetMaxOrd");
+    if (options_.stability_limit_detection) {  // Bdf only (validated)
+      check(CVodeSetStabLimDet(mem, SUNTRUE), "CVodeSetStabLimDet");
+      c.stability_limit_detection = true;
+    }
     if (options_.initial_step > 0.0) {
       check(CVodeSetInitStep(mem, options_.initial_step), "CVodeSetInitStep");
     }

@@ -41,9 +41,12 @@ struct IntegratorStats {
   long quadrature_evals = 0;                ///< Quadrature evaluations (e.g. the power).
   long root_events = 0;                     ///< Root events returned by CVODE.
   long warnings = 0;                        ///< CVODE warnings (captured, not printed).
-  double last_step = 0.0;                   ///< Size of the last accepted step [s].
-  int last_order = 0;                       ///< Method order of the last accepted step.
-  double current_time = 0.0;                ///< CVODE's internal time tn [s] (may exceed time()).
+  /// Order reductions by BDF stability-limit detection (CvodeOptions::stability_limit_detection;
+  /// CVodeGetNumStabLimOrderReds), 0 without it.
+  long stability_limit_order_reductions = 0;
+  double last_step = 0.0;     ///< Size of the last accepted step [s].
+  int last_order = 0;         ///< Method order of the last accepted step.
+  double current_time = 0.0;  ///< CVODE's internal time tn [s] (may exceed time()).
   /// Wall-clock time spent advancing the integrator (its step_to() and step(), which
   /// integrate_times() calls) [s]; the time spent in observers is not included.
   double wall_time_seconds = 0.0;
