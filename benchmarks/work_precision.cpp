@@ -2,7 +2,10 @@
 // Work-precision data: error at t = 660 s against a very tight reference (rtol 1e-12,
 // atol 1e-14) versus wall time, over rtol = 1e-4 .. 1e-10 (atol = 1e-2 rtol, the ratio of the
 // CvodeOptions defaults), for BDF / Adams, AD / difference-quotient Jacobian, library /
-// plain-SUNDIALS baseline. Writes CSV (see docs/benchmarks.md); plotted by work_precision.gp.
+// plain-SUNDIALS baseline; and two candidate defaults of issue #25 (BDF, AD): the slosh
+// coordinates and rates at atol = rtol (in m, m/s or rad, rad/s: a unit scale instead of
+// 1e-2), without and with stability-limit detection (impl library_slosh_atol and
+// library_slosh_atol_stald). Writes CSV (see docs/benchmarks.md); plotted by work_precision.gp.
 //
 // Usage: work_precision [out.csv] [repeats]   (defaults: work_precision.csv, 3; the wall time
 // is the best of `repeats` runs, made round-robin over the methods)
@@ -31,13 +34,23 @@ struct Point {
   long steps = 0, rhs = 0, jac = 0;
 };
 
-Point run_library_point(Case c, CvodeMethod m, CvodeJacobian j, double rtol, int repeats) {
+enum class Variant { kDefaults, kSloshAtol, kSloshAtolStald };
+
+Point run_library_point(Case c, CvodeMethod m, CvodeJacobian j, double rtol, int repeats,
+                        Variant v = Variant::kDefaults) {
   CvodeOptions o = burn_options();
   o.method = m;
   o.jacobian = j;
   o.rtol = rtol;
   o.atol = 1e-2 * rtol;
   o.max_steps = 10'000'000;
+  if (v != Variant::kDefaults) {  // [rigid states | coordinates | rates]: 4 + 2 n entries
+    const Eigen::Index size = initial_state(c).size(), n = (size - 4) / 2;
+    Eigen::VectorXd atol = Eigen::VectorXd::Constant(size, o.atol);
+    atol.segment(4, 2 * n).setConstant(rtol);
+    o.atol_vector = atol;
+    o.stability_limit_detection = v == Variant::kSloshAtolStald;
+  }
   Point p;
   for (int r = 0; r < repeats; ++r) {
     const LibraryRun run = run_library(c, o);
@@ -127,13 +140,17 @@ int main(int argc, char** argv) {
     const char* impl;
     CvodeMethod method;
     CvodeJacobian jacobian;
+    Variant variant = Variant::kDefaults;
   };
-  const Method methods[] = {{"library", CvodeMethod::Bdf, CvodeJacobian::Auto},
-                            {"library", CvodeMethod::Bdf, CvodeJacobian::DifferenceQuotient},
-                            {"library", CvodeMethod::Adams, CvodeJacobian::Auto},
-                            {"library", CvodeMethod::Adams, CvodeJacobian::DifferenceQuotient},
-                            {"baseline", CvodeMethod::Bdf, CvodeJacobian::DifferenceQuotient},
-                            {"baseline", CvodeMethod::Adams, CvodeJacobian::DifferenceQuotient}};
+  const Method methods[] = {
+      {"library", CvodeMethod::Bdf, CvodeJacobian::Auto},
+      {"library", CvodeMethod::Bdf, CvodeJacobian::DifferenceQuotient},
+      {"library", CvodeMethod::Adams, CvodeJacobian::Auto},
+      {"library", CvodeMethod::Adams, CvodeJacobian::DifferenceQuotient},
+      {"library_slosh_atol", CvodeMethod::Bdf, CvodeJacobian::Auto, Variant::kSloshAtol},
+      {"library_slosh_atol_stald", CvodeMethod::Bdf, CvodeJacobian::Auto, Variant::kSloshAtolStald},
+      {"baseline", CvodeMethod::Bdf, CvodeJacobian::DifferenceQuotient},
+      {"baseline", CvodeMethod::Adams, CvodeJacobian::DifferenceQuotient}};
   constexpr std::size_t kMethods = std::size(methods);
   constexpr std::size_t kRtols = std::size(rtols);
   for (Case c : {Case::kTwoMass, Case::kPendulumLqr}) {
@@ -144,8 +161,9 @@ int main(int argc, char** argv) {
           const Method& m = methods[k];
           const bool baseline = std::string(m.impl) == "baseline";
           if (baseline && c != Case::kTwoMass) continue;  // the baseline exists for case (a) only
-          const Point p = baseline ? run_baseline_point(m.method == CvodeMethod::Adams, rtols[r], 1)
-                                   : run_library_point(c, m.method, m.jacobian, rtols[r], 1);
+          const Point p = baseline
+                              ? run_baseline_point(m.method == CvodeMethod::Adams, rtols[r], 1)
+                              : run_library_point(c, m.method, m.jacobian, rtols[r], 1, m.variant);
           if (rep == 0 || p.seconds < best[k][r].seconds) best[k][r] = p;
         }
       }

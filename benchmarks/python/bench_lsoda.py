@@ -233,6 +233,21 @@ def power_fit(runs):
     return float(a), float(b), len(pts)
 
 
+def write_csv(path, lib, ls, lsoda_jac):
+    """Rows in work_precision's CSV format (benchmarks/work_precision.cpp), median times."""
+    rows = ["case,impl,method,jacobian,rtol,atol,error,ms,steps,rhs,jac"]
+    for impl, method, jac, runs in (("library_in_python_process", "bdf", "ad", lib),
+                                    ("lsoda", "lsoda", lsoda_jac, ls)):
+        for d in runs.values():
+            if impl == "lsoda" and not d["ok"]:
+                continue
+            rows.append(f"two_mass,{impl},{method},{jac},{d['rtol']:.6g},{1e-2 * d['rtol']:.6g},"
+                        f"{d['err']:.6g},{d['median_ms']:.6g},{d['steps']},{d['rhs']},{d['jac']}")
+    with open(path, "w") as f:
+        f.write("\n".join(rows) + "\n")
+    print(f"wrote {path}")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=5, help="interleaved repetitions (median)")
@@ -242,6 +257,9 @@ def main(argv=None):
                     help="bench_burn binary for the cross-check ('' to skip)")
     ap.add_argument("--smoke", action="store_true", help="one quick run each, no timing claims")
     ap.add_argument("--json", help="also write the results to this file")
+    ap.add_argument("--csv", help="also write LSODA's and the library's runs as rows of "
+                    "work_precision's CSV (case,impl,method,jacobian,rtol,atol,error,ms,steps,"
+                    "rhs,jac; impl 'lsoda' and 'library_in_python_process'), for the diagram")
     args = ap.parse_args(argv)
     if args.smoke:
         return smoke()
@@ -406,6 +424,8 @@ def main(argv=None):
           f"LSODA / library at the library's rtol-1e-8 error {e8:.2e}: {fit_ratio:.2f}")
     print(f"\nload: {load_start} at the start, {load_end} at the end")
 
+    if args.csv:
+        write_csv(args.csv, lib, ls, "ad" if use_jac else "dq")
     if args.json:
         def keyed(dd):
             return {f"{k:.3g}" if isinstance(k, float) else str(k): v for k, v in dd.items()}
