@@ -9,6 +9,7 @@
 // relative error at 660 s against the rtol 1e-12 reference of the case).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -275,13 +276,22 @@ void kernel_state_size_check(benchmark::State& st) {
 /// The same comparison over 32 dispersed initial slosh states (dispersed_states(), seed 2024):
 /// one simulation of the two-mass burn is a coin flip of about +-3 % in step count (the ~100
 /// discontinuities of the ideal mode's a_x, where the gimbal angle becomes (in)feasible, make
-/// the step sequence sensitive to rounding), so the ensemble average is the fairer ratio.
-void library_vs_baseline_dispersed(benchmark::State& st, const CvodeOptions& o) {
-  const BaselineConfig b = baseline_config(o);
+/// the step sequence sensitive to rounding), so the ensemble average is the fairer ratio. So
+/// is the ensemble's error: each run's error at 660 s against its own rtol-1e-12 reference
+/// (computed before the timing), as the geometric mean and the largest over the 32 runs.
+/// `o` are the library's options, `base_options` the baseline's (the defaults: rtol 1e-8).
+void library_vs_baseline_dispersed(benchmark::State& st, const CvodeOptions& o,
+                                   const CvodeOptions& base_options) {
+  const BaselineConfig b = baseline_config(base_options);
   const std::vector<Eigen::VectorXd> x0 = dispersed_states(Case::kTwoMass, 32);
+  std::vector<Eigen::VectorXd> refs;
+  for (const Eigen::VectorXd& x : x0) refs.push_back(reference_state(Case::kTwoMass, x));
   Totals lib, base;
   double worst_diff = 0.0;
+  double log_err_lib = 0.0, log_err_base = 0.0, max_err_lib = 0.0, max_err_base = 0.0;
   for (auto _ : st) {
+    log_err_lib = log_err_base = max_err_lib = max_err_base = 0.0;
+    std::size_t k = 0;
     double total = 0.0;
     for (const Eigen::VectorXd& x : x0) {
       const LibraryRun l = run_library(Case::kTwoMass, o, x);
@@ -291,9 +301,21 @@ void library_vs_baseline_dispersed(benchmark::State& st, const CvodeOptions& o) 
       lib.add(l.seconds, l.stats.steps, l.stats.total_rhs_evals, l.stats.jac_evals);
       base.add(s, r.steps, r.rhs_evals + r.lin_rhs_evals, r.jac_evals);
       worst_diff = std::max(worst_diff, relative_error(l.x, baseline_state(r)));
+      const double el = relative_error(l.x, refs[k]),
+                   eb = relative_error(baseline_state(r), refs[k]);
+      ++k;
+      log_err_lib += std::log(el);
+      log_err_base += std::log(eb);
+      max_err_lib = std::max(max_err_lib, el);
+      max_err_base = std::max(max_err_base, eb);
     }
     st.SetIterationTime(total);
   }
+  const double runs = static_cast<double>(x0.size());
+  st.counters["err_lib_geomean"] = std::exp(log_err_lib / runs);
+  st.counters["err_base_geomean"] = std::exp(log_err_base / runs);
+  st.counters["err_lib_max"] = max_err_lib;
+  st.counters["err_base_max"] = max_err_base;
   st.counters["ratio"] = lib.seconds / base.seconds;
   st.counters["lib_ms"] = 1e3 * lib.seconds / lib.sims;
   st.counters["base_ms"] = 1e3 * base.seconds / base.sims;
@@ -328,9 +350,22 @@ int register_all() {
       ->UseManualTime()
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("burn/two_mass/library_vs_baseline/dispersed",
-                               library_vs_baseline_dispersed, base)
+                               library_vs_baseline_dispersed, base, base)
       ->UseManualTime()
       ->Unit(benchmark::kMillisecond);
+  // At equal or smaller error: the library at tighter tolerances against the baseline at its
+  // rtol 1e-8 (atol 1e-2 rtol for the library, as everywhere).
+  for (const double rtol : {8e-9, 6e-9, 4e-9}) {
+    CvodeOptions tight = base;
+    tight.rtol = rtol;
+    tight.atol = 1e-2 * rtol;
+    char name[96];
+    std::snprintf(name, sizeof name,
+                  "burn/two_mass/library_vs_baseline/dispersed/library_rtol:%.0e", rtol);
+    benchmark::RegisterBenchmark(name, library_vs_baseline_dispersed, tight, base)
+        ->UseManualTime()
+        ->Unit(benchmark::kMillisecond);
+  }
   add("burn/four_mass/library", library_burn, Case::kFourMass, base);
   add("burn/pendulum_lqr/library", library_burn, Case::kPendulumLqr, base);
 

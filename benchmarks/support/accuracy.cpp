@@ -4,15 +4,17 @@
 namespace slosh::bench {
 namespace {
 
-Eigen::VectorXd compute_reference(Case c) {
+Eigen::VectorXd compute_reference(Case c) { return reference_state(c, initial_state(c)); }
+
+}  // namespace
+
+Eigen::VectorXd reference_state(Case c, const Eigen::VectorXd& x0) {
   CvodeOptions o = burn_options();
   o.rtol = kReferenceRtol;
   o.atol = kReferenceAtol;
   o.max_steps = 10'000'000;
-  return run_library(c, o).x;
+  return run_library(c, o, x0).x;
 }
-
-}  // namespace
 
 const Eigen::VectorXd& reference_state(Case c) {
   switch (c) {

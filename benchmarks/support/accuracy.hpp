@@ -23,4 +23,8 @@ inline double relative_error(const Eigen::VectorXd& x, const Eigen::VectorXd& re
 /// (computed once, thread-safe).
 const Eigen::VectorXd& reference_state(Case c);
 
+/// The library's reference state at 660 s for the case from the initial state x0 (computed on
+/// each call: about 60 ms for the two-mass case).
+Eigen::VectorXd reference_state(Case c, const Eigen::VectorXd& x0);
+
 }  // namespace slosh::bench
