@@ -201,6 +201,18 @@ def test_output_schedules_options_and_events(pendulum):
     assert bounded.out_of_bounds_samples() > 0 and bounded.first_out_of_bounds_time == 0.0
 
 
+def test_stability_limit_detection_reaches_cvode(pendulum):
+    v, x0 = pendulum
+    assert slosh.simulation_options(1.0).cvode.stability_limit_detection is False
+    assert slosh.simulation_options(1.0, stability_limit_detection=True).cvode.stability_limit_detection
+    tr = slosh.simulate(v, slosh.FixedInputs(), x0, 3.0, stability_limit_detection=True)
+    assert tr.stats.stability_limit_order_reductions >= 0
+    # the C++ validation sees the field: refused with Adams, naming it
+    with pytest.raises(slosh.ValidationError, match="stability_limit_detection = 1: applies to the Bdf"):
+        slosh.simulate(v, slosh.FixedInputs(), x0, 1.0, method="adams",
+                       stability_limit_detection=True)
+
+
 def test_state_space_models(pendulum):
     v, _ = pendulum
     x = np.zeros(6)
