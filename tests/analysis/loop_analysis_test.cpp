@@ -206,6 +206,98 @@ TEST(LoopMargins, IntegratorAndUndefinedCases) {
   EXPECT_THROW((void)loop_margins(mimo), std::invalid_argument);
 }
 
+// Crossovers outside the frequency grid (1e-3 .. 1e3 rad/s), found by the whole-axis search:
+// - k / (s (s + 1)) with k = 1e-5: |L| = 1 at w^2 = (sqrt(1 + 4 k^2) - 1) / 2 (about 1e-5;
+//   computed as 2 k^2 / (sqrt(1 + 4 k^2) + 1)),
+//   PM = 90 deg - atan(w);
+// - K / (s + 1) with K = 1e4: |L| = 1 at w = sqrt(K^2 - 1), PM = 180 deg - atan(w);
+// - 2 a^3 / (s + a)^3 with a = 1e3: arg L = -180 deg at w = sqrt(3) a, where |L| = 2 a^3 / (2 a)^3
+//   = 1/4 (GM = 4).
+// With a time scale of 660 s the first is labelled slower than the burn, and the margins within
+// the time scale have no phase margin.
+TEST(LoopMargins, CrossoversBelowAndAboveTheGridAreFound) {
+  const double k = 1e-5;
+  const LoopMargins slow = loop_margins(poles_siso(k, {0.0, -1.0}));
+  ASSERT_TRUE(slow.classical_defined) << slow.undefined_reason;
+  ASSERT_EQ(slow.gain_crossovers.size(), 1u);
+  const double w1 =
+      std::sqrt(2.0 * k * k / (std::sqrt(1.0 + 4.0 * k * k) + 1.0));  // no cancellation
+  const double pm1 = 90.0 - std::atan(w1) * 180.0 / kPi;
+  EXPECT_NEAR(slow.phase_margin_omega / w1, 1.0, 1e-9);
+  EXPECT_NEAR(slow.phase_margin_deg, pm1, 1e-7);
+  EXPECT_NEAR(slow.delay_margin, pm1 * kPi / 180.0 / w1, 1e-6 * slow.delay_margin);
+  EXPECT_FALSE(slow.gain_crossovers[0].slower_than_time_scale);  // no time scale given
+  EXPECT_EQ(slow.within_time_scale.phase_margin_deg, slow.phase_margin_deg);
+  MarginOptions burn;
+  burn.time_scale = 660.0;
+  const LoopMargins labelled = loop_margins(poles_siso(k, {0.0, -1.0}), burn);
+  ASSERT_EQ(labelled.gain_crossovers.size(), 1u);
+  EXPECT_TRUE(labelled.gain_crossovers[0].slower_than_time_scale);
+  EXPECT_NEAR(labelled.phase_margin_deg, pm1, 1e-7);  // the LTI margin stays
+  EXPECT_TRUE(std::isinf(labelled.within_time_scale.phase_margin_deg));
+  EXPECT_TRUE(std::isinf(labelled.within_time_scale.delay_margin));
+  burn.time_scale = -1.0;
+  EXPECT_THROW((void)loop_margins(poles_siso(k, {0.0, -1.0}), burn), std::invalid_argument);
+
+  const double K = 1e4;
+  const LoopMargins fast = loop_margins(poles_siso(K, {-1.0}));
+  ASSERT_EQ(fast.gain_crossovers.size(), 1u);
+  const double w2 = std::sqrt(K * K - 1.0);
+  EXPECT_NEAR(fast.phase_margin_omega / w2, 1.0, 1e-9);
+  EXPECT_NEAR(fast.phase_margin_deg, 180.0 - std::atan(w2) * 180.0 / kPi, 1e-7);
+
+  const double a = 1e3;
+  const LoopMargins third = loop_margins(poles_siso(2.0 * a * a * a, {-a, -a, -a}));
+  ASSERT_EQ(third.phase_crossovers.size(), 1u);
+  EXPECT_NEAR(third.gain_margin_omega / (std::sqrt(3.0) * a), 1.0, 1e-9);
+  EXPECT_NEAR(third.gain_margin, 4.0, 1e-8);
+}
+
+// The thesis's pendulum Lyapunov law through the exact inversion, at the section 4.2.1 point:
+// its loop has poles at 0 and a gain crossover near 5.4e-5 rad/s, below any usual grid. The
+// crossovers do not depend on the grid, a grid from 2e-5 rad/s is evaluated (the pivot test is
+// relative), and with the burn's time scale the slow crossover is labelled and left out of the
+// margins within it.
+TEST(LoopMargins, PendulumLyapunovLoopHasTheSameCrossoversOnAnyGrid) {
+  const auto v = make_vehicle<1>(presets::pendulum_table_4_1().parameters);
+  const ExactInversion policy(v, PendulumLyapunov(v, thesis_pendulum_gains()));
+  const StateSpace L =
+      loop_transfer(loop_at_actuator_state_space(v, policy, samples::pendulum_lqr_reference()),
+                    InputChannel::kDelta);
+  const LoopMargins m = loop_margins(L);
+  MarginOptions low;
+  low.omega_min = 2e-5;
+  low.time_scale = 660.0;
+  const LoopMargins g = loop_margins(L, low);
+  ASSERT_TRUE(m.classical_defined) << m.undefined_reason;
+  ASSERT_EQ(m.gain_crossovers.size(), g.gain_crossovers.size());
+  ASSERT_EQ(m.phase_crossovers.size(), g.phase_crossovers.size());
+  ASSERT_GE(m.gain_crossovers.size(), 3u);
+  for (std::size_t i = 0; i < m.gain_crossovers.size(); ++i) {
+    const Crossover& c = m.gain_crossovers[i];
+    EXPECT_NEAR(g.gain_crossovers[i].omega / c.omega, 1.0, 1e-9);
+    const cd l = frequency_response(L, std::vector<double>{c.omega})[0](0, 0);
+    EXPECT_NEAR(std::abs(l), 1.0, 1e-9) << c.omega;  // a crossover of L itself
+    double pm = std::arg(l) * 180.0 / kPi + 180.0;
+    pm -= 360.0 * std::ceil((pm - 180.0) / 360.0);
+    EXPECT_NEAR(c.margin, pm, 1e-9);
+    EXPECT_EQ(g.gain_crossovers[i].slower_than_time_scale, c.omega < 1.0 / 660.0);
+    if (i > 0) {
+      EXPECT_GT(c.omega, m.gain_crossovers[i - 1].omega);
+    }
+  }
+  const Crossover& first = m.gain_crossovers.front();
+  EXPECT_LT(first.omega, 1e-4);  // the slow crossover, below the default grid's 1e-3 rad/s
+  EXPECT_GT(first.omega, 1e-5);
+  EXPECT_TRUE(g.gain_crossovers.front().slower_than_time_scale);
+  // Within the burn's time scale the smallest |PM| is that of the fast crossovers only.
+  double fast = std::numeric_limits<double>::infinity();
+  for (const Crossover& c : g.gain_crossovers)
+    if (c.omega >= 1.0 / 660.0 && std::abs(c.margin) < std::abs(fast)) fast = c.margin;
+  EXPECT_EQ(g.within_time_scale.phase_margin_deg, fast);
+  EXPECT_NO_THROW((void)frequency_response(L, std::vector<double>{2e-5}));
+}
+
 // The section 4.2.1 LQR with its slosh pendulum, broken at the gimbal command (the moment
 // channel closed): margins defined; raising the loop gain by the gain margin puts a closed-loop
 // pole on the imaginary axis at the phase-crossover frequency (the linear check of the margin);

@@ -45,13 +45,30 @@ struct Crossover {
                         ///< gain crossover: 180 + arg L wrapped to (-180, 180], the smallest
                         ///< rotation that takes L(j omega) to -1 (> 0: a phase lag of that
                         ///< size destabilizes; < 0: a phase lead does)
+  /// omega < 1 / MarginOptions::time_scale: slower than the burn (a margin of the LTI model
+  /// that the burn has no time to show). Always false without a time scale.
+  bool slower_than_time_scale = false;
 };
 
-/// Stability margins of a SISO loop transfer L(s) (negative feedback), read on a frequency grid
-/// and refined by bisection. With slosh modes a loop has several crossovers: all are listed and
-/// the smallest margins are reported. Where a margin does not exist, `*_defined` is false,
-/// `undefined_reason` says why and its numbers are NaN (never a number that reads as a margin).
-/// An infinite margin is a defined one: no crossover of that kind on the grid.
+/// The smallest gain, phase and delay margins over a set of crossovers (LoopMargins).
+struct MarginSummary {
+  double gain_margin = std::numeric_limits<double>::infinity();  ///< [factor]
+  double gain_margin_db = std::numeric_limits<double>::infinity();
+  double gain_margin_omega = std::numeric_limits<double>::quiet_NaN();   ///< [rad/s]
+  double phase_margin_deg = std::numeric_limits<double>::infinity();     ///< signed [deg]
+  double phase_margin_omega = std::numeric_limits<double>::quiet_NaN();  ///< [rad/s]
+  double delay_margin = std::numeric_limits<double>::infinity();         ///< [s]
+};
+
+/// Stability margins of a SISO loop transfer L(s) (negative feedback). The crossovers are found
+/// on the whole axis 0 < omega < inf, not only on the frequency grid: as the imaginary-axis
+/// roots of |L(j omega)|^2 = 1 and Im L(j omega) = 0 (eigenvalue problems of the realization,
+/// as MATLAB's allmargin does), each refined by bisection on L itself, together with the sign
+/// changes between grid points. With slosh modes a loop has several crossovers: all are listed
+/// (in increasing frequency) and the smallest margins are reported. Where a margin does not
+/// exist, `*_defined` is false, `undefined_reason` says why and its numbers are NaN (never a
+/// number that reads as a margin). An infinite margin is a defined one: no crossover of that
+/// kind at any frequency. The disk margin is read on the grid (MarginOptions).
 struct LoopMargins {
   bool closed_loop_stable = false;   ///< every eigenvalue of A - B C has Re < 0
   int open_loop_unstable_poles = 0;  ///< eigenvalues of A with Re > 0
@@ -62,17 +79,21 @@ struct LoopMargins {
   std::vector<Crossover> phase_crossovers;  ///< arg L = -180 deg (mod 360): gain margins
   std::vector<Crossover> gain_crossovers;   ///< |L| = 1: phase margins
   /// The smallest gain margin, as a factor (< 1: a gain reduction destabilizes) and in dB, and
-  /// its frequency; +infinity (and omega NaN) when arg L never reaches -180 deg on the grid.
+  /// its frequency; +infinity (and omega NaN) when arg L never reaches -180 deg.
   double gain_margin = std::numeric_limits<double>::infinity();
   double gain_margin_db = std::numeric_limits<double>::infinity();
   double gain_margin_omega = std::numeric_limits<double>::quiet_NaN();
   /// The phase margin of smallest magnitude [deg] (signed as Crossover::margin) and its
-  /// crossover frequency; +infinity (omega NaN) when |L| never crosses 1 on the grid.
+  /// crossover frequency; +infinity (omega NaN) when |L| never crosses 1.
   double phase_margin_deg = std::numeric_limits<double>::infinity();
   double phase_margin_omega = std::numeric_limits<double>::quiet_NaN();
   /// The smallest time delay that destabilizes: min PM_i / omega_i over the crossovers with a
   /// positive (lag) margin [s]; +infinity when there is none.
   double delay_margin = std::numeric_limits<double>::infinity();
+  /// The same smallest margins over the crossovers within MarginOptions::time_scale (omega >=
+  /// 1 / time_scale): what the burn can show. Equal to the margins above without a time scale;
+  /// NaN where those are undefined.
+  MarginSummary within_time_scale;
   /// Symmetric disk margin (Seiler, Packard and Gahinet, "An introduction to disk margins",
   /// IEEE Control Systems 40(5), 2020; skew 0): alpha = 1 / max |S - 1/2| = 2 / max |(1 - L) /
   /// (1 + L)|; simultaneous gain factors in [(2 - alpha) / (2 + alpha), (2 + alpha) / (2 - alpha)]
@@ -86,11 +107,16 @@ struct LoopMargins {
   std::string undefined_reason;  ///< empty when everything is defined
 };
 
-/// Options of loop_margins(): the frequency grid (logarithmic, [rad/s]).
+/// Options of loop_margins(): the frequency grid (logarithmic, [rad/s]) on which the disk
+/// margin's peak is sought (and the crossovers too, besides the whole-axis search), and the
+/// time scale that labels the slow crossovers.
 struct MarginOptions {
   double omega_min = 1e-3;
   double omega_max = 1e3;
   int points = 1201;  ///< 200 per decade over the default six decades
+  /// [s], e.g. the burn time: crossovers below 1 / time_scale are labelled
+  /// Crossover::slower_than_time_scale. 0 (default): none is; else finite and > 0.
+  double time_scale = 0.0;
 };
 
 /// Margins of the SISO loop transfer `L` (loop_transfer()).

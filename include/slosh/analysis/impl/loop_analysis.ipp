@@ -71,8 +71,17 @@ class HessenbergResponse {
       Bq_ = (Q.transpose() * Bb).cast<std::complex<double>>();
       Cq_ = (Cb * Q).cast<std::complex<double>>();
       scale_ = std::max(1.0, H_.cwiseAbs().colwise().sum().maxCoeff());
+      Ab_ = A;
+      Bb_ = Bb;
+      Cb_ = Cb;
     }
   }
+
+  /// The balanced realization (D^-1 A D, D^-1 B, C D): the same transfer function, better
+  /// scaled for the eigenvalue problems of the crossover search.
+  const Eigen::MatrixXd& balanced_A() const { return Ab_; }
+  const Eigen::MatrixXd& balanced_B() const { return Bb_; }
+  const Eigen::MatrixXd& balanced_C() const { return Cb_; }
 
   /// G(j omega); throws std::invalid_argument at a pole on the imaginary axis.
   Eigen::MatrixXcd at(double omega) const {
@@ -82,7 +91,13 @@ class HessenbergResponse {
     Eigen::MatrixXcd M = -H_.cast<C>();
     M.diagonal().array() += C(0.0, omega);
     Eigen::MatrixXcd Y = Bq_;
-    const double tiny = 1e3 * std::numeric_limits<double>::epsilon() * scale_;
+    // A pivot is zero when it is at rounding level of its own row (a relative test: at
+    // omega = 2e-5 rad/s a pole at 0 leaves a pivot of about omega, small against ||A|| but
+    // exact to its digits, and the solution is large and accurate).
+    const double eps = static_cast<double>(n) * std::numeric_limits<double>::epsilon();
+    auto negligible = [&](Eigen::Index k) {
+      return std::abs(M(k, k)) <= eps * M.row(k).tail(n - k).cwiseAbs().maxCoeff();
+    };
     auto singular = [&] {
       std::ostringstream os;
       os.precision(17);
@@ -95,14 +110,14 @@ class HessenbergResponse {
         M.row(k).tail(n - k).swap(M.row(k + 1).tail(n - k));
         Y.row(k).swap(Y.row(k + 1));
       }
-      if (std::abs(M(k, k)) <= tiny) singular();
+      if (negligible(k)) singular();
       const C l = M(k + 1, k) / M(k, k);
       if (l != C(0.0)) {
         M.row(k + 1).tail(n - k) -= l * M.row(k).tail(n - k);
         Y.row(k + 1) -= l * Y.row(k);
       }
     }
-    if (std::abs(M(n - 1, n - 1)) <= tiny) singular();
+    if (std::abs(M(n - 1, n - 1)) <= eps * scale_) singular();
     for (Eigen::Index i = n - 1; i >= 0; --i) {
       if (i + 1 < n) Y.row(i) -= M.row(i).tail(n - i - 1) * Y.bottomRows(n - i - 1);
       Y.row(i) /= M(i, i);
@@ -111,7 +126,7 @@ class HessenbergResponse {
   }
 
  private:
-  Eigen::MatrixXd H_;
+  Eigen::MatrixXd H_, Ab_, Bb_, Cb_;
   Eigen::MatrixXcd Bq_, Cq_, D_;
   double scale_ = 1.0;
 };
@@ -160,6 +175,96 @@ double bisect_log(F&& f, double a, double b) {
     }
   }
   return std::sqrt(a * b);
+}
+
+/// The frequencies w > 0 where a SISO transfer function (A, b, c, d) has zeros on the
+/// imaginary axis, i.e. the finite generalized eigenvalues z = j w of the pencil
+/// ([A b; c d], [I 0; 0 0]) with |Re z| <= 1e-6 |z| (rounding moves them off the axis).
+/// Candidates only: a decoupling zero (a mode of A that is uncontrollable or unobservable) is
+/// listed too, so every candidate is checked on L itself.
+inline std::vector<double> imaginary_axis_zeros(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                                                const Eigen::RowVectorXd& c, double d) {
+  const Eigen::Index n = A.rows();
+  Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n + 1, n + 1), E = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  P.topLeftCorner(n, n) = A;
+  P.topRightCorner(n, 1) = b;
+  P.bottomLeftCorner(1, n) = c;
+  P(n, n) = d;
+  E.topLeftCorner(n, n).setIdentity();
+  Eigen::GeneralizedEigenSolver<Eigen::MatrixXd> ges;
+  ges.compute(P, E, false);
+  std::vector<double> out;
+  if (ges.info() != Eigen::Success) return out;  // the grid search still runs
+  const double big = 1e10 * (1.0 + P.cwiseAbs().maxCoeff());
+  for (Eigen::Index i = 0; i < ges.alphas().size(); ++i) {
+    const double beta = ges.betas()(i);
+    if (beta == 0.0) continue;  // infinite
+    const std::complex<double> z = ges.alphas()(i) / beta;
+    const double w = std::abs(z.imag());
+    if (!(w > 0.0) || std::abs(z) > big) continue;
+    if (std::abs(z.real()) <= 1e-6 * std::abs(z)) out.push_back(w);
+  }
+  return out;
+}
+
+/// Candidate gain crossovers (|L(j w)| = 1) on the whole axis w > 0: the imaginary-axis zeros of
+/// L(s) L(-s) - 1, which equals |L(j w)|^2 - 1 at s = j w (L real-rational). L(-s) is realized
+/// by (-A, B, -C, D); the product by the series connection of the two.
+inline std::vector<double> gain_crossover_candidates(const HessenbergResponse& g, double d) {
+  const Eigen::MatrixXd& A = g.balanced_A();
+  const Eigen::Index n = A.rows();
+  if (n == 0) return {};
+  const Eigen::VectorXd B = g.balanced_B().col(0);
+  const Eigen::RowVectorXd C = g.balanced_C().row(0);
+  Eigen::MatrixXd Ap = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  Ap.topLeftCorner(n, n) = A;        // x1' = A x1 + B y2
+  Ap.topRightCorner(n, n) = -B * C;  // y2 = -C x2 + D u
+  Ap.bottomRightCorner(n, n) = -A;   // x2' = -A x2 + B u
+  Eigen::VectorXd bp(2 * n);
+  bp << B * d, B;
+  Eigen::RowVectorXd cp(2 * n);
+  cp << C, -d * C;  // y = C x1 + D y2
+  return imaginary_axis_zeros(Ap, bp, cp, d * d - 1.0);
+}
+
+/// Candidate phase crossovers (Im L(j w) = 0) on the whole axis w > 0: the imaginary-axis zeros
+/// of L(s) - L(-s), which equals 2 j Im L(j w) at s = j w; the parallel connection of L and
+/// (-A, B, -C, D).
+inline std::vector<double> phase_crossover_candidates(const HessenbergResponse& g) {
+  const Eigen::MatrixXd& A = g.balanced_A();
+  const Eigen::Index n = A.rows();
+  if (n == 0) return {};
+  const Eigen::VectorXd B = g.balanced_B().col(0);
+  const Eigen::RowVectorXd C = g.balanced_C().row(0);
+  Eigen::MatrixXd Ap = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  Ap.topLeftCorner(n, n) = A;
+  Ap.bottomRightCorner(n, n) = -A;
+  Eigen::VectorXd bp(2 * n);
+  bp << B, B;
+  Eigen::RowVectorXd cp(2 * n);
+  cp << C, C;  // L(s) - L(-s) = C (sI - A)^-1 B + C (sI + A)^-1 B
+  return imaginary_axis_zeros(Ap, bp, cp, 0.0);
+}
+
+/// A root of f near w (a candidate of the eigenvalue search): bisection in the first bracket
+/// [w / (1 + h), w (1 + h)], h = 1e-6 .. 1e-2, where f changes sign; NaN when there is none
+/// (a decoupling zero, or a tangency that does not cross).
+template <class F>
+double refine_root(F&& f, double w) {
+  for (double h = 1e-6; h <= 1.01e-2; h *= 10.0) {
+    const double a = w / (1.0 + h), b = w * (1.0 + h);
+    const double fa = f(a), fb = f(b);
+    if (std::isfinite(fa) && std::isfinite(fb) && (fa <= 0.0) != (fb <= 0.0))
+      return bisect_log(f, a, b);
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+/// Adds w to the sorted list of roots unless one within 1e-9 relative is already there.
+inline void add_root(std::vector<double>& roots, double w) {
+  for (const double r : roots)
+    if (std::abs(r - w) <= 1e-9 * w) return;
+  roots.insert(std::upper_bound(roots.begin(), roots.end(), w), w);
 }
 
 }  // namespace detail
@@ -230,6 +335,7 @@ SLOSH_DECL LoopMargins loop_margins(const StateSpace& L, const MarginOptions& op
   if (!(options.omega_max > options.omega_min))
     throw_invalid("MarginOptions.omega_max", options.omega_max, "must be > omega_min");
   if (options.points < 2) throw_invalid("MarginOptions.points", options.points, "must be >= 2");
+  require_non_negative("MarginOptions.time_scale", options.time_scale);
 
   LoopMargins r;
   const Eigen::Index n = L.A.rows();
@@ -262,6 +368,8 @@ SLOSH_DECL LoopMargins loop_margins(const StateSpace& L, const MarginOptions& op
   constexpr double kUndefined = std::numeric_limits<double>::quiet_NaN();
   if (!r.classical_defined) {
     r.gain_margin = r.gain_margin_db = r.phase_margin_deg = r.delay_margin = kUndefined;
+    MarginSummary& w = r.within_time_scale;
+    w.gain_margin = w.gain_margin_db = w.phase_margin_deg = w.delay_margin = kUndefined;
   }
   if (!r.disk_defined) {
     r.disk_alpha = r.disk_gain_low = r.disk_gain_high = r.disk_phase_deg = kUndefined;
@@ -318,40 +426,76 @@ SLOSH_DECL LoopMargins loop_margins(const StateSpace& L, const MarginOptions& op
   r.disk_phase_deg = 2.0 * std::atan(r.disk_alpha / 2.0) * deg;
   if (!r.classical_defined) return r;
 
-  // Crossovers between consecutive grid points, refined by bisection.
+  // Crossovers on the whole axis 0 < omega < inf: the imaginary-axis zeros of L(s) L(-s) - 1
+  // (|L| = 1) and of L(s) - L(-s) (Im L = 0), each refined by bisection on L itself (which
+  // drops the decoupling zeros), together with every sign change between grid points (the
+  // search before the eigenvalue one, kept as a net).
+  auto log_gain = [&](double x) { return std::log(std::abs(Lw(x))); };
+  auto sin_phase = [&](double x) {
+    const std::complex<double> l = Lw(x);
+    return l.imag() / std::abs(l);
+  };
+  std::vector<double> gain_w, phase_w;
   for (std::size_t k = 0; k + 1 < w.size(); ++k) {
-    // |L| = 1: phase margin.
     const double m0 = std::log(std::abs(v[k])), m1 = std::log(std::abs(v[k + 1]));
-    if ((m0 <= 0.0) != (m1 <= 0.0)) {
-      const double wc =
-          detail::bisect_log([&](double x) { return std::log(std::abs(Lw(x))); }, w[k], w[k + 1]);
-      double pm = (detail::phase_near(Lw(wc), phase[k]) + pi) * deg;
-      pm -= 360.0 * std::ceil((pm - 180.0) / 360.0);  // wrap to (-180, 180]
-      r.gain_crossovers.push_back({wc, pm});
-    }
-    // arg L = -180 deg (mod 360): gain margin.
+    if ((m0 <= 0.0) != (m1 <= 0.0))
+      detail::add_root(gain_w, detail::bisect_log(log_gain, w[k], w[k + 1]));
+    // arg L = -180 deg (mod 360) between the two points of the unwrapped phase
     const double lo = std::min(phase[k], phase[k + 1]), hi = std::max(phase[k], phase[k + 1]);
     for (double target = -pi + 2.0 * pi * std::ceil((lo + pi) / (2.0 * pi)); target <= hi;
          target += 2.0 * pi) {
-      const double wp = detail::bisect_log(
-          [&](double x) { return detail::phase_near(Lw(x), phase[k]) - target; }, w[k], w[k + 1]);
-      r.phase_crossovers.push_back({wp, 1.0 / std::abs(Lw(wp))});
+      detail::add_root(
+          phase_w,
+          detail::bisect_log([&](double x) { return detail::phase_near(Lw(x), phase[k]) - target; },
+                             w[k], w[k + 1]));
     }
   }
-  for (const Crossover& c : r.phase_crossovers) {
-    if (std::abs(std::log(c.margin)) < std::abs(std::log(r.gain_margin))) {
-      r.gain_margin = c.margin;
-      r.gain_margin_omega = c.omega;
-    }
+  const double d = L.D(0, 0);
+  for (const double c : detail::gain_crossover_candidates(g, d)) {
+    const double x = detail::refine_root(log_gain, c);
+    if (std::isfinite(x)) detail::add_root(gain_w, x);
   }
-  r.gain_margin_db = 20.0 * std::log10(r.gain_margin);
-  for (const Crossover& c : r.gain_crossovers) {
-    if (std::abs(c.margin) < std::abs(r.phase_margin_deg)) {
-      r.phase_margin_deg = c.margin;
-      r.phase_margin_omega = c.omega;
-    }
-    if (c.margin > 0.0) r.delay_margin = std::min(r.delay_margin, c.margin / deg / c.omega);
+  for (const double c : detail::phase_crossover_candidates(g)) {
+    const double x = detail::refine_root(sin_phase, c);
+    if (std::isfinite(x) && Lw(x).real() < 0.0) detail::add_root(phase_w, x);
   }
+  const double slow = options.time_scale > 0.0 ? 1.0 / options.time_scale : 0.0;
+  for (const double x : gain_w) {
+    double pm = (std::arg(Lw(x)) + pi) * deg;
+    pm -= 360.0 * std::ceil((pm - 180.0) / 360.0);  // wrap to (-180, 180]
+    r.gain_crossovers.push_back({x, pm, x < slow});
+  }
+  for (const double x : phase_w) r.phase_crossovers.push_back({x, 1.0 / std::abs(Lw(x)), x < slow});
+  // The smallest margins, over every crossover (the LTI margins) and over those within the
+  // time scale.
+  auto smallest = [&](bool within_only) {
+    MarginSummary m;
+    for (const Crossover& c : r.phase_crossovers) {
+      if (within_only && c.slower_than_time_scale) continue;
+      if (std::abs(std::log(c.margin)) < std::abs(std::log(m.gain_margin))) {
+        m.gain_margin = c.margin;
+        m.gain_margin_omega = c.omega;
+      }
+    }
+    m.gain_margin_db = 20.0 * std::log10(m.gain_margin);
+    for (const Crossover& c : r.gain_crossovers) {
+      if (within_only && c.slower_than_time_scale) continue;
+      if (std::abs(c.margin) < std::abs(m.phase_margin_deg)) {
+        m.phase_margin_deg = c.margin;
+        m.phase_margin_omega = c.omega;
+      }
+      if (c.margin > 0.0) m.delay_margin = std::min(m.delay_margin, c.margin / deg / c.omega);
+    }
+    return m;
+  };
+  const MarginSummary all = smallest(false);
+  r.gain_margin = all.gain_margin;
+  r.gain_margin_db = all.gain_margin_db;
+  r.gain_margin_omega = all.gain_margin_omega;
+  r.phase_margin_deg = all.phase_margin_deg;
+  r.phase_margin_omega = all.phase_margin_omega;
+  r.delay_margin = all.delay_margin;
+  r.within_time_scale = smallest(true);
   return r;
 }
 
