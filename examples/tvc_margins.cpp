@@ -228,6 +228,9 @@ int main(int argc, char** argv) {
   bool no_plots = false;
   app.add_flag("--no-plots", no_plots, "write the CSV files only (no gnuplot)");
   CLI11_PARSE(app, argc, argv);
+  // The burn's time scale: crossovers slower than 1 / 660 s are labelled, and the margins
+  // within the burn are reported next to the LTI ones (the two presets burn 660 s).
+  opt.time_scale = presets::avum_two_mass().burn_time;
 
   try {
     // Every file goes into the set's staging folder; commit() swaps it for the previous set.
@@ -282,7 +285,9 @@ int main(int argc, char** argv) {
     csv << "case,description,closed_loop_stable,open_loop_unstable_poles,gain_margin,"
            "gain_margin_dB,gain_margin_omega,phase_margin_deg,phase_margin_omega,"
            "gain_crossovers,delay_margin_s,disk_alpha,disk_gain_low,disk_gain_high,"
-           "disk_phase_deg,undefined_reason\n";
+           "disk_phase_deg,undefined_reason,slow_crossovers,gain_margin_within_burn,"
+           "phase_margin_within_burn_deg,phase_margin_within_burn_omega,"
+           "delay_margin_within_burn_s\n";
     std::cout << "Loop broken at the gimbal command (moment channel closed), with slosh and with "
                  "the fuel frozen:\n";
     for (const Row& r : rows) {
@@ -295,15 +300,33 @@ int main(int argc, char** argv) {
           << classical(m.phase_margin_deg) << ',' << num(m.phase_margin_omega) << ','
           << m.gain_crossovers.size() << ',' << classical(m.delay_margin) << ','
           << disk(m.disk_alpha) << ',' << disk(m.disk_gain_low) << ',' << disk(m.disk_gain_high)
-          << ',' << disk(m.disk_phase_deg) << ',' << quoted(m.undefined_reason) << '\n';
+          << ',' << disk(m.disk_phase_deg) << ',' << quoted(m.undefined_reason);
+      std::vector<const Crossover*> slow;
+      for (const auto* list : {&m.gain_crossovers, &m.phase_crossovers})
+        for (const Crossover& c : *list)
+          if (c.slower_than_time_scale) slow.push_back(&c);
+      const MarginSummary& wb = m.within_time_scale;
+      csv << ',' << slow.size() << ',' << classical(wb.gain_margin) << ','
+          << classical(wb.phase_margin_deg) << ',' << num(wb.phase_margin_omega) << ','
+          << classical(wb.delay_margin) << '\n';
+      auto pm_text = [&](double pm, double w) {
+        return !m.classical_defined ? std::string("undefined")
+               : std::isinf(pm)     ? std::string("inf (no gain crossover)")
+                                    : brief(pm) + " deg at " + brief(w) + " rad/s";
+      };
       std::cout << "  " << r.description << "\n    GM "
                 << (m.classical_defined ? brief(m.gain_margin) : "undefined") << ", PM "
-                << (!m.classical_defined             ? std::string("undefined")
-                    : std::isinf(m.phase_margin_deg) ? std::string("inf (no gain crossover)")
-                                                     : brief(m.phase_margin_deg) + " deg at " +
-                                                           brief(m.phase_margin_omega) + " rad/s")
-                << ", disk alpha " << (m.disk_defined ? brief(m.disk_alpha) : "undefined")
+                << pm_text(m.phase_margin_deg, m.phase_margin_omega) << ", disk alpha "
+                << (m.disk_defined ? brief(m.disk_alpha) : "undefined")
                 << (m.undefined_reason.empty() ? "" : "\n    (" + m.undefined_reason + ")") << '\n';
+      if (!slow.empty()) {
+        std::cout << "    " << slow.size() << " crossover(s) slower than the "
+                  << brief(opt.time_scale) << " s burn (below " << brief(1.0 / opt.time_scale)
+                  << " rad/s):";
+        for (const Crossover* c : slow) std::cout << ' ' << brief(c->omega) << " rad/s";
+        std::cout << "; within the burn: GM " << brief(wb.gain_margin) << ", PM "
+                  << pm_text(wb.phase_margin_deg, wb.phase_margin_omega) << '\n';
+      }
     }
     detail::write_atomically(out / "margins.csv", csv.str());
 
