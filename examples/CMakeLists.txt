@@ -178,6 +178,15 @@ if(SLOSH_BUILD_TESTS)
                      -P "${CMAKE_CURRENT_SOURCE_DIR}/tests/expect_failure.cmake")
     set_tests_properties(example.tvc_margins.bound.points_${_points} PROPERTIES TIMEOUT 20)
   endforeach()
+  # Against Octave's control package (margin(), eig()) from the exported loop_<case>.m models
+  # (docs/control.md); skipped (exit 77) when Octave or octave-control is not installed.
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME example.tvc_margins.octave
+             COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/tests/octave_margins.py"
+                     $<TARGET_FILE:tvc_margins> "${CMAKE_CURRENT_BINARY_DIR}/tvc_margins_octave")
+    set_tests_properties(example.tvc_margins.octave PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+  endif()
   add_test(NAME example.tvc_margins.bound.help COMMAND tvc_margins --help)
   set_tests_properties(example.tvc_margins.bound.help PROPERTIES
     PASS_REGULAR_EXPRESSION "replaces the set of files.*at most 1e6")

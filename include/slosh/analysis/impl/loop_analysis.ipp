@@ -248,14 +248,18 @@ inline std::vector<double> phase_crossover_candidates(const HessenbergResponse& 
 
 /// A root of f near w (a candidate of the eigenvalue search): bisection in the first bracket
 /// [w / (1 + h), w (1 + h)], h = 1e-6 .. 1e-2, where f changes sign; NaN when there is none
-/// (a decoupling zero, or a tangency that does not cross).
+/// (a decoupling zero, or a tangency that does not cross) or when L cannot be evaluated there
+/// (a candidate on an undamped pole of L).
 template <class F>
 double refine_root(F&& f, double w) {
-  for (double h = 1e-6; h <= 1.01e-2; h *= 10.0) {
-    const double a = w / (1.0 + h), b = w * (1.0 + h);
-    const double fa = f(a), fb = f(b);
-    if (std::isfinite(fa) && std::isfinite(fb) && (fa <= 0.0) != (fb <= 0.0))
-      return bisect_log(f, a, b);
+  try {
+    for (double h = 1e-6; h <= 1.01e-2; h *= 10.0) {
+      const double a = w / (1.0 + h), b = w * (1.0 + h);
+      const double fa = f(a), fb = f(b);
+      if (std::isfinite(fa) && std::isfinite(fb) && (fa <= 0.0) != (fb <= 0.0))
+        return bisect_log(f, a, b);
+    }
+  } catch (const std::invalid_argument&) {  // j omega I - A singular near the candidate
   }
   return std::numeric_limits<double>::quiet_NaN();
 }
