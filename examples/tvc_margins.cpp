@@ -169,10 +169,12 @@ bool plot(const std::filesystem::path& staging, const std::vector<Row>& rows) {
 /// The files tvc_margins owns in --out (slosh::OutputSet): every run replaces all of them, so
 /// no case, plot or state-space export of an earlier run stays beside the new results.
 const std::vector<std::string>& owned_files() {
-  static const std::vector<std::string> owned = {
-      "margins.csv", "margins_along_burn.csv", "bode_*.csv", "poles_*.csv",
-      "loop_*.json", "loop_*_[ABCD].csv",      "loop_*.m",   "loop_*.py",
-      "bode_*.png",  "nichols_*.png"};
+  static const std::vector<std::string> owned = {"margins.csv",  "margins_along_burn.csv",
+                                                 "bode_*.csv",   "poles_*.csv",
+                                                 "loop_*.json",  "loop_*_[ABCD].csv",
+                                                 "loop_*.m",     "loop_*.py",
+                                                 "lqr_*.m",      "bode_*.png",
+                                                 "nichols_*.png"};
   return owned;
 }
 
@@ -241,7 +243,19 @@ int main(int argc, char** argv) {
 
     // Section 4.2.1: the pendulum LQR at its design point (v_x = 10 000 m/s, all else 0).
     const auto pendulum = make_vehicle<1>(presets::pendulum_table_4_1().parameters);
-    const LqrPolicy lqr(samples::pendulum_lqr_design(pendulum));
+    const LqrDesign lqr_design = samples::pendulum_lqr_design(pendulum);
+    const LqrPolicy lqr(lqr_design);
+    {  // The design itself, for a cross-check of the gain (Octave's lqr(A, B, Q, R)).
+      std::string m =
+          "% slosh: the section 4.2.1 LQR design (samples::pendulum_lqr_design), SI units.\n"
+          "% Model over theta, theta_dot, psi_1, psi_1_dot; inputs delta, M; u = -K x.\n";
+      m += "A = " + detail::matrix_literal(lqr_design.model.A, true) + ";\n";
+      m += "B = " + detail::matrix_literal(lqr_design.model.B, true) + ";\n";
+      m += "Q = " + detail::matrix_literal(samples::pendulum_lqr_Q(), true) + ";\n";
+      m += "R = " + detail::matrix_literal(samples::pendulum_lqr_R(), true) + ";\n";
+      m += "K = " + detail::matrix_literal(lqr_design.lqr.K, true) + ";\n";
+      detail::write_atomically(out / "lqr_pendulum_design.m", m);
+    }
     analyse_both(rows, "pendulum_lqr", "pendulum LQR (4.2.1), Table 4.1, 1 pendulum", pendulum, lqr,
                  samples::pendulum_lqr_reference(), opt, out);
 

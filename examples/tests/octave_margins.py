@@ -11,7 +11,8 @@ compares them with margins.csv:
 - gain margin: relative 1e-6 (both infinite, or both finite);
 - phase margin: 1e-6 deg (the one of smallest magnitude: Octave's choice here);
 - the crossover frequencies: relative 1e-6.
-Also checks the closed-loop eigenvalues, eig(A - B C), against the library's stability verdict
+Also compares the section 4.2.1 LQR gain (lqr_pendulum_design.m) with Octave's lqr(A, B, Q, R)
+to 1e-9 relative, and checks the closed-loop eigenvalues, eig(A - B C), against the library's stability verdict
 (Re lambda <= 1e-9 (1 + |lambda|), the library's rule). Where only Octave finds a phase
 crossover, the library's answer (none) is accepted if Octave's own L there is not at -180 deg.
 Exit 77 (ctest: skipped) when Octave or its control package is not installed.
@@ -60,14 +61,21 @@ def main():
                       "+ D) * 180 / pi; else, lp = NaN; end")
         script.append(f"printf('{r['case']} %.17g %.17g %.17g %.17g %.17g %.17g\\n', gm, wpc, pm, "
                       "wgc, max(real(ev) - 1e-9 * (1 + abs(ev))), lp);")
+    script.append(f"run('{(out / 'lqr_pendulum_design.m').as_posix()}');")
+    script.append("K_octave = lqr(A, B, Q, R);")
+    script.append("printf('lqr %.17g %.17g\\n', max(abs(K_octave(:) - K(:))) / max(abs(K(:))), "
+                  "max(real(eig(A - B * K))));")
     res = subprocess.run([octave, "--no-gui", "-q", "--eval", "\n".join(script)],
                          capture_output=True, text=True)
     if res.returncode != 0:
         print(f"octave_margins: Octave failed:\n{res.stdout}\n{res.stderr}")
         return 1
     octave_rows = {}
+    lqr_diff = None
     for line in res.stdout.splitlines():
         parts = line.split()
+        if len(parts) == 3 and parts[0] == "lqr":
+            lqr_diff, lqr_re = float(parts[1]), float(parts[2])
         if len(parts) == 7:
             octave_rows[parts[0]] = [float(p) for p in parts[1:]]
 
@@ -113,6 +121,14 @@ def main():
               f"{gm:.10g} ({wpc:.6g}), {pm:.10g} ({wgc:.6g}) | "
               f"{'ok' if all(ok) else 'MISMATCH ' + str(ok)}, worst relative {worst:.1e}")
         failures += not all(ok)
+    if lqr_diff is None:
+        print("lqr: no Octave result")
+        failures += 1
+    else:
+        ok = lqr_diff <= 1e-9 and lqr_re < 0
+        print(f"lqr (section 4.2.1 design): max |K_octave - K| / max |K| = {lqr_diff:.1e}, "
+              f"max Re eig(A - B K) = {lqr_re:.4g}: {'ok' if ok else 'MISMATCH'}")
+        failures += not ok
     return 1 if failures else 0
 
 
