@@ -214,11 +214,12 @@ int main(int argc, char** argv) {
   slosh::remove_temporaries_on_signals();
   std::filesystem::path out = "results/margins";
   MarginOptions opt;
-  app.add_option("--out", out,
-                 "output directory (created). Each run replaces the set of files tvc_margins "
-                 "owns there (margins*.csv, bode_*, poles_*, nichols_*.png, loop_*) as a whole: "
-                 "a failed or interrupted run leaves the previous set complete, a finished one "
-                 "leaves nothing of it; other files are left alone")
+  app.add_option(
+         "--out", out,
+         "output directory (created). Each run replaces the set of files tvc_margins "
+         "owns there (margins*.csv, bode_*, poles_*, nichols_*.png, loop_*, lqr_*) as a whole: "
+         "a failed or interrupted run leaves the previous set complete, a finished one "
+         "leaves nothing of it; other files are left alone")
       ->capture_default_str();
   app.add_option("--omega-min", opt.omega_min, "lowest frequency [rad/s]")->capture_default_str();
   app.add_option("--omega-max", opt.omega_max, "highest frequency [rad/s]")->capture_default_str();
