@@ -316,8 +316,7 @@ class VehicleOf {
       const Eigen::Matrix<S, 3, 1> r = detail::solve_spd3(t.S, (t.c + tau).eval());
       derivative_for_accelerations(t, x, r, xdot_out);
       check_finite(x, u, xdot_out);
-      return tau(0) * x(Sp::kVx) + tau(1) * x(Sp::kVz) + tau(2) * x(Sp::kThetaDot) -
-             dissipation_power(x);
+      return power_of_forces(tau, x);
     };
     if constexpr (N == Eigen::Dynamic) {
       return fused(scratch_terms<S>());
@@ -447,7 +446,15 @@ class VehicleOf {
   typename DX::Scalar power(const Eigen::MatrixBase<DX>& x,
                             const Inputs<typename DX::Scalar>& u) const {
     check_size(x.size(), "Vehicle::power: x.size()");
-    const auto tau = input_forces(u);
+    return power_of_forces(input_forces(u), x);
+  }
+
+  /// dE/dt [W] under generalized forces tau conjugate to (v_x, v_z, theta_dot) [N, N, N m]:
+  /// tau . (v_x, v_z, theta_dot) minus dissipation_power(x). The one formula of the energy
+  /// balance's integrand: power() with tau = input_forces(u), and the commanded-acceleration
+  /// plant with the forces that make the body follow its command.
+  template <class T, class DX>
+  typename DX::Scalar power_of_forces(const T& tau, const Eigen::MatrixBase<DX>& x) const {
     return tau(0) * x(Sp::kVx) + tau(1) * x(Sp::kVz) + tau(2) * x(Sp::kThetaDot) -
            dissipation_power(x);
   }

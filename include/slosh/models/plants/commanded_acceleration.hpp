@@ -143,8 +143,7 @@ class CommandedAccelerationPlant {
   S power(const VehicleTerms<S, V::kCoordinates>& terms, const Eigen::MatrixBase<DX>& x,
           const TransformedInputs<S>& u) const {
     const Eigen::Matrix<S, 3, 1> tau = terms.S * body_accelerations(terms, x, u) - terms.c;
-    return tau(0) * x(Planar::kVx) + tau(1) * x(Planar::kVz) + tau(2) * x(Planar::kThetaDot) -
-           vehicle_->dissipation_power(x);
+    return vehicle_->power_of_forces(tau, x);
   }
 
   /// derivative(terms, x, u, xdot) and power(terms, x, u) with one evaluation of the body
@@ -157,8 +156,7 @@ class CommandedAccelerationPlant {
     const Eigen::Matrix<S, 3, 1> r = body_accelerations(terms, x, u);
     vehicle_->derivative_for_accelerations(terms, x, r, xdot_out);
     const Eigen::Matrix<S, 3, 1> tau = terms.S * r - terms.c;
-    return tau(0) * x(Planar::kVx) + tau(1) * x(Planar::kVz) + tau(2) * x(Planar::kThetaDot) -
-           vehicle_->dissipation_power(x);
+    return vehicle_->power_of_forces(tau, x);
   }
 
   /// The same from x alone (one evaluation of the vehicle's terms).
