@@ -292,15 +292,10 @@ class VehicleOf {
   template <class DX, class DXd>
   void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<typename DX::Scalar>& u,
                   const Eigen::MatrixBase<DXd>& xdot_out) const {
-    if constexpr (N == Eigen::Dynamic) {
-      auto& t = scratch_terms<typename DX::Scalar>();
+    with_terms<typename DX::Scalar>([&](auto& t) {
       compute(x, t);
       derivative(t, x, u, xdot_out);
-    } else {
-      VehicleTerms<typename DX::Scalar, N> t;
-      compute(x, t);
-      derivative(t, x, u, xdot_out);
-    }
+    });
   }
 
   /// derivative(x, u, xdot) and power(x, u) with one evaluation of the input forces (the
@@ -310,20 +305,14 @@ class VehicleOf {
                                            const Inputs<typename DX::Scalar>& u,
                                            const Eigen::MatrixBase<DXd>& xdot_out) const {
     using S = typename DX::Scalar;
-    const auto fused = [&](VehicleTerms<S, N>& t) {
+    return with_terms<S>([&](VehicleTerms<S, N>& t) {
       compute(x, t);
       const auto tau = input_forces(u);
       const Eigen::Matrix<S, 3, 1> r = detail::solve_spd3(t.S, (t.c + tau).eval());
       derivative_for_accelerations(t, x, r, xdot_out);
       check_finite(x, u, xdot_out);
       return power_of_forces(tau, x);
-    };
-    if constexpr (N == Eigen::Dynamic) {
-      return fused(scratch_terms<S>());
-    } else {
-      VehicleTerms<S, N> t;
-      return fused(t);
-    }
+    });
   }
 
   /// Dynamic N: a per-thread workspace reused by the convenience entry points, so that they
@@ -334,6 +323,18 @@ class VehicleOf {
     static_assert(N == Eigen::Dynamic);
     thread_local VehicleTerms<Scalar, N> t;
     return t;
+  }
+
+  /// f(terms workspace) for states of scalar S: on the stack for fixed N, scratch_terms() for
+  /// dynamic N. Returns what f returns.
+  template <class S, class F>
+  static decltype(auto) with_terms(F&& f) {
+    if constexpr (N == Eigen::Dynamic) {
+      return f(scratch_terms<S>());
+    } else {
+      VehicleTerms<S, N> t;
+      return f(t);
+    }
   }
 
   /// Throws std::invalid_argument unless `size` is the state size: every public function
@@ -518,15 +519,11 @@ class VehicleOf {
   template <class DX>
   ReducedDynamics<typename DX::Scalar> reduced_rigid_dynamics(
       const Eigen::MatrixBase<DX>& x) const {
-    if constexpr (N == Eigen::Dynamic) {
-      auto& t = scratch_terms<typename DX::Scalar>();
+    using S = typename DX::Scalar;
+    return with_terms<S>([&](VehicleTerms<S, N>& t) {
       compute(x, t);
-      return {t.S, t.c};
-    } else {
-      VehicleTerms<typename DX::Scalar, N> t;
-      compute(x, t);
-      return {t.S, t.c};
-    }
+      return ReducedDynamics<S>{t.S, t.c};
+    });
   }
 
   /// Result of fuel_response(): FuelResponse<Scalar, N> (models/fuel.hpp).
