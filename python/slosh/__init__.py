@@ -17,9 +17,44 @@ A policy is a slosh policy object (FixedInputs, PdAttitude, LqrPolicy, Limited, 
 C++ with the GIL released, or any Python callable ``policy(t, x) -> (delta, M)``.
 """
 
-from . import _slosh
-from ._slosh import *  # noqa: F401,F403  (the bound classes and functions)
-from ._slosh import (  # noqa: F401  (names used below, and the private reference helpers)
+
+
+def _check_can_load():
+    """Names what is missing when the compiled module cannot load in this interpreter: numpy,
+    or a module built for another Python (both otherwise surface as pybind11's bare
+    "initialization failed" or "No module named 'slosh._slosh'")."""
+    import glob
+    import importlib.machinery
+    import os
+    import sys
+
+    where = f"this interpreter ({sys.executable}, Python {sys.version.split()[0]})"
+    try:
+        import numpy  # noqa: F401  (every array in and out of the module is numpy's)
+    except ImportError as e:
+        raise ImportError(
+            f"slosh needs numpy, which {where} cannot import ({e}). Install it for this "
+            "interpreter (Debian: apt-get install python3-numpy; pip: pip install numpy), or "
+            "run the Python slosh was built for."
+        ) from e
+    here = os.path.dirname(os.path.abspath(__file__))
+    built = [os.path.basename(f) for f in glob.glob(os.path.join(here, "_slosh.*"))
+             if not f.endswith((".py", ".pyc", ".pyi"))]
+    suffixes = importlib.machinery.EXTENSION_SUFFIXES
+    loadable = any(os.path.exists(os.path.join(here, "_slosh" + sfx)) for sfx in suffixes)
+    if built and not loadable:
+        raise ImportError(
+            f"slosh's compiled module ({', '.join(built)}, in {here}) was built for another "
+            f"Python: {where} loads extension modules named _slosh{suffixes[0]}. Rebuild slosh "
+            "with this interpreter (cmake -DPython3_EXECUTABLE=" + sys.executable + "), or run "
+            "the Python it was built for."
+        )
+
+
+_check_can_load()
+from . import _slosh  # noqa: E402
+from ._slosh import *  # noqa: F401,F403,E402  (the bound classes and functions)
+from ._slosh import (  # noqa: F401,E402  (names used below, and the private reference helpers)
     CvodeIteration,
     CvodeJacobian,
     CvodeLinearSolver,
