@@ -3,7 +3,9 @@
 // closed loop's automatic-differentiation Jacobian for fixed-size plants.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include <Eigen/Core>
@@ -200,6 +202,20 @@ class Dual {
   friend constexpr bool operator>(double a, const Dual& b) { return a > b.v_; }
   friend constexpr bool operator>=(double a, const Dual& b) { return a >= b.v_; }
 
+  /// The chain rule through K intermediate variables u_j whose own derivatives are u[j]'s: sets
+  /// the value to v and the derivatives to sum_j c[j] u_j', in one pass over the N directions
+  /// (c[j] is the partial derivative with respect to u_j, e.g. from a Dual<K>).
+  template <std::size_t K>
+  void set_chain(double v, const std::array<double, K>& c, const std::array<const Dual*, K>& u) {
+    v_ = v;
+    chain_into<false>(c, u);
+  }
+  /// As set_chain(), adding sum_j c[j] u_j' to the derivatives (the value is left alone).
+  template <std::size_t K>
+  void add_chain(const std::array<double, K>& c, const std::array<const Dual*, K>& u) {
+    chain_into<true>(c, u);
+  }
+
   /// f(a) with f(value) = fv and f'(value) = dfv: the chain rule for elementary functions.
   static Dual chain(const Dual& a, double fv, double dfv) {
     Dual r(kNoInit);
@@ -209,6 +225,17 @@ class Dual {
   }
 
  private:
+  template <bool kAdd, std::size_t K>
+  void chain_into(const std::array<double, K>& c, const std::array<const Dual*, K>& u) {
+    std::array<const double*, K> src;
+    for (std::size_t j = 0; j < K; ++j) src[j] = u[j]->d_;
+    for (int i = 0; i < N; ++i) {
+      double s = kAdd ? d_[i] : 0.0;
+      for (std::size_t j = 0; j < K; ++j) s += c[j] * src[j][i];
+      d_[i] = s;
+    }
+  }
+
   struct NoInit {};
   static constexpr NoInit kNoInit{};
   /// Uninitialized storage, for results that the caller writes whole.

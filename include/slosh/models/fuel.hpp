@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include "slosh/core/dual.hpp"
 #include "slosh/core/errors.hpp"
 #include "slosh/core/space.hpp"
 #include "slosh/core/state.hpp"
@@ -40,6 +41,163 @@ struct ElementTerms {
   Scalar q;                       ///< generalized force minus velocity-product terms on eta_n
 };
 
+namespace detail {
+/// Element-local differentiation. An element's terms depend on the three rigid speeds (v_x, v_z,
+/// theta_dot) and on its own K coordinates and rates alone, so for a slosh::Dual state of many
+/// directions the fuel differentiates them in a Dual of kLocalDirections directions with respect
+/// to those 3 + 2K inputs (v_x, v_z, theta_dot, then q_1..q_K, then q_dot_1..q_dot_K) and carries
+/// each result to the state's directions once, by the chain rule (ElementChain). The values are
+/// computed by the same operations as with double states.
+inline constexpr int kLocalDirections = 3 + 2 * kMaxElementDof;
+/// Local directions of the element accelerations: the element's, then the three body
+/// accelerations r.
+inline constexpr int kAccelerationDirections = kLocalDirections + 3;
+/// Below this many directions an element's terms cost no more in the state's Dual than in the
+/// local one plus the chain rule: differentiate them in place.
+inline constexpr int kLocalMinDirections = 12;
+
+/// Whether element-local differentiation applies to states of scalar Scalar (slosh::Dual of at
+/// least kLocalMinDirections directions; double and Eigen's AutoDiffScalar evaluate in place).
+template <class Scalar>
+struct LocalAD {
+  static constexpr bool kEnabled = false;
+};
+template <int M>
+struct LocalAD<Dual<M>> {
+  static constexpr bool kEnabled = M >= kLocalMinDirections;
+  using Type = Dual<kLocalDirections>;
+};
+
+/// The element terms (FuelTerms B, D, q, Doff) differentiated in the local directions, and the
+/// local accumulators of the fuel's A and b (their rigid-speed partials; each element's own
+/// partials are handed over to FuelTerms as it is done). Empty unless LocalAD is enabled.
+template <class Scalar, int N, bool = LocalAD<Scalar>::kEnabled>
+struct LocalFuelTerms {};
+template <class Scalar, int N>
+struct LocalFuelTerms<Scalar, N, true> {
+  using Local = typename LocalAD<Scalar>::Type;
+  Eigen::Matrix<Local, 3, 3> A;
+  Eigen::Matrix<Local, 3, 1> b;
+  Eigen::Matrix<Local, 3, N> B;
+  Eigen::Matrix<Local, N, 1> D;
+  Eigen::Matrix<Local, N, 1> q;
+  Eigen::Matrix<Local, N, 1> Doff;
+};
+
+/// The chain rule from one element's local directions to the state's (see kLocalDirections):
+/// Scalar is the state's Dual, K the element's number of coordinates, and the element's inputs
+/// are the state entries v_x, v_z, theta_dot, q at `first` and q_dot at `rate`.
+template <class Scalar, int K>
+class ElementChain {
+ public:
+  using Local = typename LocalAD<Scalar>::Type;
+  static constexpr std::size_t kInputs = 3 + 2 * K;
+
+  template <class DX>
+  ElementChain(const Eigen::MatrixBase<DX>& x, Eigen::Index first, Eigen::Index rate) {
+    u_[0] = &x(Planar::kVx);
+    u_[1] = &x(Planar::kVz);
+    u_[2] = &x(Planar::kThetaDot);
+    for (int i = 0; i < K; ++i) {
+      u_[3 + static_cast<std::size_t>(i)] = &x(first + i);
+      u_[3 + K + static_cast<std::size_t>(i)] = &x(rate + i);
+    }
+  }
+
+  /// Local input j (0-based, in the order above) as an independent variable.
+  Local input(std::size_t j) const { return Local::variable(u_[j]->value(), static_cast<int>(j)); }
+  /// The element's coordinates (own = 0) or rates (own = 1) as local variables.
+  ElementVector<Local, K> own(int own) const {
+    if constexpr (K == 1) {
+      return input(3 + static_cast<std::size_t>(own));
+    } else {
+      Eigen::Matrix<Local, K, 1> v;
+      for (int i = 0; i < K; ++i) v(i) = input(3 + static_cast<std::size_t>(own * K + i));
+      return v;
+    }
+  }
+
+  /// out = y carried to the state's directions.
+  void lift(Scalar& out, const Local& y) const {
+    if (any_partial(y, 0, kInputs)) {
+      out.set_chain(y.value(), partials<kInputs>(y, 0), u_);
+    } else {
+      out = Scalar(y.value());
+    }
+  }
+
+  /// out = y for an element acceleration y in Dual<kAccelerationDirections> (the element's
+  /// local directions, then the body accelerations r).
+  template <class R>
+  void lift(Scalar& out, const Dual<kAccelerationDirections>& y, const R& r) const {
+    std::array<double, kInputs + 3> c;
+    std::array<const Scalar*, kInputs + 3> u;
+    for (std::size_t j = 0; j < kInputs; ++j) {
+      c[j] = y.derivative(static_cast<int>(j));
+      u[j] = u_[j];
+    }
+    for (std::size_t i = 0; i < 3; ++i) {
+      c[kInputs + i] = y.derivative(kLocalDirections + static_cast<int>(i));
+      u[kInputs + i] = &r(static_cast<Eigen::Index>(i));
+    }
+    out.set_chain(y.value(), c, u);
+  }
+
+  /// Hands the element's own partials of the local accumulator acc over to the state's
+  /// accumulator out (derivatives only) and clears them in acc, which keeps its value and its
+  /// rigid-speed partials for the next element.
+  void hand_over(Scalar& out, Local& acc) const {
+    if (!any_partial(acc, 3, kInputs)) return;
+    std::array<const Scalar*, 2 * K> u;
+    for (std::size_t j = 0; j < 2 * K; ++j) u[j] = u_[3 + j];
+    out.add_chain(partials<2 * K>(acc, 3), u);
+    for (std::size_t j = 3; j < kInputs; ++j) acc.derivatives()(static_cast<Eigen::Index>(j)) = 0.0;
+  }
+
+  /// out = acc once every element is done: the value and the rigid-speed partials (the own
+  /// partials having been handed over).
+  template <class DX>
+  static void finish(Scalar& out, const Local& acc, const Eigen::MatrixBase<DX>& x) {
+    out.value() = acc.value();
+    if (any_partial(acc, 0, 3)) {
+      out.add_chain(partials<3>(acc, 0),
+                    std::array<const Scalar*, 3>{&x(Planar::kVx), &x(Planar::kVz),
+                                                 &x(Planar::kThetaDot)});
+    }
+  }
+
+ private:
+  static bool any_partial(const Local& y, std::size_t from, std::size_t to) {
+    for (std::size_t j = from; j < to; ++j)
+      if (y.derivative(static_cast<int>(j)) != 0.0) return true;
+    return false;
+  }
+  template <std::size_t C>
+  static std::array<double, C> partials(const Local& y, std::size_t from) {
+    std::array<double, C> c;
+    for (std::size_t j = 0; j < C; ++j) c[j] = y.derivative(static_cast<int>(from + j));
+    return c;
+  }
+
+  std::array<const Scalar*, kInputs> u_;
+};
+
+/// ElementChain::finish for an accumulator over every element.
+template <class Scalar, class DX>
+void finish_chain(Scalar& out, const typename LocalAD<Scalar>::Type& acc,
+                  const Eigen::MatrixBase<DX>& x) {
+  ElementChain<Scalar, 1>::finish(out, acc, x);
+}
+
+/// A Dual<kAccelerationDirections> copy of a local value (the extra directions zero).
+template <class Local>
+Dual<kAccelerationDirections> widen(const Local& y) {
+  Dual<kAccelerationDirections> w(y.value());
+  w.derivatives().template head<kLocalDirections>() = y.derivatives();
+  return w;
+}
+}  // namespace detail
+
 /// The fuel's terms at one state (the "Data" of Pinocchio's Model/Data split): computed once
 /// per evaluation by Fuel::compute() and shared by every entry point (the vehicle's equations of
 /// motion, the reduced rows of the actuator layer, the fuel response of the tank models).
@@ -56,6 +214,9 @@ struct FuelTerms {
   /// entry k: M(q_dot_k, q_dot_k+1) for the first coordinate k of an element with two
   /// coordinates (its 2x2 block is [D(k) Doff(k); Doff(k) D(k+1)]); unused otherwise.
   Eigen::Matrix<Scalar, N, 1> Doff;
+  /// The same terms in element-local directions, for slosh::Dual states of many directions
+  /// (detail::kLocalDirections; empty otherwise).
+  [[no_unique_address]] detail::LocalFuelTerms<Scalar, N> local;
 };
 
 /// N elements of kind E in a vehicle or tank: a group of one element kind (N = Eigen::Dynamic
@@ -294,22 +455,53 @@ class FuelOf {
       t.D.resize(nq);
       t.q.resize(nq);
       if constexpr (!kScalarElements) t.Doff.resize(nq);
+      if constexpr (kLocal<DX, Scalar>) {
+        t.local.B.resize(3, nq);
+        t.local.D.resize(nq);
+        t.local.q.resize(nq);
+        if constexpr (!kScalarElements) t.local.Doff.resize(nq);
+      }
     }
     t.A.setZero();
     t.b.setZero();
     add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, Scalar(x(Sp::kVx)), Scalar(x(Sp::kVz)),
                     Scalar(x(Sp::kThetaDot)), t.A, t.b);
-    for_each_element(
-        [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
-          if constexpr (E::kDof == 1) {
-            const ElementTerms<Scalar> e = element_terms_1<E>(x, p, k, nq, t.A, t.b);
-            t.B.col(k) = e.B;
-            t.D(k) = e.D;
-            t.q(k) = e.q;
-          } else {
-            element_terms_n<E>(x, p, k, nq, t);
-          }
-        });
+    if constexpr (kLocal<DX, Scalar>) {
+      // The elements' terms in their local directions; A and b accumulate in local form from
+      // the fixed mass's values (the same sums as for double states), each element handing its
+      // own partials over to t.A and t.b, their rigid-speed partials carried to the end.
+      auto& l = t.local;
+      using Local = typename detail::LocalAD<Scalar>::Type;
+      for (int i = 0; i < 3; ++i) {
+        l.b(i) = Local(t.b(i).value());
+        for (int j = 0; j < 3; ++j) l.A(i, j) = Local(t.A(i, j).value());
+      }
+      for_each_element(
+          [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+            constexpr int K = E::kDof;
+            const detail::ElementChain<Scalar, K> ch(x, Sp::kRigidStates + k,
+                                                     Sp::kRigidStates + nq + k);
+            element_terms_into<E, Local>(p, ch.input(0), ch.input(1), ch.input(2), ch.own(0),
+                                         ch.own(1), k, l);
+            for (int i = 0; i < K; ++i) {
+              for (int row = 0; row < 3; ++row) ch.lift(t.B(row, k + i), l.B(row, k + i));
+              ch.lift(t.D(k + i), l.D(k + i));
+              ch.lift(t.q(k + i), l.q(k + i));
+            }
+            if constexpr (K == 2) ch.lift(t.Doff(k), l.Doff(k));
+            for_each_lower([&](int i, int j) { ch.hand_over(t.A(i, j), l.A(i, j)); });
+            for (int i = 0; i < 3; ++i) ch.hand_over(t.b(i), l.b(i));
+          });
+      for_each_lower([&](int i, int j) { detail::finish_chain(t.A(i, j), l.A(i, j), x); });
+      for (int i = 0; i < 3; ++i) detail::finish_chain(t.b(i), l.b(i), x);
+    } else {
+      for_each_element(
+          [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+            element_terms_into<E, Scalar>(p, x(Sp::kVx), x(Sp::kVz), x(Sp::kThetaDot),
+                                  coordinates<E>(x, Sp::kRigidStates + k),
+                                  coordinates<E>(x, Sp::kRigidStates + nq + k), k, t);
+          });
+    }
     mirror_lower(t.A);
   }
 
@@ -320,59 +512,79 @@ class FuelOf {
                            const Eigen::Matrix<Scalar, 3, 1>& r, Out&& out) const {
     for_each_element(
         [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
-          if constexpr (E::kDof == 1) {
-            out(k) = (t.q(k) - t.B.col(k).dot(r)) / t.D(k);
-          } else {
-            static_assert(E::kDof == 2);
-            const Scalar r0 = t.q(k) - t.B.col(k).dot(r), r1 = t.q(k + 1) - t.B.col(k + 1).dot(r);
-            const Scalar d00 = t.D(k), d01 = t.Doff(k), d11 = t.D(k + 1);
-            const Scalar det = d00 * d11 - d01 * d01;
-            out(k) = (d11 * r0 - d01 * r1) / det;
-            out(k + 1) = (d00 * r1 - d01 * r0) / det;
-          }
+          element_accelerations<E::kDof>(t, k, r, [&](int i, auto&& a) { out(k + i) = a; });
         });
+  }
+
+  /// slosh_accelerations(t, r, out) for terms computed at state x (compute(x, t)): for
+  /// slosh::Dual states of many directions in the elements' local directions (see
+  /// detail::kLocalDirections), the body accelerations r entering as three more.
+  template <class DX, class Scalar, class Out>
+  void slosh_accelerations(const FuelTerms<Scalar, kCoordinates>& t,
+                           const Eigen::MatrixBase<DX>& x, const Eigen::Matrix<Scalar, 3, 1>& r,
+                           Out&& out) const {
+    if constexpr (kLocal<DX, Scalar>) {
+      using W = Dual<detail::kAccelerationDirections>;
+      Eigen::Matrix<W, 3, 1> rw;
+      for (int i = 0; i < 3; ++i) rw(i) = W::variable(r(i).value(), detail::kLocalDirections + i);
+      const Eigen::Index nq = coordinate_count();
+      for_each_element(
+          [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
+            constexpr int K = E::kDof;
+            const detail::ElementChain<Scalar, K> ch(x, Sp::kRigidStates + k,
+                                                     Sp::kRigidStates + nq + k);
+            // The element's terms with the directions of r appended.
+            struct {
+              Eigen::Matrix<W, 3, K> B;
+              Eigen::Matrix<W, K, 1> D, q, Doff;
+            } e;
+            for (int i = 0; i < K; ++i) {
+              for (int row = 0; row < 3; ++row) e.B(row, i) = detail::widen(t.local.B(row, k + i));
+              e.D(i) = detail::widen(t.local.D(k + i));
+              e.q(i) = detail::widen(t.local.q(k + i));
+            }
+            if constexpr (K == 2) e.Doff(0) = detail::widen(t.local.Doff(k));
+            element_accelerations<K>(e, 0, rw, [&](int i, const W& a) { ch.lift(out(k + i), a, r); });
+          });
+    } else {
+      slosh_accelerations(t, r, std::forward<Out>(out));
+    }
   }
 
   /// Folds every element into the 3x3 Schur complement of the arrowhead mass matrix:
   /// S -= B_e D_e^-1 B_e^T and c -= B_e D_e^-1 q_e (lower triangle of S only; the caller
-  /// mirrors it). An element with two coordinates is folded as two one-coordinate rows after
-  /// the LDL^T factorization of its 2x2 block.
-  template <class Scalar>
-  void fold_schur(const FuelTerms<Scalar, kCoordinates>& t, Eigen::Matrix<Scalar, 3, 3>& S,
-                  Eigen::Matrix<Scalar, 3, 1>& c) const {
-    // One division per element and the lower triangle only. For the AD scalars every
-    // operation costs a pass over the derivative array, so the operation count matters as much
-    // as in double.
-    const auto fold = [&S, &c](const Scalar& inv_d, const Scalar& b0, const Scalar& b1,
-                               const Scalar& b2, const Scalar& qn) {
-      const Scalar g0 = b0 * inv_d, g1 = b1 * inv_d, g2 = b2 * inv_d;
-      S(0, 0) -= g0 * b0;
-      S(1, 0) -= g1 * b0;
-      S(2, 0) -= g2 * b0;
-      S(1, 1) -= g1 * b1;
-      S(2, 1) -= g2 * b1;
-      S(2, 2) -= g2 * b2;
-      c(0) -= g0 * qn;
-      c(1) -= g1 * qn;
-      c(2) -= g2 * qn;
-    };
-    for_each_element(
-        [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
-          if constexpr (E::kDof == 1) {
-            const Scalar inv_d = 1.0 / t.D(k);
-            fold(inv_d, t.B(0, k), t.B(1, k), t.B(2, k), t.q(k));
-          } else {
-            static_assert(E::kDof == 2);
-            // D = L diag(d0, d1) L^T with L = [1 0; l 1]: B D^-1 B^T = C diag(1/d) C^T with
-            // C = B L^-T = [b0, b1 - l b0], and D^-1 q = L^-T diag(1/d) (q0, q1 - l q0).
-            const Scalar d0 = t.D(k), l = t.Doff(k) / d0, d1 = t.D(k + 1) - l * t.Doff(k);
-            fold(1.0 / d0, t.B(0, k), t.B(1, k), t.B(2, k), t.q(k));
-            fold(1.0 / d1, t.B(0, k + 1) - l * t.B(0, k), t.B(1, k + 1) - l * t.B(1, k),
-                 t.B(2, k + 1) - l * t.B(2, k), t.q(k + 1) - l * t.q(k));
-          }
-        });
+  /// mirrors it), from the terms t computed at state x. An element with two coordinates is
+  /// folded as two one-coordinate rows after the LDL^T factorization of its 2x2 block.
+  template <class DX, class Scalar>
+  void fold_schur(const FuelTerms<Scalar, kCoordinates>& t, const Eigen::MatrixBase<DX>& x,
+                  Eigen::Matrix<Scalar, 3, 3>& S, Eigen::Matrix<Scalar, 3, 1>& c) const {
+    if constexpr (kLocal<DX, Scalar>) {
+      // In the elements' local directions, S and c accumulating as t.A and t.b do in compute().
+      using Local = typename detail::LocalAD<Scalar>::Type;
+      Eigen::Matrix<Local, 3, 3> Sl;
+      Eigen::Matrix<Local, 3, 1> cl;
+      for (int i = 0; i < 3; ++i) {
+        cl(i) = Local(c(i).value());
+        for (int j = 0; j < 3; ++j) Sl(i, j) = Local(S(i, j).value());
+      }
+      const Eigen::Index nq = coordinate_count();
+      for_each_element(
+          [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
+            const detail::ElementChain<Scalar, E::kDof> ch(x, Sp::kRigidStates + k,
+                                                           Sp::kRigidStates + nq + k);
+            fold_element<E::kDof>(t.local, k, Sl, cl);
+            for_each_lower([&](int i, int j) { ch.hand_over(S(i, j), Sl(i, j)); });
+            for (int i = 0; i < 3; ++i) ch.hand_over(c(i), cl(i));
+          });
+      for_each_lower([&](int i, int j) { detail::finish_chain(S(i, j), Sl(i, j), x); });
+      for (int i = 0; i < 3; ++i) detail::finish_chain(c(i), cl(i), x);
+    } else {
+      for_each_element(
+          [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
+            fold_element<E::kDof>(t, k, S, c);
+          });
+    }
   }
-
   /// The fuel response (see response(x, r)) from precomputed terms.
   template <class Scalar>
   FuelResponse<Scalar, kCoordinates> response(const FuelTerms<Scalar, kCoordinates>& t,
@@ -441,7 +653,10 @@ class FuelOf {
                                                                Eigen::Matrix<Scalar, 3, 3>& A,
                                                                Eigen::Matrix<Scalar, 3, 1>& rhs)
   const {
-    return element_terms_1<typename Group<0>::Element>(x, mode(n), n, coordinate_count(), A, rhs);
+    const Eigen::Index nq = coordinate_count();
+    return element_terms_1<typename Group<0>::Element, Scalar>(
+        mode(n), x(Sp::kVx), x(Sp::kVz), x(Sp::kThetaDot), x(Sp::kRigidStates + n),
+        x(Sp::kRigidStates + nq + n), A, rhs);
   }
 
   /// Calls f(mass, inertia, absolute angular rate, x, z, V_x, V_z) for every element's point
@@ -473,14 +688,101 @@ class FuelOf {
   }
 
  private:
-  template <class E, class DX, class P, class Scalar>
-  static ElementTerms<Scalar> element_terms_1(const Eigen::MatrixBase<DX>& x, const P& p,
-                                              Eigen::Index k, Eigen::Index nq,
-                                              Eigen::Matrix<Scalar, 3, 3>& A,
+  /// Whether compute(x, t) and its companions differentiate in the elements' local directions:
+  /// slosh::Dual states of many directions (detail::LocalAD) stored where the chain rule can
+  /// point at them.
+  template <class DX, class Scalar>
+  static constexpr bool kLocal =
+      detail::LocalAD<Scalar>::kEnabled && std::is_same_v<typename DX::Scalar, Scalar> &&
+      std::is_lvalue_reference_v<decltype(std::declval<const DX&>().coeff(Eigen::Index(0)))>;
+
+  /// Calls f(i, j) for the lower triangle of a 3x3 matrix, column by column.
+  template <class F>
+  static void for_each_lower(F&& f) {
+    for (int j = 0; j < 3; ++j)
+      for (int i = j; i < 3; ++i) f(i, j);
+  }
+
+  /// Element E's terms at offset k in q from its inputs (the rigid speeds, its coordinates q
+  /// and rates qd) into t (FuelTerms, or its local form): B, D, q (and Doff) of its
+  /// coordinates; its rigid-body block is added to the lower triangle of t.A and its
+  /// velocity-product force to t.b.
+  template <class E, class T, class P, class TT>
+  static void element_terms_into(const P& p, const T& vx, const T& vz, const T& w,
+                                 const ElementVector<T, E::kDof>& q,
+                                 const ElementVector<T, E::kDof>& qd, Eigen::Index k, TT& t) {
+    if constexpr (E::kDof == 1) {
+      const ElementTerms<T> e = element_terms_1<E, T>(p, vx, vz, w, q, qd, t.A, t.b);
+      t.B.col(k) = e.B;
+      t.D(k) = e.D;
+      t.q(k) = e.q;
+    } else {
+      element_terms_n<E, T>(p, vx, vz, w, q, qd, k, t);
+    }
+  }
+
+  /// Folds element e (K coordinates at offset k of the terms t) into S (lower triangle) and c.
+  template <int K, class TT, class MS, class MC>
+  static void fold_element(const TT& t, Eigen::Index k, MS& S, MC& c) {
+    using T = typename MS::Scalar;
+    // One division per coordinate and the lower triangle only. For the AD scalars every
+    // operation costs a pass over the derivative array, so the operation count matters as much
+    // as in double.
+    const auto fold = [&S, &c](const T& inv_d, const T& b0, const T& b1, const T& b2,
+                               const T& qn) {
+      const T g0 = b0 * inv_d, g1 = b1 * inv_d, g2 = b2 * inv_d;
+      S(0, 0) -= g0 * b0;
+      S(1, 0) -= g1 * b0;
+      S(2, 0) -= g2 * b0;
+      S(1, 1) -= g1 * b1;
+      S(2, 1) -= g2 * b1;
+      S(2, 2) -= g2 * b2;
+      c(0) -= g0 * qn;
+      c(1) -= g1 * qn;
+      c(2) -= g2 * qn;
+    };
+    if constexpr (K == 1) {
+      const T inv_d = 1.0 / t.D(k);
+      fold(inv_d, t.B(0, k), t.B(1, k), t.B(2, k), t.q(k));
+    } else {
+      static_assert(K == 2);
+      // D = L diag(d0, d1) L^T with L = [1 0; l 1]: B D^-1 B^T = C diag(1/d) C^T with
+      // C = B L^-T = [b0, b1 - l b0], and D^-1 q = L^-T diag(1/d) (q0, q1 - l q0).
+      const T d0 = t.D(k), l = t.Doff(k) / d0, d1 = t.D(k + 1) - l * t.Doff(k);
+      fold(1.0 / d0, t.B(0, k), t.B(1, k), t.B(2, k), t.q(k));
+      fold(1.0 / d1, t.B(0, k + 1) - l * t.B(0, k), t.B(1, k + 1) - l * t.B(1, k),
+           t.B(2, k + 1) - l * t.B(2, k), t.q(k + 1) - l * t.q(k));
+    }
+  }
+
+  /// The accelerations of element e (K coordinates at offset k of the terms t) under the body
+  /// accelerations r, D_e q_ddot_e = q_e - B_e^T r: emit(i, q_ddot_i) for i < K.
+  template <int K, class TT, class R, class Emit>
+  static void element_accelerations(const TT& t, Eigen::Index k, const R& r, Emit&& emit) {
+    if constexpr (K == 1) {
+      emit(0, (t.q(k) - t.B.col(k).dot(r)) / t.D(k));
+    } else {
+      static_assert(K == 2);
+      using T = typename R::Scalar;
+      const T r0 = t.q(k) - t.B.col(k).dot(r), r1 = t.q(k + 1) - t.B.col(k + 1).dot(r);
+      const T& d00 = t.D(k);
+      const T& d01 = t.Doff(k);
+      const T& d11 = t.D(k + 1);
+      const T det = d00 * d11 - d01 * d01;
+      emit(0, (d11 * r0 - d01 * r1) / det);
+      emit(1, (d00 * r1 - d01 * r0) / det);
+    }
+  }
+
+  /// Element E's terms (one coordinate) from its inputs: its coupling row, diagonal entry and
+  /// generalized force; adds its rigid-body block to the lower triangle of A and its
+  /// velocity-product force to rhs.
+  template <class E, class Scalar, class P>
+  static ElementTerms<Scalar> element_terms_1(const P& p, const Scalar& vx, const Scalar& vz,
+                                              const Scalar& w, const Scalar& eta,
+                                              const Scalar& ed, Eigen::Matrix<Scalar, 3, 3>& A,
                                               Eigen::Matrix<Scalar, 3, 1>& rhs) {
     const double mu = E::mass(p), J = E::inertia(p), kappa = E::inertia_coupling(p)[0];
-    const Scalar vx = x(Sp::kVx), vz = x(Sp::kVz), w = x(Sp::kThetaDot);
-    const Scalar eta = x(Sp::kRigidStates + k), ed = x(Sp::kRigidStates + nq + k);
     const auto kin = E::kinematics(p, eta);
     const Scalar Vx = vx + w * kin.z + kin.dx * ed;
     const Scalar Vz = vz - w * kin.x + kin.dz * ed;
@@ -507,16 +809,15 @@ class FuelOf {
 
   /// The terms of an element with K >= 2 coordinates q (offset k in q): the same Kane's form as
   /// element_terms_1 with the Jacobian J (2 x K) and the Hessians of its point.
-  template <class E, class DX, class P, class Scalar>
-  static void element_terms_n(const Eigen::MatrixBase<DX>& x, const P& p, Eigen::Index k,
-                              Eigen::Index nq, FuelTerms<Scalar, kCoordinates>& t) {
+  template <class E, class Scalar, class P, class TT>
+  static void element_terms_n(const P& p, const Scalar& vx, const Scalar& vz, const Scalar& w,
+                              const Eigen::Matrix<Scalar, E::kDof, 1>& q,
+                              const Eigen::Matrix<Scalar, E::kDof, 1>& qd, Eigen::Index k,
+                              TT& t) {
     constexpr int K = E::kDof;
     static_assert(K == 2, "elements with more than two coordinates are not supported");
     const double mu = E::mass(p), J = E::inertia(p);
     const std::array<double, K> G = E::inertia_coupling(p);
-    const Scalar vx = x(Sp::kVx), vz = x(Sp::kVz), w = x(Sp::kThetaDot);
-    const Eigen::Matrix<Scalar, K, 1> q = x.template segment<K>(Sp::kRigidStates + k);
-    const Eigen::Matrix<Scalar, K, 1> qd = x.template segment<K>(Sp::kRigidStates + nq + k);
     const auto kin = E::kinematics(p, q);
     const Scalar rx = kin.J.row(0).dot(qd), rz = kin.J.row(1).dot(qd);  // relative velocity
     const Scalar Vx = vx + w * kin.z + rx;

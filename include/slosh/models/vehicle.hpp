@@ -244,7 +244,7 @@ class VehicleOf {
     FuelType::add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, t.S, t.c);
     // Fold every element into the 3x3 Schur complement of the arrowhead mass matrix,
     // S -= B_n D_n^-1 B_n^T and c -= B_n D_n^-1 q_n (lower triangle), then mirror.
-    fuel_.fold_schur(t, t.S, t.c);
+    fuel_.fold_schur(t, x, t.S, t.c);
     t.S(0, 1) = t.S(1, 0);
     t.S(0, 2) = t.S(2, 0);
     t.S(1, 2) = t.S(2, 1);
@@ -273,7 +273,7 @@ class VehicleOf {
     const Eigen::Index nq = coordinate_count();
     check_size(xdot.size(), "Vehicle::derivative: xdot.size()");
     for (Eigen::Index k = 0; k < nq; ++k) xdot(Sp::kRigidStates + k) = x(Sp::kRigidStates + nq + k);
-    fuel_.slosh_accelerations(t, r, xdot.segment(Sp::kRigidStates + nq, nq));
+    fuel_.slosh_accelerations(t, x, r, xdot.segment(Sp::kRigidStates + nq, nq));
     write_rigid(x, r, xdot);
   }
 
