@@ -22,6 +22,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Eigenvalues>
 
+#include "slosh/core/dual.hpp"
 #include "slosh/core/linearize.hpp"
 #include "slosh/sample_models.hpp"
 #include "support/eigen_assertions.hpp"
@@ -220,6 +221,56 @@ TYPED_TEST_P(VehicleProperties, AutodiffJacobianMatchesFiniteDifferences) {
   }
 }
 
+/// Checks v.derivative over slosh::Dual<M> against Eigen::AutoDiffScalar under the same dense
+/// random seed of the state and the inputs (every direction moves every input, so a chain rule
+/// that drops or misplaces a term shows), and its values against the double evaluation.
+template <int M, class V>
+void expect_dual_matches_autodiff(const V& v, const Eigen::VectorXd& z, std::mt19937& rng) {
+  const Eigen::Index n = v.state_size();
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::MatrixXd seed = Eigen::MatrixXd::NullaryExpr(n + 2, M, [&] { return u(rng); });
+  using D = Dual<M>;
+  Eigen::Matrix<D, V::kStates, 1> xd(n), xdd(n);
+  Eigen::Matrix<AutoDiff, Eigen::Dynamic, 1> xa(n), xad(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    xd(i) = D(z(i), seed.row(i).transpose());
+    xa(i) = AutoDiff(z(i), seed.row(i).transpose());
+  }
+  v.derivative(
+      xd, Inputs<D>{D(z(n), seed.row(n).transpose()), D(z(n + 1), seed.row(n + 1).transpose())},
+      xdd);
+  v.derivative(xa,
+               Inputs<AutoDiff>{AutoDiff(z(n), seed.row(n).transpose()),
+                                AutoDiff(z(n + 1), seed.row(n + 1).transpose())},
+               xad);
+  const Eigen::VectorXd f = v.derivative(z.head(n), Inputs<double>{z(n), z(n + 1)});
+  for (Eigen::Index i = 0; i < n; ++i) {
+    EXPECT_EQ(xdd(i).value(), f(i)) << "M = " << M << ", row " << i;
+    const Eigen::VectorXd ref = xad(i).derivatives();
+    const double tol = 1e-12 * (1.0 + ref.cwiseAbs().maxCoeff());
+    EXPECT_EIGEN_NEAR(Eigen::VectorXd(xdd(i).derivatives()), ref, tol)
+        << "M = " << M << ", row " << i;
+  }
+}
+
+// slosh::Dual's forward sweep equals Eigen::AutoDiffScalar's under a dense seed, with few
+// directions (each element differentiated in place) and with many (each element in its own
+// local directions, carried over by the chain rule: fuel.hpp, detail::kLocalDirections).
+TYPED_TEST_P(VehicleProperties, DualMatchesAutoDiffUnderADenseSeed) {
+  const auto v = TypeParam::make(true, 2400.0);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const Eigen::Index n = v.state_size();
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd z(n + 2);
+    z.head(n) = samples::random_state(v.coordinate_count(), rng, TypeParam::kEta);
+    z(n) = 0.2 * u(rng);
+    z(n + 1) = 50.0 * u(rng);
+    expect_dual_matches_autodiff<5>(v, z, rng);
+    expect_dual_matches_autodiff<40>(v, z, rng);
+  }
+}
+
 // Rigid translation: with every slosh coordinate at rest and no rotation, the thrust gives the
 // whole vehicle a_x = F/(m + m_f) and nothing else moves (for elements that cannot move along
 // the axis; a configuration with `static constexpr bool kAxiallyRigid = false` skips it).
@@ -266,7 +317,8 @@ TYPED_TEST_P(VehicleProperties, RestPositionIsTheKinematicsAtZeroCoordinates) {
 REGISTER_TYPED_TEST_SUITE_P(VehicleProperties, ConservesEnergyAndMomentumWithoutThrustOrDamping,
                             DampingRemovesEnergyMonotonically, EnergyRateEqualsMinusDissipation,
                             PowerAndImpulseOfThrustAndMoment, MassMatrixSymmetricPositiveDefinite,
-                            AutodiffJacobianMatchesFiniteDifferences, UniformAccelerationAtRest,
+                            AutodiffJacobianMatchesFiniteDifferences,
+                            DualMatchesAutoDiffUnderADenseSeed, UniformAccelerationAtRest,
                             RestPositionIsTheKinematicsAtZeroCoordinates);
 
 }  // namespace slosh::test

@@ -119,65 +119,89 @@ class ElementChain {
 
   /// out = y carried to the state's directions.
   void lift(Scalar& out, const Local& y) const {
-    if (any_partial(y, 0, kInputs)) {
-      out.set_chain(y.value(), partials<kInputs>(y, 0), u_);
-    } else {
-      out = Scalar(y.value());
-    }
+    Sources<kInputs> src;
+    for (std::size_t j = 0; j < kInputs; ++j) src.add(y.derivative(static_cast<int>(j)), u_[j]);
+    src.template apply<false>(out, y.value());
   }
 
   /// out = y for an element acceleration y in Dual<kAccelerationDirections> (the element's
   /// local directions, then the body accelerations r).
   template <class R>
   void lift(Scalar& out, const Dual<kAccelerationDirections>& y, const R& r) const {
-    std::array<double, kInputs + 3> c;
-    std::array<const Scalar*, kInputs + 3> u;
-    for (std::size_t j = 0; j < kInputs; ++j) {
-      c[j] = y.derivative(static_cast<int>(j));
-      u[j] = u_[j];
-    }
-    for (std::size_t i = 0; i < 3; ++i) {
-      c[kInputs + i] = y.derivative(kLocalDirections + static_cast<int>(i));
-      u[kInputs + i] = &r(static_cast<Eigen::Index>(i));
-    }
-    out.set_chain(y.value(), c, u);
+    Sources<kInputs + 3> src;
+    for (std::size_t j = 0; j < kInputs; ++j) src.add(y.derivative(static_cast<int>(j)), u_[j]);
+    for (int i = 0; i < 3; ++i) src.add(y.derivative(kLocalDirections + i), &r(i));
+    src.template apply<false>(out, y.value());
   }
 
   /// Hands the element's own partials of the local accumulator acc over to the state's
   /// accumulator out (derivatives only) and clears them in acc, which keeps its value and its
   /// rigid-speed partials for the next element.
   void hand_over(Scalar& out, Local& acc) const {
-    if (!any_partial(acc, 3, kInputs)) return;
-    std::array<const Scalar*, 2 * K> u;
-    for (std::size_t j = 0; j < 2 * K; ++j) u[j] = u_[3 + j];
-    out.add_chain(partials<2 * K>(acc, 3), u);
-    for (std::size_t j = 3; j < kInputs; ++j) acc.derivatives()(static_cast<Eigen::Index>(j)) = 0.0;
+    Sources<2 * K> src;
+    for (std::size_t j = 3; j < kInputs; ++j) {
+      src.add(acc.derivative(static_cast<int>(j)), u_[j]);
+      acc.derivatives()(static_cast<Eigen::Index>(j)) = 0.0;
+    }
+    src.template apply<true>(out, 0.0);
   }
 
   /// out = acc once every element is done: the value and the rigid-speed partials (the own
   /// partials having been handed over).
   template <class DX>
   static void finish(Scalar& out, const Local& acc, const Eigen::MatrixBase<DX>& x) {
+    Sources<3> src;
+    src.add(acc.derivative(0), &x(Planar::kVx));
+    src.add(acc.derivative(1), &x(Planar::kVz));
+    src.add(acc.derivative(2), &x(Planar::kThetaDot));
     out.value() = acc.value();
-    if (any_partial(acc, 0, 3)) {
-      out.add_chain(partials<3>(acc, 0),
-                    std::array<const Scalar*, 3>{&x(Planar::kVx), &x(Planar::kVz),
-                                                 &x(Planar::kThetaDot)});
-    }
+    src.template apply<true>(out, 0.0);
   }
 
  private:
-  static bool any_partial(const Local& y, std::size_t from, std::size_t to) {
-    for (std::size_t j = from; j < to; ++j)
-      if (y.derivative(static_cast<int>(j)) != 0.0) return true;
-    return false;
-  }
+  /// The inputs with a nonzero partial and their partials (structural zeros are common: a
+  /// mass-spring element's B and D are constant), applied in one pass of as many sources.
   template <std::size_t C>
-  static std::array<double, C> partials(const Local& y, std::size_t from) {
-    std::array<double, C> c;
-    for (std::size_t j = 0; j < C; ++j) c[j] = y.derivative(static_cast<int>(from + j));
-    return c;
-  }
+  struct Sources {
+    std::array<double, C> c{};
+    std::array<const Scalar*, C> u{};
+    std::size_t n = 0;
+    void add(double cj, const Scalar* uj) {
+      if (cj == 0.0) return;
+      c[n] = cj;
+      u[n] = uj;
+      ++n;
+    }
+    /// kAdd: out's derivatives += sum c_j u_j'; else out = (v, sum c_j u_j').
+    template <bool kAdd>
+    void apply(Scalar& out, double v) const {
+      if (n == 0) {
+        if (!kAdd) {
+          out.value() = v;
+          out.derivatives().setZero();
+        }
+        return;
+      }
+      dispatch<kAdd, 1>(out, v);
+    }
+    template <bool kAdd, std::size_t P>
+    void dispatch(Scalar& out, double v) const {
+      if constexpr (P < C) {
+        if (n != P) return dispatch<kAdd, P + 1>(out, v);
+      }
+      std::array<double, P> cp;
+      std::array<const Scalar*, P> up;
+      for (std::size_t j = 0; j < P; ++j) {
+        cp[j] = c[j];
+        up[j] = u[j];
+      }
+      if constexpr (kAdd) {
+        out.add_chain(cp, up);
+      } else {
+        out.set_chain(v, cp, up);
+      }
+    }
+  };
 
   std::array<const Scalar*, kInputs> u_;
 };
@@ -498,8 +522,8 @@ class FuelOf {
       for_each_element(
           [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
             element_terms_into<E, Scalar>(p, x(Sp::kVx), x(Sp::kVz), x(Sp::kThetaDot),
-                                  coordinates<E>(x, Sp::kRigidStates + k),
-                                  coordinates<E>(x, Sp::kRigidStates + nq + k), k, t);
+                                          coordinates<E>(x, Sp::kRigidStates + k),
+                                          coordinates<E>(x, Sp::kRigidStates + nq + k), k, t);
           });
     }
     mirror_lower(t.A);
@@ -520,32 +544,31 @@ class FuelOf {
   /// slosh::Dual states of many directions in the elements' local directions (see
   /// detail::kLocalDirections), the body accelerations r entering as three more.
   template <class DX, class Scalar, class Out>
-  void slosh_accelerations(const FuelTerms<Scalar, kCoordinates>& t,
-                           const Eigen::MatrixBase<DX>& x, const Eigen::Matrix<Scalar, 3, 1>& r,
-                           Out&& out) const {
+  void slosh_accelerations(const FuelTerms<Scalar, kCoordinates>& t, const Eigen::MatrixBase<DX>& x,
+                           const Eigen::Matrix<Scalar, 3, 1>& r, Out&& out) const {
     if constexpr (kLocal<DX, Scalar>) {
       using W = Dual<detail::kAccelerationDirections>;
       Eigen::Matrix<W, 3, 1> rw;
       for (int i = 0; i < 3; ++i) rw(i) = W::variable(r(i).value(), detail::kLocalDirections + i);
       const Eigen::Index nq = coordinate_count();
-      for_each_element(
-          [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
-            constexpr int K = E::kDof;
-            const detail::ElementChain<Scalar, K> ch(x, Sp::kRigidStates + k,
-                                                     Sp::kRigidStates + nq + k);
-            // The element's terms with the directions of r appended.
-            struct {
-              Eigen::Matrix<W, 3, K> B;
-              Eigen::Matrix<W, K, 1> D, q, Doff;
-            } e;
-            for (int i = 0; i < K; ++i) {
-              for (int row = 0; row < 3; ++row) e.B(row, i) = detail::widen(t.local.B(row, k + i));
-              e.D(i) = detail::widen(t.local.D(k + i));
-              e.q(i) = detail::widen(t.local.q(k + i));
-            }
-            if constexpr (K == 2) e.Doff(0) = detail::widen(t.local.Doff(k));
-            element_accelerations<K>(e, 0, rw, [&](int i, const W& a) { ch.lift(out(k + i), a, r); });
-          });
+      for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index,
+                                    Eigen::Index k) {
+        constexpr int K = E::kDof;
+        const detail::ElementChain<Scalar, K> ch(x, Sp::kRigidStates + k,
+                                                 Sp::kRigidStates + nq + k);
+        // The element's terms with the directions of r appended.
+        struct {
+          Eigen::Matrix<W, 3, K> B;
+          Eigen::Matrix<W, K, 1> D, q, Doff;
+        } e;
+        for (int i = 0; i < K; ++i) {
+          for (int row = 0; row < 3; ++row) e.B(row, i) = detail::widen(t.local.B(row, k + i));
+          e.D(i) = detail::widen(t.local.D(k + i));
+          e.q(i) = detail::widen(t.local.q(k + i));
+        }
+        if constexpr (K == 2) e.Doff(0) = detail::widen(t.local.Doff(k));
+        element_accelerations<K>(e, 0, rw, [&](int i, const W& a) { ch.lift(out(k + i), a, r); });
+      });
     } else {
       slosh_accelerations(t, r, std::forward<Out>(out));
     }
@@ -579,10 +602,8 @@ class FuelOf {
       for_each_lower([&](int i, int j) { detail::finish_chain(S(i, j), Sl(i, j), x); });
       for (int i = 0; i < 3; ++i) detail::finish_chain(c(i), cl(i), x);
     } else {
-      for_each_element(
-          [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
-            fold_element<E::kDof>(t, k, S, c);
-          });
+      for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index,
+                                    Eigen::Index k) { fold_element<E::kDof>(t, k, S, c); });
     }
   }
   /// The fuel response (see response(x, r)) from precomputed terms.
@@ -693,8 +714,8 @@ class FuelOf {
   /// point at them.
   template <class DX, class Scalar>
   static constexpr bool kLocal =
-      detail::LocalAD<Scalar>::kEnabled && std::is_same_v<typename DX::Scalar, Scalar> &&
-      std::is_lvalue_reference_v<decltype(std::declval<const DX&>().coeff(Eigen::Index(0)))>;
+      detail::LocalAD<Scalar>::kEnabled&& std::is_same_v<typename DX::Scalar, Scalar>&&
+          std::is_lvalue_reference_v<decltype(std::declval<const DX&>().coeff(Eigen::Index(0)))>;
 
   /// Calls f(i, j) for the lower triangle of a 3x3 matrix, column by column.
   template <class F>
@@ -728,8 +749,7 @@ class FuelOf {
     // One division per coordinate and the lower triangle only. For the AD scalars every
     // operation costs a pass over the derivative array, so the operation count matters as much
     // as in double.
-    const auto fold = [&S, &c](const T& inv_d, const T& b0, const T& b1, const T& b2,
-                               const T& qn) {
+    const auto fold = [&S, &c](const T& inv_d, const T& b0, const T& b1, const T& b2, const T& qn) {
       const T g0 = b0 * inv_d, g1 = b1 * inv_d, g2 = b2 * inv_d;
       S(0, 0) -= g0 * b0;
       S(1, 0) -= g1 * b0;
@@ -779,8 +799,8 @@ class FuelOf {
   /// velocity-product force to rhs.
   template <class E, class Scalar, class P>
   static ElementTerms<Scalar> element_terms_1(const P& p, const Scalar& vx, const Scalar& vz,
-                                              const Scalar& w, const Scalar& eta,
-                                              const Scalar& ed, Eigen::Matrix<Scalar, 3, 3>& A,
+                                              const Scalar& w, const Scalar& eta, const Scalar& ed,
+                                              Eigen::Matrix<Scalar, 3, 3>& A,
                                               Eigen::Matrix<Scalar, 3, 1>& rhs) {
     const double mu = E::mass(p), J = E::inertia(p), kappa = E::inertia_coupling(p)[0];
     const auto kin = E::kinematics(p, eta);
@@ -812,8 +832,7 @@ class FuelOf {
   template <class E, class Scalar, class P, class TT>
   static void element_terms_n(const P& p, const Scalar& vx, const Scalar& vz, const Scalar& w,
                               const Eigen::Matrix<Scalar, E::kDof, 1>& q,
-                              const Eigen::Matrix<Scalar, E::kDof, 1>& qd, Eigen::Index k,
-                              TT& t) {
+                              const Eigen::Matrix<Scalar, E::kDof, 1>& qd, Eigen::Index k, TT& t) {
     constexpr int K = E::kDof;
     static_assert(K == 2, "elements with more than two coordinates are not supported");
     const double mu = E::mass(p), J = E::inertia(p);
