@@ -779,12 +779,17 @@ class FuelOf {
   /// accelerations r, D_e q_ddot_e = q_e - B_e^T r: emit(i, q_ddot_i) for i < K.
   template <int K, class TT, class R, class Emit>
   static void element_accelerations(const TT& t, Eigen::Index k, const R& r, Emit&& emit) {
+    // q_i - B_i . r written out: Eigen's dot() sums in another order for double (vectorized)
+    // than for the AD scalars, and the values must not depend on the scalar.
+    using T = typename R::Scalar;
+    const auto residual = [&](Eigen::Index i) -> T {
+      return t.q(i) - (t.B(0, i) * r(0) + t.B(1, i) * r(1) + t.B(2, i) * r(2));
+    };
     if constexpr (K == 1) {
-      emit(0, (t.q(k) - t.B.col(k).dot(r)) / t.D(k));
+      emit(0, residual(k) / t.D(k));
     } else {
       static_assert(K == 2);
-      using T = typename R::Scalar;
-      const T r0 = t.q(k) - t.B.col(k).dot(r), r1 = t.q(k + 1) - t.B.col(k + 1).dot(r);
+      const T r0 = residual(k), r1 = residual(k + 1);
       const T& d00 = t.D(k);
       const T& d01 = t.Doff(k);
       const T& d11 = t.D(k + 1);
