@@ -251,6 +251,20 @@ void expect_dual_matches_autodiff(const V& v, const Eigen::VectorXd& z, std::mt1
     EXPECT_EIGEN_NEAR(Eigen::VectorXd(xdd(i).derivatives()), ref, tol)
         << "M = " << M << ", row " << i;
   }
+  // The mass matrix reads the element terms B, D (and A) filled from their local form.
+  const auto Md = v.mass_matrix(xd);
+  const auto Ma = v.mass_matrix(xa);
+  for (Eigen::Index i = 0; i < Md.rows(); ++i) {
+    for (Eigen::Index j = 0; j < Md.cols(); ++j) {
+      const Eigen::VectorXd ref = Ma(i, j).derivatives().size() > 0
+                                      ? Eigen::VectorXd(Ma(i, j).derivatives())
+                                      : Eigen::VectorXd::Zero(M);
+      const double tol = 1e-12 * (1.0 + ref.cwiseAbs().maxCoeff() + std::abs(Ma(i, j).value()));
+      EXPECT_EQ(Md(i, j).value(), Ma(i, j).value()) << "M = " << M << ", mass matrix";
+      EXPECT_EIGEN_NEAR(Eigen::VectorXd(Md(i, j).derivatives()), ref, tol)
+          << "M = " << M << ", mass matrix (" << i << ", " << j << ")";
+    }
+  }
 }
 
 // slosh::Dual's forward sweep equals Eigen::AutoDiffScalar's under a dense seed, with few

@@ -52,9 +52,10 @@ inline constexpr int kLocalDirections = 3 + 2 * kMaxElementDof;
 /// Local directions of the element accelerations: the element's, then the three body
 /// accelerations r.
 inline constexpr int kAccelerationDirections = kLocalDirections + 3;
-/// Below this many directions an element's terms cost no more in the state's Dual than in the
-/// local one plus the chain rule: differentiate them in place.
-inline constexpr int kLocalMinDirections = 12;
+/// Below this many directions an element's terms cost less in the state's Dual than in the
+/// local one plus the chain rule (bench_rhs: in place wins at 20 directions, N = 8, by 10 %;
+/// the local form wins at 36, N = 16, by 2.4x): differentiate them in place.
+inline constexpr int kLocalMinDirections = 24;
 
 /// Whether element-local differentiation applies to states of scalar Scalar (slosh::Dual of at
 /// least kLocalMinDirections directions; double and Eigen's AutoDiffScalar evaluate in place).
@@ -471,8 +472,13 @@ class FuelOf {
   }
 
   /// Fills `t` with the fuel's terms at state x (every element evaluated once).
+  /// `element_terms = false` (Vehicle::compute) leaves B, D, q and Doff in their element-local
+  /// form t.local alone when the state's scalar uses it (detail::LocalAD; otherwise they are
+  /// filled anyway): enough for fold_schur() and slosh_accelerations(t, x, r, out), not for
+  /// response(t, r).
   template <class DX, class Scalar>
-  void compute(const Eigen::MatrixBase<DX>& x, FuelTerms<Scalar, kCoordinates>& t) const {
+  void compute(const Eigen::MatrixBase<DX>& x, FuelTerms<Scalar, kCoordinates>& t,
+               bool element_terms = true) const {
     const Eigen::Index nq = coordinate_count();
     if constexpr (kCoordinates == Eigen::Dynamic) {
       t.B.resize(3, nq);
@@ -507,12 +513,14 @@ class FuelOf {
                                                      Sp::kRigidStates + nq + k);
             element_terms_into<E, Local>(p, ch.input(0), ch.input(1), ch.input(2), ch.own(0),
                                          ch.own(1), k, l);
-            for (int i = 0; i < K; ++i) {
-              for (int row = 0; row < 3; ++row) ch.lift(t.B(row, k + i), l.B(row, k + i));
-              ch.lift(t.D(k + i), l.D(k + i));
-              ch.lift(t.q(k + i), l.q(k + i));
+            if (element_terms) {
+              for (int i = 0; i < K; ++i) {
+                for (int row = 0; row < 3; ++row) ch.lift(t.B(row, k + i), l.B(row, k + i));
+                ch.lift(t.D(k + i), l.D(k + i));
+                ch.lift(t.q(k + i), l.q(k + i));
+              }
+              if constexpr (K == 2) ch.lift(t.Doff(k), l.Doff(k));
             }
-            if constexpr (K == 2) ch.lift(t.Doff(k), l.Doff(k));
             for_each_lower([&](int i, int j) { ch.hand_over(t.A(i, j), l.A(i, j)); });
             for (int i = 0; i < 3; ++i) ch.hand_over(t.b(i), l.b(i));
           });

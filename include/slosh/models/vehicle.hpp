@@ -67,7 +67,9 @@ struct Momentum {
 /// tau = (F cos delta, F sin delta, M + F (h1 + h2) sin delta), obtained by eliminating the slosh
 /// accelerations from the arrowhead mass matrix. Computed once per evaluation by
 /// Vehicle::compute() and shared by derivative(), the actuator layer (exact inversion, limits)
-/// and the ideal plant; the inputs enter only afterwards.
+/// and the ideal plant; the inputs enter only afterwards. For slosh::Dual states of many
+/// directions (detail::LocalAD, fuel.hpp) Vehicle::compute() keeps the element terms B, D, q,
+/// Doff in their element-local form only (FuelTerms::local); Fuel::compute() fills both.
 template <class Scalar, int N>
 struct VehicleTerms : FuelTerms<Scalar, N> {
   Eigen::Matrix<Scalar, 3, 3>
@@ -237,7 +239,7 @@ class VehicleOf {
   template <class DX, class Scalar>
   void compute(const Eigen::MatrixBase<DX>& x, VehicleTerms<Scalar, N>& t) const {
     check_size(x.size(), "Vehicle::compute: x.size()");
-    fuel_.compute(x, t);
+    fuel_.compute(x, t, /*element_terms=*/false);  // the rows below read their local form
     const Scalar vx = x(Sp::kVx), vz = x(Sp::kVz), w = x(Sp::kThetaDot);
     t.S = t.A;
     t.c = t.b;
