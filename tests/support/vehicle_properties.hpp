@@ -251,6 +251,16 @@ void expect_dual_matches_autodiff(const V& v, const Eigen::VectorXd& z, std::mt1
     EXPECT_EIGEN_NEAR(Eigen::VectorXd(xdd(i).derivatives()), ref, tol)
         << "M = " << M << ", row " << i;
   }
+  // A state passed as an expression (not stored) gives the same sweep.
+  Eigen::Matrix<D, V::kStates, 1> xde(n);
+  v.derivative(
+      xd.unaryExpr([](const D& a) { return a; }),
+      Inputs<D>{D(z(n), seed.row(n).transpose()), D(z(n + 1), seed.row(n + 1).transpose())}, xde);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    EXPECT_EQ(xde(i).value(), xdd(i).value()) << "M = " << M << ", expression, row " << i;
+    EXPECT_EQ(Eigen::VectorXd(xde(i).derivatives()), Eigen::VectorXd(xdd(i).derivatives()))
+        << "M = " << M << ", expression, row " << i;
+  }
   // The mass matrix reads the element terms B, D (and A) filled from their local form.
   const auto Md = v.mass_matrix(xd);
   const auto Ma = v.mass_matrix(xa);

@@ -485,7 +485,7 @@ class FuelOf {
       t.D.resize(nq);
       t.q.resize(nq);
       if constexpr (!kScalarElements) t.Doff.resize(nq);
-      if constexpr (kLocal<DX, Scalar>) {
+      if constexpr (kLocal<Scalar>) {
         t.local.B.resize(3, nq);
         t.local.D.resize(nq);
         t.local.q.resize(nq);
@@ -496,36 +496,38 @@ class FuelOf {
     t.b.setZero();
     add_fixed_point(fixed_.m0, fixed_.I0, fixed_.L0, Scalar(x(Sp::kVx)), Scalar(x(Sp::kVz)),
                     Scalar(x(Sp::kThetaDot)), t.A, t.b);
-    if constexpr (kLocal<DX, Scalar>) {
-      // The elements' terms in their local directions; A and b accumulate in local form from
-      // the fixed mass's values (the same sums as for double states), each element handing its
-      // own partials over to t.A and t.b, their rigid-speed partials carried to the end.
-      auto& l = t.local;
-      using Local = typename detail::LocalAD<Scalar>::Type;
-      for (int i = 0; i < 3; ++i) {
-        l.b(i) = Local(t.b(i).value());
-        for (int j = 0; j < 3; ++j) l.A(i, j) = Local(t.A(i, j).value());
-      }
-      for_each_element(
-          [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
-            constexpr int K = E::kDof;
-            const detail::ElementChain<Scalar, K> ch(x, Sp::kRigidStates + k,
-                                                     Sp::kRigidStates + nq + k);
-            element_terms_into<E, Local>(p, ch.input(0), ch.input(1), ch.input(2), ch.own(0),
-                                         ch.own(1), k, l);
-            if (element_terms) {
-              for (int i = 0; i < K; ++i) {
-                for (int row = 0; row < 3; ++row) ch.lift(t.B(row, k + i), l.B(row, k + i));
-                ch.lift(t.D(k + i), l.D(k + i));
-                ch.lift(t.q(k + i), l.q(k + i));
+    if constexpr (kLocal<Scalar>) {
+      with_stored_state<Scalar>(x, [&](const auto& xs) {
+        // The elements' terms in their local directions; A and b accumulate in local form from
+        // the fixed mass's values (the same sums as for double states), each element handing its
+        // own partials over to t.A and t.b, their rigid-speed partials carried to the end.
+        auto& l = t.local;
+        using Local = typename detail::LocalAD<Scalar>::Type;
+        for (int i = 0; i < 3; ++i) {
+          l.b(i) = Local(t.b(i).value());
+          for (int j = 0; j < 3; ++j) l.A(i, j) = Local(t.A(i, j).value());
+        }
+        for_each_element(
+            [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
+              constexpr int K = E::kDof;
+              const detail::ElementChain<Scalar, K> ch(xs, Sp::kRigidStates + k,
+                                                       Sp::kRigidStates + nq + k);
+              element_terms_into<E, Local>(p, ch.input(0), ch.input(1), ch.input(2), ch.own(0),
+                                           ch.own(1), k, l);
+              if (element_terms) {
+                for (int i = 0; i < K; ++i) {
+                  for (int row = 0; row < 3; ++row) ch.lift(t.B(row, k + i), l.B(row, k + i));
+                  ch.lift(t.D(k + i), l.D(k + i));
+                  ch.lift(t.q(k + i), l.q(k + i));
+                }
+                if constexpr (K == 2) ch.lift(t.Doff(k), l.Doff(k));
               }
-              if constexpr (K == 2) ch.lift(t.Doff(k), l.Doff(k));
-            }
-            for_each_lower([&](int i, int j) { ch.hand_over(t.A(i, j), l.A(i, j)); });
-            for (int i = 0; i < 3; ++i) ch.hand_over(t.b(i), l.b(i));
-          });
-      for_each_lower([&](int i, int j) { detail::finish_chain(t.A(i, j), l.A(i, j), x); });
-      for (int i = 0; i < 3; ++i) detail::finish_chain(t.b(i), l.b(i), x);
+              for_each_lower([&](int i, int j) { ch.hand_over(t.A(i, j), l.A(i, j)); });
+              for (int i = 0; i < 3; ++i) ch.hand_over(t.b(i), l.b(i));
+            });
+        for_each_lower([&](int i, int j) { detail::finish_chain(t.A(i, j), l.A(i, j), xs); });
+        for (int i = 0; i < 3; ++i) detail::finish_chain(t.b(i), l.b(i), xs);
+      });
     } else {
       for_each_element(
           [&]<class E>(std::type_identity<E>, const auto& p, Eigen::Index, Eigen::Index k) {
@@ -554,28 +556,30 @@ class FuelOf {
   template <class DX, class Scalar, class Out>
   void slosh_accelerations(const FuelTerms<Scalar, kCoordinates>& t, const Eigen::MatrixBase<DX>& x,
                            const Eigen::Matrix<Scalar, 3, 1>& r, Out&& out) const {
-    if constexpr (kLocal<DX, Scalar>) {
-      using W = Dual<detail::kAccelerationDirections>;
-      Eigen::Matrix<W, 3, 1> rw;
-      for (int i = 0; i < 3; ++i) rw(i) = W::variable(r(i).value(), detail::kLocalDirections + i);
-      const Eigen::Index nq = coordinate_count();
-      for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index,
-                                    Eigen::Index k) {
-        constexpr int K = E::kDof;
-        const detail::ElementChain<Scalar, K> ch(x, Sp::kRigidStates + k,
-                                                 Sp::kRigidStates + nq + k);
-        // The element's terms with the directions of r appended.
-        struct {
-          Eigen::Matrix<W, 3, K> B;
-          Eigen::Matrix<W, K, 1> D, q, Doff;
-        } e;
-        for (int i = 0; i < K; ++i) {
-          for (int row = 0; row < 3; ++row) e.B(row, i) = detail::widen(t.local.B(row, k + i));
-          e.D(i) = detail::widen(t.local.D(k + i));
-          e.q(i) = detail::widen(t.local.q(k + i));
-        }
-        if constexpr (K == 2) e.Doff(0) = detail::widen(t.local.Doff(k));
-        element_accelerations<K>(e, 0, rw, [&](int i, const W& a) { ch.lift(out(k + i), a, r); });
+    if constexpr (kLocal<Scalar>) {
+      with_stored_state<Scalar>(x, [&](const auto& xs) {
+        using W = Dual<detail::kAccelerationDirections>;
+        Eigen::Matrix<W, 3, 1> rw;
+        for (int i = 0; i < 3; ++i) rw(i) = W::variable(r(i).value(), detail::kLocalDirections + i);
+        const Eigen::Index nq = coordinate_count();
+        for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index,
+                                      Eigen::Index k) {
+          constexpr int K = E::kDof;
+          const detail::ElementChain<Scalar, K> ch(xs, Sp::kRigidStates + k,
+                                                   Sp::kRigidStates + nq + k);
+          // The element's terms with the directions of r appended.
+          struct {
+            Eigen::Matrix<W, 3, K> B;
+            Eigen::Matrix<W, K, 1> D, q, Doff;
+          } e;
+          for (int i = 0; i < K; ++i) {
+            for (int row = 0; row < 3; ++row) e.B(row, i) = detail::widen(t.local.B(row, k + i));
+            e.D(i) = detail::widen(t.local.D(k + i));
+            e.q(i) = detail::widen(t.local.q(k + i));
+          }
+          if constexpr (K == 2) e.Doff(0) = detail::widen(t.local.Doff(k));
+          element_accelerations<K>(e, 0, rw, [&](int i, const W& a) { ch.lift(out(k + i), a, r); });
+        });
       });
     } else {
       slosh_accelerations(t, r, std::forward<Out>(out));
@@ -589,31 +593,34 @@ class FuelOf {
   template <class DX, class Scalar>
   void fold_schur(const FuelTerms<Scalar, kCoordinates>& t, const Eigen::MatrixBase<DX>& x,
                   Eigen::Matrix<Scalar, 3, 3>& S, Eigen::Matrix<Scalar, 3, 1>& c) const {
-    if constexpr (kLocal<DX, Scalar>) {
-      // In the elements' local directions, S and c accumulating as t.A and t.b do in compute().
-      using Local = typename detail::LocalAD<Scalar>::Type;
-      Eigen::Matrix<Local, 3, 3> Sl;
-      Eigen::Matrix<Local, 3, 1> cl;
-      for (int i = 0; i < 3; ++i) {
-        cl(i) = Local(c(i).value());
-        for (int j = 0; j < 3; ++j) Sl(i, j) = Local(S(i, j).value());
-      }
-      const Eigen::Index nq = coordinate_count();
-      for_each_element(
-          [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
-            const detail::ElementChain<Scalar, E::kDof> ch(x, Sp::kRigidStates + k,
-                                                           Sp::kRigidStates + nq + k);
-            fold_element<E::kDof>(t.local, k, Sl, cl);
-            for_each_lower([&](int i, int j) { ch.hand_over(S(i, j), Sl(i, j)); });
-            for (int i = 0; i < 3; ++i) ch.hand_over(c(i), cl(i));
-          });
-      for_each_lower([&](int i, int j) { detail::finish_chain(S(i, j), Sl(i, j), x); });
-      for (int i = 0; i < 3; ++i) detail::finish_chain(c(i), cl(i), x);
+    if constexpr (kLocal<Scalar>) {
+      with_stored_state<Scalar>(x, [&](const auto& xs) {
+        // In the elements' local directions, S and c accumulating as t.A and t.b do in compute().
+        using Local = typename detail::LocalAD<Scalar>::Type;
+        Eigen::Matrix<Local, 3, 3> Sl;
+        Eigen::Matrix<Local, 3, 1> cl;
+        for (int i = 0; i < 3; ++i) {
+          cl(i) = Local(c(i).value());
+          for (int j = 0; j < 3; ++j) Sl(i, j) = Local(S(i, j).value());
+        }
+        const Eigen::Index nq = coordinate_count();
+        for_each_element(
+            [&]<class E>(std::type_identity<E>, const auto&, Eigen::Index, Eigen::Index k) {
+              const detail::ElementChain<Scalar, E::kDof> ch(xs, Sp::kRigidStates + k,
+                                                             Sp::kRigidStates + nq + k);
+              fold_element<E::kDof>(t.local, k, Sl, cl);
+              for_each_lower([&](int i, int j) { ch.hand_over(S(i, j), Sl(i, j)); });
+              for (int i = 0; i < 3; ++i) ch.hand_over(c(i), cl(i));
+            });
+        for_each_lower([&](int i, int j) { detail::finish_chain(S(i, j), Sl(i, j), xs); });
+        for (int i = 0; i < 3; ++i) detail::finish_chain(c(i), cl(i), xs);
+      });
     } else {
       for_each_element([&]<class E>(std::type_identity<E>, const auto&, Eigen::Index,
                                     Eigen::Index k) { fold_element<E::kDof>(t, k, S, c); });
     }
   }
+
   /// The fuel response (see response(x, r)) from precomputed terms.
   template <class Scalar>
   FuelResponse<Scalar, kCoordinates> response(const FuelTerms<Scalar, kCoordinates>& t,
@@ -717,13 +724,25 @@ class FuelOf {
   }
 
  private:
-  /// Whether compute(x, t) and its companions differentiate in the elements' local directions:
-  /// slosh::Dual states of many directions (detail::LocalAD) stored where the chain rule can
-  /// point at them.
-  template <class DX, class Scalar>
-  static constexpr bool kLocal =
-      detail::LocalAD<Scalar>::kEnabled&& std::is_same_v<typename DX::Scalar, Scalar>&&
-          std::is_lvalue_reference_v<decltype(std::declval<const DX&>().coeff(Eigen::Index(0)))>;
+  /// Whether compute(x, t) and its companions differentiate in the elements' local directions
+  /// (detail::LocalAD): a property of the terms' scalar alone, so that every function reading
+  /// the terms agrees on the form they are in.
+  template <class Scalar>
+  static constexpr bool kLocal = detail::LocalAD<Scalar>::kEnabled;
+
+  /// f(x) with x stored as states of Scalar (the chain rule points at its entries): x itself,
+  /// or a copy of it when it is an expression or of another scalar.
+  template <class Scalar, class DX, class F>
+  static void with_stored_state(const Eigen::MatrixBase<DX>& x, F&& f) {
+    if constexpr (std::is_same_v<typename DX::Scalar, Scalar> &&
+                  std::is_lvalue_reference_v<decltype(std::declval<const DX&>().coeff(
+                      Eigen::Index(0)))>) {
+      f(x);
+    } else {
+      const Eigen::Matrix<Scalar, DX::SizeAtCompileTime, 1> stored = x.template cast<Scalar>();
+      f(stored);
+    }
+  }
 
   /// Calls f(i, j) for the lower triangle of a 3x3 matrix, column by column.
   template <class F>
