@@ -67,7 +67,9 @@ struct Momentum {
 /// tau = (F cos delta, F sin delta, M + F (h1 + h2) sin delta), obtained by eliminating the slosh
 /// accelerations from the arrowhead mass matrix. Computed once per evaluation by
 /// Vehicle::compute() and shared by derivative(), the actuator layer (exact inversion, limits)
-/// and the ideal plant; the inputs enter only afterwards.
+/// and the ideal plant; the inputs enter only afterwards. For slosh::Dual states of many
+/// directions (detail::LocalAD, fuel.hpp) Vehicle::compute() keeps the element terms B, D, q,
+/// Doff in their element-local form only (FuelTerms::local); Fuel::compute() fills both.
 template <class Scalar, int N>
 struct VehicleTerms : FuelTerms<Scalar, N> {
   Eigen::Matrix<Scalar, 3, 3>
@@ -237,14 +239,14 @@ class VehicleOf {
   template <class DX, class Scalar>
   void compute(const Eigen::MatrixBase<DX>& x, VehicleTerms<Scalar, N>& t) const {
     check_size(x.size(), "Vehicle::compute: x.size()");
-    fuel_.compute(x, t);
+    fuel_.compute(x, t, /*element_terms=*/false);  // the rows below read their local form
     const Scalar vx = x(Sp::kVx), vz = x(Sp::kVz), w = x(Sp::kThetaDot);
     t.S = t.A;
     t.c = t.b;
     FuelType::add_fixed_point(body_.m, body_.I, -body_.h1, vx, vz, w, t.S, t.c);
     // Fold every element into the 3x3 Schur complement of the arrowhead mass matrix,
     // S -= B_n D_n^-1 B_n^T and c -= B_n D_n^-1 q_n (lower triangle), then mirror.
-    fuel_.fold_schur(t, t.S, t.c);
+    fuel_.fold_schur(t, x, t.S, t.c);
     t.S(0, 1) = t.S(1, 0);
     t.S(0, 2) = t.S(2, 0);
     t.S(1, 2) = t.S(2, 1);
@@ -273,7 +275,7 @@ class VehicleOf {
     const Eigen::Index nq = coordinate_count();
     check_size(xdot.size(), "Vehicle::derivative: xdot.size()");
     for (Eigen::Index k = 0; k < nq; ++k) xdot(Sp::kRigidStates + k) = x(Sp::kRigidStates + nq + k);
-    fuel_.slosh_accelerations(t, r, xdot.segment(Sp::kRigidStates + nq, nq));
+    fuel_.slosh_accelerations(t, x, r, xdot.segment(Sp::kRigidStates + nq, nq));
     write_rigid(x, r, xdot);
   }
 
