@@ -11,10 +11,12 @@ from pathlib import Path
 import slosh
 
 
-def run_import(path_entries):
+def run_import(path_entries, cwd):
+    """`import slosh` in a fresh interpreter that sees only path_entries (cwd: a folder without
+    a slosh package, since `python -c` puts the working directory first on sys.path)."""
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(str(p) for p in path_entries))
     return subprocess.run([sys.executable, "-c", "import slosh"], capture_output=True, text=True,
-                          env=env, timeout=60)
+                          env=env, cwd=cwd, timeout=60)
 
 
 def test_without_numpy_the_error_names_numpy_and_the_interpreter(tmp_path):
@@ -22,13 +24,13 @@ def test_without_numpy_the_error_names_numpy_and_the_interpreter(tmp_path):
     (hide / "numpy").mkdir(parents=True)
     (hide / "numpy" / "__init__.py").write_text("raise ImportError('numpy hidden by the test')\n")
     package_parent = Path(slosh.__file__).resolve().parent.parent
-    r = run_import([hide, package_parent])
+    r = run_import([hide, package_parent], tmp_path)
     assert r.returncode != 0
     assert "slosh needs numpy, which this interpreter (" + sys.executable in r.stderr
     assert "numpy hidden by the test" in r.stderr
     assert "initialization failed" not in r.stderr
     # and the same package imports when numpy is there
-    assert run_import([package_parent]).returncode == 0
+    assert run_import([package_parent], tmp_path).returncode == 0
 
 
 def test_a_module_built_for_another_python_is_named(tmp_path):
@@ -39,7 +41,7 @@ def test_a_module_built_for_another_python_is_named(tmp_path):
     built = [f for f in src.iterdir() if f.name.startswith("_slosh.") and f.suffix == ".so"]
     assert built, "no compiled module next to slosh/__init__.py"
     shutil.copy(built[0], dst / "_slosh.cpython-39-x86_64-linux-gnu.so")  # another Python's tag
-    r = run_import([tmp_path])
+    r = run_import([tmp_path], tmp_path / "slosh")
     assert r.returncode != 0
     assert "was built for another Python" in r.stderr
     assert "_slosh.cpython-39-x86_64-linux-gnu.so" in r.stderr
