@@ -117,6 +117,7 @@ class HessenbergResponse {
         Y.row(k + 1) -= l * Y.row(k);
       }
     }
+    // The last pivot has no row left to compare with: it is tested against the matrix's scale.
     if (std::abs(M(n - 1, n - 1)) <= eps * scale_) singular();
     for (Eigen::Index i = n - 1; i >= 0; --i) {
       if (i + 1 < n) Y.row(i) -= M.row(i).tail(n - i - 1) * Y.bottomRows(n - i - 1);
