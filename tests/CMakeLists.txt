@@ -73,6 +73,10 @@ slosh_add_test(mixed_vehicle_reference_test SOURCES models/mixed_vehicle_referen
                LIBS slosh::cvode)
 slosh_add_test(two_coordinate_element_test SOURCES models/two_coordinate_element_test.cpp
                LIBS slosh::cvode)
+# The spatial (3-D) vehicle: planar special case, independent Newton-Euler reference
+# (tests/reference/spatial_newton_euler.hpp), conservation, closed forms, linearization.
+slosh_add_test(spatial_vehicle_test SOURCES spatial/spatial_vehicle_test.cpp LIBS slosh::cvode
+               NO_PCH)
 get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME element_contract.message
          COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"

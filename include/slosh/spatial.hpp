@@ -1,0 +1,11 @@
+// SPDX-License-Identifier: MIT
+// Umbrella header of the spatial (3-D) vehicle: space, elements, vehicle, planar special case,
+// tanks and closed-loop runs (docs/theory-spatial.md).
+#pragma once
+
+#include "slosh/spatial/elements.hpp"
+#include "slosh/spatial/planar.hpp"
+#include "slosh/spatial/simulate.hpp"
+#include "slosh/spatial/space.hpp"
+#include "slosh/spatial/tanks.hpp"
+#include "slosh/spatial/vehicle.hpp"

@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: MIT
+// Closed-loop CVODE runs of the spatial vehicle: trajectory, inputs, energy balance, quaternion
+// norm error and each element's excursion against its validity bound.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slosh/core/errors.hpp"
+#include "slosh/cvode/options.hpp"
+#include "slosh/cvode/stepper.hpp"
+#include "slosh/ode/integrate.hpp"
+#include "slosh/ode/result.hpp"
+#include "slosh/spatial/vehicle.hpp"
+
+namespace slosh::spatial {
+
+/// Options of simulate().
+struct SimulationOptions {
+  CvodeOptions cvode{};  ///< integrator options; cvode.stop_time must be set
+  /// Validity bound of the spherical pendulums' swing angle arccos(cos psi cos phi) [rad];
+  /// samples beyond it are flagged. Default infinity (no check).
+  double swing_bound = std::numeric_limits<double>::infinity();
+  /// Validity bound of the spring-masses' lateral displacement |(s_z, s_y)| [m]. Default
+  /// infinity (no check).
+  double displacement_bound = std::numeric_limits<double>::infinity();
+  /// Integrate the work of thrust, moment and dampers and report the energy balance
+  /// (Trajectory::energy_residual). Default true.
+  bool energy_balance = true;
+};
+
+/// A spatial run: the trajectory (states; outputs delta_p, delta_y, M_x, M_y, M_z per sample;
+/// energy balance; statistics) and the spatial diagnostics.
+struct Run {
+  Trajectory trajectory;
+  /// max over the samples of | |q| - 1 | (the quaternion is integrated as four states and
+  /// normalized wherever it is used; this is how far the integration let it drift).
+  double max_quaternion_norm_error = 0.0;
+  /// Largest excursion of each element over the run (Vehicle::excursion: swing angle [rad] or
+  /// displacement [m]).
+  std::vector<double> max_excursion;
+  /// Per sample: some element beyond its bound (SimulationOptions::swing_bound,
+  /// displacement_bound).
+  std::vector<bool> out_of_bounds;
+  /// First time an element left its bound [s]; NaN when none did.
+  double first_out_of_bounds_time = std::numeric_limits<double>::quiet_NaN();
+};
+
+namespace detail {
+/// The closed loop as an OdeProblem: x' = f(x, policy(t, x)), with the power as a quadrature.
+template <class P>
+struct ClosedLoopProblem {
+  const Vehicle* vehicle;
+  const P* policy;
+  bool energy = true;
+
+  Eigen::Index size() const { return vehicle->state_size(); }
+  void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+           Eigen::Ref<Eigen::VectorXd> xdot) const {
+    vehicle->derivative(x, Inputs<double>((*policy)(t, x)), xdot);
+  }
+  void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot,
+           Eigen::Ref<Eigen::VectorXd> q) const {
+    const Inputs<double> u = (*policy)(t, x);
+    vehicle->derivative(x, u, xdot);
+    if (q.size() > 0) q(0) = vehicle->power(x, u);
+  }
+  int num_quadratures() const { return energy ? 1 : 0; }
+  void quadrature(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                  Eigen::Ref<Eigen::VectorXd> q) const {
+    q(0) = vehicle->power(x, (*policy)(t, x));
+  }
+  // The work's error test as the planar closed loop's (ode/closed_loop.hpp): 1 kJ absolute.
+  static double quadrature_atol() { return 1e3; }
+  static double quadrature_rtol_factor() { return 1e3; }
+};
+}  // namespace detail
+
+/// Simulates `vehicle` under `policy` (a callable `policy(double t, const
+/// Eigen::Ref<const Eigen::VectorXd>& x) -> Inputs<double>`) from x0 at t = 0 to
+/// options.cvode.stop_time with CVODE (difference-quotient Jacobian).
+/// @throws std::invalid_argument for a bad x0 or bad options (naming the field);
+///         IntegrationFailure with the partial trajectory when CVODE fails (the SUNDIALS flag
+///         and the time), including a pendulum reaching the chart's limit (NumericalError
+///         nested) or a non-finite right-hand side.
+template <class P>
+Run simulate(const Vehicle& vehicle, const P& policy, const Eigen::VectorXd& x0,
+             const SimulationOptions& options) {
+  vehicle.check_state(x0, "x0");
+  if (!(options.swing_bound > 0.0))
+    throw_invalid("SimulationOptions.swing_bound", options.swing_bound, "must be > 0");
+  if (!(options.displacement_bound > 0.0))
+    throw_invalid("SimulationOptions.displacement_bound", options.displacement_bound,
+                  "must be > 0");
+  detail::ClosedLoopProblem<P> problem{&vehicle, &policy, options.energy_balance};
+  Cvode<detail::ClosedLoopProblem<P>> cvode(problem, 0.0, x0, options.cvode);
+  Run run;
+  Trajectory& traj = run.trajectory;
+  traj.names = vehicle.state_names();
+  traj.output_names = {"delta_p", "delta_y", "M_x", "M_y", "M_z"};
+  traj.limits_reported = false;
+  run.max_excursion.assign(static_cast<std::size_t>(vehicle.element_count()), 0.0);
+  EnergyBalance& balance = traj.energy_balance;
+  balance.available = options.energy_balance;
+  if (!options.energy_balance) balance.note = "off (SimulationOptions::energy_balance = false)";
+  double scale = 0.0;
+  auto record = [&](double t, const Eigen::VectorXd& x) {
+    const Inputs<double> u = policy(t, x);
+    Eigen::VectorXd out(5);
+    out << u.delta_p, u.delta_y, u.M(0), u.M(1), u.M(2);
+    if (!out.allFinite())
+      throw NumericalError(
+          "the policy returned non-finite inputs at t = " + slosh::detail::format_value(t) + " s");
+    if (balance.available) {
+      const double E = vehicle.energy(x), W = cvode.quadratures()(0);
+      if (traj.t.empty()) {
+        balance.initial_energy = E;
+        balance.max_abs_residual = 0.0;
+      }
+      const double r = E - balance.initial_energy - W;
+      traj.work.push_back(W);
+      traj.energy_residual.push_back(r);
+      scale = std::max({scale, std::abs(E), std::abs(W)});
+      balance.max_abs_residual = std::max(balance.max_abs_residual, std::abs(r));
+      balance.final_residual = r;
+      balance.max_relative_residual =
+          scale > 0.0 ? balance.max_abs_residual / scale : balance.max_abs_residual;
+    }
+    run.max_quaternion_norm_error =
+        std::max(run.max_quaternion_norm_error, std::abs(x.segment<4>(Spatial::kQ).norm() - 1.0));
+    bool out_of_bounds = false;
+    for (Eigen::Index k = 0; k < vehicle.element_count(); ++k) {
+      const double e = vehicle.excursion(x, k);
+      auto& m = run.max_excursion[static_cast<std::size_t>(k)];
+      m = std::max(m, e);
+      const double bound = vehicle.element(k).kind == ElementKind::SphericalPendulum
+                               ? options.swing_bound
+                               : options.displacement_bound;
+      out_of_bounds = out_of_bounds || e > bound;
+    }
+    if (out_of_bounds && std::isnan(run.first_out_of_bounds_time)) run.first_out_of_bounds_time = t;
+    run.out_of_bounds.push_back(out_of_bounds);
+    traj.t.push_back(t);
+    traj.x.push_back(x);
+    traj.outputs.push_back(std::move(out));
+  };
+  slosh::detail::integrate_into(cvode, traj, record);
+  return run;
+}
+
+}  // namespace slosh::spatial

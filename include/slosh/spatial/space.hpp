@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: MIT
+// The spatial space: the 6-DOF rigid body's state (body velocity, body angular velocity, unit
+// quaternion), its inputs (two gimbal angles, a body moment vector) and the thrust direction.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "slosh/core/space.hpp"
+
+namespace slosh::spatial {
+
+/// Physical inputs of the spatial vehicle: the engine's two gimbal angles and a body moment.
+///
+/// Gimbal convention (docs/theory-spatial.md section 2): the thrust acts along the body unit
+/// vector d = (cos delta_p cos delta_y, cos delta_p sin delta_y, sin delta_p), i.e. x rotated
+/// by delta_y towards +y (azimuth in the x-y plane), then tilted by delta_p towards +z. With
+/// delta_y = 0 it is the planar (cos delta, 0, sin delta) exactly; the total deflection from the
+/// axis is arccos(cos delta_p cos delta_y).
+template <class Scalar>
+struct Inputs {
+  Scalar delta_p{0};  ///< pitch-plane gimbal angle [rad] (the planar delta): thrust towards +z
+  Scalar delta_y{0};  ///< yaw-plane gimbal angle [rad]: thrust towards +y
+  /// Body moment (roll, pitch, yaw) about the body axes [N m], e.g. from RCS thrusters.
+  Eigen::Matrix<Scalar, 3, 1> M = Eigen::Matrix<Scalar, 3, 1>::Zero();
+};
+
+/// The thrust's unit direction in body axes for gimbal angles (delta_p, delta_y) (see Inputs).
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 1> thrust_direction(const Scalar& delta_p, const Scalar& delta_y) {
+  using std::cos;
+  using std::sin;
+  const Scalar cp = cos(delta_p);
+  return Eigen::Matrix<Scalar, 3, 1>(cp * cos(delta_y), cp * sin(delta_y), sin(delta_p));
+}
+
+/// The total gimbal deflection from the body axis, arccos(cos delta_p cos delta_y) [rad]
+/// (the cone angle a gimbal cone limit bounds).
+inline double gimbal_deflection(double delta_p, double delta_y) {
+  return std::acos(std::clamp(std::cos(delta_p) * std::cos(delta_y), -1.0, 1.0));
+}
+
+/// Space in three dimensions: the rigid body's generalized speeds are the body components of
+/// the reference point's velocity v and of the angular velocity w; its configuration is a unit
+/// quaternion q (scalar first, Hamilton convention, body to inertial: a_N = R(q) a_B). Its rigid
+/// states lead every spatial state vector: [v_x, v_y, v_z, w_x, w_y, w_z, q_w, q_x, q_y, q_z]
+/// (docs/theory-spatial.md section 1).
+struct Spatial {
+  /// Number of rigid-body states.
+  static constexpr int kRigidStates = 10;
+  /// Number of rigid-body configuration coordinates (the quaternion's four).
+  static constexpr int kConfiguration = 4;
+  /// Number of rigid-body generalized speeds (v, w).
+  static constexpr int kVelocities = 6;
+  /// Number of rotational speeds (w).
+  static constexpr int kRotations = 3;
+  /// Number of body-axis components of a point's position (x, y, z).
+  static constexpr int kPointDim = 3;
+
+  static constexpr Eigen::Index kV = 0;  ///< offset of v_x (v_y, v_z follow) [m/s]
+  static constexpr Eigen::Index kW = 3;  ///< offset of w_x (w_y, w_z follow) [rad/s]
+  static constexpr Eigen::Index kQ = 6;  ///< offset of q_w (q_x, q_y, q_z follow)
+
+  /// Column names of the rigid states, in state order.
+  static constexpr std::array<std::string_view, kRigidStates> kRigidNames{
+      "v_x", "v_y", "v_z", "w_x", "w_y", "w_z", "q_w", "q_x", "q_y", "q_z"};
+
+  /// Generalized speeds of the rigid body (v, w) [m/s, rad/s].
+  template <class Scalar>
+  using Twist = Eigen::Matrix<Scalar, kVelocities, 1>;
+  /// Generalized forces conjugate to the twist (force, moment about the reference point) [N, N m].
+  template <class Scalar>
+  using Wrench = Eigen::Matrix<Scalar, kVelocities, 1>;
+  /// The physical inputs of a spatial vehicle: two gimbal angles and a body moment.
+  template <class Scalar>
+  using Input = spatial::Inputs<Scalar>;
+
+  /// The twist read from a spatial state.
+  template <class DX>
+  static Twist<typename DX::Scalar> twist(const Eigen::MatrixBase<DX>& x) {
+    return x.template segment<kVelocities>(kV);
+  }
+};
+static_assert(Space<Spatial>);
+
+/// The rotation matrix R(q) (body to inertial) of the quaternion q = (w, x, y, z), normalized
+/// first (a quaternion integrated as four states drifts off the unit sphere; its norm error is
+/// reported, not fed back).
+template <class Scalar>
+Eigen::Matrix<Scalar, 3, 3> rotation(const Eigen::Matrix<Scalar, 4, 1>& q_in) {
+  const Eigen::Matrix<Scalar, 4, 1> q = q_in / q_in.norm();
+  const Scalar w = q(0), x = q(1), y = q(2), z = q(3);
+  Eigen::Matrix<Scalar, 3, 3> R;
+  R << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),  //
+      2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),   //
+      2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
+  return R;
+}
+
+/// The quaternion of a rotation by `angle` [rad] about the unit body axis `axis`.
+inline Eigen::Vector4d axis_angle_quaternion(const Eigen::Vector3d& axis, double angle) {
+  const Eigen::Vector3d u = axis.normalized();
+  const double s = std::sin(0.5 * angle);
+  return Eigen::Vector4d(std::cos(0.5 * angle), s * u(0), s * u(1), s * u(2));
+}
+
+/// Roll, pitch and yaw (phi, theta, psi) [rad] of a quaternion in the aerospace z-y-x sequence
+/// (R = R_z(psi) R_y(theta) R_x(phi)); for output only (the state never holds Euler angles).
+/// Planar motion (a rotation about y by theta) gives (0, theta, 0).
+inline Eigen::Vector3d euler_angles(const Eigen::Vector4d& q) {
+  const Eigen::Matrix3d R = rotation<double>(q);
+  const double theta = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  const double phi = std::atan2(R(2, 1), R(2, 2));
+  const double psi = std::atan2(R(1, 0), R(0, 0));
+  return {phi, theta, psi};
+}
+
+}  // namespace slosh::spatial
