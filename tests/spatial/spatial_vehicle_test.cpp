@@ -150,16 +150,19 @@ double relative_difference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
 }
 
-// The Jacobian d xdot / dx at (x, u) by forward-mode AD (slosh::Dual, N = the state size).
-template <int N>
+// The Jacobian d xdot / dx at (x, u) by forward-mode AD: slosh::Dual with 22 directions (one
+// scalar type for every vehicle of this file, each instantiation of the vehicle's derivative
+// costing seconds of compilation), the first x.size() of them seeded.
+constexpr int kDirections = 22;
 Eigen::MatrixXd dual_jacobian(const Vehicle& v, const Eigen::VectorXd& x, const Inputs<double>& u) {
-  using D = slosh::Dual<N>;
-  EXPECT_EQ(x.size(), N);
-  Eigen::Matrix<D, N, 1> xa, xda;
-  for (int i = 0; i < N; ++i) xa(i) = D::variable(x(i), i);
+  using D = slosh::Dual<kDirections>;
+  const Eigen::Index n = x.size();
+  EXPECT_LE(n, kDirections);
+  Eigen::Matrix<D, Eigen::Dynamic, 1> xa(n), xda(n);
+  for (Eigen::Index i = 0; i < n; ++i) xa(i) = D::variable(x(i), static_cast<int>(i));
   v.derivative(xa, u, xda);
-  Eigen::MatrixXd J(N, N);
-  for (int i = 0; i < N; ++i) J.row(i) = xda(i).derivatives().transpose();
+  Eigen::MatrixXd J(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) J.row(i) = xda(i).derivatives().head(n).transpose();
   return J;
 }
 
@@ -218,7 +221,7 @@ TEST(SpatialVehicle, AutomaticDifferentiationJacobianEqualsFiniteDifferences) {
   const Inputs<double> u = some_inputs();
   const Eigen::VectorXd x = random_state(v, rng);
   const Eigen::Index n = x.size();
-  const Eigen::MatrixXd J = dual_jacobian<22>(v, x, u);
+  const Eigen::MatrixXd J = dual_jacobian(v, x, u);
   Eigen::MatrixXd Jfd(n, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     const double h = 1e-6 * std::max(1.0, std::abs(x(j)));
@@ -295,10 +298,12 @@ PlanarCase make_planar_case(const char* name, const slosh::presets::Preset<Param
                },
                preset.x0,
                {},
+               // A double-only callable: the planar run takes CVODE's difference-quotient
+               // Jacobian, as the spatial one does (and no AD closed loop is compiled here).
                [pd](double t, const Eigen::VectorXd& x) { return pd(t, x); }};
   const Eigen::VectorXd x0 = preset.x0;
-  c.planar_burn = [planar, pd, x0](const slosh::SimulationOptions& o) {
-    return slosh::simulate(*planar, pd, x0, o);
+  c.planar_burn = [planar, policy = c.policy, x0](const slosh::SimulationOptions& o) {
+    return slosh::simulate(*planar, policy, x0, o);
   };
   return c;
 }
@@ -489,7 +494,7 @@ TEST(SphericalPendulum, SmallOscillationsHaveOneFrequencyInBothPlanes) {
   const Vehicle v = heavy_hub_pendulum(a, L);
   // Linearization about the hanging position under thrust (AD Jacobian).
   const std::vector<double> omegas =
-      oscillation_frequencies(dual_jacobian<14>(v, v.rest_state(), Inputs<double>{}));
+      oscillation_frequencies(dual_jacobian(v, v.rest_state(), Inputs<double>{}));
   ASSERT_EQ(omegas.size(), 2u);  // one pair per lateral plane
   const double omega_lin = std::sqrt(a / L);
   EXPECT_NEAR(omegas[0], omega_lin, 1e-6 * omega_lin);
@@ -567,7 +572,7 @@ TEST(SpatialLinearization, AxisymmetricVehicleHasDegeneratePairsAtTheTanksFreque
     b.engine = Eigen::Vector3d(-4.0, 0.0, 0.0);
     const Vehicle v(b, {t});
     const std::vector<double> omegas =
-        oscillation_frequencies(dual_jacobian<18>(v, v.rest_state(), Inputs<double>{}));
+        oscillation_frequencies(dual_jacobian(v, v.rest_state(), Inputs<double>{}));
     ASSERT_EQ(omegas.size(), 4u) << slosh::spatial::to_string(kind);
     for (int m = 0; m < 2; ++m) {
       const double w = model.modes[static_cast<std::size_t>(m)].omega;
