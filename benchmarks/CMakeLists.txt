@@ -53,6 +53,10 @@ add_custom_target(work_precision_plot
   COMMENT "Work-precision data and plot into docs/img/"
   VERBATIM)
 
+# The spatial vehicle next to the planar one (RHS rate, 3-D burn against the planar burn).
+add_executable(bench_spatial bench_spatial.cpp)
+target_link_libraries(bench_spatial PRIVATE slosh::cvode slosh_warnings benchmark::benchmark_main)
+
 # A plain driver for profilers (callgrind, perf); see docs/benchmarks.md.
 add_executable(profile_burn profile_burn.cpp)
 target_link_libraries(profile_burn PRIVATE slosh_bench_support slosh::cvode slosh_warnings)
@@ -67,7 +71,10 @@ if(SLOSH_BUILD_TESTS)
   add_test(NAME bench.smoke.ensemble
            COMMAND bench_ensemble --benchmark_filter=pendulum_lqr --benchmark_min_time=0.001)
   set_tests_properties(bench.smoke.ensemble PROPERTIES PROCESSORS 2)
+  add_test(NAME bench.smoke.spatial
+           COMMAND bench_spatial --benchmark_filter=^rhs/ --benchmark_min_time=0.001)
 endif()
 
 # Everything above: `cmake --build --preset release --target benchmarks`.
-add_custom_target(benchmarks DEPENDS bench_rhs bench_burn bench_ensemble work_precision profile_burn)
+add_custom_target(benchmarks DEPENDS bench_rhs bench_burn bench_ensemble bench_spatial work_precision
+                                     profile_burn)
