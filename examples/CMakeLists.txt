@@ -88,6 +88,10 @@ function(slosh_define_reproduce_target)
     list(APPEND commands COMMAND $<TARGET_FILE:tvc_margins> --out "${SLOSH_RESULTS_DIR}/margins")
     list(APPEND deps tvc_margins)
   endif()
+  if(TARGET spatial_avum)
+    list(APPEND commands COMMAND $<TARGET_FILE:spatial_avum> --out "${SLOSH_RESULTS_DIR}/spatial_avum")
+    list(APPEND deps spatial_avum)
+  endif()
   if(TARGET baffle_sizing)
     list(APPEND commands COMMAND $<TARGET_FILE:baffle_sizing> --out "${SLOSH_RESULTS_DIR}/baffles")
     list(APPEND deps baffle_sizing)
@@ -197,6 +201,13 @@ if(SLOSH_BUILD_TESTS)
                    $<TARGET_FILE:tvc_margins> "${CMAKE_CURRENT_BINARY_DIR}/output_term_tvc")
   set_tests_properties(example.output.term_tvc PROPERTIES TIMEOUT 120)
 endif()
+
+# A three-dimensional AVUM-like burn (beyond the thesis): slosh::spatial with a spherical fuel
+# tank on the axis and an oxidizer tank off it, open loop and per-axis PD; CSV + gnuplot PNGs.
+# Header-only (slosh::cvode; no slosh_instances): one translation unit.
+add_executable(spatial_avum spatial_avum.cpp)
+target_link_libraries(spatial_avum PRIVATE slosh::cvode slosh_warnings CLI11::CLI11)
+target_compile_definitions(spatial_avum PRIVATE SLOSH_EXAMPLES_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
 
 # Equivalent slosh models of a tank from its shape and fill (docs/tanks.md, "The tank_modes
 # program"): table, JSON (nlohmann-json) or CSV on stdout; --sweep-fill writes CSV + gnuplot PNGs.

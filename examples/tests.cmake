@@ -269,3 +269,48 @@ add_test(NAME doc.reproduction_summary
                  --check-doc "${PROJECT_SOURCE_DIR}/docs/reproduction.md")
 set_tests_properties(doc.reproduction_summary PROPERTIES FIXTURES_REQUIRED
   "example.two_mass_lyapunov;example.four_mass_lyapunov;example.mass_spring_lqr;example.pendulum_lqr;example.pendulum_lyapunov;example.depletion")
+
+# --- spatial_avum: a 3-D AVUM-like burn (beyond the thesis) ---------------------------------------
+# Its own directory, not under SLOSH_EXAMPLE_TEST_DIR: doc.reproduction_summary collects every
+# summary_*.csv there with the planar programs' columns, and summary_spatial_avum.csv has its own.
+set(_sp_dir "${CMAKE_CURRENT_BINARY_DIR}/spatial_avum_check")
+set(_sp_expect spatial_avum_open_loop.csv spatial_avum_closed_loop.csv summary_spatial_avum.csv)
+set(_sp_args "")
+if(SLOSH_GNUPLOT)  # the plots are part of this run when gnuplot is installed
+  list(APPEND _sp_expect spatial_avum_attitude.png spatial_avum_gimbal.png spatial_avum_bobs.png
+                         spatial_avum_energy.png)
+else()
+  set(_sp_args --no-plots)
+endif()
+add_test(NAME example.spatial_avum.run
+         COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:spatial_avum> -DOUT=${_sp_dir}
+                 "-DARGS=${_sp_args}" "-DEXPECT=${_sp_expect}" "-DPATTERN=BEYOND THE THESIS"
+                 -P "${CMAKE_CURRENT_SOURCE_DIR}/tests/run_example.cmake")
+set_tests_properties(example.spatial_avum.run PROPERTIES FIXTURES_SETUP example.spatial_avum TIMEOUT 60)
+function(slosh_spatial_check name csv)
+  add_test(NAME example.spatial_avum.check.${name} COMMAND example_check "${_sp_dir}/${csv}" ${ARGN})
+  set_tests_properties(example.spatial_avum.check.${name} PROPERTIES FIXTURES_REQUIRED example.spatial_avum)
+endfunction()
+# The closed loop removes the attitude errors and the roll rate within the gimbal's cone; the
+# open loop does not (its axis cones by tens of degrees: the roll rate about a non-principal
+# axis); both runs resolved (energy balance) with the quaternion kept on the unit sphere.
+slosh_spatial_check(closed_loop summary_spatial_avum.csv --where run=spatial_avum_closed_loop
+  --final-near t_reached_s=660:1e-9 --max final_pitch_abs_deg=0.1 --max final_yaw_abs_deg=0.1
+  --max final_axis_error_deg=0.1 --max final_w_x_abs_rad_s=1e-3
+  --max max_gimbal_deflection_deg=5.000000001 --max energy_residual_rel=1e-6
+  --max max_quaternion_norm_error=1e-6 --max max_swing_1_deg=5.000001)
+slosh_spatial_check(open_loop summary_spatial_avum.csv --where run=spatial_avum_open_loop
+  --final-near t_reached_s=660:1e-9 --min final_axis_error_deg=1 --min final_w_x_abs_rad_s=0.01
+  --max max_gimbal_deflection_deg=0 --max energy_residual_rel=1e-6)
+set(_sp_cols "t,v_x,v_y,v_z,w_x,w_y,w_z,q_w,q_x,q_y,q_z,psi_1,phi_1,psi_2,phi_2,s_z_3,s_y_3,s_z_4,s_y_4")
+string(APPEND _sp_cols ",psi_1_dot,phi_1_dot,psi_2_dot,phi_2_dot,s_z_3_dot,s_y_3_dot,s_z_4_dot,s_y_4_dot")
+string(APPEND _sp_cols ",roll,pitch,yaw,delta_p,delta_y,M_x,M_y,M_z")
+string(APPEND _sp_cols ",lat_y_1,lat_z_1,lat_y_2,lat_z_2,lat_y_3,lat_z_3,lat_y_4,lat_z_4,energy_residual")
+slosh_spatial_check(closed_loop_csv spatial_avum_closed_loop.csv --columns "${_sp_cols}"
+  --min-rows 2000 --final-near t=660:1e-9 --max-abs delta_p=${_gimbal_rad} --max-abs delta_y=${_gimbal_rad}
+  --max-abs pitch@120=1e-4 --max-abs yaw@120=1e-4 --max-abs M_y=0 --max-abs M_z=0)
+slosh_example_bad(spatial_avum omega_zero "omega" --omega 0)
+slosh_example_bad(spatial_avum fuel_tank "fuel-tank" --fuel-tank cube)
+slosh_example_bad(spatial_avum dt_beyond_t_end "dt" --t-end 1 --dt 2)
+add_test(NAME example.spatial_avum.help COMMAND $<TARGET_FILE:spatial_avum> --help)
+set_tests_properties(example.spatial_avum.help PROPERTIES PASS_REGULAR_EXPRESSION "BEYOND THE THESIS")

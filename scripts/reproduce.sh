@@ -7,7 +7,8 @@
 # campaign_pendulum/, docs/campaigns.md), the
 # chapter-2 excitation sweep, the TVC loop margins (tvc_margins, into margins/) and the tank
 # slosh-mode sweeps (tank_modes, into tanks/) and the ring-baffle sizing (baffle_sizing, into
-# baffles/, docs/tanks.md "Damping") write their CSV files, PNG plots and summaries into
+# baffles/, docs/tanks.md "Damping") and a 3-D AVUM-like burn beyond the thesis (spatial_avum,
+# into spatial_avum/) write their CSV files, PNG plots and summaries into
 # $SLOSH_RESULTS_DIR (default: results/), and the collected summary table is printed at the end
 # (also in results/summary.md). See docs/reproduction.md.
 # Options: --update-docs  also copy the report's plots into docs/img/ and regenerate the
@@ -23,7 +24,7 @@ for arg in "$@"; do
   case "$arg" in
     --update-docs) update_docs=1 ;;
     -h | --help)
-      sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'
+      sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'
       exit 0
       ;;
     *)
@@ -74,6 +75,12 @@ if [ "$update_docs" -eq 1 ]; then
   done
   # Ring-baffle sizing (baffle_sizing): docs/tanks.md, "Sizing baffles for margins".
   for png in "$results"/baffles/baffle_*.png; do
+    [ -e "$png" ] || continue
+    cp "$png" docs/img/
+    copied=$((copied + 1))
+  done
+  # The 3-D AVUM-like burn (spatial_avum, beyond the thesis): docs/reproduction.md.
+  for png in "$results"/spatial_avum/spatial_avum_*.png; do
     [ -e "$png" ] || continue
     cp "$png" docs/img/
     copied=$((copied + 1))

@@ -1,0 +1,641 @@
+// SPDX-License-Identifier: MIT
+// A three-dimensional AVUM-like burn (beyond the thesis, which is planar): slosh::spatial flies
+// the Table 3.1 dry body (roll inertia 150 kg m^2 assumed; the thesis gives none) with a spherical
+// UDMH tank on the axis (about 400 kg, finite-element model, 2 modes as spherical pendulums) and
+// a cylindrical N2O4 tank off the axis (about 250 kg, closed form, 2 modes as 2-D spring-masses)
+// through 660 s, from a 3 deg pitch / -2 deg yaw error, a 0.05 rad/s roll rate and the first fuel
+// mode swung 5 deg: open loop (no gimbal, no moment), then per-axis PD gimbal laws on the
+// body-axis attitude errors with roll-rate damping by an RCS moment, gimbal clamped per axis and
+// in a cone. Assumptions: slosh damping ratio 0.005 in every mode; the dry mass centre moved to
+// -y so that the loaded vehicle's mass centre is on the thrust axis (else the oxidizer's offset
+// needs a constant trim deflection of about 4 deg and the open loop tumbles); no gravity, no
+// aerodynamics, constant mass (as in the thesis).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+
+#include "plot_scripts.hpp"
+#include "slosh/core/files.hpp"
+#include "slosh/core/signals.hpp"
+#include "slosh/models/presets.hpp"
+#include "slosh/spatial/planar.hpp"
+#include "slosh/spatial/simulate.hpp"
+#include "slosh/spatial/tanks.hpp"
+#include "slosh/tanks/axisymmetric.hpp"
+#include "slosh/tanks/cylinder.hpp"
+#include "slosh/tanks/damping.hpp"
+#include "slosh/tanks/geometry.hpp"
+#include "slosh/version.hpp"
+#include "summary.hpp"
+
+#ifndef SLOSH_EXAMPLES_PLOTS_DIR
+#define SLOSH_EXAMPLES_PLOTS_DIR "examples/plots"
+#endif
+
+namespace fs = std::filesystem;
+namespace sp = slosh::spatial;
+using slosh::examples::fmt;
+
+namespace {
+
+constexpr double kDeg = slosh::presets::kDeg;
+constexpr double kPi = std::numbers::pi;
+
+// --- the case -------------------------------------------------------------------------------
+constexpr double kRollInertia = 150.0;       // dry roll inertia [kg m^2] (assumption)
+constexpr double kFuelDensity = 790.0;       // UDMH [kg/m^3]
+constexpr double kOxDensity = 1440.0;        // N2O4 [kg/m^3]
+constexpr double kFuelMass = 400.0;          // [kg] (Table 3.1: 406.5 kg of fuel)
+constexpr double kOxMass = 250.0;            // [kg]
+constexpr double kFuelSphereRadius = 0.55;   // [m], about 66 % of its diameter filled
+constexpr double kFuelCylinderRadius = 0.5;  // [m] (--fuel-tank cylinder)
+constexpr double kOxRadius = 0.3;            // [m]
+// Oxidizer tank centre (mid-height of its liquid), body axes [m]: 0.45 m off the axis and
+// forward of the fuel sphere (its bottom 0.09 m ahead of the sphere's top: the tanks are apart).
+const Eigen::Vector3d kOxCentre(0.95, 0.45, 0.0);
+constexpr int kModes = 2;  // modes per tank
+
+struct Options {
+  std::string out;
+  double t_end = 660.0, dt = 0.5, rtol = 1e-8, atol = 1e-10;
+  double omega = 0.3, zeta = 0.7, roll_time = 10.0, gimbal_deg = 5.0, slosh_zeta = 0.005;
+  std::string fuel_tank = "sphere";
+  bool no_plots = false, quiet = false;
+};
+
+std::string default_out() {
+  const char* env = std::getenv("SLOSH_RESULTS_DIR");
+  const std::string base = (env != nullptr && *env != '\0') ? env : "results";
+  return (fs::path(base) / "spatial_avum").string();
+}
+
+/// CLI11 check: a finite number in (lo, hi] (or [lo, hi] when !lo_open).
+CLI::Validator in_range(double lo, double hi, bool lo_open = true) {
+  std::ostringstream d;
+  d << "NUMBER " << (lo_open ? "> " : ">= ") << lo << " and <= " << hi;
+  return CLI::Validator(
+      [=](std::string& s) -> std::string {
+        double v = 0.0;
+        std::size_t pos = 0;
+        try {
+          v = std::stod(s, &pos);
+        } catch (const std::exception&) {
+          return "'" + s + "' is not a number";
+        }
+        if (pos != s.size() || std::isnan(v)) return "'" + s + "' is not a number";
+        if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi))
+          return "value " + s + " must be " + (lo_open ? "> " : ">= ") + fmt(lo, 10) +
+                 " and <= " + fmt(hi, 10);
+        return {};
+      },
+      d.str());
+}
+
+/// Quaternion (w, x, y, z) of the z-y-x Euler angles: R = R_z(yaw) R_y(pitch) R_x(roll).
+Eigen::Vector4d quaternion_zyx(double roll, double pitch, double yaw) {
+  const auto mul = [](const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+    return Eigen::Vector4d(a(0) * b(0) - a(1) * b(1) - a(2) * b(2) - a(3) * b(3),
+                           a(0) * b(1) + a(1) * b(0) + a(2) * b(3) - a(3) * b(2),
+                           a(0) * b(2) - a(1) * b(3) + a(2) * b(0) + a(3) * b(1),
+                           a(0) * b(3) + a(1) * b(2) - a(2) * b(1) + a(3) * b(0));
+  };
+  return mul(
+      mul(sp::axis_angle_quaternion({0, 0, 1}, yaw), sp::axis_angle_quaternion({0, 1, 0}, pitch)),
+      sp::axis_angle_quaternion({1, 0, 0}, roll));
+}
+
+/// The attitude error as a rotation vector in body axes [rad] (the rotation from the reference,
+/// the identity, to q; its y and z components are the pitch and yaw errors the gimbal acts on,
+/// equal to the Euler pitch and yaw at zero roll and first order).
+Eigen::Vector3d attitude_error(const Eigen::Ref<const Eigen::VectorXd>& x) {
+  Eigen::Vector4d q = x.segment<4>(sp::Spatial::kQ);
+  q /= q.norm();
+  if (q(0) < 0.0) q = -q;
+  const Eigen::Vector3d v = q.tail<3>();
+  const double s = v.norm();
+  if (s == 0.0) return Eigen::Vector3d::Zero();
+  return (2.0 * std::atan2(s, q(0)) / s) * v;
+}
+
+/// Gimbal angles clamped to |delta_p|, |delta_y| <= limit, then to the cone arccos(cos delta_p cos
+/// delta_y) <= limit, keeping the thrust's azimuth about the axis.
+std::pair<double, double> clamp_gimbal(double dp, double dy, double limit) {
+  dp = std::clamp(dp, -limit, limit);
+  dy = std::clamp(dy, -limit, limit);
+  if (sp::gimbal_deflection(dp, dy) <= limit) return {dp, dy};
+  const Eigen::Vector3d d = sp::thrust_direction(dp, dy);
+  const double beta = std::atan2(d(2), d(1));
+  return {std::asin(std::sin(limit) * std::sin(beta)),
+          std::atan2(std::sin(limit) * std::cos(beta), std::cos(limit))};
+}
+
+/// Open loop: no gimbal deflection, no moment.
+struct OpenLoop {
+  sp::Inputs<double> operator()(double, const Eigen::Ref<const Eigen::VectorXd>&) const {
+    return {};
+  }
+};
+
+/// Per-axis PD on the body-axis attitude error e: delta_p = -(kp e_y + kd w_y),
+/// delta_y = -(kp_yaw e_z + kd_yaw w_z) with kp_yaw = -kp, kd_yaw = -kd (a positive delta_p at the
+/// aft engine turns the vehicle about +y, a positive delta_y about -z), clamped per axis and in
+/// the cone; roll-rate damping M = (-k_roll w_x, 0, 0).
+struct PerAxisPd {
+  double kp = 0, kd = 0, kp_yaw = 0, kd_yaw = 0, k_roll = 0, limit = 0;
+  sp::Inputs<double> operator()(double, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    const Eigen::Vector3d e = attitude_error(x);
+    const double wy = x(sp::Spatial::kW + 1), wz = x(sp::Spatial::kW + 2);
+    const auto [dp, dy] =
+        clamp_gimbal(-(kp * e(1) + kd * wy), -(kp_yaw * e(2) + kd_yaw * wz), limit);
+    sp::Inputs<double> u;
+    u.delta_p = dp;
+    u.delta_y = dy;
+    u.M = Eigen::Vector3d(-k_roll * x(sp::Spatial::kW), 0.0, 0.0);
+    return u;
+  }
+};
+
+/// d xdot(row) / d (input), central difference at x (the slosh accelerations solved with the
+/// rigid ones, as slosh::PdAttitude::tuned does for the planar pitch authority).
+double authority(const sp::Vehicle& v, const Eigen::VectorXd& x, Eigen::Index row,
+                 int which /*0: delta_p, 1: delta_y, 2: M_x*/) {
+  const double h = which == 2 ? 1.0 : 1e-6;
+  Eigen::VectorXd fp(x.size()), fm(x.size());
+  sp::Inputs<double> up, um;
+  if (which == 0) {
+    up.delta_p = h;
+    um.delta_p = -h;
+  } else if (which == 1) {
+    up.delta_y = h;
+    um.delta_y = -h;
+  } else {
+    up.M(0) = h;
+    um.M(0) = -h;
+  }
+  v.derivative(x, up, fp);
+  v.derivative(x, um, fm);
+  return (fp(row) - fm(row)) / (2.0 * h);
+}
+
+struct Liquid {
+  slosh::tanks::EquivalentModel model;
+  double x_bottom = 0;  // relative to the tank centre [m]
+  std::string shape;
+};
+
+Liquid fuel_liquid(const std::string& kind, double accel) {
+  Liquid l;
+  if (kind == "sphere") {
+    const auto shape = slosh::tanks::TankShape::sphere(kFuelSphereRadius);
+    const double h = shape.height_at_volume(kFuelMass / kFuelDensity);
+    l.model = slosh::tanks::axisymmetric_model(shape, h, accel, kFuelDensity, kModes);
+    l.x_bottom = -kFuelSphereRadius;
+    l.shape = "sphere R = " + fmt(kFuelSphereRadius) + " m (finite elements)";
+  } else {
+    const double R = kFuelCylinderRadius, h = kFuelMass / (kFuelDensity * kPi * R * R);
+    l.model = slosh::tanks::cylinder_model(R, h, accel, kFuelDensity, kModes);
+    l.x_bottom = -0.5 * h;
+    l.shape = "cylinder R = " + fmt(R) + " m (closed form)";
+  }
+  return l;
+}
+
+Liquid ox_liquid(double accel) {
+  Liquid l;
+  const double R = kOxRadius, h = kOxMass / (kOxDensity * kPi * R * R);
+  l.model = slosh::tanks::cylinder_model(R, h, accel, kOxDensity, kModes);
+  l.x_bottom = -0.5 * h;
+  l.shape = "cylinder R = " + fmt(R) + " m (closed form)";
+  return l;
+}
+
+struct Case {
+  sp::Vehicle vehicle;
+  Liquid fuel, ox;
+  double accel = 0, dry_centre_y = 0;
+};
+
+Case build_case(const Options& o) {
+  const slosh::RigidBody planar = slosh::presets::avum_two_mass().parameters.body;
+  sp::RigidBody body = sp::from_planar(planar, kRollInertia);
+  // The axial acceleration from the liquid masses of a first model (at the dry body's
+  // acceleration), then the models again at a = F / (total mass): one iteration (the modal
+  // masses and lengths do not depend on a, only the frequencies do).
+  double accel = body.F / body.m;
+  {
+    const double total = body.m + fuel_liquid(o.fuel_tank, accel).model.liquid_mass +
+                         ox_liquid(accel).model.liquid_mass;
+    accel = body.F / total;
+  }
+  Liquid fuel = fuel_liquid(o.fuel_tank, accel), ox = ox_liquid(accel);
+  const std::vector<double> zeta{o.slosh_zeta};
+  std::vector<sp::Tank> tanks{
+      sp::tank_from_model(fuel.model, Eigen::Vector3d::Zero(), fuel.x_bottom,
+                          sp::ElementKind::SphericalPendulum, "fuel", zeta),
+      sp::tank_from_model(ox.model, kOxCentre, ox.x_bottom, sp::ElementKind::SpringMass2D,
+                          "oxidizer", zeta)};
+  // Balance: the dry mass centre moved laterally so that the loaded vehicle's is on the axis.
+  const sp::Vehicle unbalanced(body, tanks);
+  const Eigen::Vector3d c = unbalanced.mass_centre(unbalanced.rest_state());
+  body.centre(1) -= c(1) * unbalanced.mass() / body.m;
+  body.centre(2) -= c(2) * unbalanced.mass() / body.m;
+  return Case{sp::Vehicle(body, tanks), std::move(fuel), std::move(ox), accel, body.centre(1)};
+}
+
+// --- output -----------------------------------------------------------------------------------
+
+/// Lateral position of element k's moving mass, body (y, z), seen from aft: a pendulum's bob
+/// relative to its hinge (a e_y, a e_z), a spring-mass's (s_y, s_z) from its rest point [m].
+Eigen::Vector2d lateral(const sp::Vehicle& v, const Eigen::VectorXd& x, Eigen::Index k) {
+  const double c0 = x(sp::Spatial::kRigidStates + 2 * k),
+               c1 = x(sp::Spatial::kRigidStates + 2 * k + 1);
+  if (v.element(k).kind == sp::ElementKind::SphericalPendulum) {
+    const double a = v.element(k).pendulum.a;
+    return {a * std::sin(c1), a * std::sin(c0) * std::cos(c1)};
+  }
+  return {c1, c0};
+}
+
+void write_run_csv(const fs::path& path, const sp::Vehicle& v, const sp::Run& run) {
+  const slosh::Trajectory& tr = run.trajectory;
+  std::ostringstream os;
+  os.precision(12);
+  os << "t";
+  for (const auto& n : v.state_names()) os << ',' << n;
+  os << ",roll,pitch,yaw";
+  for (const auto& n : tr.output_names) os << ',' << n;
+  for (Eigen::Index k = 0; k < v.element_count(); ++k)
+    os << ",lat_y_" << k + 1 << ",lat_z_" << k + 1;
+  os << ",energy_residual\n";
+  for (std::size_t i = 0; i < tr.size(); ++i) {
+    const Eigen::VectorXd& x = tr.x[i];
+    os << tr.t[i];
+    for (Eigen::Index j = 0; j < x.size(); ++j) os << ',' << x(j);
+    const Eigen::Vector3d e = sp::euler_angles(Eigen::Vector4d(x.segment<4>(sp::Spatial::kQ)));
+    os << ',' << e(0) << ',' << e(1) << ',' << e(2);
+    for (Eigen::Index j = 0; j < tr.outputs[i].size(); ++j) os << ',' << tr.outputs[i](j);
+    for (Eigen::Index k = 0; k < v.element_count(); ++k) {
+      const Eigen::Vector2d l = lateral(v, x, k);
+      os << ',' << l(0) << ',' << l(1);
+    }
+    os << ',' << (i < tr.energy_residual.size() ? tr.energy_residual[i] : std::nan("")) << "\n";
+  }
+  slosh::write_file_atomically(path, os.str());
+}
+
+struct Row {
+  std::string run;
+  std::vector<std::pair<std::string, std::string>> cells;  // column, value (CSV precision)
+  std::vector<std::string> printed;                        // table cells
+};
+
+Row summarize(const std::string& name, const sp::Vehicle& v, const sp::Run& run, double wall) {
+  const slosh::Trajectory& tr = run.trajectory;
+  const Eigen::VectorXd& xf = tr.x.back();
+  const Eigen::Vector3d e = sp::euler_angles(Eigen::Vector4d(xf.segment<4>(sp::Spatial::kQ)));
+  double max_defl = 0.0, max_mx = 0.0;
+  for (const auto& u : tr.outputs) {
+    max_defl = std::max(max_defl, sp::gimbal_deflection(u(0), u(1)));
+    max_mx = std::max(max_mx, std::abs(u(2)));
+  }
+  Row r;
+  r.run = name;
+  const auto num = [](double x) {
+    std::ostringstream s;
+    s.precision(10);
+    s << x;
+    return s.str();
+  };
+  const auto add = [&](const std::string& col, double value, const std::string& shown) {
+    r.cells.emplace_back(col, num(value));
+    r.printed.push_back(shown);
+  };
+  r.printed.push_back(name);
+  add("t_reached_s", tr.t.back(), fmt(tr.t.back(), 6));
+  add("final_roll_deg", e(0) / kDeg, fmt(e(0) / kDeg));
+  add("final_pitch_abs_deg", std::abs(e(1)) / kDeg, fmt(std::abs(e(1)) / kDeg, 3));
+  add("final_yaw_abs_deg", std::abs(e(2)) / kDeg, fmt(std::abs(e(2)) / kDeg, 3));
+  // The axis's pointing error: the angle of the body x axis from the reference direction,
+  // arccos(cos pitch cos yaw) (roll aside; pitch and yaw alone can pass through 0 while the axis
+  // cones), from the rotation's first column by atan2 (accurate at small angles too).
+  const Eigen::Matrix3d R = sp::rotation<double>(Eigen::Vector4d(xf.segment<4>(sp::Spatial::kQ)));
+  const double axis = std::atan2(std::hypot(R(1, 0), R(2, 0)), R(0, 0));
+  add("final_axis_error_deg", axis / kDeg, fmt(axis / kDeg, 3));
+  add("final_w_x_abs_rad_s", std::abs(xf(sp::Spatial::kW)), fmt(std::abs(xf(sp::Spatial::kW)), 3));
+  add("max_gimbal_deflection_deg", max_defl / kDeg, fmt(max_defl / kDeg, 3));
+  add("max_M_x_abs_Nm", max_mx, fmt(max_mx, 3));
+  for (Eigen::Index k = 0; k < v.element_count(); ++k) {
+    const double m = run.max_excursion[static_cast<std::size_t>(k)];
+    if (v.element(k).kind == sp::ElementKind::SphericalPendulum)
+      add("max_swing_" + std::to_string(k + 1) + "_deg", m / kDeg, fmt(m / kDeg, 3));
+    else
+      add("max_displacement_" + std::to_string(k + 1) + "_m", m, fmt(m, 3));
+  }
+  add("max_quaternion_norm_error", run.max_quaternion_norm_error,
+      fmt(run.max_quaternion_norm_error, 2));
+  add("energy_residual_rel", tr.energy_balance.max_relative_residual,
+      fmt(tr.energy_balance.max_relative_residual, 2));
+  add("cvode_steps", static_cast<double>(tr.stats.steps), std::to_string(tr.stats.steps));
+  add("rhs_calls", static_cast<double>(tr.stats.total_rhs_evals),
+      std::to_string(tr.stats.total_rhs_evals));
+  add("wall_s", wall, fmt(wall, 2));
+  return r;
+}
+
+std::vector<std::string> printed_header(const sp::Vehicle& v) {
+  std::vector<std::string> h{"run",           "t [s]",           "roll [deg]",
+                             "|pitch| [deg]", "|yaw| [deg]",     "axis [deg]",
+                             "|w_x| [rad/s]", "max defl. [deg]", "max|M_x| [N m]"};
+  for (Eigen::Index k = 0; k < v.element_count(); ++k)
+    h.push_back(v.element(k).kind == sp::ElementKind::SphericalPendulum
+                    ? "swing " + std::to_string(k + 1) + " [deg]"
+                    : "disp. " + std::to_string(k + 1) + " [m]");
+  for (const char* s : {"|q|-1", "energy res.", "steps", "RHS", "wall [s]"}) h.emplace_back(s);
+  return h;
+}
+
+bool run_plots(const Options& o, const sp::Vehicle& v, const std::vector<std::string>& runs) {
+  if (o.no_plots) return true;
+  if (slosh::run_child_process({"gnuplot", "-e", "exit"}) != 0) {
+    std::cout << "gnuplot not found: plots skipped (install gnuplot-nox)\n";
+    return true;
+  }
+  const fs::path script = slosh::examples::plot_script("spatial_avum.gp", SLOSH_EXAMPLES_PLOTS_DIR);
+  if (!fs::exists(script)) {
+    std::cerr << "error: gnuplot script " << script << " not found\n";
+    return false;
+  }
+  const auto quote = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+    return q + "'";
+  };
+  std::string joined;
+  for (const auto& r : runs) joined += (joined.empty() ? "" : " ") + r;
+  std::string kinds;
+  for (Eigen::Index k = 0; k < v.element_count(); ++k)
+    kinds += std::string(k == 0 ? "" : " ") +
+             (v.element(k).kind == sp::ElementKind::SphericalPendulum ? "pendulum" : "spring");
+  const std::string e = "dir=" + quote(o.out) + "; runs=" + quote(joined) +
+                        "; gimbal=" + fmt(o.gimbal_deg, 10) + "; kinds=" + quote(kinds);
+  const int rc = slosh::run_child_process({"gnuplot", "-e", e, script.string()});
+  if (rc != 0) {
+    std::cerr << "error: gnuplot " << script.string() << " failed (exit status " << rc
+              << "); the CSV files are complete\n";
+    return false;
+  }
+  if (!o.quiet) std::cout << "plots: spatial_avum.gp -> " << o.out << "/spatial_avum_*.png\n";
+  return true;
+}
+
+int run(const Options& o) {
+  const Case c = build_case(o);
+  const sp::Vehicle& v = c.vehicle;
+  std::ostream& info = std::cout;
+  const bool say = !o.quiet;
+
+  // Initial state: attitude error, roll rate, velocity, first fuel mode swung in psi.
+  const Eigen::Vector4d q0 = quaternion_zyx(0.0, 3.0 * kDeg, -2.0 * kDeg);
+  const Eigen::Vector3d e0 = sp::euler_angles(q0);
+  if ((e0 - Eigen::Vector3d(0.0, 3.0 * kDeg, -2.0 * kDeg)).cwiseAbs().maxCoeff() > 1e-12)
+    throw std::logic_error("quaternion_zyx does not invert euler_angles");
+  Eigen::VectorXd x0 = v.rest_state(q0);
+  x0.segment<3>(sp::Spatial::kV) = Eigen::Vector3d(3000.0, 20.0, 150.0);
+  x0(sp::Spatial::kW) = 0.05;
+  x0(sp::Spatial::kRigidStates) = 5.0 * kDeg;  // psi_1: fuel mode 1, towards +z
+
+  // Gains from the authorities at rest (slosh accelerations eliminated).
+  const Eigen::VectorXd xr = v.rest_state();
+  const double b_p = authority(v, xr, sp::Spatial::kW + 1, 0);  // d w_y_dot / d delta_p
+  const double b_y = authority(v, xr, sp::Spatial::kW + 2, 1);  // d w_z_dot / d delta_y
+  const double b_r = authority(v, xr, sp::Spatial::kW, 2);      // d w_x_dot / d M_x
+  // The sign conventions the laws rest on: a positive delta_p at the aft engine pitches the
+  // nose about +y, a positive delta_y yaws it about -z.
+  if (!(b_p > 0.0) || !(b_y < 0.0) || !(b_r > 0.0))
+    throw std::logic_error("unexpected control authority signs: b_p = " + fmt(b_p) +
+                           ", b_y = " + fmt(b_y) + ", b_r = " + fmt(b_r));
+  PerAxisPd pd;
+  pd.kp = o.omega * o.omega / b_p;
+  pd.kd = 2.0 * o.zeta * o.omega / b_p;
+  pd.kp_yaw = -pd.kp;
+  pd.kd_yaw = -pd.kd;
+  pd.k_roll = 1.0 / (b_r * o.roll_time);
+  pd.limit = o.gimbal_deg * kDeg;
+
+  if (say) {
+    const Eigen::Vector3d cg = v.mass_centre(xr);
+    info << "spatial_avum: a 3-D AVUM-like burn, BEYOND THE THESIS (its cases are planar).\n"
+         << "  dry body: Table 3.1 (m = " << v.body().m << " kg, I = " << v.body().inertia(1, 1)
+         << " kg m^2, F = " << v.body().F << " N, h1 = -0.6 m, h2 = 1.2 m), roll inertia "
+         << kRollInertia
+         << " kg m^2 (assumed); dry mass centre moved to y = " << fmt(c.dry_centre_y, 4)
+         << " m (assumed balance: the loaded mass centre is on the axis)\n"
+         << "  fuel: UDMH " << fmt(c.fuel.model.liquid_mass) << " kg in a " << c.fuel.shape
+         << ", fill " << fmt(c.fuel.model.fill_height, 4) << " m, centred at the reference point; "
+         << "modes as spherical pendulums\n"
+         << "  oxidizer: N2O4 " << fmt(c.ox.model.liquid_mass) << " kg in a " << c.ox.shape
+         << ", fill " << fmt(c.ox.model.fill_height, 4) << " m, centre (" << kOxCentre.transpose()
+         << ") m; modes as 2-D spring-masses\n"
+         << "  total mass " << fmt(v.mass(), 6)
+         << " kg, axial acceleration a = F / m = " << fmt(c.accel, 5)
+         << " m/s^2, mass centre at rest (" << fmt(cg(0), 4) << ", " << fmt(cg(1), 2) << ", "
+         << fmt(cg(2), 2) << ") m\n";
+    for (Eigen::Index k = 0; k < v.element_count(); ++k) {
+      const sp::Element& el = v.element(k);
+      const auto& md =
+          (v.tank_of(k) == 0 ? c.fuel : c.ox).model.modes[static_cast<std::size_t>(k % kModes)];
+      info << "  element " << k + 1 << " ("
+           << v.tanks()[static_cast<std::size_t>(v.tank_of(k))].name << ", "
+           << sp::to_string(el.kind) << "): m = " << fmt(el.mass())
+           << " kg, omega = " << fmt(md.omega) << " rad/s";
+      if (el.kind == sp::ElementKind::SphericalPendulum)
+        info << ", a = " << fmt(el.pendulum.a) << " m";
+      info << "\n";
+    }
+    // The smooth wall's viscous damping of the first fuel mode (NASA SP-106 correlations), for
+    // comparison with the assumed ratio: UDMH dynamic viscosity about 0.51 mPa s.
+    const double nu_fuel = 0.51e-3 / kFuelDensity, h_fuel = c.fuel.model.fill_height;
+    const double zeta_wall =
+        o.fuel_tank == "sphere"
+            ? slosh::tanks::sphere_damping_ratio(kFuelSphereRadius, h_fuel, nu_fuel, c.accel)
+            : slosh::tanks::viscous_damping_ratio(kFuelCylinderRadius, h_fuel, nu_fuel, c.accel);
+    info << "  slosh damping ratio " << o.slosh_zeta
+         << " in every mode (assumption: tank hardware and wall roughness; the smooth wall alone "
+            "gives "
+         << fmt(zeta_wall, 2) << " for the first fuel mode, tanks::"
+         << (o.fuel_tank == "sphere" ? "sphere_damping_ratio" : "viscous_damping_ratio") << ")\n"
+         << "  authorities at rest: d(w_y')/d(delta_p) = " << fmt(b_p, 5)
+         << " 1/s^2 (> 0: a positive delta_p pitches about +y), d(w_z')/d(delta_y) = "
+         << fmt(b_y, 5)
+         << " 1/s^2 (< 0: a positive delta_y yaws about -z), d(w_x')/d(M_x) = " << fmt(b_r, 5)
+         << " 1/(kg m^2)\n"
+         << "  closed loop: delta_p = -(kp e_y + kd w_y), delta_y = +(kp e_z + kd w_z), kp = "
+         << fmt(pd.kp, 5) << ", kd = " << fmt(pd.kd, 5) << " s (omega = " << o.omega
+         << " rad/s, zeta = " << o.zeta << " on the pitch axis), e = body-axis attitude error; "
+         << "M_x = -" << fmt(pd.k_roll, 4) << " w_x (roll time constant " << o.roll_time
+         << " s); |delta_p|, |delta_y| and the cone <= " << o.gimbal_deg << " deg\n";
+  }
+
+  sp::SimulationOptions so;
+  so.cvode.rtol = o.rtol;
+  so.cvode.atol = o.atol;
+  so.cvode.stop_time = o.t_end;
+  // Output every min(dt, 0.05 s) up to 60 s (the slosh periods are 1.2 to 2.7 s; the bobs' paths
+  // are plotted there), then every dt.
+  {
+    std::vector<double> ts;
+    const double fine = std::min(o.dt, 0.05), fine_end = std::min(60.0, o.t_end);
+    for (long k = 1;; ++k) {
+      const double t = static_cast<double>(k) * fine;
+      if (t >= fine_end * (1.0 - 1e-12)) break;
+      ts.push_back(t);
+    }
+    for (long k = 1;; ++k) {
+      const double t = static_cast<double>(k) * o.dt;
+      if (t >= o.t_end * (1.0 - 1e-12)) break;
+      if (ts.empty() || t > ts.back() * (1.0 + 1e-12)) ts.push_back(t);
+    }
+    so.cvode.output = slosh::OutputTimes{std::move(ts)};
+  }
+  so.cvode.max_steps = 500000;
+
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec || !fs::is_directory(o.out))
+    throw std::runtime_error("cannot create the output directory '" + o.out + "'");
+
+  std::vector<Row> rows;
+  std::vector<std::string> names;
+  const auto fly = [&](const std::string& name, const auto& policy) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const sp::Run r = sp::simulate(v, policy, x0, so);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const fs::path path = fs::path(o.out) / (name + ".csv");
+    write_run_csv(path, v, r);
+    rows.push_back(summarize(name, v, r, wall));
+    names.push_back(name);
+    if (say) info << "wrote " << path.string() << " (" << r.trajectory.size() << " samples)\n";
+  };
+  fly("spatial_avum_open_loop", OpenLoop{});
+  fly("spatial_avum_closed_loop", pd);
+
+  std::ostringstream csv;
+  csv << "run";
+  for (const auto& [col, val] : rows.front().cells) csv << ',' << col;
+  csv << "\n";
+  for (const Row& r : rows) {
+    csv << r.run;
+    for (const auto& [col, val] : r.cells) csv << ',' << val;
+    csv << "\n";
+  }
+  const fs::path summary = fs::path(o.out) / "summary_spatial_avum.csv";
+  slosh::write_file_atomically(summary, csv.str());
+  if (say) info << "wrote " << summary.string() << "\n";
+
+  std::vector<std::vector<std::string>> table{printed_header(v)};
+  for (const Row& r : rows) table.push_back(r.printed);
+  std::cout << "\nSummary (spatial_avum, beyond the thesis): final attitude errors (z-y-x Euler "
+               "angles; axis = the body x axis's angle from the reference), roll rate, largest "
+               "gimbal deflection, each element's largest swing or "
+               "displacement\n";
+  slosh::examples::print_summary_table(std::cout, table);
+  return run_plots(o, v, names) ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "spatial_avum: a three-dimensional AVUM-like burn, BEYOND THE THESIS (its cases are "
+      "planar). The Table 3.1 dry body (roll inertia 150 kg m^2 assumed) carries a spherical UDMH "
+      "tank on the axis (about 400 kg; finite-element model, 0.02 s to build; 2 modes as "
+      "spherical pendulums) and a cylindrical N2O4 tank 0.45 m off the axis (about 250 kg; 2 "
+      "modes as 2-D spring-masses); slosh damping ratio 0.005 (assumed); the dry mass centre is "
+      "moved to -y so that the loaded one is on the thrust axis (assumed balance). From a 3 deg "
+      "pitch and -2 deg yaw error, a 0.05 rad/s roll rate and the first fuel mode swung 5 deg it "
+      "flies the 660 s burn open loop and with per-axis PD gimbal laws plus roll-rate damping "
+      "(RCS moment), writing spatial_avum_open_loop.csv, spatial_avum_closed_loop.csv, "
+      "summary_spatial_avum.csv and (with gnuplot) spatial_avum_*.png into --out."};
+  app.set_version_flag("--version", std::string("slosh ") + SLOSH_VERSION_STRING);
+  slosh::remove_temporaries_on_signals();
+  Options o;
+  o.out = default_out();
+  app.add_option("--out", o.out,
+                 "output directory (created; default $SLOSH_RESULTS_DIR/spatial_avum or "
+                 "results/spatial_avum)")
+      ->capture_default_str();
+  app.add_option("--t-end", o.t_end, "final time [s] (the burn time is 660 s)")
+      ->capture_default_str()
+      ->check(in_range(0.0, 1e5));
+  app.add_option("--dt", o.dt, "output spacing after t = 60 s [s] (before: every min(dt, 0.05 s))")
+      ->capture_default_str()
+      ->check(in_range(1e-4, 1e4, false));
+  app.add_option("--rtol", o.rtol, "CVODE relative tolerance")
+      ->capture_default_str()
+      ->check(in_range(0.0, 1.0));
+  app.add_option("--atol", o.atol, "CVODE absolute tolerance (state units)")
+      ->capture_default_str()
+      ->check(in_range(0.0, 1.0));
+  app.add_option("--omega", o.omega, "closed-loop rigid bandwidth of the pitch and yaw PD [rad/s]")
+      ->capture_default_str()
+      ->check(in_range(0.0, 100.0));
+  app.add_option("--zeta", o.zeta, "closed-loop rigid damping ratio of the pitch and yaw PD")
+      ->capture_default_str()
+      ->check(in_range(0.0, 10.0, false));
+  app.add_option("--roll-time-constant", o.roll_time,
+                 "time constant of the roll-rate damping M_x = -k_roll w_x [s]")
+      ->capture_default_str()
+      ->check(in_range(0.0, 1e5));
+  app.add_option("--gimbal-limit", o.gimbal_deg,
+                 "gimbal limit per axis and on the total deflection (cone) [deg]")
+      ->capture_default_str()
+      ->check(in_range(0.0, 90.0));
+  app.add_option("--slosh-zeta", o.slosh_zeta, "damping ratio of every slosh mode (assumption)")
+      ->capture_default_str()
+      ->check(in_range(0.0, 1.0, false));
+  app.add_option("--fuel-tank", o.fuel_tank,
+                 "shape of the UDMH tank: sphere R = 0.55 m (finite elements) or cylinder R = 0.5 "
+                 "m (closed form)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sphere", "cylinder"}));
+  app.add_flag("--no-plots", o.no_plots, "write the CSV files only (no gnuplot)");
+  app.add_flag("--quiet", o.quiet, "print only the summary table");
+  CLI11_PARSE(app, argc, argv);
+  if (o.dt > o.t_end) {
+    std::cerr << "error: --dt " << o.dt << " must not exceed --t-end " << o.t_end << "\n";
+    return 2;
+  }
+  if (o.t_end / o.dt > 2e6) {
+    std::cerr << "error: --t-end / --dt gives more than 2e6 output samples\n";
+    return 2;
+  }
+  if (o.out.empty()) {
+    std::cerr << "error: --out must not be empty\n";
+    return 2;
+  }
+  if (std::error_code ec; fs::exists(o.out, ec) && !fs::is_directory(o.out, ec)) {
+    std::cerr << "error: --out " << o.out << " exists and is not a directory\n";
+    return 2;
+  }
+  try {
+    return run(o);
+  } catch (const slosh::IntegrationFailure& e) {
+    std::cerr << "error: simulation failed: " << e.what() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+  }
+  return 1;
+}
