@@ -202,13 +202,6 @@ if(SLOSH_BUILD_TESTS)
   set_tests_properties(example.output.term_tvc PROPERTIES TIMEOUT 120)
 endif()
 
-# A three-dimensional AVUM-like burn (beyond the thesis): slosh::spatial with a spherical fuel
-# tank on the axis and an oxidizer tank off it, open loop and per-axis PD; CSV + gnuplot PNGs.
-# Header-only (slosh::cvode; no slosh_instances): one translation unit.
-add_executable(spatial_avum spatial_avum.cpp)
-target_link_libraries(spatial_avum PRIVATE slosh::cvode slosh_warnings CLI11::CLI11)
-target_compile_definitions(spatial_avum PRIVATE SLOSH_EXAMPLES_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
-
 # Equivalent slosh models of a tank from its shape and fill (docs/tanks.md, "The tank_modes
 # program"): table, JSON (nlohmann-json) or CSV on stdout; --sweep-fill writes CSV + gnuplot PNGs.
 find_package(nlohmann_json 3 CONFIG QUIET)
@@ -218,6 +211,16 @@ if(NOT nlohmann_json_FOUND)
     "Install it (Debian: apt-get install nlohmann-json3-dev) or configure with "
     "-DSLOSH_BUILD_EXAMPLES=OFF.")
 endif()
+
+# A three-dimensional AVUM-like burn (beyond the thesis): slosh::spatial with a spherical fuel
+# tank on the axis and an oxidizer tank off it, open loop and per-axis PD; CSV + gnuplot PNGs.
+# Header-only (slosh::cvode; no slosh_instances): one translation unit. --vehicle flies a JSON
+# vehicle (slosh/spatial/vehicle_json.hpp, nlohmann-json).
+add_executable(spatial_avum spatial_avum.cpp)
+target_link_libraries(spatial_avum PRIVATE slosh::cvode slosh_warnings CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
+target_compile_definitions(spatial_avum PRIVATE SLOSH_EXAMPLES_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
+
 add_executable(tank_modes tank_modes.cpp)
 target_link_libraries(tank_modes PRIVATE slosh::slosh slosh_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json)

@@ -33,6 +33,7 @@
 #include "slosh/spatial/planar.hpp"
 #include "slosh/spatial/simulate.hpp"
 #include "slosh/spatial/tanks.hpp"
+#include "slosh/spatial/vehicle_json.hpp"
 #include "slosh/tanks/axisymmetric.hpp"
 #include "slosh/tanks/cylinder.hpp"
 #include "slosh/tanks/damping.hpp"
@@ -72,6 +73,7 @@ struct Options {
   double t_end = 660.0, dt = 0.5, rtol = 1e-8, atol = 1e-10;
   double omega = 0.3, zeta = 0.7, roll_time = 10.0, gimbal_deg = 5.0, slosh_zeta = 0.005;
   std::string fuel_tank = "sphere";
+  std::string vehicle_file;  // --vehicle: a JSON vehicle instead of the built-in case
   bool no_plots = false, quiet = false;
 };
 
@@ -103,44 +105,6 @@ CLI::Validator in_range(double lo, double hi, bool lo_open = true) {
       d.str());
 }
 
-/// Quaternion (w, x, y, z) of the z-y-x Euler angles: R = R_z(yaw) R_y(pitch) R_x(roll).
-Eigen::Vector4d quaternion_zyx(double roll, double pitch, double yaw) {
-  const auto mul = [](const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
-    return Eigen::Vector4d(a(0) * b(0) - a(1) * b(1) - a(2) * b(2) - a(3) * b(3),
-                           a(0) * b(1) + a(1) * b(0) + a(2) * b(3) - a(3) * b(2),
-                           a(0) * b(2) - a(1) * b(3) + a(2) * b(0) + a(3) * b(1),
-                           a(0) * b(3) + a(1) * b(2) - a(2) * b(1) + a(3) * b(0));
-  };
-  return mul(
-      mul(sp::axis_angle_quaternion({0, 0, 1}, yaw), sp::axis_angle_quaternion({0, 1, 0}, pitch)),
-      sp::axis_angle_quaternion({1, 0, 0}, roll));
-}
-
-/// The attitude error as a rotation vector in body axes [rad] (the rotation from the reference,
-/// the identity, to q; its y and z components are the pitch and yaw errors the gimbal acts on,
-/// equal to the Euler pitch and yaw at zero roll and first order).
-Eigen::Vector3d attitude_error(const Eigen::Ref<const Eigen::VectorXd>& x) {
-  Eigen::Vector4d q = x.segment<4>(sp::Spatial::kQ);
-  q /= q.norm();
-  if (q(0) < 0.0) q = -q;
-  const Eigen::Vector3d v = q.tail<3>();
-  const double s = v.norm();
-  if (s == 0.0) return Eigen::Vector3d::Zero();
-  return (2.0 * std::atan2(s, q(0)) / s) * v;
-}
-
-/// Gimbal angles clamped to |delta_p|, |delta_y| <= limit, then to the cone arccos(cos delta_p cos
-/// delta_y) <= limit, keeping the thrust's azimuth about the axis.
-std::pair<double, double> clamp_gimbal(double dp, double dy, double limit) {
-  dp = std::clamp(dp, -limit, limit);
-  dy = std::clamp(dy, -limit, limit);
-  if (sp::gimbal_deflection(dp, dy) <= limit) return {dp, dy};
-  const Eigen::Vector3d d = sp::thrust_direction(dp, dy);
-  const double beta = std::atan2(d(2), d(1));
-  return {std::asin(std::sin(limit) * std::sin(beta)),
-          std::atan2(std::sin(limit) * std::cos(beta), std::cos(limit))};
-}
-
 /// Open loop: no gimbal deflection, no moment.
 struct OpenLoop {
   sp::Inputs<double> operator()(double, const Eigen::Ref<const Eigen::VectorXd>&) const {
@@ -155,10 +119,10 @@ struct OpenLoop {
 struct PerAxisPd {
   double kp = 0, kd = 0, kp_yaw = 0, kd_yaw = 0, k_roll = 0, limit = 0;
   sp::Inputs<double> operator()(double, const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    const Eigen::Vector3d e = attitude_error(x);
+    const Eigen::Vector3d e = sp::rotation_vector(x.segment<4>(sp::Spatial::kQ));
     const double wy = x(sp::Spatial::kW + 1), wz = x(sp::Spatial::kW + 2);
     const auto [dp, dy] =
-        clamp_gimbal(-(kp * e(1) + kd * wy), -(kp_yaw * e(2) + kd_yaw * wz), limit);
+        sp::clamp_gimbal(-(kp * e(1) + kd * wy), -(kp_yaw * e(2) + kd_yaw * wz), limit, limit);
     sp::Inputs<double> u;
     u.delta_p = dp;
     u.delta_y = dy;
@@ -225,7 +189,16 @@ struct Case {
   sp::Vehicle vehicle;
   Liquid fuel, ox;
   double accel = 0, dry_centre_y = 0;
+  bool from_file = false;  // --vehicle: no liquid models to report, no balancing
 };
+
+/// The vehicle of a JSON file (slosh/spatial/vehicle_json.hpp), flown as it is.
+Case file_case(const Options& o) {
+  sp::Vehicle v = sp::read_vehicle_file(o.vehicle_file);
+  const double accel = v.body().F / v.mass();
+  const double y = v.body().centre(1);
+  return Case{std::move(v), {}, {}, accel, y, true};
+}
 
 Case build_case(const Options& o) {
   const slosh::RigidBody planar = slosh::presets::avum_two_mass().parameters.body;
@@ -401,16 +374,16 @@ bool run_plots(const Options& o, const sp::Vehicle& v, const std::vector<std::st
 }
 
 int run(const Options& o) {
-  const Case c = build_case(o);
+  const Case c = o.vehicle_file.empty() ? build_case(o) : file_case(o);
   const sp::Vehicle& v = c.vehicle;
   std::ostream& info = std::cout;
   const bool say = !o.quiet;
 
   // Initial state: attitude error, roll rate, velocity, first fuel mode swung in psi.
-  const Eigen::Vector4d q0 = quaternion_zyx(0.0, 3.0 * kDeg, -2.0 * kDeg);
+  const Eigen::Vector4d q0 = sp::quaternion_from_euler(0.0, 3.0 * kDeg, -2.0 * kDeg);
   const Eigen::Vector3d e0 = sp::euler_angles(q0);
   if ((e0 - Eigen::Vector3d(0.0, 3.0 * kDeg, -2.0 * kDeg)).cwiseAbs().maxCoeff() > 1e-12)
-    throw std::logic_error("quaternion_zyx does not invert euler_angles");
+    throw std::logic_error("quaternion_from_euler does not invert euler_angles");
   Eigen::VectorXd x0 = v.rest_state(q0);
   x0.segment<3>(sp::Spatial::kV) = Eigen::Vector3d(3000.0, 20.0, 150.0);
   x0(sp::Spatial::kW) = 0.05;
@@ -434,7 +407,12 @@ int run(const Options& o) {
   pd.k_roll = 1.0 / (b_r * o.roll_time);
   pd.limit = o.gimbal_deg * kDeg;
 
-  if (say) {
+  if (say && c.from_file) {
+    info << "spatial_avum: the vehicle of " << o.vehicle_file << " (" << v.tanks().size()
+         << " tanks, " << v.element_count() << " elements, total mass " << fmt(v.mass(), 6)
+         << " kg, a = F / m = " << fmt(c.accel, 5) << " m/s^2), BEYOND THE THESIS\n";
+  }
+  if (say && !c.from_file) {
     const Eigen::Vector3d cg = v.mass_centre(xr);
     info << "spatial_avum: a 3-D AVUM-like burn, BEYOND THE THESIS (its cases are planar).\n"
          << "  dry body: Table 3.1 (m = " << v.body().m << " kg, I = " << v.body().inertia(1, 1)
@@ -611,6 +589,10 @@ int main(int argc, char** argv) {
                  "m (closed form)")
       ->capture_default_str()
       ->check(CLI::IsMember({"sphere", "cylinder"}));
+  app.add_option("--vehicle", o.vehicle_file,
+                 "fly the vehicle of this JSON file instead of the built-in case (format: "
+                 "include/slosh/spatial/vehicle_json.hpp, example examples/spatial/avum_3d.json); "
+                 "same initial state, laws and outputs; a bad file is refused naming the field");
   app.add_flag("--no-plots", o.no_plots, "write the CSV files only (no gnuplot)");
   app.add_flag("--quiet", o.quiet, "print only the summary table");
   CLI11_PARSE(app, argc, argv);

@@ -314,3 +314,16 @@ slosh_example_bad(spatial_avum fuel_tank "fuel-tank" --fuel-tank cube)
 slosh_example_bad(spatial_avum dt_beyond_t_end "dt" --t-end 1 --dt 2)
 add_test(NAME example.spatial_avum.help COMMAND $<TARGET_FILE:spatial_avum> --help)
 set_tests_properties(example.spatial_avum.help PROPERTIES PASS_REGULAR_EXPRESSION "BEYOND THE THESIS")
+# --vehicle: the 3-D AVUM-like vehicle described in JSON (examples/spatial/avum_3d.json: a
+# spherical fuel tank by finite elements, an off-axis cylindrical oxidizer tank) flies both runs
+# to the end; a file with a bad field is refused, naming it, before anything is written.
+add_test(NAME example.spatial_avum.vehicle_file
+         COMMAND $<TARGET_FILE:spatial_avum> --vehicle "${PROJECT_SOURCE_DIR}/examples/spatial/avum_3d.json"
+                 --no-plots --dt 5 --out "${CMAKE_CURRENT_BINARY_DIR}/spatial_avum_json")
+set_tests_properties(example.spatial_avum.vehicle_file PROPERTIES
+  PASS_REGULAR_EXPRESSION "avum_3d.json \\(2 tanks, 3 elements.*spatial_avum_closed_loop +660")
+add_test(NAME example.spatial_avum.bad_vehicle_file
+         COMMAND $<TARGET_FILE:spatial_avum> --vehicle "${CMAKE_CURRENT_SOURCE_DIR}/tests/bad_vehicle.json"
+                 --no-plots --out "${CMAKE_CURRENT_BINARY_DIR}/spatial_avum_bad_json")
+set_tests_properties(example.spatial_avum.bad_vehicle_file PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_vehicle.json: tanks\\[0\\]\\.elements\\[0\\]\\.pendulum\\.a = -0\\.3: must be > 0")

@@ -3,6 +3,7 @@
 // quaternion), its inputs (two gimbal angles, a body moment vector) and the thrust direction.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string_view>
@@ -105,6 +106,49 @@ inline Eigen::Vector4d axis_angle_quaternion(const Eigen::Vector3d& axis, double
   const Eigen::Vector3d u = axis.normalized();
   const double s = std::sin(0.5 * angle);
   return Eigen::Vector4d(std::cos(0.5 * angle), s * u(0), s * u(1), s * u(2));
+}
+
+/// The Hamilton product a (x) b of quaternions (w, x, y, z): the rotation b, then a.
+inline Eigen::Vector4d quaternion_product(const Eigen::Vector4d& a, const Eigen::Vector4d& b) {
+  return {a(0) * b(0) - a(1) * b(1) - a(2) * b(2) - a(3) * b(3),
+          a(0) * b(1) + a(1) * b(0) + a(2) * b(3) - a(3) * b(2),
+          a(0) * b(2) - a(1) * b(3) + a(2) * b(0) + a(3) * b(1),
+          a(0) * b(3) + a(1) * b(2) - a(2) * b(1) + a(3) * b(0)};
+}
+
+/// The quaternion of the aerospace z-y-x Euler angles: R = R_z(yaw) R_y(pitch) R_x(roll) [rad]
+/// (the inverse of euler_angles() for |pitch| < pi/2).
+inline Eigen::Vector4d quaternion_from_euler(double roll, double pitch, double yaw) {
+  return quaternion_product(quaternion_product(axis_angle_quaternion({0, 0, 1}, yaw),
+                                               axis_angle_quaternion({0, 1, 0}, pitch)),
+                            axis_angle_quaternion({1, 0, 0}, roll));
+}
+
+/// The attitude of quaternion q relative to the identity as a rotation vector in body axes
+/// [rad] (axis times angle, angle in [0, pi]): its y and z components are the pitch and yaw
+/// errors a two-axis gimbal acts on, equal to the Euler pitch and yaw at zero roll to first
+/// order, and meaningful after any roll.
+inline Eigen::Vector3d rotation_vector(Eigen::Vector4d q) {
+  q /= q.norm();
+  if (q(0) < 0.0) q = -q;
+  const Eigen::Vector3d v = q.tail<3>();
+  const double s = v.norm();
+  if (s == 0.0) return Eigen::Vector3d::Zero();
+  return (2.0 * std::atan2(s, q(0)) / s) * v;
+}
+
+/// Gimbal angles clamped to |delta_p|, |delta_y| <= axis_limit, then to the cone
+/// gimbal_deflection(delta_p, delta_y) <= cone_limit keeping the thrust's azimuth about the
+/// axis [rad]. Limits in (0, pi/2].
+inline std::array<double, 2> clamp_gimbal(double delta_p, double delta_y, double axis_limit,
+                                          double cone_limit) {
+  double dp = std::clamp(delta_p, -axis_limit, axis_limit);
+  double dy = std::clamp(delta_y, -axis_limit, axis_limit);
+  if (gimbal_deflection(dp, dy) <= cone_limit) return {dp, dy};
+  const Eigen::Vector3d d = thrust_direction(dp, dy);
+  const double beta = std::atan2(d(2), d(1));  // azimuth of the lateral part, from +y to +z
+  return {std::asin(std::sin(cone_limit) * std::sin(beta)),
+          std::atan2(std::sin(cone_limit) * std::cos(beta), std::cos(cone_limit))};
 }
 
 /// Roll, pitch and yaw (phi, theta, psi) [rad] of a quaternion in the aerospace z-y-x sequence
