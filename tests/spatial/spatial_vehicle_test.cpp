@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
+#include <Eigen/Geometry>
 
 #include <slosh/control/pd_attitude.hpp>
 #include <slosh/core/dual.hpp>
@@ -649,6 +650,55 @@ TEST(SpatialVehicle, SwingIntoTheChartLimitIsAClearIntegrationFailure) {
     EXPECT_FALSE(f.partial().t.empty());
     EXPECT_LT(f.time(), 5.0);
   }
+}
+
+}  // namespace
+
+namespace {
+
+// --- Attitude and gimbal helpers ----------------------------------------------------------------
+
+TEST(SpatialAttitude, EulerAnglesQuaternionsAndRotationVectorsAgree) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.2, 1.2);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Eigen::Vector3d rpy(u(rng), u(rng), 2.0 * u(rng));
+    const Eigen::Vector4d q = slosh::spatial::quaternion_from_euler(rpy(0), rpy(1), rpy(2));
+    EXPECT_NEAR(q.norm(), 1.0, 1e-15);
+    EXPECT_LT((slosh::spatial::euler_angles(q) - rpy).cwiseAbs().maxCoeff(), 1e-12);
+    // R(q) = R_z R_y R_x, built independently with Eigen's AngleAxis.
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(rpy(2), Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(rpy(1), Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(rpy(0), Eigen::Vector3d::UnitX()))
+                                  .toRotationMatrix();
+    EXPECT_LT((slosh::spatial::rotation<double>(q) - R).cwiseAbs().maxCoeff(), 1e-14);
+    // The rotation vector is the axis times the angle of the same rotation.
+    const Eigen::Vector3d rv = slosh::spatial::rotation_vector(q);
+    const Eigen::AngleAxisd aa(R);
+    EXPECT_LT((rv - aa.angle() * aa.axis()).cwiseAbs().maxCoeff(), 1e-12);
+  }
+  EXPECT_EQ(slosh::spatial::rotation_vector(Eigen::Vector4d(1, 0, 0, 0)), Eigen::Vector3d::Zero());
+}
+
+// The gimbal clamp: inside both limits nothing changes; beyond the cone the deflection is the
+// cone's and the thrust keeps its azimuth about the axis.
+TEST(SpatialGimbal, ClampKeepsTheAzimuthOnTheCone) {
+  namespace sp = slosh::spatial;
+  const double lim = 5.0 * kPi / 180.0;
+  const auto inside = sp::clamp_gimbal(0.02, -0.03, lim, lim);
+  EXPECT_EQ(inside[0], 0.02);
+  EXPECT_EQ(inside[1], -0.03);
+  for (double az : {0.6, 0.8, 1.0, 2.3, -0.8, -2.4}) {
+    const double dp = 0.1 * std::sin(az), dy = 0.1 * std::cos(az);  // each axis within 5 deg
+    const auto c = sp::clamp_gimbal(dp, dy, lim, lim);
+    EXPECT_NEAR(sp::gimbal_deflection(c[0], c[1]), lim, 1e-12);
+    const Eigen::Vector3d d0 = sp::thrust_direction(std::clamp(dp, -lim, lim), std::clamp(dy, -lim, lim));
+    const Eigen::Vector3d d1 = sp::thrust_direction(c[0], c[1]);
+    EXPECT_NEAR(std::atan2(d1(2), d1(1)), std::atan2(d0(2), d0(1)), 1e-12) << "azimuth " << az;
+  }
+  const auto axis = sp::clamp_gimbal(0.2, 0.0, lim, 2.0 * lim);  // the axis limit acts alone
+  EXPECT_EQ(axis[0], lim);
+  EXPECT_EQ(axis[1], 0.0);
 }
 
 }  // namespace
