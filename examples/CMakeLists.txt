@@ -217,12 +217,12 @@ endif()
 # Header-only (slosh::cvode; no slosh_instances): one translation unit. --vehicle flies a JSON
 # vehicle (slosh/spatial/vehicle_json.hpp, nlohmann-json).
 add_executable(spatial_avum spatial_avum.cpp)
-target_link_libraries(spatial_avum PRIVATE slosh::cvode slosh_warnings CLI11::CLI11
+target_link_libraries(spatial_avum PRIVATE slosh::compiled slosh::cvode slosh_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(spatial_avum PRIVATE SLOSH_EXAMPLES_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
 
 add_executable(tank_modes tank_modes.cpp)
-target_link_libraries(tank_modes PRIVATE slosh::slosh slosh_warnings CLI11::CLI11
+target_link_libraries(tank_modes PRIVATE slosh::compiled slosh_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(tank_modes PRIVATE
   SLOSH_TANK_MODES_GP_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")

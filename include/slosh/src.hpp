@@ -16,3 +16,4 @@
 #include "slosh/control/impl/lqr.ipp"
 #include "slosh/control/impl/riccati.ipp"
 #include "slosh/excitation/impl/frequency_response.ipp"
+#include "slosh/tanks/impl/axisymmetric.ipp"

@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "slosh/core/space.hpp"
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "slosh/core/errors.hpp"
 #include "slosh/core/state_layout.hpp"
