@@ -9,7 +9,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -19,6 +22,7 @@
 #include <slosh/integrators/simulate.hpp>
 #include <slosh/models/presets.hpp>
 #include <slosh/spatial.hpp>
+#include <slosh/spatial/vehicle_json.hpp>
 
 namespace {
 
@@ -111,6 +115,21 @@ struct PerAxisPd {
   }
 };
 
+// The example's per-axis law (examples/spatial_avum.cpp): PD on the body-axis attitude error,
+// clamped per axis and in a 5 deg cone, roll-rate damping.
+struct AxisErrorPd {
+  double kp, kd, k_roll, limit;
+  sp::Inputs<double> operator()(double, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    const Eigen::Vector3d e = sp::rotation_vector(x.segment<4>(6));
+    const auto d = sp::clamp_gimbal(-(kp * e(1) + kd * x(4)), kp * e(2) + kd * x(5), limit, limit);
+    sp::Inputs<double> u;
+    u.delta_p = d[0];
+    u.delta_y = d[1];
+    u.M = Eigen::Vector3d(-k_roll * x(3), 0.0, 0.0);
+    return u;
+  }
+};
+
 struct BurnTotals {
   double seconds = 0.0, steps = 0.0, rhs = 0.0, sims = 0.0;
 };
@@ -163,5 +182,70 @@ void burns(benchmark::State& st) {
   st.counters["spatial_rhs"] = sl.rhs / sl.sims;
 }
 BENCHMARK(burns)->Name("burn/two_mass/spatial_vs_planar")->Unit(benchmark::kMillisecond);
+
+// The 3-D AVUM-like vehicle of examples/spatial/avum_3d.json (a spherical fuel tank with two
+// spherical pendulums by finite elements, an off-axis oxidizer tank with a spring-mass), its
+// 660 s closed-loop burn from the example's initial state, next to the planar two-mass burn.
+void avum_3d_burn(benchmark::State& st) {
+  // Arg 0: the file as it is (slosh damping ratio 0.005); arg 1: its damping ratios raised to
+  // 0.05, the thesis two-mass case's first-mode ratio (c = 48 N s/m), so that both burns fly
+  // equally damped slosh.
+  std::ifstream in(SLOSH_SOURCE_DIR "/examples/spatial/avum_3d.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string json = text.str();
+  if (st.range(0) == 1)
+    for (std::size_t at = json.find("\"damping_ratio\": 0.005"); at != std::string::npos;
+         at = json.find("\"damping_ratio\": 0.005", at))
+      json.replace(at, 22, "\"damping_ratio\": 0.05");
+  const sp::Vehicle v = sp::parse_vehicle_json(json, "avum_3d.json");
+  Eigen::VectorXd x0 = v.rest_state(sp::quaternion_from_euler(0.0, 3.0 * kDeg, -2.0 * kDeg));
+  x0.segment<3>(0) << 3000.0, 20.0, 150.0;
+  x0(3) = 0.05;
+  x0(10) = 5.0 * kDeg;
+  const auto p = slosh::presets::avum_two_mass();
+  const auto planar = slosh::make_vehicle<2>(p.parameters);
+  const slosh::PdAttitude pd = slosh::PdAttitude::tuned(planar, p.x0, 0.3, 0.7, 5.0 * kDeg);
+  slosh::SimulationOptions po;
+  po.cvode.stop_time = p.burn_time;
+  po.cvode.rtol = 1e-8;
+  po.cvode.output = slosh::OutputGrid{1.0};
+  sp::SimulationOptions so;
+  so.cvode = po.cvode;
+  // Gains for the spatial vehicle's own pitch authority (as the example tunes them).
+  Eigen::VectorXd fp(v.state_size()), fm(v.state_size());
+  v.derivative(v.rest_state(), sp::Inputs<double>{1e-6, 0.0, Eigen::Vector3d::Zero()}, fp);
+  v.derivative(v.rest_state(), sp::Inputs<double>{-1e-6, 0.0, Eigen::Vector3d::Zero()}, fm);
+  const double b = (fp(4) - fm(4)) / 2e-6, omega = 0.3, zeta = 0.7;
+  const AxisErrorPd law{omega * omega / b, 2.0 * zeta * omega / b, 20.0, 5.0 * kDeg};
+  BurnTotals pl, sl;
+  for (auto _ : st) {
+    auto t0 = std::chrono::steady_clock::now();
+    const slosh::Trajectory a = slosh::simulate(planar, pd, p.x0, po);
+    auto t1 = std::chrono::steady_clock::now();
+    const sp::Run r = sp::simulate(v, law, x0, so);
+    auto t2 = std::chrono::steady_clock::now();
+    pl.seconds += std::chrono::duration<double>(t1 - t0).count();
+    sl.seconds += std::chrono::duration<double>(t2 - t1).count();
+    pl.steps += static_cast<double>(a.stats.steps);
+    sl.steps += static_cast<double>(r.trajectory.stats.steps);
+    pl.rhs += static_cast<double>(a.stats.total_rhs_evals);
+    sl.rhs += static_cast<double>(r.trajectory.stats.total_rhs_evals);
+    pl.sims += 1.0;
+    sl.sims += 1.0;
+  }
+  st.counters["planar_ms"] = 1e3 * pl.seconds / pl.sims;
+  st.counters["spatial_ms"] = 1e3 * sl.seconds / sl.sims;
+  st.counters["ratio"] = sl.seconds / pl.seconds;
+  st.counters["planar_steps"] = pl.steps / pl.sims;
+  st.counters["spatial_steps"] = sl.steps / sl.sims;
+  st.counters["spatial_rhs"] = sl.rhs / sl.sims;
+}
+BENCHMARK(avum_3d_burn)
+    ->Name("burn/avum_3d_json/spatial_vs_planar_two_mass")
+    ->ArgName("zeta_0.05")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -82,24 +85,29 @@ struct ClosedLoopProblem {
 };
 }  // namespace detail
 
-/// Simulates `vehicle` under `policy` (a callable `policy(double t, const
-/// Eigen::Ref<const Eigen::VectorXd>& x) -> Inputs<double>`) from x0 at t = 0 to
-/// options.cvode.stop_time with CVODE (difference-quotient Jacobian).
+/// A spatial policy: the inputs at (t, x). Every callable of this shape converts to it.
+using Policy = std::function<Inputs<double>(double, const Eigen::Ref<const Eigen::VectorXd>&)>;
+
+/// Simulates `vehicle` under `policy` from x0 at t = 0 to options.cvode.stop_time with CVODE
+/// (difference-quotient Jacobian). The policy is type-erased (one std::function call per
+/// right-hand side, about 2 ns against the vehicle's 250-500 ns), so the integrator is compiled
+/// once per program, not once per policy type.
 /// @throws std::invalid_argument for a bad x0 or bad options (naming the field);
 ///         IntegrationFailure with the partial trajectory when CVODE fails (the SUNDIALS flag
 ///         and the time), including a pendulum reaching the chart's limit (NumericalError
 ///         nested) or a non-finite right-hand side.
-template <class P>
-Run simulate(const Vehicle& vehicle, const P& policy, const Eigen::VectorXd& x0,
-             const SimulationOptions& options) {
+inline Run simulate_policy(const Vehicle& vehicle, const Policy& policy, const Eigen::VectorXd& x0,
+                           const SimulationOptions& options) {
+  if (!policy) throw std::invalid_argument("spatial::simulate: the policy is empty");
+
   vehicle.check_state(x0, "x0");
   if (!(options.swing_bound > 0.0))
     throw_invalid("SimulationOptions.swing_bound", options.swing_bound, "must be > 0");
   if (!(options.displacement_bound > 0.0))
     throw_invalid("SimulationOptions.displacement_bound", options.displacement_bound,
                   "must be > 0");
-  detail::ClosedLoopProblem<P> problem{&vehicle, &policy, options.energy_balance};
-  Cvode<detail::ClosedLoopProblem<P>> cvode(problem, 0.0, x0, options.cvode);
+  detail::ClosedLoopProblem<Policy> problem{&vehicle, &policy, options.energy_balance};
+  Cvode<detail::ClosedLoopProblem<Policy>> cvode(problem, 0.0, x0, options.cvode);
   Run run;
   Trajectory& traj = run.trajectory;
   traj.names = vehicle.state_names();
@@ -152,6 +160,22 @@ Run simulate(const Vehicle& vehicle, const P& policy, const Eigen::VectorXd& x0,
   };
   slosh::detail::integrate_into(cvode, traj, record);
   return run;
+}
+
+/// simulate_policy() for any callable `policy(double t, const Eigen::Ref<const
+/// Eigen::VectorXd>& x) -> Inputs<double>` (a lambda, a functor; held by reference for the run).
+template <class P>
+Run simulate(const Vehicle& vehicle, const P& policy, const Eigen::VectorXd& x0,
+             const SimulationOptions& options) {
+  static_assert(std::is_invocable_r_v<Inputs<double>, const P&, double,
+                                      const Eigen::Ref<const Eigen::VectorXd>&>,
+                "slosh::spatial::simulate: a policy is a callable `policy(double t, const "
+                "Eigen::Ref<const Eigen::VectorXd>& x)` returning slosh::spatial::Inputs<double>");
+  if constexpr (std::is_same_v<P, Policy>) {
+    return simulate_policy(vehicle, policy, x0, options);
+  } else {
+    return simulate_policy(vehicle, Policy(std::cref(policy)), x0, options);
+  }
 }
 
 }  // namespace slosh::spatial
