@@ -132,7 +132,36 @@ struct AxisErrorPd {
 
 struct BurnTotals {
   double seconds = 0.0, steps = 0.0, rhs = 0.0, sims = 0.0;
+  void add(double s, const slosh::IntegratorStats& stats) {
+    seconds += s;
+    steps += static_cast<double>(stats.steps);
+    rhs += static_cast<double>(stats.total_rhs_evals);
+    sims += 1.0;
+  }
 };
+
+// Times `planar()` and `spatial()` (each returning the run's IntegratorStats) alternately in every
+// iteration and reports both and their ratio (per simulated second: both fly the same time).
+template <class Planar, class Spatial>
+void compare_burns(benchmark::State& st, Planar&& planar, Spatial&& spatial) {
+  BurnTotals pl, sl;
+  for (auto _ : st) {
+    auto t0 = std::chrono::steady_clock::now();
+    const slosh::IntegratorStats a = planar();
+    auto t1 = std::chrono::steady_clock::now();
+    const slosh::IntegratorStats b = spatial();
+    auto t2 = std::chrono::steady_clock::now();
+    pl.add(std::chrono::duration<double>(t1 - t0).count(), a);
+    sl.add(std::chrono::duration<double>(t2 - t1).count(), b);
+  }
+  st.counters["planar_ms"] = 1e3 * pl.seconds / pl.sims;
+  st.counters["spatial_ms"] = 1e3 * sl.seconds / sl.sims;
+  st.counters["ratio"] = sl.seconds / pl.seconds;
+  st.counters["planar_steps"] = pl.steps / pl.sims;
+  st.counters["spatial_steps"] = sl.steps / sl.sims;
+  st.counters["planar_rhs"] = pl.rhs / pl.sims;
+  st.counters["spatial_rhs"] = sl.rhs / sl.sims;
+}
 
 void burns(benchmark::State& st) {
   const double rtol = 1e-8;
@@ -157,29 +186,9 @@ void burns(benchmark::State& st) {
   const PerAxisPd law{pd.kp(), pd.kd(), 200.0, 5.0 * kDeg};
   sp::SimulationOptions so;
   so.cvode = po.cvode;
-  BurnTotals pl, sl;
-  for (auto _ : st) {
-    auto t0 = std::chrono::steady_clock::now();
-    const slosh::Trajectory a = slosh::simulate(planar, pd, p.x0, po);
-    auto t1 = std::chrono::steady_clock::now();
-    const sp::Run b = sp::simulate(spatial, law, x0, so);
-    auto t2 = std::chrono::steady_clock::now();
-    pl.seconds += std::chrono::duration<double>(t1 - t0).count();
-    sl.seconds += std::chrono::duration<double>(t2 - t1).count();
-    pl.steps += static_cast<double>(a.stats.steps);
-    sl.steps += static_cast<double>(b.trajectory.stats.steps);
-    pl.rhs += static_cast<double>(a.stats.total_rhs_evals);
-    sl.rhs += static_cast<double>(b.trajectory.stats.total_rhs_evals);
-    pl.sims += 1.0;
-    sl.sims += 1.0;
-  }
-  st.counters["planar_ms"] = 1e3 * pl.seconds / pl.sims;
-  st.counters["spatial_ms"] = 1e3 * sl.seconds / sl.sims;
-  st.counters["ratio"] = sl.seconds / pl.seconds;  // per simulated second: both fly 660 s
-  st.counters["planar_steps"] = pl.steps / pl.sims;
-  st.counters["spatial_steps"] = sl.steps / sl.sims;
-  st.counters["planar_rhs"] = pl.rhs / pl.sims;
-  st.counters["spatial_rhs"] = sl.rhs / sl.sims;
+  compare_burns(
+      st, [&] { return slosh::simulate(planar, pd, p.x0, po).stats; },
+      [&] { return sp::simulate(spatial, law, x0, so).trajectory.stats; });
 }
 BENCHMARK(burns)->Name("burn/two_mass/spatial_vs_planar")->Unit(benchmark::kMillisecond);
 
@@ -218,28 +227,9 @@ void avum_3d_burn(benchmark::State& st) {
   v.derivative(v.rest_state(), sp::Inputs<double>{-1e-6, 0.0, Eigen::Vector3d::Zero()}, fm);
   const double b = (fp(4) - fm(4)) / 2e-6, omega = 0.3, zeta = 0.7;
   const AxisErrorPd law{omega * omega / b, 2.0 * zeta * omega / b, 20.0, 5.0 * kDeg};
-  BurnTotals pl, sl;
-  for (auto _ : st) {
-    auto t0 = std::chrono::steady_clock::now();
-    const slosh::Trajectory a = slosh::simulate(planar, pd, p.x0, po);
-    auto t1 = std::chrono::steady_clock::now();
-    const sp::Run r = sp::simulate(v, law, x0, so);
-    auto t2 = std::chrono::steady_clock::now();
-    pl.seconds += std::chrono::duration<double>(t1 - t0).count();
-    sl.seconds += std::chrono::duration<double>(t2 - t1).count();
-    pl.steps += static_cast<double>(a.stats.steps);
-    sl.steps += static_cast<double>(r.trajectory.stats.steps);
-    pl.rhs += static_cast<double>(a.stats.total_rhs_evals);
-    sl.rhs += static_cast<double>(r.trajectory.stats.total_rhs_evals);
-    pl.sims += 1.0;
-    sl.sims += 1.0;
-  }
-  st.counters["planar_ms"] = 1e3 * pl.seconds / pl.sims;
-  st.counters["spatial_ms"] = 1e3 * sl.seconds / sl.sims;
-  st.counters["ratio"] = sl.seconds / pl.seconds;
-  st.counters["planar_steps"] = pl.steps / pl.sims;
-  st.counters["spatial_steps"] = sl.steps / sl.sims;
-  st.counters["spatial_rhs"] = sl.rhs / sl.sims;
+  compare_burns(
+      st, [&] { return slosh::simulate(planar, pd, p.x0, po).stats; },
+      [&] { return sp::simulate(v, law, x0, so).trajectory.stats; });
 }
 BENCHMARK(avum_3d_burn)
     ->Name("burn/avum_3d_json/spatial_vs_planar_two_mass")

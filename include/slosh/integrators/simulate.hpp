@@ -204,23 +204,8 @@ Trajectory simulate_policy(const V& vehicle, const P& policy, const Eigen::Vecto
                                        "is not a gimbal; limit the policy, e.g. with Limited)"));
     }
     if constexpr (kBalance) {
-      if (balance.available) {
-        const double E = vehicle.energy(x), W = cvode.quadratures()(0);
-        if (traj.t.empty()) {
-          balance.initial_energy = E;
-          balance.max_abs_residual = 0.0;
-        }
-        const double r = E - balance.initial_energy - W;
-        traj.work.push_back(W);
-        traj.energy_residual.push_back(r);
-        scale = std::max({scale, std::abs(E), std::abs(W)});
-        balance.max_abs_residual = std::isnan(r) || std::isnan(balance.max_abs_residual)
-                                       ? std::numeric_limits<double>::quiet_NaN()
-                                       : std::max(balance.max_abs_residual, std::abs(r));
-        balance.final_residual = r;
-        balance.max_relative_residual =
-            scale > 0.0 ? balance.max_abs_residual / scale : balance.max_abs_residual;
-      }
+      if (balance.available)
+        record_energy_balance(traj, scale, vehicle.energy(x), cvode.quadratures()(0));
     }
     const double eta_max = layout.max_abs_coordinate(x);
     traj.t.push_back(t);

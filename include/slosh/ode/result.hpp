@@ -272,6 +272,28 @@ using SimulationFailure [[deprecated("use slosh::IntegrationFailure")]] = Integr
 
 namespace detail {
 
+/// Records one sample of a run's energy balance: the energy E(t_k) [J] and the carried work
+/// W(t_k) [J] give the residual r = E - E(0) - W, appended to traj.work and
+/// traj.energy_residual and folded into traj.energy_balance (the first sample sets E(0); a NaN
+/// residual makes the maximum NaN). `scale` is the run's largest |E| or |W| so far (start at 0).
+inline void record_energy_balance(Trajectory& traj, double& scale, double E, double W) {
+  EnergyBalance& balance = traj.energy_balance;
+  if (traj.t.empty()) {
+    balance.initial_energy = E;
+    balance.max_abs_residual = 0.0;
+  }
+  const double r = E - balance.initial_energy - W;
+  traj.work.push_back(W);
+  traj.energy_residual.push_back(r);
+  scale = std::max({scale, std::abs(E), std::abs(W)});
+  balance.max_abs_residual = std::isnan(r) || std::isnan(balance.max_abs_residual)
+                                 ? std::numeric_limits<double>::quiet_NaN()
+                                 : std::max(balance.max_abs_residual, std::abs(r));
+  balance.final_residual = r;
+  balance.max_relative_residual =
+      scale > 0.0 ? balance.max_abs_residual / scale : balance.max_abs_residual;
+}
+
 /// Throws `error`, nesting its cause (if any) so that std::rethrow_if_nested reaches it.
 template <class E>
 [[noreturn]] void throw_integration_error(E&& error) {

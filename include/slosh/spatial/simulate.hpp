@@ -125,21 +125,8 @@ inline Run simulate_policy(const Vehicle& vehicle, const Policy& policy, const E
     if (!out.allFinite())
       throw NumericalError(
           "the policy returned non-finite inputs at t = " + slosh::detail::format_value(t) + " s");
-    if (balance.available) {
-      const double E = vehicle.energy(x), W = cvode.quadratures()(0);
-      if (traj.t.empty()) {
-        balance.initial_energy = E;
-        balance.max_abs_residual = 0.0;
-      }
-      const double r = E - balance.initial_energy - W;
-      traj.work.push_back(W);
-      traj.energy_residual.push_back(r);
-      scale = std::max({scale, std::abs(E), std::abs(W)});
-      balance.max_abs_residual = std::max(balance.max_abs_residual, std::abs(r));
-      balance.final_residual = r;
-      balance.max_relative_residual =
-          scale > 0.0 ? balance.max_abs_residual / scale : balance.max_abs_residual;
-    }
+    if (balance.available)
+      slosh::detail::record_energy_balance(traj, scale, vehicle.energy(x), cvode.quadratures()(0));
     run.max_quaternion_norm_error =
         std::max(run.max_quaternion_norm_error, std::abs(x.segment<4>(Spatial::kQ).norm() - 1.0));
     bool out_of_bounds = false;
