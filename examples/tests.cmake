@@ -326,4 +326,4 @@ add_test(NAME example.spatial_avum.bad_vehicle_file
          COMMAND $<TARGET_FILE:spatial_avum> --vehicle "${CMAKE_CURRENT_SOURCE_DIR}/tests/bad_vehicle.json"
                  --no-plots --out "${CMAKE_CURRENT_BINARY_DIR}/spatial_avum_bad_json")
 set_tests_properties(example.spatial_avum.bad_vehicle_file PROPERTIES
-  PASS_REGULAR_EXPRESSION "bad_vehicle.json: tanks\\[0\\]\\.elements\\[0\\]\\.pendulum\\.a = -0\\.3: must be > 0")
+  PASS_REGULAR_EXPRESSION "bad_vehicle.json: tanks\\[0\\]\\.elements\\[0\\]\\.a = -0\\.3: must be > 0")

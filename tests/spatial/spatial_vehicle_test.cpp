@@ -24,6 +24,7 @@
 #include <slosh/integrators/simulate.hpp>
 #include <slosh/models/presets.hpp>
 #include <slosh/spatial.hpp>
+#include <slosh/spatial/vehicle_json.hpp>
 #include <slosh/tanks/cylinder.hpp>
 
 #include "reference/spatial_newton_euler.hpp"
@@ -692,13 +693,128 @@ TEST(SpatialGimbal, ClampKeepsTheAzimuthOnTheCone) {
     const double dp = 0.1 * std::sin(az), dy = 0.1 * std::cos(az);  // each axis within 5 deg
     const auto c = sp::clamp_gimbal(dp, dy, lim, lim);
     EXPECT_NEAR(sp::gimbal_deflection(c[0], c[1]), lim, 1e-12);
-    const Eigen::Vector3d d0 = sp::thrust_direction(std::clamp(dp, -lim, lim), std::clamp(dy, -lim, lim));
+    const Eigen::Vector3d d0 =
+        sp::thrust_direction(std::clamp(dp, -lim, lim), std::clamp(dy, -lim, lim));
     const Eigen::Vector3d d1 = sp::thrust_direction(c[0], c[1]);
     EXPECT_NEAR(std::atan2(d1(2), d1(1)), std::atan2(d0(2), d0(1)), 1e-12) << "azimuth " << az;
   }
   const auto axis = sp::clamp_gimbal(0.2, 0.0, lim, 2.0 * lim);  // the axis limit acts alone
   EXPECT_EQ(axis[0], lim);
   EXPECT_EQ(axis[1], 0.0);
+}
+
+}  // namespace
+
+namespace {
+
+// The mass matrix is the kinetic energy's: T = nu^T M nu / 2 at random states (M assembled in
+// mass_matrix(), T body by body in kinetic_energy(): two separate code paths).
+TEST(SpatialVehicle, MassMatrixGivesTheKineticEnergy) {
+  const Vehicle v = general_vehicle();
+  std::mt19937 rng(8);
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd x = random_state(v, rng);
+    const Eigen::Index nq = v.coordinate_count();
+    Eigen::VectorXd nu(6 + nq);
+    nu << x.segment<6>(0), x.segment(10 + nq, nq);
+    const double T = 0.5 * nu.dot(v.mass_matrix(x) * nu);
+    EXPECT_NEAR(T, v.kinetic_energy(x), 1e-12 * v.kinetic_energy(x));
+  }
+}
+
+// --- A vehicle from JSON -------------------------------------------------------------------------
+
+TEST(SpatialJson, ExplicitAndShapedTanksBuildTheVehicle) {
+  const char* text = R"({
+    "body": {"m": 900, "inertia": [300, 520, 480], "centre": [-0.7, 0, 0], "F": 5000,
+             "engine": [-1.9, 0, 0]},
+    "tanks": [
+      {"name": "fuel", "centre": [0, 0, 0],
+       "fixed": {"m0": 150, "position": [0.1, 0, 0], "inertia": [0, 30, 30]},
+       "elements": [{"kind": "spherical_pendulum", "m": 80, "I": 4, "a": 0.35, "epsilon": 6,
+                     "hinge": [0.2, 0, 0]},
+                    {"kind": "spring_mass_2d", "m": 12, "k_z": 400, "k_y": 520, "c_z": 3,
+                     "c_y": 4.5, "I": 0.8, "rest": [-0.05, 0, 0]}]},
+      {"name": "ox", "centre": [0.3, 0.45, -0.2],
+       "shape": {"type": "cylinder", "radius": 0.3, "fill_height": 0.4, "x_bottom": -0.2,
+                 "density": 1440, "modes": 2, "element": "spring_mass_2d",
+                 "damping_ratio": 0.01}}]})";
+  const Vehicle v = slosh::spatial::parse_vehicle_json(text, "t.json");
+  ASSERT_EQ(v.element_count(), 4);
+  EXPECT_EQ(v.tanks()[0].name, "fuel");
+  EXPECT_EQ(v.element(0).pendulum.a, 0.35);
+  EXPECT_EQ(v.element(1).spring.k_y, 520.0);
+  // The shaped tank: the cylinder's closed form at a = F / (total mass), its modes as isotropic
+  // spring-masses with c = 2 zeta m omega.
+  const double liquid = 1440.0 * kPi * 0.3 * 0.3 * 0.4;
+  const double a = 5000.0 / (900.0 + 150.0 + 80.0 + 12.0 + liquid);
+  const auto model = slosh::tanks::cylinder_model(0.3, 0.4, a, 1440.0, 2);
+  EXPECT_NEAR(v.mass(), 900.0 + 150.0 + 80.0 + 12.0 + liquid, 1e-9 * v.mass());
+  const auto& s = v.element(2).spring;
+  EXPECT_NEAR(s.k_z, model.modes[0].mass * model.modes[0].omega * model.modes[0].omega,
+              1e-9 * s.k_z);
+  EXPECT_NEAR(s.c_y, 2.0 * 0.01 * model.modes[0].mass * model.modes[0].omega, 1e-12);
+  EXPECT_EQ(v.tank_of(3), 1);
+}
+
+TEST(SpatialJson, BadFilesAreRefusedNamingTheField) {
+  using slosh::test::expect_invalid;
+  const auto parse = [](const std::string& t) {
+    (void)slosh::spatial::parse_vehicle_json(t, "f.json");
+  };
+  const std::string body = R"("body": {"m": 100, "inertia": [10, 20, 20], "F": 50})";
+  expect_invalid([&] { parse("{"); }, {"f.json: invalid JSON"});
+  expect_invalid([&] { parse(R"({"tanks": []})"); }, {"f.json: body: missing"});
+  expect_invalid([&] { parse("{" + body + R"(, "tank": []})"); }, {"f.json: tank: unknown key"});
+  expect_invalid([&] { parse(R"({"body": {"m": "heavy", "inertia": [1, 2, 2]}})"); },
+                 {"body.m: expected a number, got string"});
+  expect_invalid([&] { parse(R"({"body": {"m": 1, "inertia": [1, 2]}})"); }, {"body.inertia"});
+  expect_invalid(
+      [&] {
+        parse("{" + body +
+              R"(, "tanks": [{"elements": [{"kind": "spherical_pendulum", "m": 1, "a": -2}]}]})");
+      },
+      {"tanks[0].elements[0].a = -2", "> 0"});
+  expect_invalid([&] { parse("{" + body + R"(, "tanks": [{"elements": [{"kind": "blob"}]}]})"); },
+                 {"tanks[0].elements[0].kind", "blob"});
+  expect_invalid([&] { parse("{" + body + R"(, "tanks": [{"name": 3}]})"); },
+                 {"tanks[0].name: expected a string"});
+  const std::string shape =
+      R"("type": "cylinder", "radius": 0.3, "fill_height": 0.4, "x_bottom": -0.2, "density": 1000)";
+  expect_invalid(
+      [&] { parse("{" + body + R"(, "tanks": [{"shape": {)" + shape + R"(, "modes": 2.5}}]})"); },
+      {"tanks[0].shape.modes: expected an integer"});
+  expect_invalid(
+      [&] {
+        parse("{" + body + R"(, "tanks": [{"shape": {)" + shape + R"(, "modes": 4294967298}}]})");
+      },
+      {"tanks[0].shape.modes", "[1, 1000]"});
+  expect_invalid(
+      [&] {
+        parse("{" + body + R"(, "tanks": [{"shape": {)" + shape +
+              R"(, "modes": 1, "head_height": 1}}]})");
+      },
+      {"tanks[0].shape.head_height: unknown key"});
+  expect_invalid(
+      [&] {
+        parse("{" + body + R"(, "tanks": [{"shape": {)" + shape +
+              R"(, "modes": 1}, "elements": []}]})");
+      },
+      {"tanks[0].shape", "not both"});
+  expect_invalid(
+      [&] {
+        parse(R"({"body": {"m": 100, "inertia": [10, 20, 20]}, "tanks": [{"shape": {)" + shape +
+              R"(, "modes": 1}}]})");
+      },
+      {"body.F", "> 0"});
+  expect_invalid(
+      [&] {
+        parse("{" + body + R"(, "tanks": [{"shape": {)" + shape +
+              R"(, "modes": 1, "damping_ratio": -1}}]})");
+      },
+      {"tanks[0].shape.damping_ratio", ">= 0"});
+  expect_invalid([&] { (void)slosh::spatial::read_vehicle_file("/nonexistent/v.json"); },
+                 {"/nonexistent/v.json", "no such file"});
 }
 
 }  // namespace

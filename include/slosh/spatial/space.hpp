@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "slosh/core/errors.hpp"
 #include "slosh/core/space.hpp"
 
 namespace slosh::spatial {
@@ -118,7 +119,7 @@ inline Eigen::Vector4d quaternion_product(const Eigen::Vector4d& a, const Eigen:
 }
 
 /// The quaternion of the aerospace z-y-x Euler angles: R = R_z(yaw) R_y(pitch) R_x(roll) [rad]
-/// (the inverse of euler_angles() for |pitch| < pi/2).
+/// (the inverse of euler_angles() for |pitch| < pi/2 and roll, yaw in (-pi, pi]).
 inline Eigen::Vector4d quaternion_from_euler(double roll, double pitch, double yaw) {
   return quaternion_product(quaternion_product(axis_angle_quaternion({0, 0, 1}, yaw),
                                                axis_angle_quaternion({0, 1, 0}, pitch)),
@@ -141,8 +142,17 @@ inline Eigen::Vector3d rotation_vector(Eigen::Vector4d q) {
 /// Gimbal angles clamped to |delta_p|, |delta_y| <= axis_limit, then to the cone
 /// gimbal_deflection(delta_p, delta_y) <= cone_limit keeping the thrust's azimuth about the
 /// axis [rad]. Limits in (0, pi/2].
+/// @throws std::invalid_argument naming the argument for a limit outside (0, pi/2] or a
+/// non-finite angle.
 inline std::array<double, 2> clamp_gimbal(double delta_p, double delta_y, double axis_limit,
                                           double cone_limit) {
+  constexpr double kHalfPi = 1.57079632679489661923;
+  if (!(axis_limit > 0.0 && axis_limit <= kHalfPi))
+    throw_invalid("clamp_gimbal: axis_limit", axis_limit, "must be in (0, pi/2] rad");
+  if (!(cone_limit > 0.0 && cone_limit <= kHalfPi))
+    throw_invalid("clamp_gimbal: cone_limit", cone_limit, "must be in (0, pi/2] rad");
+  require_finite("clamp_gimbal: delta_p", delta_p);
+  require_finite("clamp_gimbal: delta_y", delta_y);
   double dp = std::clamp(delta_p, -axis_limit, axis_limit);
   double dy = std::clamp(delta_y, -axis_limit, axis_limit);
   if (gimbal_deflection(dp, dy) <= cone_limit) return {dp, dy};

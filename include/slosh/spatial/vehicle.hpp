@@ -249,6 +249,10 @@ class Vehicle {
     using detail::V3;
     auto& xdot = const_cast<Eigen::MatrixBase<DXD>&>(xdot_out);
     const Eigen::Index ne = element_count(), nq = 2 * ne;
+    if (x.size() != state_size() || xdot.size() != state_size())
+      throw_invalid("spatial::Vehicle::derivative: x.size() or xdot.size()",
+                    static_cast<double>(x.size() != state_size() ? x.size() : xdot.size()),
+                    "must equal the state size " + std::to_string(state_size()));
     const V3<T> v = x.template segment<3>(Spatial::kV);
     const V3<T> w = x.template segment<3>(Spatial::kW);
     // Rigid rows: the hub's constant mass matrix block and velocity products.
@@ -420,8 +424,12 @@ class Vehicle {
   /// The excursion of element k at state x: a pendulum's swing angle from hanging,
   /// arccos(cos psi cos phi) [rad]; a spring-mass's lateral displacement |(s_z, s_y)| [m].
   double excursion(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k) const {
+    const ElementKind kind = element(k).kind;  // checks k
+    if (x.size() != state_size())
+      throw_invalid("spatial::Vehicle::excursion: x.size()", static_cast<double>(x.size()),
+                    "must equal the state size " + std::to_string(state_size()));
     const double a = x(10 + 2 * k), b = x(11 + 2 * k);
-    if (element(k).kind == ElementKind::SphericalPendulum)
+    if (kind == ElementKind::SphericalPendulum)
       return std::acos(std::clamp(std::cos(a) * std::cos(b), -1.0, 1.0));
     return std::hypot(a, b);
   }

@@ -26,11 +26,13 @@
 // "fixed" and "elements" (both optional) or "shape". Shapes: "cylinder" (radius, closed form),
 // "sphere" (radius), "capsule" (radius, cylinder_length), "elliptical_heads" (radius,
 // cylinder_length, head_height), the last three by finite elements; "fill_height" from the tank's
-// bottom, "x_bottom" the bottom's body x relative to the tank's centre. The shapes' slosh
+// bottom, "x_bottom" the bottom's body x relative to the tank's centre, "element" the modes' kind:
+// spherical_pendulum (the default) or spring_mass_2d. The shapes' slosh
 // parameters follow the axial acceleration F / (total mass), which depends on the liquid masses:
 // solved by one fixed-point pass (the liquid mass does not depend on the acceleration).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -78,7 +80,7 @@ inline void keys(const std::string& field, const json& j,
 }
 
 inline const json& at(const std::string& field, const json& j, const char* key) {
-  if (!j.contains(key)) fail(field + "." + key, "missing");
+  if (!j.contains(key)) fail(field + (field.empty() ? "" : ".") + key, "missing");
   return j.at(key);
 }
 
@@ -130,6 +132,22 @@ inline ElementKind kind(const std::string& field, const json& j) {
   fail(field, "unknown element kind \"" + s + "\" (allowed: spherical_pendulum, spring_mass_2d)");
 }
 
+/// Validates element `e` and names its JSON path in the message (the vehicle's C++ path has a
+/// `.pendulum` or `.spring` level the file does not).
+inline Element validated(Element e, const std::string& field) {
+  try {
+    validate(e, field);
+  } catch (const std::invalid_argument& ex) {
+    std::string what = ex.what();
+    for (const char* level : {".pendulum.", ".spring."}) {
+      const std::string from = field + level;
+      if (what.compare(0, from.size(), from) == 0) what = field + "." + what.substr(from.size());
+    }
+    throw std::invalid_argument(what);
+  }
+  return e;
+}
+
 inline Element element(const std::string& field, const json& j) {
   if (!j.is_object()) fail(field, "expected an object, got " + got(j));
   const ElementKind k = kind(field + ".kind", at(field, j, "kind"));
@@ -141,7 +159,7 @@ inline Element element(const std::string& field, const json& j) {
     p.a = number(field + ".a", at(field, j, "a"));
     p.epsilon = number(field, j, "epsilon", 0.0);
     p.hinge = vec3(field, j, "hinge");
-    return Element::make_pendulum(p);
+    return validated(Element::make_pendulum(p), field);
   }
   keys(field, j, {"kind", "m", "k_z", "k_y", "c_z", "c_y", "I", "rest"});
   SpringMass2DParameters p;
@@ -152,29 +170,45 @@ inline Element element(const std::string& field, const json& j) {
   p.c_y = number(field, j, "c_y", 0.0);
   p.I = number(field, j, "I", 0.0);
   p.rest = vec3(field, j, "rest");
-  return Element::make_spring_mass(p);
+  return validated(Element::make_spring_mass(p), field);
 }
 
 /// A shape-described tank's equivalent model at the axial acceleration `a`.
 inline tanks::EquivalentModel shape_model(const std::string& field, const json& s, double a) {
-  keys(field, s,
-       {"type", "radius", "cylinder_length", "head_height", "fill_height", "x_bottom", "density",
-        "modes", "element", "damping_ratio"});
   const json& type = at(field, s, "type");
   if (!type.is_string()) fail(field + ".type", "expected a string, got " + got(type));
   const std::string t = type.get<std::string>();
+  if (t == "capsule") {
+    keys(field, s,
+         {"type", "radius", "cylinder_length", "fill_height", "x_bottom", "density", "modes",
+          "element", "damping_ratio"});
+  } else if (t == "elliptical_heads") {
+    keys(field, s,
+         {"type", "radius", "cylinder_length", "head_height", "fill_height", "x_bottom", "density",
+          "modes", "element", "damping_ratio"});
+  } else {
+    keys(field, s,
+         {"type", "radius", "fill_height", "x_bottom", "density", "modes", "element",
+          "damping_ratio"});
+  }
   const double radius = number(field + ".radius", at(field, s, "radius"));
   const double fill = number(field + ".fill_height", at(field, s, "fill_height"));
   const double density = number(field + ".density", at(field, s, "density"));
   const json& modes_j = at(field, s, "modes");
   if (!modes_j.is_number_integer())
     fail(field + ".modes", "expected an integer, got " + got(modes_j));
-  const int modes = modes_j.get<int>();
+  const std::int64_t modes64 = modes_j.get<std::int64_t>();
+  if (modes64 < 1 || modes64 > 1000)
+    fail(field + ".modes", "= " + std::to_string(modes64) + ": must be in [1, 1000]");
+  const int modes = static_cast<int>(modes64);
+  // The tank solvers name their own arguments (n_modes, fill_height, ...): the file's keys.
   const auto prefixed = [&](auto&& build) {
     try {
       return build();
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(field + ": " + e.what());
+      std::string what = e.what();
+      if (what.compare(0, 7, "n_modes") == 0) what = "modes" + what.substr(7);
+      throw std::invalid_argument(field + "." + what);
     }
   };
   if (t == "cylinder")
@@ -204,8 +238,12 @@ inline Tank shape_tank(const std::string& field, const json& s, const std::strin
   const ElementKind k = s.contains("element") ? kind(field + ".element", s.at("element"))
                                               : ElementKind::SphericalPendulum;
   std::vector<double> zeta;
-  if (s.contains("damping_ratio"))
+  if (s.contains("damping_ratio")) {
     zeta.push_back(number(field + ".damping_ratio", s.at("damping_ratio")));
+    if (!(zeta[0] >= 0.0))
+      fail(field + ".damping_ratio",
+           "= " + slosh::detail::format_value(zeta[0]) + ": must be >= 0");
+  }
   const double x_bottom = number(field + ".x_bottom", at(field, s, "x_bottom"));
   try {
     return tank_from_model(m, centre, x_bottom, k, name, zeta);
@@ -253,8 +291,10 @@ inline Vehicle parse_vehicle_json(std::string_view text, const std::string& sour
       const json& tj = tanks_j[t];
       json_detail::keys(f, tj, {"name", "centre", "fixed", "elements", "shape"});
       Tank& tk = tanks[t];
-      tk.name = tj.contains("name") && tj.at("name").is_string() ? tj.at("name").get<std::string>()
-                                                                 : "tank_" + std::to_string(t + 1);
+      if (tj.contains("name") && !tj.at("name").is_string())
+        json_detail::fail(f + ".name", "expected a string, got " + json_detail::got(tj.at("name")));
+      tk.name =
+          tj.contains("name") ? tj.at("name").get<std::string>() : "tank_" + std::to_string(t + 1);
       tk.centre = json_detail::vec3(f, tj, "centre");
       if (tj.contains("shape")) {
         if (tj.contains("fixed") || tj.contains("elements"))
