@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -62,6 +63,10 @@ struct Momentum {
   /// without thrust and moment).
   Eigen::Vector3d angular_inertial;
 };
+
+/// Largest number of slosh elements of a spatial vehicle (each element's terms live on the stack
+/// during an evaluation).
+inline constexpr int kMaxElements = 16;
 
 namespace detail {
 template <class T>
@@ -126,6 +131,221 @@ Eigen::Matrix<T, 3, 3> point_inertia(const V3<T>& r) {
   J(2, 2) += rr;
   return J;
 }
+
+inline Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& s) {
+  Eigen::Matrix3d m;
+  m << 0, -s(2), s(1), s(2), 0, -s(0), -s(1), s(0), 0;
+  return m;
+}
+
+/// One slosh element of an assembled vehicle: its parameters with the positions made absolute
+/// (relative to the reference point O) and its tank's index.
+struct FlatElement {
+  Element element;
+  Eigen::Index tank = 0;
+};
+
+/// The assembled vehicle that the equations of motion read (no heap: fixed capacity): the hub
+/// (the dry body, the fixed masses and the spring-masses' turning inertia, one rigid body) and
+/// the elements. Vehicle holds one; a DepletingVehicle assembles one on the stack at every
+/// evaluation. Filled by begin(), add_fixed(), add_element() and finish(), in that order.
+struct Assembly {
+  double hub_m = 0.0;                               ///< hub mass [kg]
+  double mass = 0.0;                                ///< total mass [kg]
+  Eigen::Vector3d hub_s = Eigen::Vector3d::Zero();  ///< hub first moment about O [kg m]
+  Eigen::Matrix3d hub_I = Eigen::Matrix3d::Zero();  ///< hub inertia about O [kg m^2]
+  Eigen::Matrix<double, 6, 6> hub_A = Eigen::Matrix<double, 6, 6>::Zero();  ///< hub mass matrix
+  double F = 0.0;                                                           ///< thrust [N]
+  Eigen::Vector3d engine = Eigen::Vector3d::Zero();                         ///< gimbal point [m]
+  std::array<FlatElement, kMaxElements> flat{};  ///< elements, in state order
+  Eigen::Index count = 0;                        ///< number of elements
+
+  void begin(const RigidBody& b) {
+    hub_m = b.m;
+    hub_s = b.m * b.centre;
+    hub_I = b.inertia + b.m * point_inertia<double>(b.centre);
+    mass = b.m;
+    F = b.F;
+    engine = b.engine;
+    count = 0;
+  }
+  /// A tank's fixed mass (position relative to the tank's centre `centre`).
+  void add_fixed(const Eigen::Vector3d& centre, const FixedMass& f) {
+    const Eigen::Vector3d p0 = centre + f.position;
+    hub_m += f.m0;
+    hub_s += f.m0 * p0;
+    hub_I += f.inertia + f.m0 * point_inertia<double>(p0);
+    mass += f.m0;
+  }
+  /// An element of tank `tank` (positions relative to the tank's centre `centre`).
+  void add_element(const Eigen::Vector3d& centre, const Element& e, Eigen::Index tank) {
+    if (count >= kMaxElements)
+      throw_invalid("tanks: number of slosh elements", static_cast<double>(count + 1),
+                    "must be <= " + std::to_string(kMaxElements));
+    FlatElement f{e, tank};
+    if (e.kind == ElementKind::SphericalPendulum) {
+      f.element.pendulum.hinge += centre;
+    } else {
+      f.element.spring.rest += centre;
+      hub_I(1, 1) += e.spring.I;  // the modal mass's inertia turns with the vehicle
+      hub_I(2, 2) += e.spring.I;
+    }
+    mass += e.mass();
+    flat[static_cast<std::size_t>(count++)] = f;
+  }
+  /// Forms the hub's 6 x 6 mass matrix.
+  void finish() {
+    hub_A.setZero();
+    hub_A.topLeftCorner<3, 3>() = hub_m * Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d sx = cross_matrix(hub_s);
+    hub_A.topRightCorner<3, 3>() = -sx;
+    hub_A.bottomLeftCorner<3, 3>() = sx;
+    hub_A.bottomRightCorner<3, 3>() = hub_I;
+  }
+  const FlatElement& element(Eigen::Index k) const { return flat[static_cast<std::size_t>(k)]; }
+};
+
+/// Adds one element's point(s) to the rigid block A (6 x 6) and velocity-product rows r6 (as
+/// -Pr^T beta), and gives its coupling B (6 x 2), own block D (2 x 2) and generalized force
+/// q = Q - J^T beta (2).
+template <class T>
+void element_terms(const FlatElement& f, Eigen::Index k, const V3<T>& v, const V3<T>& w,
+                   const Eigen::Matrix<T, 2, 1>& eta, const Eigen::Matrix<T, 2, 1>& etad,
+                   Eigen::Matrix<T, 6, 6>& A, Eigen::Matrix<T, 6, 1>& r6, Eigen::Matrix<T, 6, 2>& B,
+                   Eigen::Matrix<T, 2, 2>& D, Eigen::Matrix<T, 2, 1>& q) {
+  using detail::V3;
+  using std::cos;
+  using std::sin;
+  // A point of mass mu at r with relative-velocity Jacobian J (3 x 2) and velocity-product
+  // acceleration wvp; `translates` false for the pendulum rod's inertia (no v column).
+  const auto add_point = [&](double mu, bool translates, const V3<T>& r,
+                             const Eigen::Matrix<T, 3, 2>& J, const V3<T>& wvp) {
+    const V3<T> u = J * etad;
+    const V3<T> V = (translates ? V3<T>(v + w.cross(r)) : V3<T>(w.cross(r))) + u;
+    const V3<T> beta = w.cross(u) + wvp + w.cross(V);
+    const Eigen::Matrix<T, 3, 3> rx = [&] {
+      Eigen::Matrix<T, 3, 3> m;
+      m << T(0), -r(2), r(1), r(2), T(0), -r(0), -r(1), r(0), T(0);
+      return m;
+    }();
+    if (translates) {
+      A.template topLeftCorner<3, 3>().diagonal().array() += mu;
+      A.template topRightCorner<3, 3>() -= mu * rx;
+      A.template bottomLeftCorner<3, 3>() += mu * rx;
+      B.template topRows<3>() += mu * J;
+      r6.template head<3>() -= mu * beta;
+    }
+    A.template bottomRightCorner<3, 3>() += mu * detail::point_inertia<T>(r);
+    B.template bottomRows<3>() += mu * (rx * J);
+    r6.template tail<3>() -= mu * r.cross(beta);
+    D += mu * (J.transpose() * J);
+    q -= mu * (J.transpose() * beta);
+  };
+  B.setZero();
+  D.setZero();
+  if (f.element.kind == ElementKind::SphericalPendulum) {
+    const SphericalPendulumParameters& p = f.element.pendulum;
+    if (!(std::abs(detail::value_of(eta(1))) < kMaxPhi))
+      throw NumericalError("spherical pendulum " + std::to_string(k + 1) + ": |phi| = " +
+                           slosh::detail::format_value(std::abs(detail::value_of(eta(1)))) +
+                           " rad reached 85 deg, where the chart (psi, phi) nears its "
+                           "singularity at 90 deg (docs/theory-spatial.md section 3)");
+    const T cp = cos(eta(0)), sp = sin(eta(0)), cf = cos(eta(1)), sf = sin(eta(1));
+    const V3<T> e(-cp * cf, sf, sp * cf);
+    Eigen::Matrix<T, 3, 2> E;
+    E << sp * cf, cp * sf,  //
+        T(0), cf,           //
+        cp * cf, -sp * sf;
+    const T pd = etad(0), fd = etad(1);
+    const V3<T> evp = V3<T>(cp * cf, T(0), -sp * cf) * (pd * pd) +
+                      V3<T>(-sp * sf, T(0), -cp * sf) * (2.0 * pd * fd) +
+                      V3<T>(cp * cf, -sf, -sp * cf) * (fd * fd);
+    q(0) = -p.epsilon * (cf * cf) * pd;
+    q(1) = -p.epsilon * fd;
+    const V3<T> r = p.hinge.template cast<T>() + p.a * e;
+    add_point(p.m, true, r, Eigen::Matrix<T, 3, 2>(p.a * E), V3<T>(p.a * evp));
+    if (p.I != 0.0) add_point(p.I, false, e, E, evp);
+  } else {
+    const SpringMass2DParameters& p = f.element.spring;
+    Eigen::Matrix<T, 3, 2> J;
+    J << T(0), T(0), T(0), T(1), T(1), T(0);
+    q(0) = -p.k_z * eta(0) - p.c_z * etad(0);
+    q(1) = -p.k_y * eta(1) - p.c_y * etad(1);
+    const V3<T> r(T(p.rest(0)), p.rest(1) + eta(1), p.rest(2) + eta(0));
+    add_point(p.m, true, r, J, V3<T>::Zero());
+  }
+}
+
+/// No extra generalized force on the rigid speeds (the constant-mass vehicle).
+struct NoRigidForce {};
+
+/// xdot = f(x, u) of an assembled vehicle (Vehicle::derivative); `extra(v, w)`, when given,
+/// returns a generalized force on the six rigid speeds [v, w] added to the inputs' (a
+/// DepletingVehicle's jet damping).
+template <class DX, class S, class DXD, class Extra = NoRigidForce>
+void derivative(const Assembly& a, const Eigen::MatrixBase<DX>& x, const Inputs<S>& u,
+                const Eigen::MatrixBase<DXD>& xdot_out, const Extra& extra = {}) {
+  using T = typename DX::Scalar;
+  auto& xdot = const_cast<Eigen::MatrixBase<DXD>&>(xdot_out);
+  const Eigen::Index ne = a.count, nq = 2 * ne;
+  const Eigen::Index n = Spatial::kRigidStates + 2 * nq;
+  if (x.size() != n || xdot.size() != n)
+    throw_invalid("spatial::Vehicle::derivative: x.size() or xdot.size()",
+                  static_cast<double>(x.size() != n ? x.size() : xdot.size()),
+                  "must equal the state size " + std::to_string(n));
+  const V3<T> v = x.template segment<3>(Spatial::kV);
+  const V3<T> w = x.template segment<3>(Spatial::kW);
+  // Rigid rows: the hub's constant mass matrix block and velocity products.
+  Eigen::Matrix<T, 6, 6> S6 = a.hub_A.template cast<T>();
+  const V3<T> s_h = a.hub_s.template cast<T>();
+  Eigen::Matrix<T, 6, 1> r6;
+  {
+    const V3<T> p = a.hub_m * v + w.cross(s_h);
+    const V3<T> Iw = a.hub_I.template cast<T>() * w;
+    const V3<T> d = thrust_direction(T(u.delta_p), T(u.delta_y));
+    const V3<T> f = a.F * d;
+    const V3<T> rE = a.engine.template cast<T>();
+    const V3<T> M = u.M.template cast<T>();
+    r6.template head<3>() = f - w.cross(p);
+    r6.template tail<3>() = rE.cross(f) + M - s_h.cross(w.cross(v)) - w.cross(Iw);
+  }
+  if constexpr (!std::is_same_v<Extra, NoRigidForce>) r6 += extra(v, w);
+  // Element terms, folded into the Schur complement; kept for the back-substitution.
+  struct Cache {
+    Eigen::Matrix<T, 6, 2> B;
+    Eigen::Matrix<T, 2, 2> Dinv;
+    Eigen::Matrix<T, 2, 1> q;
+  };
+  std::array<Cache, kMaxElements> cache;
+  for (Eigen::Index k = 0; k < ne; ++k) {
+    const Eigen::Matrix<T, 2, 1> eta = x.template segment<2>(Spatial::kRigidStates + 2 * k);
+    const Eigen::Matrix<T, 2, 1> etad = x.template segment<2>(Spatial::kRigidStates + nq + 2 * k);
+    Cache& c = cache[static_cast<std::size_t>(k)];
+    Eigen::Matrix<T, 2, 2> D;
+    element_terms(a.element(k), k, v, w, eta, etad, S6, r6, c.B, D, c.q);
+    const T det = D(0, 0) * D(1, 1) - D(0, 1) * D(1, 0);
+    c.Dinv << D(1, 1) / det, -D(0, 1) / det, -D(1, 0) / det, D(0, 0) / det;
+    const Eigen::Matrix<T, 6, 2> BD = c.B * c.Dinv;
+    S6.noalias() -= BD * c.B.transpose();
+    r6.noalias() -= BD * c.q;
+  }
+  const Eigen::Matrix<T, 6, 1> nud = solve_spd<T, 6>(S6, r6);
+  xdot.template segment<6>(0) = nud;
+  // Quaternion kinematics q_dot = q (x) (0, w) / 2.
+  const T qw = x(Spatial::kQ), qx = x(Spatial::kQ + 1), qy = x(Spatial::kQ + 2),
+          qz = x(Spatial::kQ + 3);
+  xdot(Spatial::kQ) = -0.5 * (qx * w(0) + qy * w(1) + qz * w(2));
+  xdot(Spatial::kQ + 1) = 0.5 * (qw * w(0) + qy * w(2) - qz * w(1));
+  xdot(Spatial::kQ + 2) = 0.5 * (qw * w(1) + qz * w(0) - qx * w(2));
+  xdot(Spatial::kQ + 3) = 0.5 * (qw * w(2) + qx * w(1) - qy * w(0));
+  for (Eigen::Index k = 0; k < ne; ++k) {
+    const Cache& c = cache[static_cast<std::size_t>(k)];
+    xdot.template segment<2>(Spatial::kRigidStates + 2 * k) =
+        x.template segment<2>(Spatial::kRigidStates + nq + 2 * k);
+    xdot.template segment<2>(Spatial::kRigidStates + nq + 2 * k) =
+        c.Dinv * (c.q - c.B.transpose() * nud);
+  }
+}
 }  // namespace detail
 
 /// A spatial vehicle: a rigid body (RigidBody: mass, full inertia tensor, mass centre anywhere,
@@ -156,7 +376,7 @@ class Vehicle {
   using Input = Inputs<Scalar>;
   /// Largest number of slosh elements (each element's terms live on the stack during an
   /// evaluation).
-  static constexpr int kMaxElements = 16;
+  static constexpr int kMaxElements = spatial::kMaxElements;
 
   /// Validates and assembles the vehicle; throws std::invalid_argument naming the field
   /// ("body.inertia", "tanks[1].elements[0].pendulum.a", ...), its value and the rule.
@@ -171,19 +391,17 @@ class Vehicle {
   /// The tanks, as given.
   const std::vector<Tank>& tanks() const { return tanks_; }
   /// Number of slosh elements (all tanks).
-  Eigen::Index element_count() const { return static_cast<Eigen::Index>(flat_.size()); }
+  Eigen::Index element_count() const { return asm_.count; }
   /// Number of slosh coordinates (2 per element).
   Eigen::Index coordinate_count() const { return 2 * element_count(); }
   /// Number of states, 10 + 2 coordinate_count().
   Eigen::Index state_size() const { return Spatial::kRigidStates + 2 * coordinate_count(); }
   /// Total mass [kg].
-  double mass() const { return mass_; }
+  double mass() const { return asm_.mass; }
   /// The element k (0-based, in state order) and its tank's index.
-  const Element& element(Eigen::Index k) const {
-    return flat_.at(static_cast<std::size_t>(k)).element;
-  }
+  const Element& element(Eigen::Index k) const { return flat(k).element; }
   /// The tank of element k.
-  Eigen::Index tank_of(Eigen::Index k) const { return flat_.at(static_cast<std::size_t>(k)).tank; }
+  Eigen::Index tank_of(Eigen::Index k) const { return flat(k).tank; }
 
   /// The named state layout: v_x .. q_z, then per element its coordinates (psi_n, phi_n for a
   /// pendulum, s_z_n, s_y_n for a spring-mass; n the element's 1-based index), then the rates
@@ -191,8 +409,8 @@ class Vehicle {
   StateLayout<Spatial> layout() const {
     std::vector<std::string> names(Spatial::kRigidNames.begin(), Spatial::kRigidNames.end());
     std::vector<std::string> rates;
-    for (std::size_t k = 0; k < flat_.size(); ++k) {
-      for (std::string_view p : flat_[k].element.names()) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(asm_.count); ++k) {
+      for (std::string_view p : asm_.element(static_cast<Eigen::Index>(k)).element.names()) {
         names.push_back(std::string(p) + "_" + std::to_string(k + 1));
         rates.push_back(names.back() + "_dot");
       }
@@ -228,8 +446,9 @@ class Vehicle {
     qn = std::sqrt(qn);
     if (!(qn > 0.5 && qn < 2.0))
       throw_invalid(w + ": quaternion norm |q|", qn, "must be near 1 (in (0.5, 2))");
-    for (std::size_t k = 0; k < flat_.size(); ++k) {
-      if (flat_[k].element.kind != ElementKind::SphericalPendulum) continue;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(asm_.count); ++k) {
+      if (asm_.element(static_cast<Eigen::Index>(k)).element.kind != ElementKind::SphericalPendulum)
+        continue;
       const Eigen::Index i = Spatial::kRigidStates + 2 * static_cast<Eigen::Index>(k) + 1;
       const double phi = detail::value_of(x(i));
       if (!(std::abs(phi) < kMaxPhi))
@@ -245,65 +464,7 @@ class Vehicle {
   template <class DX, class S, class DXD>
   void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<S>& u,
                   const Eigen::MatrixBase<DXD>& xdot_out) const {
-    using T = typename DX::Scalar;
-    using detail::V3;
-    auto& xdot = const_cast<Eigen::MatrixBase<DXD>&>(xdot_out);
-    const Eigen::Index ne = element_count(), nq = 2 * ne;
-    if (x.size() != state_size() || xdot.size() != state_size())
-      throw_invalid("spatial::Vehicle::derivative: x.size() or xdot.size()",
-                    static_cast<double>(x.size() != state_size() ? x.size() : xdot.size()),
-                    "must equal the state size " + std::to_string(state_size()));
-    const V3<T> v = x.template segment<3>(Spatial::kV);
-    const V3<T> w = x.template segment<3>(Spatial::kW);
-    // Rigid rows: the hub's constant mass matrix block and velocity products.
-    Eigen::Matrix<T, 6, 6> S6 = hub_A_.template cast<T>();
-    const V3<T> s_h = hub_s_.template cast<T>();
-    Eigen::Matrix<T, 6, 1> r6;
-    {
-      const V3<T> p = hub_m_ * v + w.cross(s_h);
-      const V3<T> Iw = hub_I_.template cast<T>() * w;
-      const V3<T> d = thrust_direction(T(u.delta_p), T(u.delta_y));
-      const V3<T> f = body_.F * d;
-      const V3<T> rE = body_.engine.template cast<T>();
-      const V3<T> M = u.M.template cast<T>();
-      r6.template head<3>() = f - w.cross(p);
-      r6.template tail<3>() = rE.cross(f) + M - s_h.cross(w.cross(v)) - w.cross(Iw);
-    }
-    // Element terms, folded into the Schur complement; kept for the back-substitution.
-    struct Cache {
-      Eigen::Matrix<T, 6, 2> B;
-      Eigen::Matrix<T, 2, 2> Dinv;
-      Eigen::Matrix<T, 2, 1> q;
-    };
-    std::array<Cache, kMaxElements> cache;
-    for (Eigen::Index k = 0; k < ne; ++k) {
-      const Eigen::Matrix<T, 2, 1> eta = x.template segment<2>(Spatial::kRigidStates + 2 * k);
-      const Eigen::Matrix<T, 2, 1> etad = x.template segment<2>(Spatial::kRigidStates + nq + 2 * k);
-      Cache& c = cache[static_cast<std::size_t>(k)];
-      Eigen::Matrix<T, 2, 2> D;
-      element_terms(flat_[static_cast<std::size_t>(k)], k, v, w, eta, etad, S6, r6, c.B, D, c.q);
-      const T det = D(0, 0) * D(1, 1) - D(0, 1) * D(1, 0);
-      c.Dinv << D(1, 1) / det, -D(0, 1) / det, -D(1, 0) / det, D(0, 0) / det;
-      const Eigen::Matrix<T, 6, 2> BD = c.B * c.Dinv;
-      S6.noalias() -= BD * c.B.transpose();
-      r6.noalias() -= BD * c.q;
-    }
-    const Eigen::Matrix<T, 6, 1> nud = detail::solve_spd<T, 6>(S6, r6);
-    xdot.template segment<6>(0) = nud;
-    // Quaternion kinematics q_dot = q (x) (0, w) / 2.
-    const T qw = x(Spatial::kQ), qx = x(Spatial::kQ + 1), qy = x(Spatial::kQ + 2),
-            qz = x(Spatial::kQ + 3);
-    xdot(Spatial::kQ) = -0.5 * (qx * w(0) + qy * w(1) + qz * w(2));
-    xdot(Spatial::kQ + 1) = 0.5 * (qw * w(0) + qy * w(2) - qz * w(1));
-    xdot(Spatial::kQ + 2) = 0.5 * (qw * w(1) + qz * w(0) - qx * w(2));
-    xdot(Spatial::kQ + 3) = 0.5 * (qw * w(2) + qx * w(1) - qy * w(0));
-    for (Eigen::Index k = 0; k < ne; ++k) {
-      const Cache& c = cache[static_cast<std::size_t>(k)];
-      xdot.template segment<2>(Spatial::kRigidStates + 2 * k) =
-          x.template segment<2>(Spatial::kRigidStates + nq + 2 * k);
-      xdot.template segment<2>(Spatial::kRigidStates + nq + 2 * k) =
-          c.Dinv * (c.q - c.B.transpose() * nud);
-    }
+    detail::derivative(asm_, x, u, xdot_out);
   }
 
   /// The mass matrix M(eta) of the generalized speeds [v, w, eta_dot] ((6 + nq) x (6 + nq),
@@ -312,16 +473,15 @@ class Vehicle {
   Eigen::MatrixXd mass_matrix(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     const Eigen::Index ne = element_count(), nq = 2 * ne;
     Eigen::MatrixXd Mm = Eigen::MatrixXd::Zero(6 + nq, 6 + nq);
-    Eigen::Matrix<double, 6, 6> A = hub_A_;
+    Eigen::Matrix<double, 6, 6> A = asm_.hub_A;
     const detail::V3<double> v = x.segment<3>(0), w = x.segment<3>(3);
     for (Eigen::Index k = 0; k < ne; ++k) {
       Eigen::Matrix<double, 6, 1> r6 = Eigen::Matrix<double, 6, 1>::Zero();
       Eigen::Matrix<double, 6, 2> B;
       Eigen::Matrix<double, 2, 2> D;
       Eigen::Matrix<double, 2, 1> q;
-      element_terms(flat_[static_cast<std::size_t>(k)], k, v, w,
-                    Eigen::Vector2d(x.segment<2>(10 + 2 * k)),
-                    Eigen::Vector2d(x.segment<2>(10 + nq + 2 * k)), A, r6, B, D, q);
+      detail::element_terms(asm_.element(k), k, v, w, Eigen::Vector2d(x.segment<2>(10 + 2 * k)),
+                            Eigen::Vector2d(x.segment<2>(10 + nq + 2 * k)), A, r6, B, D, q);
       Mm.block(0, 6 + 2 * k, 6, 2) = B;
       Mm.block(6 + 2 * k, 0, 2, 6) = B.transpose();
       Mm.block(6 + 2 * k, 6 + 2 * k, 2, 2) = D;
@@ -333,7 +493,8 @@ class Vehicle {
   /// Kinetic energy T [J].
   double kinetic_energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     const detail::V3<double> v = x.segment<3>(0), w = x.segment<3>(3);
-    double T = 0.5 * hub_m_ * v.squaredNorm() + v.dot(w.cross(hub_s_)) + 0.5 * w.dot(hub_I_ * w);
+    double T = 0.5 * asm_.hub_m * v.squaredNorm() + v.dot(w.cross(asm_.hub_s)) +
+               0.5 * w.dot(asm_.hub_I * w);
     for_each_point(
         x, [&](double mu, bool translates, const Eigen::Vector3d& /*r*/, const Eigen::Vector3d& V) {
           (void)translates;
@@ -345,9 +506,10 @@ class Vehicle {
   double potential_energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     double U = 0.0;
     const Eigen::Index nq = coordinate_count();
-    for (std::size_t k = 0; k < flat_.size(); ++k) {
-      if (flat_[k].element.kind != ElementKind::SpringMass2D) continue;
-      const SpringMass2DParameters& p = flat_[k].element.spring;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(asm_.count); ++k) {
+      if (asm_.element(static_cast<Eigen::Index>(k)).element.kind != ElementKind::SpringMass2D)
+        continue;
+      const SpringMass2DParameters& p = asm_.element(static_cast<Eigen::Index>(k)).element.spring;
       const double sz = x(10 + 2 * static_cast<Eigen::Index>(k)),
                    sy = x(11 + 2 * static_cast<Eigen::Index>(k));
       U += 0.5 * (p.k_z * sz * sz + p.k_y * sy * sy);
@@ -364,14 +526,17 @@ class Vehicle {
   double dissipation(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     const Eigen::Index nq = coordinate_count();
     double P = 0.0;
-    for (std::size_t k = 0; k < flat_.size(); ++k) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(asm_.count); ++k) {
       const Eigen::Index i = 10 + 2 * static_cast<Eigen::Index>(k);
       const double d0 = x(i + nq), d1 = x(i + 1 + nq);
-      if (flat_[k].element.kind == ElementKind::SphericalPendulum) {
+      if (asm_.element(static_cast<Eigen::Index>(k)).element.kind ==
+          ElementKind::SphericalPendulum) {
         const double c = std::cos(x(i + 1));
-        P += flat_[k].element.pendulum.epsilon * (c * c * d0 * d0 + d1 * d1);
+        P += asm_.element(static_cast<Eigen::Index>(k)).element.pendulum.epsilon *
+             (c * c * d0 * d0 + d1 * d1);
       } else {
-        P += flat_[k].element.spring.c_z * d0 * d0 + flat_[k].element.spring.c_y * d1 * d1;
+        P += asm_.element(static_cast<Eigen::Index>(k)).element.spring.c_z * d0 * d0 +
+             asm_.element(static_cast<Eigen::Index>(k)).element.spring.c_y * d1 * d1;
       }
     }
     return P;
@@ -379,8 +544,8 @@ class Vehicle {
   /// Power of the thrust (at the engine point) and of the moment [W].
   double input_power(const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) const {
     const detail::V3<double> v = x.segment<3>(0), w = x.segment<3>(3);
-    const Eigen::Vector3d f = body_.F * thrust_direction(u.delta_p, u.delta_y);
-    return f.dot(v + w.cross(body_.engine)) + u.M.dot(w);
+    const Eigen::Vector3d f = asm_.F * thrust_direction(u.delta_p, u.delta_y);
+    return f.dot(v + w.cross(asm_.engine)) + u.M.dot(w);
   }
   /// dE/dt = input_power - dissipation [W] (the integrand of the energy balance).
   double power(const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) const {
@@ -389,20 +554,20 @@ class Vehicle {
 
   /// The system mass centre at state x, body axes [m].
   Eigen::Vector3d mass_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    Eigen::Vector3d s = hub_s_;
+    Eigen::Vector3d s = asm_.hub_s;
     for_each_point(
         x, [&](double mu, bool translates, const Eigen::Vector3d& r, const Eigen::Vector3d&) {
           if (translates) s += mu * r;
         });
-    return s / mass_;
+    return s / asm_.mass;
   }
 
   /// Linear and angular momenta at state x.
   Momentum momentum(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     const detail::V3<double> v = x.segment<3>(0), w = x.segment<3>(3);
-    Eigen::Vector3d p = hub_m_ * v + w.cross(hub_s_);
-    Eigen::Vector3d H = hub_s_.cross(v) + hub_I_ * w;
-    Eigen::Vector3d s = hub_s_;
+    Eigen::Vector3d p = asm_.hub_m * v + w.cross(asm_.hub_s);
+    Eigen::Vector3d H = asm_.hub_s.cross(v) + asm_.hub_I * w;
+    Eigen::Vector3d s = asm_.hub_s;
     for_each_point(
         x, [&](double mu, bool translates, const Eigen::Vector3d& r, const Eigen::Vector3d& V) {
           H += mu * r.cross(V);
@@ -411,7 +576,7 @@ class Vehicle {
             s += mu * r;
           }
         });
-    const Eigen::Vector3d rc = s / mass_;
+    const Eigen::Vector3d rc = s / asm_.mass;
     const Eigen::Matrix3d R = rotation<double>(Eigen::Vector4d(x.segment<4>(Spatial::kQ)));
     Momentum out;
     out.body = p;
@@ -435,11 +600,6 @@ class Vehicle {
   }
 
  private:
-  struct Flat {
-    Element element;  // positions made absolute (relative to O)
-    Eigen::Index tank = 0;
-  };
-
   void validate_inputs() const {
     require_positive("body.m", body_.m);
     require_plausible_thrust("body.F", body_.F);
@@ -493,116 +653,21 @@ class Vehicle {
   }
 
   void assemble() {
-    using detail::point_inertia;
-    hub_m_ = body_.m;
-    hub_s_ = body_.m * body_.centre;
-    hub_I_ = body_.inertia + body_.m * point_inertia<double>(body_.centre);
-    mass_ = body_.m;
-    flat_.clear();
+    asm_.begin(body_);
     for (std::size_t t = 0; t < tanks_.size(); ++t) {
       const Tank& tk = tanks_[t];
-      const Eigen::Vector3d p0 = tk.centre + tk.fixed.position;
-      hub_m_ += tk.fixed.m0;
-      hub_s_ += tk.fixed.m0 * p0;
-      hub_I_ += tk.fixed.inertia + tk.fixed.m0 * point_inertia<double>(p0);
-      mass_ += tk.fixed.m0;
-      for (const Element& e : tk.elements) {
-        Flat f{e, static_cast<Eigen::Index>(t)};
-        if (e.kind == ElementKind::SphericalPendulum) {
-          f.element.pendulum.hinge += tk.centre;
-        } else {
-          f.element.spring.rest += tk.centre;
-          hub_I_(1, 1) += e.spring.I;  // the modal mass's inertia turns with the vehicle
-          hub_I_(2, 2) += e.spring.I;
-        }
-        mass_ += e.mass();
-        flat_.push_back(f);
-      }
+      asm_.add_fixed(tk.centre, tk.fixed);
+      for (const Element& e : tk.elements)
+        asm_.add_element(tk.centre, e, static_cast<Eigen::Index>(t));
     }
-    hub_A_.setZero();
-    hub_A_.topLeftCorner<3, 3>() = hub_m_ * Eigen::Matrix3d::Identity();
-    const Eigen::Matrix3d sx = cross_matrix(hub_s_);
-    hub_A_.topRightCorner<3, 3>() = -sx;
-    hub_A_.bottomLeftCorner<3, 3>() = sx;
-    hub_A_.bottomRightCorner<3, 3>() = hub_I_;
+    asm_.finish();
   }
 
-  static Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& s) {
-    Eigen::Matrix3d m;
-    m << 0, -s(2), s(1), s(2), 0, -s(0), -s(1), s(0), 0;
-    return m;
-  }
-
-  /// Adds one element's point(s) to the rigid block A (6 x 6) and velocity-product rows r6 (as
-  /// -Pr^T beta), and gives its coupling B (6 x 2), own block D (2 x 2) and generalized force
-  /// q = Q - J^T beta (2).
-  template <class T>
-  void element_terms(const Flat& f, Eigen::Index k, const detail::V3<T>& v, const detail::V3<T>& w,
-                     const Eigen::Matrix<T, 2, 1>& eta, const Eigen::Matrix<T, 2, 1>& etad,
-                     Eigen::Matrix<T, 6, 6>& A, Eigen::Matrix<T, 6, 1>& r6,
-                     Eigen::Matrix<T, 6, 2>& B, Eigen::Matrix<T, 2, 2>& D,
-                     Eigen::Matrix<T, 2, 1>& q) const {
-    using detail::V3;
-    using std::cos;
-    using std::sin;
-    // A point of mass mu at r with relative-velocity Jacobian J (3 x 2) and velocity-product
-    // acceleration wvp; `translates` false for the pendulum rod's inertia (no v column).
-    const auto add_point = [&](double mu, bool translates, const V3<T>& r,
-                               const Eigen::Matrix<T, 3, 2>& J, const V3<T>& wvp) {
-      const V3<T> u = J * etad;
-      const V3<T> V = (translates ? V3<T>(v + w.cross(r)) : V3<T>(w.cross(r))) + u;
-      const V3<T> beta = w.cross(u) + wvp + w.cross(V);
-      const Eigen::Matrix<T, 3, 3> rx = [&] {
-        Eigen::Matrix<T, 3, 3> m;
-        m << T(0), -r(2), r(1), r(2), T(0), -r(0), -r(1), r(0), T(0);
-        return m;
-      }();
-      if (translates) {
-        A.template topLeftCorner<3, 3>().diagonal().array() += mu;
-        A.template topRightCorner<3, 3>() -= mu * rx;
-        A.template bottomLeftCorner<3, 3>() += mu * rx;
-        B.template topRows<3>() += mu * J;
-        r6.template head<3>() -= mu * beta;
-      }
-      A.template bottomRightCorner<3, 3>() += mu * detail::point_inertia<T>(r);
-      B.template bottomRows<3>() += mu * (rx * J);
-      r6.template tail<3>() -= mu * r.cross(beta);
-      D += mu * (J.transpose() * J);
-      q -= mu * (J.transpose() * beta);
-    };
-    B.setZero();
-    D.setZero();
-    if (f.element.kind == ElementKind::SphericalPendulum) {
-      const SphericalPendulumParameters& p = f.element.pendulum;
-      if (!(std::abs(detail::value_of(eta(1))) < kMaxPhi))
-        throw NumericalError("spherical pendulum " + std::to_string(k + 1) + ": |phi| = " +
-                             slosh::detail::format_value(std::abs(detail::value_of(eta(1)))) +
-                             " rad reached 85 deg, where the chart (psi, phi) nears its "
-                             "singularity at 90 deg (docs/theory-spatial.md section 3)");
-      const T cp = cos(eta(0)), sp = sin(eta(0)), cf = cos(eta(1)), sf = sin(eta(1));
-      const V3<T> e(-cp * cf, sf, sp * cf);
-      Eigen::Matrix<T, 3, 2> E;
-      E << sp * cf, cp * sf,  //
-          T(0), cf,           //
-          cp * cf, -sp * sf;
-      const T pd = etad(0), fd = etad(1);
-      const V3<T> evp = V3<T>(cp * cf, T(0), -sp * cf) * (pd * pd) +
-                        V3<T>(-sp * sf, T(0), -cp * sf) * (2.0 * pd * fd) +
-                        V3<T>(cp * cf, -sf, -sp * cf) * (fd * fd);
-      q(0) = -p.epsilon * (cf * cf) * pd;
-      q(1) = -p.epsilon * fd;
-      const V3<T> r = p.hinge.template cast<T>() + p.a * e;
-      add_point(p.m, true, r, Eigen::Matrix<T, 3, 2>(p.a * E), V3<T>(p.a * evp));
-      if (p.I != 0.0) add_point(p.I, false, e, E, evp);
-    } else {
-      const SpringMass2DParameters& p = f.element.spring;
-      Eigen::Matrix<T, 3, 2> J;
-      J << T(0), T(0), T(0), T(1), T(1), T(0);
-      q(0) = -p.k_z * eta(0) - p.c_z * etad(0);
-      q(1) = -p.k_y * eta(1) - p.c_y * etad(1);
-      const V3<T> r(T(p.rest(0)), p.rest(1) + eta(1), p.rest(2) + eta(0));
-      add_point(p.m, true, r, J, V3<T>::Zero());
-    }
+  const detail::FlatElement& flat(Eigen::Index k) const {
+    if (k < 0 || k >= asm_.count)
+      throw std::out_of_range("spatial::Vehicle: element index " + std::to_string(k) +
+                              " is not in [0, " + std::to_string(asm_.count) + ")");
+    return asm_.element(k);
   }
 
   /// Calls fn(mu, translates, r, V) for every moving point of the elements at state x (the bob,
@@ -611,11 +676,13 @@ class Vehicle {
   void for_each_point(const Eigen::Ref<const Eigen::VectorXd>& x, Fn&& fn) const {
     const Eigen::Index nq = coordinate_count();
     const Eigen::Vector3d v = x.segment<3>(0), w = x.segment<3>(3);
-    for (std::size_t k = 0; k < flat_.size(); ++k) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(asm_.count); ++k) {
       const Eigen::Index i = 10 + 2 * static_cast<Eigen::Index>(k);
       const double a0 = x(i), a1 = x(i + 1), d0 = x(i + nq), d1 = x(i + 1 + nq);
-      if (flat_[k].element.kind == ElementKind::SphericalPendulum) {
-        const SphericalPendulumParameters& p = flat_[k].element.pendulum;
+      if (asm_.element(static_cast<Eigen::Index>(k)).element.kind ==
+          ElementKind::SphericalPendulum) {
+        const SphericalPendulumParameters& p =
+            asm_.element(static_cast<Eigen::Index>(k)).element.pendulum;
         const double cp = std::cos(a0), sp = std::sin(a0), cf = std::cos(a1), sf = std::sin(a1);
         const Eigen::Vector3d e(-cp * cf, sf, sp * cf);
         const Eigen::Vector3d ed = Eigen::Vector3d(sp * cf, 0.0, cp * cf) * d0 +
@@ -624,7 +691,7 @@ class Vehicle {
         fn(p.m, true, r, Eigen::Vector3d(v + w.cross(r) + p.a * ed));
         if (p.I != 0.0) fn(p.I, false, e, Eigen::Vector3d(w.cross(e) + ed));
       } else {
-        const SpringMass2DParameters& p = flat_[k].element.spring;
+        const SpringMass2DParameters& p = asm_.element(static_cast<Eigen::Index>(k)).element.spring;
         const Eigen::Vector3d r(p.rest(0), p.rest(1) + a1, p.rest(2) + a0);
         fn(p.m, true, r, Eigen::Vector3d(v + w.cross(r) + Eigen::Vector3d(0.0, d1, d0)));
       }
@@ -633,11 +700,7 @@ class Vehicle {
 
   RigidBody body_;
   std::vector<Tank> tanks_;
-  std::vector<Flat> flat_;
-  double hub_m_ = 0.0, mass_ = 0.0;
-  Eigen::Vector3d hub_s_ = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d hub_I_ = Eigen::Matrix3d::Zero();
-  Eigen::Matrix<double, 6, 6> hub_A_ = Eigen::Matrix<double, 6, 6>::Zero();
+  detail::Assembly asm_;
 };
 
 }  // namespace slosh::spatial
