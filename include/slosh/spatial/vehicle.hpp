@@ -203,6 +203,127 @@ struct Assembly {
     hub_A.bottomRightCorner<3, 3>() = hub_I;
   }
   const FlatElement& element(Eigen::Index k) const { return flat[static_cast<std::size_t>(k)]; }
+
+  // The energies, powers and momenta at state x (its size checked by the caller).
+  /// Kinetic energy T [J].
+  double kinetic_energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    const V3<double> v = x.segment<3>(0), w = x.segment<3>(3);
+    double T = 0.5 * hub_m * v.squaredNorm() + v.dot(w.cross(hub_s)) + 0.5 * w.dot(hub_I * w);
+    for_each_point(
+        x, [&](double mu, bool translates, const Eigen::Vector3d& /*r*/, const Eigen::Vector3d& V) {
+          (void)translates;
+          T += 0.5 * mu * V.squaredNorm();
+        });
+    return T;
+  }
+  /// Spring energy U [J].
+  double potential_energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    double U = 0.0;
+    const Eigen::Index nq = 2 * count;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k) {
+      if (element(static_cast<Eigen::Index>(k)).element.kind != ElementKind::SpringMass2D) continue;
+      const SpringMass2DParameters& p = element(static_cast<Eigen::Index>(k)).element.spring;
+      const double sz = x(10 + 2 * static_cast<Eigen::Index>(k)),
+                   sy = x(11 + 2 * static_cast<Eigen::Index>(k));
+      U += 0.5 * (p.k_z * sz * sz + p.k_y * sy * sy);
+    }
+    (void)nq;
+    return U;
+  }
+  /// Mechanical energy E = T + U [J].
+  double energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    return kinetic_energy(x) + potential_energy(x);
+  }
+
+  /// Power dissipated by the dampers [W], >= 0.
+  double dissipation(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    const Eigen::Index nq = 2 * count;
+    double P = 0.0;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k) {
+      const Eigen::Index i = 10 + 2 * static_cast<Eigen::Index>(k);
+      const double d0 = x(i + nq), d1 = x(i + 1 + nq);
+      if (element(static_cast<Eigen::Index>(k)).element.kind == ElementKind::SphericalPendulum) {
+        const double c = std::cos(x(i + 1));
+        P += element(static_cast<Eigen::Index>(k)).element.pendulum.epsilon *
+             (c * c * d0 * d0 + d1 * d1);
+      } else {
+        P += element(static_cast<Eigen::Index>(k)).element.spring.c_z * d0 * d0 +
+             element(static_cast<Eigen::Index>(k)).element.spring.c_y * d1 * d1;
+      }
+    }
+    return P;
+  }
+  /// Power of the thrust (at the engine point) and of the moment [W].
+  double input_power(const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) const {
+    const V3<double> v = x.segment<3>(0), w = x.segment<3>(3);
+    const Eigen::Vector3d f = F * thrust_direction(u.delta_p, u.delta_y);
+    return f.dot(v + w.cross(engine)) + u.M.dot(w);
+  }
+  /// dE/dt = input_power - dissipation [W] (the integrand of the energy balance).
+  double power(const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) const {
+    return input_power(x, u) - dissipation(x);
+  }
+
+  /// The system mass centre at state x, body axes [m].
+  Eigen::Vector3d mass_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    Eigen::Vector3d s = hub_s;
+    for_each_point(
+        x, [&](double mu, bool translates, const Eigen::Vector3d& r, const Eigen::Vector3d&) {
+          if (translates) s += mu * r;
+        });
+    return s / mass;
+  }
+
+  /// Linear and angular momenta at state x.
+  Momentum momentum(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    const V3<double> v = x.segment<3>(0), w = x.segment<3>(3);
+    Eigen::Vector3d p = hub_m * v + w.cross(hub_s);
+    Eigen::Vector3d H = hub_s.cross(v) + hub_I * w;
+    Eigen::Vector3d s = hub_s;
+    for_each_point(
+        x, [&](double mu, bool translates, const Eigen::Vector3d& r, const Eigen::Vector3d& V) {
+          H += mu * r.cross(V);
+          if (translates) {
+            p += mu * V;
+            s += mu * r;
+          }
+        });
+    const Eigen::Vector3d rc = s / mass;
+    const Eigen::Matrix3d R = rotation<double>(Eigen::Vector4d(x.segment<4>(Spatial::kQ)));
+    Momentum out;
+    out.body = p;
+    out.inertial = R * p;
+    out.angular_body = H - rc.cross(p);
+    out.angular_inertial = R * out.angular_body;
+    return out;
+  }
+
+  /// Calls fn(mu, translates, r, V) for every moving point of the elements at state x (the bob,
+  /// the rod's inertia as a point of "mass" I at e with velocity de/dt|_N, the spring mass).
+  template <class Fn>
+  void for_each_point(const Eigen::Ref<const Eigen::VectorXd>& x, Fn&& fn) const {
+    const Eigen::Index nq = 2 * count;
+    const Eigen::Vector3d v = x.segment<3>(0), w = x.segment<3>(3);
+    for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k) {
+      const Eigen::Index i = 10 + 2 * static_cast<Eigen::Index>(k);
+      const double a0 = x(i), a1 = x(i + 1), d0 = x(i + nq), d1 = x(i + 1 + nq);
+      if (element(static_cast<Eigen::Index>(k)).element.kind == ElementKind::SphericalPendulum) {
+        const SphericalPendulumParameters& p =
+            element(static_cast<Eigen::Index>(k)).element.pendulum;
+        const double cp = std::cos(a0), sp = std::sin(a0), cf = std::cos(a1), sf = std::sin(a1);
+        const Eigen::Vector3d e(-cp * cf, sf, sp * cf);
+        const Eigen::Vector3d ed = Eigen::Vector3d(sp * cf, 0.0, cp * cf) * d0 +
+                                   Eigen::Vector3d(cp * sf, cf, -sp * sf) * d1;
+        const Eigen::Vector3d r = p.hinge + p.a * e;
+        fn(p.m, true, r, Eigen::Vector3d(v + w.cross(r) + p.a * ed));
+        if (p.I != 0.0) fn(p.I, false, e, Eigen::Vector3d(w.cross(e) + ed));
+      } else {
+        const SpringMass2DParameters& p = element(static_cast<Eigen::Index>(k)).element.spring;
+        const Eigen::Vector3d r(p.rest(0), p.rest(1) + a1, p.rest(2) + a0);
+        fn(p.m, true, r, Eigen::Vector3d(v + w.cross(r) + Eigen::Vector3d(0.0, d1, d0)));
+      }
+    }
+  }
 };
 
 /// Adds one element's point(s) to the rigid block A (6 x 6) and velocity-product rows r6 (as
@@ -492,98 +613,43 @@ class Vehicle {
 
   /// Kinetic energy T [J].
   double kinetic_energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    const detail::V3<double> v = x.segment<3>(0), w = x.segment<3>(3);
-    double T = 0.5 * asm_.hub_m * v.squaredNorm() + v.dot(w.cross(asm_.hub_s)) +
-               0.5 * w.dot(asm_.hub_I * w);
-    for_each_point(
-        x, [&](double mu, bool translates, const Eigen::Vector3d& /*r*/, const Eigen::Vector3d& V) {
-          (void)translates;
-          T += 0.5 * mu * V.squaredNorm();
-        });
-    return T;
+    check_size(x, "kinetic_energy");
+    return asm_.kinetic_energy(x);
   }
   /// Spring energy U [J].
   double potential_energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    double U = 0.0;
-    const Eigen::Index nq = coordinate_count();
-    for (std::size_t k = 0; k < static_cast<std::size_t>(asm_.count); ++k) {
-      if (asm_.element(static_cast<Eigen::Index>(k)).element.kind != ElementKind::SpringMass2D)
-        continue;
-      const SpringMass2DParameters& p = asm_.element(static_cast<Eigen::Index>(k)).element.spring;
-      const double sz = x(10 + 2 * static_cast<Eigen::Index>(k)),
-                   sy = x(11 + 2 * static_cast<Eigen::Index>(k));
-      U += 0.5 * (p.k_z * sz * sz + p.k_y * sy * sy);
-    }
-    (void)nq;
-    return U;
+    check_size(x, "potential_energy");
+    return asm_.potential_energy(x);
   }
   /// Mechanical energy E = T + U [J].
   double energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    return kinetic_energy(x) + potential_energy(x);
+    check_size(x, "energy");
+    return asm_.energy(x);
   }
-
   /// Power dissipated by the dampers [W], >= 0.
   double dissipation(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    const Eigen::Index nq = coordinate_count();
-    double P = 0.0;
-    for (std::size_t k = 0; k < static_cast<std::size_t>(asm_.count); ++k) {
-      const Eigen::Index i = 10 + 2 * static_cast<Eigen::Index>(k);
-      const double d0 = x(i + nq), d1 = x(i + 1 + nq);
-      if (asm_.element(static_cast<Eigen::Index>(k)).element.kind ==
-          ElementKind::SphericalPendulum) {
-        const double c = std::cos(x(i + 1));
-        P += asm_.element(static_cast<Eigen::Index>(k)).element.pendulum.epsilon *
-             (c * c * d0 * d0 + d1 * d1);
-      } else {
-        P += asm_.element(static_cast<Eigen::Index>(k)).element.spring.c_z * d0 * d0 +
-             asm_.element(static_cast<Eigen::Index>(k)).element.spring.c_y * d1 * d1;
-      }
-    }
-    return P;
+    check_size(x, "dissipation");
+    return asm_.dissipation(x);
   }
   /// Power of the thrust (at the engine point) and of the moment [W].
   double input_power(const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) const {
-    const detail::V3<double> v = x.segment<3>(0), w = x.segment<3>(3);
-    const Eigen::Vector3d f = asm_.F * thrust_direction(u.delta_p, u.delta_y);
-    return f.dot(v + w.cross(asm_.engine)) + u.M.dot(w);
+    check_size(x, "input_power");
+    return asm_.input_power(x, u);
   }
   /// dE/dt = input_power - dissipation [W] (the integrand of the energy balance).
   double power(const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) const {
-    return input_power(x, u) - dissipation(x);
+    check_size(x, "power");
+    return asm_.power(x, u);
   }
-
   /// The system mass centre at state x, body axes [m].
   Eigen::Vector3d mass_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    Eigen::Vector3d s = asm_.hub_s;
-    for_each_point(
-        x, [&](double mu, bool translates, const Eigen::Vector3d& r, const Eigen::Vector3d&) {
-          if (translates) s += mu * r;
-        });
-    return s / asm_.mass;
+    check_size(x, "mass_centre");
+    return asm_.mass_centre(x);
   }
-
   /// Linear and angular momenta at state x.
   Momentum momentum(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    const detail::V3<double> v = x.segment<3>(0), w = x.segment<3>(3);
-    Eigen::Vector3d p = asm_.hub_m * v + w.cross(asm_.hub_s);
-    Eigen::Vector3d H = asm_.hub_s.cross(v) + asm_.hub_I * w;
-    Eigen::Vector3d s = asm_.hub_s;
-    for_each_point(
-        x, [&](double mu, bool translates, const Eigen::Vector3d& r, const Eigen::Vector3d& V) {
-          H += mu * r.cross(V);
-          if (translates) {
-            p += mu * V;
-            s += mu * r;
-          }
-        });
-    const Eigen::Vector3d rc = s / asm_.mass;
-    const Eigen::Matrix3d R = rotation<double>(Eigen::Vector4d(x.segment<4>(Spatial::kQ)));
-    Momentum out;
-    out.body = p;
-    out.inertial = R * p;
-    out.angular_body = H - rc.cross(p);
-    out.angular_inertial = R * out.angular_body;
-    return out;
+    check_size(x, "momentum");
+    return asm_.momentum(x);
   }
 
   /// The excursion of element k at state x: a pendulum's swing angle from hanging,
@@ -670,32 +736,11 @@ class Vehicle {
     return asm_.element(k);
   }
 
-  /// Calls fn(mu, translates, r, V) for every moving point of the elements at state x (the bob,
-  /// the rod's inertia as a point of "mass" I at e with velocity de/dt|_N, the spring mass).
-  template <class Fn>
-  void for_each_point(const Eigen::Ref<const Eigen::VectorXd>& x, Fn&& fn) const {
-    const Eigen::Index nq = coordinate_count();
-    const Eigen::Vector3d v = x.segment<3>(0), w = x.segment<3>(3);
-    for (std::size_t k = 0; k < static_cast<std::size_t>(asm_.count); ++k) {
-      const Eigen::Index i = 10 + 2 * static_cast<Eigen::Index>(k);
-      const double a0 = x(i), a1 = x(i + 1), d0 = x(i + nq), d1 = x(i + 1 + nq);
-      if (asm_.element(static_cast<Eigen::Index>(k)).element.kind ==
-          ElementKind::SphericalPendulum) {
-        const SphericalPendulumParameters& p =
-            asm_.element(static_cast<Eigen::Index>(k)).element.pendulum;
-        const double cp = std::cos(a0), sp = std::sin(a0), cf = std::cos(a1), sf = std::sin(a1);
-        const Eigen::Vector3d e(-cp * cf, sf, sp * cf);
-        const Eigen::Vector3d ed = Eigen::Vector3d(sp * cf, 0.0, cp * cf) * d0 +
-                                   Eigen::Vector3d(cp * sf, cf, -sp * sf) * d1;
-        const Eigen::Vector3d r = p.hinge + p.a * e;
-        fn(p.m, true, r, Eigen::Vector3d(v + w.cross(r) + p.a * ed));
-        if (p.I != 0.0) fn(p.I, false, e, Eigen::Vector3d(w.cross(e) + ed));
-      } else {
-        const SpringMass2DParameters& p = asm_.element(static_cast<Eigen::Index>(k)).element.spring;
-        const Eigen::Vector3d r(p.rest(0), p.rest(1) + a1, p.rest(2) + a0);
-        fn(p.m, true, r, Eigen::Vector3d(v + w.cross(r) + Eigen::Vector3d(0.0, d1, d0)));
-      }
-    }
+  void check_size(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) const {
+    if (x.size() != state_size())
+      throw_invalid(std::string("spatial::Vehicle::") + what + ": x.size()",
+                    static_cast<double>(x.size()),
+                    "must equal the state size " + std::to_string(state_size()));
   }
 
   RigidBody body_;
