@@ -3,6 +3,7 @@
 // tanks and closed-loop runs (docs/theory-spatial.md).
 #pragma once
 
+#include "slosh/spatial/depletion.hpp"
 #include "slosh/spatial/elements.hpp"
 #include "slosh/spatial/planar.hpp"
 #include "slosh/spatial/simulate.hpp"

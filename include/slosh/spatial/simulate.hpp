@@ -20,6 +20,7 @@
 #include "slosh/cvode/stepper.hpp"
 #include "slosh/ode/integrate.hpp"
 #include "slosh/ode/result.hpp"
+#include "slosh/spatial/depletion.hpp"
 #include "slosh/spatial/vehicle.hpp"
 
 namespace slosh::spatial {
@@ -53,51 +54,78 @@ struct Run {
   std::vector<bool> out_of_bounds;
   /// First time an element left its bound [s]; NaN when none did.
   double first_out_of_bounds_time = std::numeric_limits<double>::quiet_NaN();
+  /// A DepletingVehicle's run: the draining tank whose burn-out event ended it (its index in
+  /// DepletingVehicle::tanks()); -1 when none did (and for a constant-mass Vehicle).
+  Eigen::Index burned_out_tank = -1;
 };
 
+/// A spatial policy: the inputs at (t, x). Every callable of this shape converts to it.
+using Policy = std::function<Inputs<double>(double, const Eigen::Ref<const Eigen::VectorXd>&)>;
+
 namespace detail {
-/// The closed loop as an OdeProblem: x' = f(x, policy(t, x)), with the power as a quadrature.
-template <class P>
+// The plant's right-hand side and power: the constant-mass vehicle's do not depend on t.
+template <class X, class XD>
+void plant_rhs(const Vehicle& v, double /*t*/, const X& x, const Inputs<double>& u, XD& xdot) {
+  v.derivative(x, u, xdot);
+}
+template <class X, class XD>
+void plant_rhs(const DepletingVehicle& v, double t, const X& x, const Inputs<double>& u, XD& xdot) {
+  v.derivative(t, x, u, xdot);
+}
+inline double plant_power(const Vehicle& v, double /*t*/,
+                          const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) {
+  return v.power(x, u);
+}
+inline double plant_power(const DepletingVehicle& v, double t,
+                          const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) {
+  return v.power(t, x, u);
+}
+
+/// The closed loop as an OdeProblem: x' = f(t, x, policy(t, x)), with the power as a
+/// quadrature and, for a DepletingVehicle, its burn-out events as roots.
+template <class Plant, class P>
 struct ClosedLoopProblem {
-  const Vehicle* vehicle;
+  const Plant* vehicle;
   const P* policy;
   bool energy = true;
 
   Eigen::Index size() const { return vehicle->state_size(); }
   void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
            Eigen::Ref<Eigen::VectorXd> xdot) const {
-    vehicle->derivative(x, Inputs<double>((*policy)(t, x)), xdot);
+    plant_rhs(*vehicle, t, x, Inputs<double>((*policy)(t, x)), xdot);
   }
   void rhs(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot,
            Eigen::Ref<Eigen::VectorXd> q) const {
     const Inputs<double> u = (*policy)(t, x);
-    vehicle->derivative(x, u, xdot);
-    if (q.size() > 0) q(0) = vehicle->power(x, u);
+    plant_rhs(*vehicle, t, x, u, xdot);
+    if (q.size() > 0) q(0) = plant_power(*vehicle, t, x, u);
   }
   int num_quadratures() const { return energy ? 1 : 0; }
   void quadrature(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                   Eigen::Ref<Eigen::VectorXd> q) const {
-    q(0) = vehicle->power(x, (*policy)(t, x));
+    q(0) = plant_power(*vehicle, t, x, (*policy)(t, x));
   }
   // The work's error test as the planar closed loop's (ode/closed_loop.hpp): 1 kJ absolute.
   static double quadrature_atol() { return 1e3; }
   static double quadrature_rtol_factor() { return 1e3; }
+
+  // Burn-out: g_i = m_F_i - residual_i, one per draining tank.
+  int num_roots() const requires std::is_same_v<Plant, DepletingVehicle> {
+    return static_cast<int>(vehicle->tank_count());
+  }
+  void roots(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x,
+             Eigen::Ref<Eigen::VectorXd> g) const requires std::is_same_v<Plant, DepletingVehicle> {
+    for (Eigen::Index i = 0; i < vehicle->tank_count(); ++i)
+      g(i) = x(vehicle->mass_index(i)) - vehicle->residual_mass(i);
+  }
 };
+
 }  // namespace detail
 
-/// A spatial policy: the inputs at (t, x). Every callable of this shape converts to it.
-using Policy = std::function<Inputs<double>(double, const Eigen::Ref<const Eigen::VectorXd>&)>;
-
-/// Simulates `vehicle` under `policy` from x0 at t = 0 to options.cvode.stop_time with CVODE
-/// (difference-quotient Jacobian). The policy is type-erased (one std::function call per
-/// right-hand side, about 2 ns against the vehicle's 250-500 ns), so the integrator is compiled
-/// once per program, not once per policy type.
-/// @throws std::invalid_argument for a bad x0 or bad options (naming the field);
-///         IntegrationFailure with the partial trajectory when CVODE fails (the SUNDIALS flag
-///         and the time), including a pendulum reaching the chart's limit (NumericalError
-///         nested) or a non-finite right-hand side.
-inline Run simulate_policy(const Vehicle& vehicle, const Policy& policy, const Eigen::VectorXd& x0,
-                           const SimulationOptions& options) {
+namespace detail {
+template <class Plant>
+Run simulate_plant(const Plant& vehicle, const Policy& policy, const Eigen::VectorXd& x0,
+                   const SimulationOptions& options) {
   if (!policy) throw std::invalid_argument("spatial::simulate: the policy is empty");
 
   vehicle.check_state(x0, "x0");
@@ -106,8 +134,8 @@ inline Run simulate_policy(const Vehicle& vehicle, const Policy& policy, const E
   if (!(options.displacement_bound > 0.0))
     throw_invalid("SimulationOptions.displacement_bound", options.displacement_bound,
                   "must be > 0");
-  detail::ClosedLoopProblem<Policy> problem{&vehicle, &policy, options.energy_balance};
-  Cvode<detail::ClosedLoopProblem<Policy>> cvode(problem, 0.0, x0, options.cvode);
+  ClosedLoopProblem<Plant, Policy> problem{&vehicle, &policy, options.energy_balance};
+  Cvode<ClosedLoopProblem<Plant, Policy>> cvode(problem, 0.0, x0, options.cvode);
   Run run;
   Trajectory& traj = run.trajectory;
   traj.names = vehicle.state_names();
@@ -146,13 +174,51 @@ inline Run simulate_policy(const Vehicle& vehicle, const Policy& policy, const E
     traj.outputs.push_back(std::move(out));
   };
   slosh::detail::integrate_into(cvode, traj, record);
+  if constexpr (std::is_same_v<Plant, DepletingVehicle>) {
+    if (!traj.root_events.empty()) {
+      const auto& found = traj.root_events.front().directions;
+      for (std::size_t k = 0; k < found.size(); ++k)
+        if (found[k] != 0) {
+          run.burned_out_tank = static_cast<Eigen::Index>(k);
+          break;
+        }
+    }
+  }
   return run;
+}
+}  // namespace detail
+
+/// Simulates `vehicle` under `policy` from x0 at t = 0 to options.cvode.stop_time with CVODE
+/// (difference-quotient Jacobian). The policy is type-erased (one std::function call per
+/// right-hand side, about 2 ns against the vehicle's 250-500 ns), so the integrator is compiled
+/// once per program, not once per policy type.
+/// @throws std::invalid_argument for a bad x0 or bad options (naming the field);
+///         IntegrationFailure with the partial trajectory when CVODE fails (the SUNDIALS flag
+///         and the time), including a pendulum reaching the chart's limit (NumericalError
+///         nested) or a non-finite right-hand side.
+inline Run simulate_policy(const Vehicle& vehicle, const Policy& policy, const Eigen::VectorXd& x0,
+                           const SimulationOptions& options) {
+  return detail::simulate_plant(vehicle, policy, x0, options);
+}
+
+/// simulate_policy() for a vehicle whose propellant depletes: the state carries the liquid
+/// masses (the policy sees them too), the energy balance counts the energy the leaving
+/// propellant carries (DepletingVehicle::power), and the run ends at the first tank's burn-out
+/// (Run::burned_out_tank; options.cvode.stop_at_root must be true).
+inline Run simulate_policy(const DepletingVehicle& vehicle, const Policy& policy,
+                           const Eigen::VectorXd& x0, const SimulationOptions& options) {
+  if (!options.cvode.stop_at_root)
+    throw_invalid("SimulationOptions.cvode.stop_at_root", 0.0,
+                  "must be true for a DepletingVehicle: a run must end at burn-out (beyond it "
+                  "the liquid mass leaves its propellant table)");
+  return detail::simulate_plant(vehicle, policy, x0, options);
 }
 
 /// simulate_policy() for any callable `policy(double t, const Eigen::Ref<const
 /// Eigen::VectorXd>& x) -> Inputs<double>` (a lambda, a functor; held by reference for the run).
-template <class P>
-Run simulate(const Vehicle& vehicle, const P& policy, const Eigen::VectorXd& x0,
+template <class Plant, class P>
+requires(std::is_same_v<Plant, Vehicle> || std::is_same_v<Plant, DepletingVehicle>) Run
+    simulate(const Plant& vehicle, const P& policy, const Eigen::VectorXd& x0,
              const SimulationOptions& options) {
   static_assert(std::is_invocable_r_v<Inputs<double>, const P&, double,
                                       const Eigen::Ref<const Eigen::VectorXd>&>,

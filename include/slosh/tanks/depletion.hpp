@@ -57,6 +57,64 @@ struct DepletionOptions {
   std::vector<double> zeta{};
 };
 
+namespace detail {
+/// The damping ratio of mode n given DepletionOptions::zeta `zeta`: empty, 0; one, for all;
+/// else per mode.
+inline double option_zeta(const std::vector<double>& zeta, int n) {
+  if (zeta.empty()) return 0.0;
+  return zeta.size() == 1 ? zeta[0] : zeta[static_cast<std::size_t>(n)];
+}
+
+/// Mode n of `table` at liquid mass m and axial acceleration a [m/s^2] as an equivalent mode,
+/// positions relative to the body x of the tank bottom x_bottom; its damping ratio the table's
+/// wall damping at a (zeta ~ a^-p; 0 without thrust) when `zeta` is empty and the table carries
+/// one, else option_zeta(zeta, n); the table's baffle damping (zeta_amplitude) passed on.
+inline EquivalentMode equivalent_mode_at(const PropellantTable& table, int n, double m, double a,
+                                         double x_bottom, const std::vector<double>& zeta) {
+  const ModeAtMass md = table.mode(n, m);
+  const double omega = std::sqrt(a * md.lambda);
+  // The table's wall damping at acceleration a (zeta ~ a^-p); without thrust (a = 0, a
+  // coasting pendulum vehicle) the modes do not oscillate and no ratio applies: 0.
+  const double z = zeta.empty() && table.damped()
+                       ? (a > 0.0 ? md.zeta_unit * std::pow(a, -table.damping_exponent()) : 0.0)
+                       : option_zeta(zeta, n);
+  const double len = 1.0 / md.lambda;
+  EquivalentMode e;
+  e.mass = md.mass;
+  e.stiffness = md.mass * md.lambda * a;
+  e.omega = omega;
+  e.position = x_bottom + md.position;
+  e.length = len;
+  e.hinge = x_bottom + md.position + len;
+  e.zeta = z;
+  e.zeta_amplitude = md.zeta_amplitude;
+  return e;
+}
+
+/// The mass at which a table's parameters are evaluated: the liquid mass m inside the table;
+/// beyond its ends a smooth saturation, m_end -+ s tanh(|m - m_end| / s) with s one sample
+/// spacing (C1 at the ends, the end cubics continued at most one spacing). The integrator's
+/// trial steps may overshoot the burn-out mass (even below zero for long steps) before the
+/// burn-out event stops the run at the residual, which lies inside the table; the right-hand
+/// side stays smooth and valid there. A non-finite mass is a NumericalError naming `who` and
+/// the time t [s].
+inline double saturated_mass(const PropellantTable& table, double m, double t,
+                             std::string_view who) {
+  if (!std::isfinite(m)) {
+    throw NumericalError(std::string(who)
+                             .append(": the liquid mass is ")
+                             .append(slosh::detail::format_value(m))
+                             .append(" at t = ")
+                             .append(slosh::detail::format_value(t))
+                             .append(" s"));
+  }
+  const double lo = table.min_mass(), hi = table.max_mass(), sp = table.spacing();
+  if (m < lo) return lo - sp * std::tanh((lo - m) / sp);
+  if (m > hi) return hi + sp * std::tanh((m - hi) / sp);
+  return m;
+}
+}  // namespace detail
+
 /// The vehicle with its propellant depleting (docs/theory.md section 11): the dry vehicle
 /// `dry` (RigidBody: m, I, thrust F, h1, h2, its mass centre relative to the tank centre), the
 /// tank's liquid described by a PropellantTable, the tank bottom at body x = x_bottom, and the
@@ -335,12 +393,6 @@ class DepletingVehicle {
         modes;
   };
 
-  double zeta(int n) const {
-    if (options_.zeta.empty()) return 0.0;
-    return options_.zeta.size() == 1 ? options_.zeta[0]
-                                     : options_.zeta[static_cast<std::size_t>(n)];
-  }
-
   // The vehicle's parameters at liquid mass m (no validation, no allocation for fixed N).
   Parts parts(double m) const {
     Parts p;
@@ -357,27 +409,9 @@ class DepletingVehicle {
       p.fixed.L0 = (p.fixed.m0 * p.fixed.L0 + md.mass * (x_bottom_ + md.position)) / m0;
       p.fixed.m0 = m0;
     }
-    for (int n = 0; n < modes_; ++n) {
-      const ModeAtMass md = table_.mode(n, m);
-      const double omega = std::sqrt(a * md.lambda);
-      // The table's wall damping at acceleration a (zeta ~ a^-p); without thrust (a = 0, a
-      // coasting pendulum vehicle) the modes do not oscillate and no ratio applies: 0.
-      const double z =
-          options_.zeta.empty() && table_.damped()
-              ? (a > 0.0 ? md.zeta_unit * std::pow(a, -table_.damping_exponent()) : 0.0)
-              : zeta(n);
-      const double len = 1.0 / md.lambda;
-      EquivalentMode e;
-      e.mass = md.mass;
-      e.stiffness = md.mass * md.lambda * a;
-      e.omega = omega;
-      e.position = x_bottom_ + md.position;
-      e.length = len;
-      e.hinge = x_bottom_ + md.position + len;
-      e.zeta = z;
-      e.zeta_amplitude = md.zeta_amplitude;
-      p.modes[static_cast<std::size_t>(n)] = Element::from_equivalent_mode(e);
-    }
+    for (int n = 0; n < modes_; ++n)
+      p.modes[static_cast<std::size_t>(n)] = Element::from_equivalent_mode(
+          detail::equivalent_mode_at(table_, n, m, a, x_bottom_, options_.zeta));
     return p;
   }
 
@@ -402,25 +436,10 @@ class DepletingVehicle {
                         slosh::detail::format_value(table_.min_mass()) + ", " +
                         slosh::detail::format_value(table_.max_mass()) + "] kg");
   }
-  // The mass at which the fuel parameters are evaluated: the liquid mass inside the table; beyond
-  // its ends a smooth saturation, m_end -+ s tanh(|m - m_end| / s) with s one sample spacing
-  // (C1 at the ends, the end cubics continued at most one spacing). The integrator's trial steps
-  // may overshoot the burn-out mass (even below zero for long steps) before the burn-out event
-  // stops the run at the residual, which lies inside the table; the right-hand side stays smooth
-  // and valid there. (Every closed loop has that event: required_events().) A non-finite mass
-  // is an error.
+  // The mass at which the fuel parameters are evaluated (detail::saturated_mass; every closed
+  // loop has the burn-out event: required_events()).
   double model_mass(double m, double t) const {
-    if (!std::isfinite(m)) {
-      throw NumericalError(std::string("DepletingVehicle: the liquid mass is ")
-                               .append(slosh::detail::format_value(m))
-                               .append(" at t = ")
-                               .append(slosh::detail::format_value(t))
-                               .append(" s"));
-    }
-    const double lo = table_.min_mass(), hi = table_.max_mass(), sp = table_.spacing();
-    if (m < lo) return lo - sp * std::tanh((lo - m) / sp);
-    if (m > hi) return hi + sp * std::tanh((m - hi) / sp);
-    return m;
+    return detail::saturated_mass(table_, m, t, "DepletingVehicle");
   }
 
   RigidBody body_;
