@@ -14,6 +14,8 @@ endif()
 option(SLOSH_BUILD_TESTS "Build the slosh test suite" ${SLOSH_IS_TOP_LEVEL})
 option(SLOSH_BUILD_EXAMPLES "Build the slosh example programs" ${SLOSH_IS_TOP_LEVEL})
 option(SLOSH_BUILD_BENCHMARKS "Build the slosh benchmarks" ${SLOSH_IS_TOP_LEVEL})
+option(SLOSH_BUILD_DOC_SNIPPETS
+       "Compile (and run) every C++ block of README.md and docs/*.md as tests (docs.snippets.*)" ON)
 option(SLOSH_WITH_CVODE "Provide slosh::cvode (needs SUNDIALS 6.4 CVODE)" ON)
 option(SLOSH_INSTALL "Generate slosh's install rules (headers + CMake package)" ${SLOSH_IS_TOP_LEVEL})
 option(SLOSH_COMPILED_LIBRARY

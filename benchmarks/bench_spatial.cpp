@@ -196,17 +196,23 @@ BENCHMARK(burns)->Name("burn/two_mass/spatial_vs_planar")->Unit(benchmark::kMill
 // spherical pendulums by finite elements, an off-axis oxidizer tank with a spring-mass), its
 // 660 s closed-loop burn from the example's initial state, next to the planar two-mass burn.
 void avum_3d_burn(benchmark::State& st) {
-  // Arg 0: the file as it is (slosh damping ratio 0.005); arg 1: its damping ratios raised to
-  // 0.05, the thesis two-mass case's first-mode ratio (c = 48 N s/m), so that both burns fly
-  // equally damped slosh.
+  // Arg 0: the file as it is (slosh damping ratio 0.05, Table 3.1's, as the example); arg 1:
+  // its damping ratios lowered to 0.005 (a lightly damped tank, near the smooth wall's 0.004),
+  // whose modes ring through the burn.
   std::ifstream in(SLOSH_SOURCE_DIR "/examples/spatial/avum_3d.json");
   std::stringstream text;
   text << in.rdbuf();
   std::string json = text.str();
-  if (st.range(0) == 1)
-    for (std::size_t at = json.find("\"damping_ratio\": 0.005"); at != std::string::npos;
-         at = json.find("\"damping_ratio\": 0.005", at))
-      json.replace(at, 22, "\"damping_ratio\": 0.05");
+  if (st.range(0) == 1) {
+    int replaced = 0;
+    for (std::size_t at = json.find("\"damping_ratio\": 0.05"); at != std::string::npos;
+         at = json.find("\"damping_ratio\": 0.05", at + 1), ++replaced)
+      json.replace(at, 21, "\"damping_ratio\": 0.005");
+    if (replaced != 2) {
+      st.SkipWithError("avum_3d.json no longer holds two \"damping_ratio\": 0.05 entries");
+      return;
+    }
+  }
   const sp::Vehicle v = sp::parse_vehicle_json(json, "avum_3d.json");
   Eigen::VectorXd x0 = v.rest_state(sp::quaternion_from_euler(0.0, 3.0 * kDeg, -2.0 * kDeg));
   x0.segment<3>(0) << 3000.0, 20.0, 150.0;
@@ -233,7 +239,7 @@ void avum_3d_burn(benchmark::State& st) {
 }
 BENCHMARK(avum_3d_burn)
     ->Name("burn/avum_3d_json/spatial_vs_planar_two_mass")
-    ->ArgName("zeta_0.05")
+    ->ArgName("zeta_0.005")
     ->Arg(0)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond);

@@ -6,7 +6,8 @@
 // through 660 s, from a 3 deg pitch / -2 deg yaw error, a 0.05 rad/s roll rate and the first fuel
 // mode swung 5 deg: open loop (no gimbal, no moment), then per-axis PD gimbal laws on the
 // body-axis attitude errors with roll-rate damping by an RCS moment, gimbal clamped per axis and
-// in a cone. Assumptions: slosh damping ratio 0.005 in every mode; the dry mass centre moved to
+// in a cone. Assumptions: slosh damping ratio 0.05 in every mode (Table 3.1's own: its two modes
+// have c_n / (2 sqrt(k_n m_n)) = 0.0502 and 0.0492); the dry mass centre moved to
 // -y so that the loaded vehicle's mass centre is on the thrust axis (else the oxidizer's offset
 // needs a constant trim deflection of about 4 deg and the open loop tumbles); no gravity, no
 // aerodynamics, constant mass (as in the thesis).
@@ -71,7 +72,7 @@ constexpr int kModes = 2;  // modes per tank
 struct Options {
   std::string out;
   double t_end = 660.0, dt = 0.5, rtol = 1e-8, atol = 1e-10;
-  double omega = 0.3, zeta = 0.7, roll_time = 10.0, gimbal_deg = 5.0, slosh_zeta = 0.005;
+  double omega = 0.3, zeta = 0.7, roll_time = 10.0, gimbal_deg = 5.0, slosh_zeta = 0.05;
   std::string fuel_tank = "sphere";
   std::string vehicle_file;  // --vehicle: a JSON vehicle instead of the built-in case
   bool no_plots = false, quiet = false;
@@ -450,7 +451,7 @@ int run(const Options& o) {
             ? slosh::tanks::sphere_damping_ratio(kFuelSphereRadius, h_fuel, nu_fuel, c.accel)
             : slosh::tanks::viscous_damping_ratio(kFuelCylinderRadius, h_fuel, nu_fuel, c.accel);
     info << "  slosh damping ratio " << o.slosh_zeta
-         << " in every mode (assumption: tank hardware and wall roughness; the smooth wall alone "
+         << " in every mode (default: Table 3.1's modes, 0.0502 and 0.0492; the smooth wall alone "
             "gives "
          << fmt(zeta_wall, 2) << " for the first fuel mode, tanks::"
          << (o.fuel_tank == "sphere" ? "sphere_damping_ratio" : "viscous_damping_ratio") << ")\n"
@@ -541,7 +542,7 @@ int main(int argc, char** argv) {
       "planar). The Table 3.1 dry body (roll inertia 150 kg m^2 assumed) carries a spherical UDMH "
       "tank on the axis (about 400 kg; finite-element model, 0.02 s to build; 2 modes as "
       "spherical pendulums) and a cylindrical N2O4 tank 0.45 m off the axis (about 250 kg; 2 "
-      "modes as 2-D spring-masses); slosh damping ratio 0.005 (assumed); the dry mass centre is "
+      "modes as 2-D spring-masses); slosh damping ratio 0.05 (Table 3.1's); the dry mass centre is "
       "moved to -y so that the loaded one is on the thrust axis (assumed balance). From a 3 deg "
       "pitch and -2 deg yaw error, a 0.05 rad/s roll rate and the first fuel mode swung 5 deg it "
       "flies the 660 s burn open loop and with per-axis PD gimbal laws plus roll-rate damping "
@@ -581,7 +582,9 @@ int main(int argc, char** argv) {
                  "gimbal limit per axis and on the total deflection (cone) [deg]")
       ->capture_default_str()
       ->check(in_range(0.0, 90.0));
-  app.add_option("--slosh-zeta", o.slosh_zeta, "damping ratio of every slosh mode (assumption)")
+  app.add_option("--slosh-zeta", o.slosh_zeta,
+                 "damping ratio of every slosh mode (default Table 3.1's; the smooth wall alone "
+                 "gives about 0.004)")
       ->capture_default_str()
       ->check(in_range(0.0, 1.0, false));
   app.add_option("--fuel-tank", o.fuel_tank,

@@ -127,7 +127,11 @@ slosh_add_test(campaign_test SOURCES campaign/campaign_test.cpp campaign/random_
 # Tank geometry to equivalent models (include/slosh/tanks, docs/tanks.md).
 add_subdirectory(tanks)
 # Every ```cpp block of README.md and docs/*.md compiled, and run where it runs (docs.snippets.*).
-add_subdirectory(docs)
+# (Off in the sanitizer presets: the release run compiles and runs them; they exercise no code
+# that the library tests do not, and save the ASan stage about 20 s, docs/development.md.)
+if(SLOSH_BUILD_DOC_SNIPPETS)
+  add_subdirectory(docs)
+endif()
 
 # --- Campaign files and MPI campaigns (include/slosh/campaign/spec_json.hpp, mpi.hpp) ----------
 # campaign.spec_json.*: JSON campaign specifications (nlohmann-json: apt-get install
