@@ -41,6 +41,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli_checks.hpp"
 #include "instances/closed_loops.hpp"  // build-time device: shared instantiations
 #include "plot_scripts.hpp"
 #include "slosh/campaign/metrics.hpp"
@@ -56,7 +57,6 @@ namespace slosh::examples {
 namespace fs = std::filesystem;
 
 inline constexpr double kDeg = presets::kDeg;  ///< one degree [rad]
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // ------------------------------------------------------------------------------------------
 // Options
@@ -80,38 +80,6 @@ struct CommonOptions {
 inline std::string default_out_dir() {
   const char* env = std::getenv("SLOSH_RESULTS_DIR");
   return (env != nullptr && *env != '\0') ? std::string(env) : std::string("results");
-}
-
-/// CLI11 check: a finite number > 0 (lo_open) or >= 0, and <= hi.
-inline CLI::Validator finite_number(double lo, double hi, bool lo_open,
-                                    bool hi_may_be_inf = false) {
-  std::ostringstream desc;
-  desc << "NUMBER " << (lo_open ? "> " : ">= ") << lo;
-  if (hi < kInf) desc << " and <= " << hi;
-  return CLI::Validator(
-      [=](std::string& s) -> std::string {
-        double v = 0.0;
-        try {
-          std::size_t pos = 0;
-          v = std::stod(s, &pos);
-          if (pos != s.size()) return "'" + s + "' is not a number";
-        } catch (const std::exception&) {
-          return "'" + s + "' is not a number";
-        }
-        if (std::isnan(v)) return "'" + s + "' is not a number";
-        if (std::isinf(v) && !(hi_may_be_inf && v > 0)) return "value " + s + " must be finite";
-        std::ostringstream bound;
-        if (lo_open ? !(v > lo) : !(v >= lo)) {
-          bound << "value " << s << (lo_open ? " must be > " : " must be >= ") << lo;
-          return bound.str();
-        }
-        if (v > hi) {
-          bound << "value " << s << " must be <= " << hi;
-          return bound.str();
-        }
-        return {};
-      },
-      desc.str());
 }
 
 /// Adds the common options to `app`. `controllers` lists the accepted --controller values

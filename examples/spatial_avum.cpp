@@ -27,6 +27,7 @@
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
 
+#include "cli_checks.hpp"
 #include "plot_scripts.hpp"
 #include "slosh/core/files.hpp"
 #include "slosh/core/signals.hpp"
@@ -82,28 +83,6 @@ std::string default_out() {
   const char* env = std::getenv("SLOSH_RESULTS_DIR");
   const std::string base = (env != nullptr && *env != '\0') ? env : "results";
   return (fs::path(base) / "spatial_avum").string();
-}
-
-/// CLI11 check: a finite number in (lo, hi] (or [lo, hi] when !lo_open).
-CLI::Validator in_range(double lo, double hi, bool lo_open = true) {
-  std::ostringstream d;
-  d << "NUMBER " << (lo_open ? "> " : ">= ") << lo << " and <= " << hi;
-  return CLI::Validator(
-      [=](std::string& s) -> std::string {
-        double v = 0.0;
-        std::size_t pos = 0;
-        try {
-          v = std::stod(s, &pos);
-        } catch (const std::exception&) {
-          return "'" + s + "' is not a number";
-        }
-        if (pos != s.size() || std::isnan(v)) return "'" + s + "' is not a number";
-        if ((lo_open ? !(v > lo) : !(v >= lo)) || !(v <= hi))
-          return "value " + s + " must be " + (lo_open ? "> " : ">= ") + fmt(lo, 10) +
-                 " and <= " + fmt(hi, 10);
-        return {};
-      },
-      d.str());
 }
 
 /// Open loop: no gimbal deflection, no moment.
@@ -558,35 +537,35 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--t-end", o.t_end, "final time [s] (the burn time is 660 s)")
       ->capture_default_str()
-      ->check(in_range(0.0, 1e5));
+      ->check(slosh::examples::finite_number(0.0, 1e5, true));
   app.add_option("--dt", o.dt, "output spacing after t = 60 s [s] (before: every min(dt, 0.05 s))")
       ->capture_default_str()
-      ->check(in_range(1e-4, 1e4, false));
+      ->check(slosh::examples::finite_number(1e-4, 1e4, false));
   app.add_option("--rtol", o.rtol, "CVODE relative tolerance")
       ->capture_default_str()
-      ->check(in_range(0.0, 1.0));
+      ->check(slosh::examples::finite_number(0.0, 1.0, true));
   app.add_option("--atol", o.atol, "CVODE absolute tolerance (state units)")
       ->capture_default_str()
-      ->check(in_range(0.0, 1.0));
+      ->check(slosh::examples::finite_number(0.0, 1.0, true));
   app.add_option("--omega", o.omega, "closed-loop rigid bandwidth of the pitch and yaw PD [rad/s]")
       ->capture_default_str()
-      ->check(in_range(0.0, 100.0));
+      ->check(slosh::examples::finite_number(0.0, 100.0, true));
   app.add_option("--zeta", o.zeta, "closed-loop rigid damping ratio of the pitch and yaw PD")
       ->capture_default_str()
-      ->check(in_range(0.0, 10.0, false));
+      ->check(slosh::examples::finite_number(0.0, 10.0, false));
   app.add_option("--roll-time-constant", o.roll_time,
                  "time constant of the roll-rate damping M_x = -k_roll w_x [s]")
       ->capture_default_str()
-      ->check(in_range(0.0, 1e5));
+      ->check(slosh::examples::finite_number(0.0, 1e5, true));
   app.add_option("--gimbal-limit", o.gimbal_deg,
                  "gimbal limit per axis and on the total deflection (cone) [deg]")
       ->capture_default_str()
-      ->check(in_range(0.0, 90.0));
+      ->check(slosh::examples::finite_number(0.0, 90.0, true));
   app.add_option("--slosh-zeta", o.slosh_zeta,
                  "damping ratio of every slosh mode (default Table 3.1's; the smooth wall alone "
                  "gives about 0.004)")
       ->capture_default_str()
-      ->check(in_range(0.0, 1.0, false));
+      ->check(slosh::examples::finite_number(0.0, 1.0, false));
   app.add_option("--fuel-tank", o.fuel_tank,
                  "shape of the UDMH tank: sphere R = 0.55 m (finite elements) or cylinder R = 0.5 "
                  "m (closed form)")

@@ -79,13 +79,13 @@ find_package(nlohmann_json 3 CONFIG QUIET)
 if(TARGET nlohmann_json::nlohmann_json)
   slosh_add_test(spatial_vehicle_test SOURCES spatial/spatial_vehicle_test.cpp
                  LIBS slosh::cvode nlohmann_json::nlohmann_json NO_PCH)
-  # Depletion of the spatial vehicle: the planar special case, jet damping, balances, burn-out.
-  slosh_add_test(spatial_depletion_test SOURCES spatial/spatial_depletion_test.cpp
-                 LIBS slosh::cvode NO_PCH)
 else()
   message(FATAL_ERROR "tests: the spatial vehicle's JSON tests need nlohmann-json "
                       "(apt-get install nlohmann-json3-dev; scripts/install-deps.sh installs it)")
 endif()
+# Depletion of the spatial vehicle: the planar special case, jet damping, balances, burn-out.
+slosh_add_test(spatial_depletion_test SOURCES spatial/spatial_depletion_test.cpp
+               LIBS slosh::cvode NO_PCH)
 get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME element_contract.message
          COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"

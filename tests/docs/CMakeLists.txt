@@ -55,14 +55,23 @@ get_target_property(_snip_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 get_target_property(_snip_sundials_inc SUNDIALS::cvodes INTERFACE_INCLUDE_DIRECTORIES)
 set(_snip_inc "-I${PROJECT_SOURCE_DIR}/include")
 foreach(_d IN LISTS _snip_eigen_inc _snip_sundials_inc)
-  list(APPEND _snip_inc "-isystem" "${_d}")
+  if(_d)  # (Debian's SUNDIALS targets carry no include directory: its headers are in /usr/include)
+    list(APPEND _snip_inc "-isystem" "${_d}")
+  endif()
 endforeach()
 if(CMAKE_CXX_FLAGS MATCHES "sanitize")
   set(SLOSH_DOC_SNIPPETS_ALONE "")
 endif()
+# The consumer tests' compiler (clang++ when installed, tests/consumer/CMakeLists.txt): its front
+# end takes these in about 55 % of GCC 12's time (docs/development.md), and it is a second
+# compiler for the snippets.
+set(_snip_cxx "${CMAKE_CXX_COMPILER}")
+if(SLOSH_CONSUMER_CXX)
+  set(_snip_cxx "${SLOSH_CONSUMER_CXX}")
+endif()
 foreach(_id IN LISTS SLOSH_DOC_SNIPPETS_ALONE)
   add_test(NAME docs.snippets.alone.${_id}
-           COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only -DSLOSH_SEPARATE_COMPILATION
+           COMMAND "${_snip_cxx}" -std=c++20 -fsyntax-only -DSLOSH_SEPARATE_COMPILATION
                    -Wall -Wextra -Wpedantic -Wshadow -Werror ${_snip_inc}
                    "${CMAKE_CURRENT_BINARY_DIR}/alone/${_id}.cpp")
   set_tests_properties(docs.snippets.alone.${_id} PROPERTIES TIMEOUT 120)

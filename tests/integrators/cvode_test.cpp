@@ -413,6 +413,62 @@ TEST(cvode, RhsExceptionThroughSimulateCollectKeepsNesting) {
   }
 }
 
+// A RecoverableError (e.g. a trial state beyond a coordinate chart's limit) makes CVODE retry
+// with a smaller step: refused once past t = 1, the run goes on and stays accurate.
+struct RefusesOnceAfterOne {
+  mutable int refusals = 0;
+  [[nodiscard]] Eigen::Index size() const { return 2; }
+  void rhs(double t, ConstRef x, OutRef xdot) const {
+    if (t > 1.0 && refusals == 0) {
+      ++refusals;
+      throw slosh::RecoverableError("trial state refused");
+    }
+    xdot[0] = x[1];
+    xdot[1] = -x[0];
+  }
+};
+
+TEST(cvode, RecoverableRhsErrorIsRetriedWithASmallerStep) {
+  const RefusesOnceAfterOne p;
+  const CvodeOptions opts{.rtol = 1e-10, .atol = 1e-12, .stop_time = 3.0};
+  const slosh::Trajectory tr = slosh::simulate_collect(p, 0.0, initial(), opts);
+  EXPECT_EQ(p.refusals, 1);
+  ASSERT_EQ(tr.t.back(), 3.0);
+  // x = cos t (initial() is (1, 0)), to the tolerance's scale.
+  EXPECT_NEAR(tr.x.back()(0), std::cos(3.0), 1e-8);
+  EXPECT_NEAR(tr.x.back()(1), -std::sin(3.0), 1e-8);
+}
+
+// When no smaller step avoids it (the solution itself reaches the refused region), the run
+// fails, naming the error (nested), instead of creeping towards the wall until max_steps: CVODE
+// gives up after repeated recoverable failures in one step (CV_REPTD_RHSFUNC_ERR), or slosh does
+// after 20 failures ever closer to one time (CV_RHSFUNC_FAIL).
+struct RefusesAfterOne {
+  [[nodiscard]] Eigen::Index size() const { return 2; }
+  void rhs(double t, ConstRef x, OutRef xdot) const {
+    if (t > 1.0) throw slosh::RecoverableError("state beyond the chart");
+    xdot[0] = x[1];
+    xdot[1] = -x[0];
+  }
+};
+
+TEST(cvode, PersistentRecoverableErrorFailsNamingIt) {
+  const RefusesAfterOne p;
+  try {
+    (void)slosh::simulate_collect(p, 0.0, initial(), CvodeOptions{.stop_time = 3.0});
+    FAIL() << "expected IntegrationFailure";
+  } catch (const IntegrationFailure& e) {
+    const std::string what = e.what();
+    EXPECT_TRUE(e.flag() == CV_REPTD_RHSFUNC_ERR || e.flag() == CV_RHSFUNC_FAIL) << what;
+    EXPECT_LT(e.steps(), 1000) << what;
+    for (const char* part : {"recoverable failures", "state beyond the chart", "t = 1"})
+      EXPECT_NE(what.find(part), std::string::npos) << what;
+    EXPECT_THROW(std::rethrow_if_nested(e), slosh::RecoverableError);
+    ASSERT_FALSE(e.partial().t.empty());
+    EXPECT_LE(e.partial().t.back(), 1.0 + 1e-12);
+  }
+}
+
 TEST(cvode, ObserverExceptionPropagatesUnchanged) {
   const Oscillator p;
   Cvode cvode(p, 0.0, initial(), CvodeOptions{.stop_time = 1.0});

@@ -19,6 +19,7 @@
 
 #include "../support/expect_invalid.hpp"
 
+#include "slosh/core/dual.hpp"
 #include "slosh/cvode.hpp"
 #include "slosh/models/presets.hpp"
 #include "slosh/spatial.hpp"
@@ -155,25 +156,58 @@ TEST(SpatialDepletion, PlanarSpecialCase) {
   expect_planar_special_case<PendulumElement>(ElementKind::SphericalPendulum);
 }
 
-// No flow: the depleting vehicle is the constant-mass vehicle at its liquid masses, bit for bit.
+// No flow: the depleting vehicle is the constant-mass vehicle at its liquid masses, bit for bit
+// (a tank that does not drain included, its elements last); each draining tank's elements are
+// its own table's modes at its own mass. With flow but no jet damping the vehicle's rows are
+// still the constant-mass vehicle's.
 TEST(SpatialDepletion, ZeroFlowIsTheConstantMassVehicle) {
-  const DepletingVehicle dv = three_tank_vehicle(0.0, 0.0);
+  Tank helium;  // a tank that does not drain: one explicit spherical pendulum
+  helium.name = "helium";
+  helium.centre = Eigen::Vector3d(0.6, 0.0, -0.3);
+  helium.fixed.m0 = 20.0;
+  helium.elements.push_back(Element::make_pendulum({5.0, 0.0, 0.2, 0.5, {0.1, 0.0, 0.0}}));
+  const auto vehicle = [&](double qf, double qo, bool jet) {
+    DepletingVehicle three = three_tank_vehicle(qf, qo);
+    DepletionOptions o;
+    o.jet_damping = jet;
+    return DepletingVehicle(three.dry_body(), three.tanks(), {helium}, o);
+  };
   std::mt19937 rng(3);
-  for (int trial = 0; trial < 5; ++trial) {
-    const Eigen::VectorXd m =
-        masses(kM0 * (0.3 + 0.15 * trial), kMo * (0.9 - 0.15 * trial), kMo * (0.4 + 0.1 * trial));
-    const Eigen::VectorXd x = state_3d(dv, m, rng);
-    const Vehicle v = dv.vehicle_at(m);
-    const Inputs<double> u{0.02, -0.01, Eigen::Vector3d(5.0, -20.0, 30.0)};
-    Eigen::VectorXd d(dv.state_size()), dc(v.state_size());
-    dv.derivative(1.0, x, u, d);
-    v.derivative(x.head(v.state_size()), u, dc);
-    for (Eigen::Index i = 0; i < v.state_size(); ++i) EXPECT_EQ(d(i), dc(i)) << i;
-    for (Eigen::Index i = 0; i < 3; ++i) EXPECT_EQ(d(dv.mass_index(i)), 0.0);
-    EXPECT_EQ(dv.energy(x), v.energy(x.head(v.state_size())));
-    EXPECT_EQ(dv.power(1.0, x, u), v.power(x.head(v.state_size()), u));
-    // The mass sum rule: the vehicle's mass is the dry mass and the liquids.
-    EXPECT_NEAR(v.mass(), dv.dry_body().m + m.sum(), 1e-9 * v.mass());
+  for (const bool flowing : {false, true}) {
+    const DepletingVehicle dv = flowing ? vehicle(0.6, 0.3, false) : vehicle(0.0, 0.0, true);
+    ASSERT_EQ(dv.element_count(), 5);
+    EXPECT_EQ(dv.layout().name(dv.mass_index(2)), "m_F_ox_b");
+    for (int trial = 0; trial < 4; ++trial) {
+      const Eigen::VectorXd m =
+          masses(kM0 * (0.3 + 0.15 * trial), kMo * (0.9 - 0.15 * trial), kMo * (0.4 + 0.1 * trial));
+      const Eigen::VectorXd x = state_3d(dv, m, rng);
+      const Vehicle v = dv.vehicle_at(m);
+      const Inputs<double> u{0.02, -0.01, Eigen::Vector3d(5.0, -20.0, 30.0)};
+      Eigen::VectorXd d(dv.state_size()), dc(v.state_size());
+      dv.derivative(1.0, x, u, d);
+      const auto xv = x.head(v.state_size());
+      v.derivative(xv, u, dc);
+      for (Eigen::Index i = 0; i < v.state_size(); ++i) EXPECT_EQ(d(i), dc(i)) << i;
+      EXPECT_EQ(d(dv.mass_index(0)), flowing ? -0.6 : 0.0);
+      EXPECT_EQ(d(dv.mass_index(2)), flowing ? -0.3 : 0.0);
+      EXPECT_EQ(dv.energy(x), v.energy(xv));
+      EXPECT_EQ(dv.momentum(x).angular_inertial, v.momentum(xv).angular_inertial);
+      if (!flowing) {
+        EXPECT_EQ(dv.power(1.0, x, u), v.power(xv, u));
+      }
+      // The mass sum rule: the vehicle's mass is the dry mass, the liquids and the helium tank.
+      EXPECT_NEAR(v.mass(), dv.dry_body().m + m.sum() + 25.0, 1e-9 * v.mass());
+      // Each draining tank's elements are its table's modes at its own liquid mass.
+      Eigen::Index k = 0;
+      for (std::size_t t = 0; t < dv.tanks().size(); ++t)
+        for (int n = 0; n < dv.tanks()[t].table.mode_count(); ++n, ++k) {
+          EXPECT_EQ(v.element(k).mass(),
+                    dv.tanks()[t].table.mode(n, m(static_cast<Eigen::Index>(t))).mass)
+              << "tank " << t << " mode " << n;
+          EXPECT_EQ(v.tank_of(k), static_cast<Eigen::Index>(t));
+        }
+      EXPECT_EQ(v.element(k).mass(), 5.0);  // the helium tank's pendulum, last
+    }
   }
 }
 
@@ -238,21 +272,89 @@ TEST(SpatialDepletion, PowerIsTheRateOfEnergy) {
   for (const bool jet : {true, false}) {
     DepletionOptions o;
     o.jet_damping = jet;
-    const DepletingVehicle dv = three_tank_vehicle(PropellantFlow::constant(2.0),
-                                                   PropellantFlow::constant(1.2),
-                                                   PropellantFlow::constant(0.7), o);
-    for (int trial = 0; trial < 5; ++trial) {
-      const Eigen::VectorXd x = state_3d(
-          dv, masses(kM0 * (0.3 + 0.15 * trial), kMo * (0.8 - 0.1 * trial), kMo * 0.5), rng);
-      const Inputs<double> u{0.01 * trial, -0.005 * trial, Eigen::Vector3d(3.0, 40.0, -25.0)};
+    const DepletingVehicle dv =
+        three_tank_vehicle(PropellantFlow::constant(2.0), PropellantFlow::constant(1.2),
+                           PropellantFlow::constant(0.7), o);
+    for (int trial = 0; trial < 6; ++trial) {
+      // Half the states fly at 3000 m/s with gimbal deflections (the thrust's power and the
+      // leaving mass's term, 1e7 W, dominate); half turn fast at rest with the gimbal centred, so
+      // that the jet damping's power (0.02 to 0.4 W here) stands far above the tolerance.
+      const bool spinning = trial % 2 == 1;
+      Eigen::VectorXd x = state_3d(
+          dv, masses(kM0 * (0.3 + 0.12 * trial), kMo * (0.8 - 0.1 * trial), kMo * 0.5), rng);
+      if (spinning) {
+        x.segment<3>(0).setZero();
+        x.segment<3>(3) *= 10.0;
+      }
+      const Inputs<double> u =
+          spinning
+              ? Inputs<double>{0.0, 0.0, Eigen::Vector3d(3.0, 40.0, -25.0)}
+              : Inputs<double>{0.01 * trial, -0.005 * trial, Eigen::Vector3d(3.0, 40.0, -25.0)};
       Eigen::VectorXd f(dv.state_size());
       dv.derivative(1.0, x, u, f);
       const double dt = 1e-4;
       const double dEdt =
           (dv.energy(Eigen::VectorXd(x + dt * f)) - dv.energy(Eigen::VectorXd(x - dt * f))) /
           (2 * dt);
-      EXPECT_NEAR(dv.power(1.0, x, u), dEdt, 1e-5 * std::abs(dEdt) + 1e-3) << "jet " << jet;
+      const double tol = 1e-6 * std::abs(dEdt) + 1e-4;
+      EXPECT_NEAR(dv.power(1.0, x, u), dEdt, tol) << "jet " << jet;
+      if (jet && spinning) {  // the jet's share is far above the tolerance: a wrong one fails
+        Eigen::Matrix<double, 6, 1> nu;
+        nu << x.segment<3>(0), x.segment<3>(3);
+        const Eigen::Vector3d w = x.segment<3>(3);
+        EXPECT_GT(std::abs(dv.jet_damping_forces<double>(1.0, w, dv.liquid_masses(x)).dot(nu)),
+                  100.0 * tol);
+      }
     }
+  }
+}
+
+// The derivative accepts slosh::Dual states (AD Jacobians of the vehicle's part, the fuel
+// parameters constant within an evaluation): equal to central differences over the vehicle's
+// columns, jet damping included; the liquid masses' rows are constant (-q).
+TEST(SpatialDepletion, AutomaticDifferentiationJacobianEqualsFiniteDifferences) {
+  DepletingTank fuel("fuel", Eigen::Vector3d(kXBottom, 0.0, 0.0), fuel_table(),
+                     PropellantFlow::constant(0.8));
+  fuel.zeta = {0.02};
+  DepletingTank ox("ox", Eigen::Vector3d(-0.2, 0.45, 0.0), oxidizer_table(),
+                   PropellantFlow::constant(0.4), ElementKind::SpringMass2D);
+  const DepletingVehicle dv(from_planar(planar_dry(), 150.0), {fuel, ox});
+  constexpr int kN = 24;
+  ASSERT_EQ(dv.state_size(), kN);
+  std::mt19937 rng(8);
+  const Eigen::VectorXd x = [&] {
+    std::uniform_real_distribution<double> un(-1.0, 1.0);
+    const Eigen::VectorXd m = Eigen::Vector2d(0.6 * kM0, 0.5 * kMo);
+    Eigen::VectorXd v = dv.vehicle_at(m).rest_state(quaternion_from_euler(0.1, 0.05, -0.03));
+    v.segment<3>(0) << 3000.0, 20.0, 150.0;
+    v.segment<3>(3) << 0.05, 0.02, -0.03;
+    for (Eigen::Index i = 10; i < v.size(); ++i) v(i) = 0.05 * un(rng);
+    return dv.initial_state(v, m);
+  }();
+  const Inputs<double> u{0.02, -0.01, Eigen::Vector3d(3.0, 20.0, -10.0)};
+  using D = slosh::Dual<kN>;
+  Eigen::Matrix<D, Eigen::Dynamic, 1> xa(kN), xda(kN);
+  for (Eigen::Index i = 0; i < kN; ++i) xa(i) = D::variable(x(i), static_cast<int>(i));
+  dv.derivative(4.0, xa, u, xda);
+  const Eigen::Index nv = dv.vehicle_state_size();
+  double worst = 0.0, largest = 0.0;
+  for (Eigen::Index j = 0; j < nv; ++j) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x(j)));
+    Eigen::VectorXd xp = x, xm = x, fp(kN), fm(kN);
+    xp(j) += h;
+    xm(j) -= h;
+    dv.derivative(4.0, xp, u, fp);
+    dv.derivative(4.0, xm, u, fm);
+    const Eigen::VectorXd fd = (fp - fm) / (2.0 * h);
+    for (Eigen::Index i = 0; i < kN; ++i) {
+      worst = std::max(worst, std::abs(xda(i).derivatives()(j) - fd(i)));
+      largest = std::max(largest, std::abs(fd(i)));
+    }
+  }
+  EXPECT_LT(worst, 1e-6 * largest);
+  for (Eigen::Index i = nv; i < kN; ++i) {
+    EXPECT_DOUBLE_EQ(xda(i).value(), i == nv ? -0.8 : -0.4);
+    EXPECT_EQ(xda(i).derivatives().cwiseAbs().maxCoeff(), 0.0);
   }
 }
 
@@ -320,7 +422,7 @@ TEST(SpatialDepletion, MassAndEnergyBalanceOverA3DBurn) {
 // The engine shuts down when the first propellant is gone: the oxidizer's flow empties it at
 // t = (m_0 - residual) / q, before the fuel; the run ends there and names that tank.
 TEST(SpatialDepletion, BurnOutEndsTheRunAtTheFirstEmptyTank) {
-  const double qo = 0.6;
+  const double qo = 3.0;  // empties the 277 kg in about 90 s
   const DepletingVehicle dv = three_tank_vehicle(
       PropellantFlow::constant(0.3), PropellantFlow::constant(0.3), PropellantFlow::constant(qo));
   const double expected = (kMo - dv.residual_mass(2)) / qo;
@@ -419,7 +521,37 @@ TEST(SpatialDepletion, BadInputIsRefusedByName) {
         (void)DepletingVehicle(dry, {t});
       },
       {"tanks[0] (fuel).table", "baffle"});
+  expect_invalid(
+      [&] {
+        RigidBody b = dry;
+        b.m = -1.0;
+        (void)DepletingVehicle(b, {tank()});
+      },
+      {"body.m", "-1"});
+  expect_invalid(
+      [&] {
+        Tank bad_fixed;
+        bad_fixed.fixed.m0 = -3.0;
+        (void)DepletingVehicle(dry, {tank()}, {bad_fixed});
+      },
+      {"fixed_tanks[0].fixed.m0", "-3"});
+  expect_invalid(
+      [&] {
+        (void)DepletingVehicle(dry, {tank(), tank()});
+      },
+      {"tanks[1].name", "fuel", "must differ"});
   const DepletingVehicle dv(dry, {tank()});
+  expect_invalid(
+      [&] {
+        const Eigen::VectorXd x0 =
+            dv.initial_state(dv.vehicle_at(dv.full_masses()).rest_state(),
+                             Eigen::VectorXd::Constant(1, dv.residual_mass(0)));
+        SimulationOptions o;
+        o.cvode.stop_time = 10.0;
+        (void)simulate(
+            dv, [](double, const auto&) { return Inputs<double>{}; }, x0, o);
+      },
+      {"m_F of tank fuel", "residual mass"});
   expect_invalid(
       [&] {
         (void)dv.initial_state(dv.vehicle_at(dv.full_masses()).rest_state(),

@@ -69,6 +69,7 @@
 #include "slosh/campaign/campaign.hpp"
 #include "slosh/campaign/dispersion.hpp"
 #include "slosh/core/errors.hpp"
+#include "slosh/core/files.hpp"
 
 namespace slosh::campaign {
 
@@ -414,16 +415,7 @@ auto with_source(const std::string& source, F&& body) -> decltype(body()) {
 /// Reads and parses a campaign file; as parse_campaign_json() with the file name as source.
 /// @throws std::invalid_argument also when the file cannot be read.
 [[nodiscard]] inline CampaignFile read_campaign_file(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path))
-    throw std::invalid_argument(
-        source + ": cannot read the campaign file (" +
-        (std::filesystem::exists(path) ? "not a readable file" : "no such file") + ")");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw std::invalid_argument(source + ": read error");
-  return parse_campaign_json(text.str(), source);
+  return parse_campaign_json(read_text_file(path, "campaign file"), path.string());
 }
 
 /// Resolves the file's dispersions against a scenario: parameter names must be the scenario's,

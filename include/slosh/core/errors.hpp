@@ -19,6 +19,18 @@ class NumericalError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A NumericalError from which an integrator may recover: the right-hand side (or Jacobian)
+/// cannot be evaluated at this state, which may be one of the integrator's trial states rather
+/// than the solution (e.g. a coordinate chart's limit, spatial::kMaxPhi). slosh's CVODE stepper
+/// reports it to CVODE as a recoverable failure, so CVODE retries with a smaller step; when no
+/// smaller step avoids it, the run fails (CV_REPTD_RHSFUNC_ERR, or CV_RHSFUNC_FAIL after 20
+/// failures ever closer to one time: the solution itself reached what it refuses) with this
+/// error's message and the error nested in the IntegrationError.
+class RecoverableError : public NumericalError {
+ public:
+  using NumericalError::NumericalError;
+};
+
 namespace detail {
 
 /// The shortest decimal form that reads back to the same double (std::to_chars), so that a

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -36,6 +37,22 @@ namespace slosh {
 /// library's example programs call it at the start of main(); call it in yours if you want
 /// the same. Replaces any handler installed before for these signals.
 inline void remove_temporaries_on_signals() { install_signal_handlers(); }
+
+/// The whole text of the file `path`, read as bytes. Throws std::invalid_argument
+/// "<path>: cannot read the <what> (no such file)" (or "(not a readable file)", e.g. a
+/// directory), or "<path>: read error" when reading fails midway.
+inline std::string read_text_file(const std::filesystem::path& path, std::string_view what) {
+  const std::string source = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in || std::filesystem::is_directory(path))
+    throw std::invalid_argument(
+        source + ": cannot read the " + std::string(what) + " (" +
+        (std::filesystem::exists(path) ? "not a readable file" : "no such file") + ")");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::invalid_argument(source + ": read error");
+  return text.str();
+}
 
 /// Writes `text` to `path` through the temporary `path.tmp` in the same directory, renamed at
 /// the end: the file is then either complete or absent. A failed write (disk full, no such

@@ -5,6 +5,7 @@
 // SUNDIALS return flags.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <iomanip>
@@ -15,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "slosh/core/errors.hpp"
 #include "slosh/cvode/sundials.hpp"
 #include "slosh/ode/problem.hpp"
 #include "slosh/ode/result.hpp"
@@ -65,6 +67,11 @@ struct CvodeCoreBase {
   Eigen::Index fault_rows = 0;  ///< rows of the Jacobian matrix a NonFiniteJacobian indexes
   double fault_value = 0.0;
   std::exception_ptr fault_exception;
+  /// The last RecoverableError a callback threw (CVODE was told to retry) and its time.
+  std::exception_ptr recoverable_exception;
+  double recoverable_t = 0.0;
+  long recoverable_count = 0;
+  int recoverable_stuck = 0;  ///< consecutive recoverable failures at one time
   std::string cvode_message;  ///< Last CVODE error message (captured by the error handler).
   long warnings = 0;
   std::vector<int> rootsfound;  ///< Buffer for CVodeGetRootInfo (length num_roots).
@@ -111,7 +118,47 @@ struct CvodeCoreBase {
   void clear_fault() noexcept {
     fault = CallbackFault::None;
     fault_exception = nullptr;
+    recoverable_exception = nullptr;
+    recoverable_count = 0;
+    recoverable_stuck = 0;
     cvode_message.clear();
+  }
+
+  /// The diagnosis of a run that CVODE gave up after recoverable callback failures (`flag` its
+  /// return flag): the last RecoverableError's message, or empty when none applies.
+  [[nodiscard]] std::string recoverable_reason(int flag) const {
+    if (fault != CallbackFault::None || !recoverable_exception) return {};
+    if (flag != CV_FIRST_RHSFUNC_ERR && flag != CV_REPTD_RHSFUNC_ERR &&
+        flag != CV_UNREC_RHSFUNC_ERR && flag != CV_LSETUP_FAIL && flag != CV_CONV_FAILURE)
+      return {};
+    std::ostringstream os;
+    os << std::setprecision(12) << "the right-hand side could not be evaluated at the trial "
+       << "states of a smaller step either (" << recoverable_count
+       << " recoverable failures, the last at t = " << recoverable_t << " s";
+    try {
+      std::rethrow_exception(recoverable_exception);
+    } catch (const std::exception& e) {
+      os << ": " << e.what();
+    } catch (...) {
+    }
+    os << ")";
+    if (!cvode_message.empty()) os << " [CVODE: " << cvode_message << "]";
+    return os.str();
+  }
+
+  /// Records a RecoverableError at t; returns false when CVODE is stuck against it: the last
+  /// kMaxStuck failures came ever closer to one time (within 1e-10 of it, relative), the
+  /// solution itself having reached what the error refuses, so that retrying would only creep
+  /// towards it with vanishing steps (until max_steps).
+  bool record_recoverable(double t) noexcept {
+    constexpr int kMaxStuck = 20;
+    const bool near =
+        recoverable_count > 0 && std::abs(t - recoverable_t) <= 1e-10 * std::max(1.0, std::abs(t));
+    recoverable_stuck = near ? recoverable_stuck + 1 : 0;
+    recoverable_exception = std::current_exception();
+    recoverable_t = t;
+    ++recoverable_count;
+    return recoverable_stuck < kMaxStuck;
   }
 
   /// The diagnosis of the last callback failure, or CVODE's last error message.
@@ -137,7 +184,12 @@ struct CvodeCoreBase {
            << fault_index << " (q[" << fault_index << "] = " << fault_value << ")";
         break;
       case CallbackFault::Exception: {
-        os << "a problem callback threw at t = " << fault_t << " s";
+        if (recoverable_exception && recoverable_exception == fault_exception)
+          os << "the right-hand side could not be evaluated at states ever closer to t = "
+             << fault_t << " s (" << recoverable_count
+             << " recoverable failures, the solution itself reaching what it refuses)";
+        else
+          os << "a problem callback threw at t = " << fault_t << " s";
         try {
           std::rethrow_exception(fault_exception);
         } catch (const std::exception& e) {
@@ -227,6 +279,10 @@ struct CvodeCore : CvodeCoreBase {
         }
       }
       self->problem->rhs(t, x, xdot);
+    } catch (const slosh::RecoverableError&) {
+      if (self->record_recoverable(t)) return 1;  // CVODE retries with a smaller step
+      self->record_exception(t);                  // stuck against it: give up
+      return -1;
     } catch (...) {
       self->record_exception(t);
       return -1;
@@ -249,6 +305,10 @@ struct CvodeCore : CvodeCoreBase {
       Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>> J(data, self->n, self->n,
                                                              Eigen::OuterStride<>(rows));
       self->problem->jacobian(t, x, J);  // column-major, like SUNDIALS
+    } catch (const slosh::RecoverableError&) {
+      if (self->record_recoverable(t)) return 1;  // CVODE retries the step with a smaller one
+      self->record_exception(t);                  // stuck against it: give up
+      return -1;
     } catch (...) {
       self->record_exception(t);
       return -1;

@@ -483,9 +483,12 @@ class Cvode {
       c.q.setZero();
       t_ = origin_;
     }
-    std::string reason = c.reason();
-    std::exception_ptr cause =
-        c.fault == detail::CallbackFault::Exception ? c.fault_exception : nullptr;
+    std::string reason = c.recoverable_reason(flag);
+    std::exception_ptr cause = reason.empty() ? nullptr : c.recoverable_exception;
+    if (reason.empty()) {
+      reason = c.reason();
+      cause = c.fault == detail::CallbackFault::Exception ? c.fault_exception : nullptr;
+    }
     detail::throw_integration_error(
         IntegrationError(flag, detail::cvode_flag_name(flag), t_, steps, std::move(reason), cause));
   }

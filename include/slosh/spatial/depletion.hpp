@@ -204,9 +204,7 @@ class DepletingVehicle {
   /// The constant-mass vehicle at liquid masses m [kg] (one per draining tank, each inside its
   /// table), validated: its elements in this vehicle's order.
   Vehicle vehicle_at(const Eigen::VectorXd& m) const {
-    if (m.size() != tank_count())
-      throw_invalid("liquid_masses.size()", static_cast<double>(m.size()),
-                    "must equal the number of draining tanks " + std::to_string(tank_count()));
+    check_masses_size(m.size());
     for (Eigen::Index i = 0; i < tank_count(); ++i) {
       const tanks::PropellantTable& t = tanks_[static_cast<std::size_t>(i)].table;
       require_finite("liquid_masses[" + std::to_string(i) + "]", m(i));
@@ -220,49 +218,33 @@ class DepletingVehicle {
     return vehicle_with(m);
   }
 
-  /// The axial acceleration a = F / M at liquid masses m [m/s^2] (what the springs follow).
+  /// The axial acceleration a = F / M at liquid masses m [m/s^2] (what the draining tanks'
+  /// springs follow; the fixed tanks' springs keep the stiffness they were given).
   double acceleration(const Eigen::VectorXd& m) const { return body_.F / total_mass(m); }
-  /// Total mass at liquid masses m [kg]: dry, liquids and the fixed tanks.
-  double total_mass(const Eigen::VectorXd& m) const { return fixed_tank_mass_ + body_.m + m.sum(); }
+  /// Total mass at liquid masses m (one per draining tank) [kg]: dry, liquids and the fixed
+  /// tanks.
+  double total_mass(const Eigen::VectorXd& m) const {
+    check_masses_size(m.size());
+    return fixed_tank_mass_ + body_.m + m.sum();
+  }
 
   /// The generalized jet-damping force on the rigid speeds [v, w] at body angular velocity w
-  /// [rad/s] and time t, liquid masses m (model masses, inside the tables' reach): for every
-  /// draining tank with flow q, the stream from its free surface (bottom + h(m) along x) down
-  /// its axis to the bottom and straight on to the engine point, F = -2 q w x (r_end - r_start)
-  /// and M = -2 q sum over the two segments of r_mid x (w x d) (docs/theory-spatial.md section
-  /// 8; the planar (0, -2 q w (x_s - x_e), q w (x_s^2 - x_e^2)) for a tank on the axis).
+  /// [rad/s] and time t, liquid masses m (one per draining tank; clamped to each table): for
+  /// every draining tank with flow q, the stream from its free surface (bottom + h(m) along x)
+  /// down its axis to the bottom and straight on to the engine point, F = -2 q w x (r_end -
+  /// r_start) and M = -2 q sum over the two segments of r_mid x (w x d) (docs/theory-spatial.md
+  /// section 8; the planar (0, -2 q w (x_s - x_e), q w (x_s^2 - x_e^2)) for a tank and an engine
+  /// on the axis). Zero with DepletionOptions::jet_damping off.
   template <class T, class M>
   Eigen::Matrix<T, 6, 1> jet_damping_forces(double t, const detail::V3<T>& w,
                                             const Eigen::MatrixBase<M>& m) const {
-    Eigen::Matrix<T, 6, 1> tau = Eigen::Matrix<T, 6, 1>::Constant(w(0) * 0.0);
-    if (!options_.jet_damping) return tau;
-    for (std::size_t i = 0; i < tanks_.size(); ++i) {
-      const DepletingTank& tk = tanks_[i];
-      const double q = flow_rate(i, t);
-      if (q == 0.0) continue;
-      const tanks::PropellantTable& tb = tk.table;
-      const double mi = std::clamp(static_cast<double>(m(static_cast<Eigen::Index>(i))),
-                                   tb.min_mass(), tb.max_mass());
-      const Eigen::Vector3d rs = tk.bottom + Eigen::Vector3d(tb.height(mi), 0.0, 0.0);
-      const Eigen::Vector3d rb = tk.bottom, re = body_.engine;
-      const Eigen::Vector3d d1 = rb - rs, d2 = re - rb;
-      const detail::V3<T> f = -2.0 * q * w.cross((re - rs).template cast<T>());
-      const detail::V3<T> mm = -2.0 * q *
-                               (Eigen::Vector3d(0.5 * (rs + rb))
-                                    .template cast<T>()
-                                    .cross(w.cross(d1.template cast<T>())) +
-                                Eigen::Vector3d(0.5 * (rb + re))
-                                    .template cast<T>()
-                                    .cross(w.cross(d2.template cast<T>())));
-      tau.template head<3>() += f;
-      tau.template tail<3>() += mm;
-    }
-    return tau;
+    check_masses_size(m.size());
+    return jet_forces(w, m, flows(t));
   }
 
   /// xdot = f(t, x, u) (see the class comment); templated on the state's scalar (double or an
   /// AD scalar, the liquid masses' derivatives then constant). Throws NumericalError for a
-  /// non-finite liquid mass or flow, or a pendulum at the chart's limit.
+  /// non-finite liquid mass or flow, RecoverableError for a pendulum at the chart's limit.
   template <class DX, class S, class DXD>
   void derivative(double t, const Eigen::MatrixBase<DX>& x, const Inputs<S>& u,
                   const Eigen::MatrixBase<DXD>& xdot_out) const {
@@ -273,21 +255,21 @@ class DepletingVehicle {
                     static_cast<double>(x.size() != state_size() ? x.size() : xdot.size()),
                     "must equal the state size " + std::to_string(state_size()));
     const Eigen::Index n = vehicle_state_size();
-    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTanks, 1> m(tank_count());
+    MassVector m(tank_count());
     for (Eigen::Index i = 0; i < tank_count(); ++i)
       m(i) = model_mass(static_cast<std::size_t>(i), detail::value_of(x(n + i)), t);
+    const MassVector q = flows(t);
     detail::Assembly a;
     assemble(m, a);
-    const auto jet = [&](const detail::V3<T>& /*v*/, const detail::V3<T>& w) {
-      return jet_damping_forces<T>(t, w, m);
-    };
-    if (options_.jet_damping && any_flow(t)) {
+    if (options_.jet_damping && q.maxCoeff() > 0.0) {
+      const auto jet = [&](const detail::V3<T>& /*v*/, const detail::V3<T>& w) {
+        return jet_forces(w, m, q);
+      };
       detail::derivative(a, x.head(n), u, xdot.head(n), jet);
     } else {
       detail::derivative(a, x.head(n), u, xdot.head(n));
     }
-    for (Eigen::Index i = 0; i < tank_count(); ++i)
-      xdot(n + i) = x(n + i) * 0.0 - flow_rate(static_cast<std::size_t>(i), t);
+    for (Eigen::Index i = 0; i < tank_count(); ++i) xdot(n + i) = x(n + i) * 0.0 - q(i);
   }
 
   /// Mechanical energy [J] of the vehicle at its current liquid masses.
@@ -312,10 +294,10 @@ class DepletingVehicle {
     const detail::V3<double> w = xv.segment<3>(Spatial::kW);
     Eigen::Matrix<double, 6, 1> nu;
     nu << xv.segment<3>(Spatial::kV), w;
-    double p = a.power(xv, u) + jet_damping_forces<double>(t, w, m).dot(nu);
+    const MassVector q = flows(t);
+    double p = a.power(xv, u) + jet_forces(w, m, q).dot(nu);
     for (Eigen::Index i = 0; i < tank_count(); ++i) {
-      const double q = flow_rate(static_cast<std::size_t>(i), t);
-      if (q == 0.0) continue;
+      if (q(i) == 0.0) continue;
       const double raw = x(n + i), dm = 1e-6 * std::max(std::abs(raw), 1.0);
       MassVector mp = m, mm = m;
       mp(i) = model_mass(static_cast<std::size_t>(i), raw + dm, t);
@@ -324,7 +306,7 @@ class DepletingVehicle {
       const double e_hi = a.energy(xv);
       assemble(mm, a);
       const double e_lo = a.energy(xv);
-      p -= q * (e_hi - e_lo) / (2.0 * dm);
+      p -= q(i) * (e_hi - e_lo) / (2.0 * dm);
     }
     return p;
   }
@@ -380,10 +362,47 @@ class DepletingVehicle {
       throw NumericalError("spatial::DepletingVehicle: tank " + tanks_[i].name + ": " + e.what());
     }
   }
-  bool any_flow(double t) const {
-    for (std::size_t i = 0; i < tanks_.size(); ++i)
-      if (flow_rate(i, t) != 0.0) return true;
-    return false;
+  // Every draining tank's flow at t.
+  MassVector flows(double t) const {
+    MassVector q(tank_count());
+    for (Eigen::Index i = 0; i < tank_count(); ++i)
+      q(i) = flow_rate(static_cast<std::size_t>(i), t);
+    return q;
+  }
+  void check_masses_size(Eigen::Index size) const {
+    if (size != tank_count())
+      throw_invalid("liquid_masses.size()", static_cast<double>(size),
+                    "must equal the number of draining tanks " + std::to_string(tank_count()));
+  }
+
+  // The jet-damping forces at flows q (jet_damping_forces).
+  template <class T, class M, class Q>
+  Eigen::Matrix<T, 6, 1> jet_forces(const detail::V3<T>& w, const Eigen::MatrixBase<M>& m,
+                                    const Eigen::MatrixBase<Q>& q) const {
+    Eigen::Matrix<T, 6, 1> tau = Eigen::Matrix<T, 6, 1>::Constant(w(0) * 0.0);
+    if (!options_.jet_damping) return tau;
+    for (std::size_t i = 0; i < tanks_.size(); ++i) {
+      const double qi = q(static_cast<Eigen::Index>(i));
+      if (qi == 0.0) continue;
+      const DepletingTank& tk = tanks_[i];
+      const tanks::PropellantTable& tb = tk.table;
+      const double mi = std::clamp(static_cast<double>(m(static_cast<Eigen::Index>(i))),
+                                   tb.min_mass(), tb.max_mass());
+      const Eigen::Vector3d rs = tk.bottom + Eigen::Vector3d(tb.height(mi), 0.0, 0.0);
+      const Eigen::Vector3d rb = tk.bottom, re = body_.engine;
+      const Eigen::Vector3d d1 = rb - rs, d2 = re - rb;
+      const detail::V3<T> f = -2.0 * qi * w.cross((re - rs).template cast<T>());
+      const detail::V3<T> mm = -2.0 * qi *
+                               (Eigen::Vector3d(0.5 * (rs + rb))
+                                    .template cast<T>()
+                                    .cross(w.cross(d1.template cast<T>())) +
+                                Eigen::Vector3d(0.5 * (rb + re))
+                                    .template cast<T>()
+                                    .cross(w.cross(d2.template cast<T>())));
+      tau.template head<3>() += f;
+      tau.template tail<3>() += mm;
+    }
+    return tau;
   }
 
   double model_mass(std::size_t i, double m, double t) const {
@@ -491,11 +510,27 @@ class DepletingVehicle {
     if (tanks_.size() > static_cast<std::size_t>(kMaxTanks))
       throw_invalid("tanks.size()", static_cast<double>(tanks_.size()),
                     "must be <= " + std::to_string(kMaxTanks));
+    // The dry body and the tanks that do not drain, alone first: their errors name their own
+    // fields (body.*, fixed_tanks[j].*), not a table's sample.
+    try {
+      (void)Vehicle(body_, fixed_tanks_);
+    } catch (const std::invalid_argument& e) {
+      std::string what = e.what();
+      if (what.compare(0, 6, "tanks[") == 0) what = "fixed_" + what;
+      throw std::invalid_argument(what);
+    }
     fixed_tank_mass_ = 0.0;
     for (const Tank& t : fixed_tanks_) {
       fixed_tank_mass_ += t.fixed.m0;
       for (const Element& e : t.elements) fixed_tank_mass_ += e.mass();
     }
+    for (std::size_t i = 0; i < tanks_.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (tanks_[i].name == tanks_[j].name)
+          throw std::invalid_argument("tanks[" + std::to_string(i) + "].name = \"" +
+                                      tanks_[i].name + "\": must differ from tanks[" +
+                                      std::to_string(j) + "]'s (it names the state m_F_" +
+                                      tanks_[i].name + ")");
     residuals_.clear();
     for (std::size_t i = 0; i < tanks_.size(); ++i) {
       DepletingTank& tk = tanks_[i];
@@ -536,33 +571,59 @@ class DepletingVehicle {
       throw_invalid("tanks: number of slosh elements", static_cast<double>(elements_),
                     "must be <= " + std::to_string(kMaxElements));
     // Every sample of every table, the other tanks full, gives a valid vehicle (the checked
-    // constructor names the field); ring baffles have no spatial form yet.
+    // constructor names the field); ring baffles on the kept modes have no spatial form yet.
     const MassVector full = full_masses();
+    Eigen::Matrix3d lowest_inertia = body_.inertia;  // every tank's smallest I_0 at once
     for (std::size_t i = 0; i < tanks_.size(); ++i) {
       const tanks::PropellantTable& tb = tanks_[i].table;
       const std::string f = "tanks[" + std::to_string(i) + "] (" + tanks_[i].name + ")";
+      double lowest_i0 = std::numeric_limits<double>::infinity();
       for (double mm = tb.min_mass() - tb.spacing(); mm <= tb.max_mass() + 1.5 * tb.spacing();
            mm += tb.spacing()) {
         MassVector m = full;
-        m(static_cast<Eigen::Index>(i)) = std::min(mm, tb.max_mass() + tb.spacing());
-        for (int n = 0; n < tb.mode_count(); ++n)
-          if (tb.mode(n, m(static_cast<Eigen::Index>(i))).zeta_amplitude != 0.0)
+        const double mi = std::min(mm, tb.max_mass() + tb.spacing());
+        m(static_cast<Eigen::Index>(i)) = mi;
+        for (int n = 0; n < mode_count(i); ++n)
+          if (tb.mode(n, mi).zeta_amplitude != 0.0)
             throw_invalid(f + ".table: mode " + std::to_string(n) + " baffle damping",
-                          tb.mode(n, m(static_cast<Eigen::Index>(i))).zeta_amplitude,
+                          tb.mode(n, mi).zeta_amplitude,
                           "must be 0: a ring baffle's amplitude-dependent damping has no spatial "
-                          "form yet (give the table without baffles, or the tank's zeta)");
+                          "form yet (give the table without baffles)");
+        lowest_i0 = std::min(lowest_i0, tb.liquid(mi).fixed_inertia);
         try {
           (void)vehicle_with(m);
         } catch (const std::invalid_argument& e) {
-          throw std::invalid_argument("spatial::DepletingVehicle: " + f +
-                                      ": the propellant table's model at m_F = " +
-                                      slosh::detail::format_value(m(static_cast<Eigen::Index>(i))) +
-                                      " kg gives no valid vehicle: " + e.what() +
-                                      "; sample the table more finely (its "
-                                      "spacing is " +
-                                      slosh::detail::format_value(tb.spacing()) + " kg)");
+          const std::string where =
+              mi < tb.min_mass() ? " (one sample spacing below its min_mass = " +
+                                       slosh::detail::format_value(tb.min_mass()) +
+                                       " kg, where the integrator's trial steps may reach)"
+              : mi > tb.max_mass() ? " (one sample spacing above its max_mass = " +
+                                         slosh::detail::format_value(tb.max_mass()) +
+                                         " kg, where the integrator's trial steps may reach)"
+                                   : std::string();
+          throw std::invalid_argument(
+              "spatial::DepletingVehicle: " + f +
+              ": the propellant table's model at m_F = " + slosh::detail::format_value(mi) + " kg" +
+              where + " gives no valid vehicle: " + e.what() +
+              "; sample the table more finely (its spacing is " +
+              slosh::detail::format_value(tb.spacing()) + " kg)");
         }
       }
+      lowest_inertia(1, 1) += lowest_i0;
+      lowest_inertia(2, 2) += lowest_i0;
+    }
+    // A potential-flow I_0 may be negative: the body must stay valid with all of them at their
+    // smallest together (each tank's was checked with the others full).
+    try {
+      RigidBody b = body_;
+      b.inertia = lowest_inertia;
+      (void)Vehicle(b, {});
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(
+          std::string("spatial::DepletingVehicle: the dry body with every draining tank's "
+                      "smallest fixed-part inertia I_0 added, diag(0, I_0, I_0), is no valid "
+                      "rigid body: ") +
+          e.what());
     }
     full_.emplace(vehicle_with(full));
   }

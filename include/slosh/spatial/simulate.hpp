@@ -55,7 +55,8 @@ struct Run {
   /// First time an element left its bound [s]; NaN when none did.
   double first_out_of_bounds_time = std::numeric_limits<double>::quiet_NaN();
   /// A DepletingVehicle's run: the draining tank whose burn-out event ended it (its index in
-  /// DepletingVehicle::tanks()); -1 when none did (and for a constant-mass Vehicle).
+  /// DepletingVehicle::tanks(); the lowest when several burn out at the same instant); -1 when
+  /// none did (and for a constant-mass Vehicle).
   Eigen::Index burned_out_tank = -1;
 };
 
@@ -194,8 +195,9 @@ Run simulate_plant(const Plant& vehicle, const Policy& policy, const Eigen::Vect
 /// once per program, not once per policy type.
 /// @throws std::invalid_argument for a bad x0 or bad options (naming the field);
 ///         IntegrationFailure with the partial trajectory when CVODE fails (the SUNDIALS flag
-///         and the time), including a pendulum reaching the chart's limit (NumericalError
-///         nested) or a non-finite right-hand side.
+///         and the time), including a pendulum whose solution reaches the chart's limit
+///         (CV_REPTD_RHSFUNC_ERR or CV_RHSFUNC_FAIL, the RecoverableError nested: trial states
+///         beyond it only make CVODE retry with smaller steps) or a non-finite right-hand side.
 inline Run simulate_policy(const Vehicle& vehicle, const Policy& policy, const Eigen::VectorXd& x0,
                            const SimulationOptions& options) {
   return detail::simulate_plant(vehicle, policy, x0, options);
@@ -211,6 +213,17 @@ inline Run simulate_policy(const DepletingVehicle& vehicle, const Policy& policy
     throw_invalid("SimulationOptions.cvode.stop_at_root", 0.0,
                   "must be true for a DepletingVehicle: a run must end at burn-out (beyond it "
                   "the liquid mass leaves its propellant table)");
+  vehicle.check_state(x0, "x0");
+  for (Eigen::Index i = 0; i < vehicle.tank_count(); ++i) {
+    const Eigen::Index k = vehicle.mass_index(i);
+    if (!(x0(k) > vehicle.residual_mass(i)))
+      throw_invalid("x0[" + std::to_string(k) + "] (m_F of tank " +
+                        vehicle.tanks()[static_cast<std::size_t>(i)].name + ")",
+                    x0(k),
+                    "must be > the tank's residual mass " +
+                        slosh::detail::format_value(vehicle.residual_mass(i)) +
+                        " kg: the run ends at burn-out, which this state has passed");
+  }
   return detail::simulate_plant(vehicle, policy, x0, options);
 }
 

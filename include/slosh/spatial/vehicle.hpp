@@ -219,7 +219,6 @@ struct Assembly {
   /// Spring energy U [J].
   double potential_energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     double U = 0.0;
-    const Eigen::Index nq = 2 * count;
     for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k) {
       if (element(static_cast<Eigen::Index>(k)).element.kind != ElementKind::SpringMass2D) continue;
       const SpringMass2DParameters& p = element(static_cast<Eigen::Index>(k)).element.spring;
@@ -227,7 +226,6 @@ struct Assembly {
                    sy = x(11 + 2 * static_cast<Eigen::Index>(k));
       U += 0.5 * (p.k_z * sz * sz + p.k_y * sy * sy);
     }
-    (void)nq;
     return U;
   }
   /// Mechanical energy E = T + U [J].
@@ -335,8 +333,6 @@ void element_terms(const FlatElement& f, Eigen::Index k, const V3<T>& v, const V
                    Eigen::Matrix<T, 6, 6>& A, Eigen::Matrix<T, 6, 1>& r6, Eigen::Matrix<T, 6, 2>& B,
                    Eigen::Matrix<T, 2, 2>& D, Eigen::Matrix<T, 2, 1>& q) {
   using detail::V3;
-  using std::cos;
-  using std::sin;
   // A point of mass mu at r with relative-velocity Jacobian J (3 x 2) and velocity-product
   // acceleration wvp; `translates` false for the pendulum rod's inertia (no v column).
   const auto add_point = [&](double mu, bool translates, const V3<T>& r,
@@ -367,33 +363,19 @@ void element_terms(const FlatElement& f, Eigen::Index k, const V3<T>& v, const V
   if (f.element.kind == ElementKind::SphericalPendulum) {
     const SphericalPendulumParameters& p = f.element.pendulum;
     if (!(std::abs(detail::value_of(eta(1))) < kMaxPhi))
-      throw NumericalError("spherical pendulum " + std::to_string(k + 1) + ": |phi| = " +
-                           slosh::detail::format_value(std::abs(detail::value_of(eta(1)))) +
-                           " rad reached 85 deg, where the chart (psi, phi) nears its "
-                           "singularity at 90 deg (docs/theory-spatial.md section 3)");
-    const T cp = cos(eta(0)), sp = sin(eta(0)), cf = cos(eta(1)), sf = sin(eta(1));
-    const V3<T> e(-cp * cf, sf, sp * cf);
-    Eigen::Matrix<T, 3, 2> E;
-    E << sp * cf, cp * sf,  //
-        T(0), cf,           //
-        cp * cf, -sp * sf;
-    const T pd = etad(0), fd = etad(1);
-    const V3<T> evp = V3<T>(cp * cf, T(0), -sp * cf) * (pd * pd) +
-                      V3<T>(-sp * sf, T(0), -cp * sf) * (2.0 * pd * fd) +
-                      V3<T>(cp * cf, -sf, -sp * cf) * (fd * fd);
-    q(0) = -p.epsilon * (cf * cf) * pd;
-    q(1) = -p.epsilon * fd;
-    const V3<T> r = p.hinge.template cast<T>() + p.a * e;
-    add_point(p.m, true, r, Eigen::Matrix<T, 3, 2>(p.a * E), V3<T>(p.a * evp));
-    if (p.I != 0.0) add_point(p.I, false, e, E, evp);
+      throw RecoverableError("spherical pendulum " + std::to_string(k + 1) + ": |phi| = " +
+                             slosh::detail::format_value(std::abs(detail::value_of(eta(1)))) +
+                             " rad reached 85 deg, where the chart (psi, phi) nears its "
+                             "singularity at 90 deg (docs/theory-spatial.md section 3)");
+    const SphericalPendulumKinematics<T> kin = kinematics(p, eta, etad);
+    q = generalized_force(p, kin, etad);
+    const V3<T> r = p.hinge.template cast<T>() + p.a * kin.e;
+    add_point(p.m, true, r, Eigen::Matrix<T, 3, 2>(p.a * kin.E), V3<T>(p.a * kin.evp));
+    if (p.I != 0.0) add_point(p.I, false, kin.e, kin.E, kin.evp);
   } else {
     const SpringMass2DParameters& p = f.element.spring;
-    Eigen::Matrix<T, 3, 2> J;
-    J << T(0), T(0), T(0), T(1), T(1), T(0);
-    q(0) = -p.k_z * eta(0) - p.c_z * etad(0);
-    q(1) = -p.k_y * eta(1) - p.c_y * etad(1);
-    const V3<T> r(T(p.rest(0)), p.rest(1) + eta(1), p.rest(2) + eta(0));
-    add_point(p.m, true, r, J, V3<T>::Zero());
+    q = generalized_force(p, eta, etad);
+    add_point(p.m, true, position(p, eta), position_jacobian<T>(p), V3<T>::Zero());
   }
 }
 
@@ -580,8 +562,8 @@ class Vehicle {
   }
 
   /// xdot = f(x, u) (see the class comment). Templated on the state's scalar (double or an AD
-  /// scalar); u of the same scalar or double. Throws NumericalError when a pendulum's |phi|
-  /// reaches kMaxPhi (the chart's singularity ahead).
+  /// scalar); u of the same scalar or double. Throws RecoverableError (a NumericalError) when a
+  /// pendulum's |phi| reaches kMaxPhi (the chart's singularity ahead).
   template <class DX, class S, class DXD>
   void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<S>& u,
                   const Eigen::MatrixBase<DXD>& xdot_out) const {

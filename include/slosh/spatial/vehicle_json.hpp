@@ -32,6 +32,7 @@
 // solved by one fixed-point pass (the liquid mass does not depend on the acceleration).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -45,6 +46,7 @@
 #include <nlohmann/json.hpp>
 
 #include "slosh/core/errors.hpp"
+#include "slosh/core/files.hpp"
 #include "slosh/spatial/tanks.hpp"
 #include "slosh/spatial/vehicle.hpp"
 #include "slosh/tanks/axisymmetric.hpp"
@@ -232,9 +234,21 @@ inline tanks::EquivalentModel shape_model(const std::string& field, const json& 
   return prefixed([&] { return tanks::axisymmetric_model(shape, fill, a, density, modes); });
 }
 
-inline Tank shape_tank(const std::string& field, const json& s, const std::string& name,
+/// The model `m` at the axial acceleration a: lambda_n, the masses and positions do not depend
+/// on a; omega_n = sqrt(a lambda_n), as the tank solvers form it (so bit for bit the model
+/// solved at a).
+inline tanks::EquivalentModel at_acceleration(tanks::EquivalentModel m, double a) {
+  m.acceleration = a;
+  for (auto& md : m.modes) md.omega = std::sqrt(a * md.lambda);
+  return m;
+}
+
+/// The spatial tank of a shape-described tank's model (solved at any acceleration) at the
+/// axial acceleration a.
+inline Tank shape_tank(const std::string& field, const json& s,
+                       const tanks::EquivalentModel& solved, const std::string& name,
                        const Eigen::Vector3d& centre, double a) {
-  const tanks::EquivalentModel m = shape_model(field, s, a);
+  const tanks::EquivalentModel m = at_acceleration(solved, a);
   const ElementKind k = s.contains("element") ? kind(field + ".element", s.at("element"))
                                               : ElementKind::SphericalPendulum;
   std::vector<double> zeta;
@@ -320,22 +334,25 @@ inline Vehicle parse_vehicle_json(std::string_view text, const std::string& sour
       known_mass += tk.fixed.m0;
       for (const Element& e : tk.elements) known_mass += e.mass();
     }
-    // The liquid masses do not depend on a: a first pass at any a gives them, the second pass
-    // builds the models at a = F / total mass.
+    // The models are solved once at a = 1 (the liquid masses, lambda_n and the mode shapes do
+    // not depend on a); their frequencies follow a = F / total mass (at_acceleration).
     double liquid = 0.0;
+    std::vector<tanks::EquivalentModel> solved;
     for (std::size_t t : shaped) {
       const std::string f = "tanks[" + std::to_string(t) + "].shape";
-      liquid += json_detail::shape_model(f, tanks_j[t].at("shape"), 1.0).liquid_mass;
+      solved.push_back(json_detail::shape_model(f, tanks_j[t].at("shape"), 1.0));
+      liquid += solved.back().liquid_mass;
     }
     const double a = body.F / (known_mass + liquid);
     if (!shaped.empty() && !(a > 0.0))
       json_detail::fail("body.F",
                         "must be > 0 for a tank given by its shape (its slosh "
                         "parameters follow the axial acceleration F / mass)");
-    for (std::size_t t : shaped) {
+    for (std::size_t k = 0; k < shaped.size(); ++k) {
+      const std::size_t t = shaped[k];
       const std::string f = "tanks[" + std::to_string(t) + "].shape";
-      tanks[t] =
-          json_detail::shape_tank(f, tanks_j[t].at("shape"), tanks[t].name, tanks[t].centre, a);
+      tanks[t] = json_detail::shape_tank(f, tanks_j[t].at("shape"), solved[k], tanks[t].name,
+                                         tanks[t].centre, a);
     }
     return Vehicle(body, std::move(tanks));
   } catch (const std::invalid_argument& e) {
@@ -346,15 +363,7 @@ inline Vehicle parse_vehicle_json(std::string_view text, const std::string& sour
 /// Reads and parses a vehicle file; as parse_vehicle_json() with the file name as source.
 /// @throws std::invalid_argument also when the file cannot be read.
 inline Vehicle read_vehicle_file(const std::filesystem::path& path) {
-  const std::string source = path.string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in || std::filesystem::is_directory(path))
-    throw std::invalid_argument(
-        source + ": cannot read the vehicle file (" +
-        (std::filesystem::exists(path) ? "not a readable file" : "no such file") + ")");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_vehicle_json(text.str(), source);
+  return parse_vehicle_json(read_text_file(path, "vehicle file"), path.string());
 }
 
 }  // namespace slosh::spatial
