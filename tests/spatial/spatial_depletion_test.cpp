@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/count_allocations.hpp"
 #include "../support/expect_invalid.hpp"
 
 #include "slosh/core/dual.hpp"
@@ -25,24 +26,11 @@
 #include "slosh/spatial.hpp"
 #include "slosh/tanks/depletion.hpp"
 
-// Counts heap allocations (global operator new) while `g_counting` is set.
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  if (g_counting.load()) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-
 namespace slosh::spatial {
 namespace {
+
+using test::g_allocations;
+using test::g_counting;
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;

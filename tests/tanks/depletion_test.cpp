@@ -18,6 +18,7 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/count_allocations.hpp"
 #include "../support/expect_invalid.hpp"
 
 #include "slosh/cvode.hpp"
@@ -27,25 +28,11 @@
 #include "slosh/tanks/cylinder.hpp"
 #include "slosh/tanks/depletion.hpp"
 
-// Counts heap allocations (global operator new) while `g_counting` is set. (GCC warns that the
-// replaced operator delete frees what its inlined operator new took from malloc: it does.)
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  if (g_counting.load()) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-
 namespace slosh::tanks {
 namespace {
+
+using test::g_allocations;
+using test::g_counting;
 
 constexpr double kPi = std::numbers::pi;
 

@@ -593,18 +593,10 @@ class DepletingVehicle {
         try {
           (void)vehicle_with(m);
         } catch (const std::invalid_argument& e) {
-          const std::string where =
-              mi < tb.min_mass() ? " (one sample spacing below its min_mass = " +
-                                       slosh::detail::format_value(tb.min_mass()) +
-                                       " kg, where the integrator's trial steps may reach)"
-              : mi > tb.max_mass() ? " (one sample spacing above its max_mass = " +
-                                         slosh::detail::format_value(tb.max_mass()) +
-                                         " kg, where the integrator's trial steps may reach)"
-                                   : std::string();
           throw std::invalid_argument(
               "spatial::DepletingVehicle: " + f +
               ": the propellant table's model at m_F = " + slosh::detail::format_value(mi) + " kg" +
-              where + " gives no valid vehicle: " + e.what() +
+              tanks::detail::beyond_table_note(tb, mi) + " gives no valid vehicle: " + e.what() +
               "; sample the table more finely (its spacing is " +
               slosh::detail::format_value(tb.spacing()) + " kg)");
         }

@@ -91,6 +91,21 @@ inline EquivalentMode equivalent_mode_at(const PropellantTable& table, int n, do
   return e;
 }
 
+/// " (one sample spacing below its min_mass = ... kg, ...)" (or above its max_mass) for a
+/// liquid mass m beyond the table `t`, where the integrator's trial steps may reach; empty
+/// inside it. For the messages of the depleting vehicles' construction checks.
+inline std::string beyond_table_note(const PropellantTable& t, double m) {
+  if (m < t.min_mass())
+    return " (one sample spacing below its min_mass = " +
+           slosh::detail::format_value(t.min_mass()) +
+           " kg, where the integrator's trial steps may reach)";
+  if (m > t.max_mass())
+    return " (one sample spacing above its max_mass = " +
+           slosh::detail::format_value(t.max_mass()) +
+           " kg, where the integrator's trial steps may reach)";
+  return {};
+}
+
 /// The mass at which a table's parameters are evaluated: the liquid mass m inside the table;
 /// beyond its ends a smooth saturation, m_end -+ s tanh(|m - m_end| / s) with s one sample
 /// spacing (C1 at the ends, the end cubics continued at most one spacing). The integrator's
@@ -205,18 +220,11 @@ class DepletingVehicle {
                           std::span<const Parameters>(p.modes.data(), p.modes.size()),
                           kFixedRequired);
       } catch (const std::invalid_argument& e) {
-        const std::string where =
-            mm < table_.min_mass() ? " (one sample spacing below its min_mass = " +
-                                         slosh::detail::format_value(table_.min_mass()) +
-                                         " kg, where the integrator's trial steps may reach)"
-            : mm > table_.max_mass() ? " (one sample spacing above its max_mass = " +
-                                           slosh::detail::format_value(table_.max_mass()) +
-                                           " kg, where the integrator's trial steps may reach)"
-                                     : std::string();
         throw std::invalid_argument(
             "DepletingVehicle: the propellant table's model at the liquid mass m_F = " +
-            slosh::detail::format_value(mm) + " kg" + where + " gives no valid vehicle: " +
-            e.what() + "; sample the table more finely (its spacing is " +
+            slosh::detail::format_value(mm) + " kg" + detail::beyond_table_note(table_, mm) +
+            " gives no valid vehicle: " + e.what() +
+            "; sample the table more finely (its spacing is " +
             slosh::detail::format_value(table_.spacing()) + " kg)");
       }
     }
