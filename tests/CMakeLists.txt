@@ -86,6 +86,9 @@ endif()
 # Depletion of the spatial vehicle: the planar special case, jet damping, balances, burn-out.
 slosh_add_test(spatial_depletion_test SOURCES spatial/spatial_depletion_test.cpp
                LIBS slosh::cvode NO_PCH)
+# Controlling the spatial vehicle: actuator inversion and limits, linear models in
+# attitude-error coordinates, per-channel and multi-loop disk margins, labelled poles.
+slosh_add_test(spatial_control_test SOURCES spatial/spatial_control_test.cpp)
 get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME element_contract.message
          COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"

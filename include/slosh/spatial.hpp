@@ -3,8 +3,10 @@
 // tanks and closed-loop runs (docs/theory-spatial.md).
 #pragma once
 
+#include "slosh/spatial/actuation.hpp"
 #include "slosh/spatial/depletion.hpp"
 #include "slosh/spatial/elements.hpp"
+#include "slosh/spatial/linear.hpp"
 #include "slosh/spatial/planar.hpp"
 #include "slosh/spatial/simulate.hpp"
 #include "slosh/spatial/space.hpp"

@@ -70,8 +70,11 @@ struct MarginSummary {
 /// number that reads as a margin). An infinite margin is a defined one: no crossover of that
 /// kind at any frequency. The disk margin is read on the grid (MarginOptions).
 struct LoopMargins {
-  bool closed_loop_stable = false;   ///< every eigenvalue of A - B C has Re < 0
-  int open_loop_unstable_poles = 0;  ///< eigenvalues of A with Re > 0
+  /// Every eigenvalue of A - B C has Re <= 0 beyond rounding (poles at the origin, as of an
+  /// axis without attitude feedback, are marginal; a double one that rounding splits into a
+  /// real pair +-a, a < 100 sqrt(eps ||A||_1), too).
+  bool closed_loop_stable = false;
+  int open_loop_unstable_poles = 0;  ///< eigenvalues of A with Re > 0 (beyond rounding, as above)
   /// Gain and phase margins (classical). Undefined when the closed loop is unstable or the open
   /// loop has unstable poles (the Bode margins then do not bound the distance to
   /// instability: use the disk margin).

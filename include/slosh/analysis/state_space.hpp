@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,8 +32,11 @@ struct StateSpace {
   std::vector<Signal> states, inputs, outputs;
   std::string kind;
   Eigen::VectorXd x0;  ///< operating state (plant layout)
-  Inputs<double> u0;   ///< inputs at the operating point [rad, N m]
-  double t0 = 0.0;     ///< time of the operating point [s] (for a time-varying policy)
+  Inputs<double> u0;   ///< inputs at the operating point [rad, N m] (planar models)
+  /// The operating inputs by name when they are not the planar (delta, M) (a spatial model:
+  /// delta_p, delta_y, M_x, M_y, M_z); empty for planar models, which use u0.
+  std::vector<std::pair<std::string, double>> u0_named;
+  double t0 = 0.0;  ///< time of the operating point [s] (for a time-varying policy)
 
   Eigen::Index state_count() const { return A.rows(); }
   Eigen::Index input_count() const { return B.cols(); }

@@ -92,9 +92,9 @@ inline void write_atomically(const std::filesystem::path& path, const std::strin
 }
 }  // namespace detail
 
-/// The model as JSON: {"kind", "t0", "x0", "u0", "A", "B", "C", "D" (arrays of rows),
-/// "states", "inputs", "outputs" (arrays of {"name", "unit"})}. Numbers in the shortest form
-/// that reads back to the same double.
+/// The model as JSON: {"kind", "t0", "x0", "u0" ({"delta", "M"}, or StateSpace::u0_named), "A",
+/// "B", "C", "D" (arrays of rows), "states", "inputs", "outputs" (arrays of {"name", "unit"})}.
+/// Numbers in the shortest form that reads back to the same double.
 inline std::string to_json(const StateSpace& ss) {
   ss.validate();
   auto signals = [](const std::vector<Signal>& v) {
@@ -110,8 +110,16 @@ inline std::string to_json(const StateSpace& ss) {
   detail::append(s, "  \"kind\": ", detail::quoted(ss.kind), ",\n");
   detail::append(s, "  \"t0\": ", detail::shortest(ss.t0), ",\n");
   detail::append(s, "  \"x0\": ", detail::vector_literal(ss.x0), ",\n");
-  detail::append(s, "  \"u0\": {\"delta\": ", detail::shortest(ss.u0.delta),
-                 ", \"M\": ", detail::shortest(ss.u0.M), "},\n");
+  if (ss.u0_named.empty()) {
+    detail::append(s, "  \"u0\": {\"delta\": ", detail::shortest(ss.u0.delta),
+                   ", \"M\": ", detail::shortest(ss.u0.M), "},\n");
+  } else {
+    s += "  \"u0\": {";
+    for (std::size_t i = 0; i < ss.u0_named.size(); ++i)
+      detail::append(s, i ? ", " : "", detail::quoted(ss.u0_named[i].first), ": ",
+                     detail::shortest(ss.u0_named[i].second));
+    s += "},\n";
+  }
   detail::append(s, "  \"A\": ", detail::matrix_literal(ss.A, false), ",\n");
   detail::append(s, "  \"B\": ", detail::matrix_literal(ss.B, false), ",\n");
   detail::append(s, "  \"C\": ", detail::matrix_literal(ss.C, false), ",\n");

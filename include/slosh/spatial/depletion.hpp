@@ -272,6 +272,31 @@ class DepletingVehicle {
     for (Eigen::Index i = 0; i < tank_count(); ++i) xdot(n + i) = x(n + i) * 0.0 - q(i);
   }
 
+  /// The rigid rows at (t, x) with the slosh accelerations eliminated (RigidRows; the jet
+  /// damping in c): what the actuator inversion solves. x is the full state (masses included).
+  template <class DX>
+  RigidRows<typename DX::Scalar> rigid_rows(double t, const Eigen::MatrixBase<DX>& x) const {
+    using T = typename DX::Scalar;
+    if (x.size() != state_size())
+      throw_invalid("spatial::DepletingVehicle::rigid_rows: x.size()",
+                    static_cast<double>(x.size()),
+                    "must equal the state size " + std::to_string(state_size()));
+    const Eigen::Index n = vehicle_state_size();
+    MassVector m(tank_count());
+    for (Eigen::Index i = 0; i < tank_count(); ++i)
+      m(i) = model_mass(static_cast<std::size_t>(i), detail::value_of(x(n + i)), t);
+    const MassVector q = flows(t);
+    detail::Assembly a;
+    assemble(m, a);
+    if (options_.jet_damping && q.maxCoeff() > 0.0) {
+      const auto jet = [&](const detail::V3<T>& /*v*/, const detail::V3<T>& w) {
+        return jet_forces(w, m, q);
+      };
+      return detail::rigid_rows(a, x.head(n), jet);
+    }
+    return detail::rigid_rows(a, x.head(n));
+  }
+
   /// Mechanical energy [J] of the vehicle at its current liquid masses.
   double energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     check_size(x.size(), "energy");

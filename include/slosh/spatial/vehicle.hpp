@@ -68,6 +68,20 @@ struct Momentum {
 /// during an evaluation).
 inline constexpr int kMaxElements = 16;
 
+/// The rigid rows of the equations of motion with the slosh accelerations eliminated, at one
+/// state: S nu_dot = [f; r_E x f + M] + c for the rigid speeds nu = [v, w], a thrust vector f =
+/// F d(delta_p, delta_y) acting at the engine point r_E and a body moment M (Vehicle::
+/// rigid_rows). S (6 x 6) is symmetric positive definite; c holds the velocity products, the
+/// springs' and dampers' forces seen through the elements, and (DepletingVehicle) the jet
+/// damping. What the actuator inversion (spatial/actuation.hpp) solves.
+template <class Scalar>
+struct RigidRows {
+  Eigen::Matrix<Scalar, 6, 6> S;
+  Eigen::Matrix<Scalar, 6, 1> c;
+  double F = 0.0;                                    ///< thrust magnitude [N]
+  Eigen::Vector3d engine = Eigen::Vector3d::Zero();  ///< gimbal point, body axes [m]
+};
+
 namespace detail {
 template <class T>
 double value_of(const T& x) {
@@ -382,6 +396,54 @@ void element_terms(const FlatElement& f, Eigen::Index k, const V3<T>& v, const V
 /// No extra generalized force on the rigid speeds (the constant-mass vehicle).
 struct NoRigidForce {};
 
+/// The per-element terms an evaluation keeps for the back-substitution of the slosh rates.
+template <class T>
+struct ElementCache {
+  Eigen::Matrix<T, 6, 2> B;
+  Eigen::Matrix<T, 2, 2> Dinv;
+  Eigen::Matrix<T, 2, 1> q;
+};
+
+/// The rigid rows of an assembled vehicle with the slosh accelerations eliminated:
+///   S nu_dot_rigid = r,  r = [f - w x p; r_E x f + M - s x (w x v) - w x I w] + extra - sum_k
+///   B_k D_k^-1 q_k,
+/// S = A - sum_k B_k D_k^-1 B_k^T (6 x 6, symmetric positive definite) for a thrust vector f
+/// [N] (body axes, at the engine point) and body moment M [N m]; the elements' terms go to
+/// `cache` (size >= a.count). With f = M = 0, r is the part c that does not depend on the
+/// inputs: S nu_dot = [f; r_E x f + M] + c (the actuator inversion's rows).
+template <class DX, class T, class Extra = NoRigidForce>
+void rigid_system(const Assembly& a, const Eigen::MatrixBase<DX>& x, const V3<T>& f, const V3<T>& M,
+                  Eigen::Matrix<T, 6, 6>& S6, Eigen::Matrix<T, 6, 1>& r6,
+                  std::array<ElementCache<T>, kMaxElements>& cache, const Extra& extra = {}) {
+  const Eigen::Index ne = a.count, nq = 2 * ne;
+  const V3<T> v = x.template segment<3>(Spatial::kV);
+  const V3<T> w = x.template segment<3>(Spatial::kW);
+  // Rigid rows: the hub's constant mass matrix block and velocity products.
+  S6 = a.hub_A.template cast<T>();
+  const V3<T> s_h = a.hub_s.template cast<T>();
+  {
+    const V3<T> p = a.hub_m * v + w.cross(s_h);
+    const V3<T> Iw = a.hub_I.template cast<T>() * w;
+    const V3<T> rE = a.engine.template cast<T>();
+    r6.template head<3>() = f - w.cross(p);
+    r6.template tail<3>() = rE.cross(f) + M - s_h.cross(w.cross(v)) - w.cross(Iw);
+  }
+  if constexpr (!std::is_same_v<Extra, NoRigidForce>) r6 += extra(v, w);
+  // Element terms, folded into the Schur complement; kept for the back-substitution.
+  for (Eigen::Index k = 0; k < ne; ++k) {
+    const Eigen::Matrix<T, 2, 1> eta = x.template segment<2>(Spatial::kRigidStates + 2 * k);
+    const Eigen::Matrix<T, 2, 1> etad = x.template segment<2>(Spatial::kRigidStates + nq + 2 * k);
+    ElementCache<T>& c = cache[static_cast<std::size_t>(k)];
+    Eigen::Matrix<T, 2, 2> D;
+    element_terms(a.element(k), k, v, w, eta, etad, S6, r6, c.B, D, c.q);
+    const T det = D(0, 0) * D(1, 1) - D(0, 1) * D(1, 0);
+    c.Dinv << D(1, 1) / det, -D(0, 1) / det, -D(1, 0) / det, D(0, 0) / det;
+    const Eigen::Matrix<T, 6, 2> BD = c.B * c.Dinv;
+    S6.noalias() -= BD * c.B.transpose();
+    r6.noalias() -= BD * c.q;
+  }
+}
+
 /// xdot = f(x, u) of an assembled vehicle (Vehicle::derivative); `extra(v, w)`, when given,
 /// returns a generalized force on the six rigid speeds [v, w] added to the inputs' (a
 /// DepletingVehicle's jet damping).
@@ -396,42 +458,12 @@ void derivative(const Assembly& a, const Eigen::MatrixBase<DX>& x, const Inputs<
     throw_invalid("spatial::Vehicle::derivative: x.size() or xdot.size()",
                   static_cast<double>(x.size() != n ? x.size() : xdot.size()),
                   "must equal the state size " + std::to_string(n));
-  const V3<T> v = x.template segment<3>(Spatial::kV);
   const V3<T> w = x.template segment<3>(Spatial::kW);
-  // Rigid rows: the hub's constant mass matrix block and velocity products.
-  Eigen::Matrix<T, 6, 6> S6 = a.hub_A.template cast<T>();
-  const V3<T> s_h = a.hub_s.template cast<T>();
+  Eigen::Matrix<T, 6, 6> S6;
   Eigen::Matrix<T, 6, 1> r6;
-  {
-    const V3<T> p = a.hub_m * v + w.cross(s_h);
-    const V3<T> Iw = a.hub_I.template cast<T>() * w;
-    const V3<T> d = thrust_direction(T(u.delta_p), T(u.delta_y));
-    const V3<T> f = a.F * d;
-    const V3<T> rE = a.engine.template cast<T>();
-    const V3<T> M = u.M.template cast<T>();
-    r6.template head<3>() = f - w.cross(p);
-    r6.template tail<3>() = rE.cross(f) + M - s_h.cross(w.cross(v)) - w.cross(Iw);
-  }
-  if constexpr (!std::is_same_v<Extra, NoRigidForce>) r6 += extra(v, w);
-  // Element terms, folded into the Schur complement; kept for the back-substitution.
-  struct Cache {
-    Eigen::Matrix<T, 6, 2> B;
-    Eigen::Matrix<T, 2, 2> Dinv;
-    Eigen::Matrix<T, 2, 1> q;
-  };
-  std::array<Cache, kMaxElements> cache;
-  for (Eigen::Index k = 0; k < ne; ++k) {
-    const Eigen::Matrix<T, 2, 1> eta = x.template segment<2>(Spatial::kRigidStates + 2 * k);
-    const Eigen::Matrix<T, 2, 1> etad = x.template segment<2>(Spatial::kRigidStates + nq + 2 * k);
-    Cache& c = cache[static_cast<std::size_t>(k)];
-    Eigen::Matrix<T, 2, 2> D;
-    element_terms(a.element(k), k, v, w, eta, etad, S6, r6, c.B, D, c.q);
-    const T det = D(0, 0) * D(1, 1) - D(0, 1) * D(1, 0);
-    c.Dinv << D(1, 1) / det, -D(0, 1) / det, -D(1, 0) / det, D(0, 0) / det;
-    const Eigen::Matrix<T, 6, 2> BD = c.B * c.Dinv;
-    S6.noalias() -= BD * c.B.transpose();
-    r6.noalias() -= BD * c.q;
-  }
+  std::array<ElementCache<T>, kMaxElements> cache;
+  rigid_system(a, x, V3<T>(a.F * thrust_direction(T(u.delta_p), T(u.delta_y))),
+               V3<T>(u.M.template cast<T>()), S6, r6, cache, extra);
   const Eigen::Matrix<T, 6, 1> nud = solve_spd<T, 6>(S6, r6);
   xdot.template segment<6>(0) = nud;
   // Quaternion kinematics q_dot = q (x) (0, w) / 2.
@@ -442,12 +474,25 @@ void derivative(const Assembly& a, const Eigen::MatrixBase<DX>& x, const Inputs<
   xdot(Spatial::kQ + 2) = 0.5 * (qw * w(1) + qz * w(0) - qx * w(2));
   xdot(Spatial::kQ + 3) = 0.5 * (qw * w(2) + qx * w(1) - qy * w(0));
   for (Eigen::Index k = 0; k < ne; ++k) {
-    const Cache& c = cache[static_cast<std::size_t>(k)];
+    const ElementCache<T>& c = cache[static_cast<std::size_t>(k)];
     xdot.template segment<2>(Spatial::kRigidStates + 2 * k) =
         x.template segment<2>(Spatial::kRigidStates + nq + 2 * k);
     xdot.template segment<2>(Spatial::kRigidStates + nq + 2 * k) =
         c.Dinv * (c.q - c.B.transpose() * nud);
   }
+}
+
+/// RigidRows of an assembled vehicle at x (rigid_system() without the inputs).
+template <class DX, class Extra = NoRigidForce>
+RigidRows<typename DX::Scalar> rigid_rows(const Assembly& a, const Eigen::MatrixBase<DX>& x,
+                                          const Extra& extra = {}) {
+  using T = typename DX::Scalar;
+  RigidRows<T> out;
+  std::array<ElementCache<T>, kMaxElements> cache;
+  rigid_system(a, x, V3<T>(V3<T>::Zero()), V3<T>(V3<T>::Zero()), out.S, out.c, cache, extra);
+  out.F = a.F;
+  out.engine = a.engine;
+  return out;
 }
 }  // namespace detail
 
@@ -568,6 +613,16 @@ class Vehicle {
   void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<S>& u,
                   const Eigen::MatrixBase<DXD>& xdot_out) const {
     detail::derivative(asm_, x, u, xdot_out);
+  }
+
+  /// The rigid rows at state x with the slosh accelerations eliminated (RigidRows): what the
+  /// actuator inversion solves (spatial/actuation.hpp). Templated on the state's scalar.
+  template <class DX>
+  RigidRows<typename DX::Scalar> rigid_rows(const Eigen::MatrixBase<DX>& x) const {
+    if (x.size() != state_size())
+      throw_invalid("spatial::Vehicle::rigid_rows: x.size()", static_cast<double>(x.size()),
+                    "must equal the state size " + std::to_string(state_size()));
+    return detail::rigid_rows(asm_, x);
   }
 
   /// The mass matrix M(eta) of the generalized speeds [v, w, eta_dot] ((6 + nq) x (6 + nq),

@@ -146,6 +146,21 @@ inline void check_grid(std::span<const double> omega) {
 
 inline bool unstable(std::complex<double> l) { return l.real() > 1e-9 * (1.0 + std::abs(l)); }
 
+/// Whether eigenvalue i of a matrix of 1-norm `norm` (all its eigenvalues in `e`) lies in the
+/// open right half-plane beyond rounding: Re > 1e-9 (1 + |l|), except one of a real pair +-a
+/// with a < 100 sqrt(eps (1 + norm)) and a sum at rounding level, which is how rounding splits
+/// a double pole at the origin (a rigid axis left open: theta'' = 0): the pair is marginal.
+inline bool unstable_beyond_rounding(const Eigen::VectorXcd& e, Eigen::Index i, double norm) {
+  if (!unstable(e(i))) return false;
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  const double r0 = 100.0 * std::sqrt(eps * (1.0 + norm));
+  if (std::abs(e(i)) >= r0) return true;
+  for (Eigen::Index j = 0; j < e.size(); ++j)
+    if (j != i && std::abs(e(j)) < r0 && std::abs(e(i) + e(j)) < 1e3 * eps * (1.0 + norm))
+      return false;
+  return true;
+}
+
 inline std::string complex_text(std::complex<double> l) {
   std::ostringstream os;
   os.precision(6);
@@ -347,12 +362,15 @@ SLOSH_DECL LoopMargins loop_margins(const StateSpace& L, const MarginOptions& op
   std::string reason;
   if (n > 0) {
     const Eigen::VectorXcd open = L.A.eigenvalues();
-    for (Eigen::Index i = 0; i < n; ++i) r.open_loop_unstable_poles += detail::unstable(open(i));
+    const double open_norm = L.A.cwiseAbs().colwise().sum().maxCoeff();
+    for (Eigen::Index i = 0; i < n; ++i)
+      r.open_loop_unstable_poles += detail::unstable_beyond_rounding(open, i, open_norm);
     const Eigen::MatrixXd Acl = L.A - L.B * L.C;
     const Eigen::VectorXcd closed = Acl.eigenvalues();
+    const double closed_norm = Acl.cwiseAbs().colwise().sum().maxCoeff();
     r.closed_loop_stable = true;
     for (Eigen::Index i = 0; i < n; ++i) {
-      if (detail::unstable(closed(i))) {
+      if (detail::unstable_beyond_rounding(closed, i, closed_norm)) {
         r.closed_loop_stable = false;
         reason = "closed loop unstable (eigenvalue " + detail::complex_text(closed(i)) +
                  " of A - B C): no margin";
