@@ -190,6 +190,14 @@ if(SLOSH_BUILD_TESTS)
              COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/tests/octave_margins.py"
                      $<TARGET_FILE:tvc_margins> "${CMAKE_CURRENT_BINARY_DIR}/tvc_margins_octave")
     set_tests_properties(example.tvc_margins.octave PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+    # The spatial loops (per channel, PD and LQR, at rest and with roll rate) and the spatial
+    # LQR of spatial_avum against Octave (docs/control.md section 9).
+    if(TARGET spatial_avum)
+      add_test(NAME example.spatial_avum.octave
+               COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/tests/octave_spatial_margins.py"
+                       $<TARGET_FILE:spatial_avum> "${CMAKE_CURRENT_BINARY_DIR}/spatial_avum_octave")
+      set_tests_properties(example.spatial_avum.octave PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+    endif()
   endif()
   add_test(NAME example.tvc_margins.bound.help COMMAND tvc_margins --help)
   set_tests_properties(example.tvc_margins.bound.help PROPERTIES

@@ -29,9 +29,13 @@
 
 #include "cli_checks.hpp"
 #include "plot_scripts.hpp"
+#include "slosh/analysis/state_space_io.hpp"
 #include "slosh/core/files.hpp"
 #include "slosh/core/signals.hpp"
 #include "slosh/models/presets.hpp"
+#include "slosh/spatial/attitude.hpp"
+#include "slosh/spatial/linear.hpp"
+#include "slosh/spatial/lqr.hpp"
 #include "slosh/spatial/planar.hpp"
 #include "slosh/spatial/simulate.hpp"
 #include "slosh/spatial/tanks.hpp"
@@ -76,7 +80,7 @@ struct Options {
   double omega = 0.3, zeta = 0.7, roll_time = 10.0, gimbal_deg = 5.0, slosh_zeta = 0.05;
   std::string fuel_tank = "sphere";
   std::string vehicle_file;  // --vehicle: a JSON vehicle instead of the built-in case
-  bool no_plots = false, quiet = false;
+  bool no_plots = false, quiet = false, export_models = false;
 };
 
 std::string default_out() {
@@ -91,47 +95,6 @@ struct OpenLoop {
     return {};
   }
 };
-
-/// Per-axis PD on the body-axis attitude error e: delta_p = -(kp e_y + kd w_y),
-/// delta_y = -(kp_yaw e_z + kd_yaw w_z) with kp_yaw = -kp, kd_yaw = -kd (a positive delta_p at the
-/// aft engine turns the vehicle about +y, a positive delta_y about -z), clamped per axis and in
-/// the cone; roll-rate damping M = (-k_roll w_x, 0, 0).
-struct PerAxisPd {
-  double kp = 0, kd = 0, kp_yaw = 0, kd_yaw = 0, k_roll = 0, limit = 0;
-  sp::Inputs<double> operator()(double, const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    const Eigen::Vector3d e = sp::rotation_vector(x.segment<4>(sp::Spatial::kQ));
-    const double wy = x(sp::Spatial::kW + 1), wz = x(sp::Spatial::kW + 2);
-    const auto [dp, dy] =
-        sp::clamp_gimbal(-(kp * e(1) + kd * wy), -(kp_yaw * e(2) + kd_yaw * wz), limit, limit);
-    sp::Inputs<double> u;
-    u.delta_p = dp;
-    u.delta_y = dy;
-    u.M = Eigen::Vector3d(-k_roll * x(sp::Spatial::kW), 0.0, 0.0);
-    return u;
-  }
-};
-
-/// d xdot(row) / d (input), central difference at x (the slosh accelerations solved with the
-/// rigid ones, as slosh::PdAttitude::tuned does for the planar pitch authority).
-double authority(const sp::Vehicle& v, const Eigen::VectorXd& x, Eigen::Index row,
-                 int which /*0: delta_p, 1: delta_y, 2: M_x*/) {
-  const double h = which == 2 ? 1.0 : 1e-6;
-  Eigen::VectorXd fp(x.size()), fm(x.size());
-  sp::Inputs<double> up, um;
-  if (which == 0) {
-    up.delta_p = h;
-    um.delta_p = -h;
-  } else if (which == 1) {
-    up.delta_y = h;
-    um.delta_y = -h;
-  } else {
-    up.M(0) = h;
-    um.M(0) = -h;
-  }
-  v.derivative(x, up, fp);
-  v.derivative(x, um, fm);
-  return (fp(row) - fm(row)) / (2.0 * h);
-}
 
 struct Liquid {
   slosh::tanks::EquivalentModel model;
@@ -353,6 +316,149 @@ bool run_plots(const Options& o, const sp::Vehicle& v, const std::vector<std::st
   return true;
 }
 
+/// A law and its name, for the linear analysis.
+struct NamedLaw {
+  std::string name;
+  sp::Policy policy;
+};
+
+/// The linear analysis of the closed loops at the start of the burn (attitude-error
+/// coordinates, docs/theory-spatial.md section 9): margins of each channel with the others
+/// closed and the multi-loop disk margin of all of them at once, at rest and with the initial
+/// roll rate. Writes margins_spatial_avum.csv (and, with --export-models, each broken loop as
+/// loop_<law>_<point>_<channel>.m for Octave) and prints a table.
+void write_margins(const Options& o, const sp::Vehicle& v, const std::vector<NamedLaw>& laws,
+                   double roll_rate) {
+  slosh::MarginOptions mo;
+  mo.time_scale = 660.0;  // crossovers slower than the burn are labelled
+  std::ostringstream csv;
+  csv << "law,operating_point,loop,gain_margin,gain_margin_omega_rad_s,phase_margin_deg,"
+         "phase_margin_omega_rad_s,delay_margin_s,disk_alpha,disk_omega_rad_s,"
+         "disk_alpha_upper,slow_crossovers,note\n";
+  std::vector<std::vector<std::string>> table{{"law", "operating point", "loop", "GM", "PM [deg]",
+                                               "delay [s]", "disk alpha", "at [rad/s]"}};
+  const auto num = [](double x) {
+    std::ostringstream os;
+    os.precision(10);
+    os << x;
+    return os.str();
+  };
+  bool undefined = false;
+  for (const NamedLaw& law : laws) {
+    for (const double p : {0.0, roll_rate}) {
+      Eigen::VectorXd x = v.rest_state();
+      x(sp::Spatial::kV) = 3000.0;
+      x(sp::Spatial::kW) = p;
+      const std::string point = "w_x = " + fmt(p) + " rad/s";
+      const std::string tag = p == 0.0 ? "rest" : "roll";
+      const slosh::StateSpace br = sp::loop_at_actuator_state_space(v, law.policy, x);
+      for (const sp::ChannelMargins& c : sp::channel_margins(br, mo)) {
+        const slosh::LoopMargins& m = c.margins;
+        int slow = 0;
+        for (const auto& k : m.gain_crossovers) slow += k.slower_than_time_scale;
+        for (const auto& k : m.phase_crossovers) slow += k.slower_than_time_scale;
+        std::string note = m.undefined_reason;
+        std::replace(note.begin(), note.end(), ',', ';');
+        csv << law.name << ',' << point << ',' << sp::channel_name(c.channel) << ','
+            << num(m.gain_margin) << ',' << num(m.gain_margin_omega) << ','
+            << num(m.phase_margin_deg) << ',' << num(m.phase_margin_omega) << ','
+            << num(m.delay_margin) << ',' << num(m.disk_alpha) << ',' << num(m.disk_omega) << ','
+            << num(m.disk_alpha) << ',' << slow << ',' << note << "\n";
+        undefined = undefined || !m.classical_defined;
+        table.push_back({law.name, point, sp::channel_name(c.channel) + " (others closed)",
+                         m.classical_defined ? fmt(m.gain_margin) : "-",
+                         m.classical_defined ? fmt(m.phase_margin_deg) : "-",
+                         m.classical_defined ? fmt(m.delay_margin) : "-", fmt(m.disk_alpha),
+                         fmt(m.disk_omega)});
+        if (o.export_models) {
+          const fs::path mfile = fs::path(o.out) / ("loop_" + law.name + "_" + tag + "_" +
+                                                    sp::channel_name(c.channel) + ".m");
+          slosh::write_file_atomically(mfile, slosh::to_matlab(sp::loop_transfer(br, c.channel)));
+        }
+      }
+      const sp::DiskMarginMimo all = sp::disk_margin_mimo(br, {}, mo);
+      if (!all.defined) throw std::runtime_error("spatial_avum: " + all.undefined_reason);
+      csv << law.name << ',' << point << ",all (multi-loop),,,,,," << num(all.alpha_lower) << ','
+          << num(all.omega) << ',' << num(all.alpha_upper) << ",,\n";
+      table.push_back({law.name, point, "all at once (multi-loop disk)", "", "", "",
+                       fmt(all.alpha_lower) + " .. " + fmt(all.alpha_upper), fmt(all.omega)});
+    }
+  }
+  const fs::path path = fs::path(o.out) / "margins_spatial_avum.csv";
+  slosh::write_file_atomically(path, csv.str());
+  if (!o.quiet) {
+    std::cout << "\nMargins of the closed loops at the start of the burn (v_x = 3000 m/s, at "
+                 "rest; linear model in attitude-error coordinates, the slosh modes in it), "
+                 "wrote "
+              << path.string() << "\n";
+    slosh::examples::print_summary_table(std::cout, table);
+    if (undefined)
+      std::cout << "  -: gain and phase margins undefined: the loop broken at that channel (the "
+                   "others closed) has an unstable open loop (with the roll rate, pitch and yaw "
+                   "couple); the disk margin still bounds the distance to instability\n";
+  }
+}
+
+/// The LQR of the 3-D case at rest (v_x = 3000 m/s): states w (3), the pitch and yaw errors and
+/// every slosh coordinate and rate; inputs delta_p, delta_y, M_x. Bryson weights: 1 deg of
+/// pointing error, 2 deg/s of rate, 5 deg of swing or 0.05 m of displacement, 1 deg of gimbal,
+/// 20 N m of roll moment. With --export-models writes lqr_spatial_design.m (A, B, Q, R, K).
+sp::LqrDesign design_lqr(const Options& o, const sp::Vehicle& v) {
+  Eigen::VectorXd x = v.rest_state();
+  x(sp::Spatial::kV) = 3000.0;
+  const Eigen::Index nz = x.size() - 1, nq = v.coordinate_count();
+  std::vector<Eigen::Index> states = {3, 4, 5, 7, 8};
+  std::vector<double> scale = {2.0 * kDeg, 2.0 * kDeg, 2.0 * kDeg, 1.0 * kDeg, 1.0 * kDeg};
+  for (Eigen::Index k = 0; k < nq; ++k) {
+    const bool pendulum = v.element(k / 2).kind == sp::ElementKind::SphericalPendulum;
+    states.push_back(9 + k);
+    scale.push_back(pendulum ? 5.0 * kDeg : 0.05);
+  }
+  for (Eigen::Index k = 0; k < nq; ++k) {
+    states.push_back(9 + nq + k);
+    scale.push_back(1e3);  // rates: (almost) unweighted
+  }
+  (void)nz;
+  Eigen::VectorXd qd(static_cast<Eigen::Index>(states.size()));
+  for (std::size_t i = 0; i < states.size(); ++i)
+    qd(static_cast<Eigen::Index>(i)) = 1.0 / (scale[i] * scale[i]);
+  const Eigen::MatrixXd Q = qd.asDiagonal();
+  const Eigen::MatrixXd R =
+      Eigen::Vector3d(1.0 / (kDeg * kDeg), 1.0 / (kDeg * kDeg), 1.0 / 400.0).asDiagonal();
+  const std::vector<sp::Channel> inputs = {sp::Channel::kPitchGimbal, sp::Channel::kYawGimbal,
+                                           sp::Channel::kRollMoment};
+  sp::LqrDesign d = sp::design_lqr(v, x, {}, states, inputs, Q, R);
+  if (o.export_models) {
+    Eigen::MatrixXd A(states.size(), states.size()), B(states.size(), inputs.size());
+    for (std::size_t i = 0; i < states.size(); ++i) {
+      for (std::size_t j = 0; j < states.size(); ++j)
+        A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+            d.model.A(states[i], states[j]);
+      for (std::size_t k = 0; k < inputs.size(); ++k)
+        B(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) =
+            d.model.B(states[i], static_cast<Eigen::Index>(inputs[k]));
+    }
+    std::ostringstream m;
+    m.precision(17);
+    const auto mat = [&](const char* name, const Eigen::MatrixXd& M) {
+      m << name << " = [";
+      for (Eigen::Index i = 0; i < M.rows(); ++i) {
+        for (Eigen::Index j = 0; j < M.cols(); ++j) m << (j ? " " : "") << M(i, j);
+        m << (i + 1 < M.rows() ? "; " : "");
+      }
+      m << "];\n";
+    };
+    m << "% spatial_avum: the LQR design (spatial::design_lqr) at rest, v_x = 3000 m/s\n";
+    mat("A", A);
+    mat("B", B);
+    mat("Q", Q);
+    mat("R", R);
+    mat("K", d.lqr.K);
+    slosh::write_file_atomically(fs::path(o.out) / "lqr_spatial_design.m", m.str());
+  }
+  return d;
+}
+
 int run(const Options& o) {
   const Case c = o.vehicle_file.empty() ? build_case(o) : file_case(o);
   const sp::Vehicle& v = c.vehicle;
@@ -371,21 +477,19 @@ int run(const Options& o) {
 
   // Gains from the authorities at rest (slosh accelerations eliminated).
   const Eigen::VectorXd xr = v.rest_state();
-  const double b_p = authority(v, xr, sp::Spatial::kW + 1, 0);  // d w_y_dot / d delta_p
-  const double b_y = authority(v, xr, sp::Spatial::kW + 2, 1);  // d w_z_dot / d delta_y
-  const double b_r = authority(v, xr, sp::Spatial::kW, 2);      // d w_x_dot / d M_x
+  const sp::Authorities auth = sp::authorities(v.rigid_rows(xr));
+  const double b_p = auth.pitch, b_y = auth.yaw, b_r = auth.roll;
   // The sign conventions the laws rest on: a positive delta_p at the aft engine pitches the
   // nose about +y, a positive delta_y yaws it about -z.
   if (!(b_p > 0.0) || !(b_y < 0.0) || !(b_r > 0.0))
     throw std::logic_error("unexpected control authority signs: b_p = " + fmt(b_p) +
                            ", b_y = " + fmt(b_y) + ", b_r = " + fmt(b_r));
-  PerAxisPd pd;
-  pd.kp = o.omega * o.omega / b_p;
-  pd.kd = 2.0 * o.zeta * o.omega / b_p;
-  pd.kp_yaw = -pd.kp;
-  pd.kd_yaw = -pd.kd;
-  pd.k_roll = 1.0 / (b_r * o.roll_time);
-  pd.limit = o.gimbal_deg * kDeg;
+  sp::PdAttitude::Tuning tuning;
+  tuning.omega = o.omega;
+  tuning.zeta = o.zeta;
+  tuning.roll_time = o.roll_time;
+  tuning.gimbal_max = o.gimbal_deg * kDeg;
+  const sp::PdAttitude pd = sp::PdAttitude::tuned(v, xr, tuning);
 
   if (say && c.from_file) {
     info << "spatial_avum: the vehicle of " << o.vehicle_file << " (" << v.tanks().size()
@@ -440,9 +544,9 @@ int run(const Options& o) {
          << " 1/s^2 (< 0: a positive delta_y yaws about -z), d(w_x')/d(M_x) = " << fmt(b_r, 5)
          << " 1/(kg m^2)\n"
          << "  closed loop: delta_p = -(kp e_y + kd w_y), delta_y = +(kp e_z + kd w_z), kp = "
-         << fmt(pd.kp, 5) << ", kd = " << fmt(pd.kd, 5) << " s (omega = " << o.omega
+         << fmt(pd.pitch().kp, 5) << ", kd = " << fmt(pd.pitch().kd, 5) << " s (omega = " << o.omega
          << " rad/s, zeta = " << o.zeta << " on the pitch axis), e = body-axis attitude error; "
-         << "M_x = -" << fmt(pd.k_roll, 4) << " w_x (roll time constant " << o.roll_time
+         << "M_x = -" << fmt(pd.roll().kd, 4) << " w_x (roll time constant " << o.roll_time
          << " s); |delta_p|, |delta_y| and the cone <= " << o.gimbal_deg << " deg\n";
   }
 
@@ -489,6 +593,21 @@ int run(const Options& o) {
   };
   fly("spatial_avum_open_loop", OpenLoop{});
   fly("spatial_avum_closed_loop", pd);
+  // The LQR with the slosh states, within the same gimbal cone.
+  const sp::LqrDesign lqr_design = design_lqr(o, v);
+  sp::ActuatorLimits lqr_limits;
+  lqr_limits.axis_max = lqr_limits.cone_max = o.gimbal_deg * kDeg;
+  const sp::LqrPolicy lqr(lqr_design, lqr_limits);
+  if (say)
+    info
+        << "  LQR (spatial::design_lqr at rest): states w, the pitch and yaw errors, every slosh "
+           "coordinate and rate; inputs delta_p, delta_y, M_x; slowest closed-loop pole "
+        << fmt(lqr_design.lqr.closed_loop_poles(lqr_design.lqr.closed_loop_poles.size() - 1).real(),
+               3)
+        << " 1/s\n";
+  fly("spatial_avum_lqr", lqr);
+  write_margins(o, v, {{"pd", sp::Policy(pd)}, {"lqr", sp::Policy(std::cref(lqr))}},
+                x0(sp::Spatial::kW));
 
   std::ostringstream csv;
   csv << "run";
@@ -526,7 +645,8 @@ int main(int argc, char** argv) {
       "pitch and -2 deg yaw error, a 0.05 rad/s roll rate and the first fuel mode swung 5 deg it "
       "flies the 660 s burn open loop and with per-axis PD gimbal laws plus roll-rate damping "
       "(RCS moment), writing spatial_avum_open_loop.csv, spatial_avum_closed_loop.csv, "
-      "summary_spatial_avum.csv and (with gnuplot) spatial_avum_*.png into --out."};
+      "summary_spatial_avum.csv, margins_spatial_avum.csv (per-channel and multi-loop disk margins "
+      "at the start of the burn) and (with gnuplot) spatial_avum_*.png into --out."};
   app.set_version_flag("--version", std::string("slosh ") + SLOSH_VERSION_STRING);
   slosh::remove_temporaries_on_signals();
   Options o;
@@ -576,6 +696,10 @@ int main(int argc, char** argv) {
                  "include/slosh/spatial/vehicle_json.hpp, example examples/spatial/avum_3d.json); "
                  "same initial state, laws and outputs; a bad file is refused naming the field");
   app.add_flag("--no-plots", o.no_plots, "write the CSV files only (no gnuplot)");
+  app.add_flag(
+      "--export-models", o.export_models,
+      "also write each broken loop as loop_<law>_<point>_<channel>.m and the LQR design as "
+      "lqr_spatial_design.m (MATLAB/Octave; the Octave cross-check reads them)");
   app.add_flag("--quiet", o.quiet, "print only the summary table");
   CLI11_PARSE(app, argc, argv);
   if (o.dt > o.t_end) {

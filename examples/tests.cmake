@@ -274,7 +274,8 @@ set_tests_properties(doc.reproduction_summary PROPERTIES FIXTURES_REQUIRED
 # Its own directory, not under SLOSH_EXAMPLE_TEST_DIR: doc.reproduction_summary collects every
 # summary_*.csv there with the planar programs' columns, and summary_spatial_avum.csv has its own.
 set(_sp_dir "${CMAKE_CURRENT_BINARY_DIR}/spatial_avum_check")
-set(_sp_expect spatial_avum_open_loop.csv spatial_avum_closed_loop.csv summary_spatial_avum.csv)
+set(_sp_expect spatial_avum_open_loop.csv spatial_avum_closed_loop.csv spatial_avum_lqr.csv
+               summary_spatial_avum.csv margins_spatial_avum.csv)
 set(_sp_args "")
 if(SLOSH_GNUPLOT)  # the plots are part of this run when gnuplot is installed
   list(APPEND _sp_expect spatial_avum_attitude.png spatial_avum_gimbal.png spatial_avum_bobs.png
@@ -299,6 +300,14 @@ slosh_spatial_check(closed_loop summary_spatial_avum.csv --where run=spatial_avu
   --max final_axis_error_deg=0.1 --max final_w_x_abs_rad_s=1e-3
   --max max_gimbal_deflection_deg=5.000000001 --max energy_residual_rel=1e-6
   --max max_quaternion_norm_error=1e-6 --max max_swing_1_deg=5.000001)
+# The LQR with the slosh states does the same inside the cone, its first fuel mode swinging a
+# little more (it trades slosh for pointing); every loop of both laws, broken at one channel or at
+# all of them at once, keeps a disk margin above 1 at rest and with the roll rate.
+slosh_spatial_check(lqr summary_spatial_avum.csv --where run=spatial_avum_lqr
+  --final-near t_reached_s=660:1e-9 --max final_axis_error_deg=0.1 --max final_w_x_abs_rad_s=1e-3
+  --max max_gimbal_deflection_deg=5.000000001 --max energy_residual_rel=1e-6
+  --max max_quaternion_norm_error=1e-6 --max max_swing_1_deg=6)
+slosh_spatial_check(margins margins_spatial_avum.csv --min-rows 16 --min disk_alpha=1.0)
 slosh_spatial_check(open_loop summary_spatial_avum.csv --where run=spatial_avum_open_loop
   --final-near t_reached_s=660:1e-9 --min final_axis_error_deg=1 --min final_w_x_abs_rad_s=0.01
   --max max_gimbal_deflection_deg=0 --max energy_residual_rel=1e-6)

@@ -7,7 +7,7 @@
 # kinds (one word per slosh element: pendulum or spring; default the program's four elements).
 # Writes dir/spatial_avum_{attitude,gimbal,bobs,energy}.png.
 if (!exists("dir")) dir = "results/spatial_avum"
-if (!exists("runs")) runs = "spatial_avum_open_loop spatial_avum_closed_loop"
+if (!exists("runs")) runs = "spatial_avum_open_loop spatial_avum_closed_loop spatial_avum_lqr"
 if (!exists("gimbal")) gimbal = 5
 if (!exists("kinds")) kinds = "pendulum pendulum spring spring"
 
@@ -22,7 +22,8 @@ set format y "%g"
 set lmargin 11
 deg = 180.0 / pi
 title(r) = strstrt(r, "open_loop") ? "open loop (δ_p = δ_y = 0, M = 0)" : \
-           strstrt(r, "closed_loop") ? sprintf("per-axis PD, roll-rate damping, |δ| <= %g deg", gimbal) : r
+           strstrt(r, "closed_loop") ? sprintf("per-axis PD, roll-rate damping, |δ| <= %g deg", gimbal) : \
+           strstrt(r, "_lqr") ? sprintf("LQR with the slosh states, |δ| <= %g deg", gimbal) : r
 file(r) = sprintf("%s/%s.csv", dir, r)
 case = "3-D AVUM-like burn (beyond the thesis)"
 el_label(k) = sprintf("%d: %s %s", k, k <= 2 ? "fuel" : "oxidizer", \

@@ -4,9 +4,11 @@
 #pragma once
 
 #include "slosh/spatial/actuation.hpp"
+#include "slosh/spatial/attitude.hpp"
 #include "slosh/spatial/depletion.hpp"
 #include "slosh/spatial/elements.hpp"
 #include "slosh/spatial/linear.hpp"
+#include "slosh/spatial/lqr.hpp"
 #include "slosh/spatial/planar.hpp"
 #include "slosh/spatial/simulate.hpp"
 #include "slosh/spatial/space.hpp"

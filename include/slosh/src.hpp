@@ -17,4 +17,5 @@
 #include "slosh/control/impl/riccati.ipp"
 #include "slosh/excitation/impl/frequency_response.ipp"
 #include "slosh/spatial/impl/linear.ipp"
+#include "slosh/spatial/impl/lqr.ipp"
 #include "slosh/tanks/impl/axisymmetric.ipp"

@@ -16,6 +16,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "slosh/analysis/state_space_io.hpp"
+#include "slosh/control/lqr_policy.hpp"
 #include "slosh/models/presets.hpp"
 #include "slosh/slosh.hpp"
 #include "slosh/spatial.hpp"
@@ -473,6 +474,160 @@ TEST(SpatialPoles, AreLabelledRigidAxisOrSloshModeAndPlane) {
       found = found || (p.mode == want && std::abs(p.value - r.value) < 1e-8 * std::abs(r.value));
     EXPECT_TRUE(found) << want << " at " << r.value;
   }
+}
+
+TEST(SpatialAttitude, TunedPdIsThePlanarOneInPitchAndMirroredInYaw) {
+  const AxisymmetricCase c;
+  const Eigen::VectorXd x = sp::spatial_state(c.xp);
+  sp::PdAttitude::Tuning g;
+  g.omega = 0.3;
+  g.zeta = 0.7;
+  g.roll_time = 10.0;
+  g.gimbal_max = 5.0 * kDeg;
+  const sp::PdAttitude pd = sp::PdAttitude::tuned(c.spatial, x, g);
+  // planar PdAttitude::tuned reads its authority by a central difference (h = 1e-6 rad)
+  EXPECT_NEAR(pd.pitch().kp, c.pd.kp(), 1e-8 * c.pd.kp());
+  EXPECT_NEAR(pd.pitch().kd, c.pd.kd(), 1e-8 * c.pd.kd());
+  EXPECT_NEAR(pd.yaw().kp, -pd.pitch().kp, 1e-12 * pd.pitch().kp);
+  EXPECT_NEAR(pd.yaw().kd, -pd.pitch().kd, 1e-12 * pd.pitch().kd);
+  // Roll: the spring-masses do not turn with the vehicle about x, so I_xx is the dry 150 kg m^2
+  // and rate damping of time constant 10 s needs kd = 150 / 10.
+  EXPECT_EQ(pd.roll().kp, 0.0);
+  EXPECT_NEAR(pd.roll().kd, 15.0, 1e-9);
+  // The law: the test's PerAxisPd with these gains inside the limits, the cone beyond them.
+  const PerAxisPd ref{pd.pitch().kp, pd.pitch().kd, pd.roll().kd};
+  Eigen::VectorXd xs = x;
+  // a pure pointing error (no twist): attitude_error is the rotation vector there
+  xs.segment<4>(sp::Spatial::kQ) = sp::axis_angle_quaternion({0.0, 0.3, -0.2}, 0.4 * kDeg);
+  xs.segment<3>(sp::Spatial::kW) = Eigen::Vector3d(0.05, 0.001, -0.002);
+  const sp::Inputs<double> a = pd(0.0, xs), b = ref(0.0, xs);
+  EXPECT_NEAR(a.delta_p, b.delta_p, 1e-14);
+  EXPECT_NEAR(a.delta_y, b.delta_y, 1e-14);
+  EXPECT_NEAR(a.M(0), b.M(0), 1e-12);
+  xs.segment<3>(sp::Spatial::kW) = Eigen::Vector3d(0.0, 1.5, 1.0);  // kd w: 0.11 and 0.075 rad
+  const sp::Inputs<double> big = pd(0.0, xs);
+  EXPECT_NEAR(sp::gimbal_deflection(big.delta_p, big.delta_y), 5.0 * kDeg, 1e-12);
+  // The attitude error is relative to the reference.
+  const Eigen::Vector4d qr = sp::quaternion_from_euler(0.1, 0.2, 0.3);
+  EXPECT_LT(sp::attitude_error(qr, qr).norm(), 1e-15);
+  // Swing then twist: a pointing error s = 0.1 rad about (0, 0.6, 0.8) followed by a roll of
+  // 1 rad about the body axis. e_x is the roll; (e_y, e_z) keeps the pointing error's size and
+  // is its axis in body axes (turned back by the roll).
+  const Eigen::Vector3d axis(0.0, 0.6, 0.8);
+  const Eigen::Vector4d q = sp::quaternion_product(sp::axis_angle_quaternion(axis, 0.1),
+                                                   sp::axis_angle_quaternion({1, 0, 0}, 1.0));
+  const Eigen::Vector3d e = sp::attitude_error(q);
+  EXPECT_NEAR(e(0), 1.0, 1e-14);
+  EXPECT_NEAR(e.tail<2>().norm(), 0.1, 1e-14);
+  const Eigen::Vector3d body = Eigen::AngleAxisd(-1.0, Eigen::Vector3d::UnitX()) * (0.1 * axis);
+  EXPECT_NEAR(e(1), body(1), 1e-14);
+  EXPECT_NEAR(e(2), body(2), 1e-14);
+  // A pitch-up by theta about +y is e_y = theta.
+  EXPECT_NEAR(sp::attitude_error(sp::axis_angle_quaternion({0, 1, 0}, 0.2))(1), 0.2, 1e-15);
+  using slosh::test::expect_invalid;
+  g.omega = -1.0;
+  expect_invalid([&] { sp::PdAttitude::tuned(c.spatial, x, g); }, {"Tuning.omega", "-1"});
+  expect_invalid([&] { sp::PdAttitude({}, {}, {}, 2.0); }, {"spatial::PdAttitude.gimbal_max", "2"});
+}
+
+// --- LQR ---------------------------------------------------------------------------------------
+
+TEST(SpatialLqr, PitchBlockIsThePlanarDesignAndThePolicyFliesIt) {
+  const AxisymmetricCase c;
+  const Eigen::VectorXd x = sp::spatial_state(c.xp);
+  // z: v (0-2), w (3-5), theta (6-8), s_z_1, s_y_1, s_z_2, s_y_2 (9-12), their rates (13-16).
+  const std::vector<Eigen::Index> states = {3, 4, 5, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16};
+  const std::vector<sp::Channel> inputs = {sp::Channel::kPitchGimbal, sp::Channel::kYawGimbal,
+                                           sp::Channel::kRollMoment};
+  Eigen::VectorXd qd(13);
+  qd << 1.0, 10.0, 10.0, 100.0, 100.0, 1.0, 1.0, 1.0, 1.0, 0.1, 0.1, 0.1, 0.1;
+  const Eigen::MatrixXd Q = qd.asDiagonal();
+  const Eigen::MatrixXd R = Eigen::Vector3d(1e3, 1e3, 1e-4).asDiagonal();
+  const sp::LqrDesign d = sp::design_lqr(c.spatial, x, {}, states, inputs, Q, R);
+  // The planar design over the pitch-plane states with the same weights.
+  const std::vector<Eigen::Index> ps = {2, 3, 4, 5, 6, 7};  // theta, theta_dot, s_1, s_2, rates
+  Eigen::VectorXd pq(6);
+  pq << 100.0, 10.0, 1.0, 1.0, 0.1, 0.1;
+  const slosh::InputChannel pin[] = {slosh::InputChannel::kDelta};
+  const slosh::LqrDesign ref =
+      slosh::design_lqr(c.planar, c.xp, slosh::Inputs<double>{}, ps, pin,
+                        Eigen::MatrixXd(pq.asDiagonal()), Eigen::MatrixXd::Constant(1, 1, 1e3));
+  // spatial design columns of the planar states: theta_y 3, w_y 1, s_z_1 5, s_z_2 7, rates 9, 11
+  const std::vector<Eigen::Index> cols = {3, 1, 5, 7, 9, 11};
+  for (std::size_t j = 0; j < cols.size(); ++j)
+    EXPECT_NEAR(d.lqr.K(0, cols[j]), ref.lqr.K(0, static_cast<Eigen::Index>(j)),
+                1e-8 * ref.lqr.K.cwiseAbs().maxCoeff())
+        << "column " << j;
+  // The policy's closed loop has the design's poles (the states left out add poles at 0 and do
+  // not feed back into the designed ones without roll rate).
+  const sp::LqrPolicy policy(d);
+  const slosh::StateSpace cl = sp::closed_loop_state_space(c.spatial, policy, x);
+  const Eigen::VectorXcd all = cl.A.eigenvalues();
+  for (Eigen::Index k = 0; k < d.lqr.closed_loop_poles.size(); ++k) {
+    double nearest = 1e300;
+    for (Eigen::Index i = 0; i < all.size(); ++i)
+      nearest = std::min(nearest, std::abs(all(i) - d.lqr.closed_loop_poles(k)));
+    EXPECT_LT(nearest, 1e-6 * (1.0 + std::abs(d.lqr.closed_loop_poles(k))))
+        << "pole " << d.lqr.closed_loop_poles(k);
+  }
+  // Scheduled: halfway between two designs the gain is the mean (inside the limits).
+  const sp::LqrDesign d2 = sp::design_lqr(c.spatial, x, {}, states, inputs, 4.0 * Q, R);
+  const sp::LqrPolicy sched({d, d2}, {0.0, 100.0});
+  Eigen::VectorXd xs = x;
+  xs.segment<4>(sp::Spatial::kQ) = sp::axis_angle_quaternion({0.0, 1.0, 0.3}, 0.2 * kDeg);
+  xs(sp::Spatial::kW + 1) = 0.001;
+  const sp::Inputs<double> a = sp::LqrPolicy(d)(0.0, xs), b = sp::LqrPolicy(d2)(0.0, xs);
+  const sp::Inputs<double> m = sched(50.0, xs);
+  EXPECT_NEAR(m.delta_p, 0.5 * (a.delta_p + b.delta_p), 1e-15);
+  EXPECT_NEAR(m.delta_y, 0.5 * (a.delta_y + b.delta_y), 1e-15);
+  EXPECT_EQ(sched(-5.0, xs).delta_p, a.delta_p);
+  EXPECT_EQ(sched(500.0, xs).delta_p, b.delta_p);
+  using slosh::test::expect_invalid;
+  expect_invalid(
+      [&] {
+        sp::design_lqr(c.spatial, x, {}, {3, 3}, inputs, Q, R);
+      },
+      {"states[1]", "repeat"});
+  expect_invalid([&] { sp::LqrPolicy({d, d2}, {1.0, 1.0}); }, {"times[1]", "increasing"});
+}
+
+// The loops of a spatial LQR with Bryson weights (spatial_avum's) hold weakly coupled states:
+// balancing A alone scaled one by 2^40, left B tiny and C huge there, and the Hessenberg
+// frequency response lost 0.5 % of |L| near the gain crossover (Octave and a dense solve
+// agreed with each other). Balancing [A B; C 0] keeps it at rounding level.
+TEST(SpatialLinear, FrequencyResponseOfABadlyScaledLoop) {
+  const AxisymmetricCase c;
+  const Eigen::VectorXd x = sp::spatial_state(c.xp);
+  std::vector<Eigen::Index> states = {3, 4, 5, 7, 8};
+  std::vector<double> scale = {2.0 * kDeg, 2.0 * kDeg, 2.0 * kDeg, 1.0 * kDeg, 1.0 * kDeg};
+  for (Eigen::Index k = 0; k < 4; ++k) states.push_back(9 + k), scale.push_back(0.05);
+  for (Eigen::Index k = 0; k < 4; ++k) states.push_back(13 + k), scale.push_back(1e3);
+  Eigen::VectorXd qd(static_cast<Eigen::Index>(states.size()));
+  for (std::size_t i = 0; i < states.size(); ++i)
+    qd(static_cast<Eigen::Index>(i)) = 1.0 / (scale[i] * scale[i]);
+  const Eigen::MatrixXd R =
+      Eigen::Vector3d(1.0 / (kDeg * kDeg), 1.0 / (kDeg * kDeg), 1.0 / 400.0).asDiagonal();
+  const sp::LqrDesign d =
+      sp::design_lqr(c.spatial, x, {}, states,
+                     {sp::Channel::kPitchGimbal, sp::Channel::kYawGimbal, sp::Channel::kRollMoment},
+                     Eigen::MatrixXd(qd.asDiagonal()), R);
+  const slosh::StateSpace br = sp::loop_at_actuator_state_space(c.spatial, sp::LqrPolicy(d), x);
+  const std::vector<double> grid = slosh::log_frequency_grid(1e-2, 1e2, 161);
+  double worst = 0.0;
+  for (const sp::Channel ch :
+       {sp::Channel::kPitchGimbal, sp::Channel::kYawGimbal, sp::Channel::kRollMoment}) {
+    const slosh::StateSpace L = sp::loop_transfer(br, ch);
+    const std::vector<Eigen::MatrixXcd> g = slosh::frequency_response(L, grid);
+    for (std::size_t k = 0; k < grid.size(); ++k) {
+      Eigen::MatrixXcd M = -L.A.cast<std::complex<double>>();
+      M.diagonal().array() += std::complex<double>(0.0, grid[k]);
+      const std::complex<double> ref =
+          (L.C.cast<std::complex<double>>() *
+           M.partialPivLu().solve(L.B.cast<std::complex<double>>()))(0, 0);
+      worst = std::max(worst, std::abs(g[k](0, 0) - ref) / std::abs(ref));
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
 }
 
 TEST(SpatialLinear, BadInputIsRefusedByName) {

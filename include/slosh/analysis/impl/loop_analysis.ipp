@@ -26,17 +26,22 @@ namespace slosh {
 
 namespace detail {
 
-/// Balances A in place (Parlett and Reinsch, Numer. Math. 13, 1969; EISPACK balanc without
-/// permutations): a diagonal similarity D^-1 A D with powers of 2 (exact in floating point)
-/// that makes each row and column of comparable norm. Returns the diagonal of D.
-inline Eigen::VectorXd balance(Eigen::MatrixXd& A) {
+/// Balances the realization (A, B, C) in place (Parlett and Reinsch, Numer. Math. 13, 1969;
+/// EISPACK balanc without permutations, with B's rows and C's columns counted as MATLAB's
+/// ssbal does): a diagonal similarity D^-1 A D, D^-1 B, C D with powers of 2 (exact in floating
+/// point) that makes each state's row of [A B] and column of [A; C] of comparable norm.
+/// Balancing A alone can scale a weakly coupled state by 2^40 and leave B tiny and C huge
+/// there, so that the orthogonal Hessenberg transformation of C D loses the digits of the
+/// transfer function (0.5 % of |L| on a spatial LQR loop, test
+/// SpatialLinear.FrequencyResponseOfABadlyScaledLoop). Returns the diagonal of D.
+inline Eigen::VectorXd balance(Eigen::MatrixXd& A, Eigen::MatrixXd& B, Eigen::MatrixXd& C) {
   const Eigen::Index n = A.rows();
   Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
   for (bool done = false; !done;) {
     done = true;
     for (Eigen::Index i = 0; i < n; ++i) {
-      double c = A.col(i).cwiseAbs().sum() - std::abs(A(i, i));
-      double r = A.row(i).cwiseAbs().sum() - std::abs(A(i, i));
+      double c = A.col(i).cwiseAbs().sum() - std::abs(A(i, i)) + C.col(i).cwiseAbs().sum();
+      double r = A.row(i).cwiseAbs().sum() - std::abs(A(i, i)) + B.row(i).cwiseAbs().sum();
       if (c == 0.0 || r == 0.0) continue;
       const double s = c + r;
       double f = 1.0;
@@ -46,7 +51,9 @@ inline Eigen::VectorXd balance(Eigen::MatrixXd& A) {
         done = false;
         d(i) *= f;
         A.row(i) /= f;
+        B.row(i) /= f;
         A.col(i) *= f;
+        C.col(i) *= f;
       }
     }
   }
@@ -61,13 +68,11 @@ class HessenbergResponse {
   explicit HessenbergResponse(const StateSpace& ss) : D_(ss.D.cast<std::complex<double>>()) {
     const Eigen::Index n = ss.A.rows();
     if (n > 0) {
-      Eigen::MatrixXd A = ss.A;
-      const Eigen::VectorXd d = balance(A);  // A <- D^-1 A D
+      Eigen::MatrixXd A = ss.A, Bb = ss.B, Cb = ss.C;
+      balance(A, Bb, Cb);  // A <- D^-1 A D, B <- D^-1 B, C <- C D
       const Eigen::HessenbergDecomposition<Eigen::MatrixXd> hd(A);
       H_ = hd.matrixH();
       const Eigen::MatrixXd Q = hd.matrixQ();
-      const Eigen::MatrixXd Bb = d.cwiseInverse().asDiagonal() * ss.B;
-      const Eigen::MatrixXd Cb = ss.C * d.asDiagonal();
       Bq_ = (Q.transpose() * Bb).cast<std::complex<double>>();
       Cq_ = (Cb * Q).cast<std::complex<double>>();
       scale_ = std::max(1.0, H_.cwiseAbs().colwise().sum().maxCoeff());
