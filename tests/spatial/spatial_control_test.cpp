@@ -19,7 +19,11 @@
 #include "slosh/control/lqr_policy.hpp"
 #include "slosh/models/presets.hpp"
 #include "slosh/slosh.hpp"
-#include "slosh/spatial.hpp"
+#include "slosh/spatial/actuation.hpp"
+#include "slosh/spatial/attitude.hpp"
+#include "slosh/spatial/linear.hpp"
+#include "slosh/spatial/lqr.hpp"
+#include "slosh/spatial/planar.hpp"
 #include "support/expect_invalid.hpp"
 
 namespace sp = slosh::spatial;
@@ -400,9 +404,11 @@ TEST(SpatialMargins, RollRateCouplesPitchAndYaw) {
 }
 
 /// The closed loop with the complex perturbations f_i = (1 + d_i / 2) / (1 - d_i / 2) at the
-/// broken inputs: A + B_b F K_b (the other channels closed as they are).
-Eigen::MatrixXcd perturbed_loop(const slosh::StateSpace& br, const std::vector<sp::Channel>& ch,
-                                const std::vector<std::complex<double>>& delta) {
+/// broken inputs, A + B_b F K_b (the other channels closed as they are), as the real matrix
+/// [Re, -Im; Im, Re]: its eigenvalues are the complex loop's and their conjugates (the same real
+/// parts), from the real eigensolver this file already compiles.
+Eigen::VectorXcd perturbed_poles(const slosh::StateSpace& br, const std::vector<sp::Channel>& ch,
+                                 const std::vector<std::complex<double>>& delta) {
   Eigen::MatrixXcd A = br.A.cast<std::complex<double>>();
   for (int c = 0; c < sp::kChannels; ++c) {
     std::complex<double> f = 1.0;
@@ -410,7 +416,10 @@ Eigen::MatrixXcd perturbed_loop(const slosh::StateSpace& br, const std::vector<s
       if (static_cast<int>(ch[i]) == c) f = (1.0 + delta[i] / 2.0) / (1.0 - delta[i] / 2.0);
     A += f * (br.B.col(c) * br.C.row(c)).cast<std::complex<double>>();
   }
-  return A;
+  const Eigen::Index n = A.rows();
+  Eigen::MatrixXd E(2 * n, 2 * n);
+  E << A.real(), -A.imag(), A.imag(), A.real();
+  return E.eigenvalues();
 }
 
 TEST(SpatialMargins, MultiLoopDiskMarginBoundsTheDestabilizingPerturbations) {
@@ -435,19 +444,16 @@ TEST(SpatialMargins, MultiLoopDiskMarginBoundsTheDestabilizingPerturbations) {
     for (int i = 0; i < 3; ++i)
       d.push_back(std::polar(0.98 * m.alpha_lower * (trial % 2 ? 1.0 : std::sqrt(u(rng))),
                              2.0 * std::numbers::pi * u(rng)));
-    const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(perturbed_loop(br, ch, d), false);
+    const Eigen::VectorXcd poles = perturbed_poles(br, ch, d);
     double worst = -1e300;
-    for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k)
-      worst = std::max(worst, es.eigenvalues()(k).real());
+    for (Eigen::Index k = 0; k < poles.size(); ++k) worst = std::max(worst, poles(k).real());
     EXPECT_LT(worst, 1e-7) << "trial " << trial;
   }
   // The lower bound's perturbation puts a closed-loop pole on the imaginary axis at omega.
-  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(perturbed_loop(br, ch, m.worst_delta),
-                                                       false);
+  const Eigen::VectorXcd poles = perturbed_poles(br, ch, m.worst_delta);
   double nearest = 1e300;
-  for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k)
-    nearest =
-        std::min(nearest, std::abs(es.eigenvalues()(k) - std::complex<double>(0.0, m.worst_omega)));
+  for (Eigen::Index k = 0; k < poles.size(); ++k)
+    nearest = std::min(nearest, std::abs(poles(k) - std::complex<double>(0.0, m.worst_omega)));
   EXPECT_LT(nearest, 1e-6 * (1.0 + m.worst_omega));
   for (const auto& d : m.worst_delta) EXPECT_NEAR(std::abs(d), m.alpha_upper, 1e-9 * m.alpha_upper);
 }

@@ -85,7 +85,9 @@ inline double mu_upper(const Eigen::MatrixXcd& M, Eigen::VectorXcd& u, Eigen::Ve
     return N;
   };
   auto sigma = [&](const Eigen::VectorXd& l, Eigen::VectorXcd* uu, Eigen::VectorXcd* vv) {
-    Eigen::JacobiSVD<Eigen::MatrixXcd> svd(scaled(l), Eigen::ComputeFullU | Eigen::ComputeFullV);
+    // The instantiation controllability.ipp uses (one per program: compile time).
+    Eigen::JacobiSVD<Eigen::MatrixXcd, Eigen::NoQRPreconditioner> svd(
+        scaled(l), Eigen::ComputeFullU | Eigen::ComputeFullV);
     if (uu) *uu = svd.matrixU().col(0);
     if (vv) *vv = svd.matrixV().col(0);
     return svd.singularValues()(0);
@@ -117,14 +119,28 @@ inline double mu_upper(const Eigen::MatrixXcd& M, Eigen::VectorXcd& u, Eigen::Ve
   return s;
 }
 
+/// The spectral radius of a complex matrix and (optionally) an eigenvalue of that modulus. The
+/// real matrix [Re A, -Im A; Im A, Re A] has the eigenvalues of A and their conjugates, so the
+/// real EigenSolver the library already compiles gives the radius; of a conjugate pair (mu,
+/// conj(mu)) the eigenvalue of A is the one at which A - mu I is (numerically) singular.
 inline double spectral_radius(const Eigen::MatrixXcd& A, std::complex<double>* lambda = nullptr) {
-  const Eigen::ComplexEigenSolver<Eigen::MatrixXcd> es(A, false);
+  const Eigen::Index m = A.rows();
+  Eigen::MatrixXd E(2 * m, 2 * m);
+  E << A.real(), -A.imag(), A.imag(), A.real();
+  const Eigen::EigenSolver<Eigen::MatrixXd> es(E, false);
   double r = 0.0;
-  for (Eigen::Index i = 0; i < A.rows(); ++i) {
-    if (std::abs(es.eigenvalues()(i)) > r) {
-      r = std::abs(es.eigenvalues()(i));
-      if (lambda) *lambda = es.eigenvalues()(i);
-    }
+  std::complex<double> best = 0.0;
+  for (Eigen::Index i = 0; i < 2 * m; ++i)
+    if (std::abs(es.eigenvalues()(i)) > r)
+      r = std::abs(es.eigenvalues()(i)), best = es.eigenvalues()(i);
+  if (lambda) {
+    const auto smallest_sv = [&](std::complex<double> mu) {
+      Eigen::MatrixXcd S = A;
+      S.diagonal().array() -= mu;
+      const Eigen::JacobiSVD<Eigen::MatrixXcd, Eigen::NoQRPreconditioner> svd(S);
+      return svd.singularValues()(m - 1);
+    };
+    *lambda = smallest_sv(best) <= smallest_sv(std::conj(best)) ? best : std::conj(best);
   }
   return r;
 }
