@@ -92,6 +92,10 @@ function(slosh_define_reproduce_target)
     list(APPEND commands COMMAND $<TARGET_FILE:spatial_avum> --out "${SLOSH_RESULTS_DIR}/spatial_avum")
     list(APPEND deps spatial_avum)
   endif()
+  if(TARGET swirl)
+    list(APPEND commands COMMAND $<TARGET_FILE:swirl> --out "${SLOSH_RESULTS_DIR}/swirl")
+    list(APPEND deps swirl)
+  endif()
   if(TARGET baffle_sizing)
     list(APPEND commands COMMAND $<TARGET_FILE:baffle_sizing> --out "${SLOSH_RESULTS_DIR}/baffles")
     list(APPEND deps baffle_sizing)
@@ -224,6 +228,11 @@ endif()
 # tank on the axis and an oxidizer tank off it, open loop and per-axis PD; CSV + gnuplot PNGs.
 # Header-only (slosh::cvode; no slosh_instances): one translation unit. --vehicle flies a JSON
 # vehicle (slosh/spatial/vehicle_json.hpp, nlohmann-json).
+# Swirl of a spherical pendulum tank under lateral excitation (beyond the thesis): a frequency
+# sweep up and down, CSV + gnuplot PNGs.
+add_executable(swirl swirl.cpp)
+target_link_libraries(swirl PRIVATE slosh::compiled slosh::cvode slosh_warnings CLI11::CLI11)
+target_compile_definitions(swirl PRIVATE SLOSH_EXAMPLES_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
 add_executable(spatial_avum spatial_avum.cpp)
 target_link_libraries(spatial_avum PRIVATE slosh::compiled slosh::cvode slosh_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json)

@@ -318,6 +318,28 @@ string(APPEND _sp_cols ",lat_y_1,lat_z_1,lat_y_2,lat_z_2,lat_y_3,lat_z_3,lat_y_4
 slosh_spatial_check(closed_loop_csv spatial_avum_closed_loop.csv --columns "${_sp_cols}"
   --min-rows 2000 --final-near t=660:1e-9 --max-abs delta_p=${_gimbal_rad} --max-abs delta_y=${_gimbal_rad}
   --max-abs pitch@120=1e-4 --max-abs yaw@120=1e-4 --max-abs M_y=0 --max-abs M_z=0)
+# --- swirl: a spherical pendulum tank excited laterally (beyond the thesis) --------------------
+# The program's sweep (steps of 0.005, 60 periods each): far from resonance the response is
+# planar and the small-amplitude one of the excitation room's planar pendulum tank (within
+# 3 %); sweeping up, the bob circles the axis in a band above resonance (swirl index near 1),
+# which no planar model can show; sweeping down it stays planar at 1.03 (hysteresis).
+set(_sw_dir "${CMAKE_CURRENT_BINARY_DIR}/swirl_check")
+add_test(NAME example.swirl.run
+         COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:swirl> -DOUT=${_sw_dir}
+                 "-DARGS=--no-plots" "-DEXPECT=swirl_sweep.csv"
+                 "-DPATTERN=swirl band" -P "${CMAKE_CURRENT_SOURCE_DIR}/tests/run_example.cmake")
+set_tests_properties(example.swirl.run PROPERTIES FIXTURES_SETUP example.swirl TIMEOUT 120)
+function(slosh_swirl_check name)
+  add_test(NAME example.swirl.check.${name} COMMAND example_check "${_sw_dir}/swirl_sweep.csv" ${ARGN})
+  set_tests_properties(example.swirl.check.${name} PROPERTIES FIXTURES_REQUIRED example.swirl)
+endfunction()
+slosh_swirl_check(planar_below --where omega_ratio=0.9 --max-abs swirl_index=0.01
+  --min amp_y_over_linear=0.97 --max amp_y_over_linear=1.03)
+slosh_swirl_check(planar_above --where omega_ratio=1.1 --max-abs swirl_index=0.01
+  --min amp_y_over_linear=0.97 --max amp_y_over_linear=1.03)
+slosh_swirl_check(swirl_up --where point=up@1.02 --min swirl_index=0.9)
+slosh_swirl_check(planar_down_at_1.03 --where point=down@1.03 --max-abs swirl_index=0.01)
+slosh_example_bad(swirl measured_ge_periods "measured" --periods 5 --measured 5)
 slosh_example_bad(spatial_avum omega_zero "omega" --omega 0)
 slosh_example_bad(spatial_avum fuel_tank "fuel-tank" --fuel-tank cube)
 slosh_example_bad(spatial_avum dt_beyond_t_end "dt" --t-end 1 --dt 2)

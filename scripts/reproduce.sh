@@ -85,6 +85,12 @@ if [ "$update_docs" -eq 1 ]; then
     cp "$png" docs/img/
     copied=$((copied + 1))
   done
+  # Swirl of a spherical pendulum tank (swirl, beyond the thesis): docs/reproduction.md.
+  for png in "$results"/swirl/swirl_*.png; do
+    [ -e "$png" ] || continue
+    cp "$png" docs/img/
+    copied=$((copied + 1))
+  done
   # Dispersion campaigns (slosh_campaign, 200 runs each): docs/campaigns.md, as campaign_*.png.
   for png in "$results"/campaign_two_mass/*.png "$results"/campaign_pendulum/*.png; do
     [ -e "$png" ] || continue

@@ -21,6 +21,7 @@
 #include "slosh/slosh.hpp"
 #include "slosh/spatial/actuation.hpp"
 #include "slosh/spatial/attitude.hpp"
+#include "slosh/spatial/excitation.hpp"
 #include "slosh/spatial/linear.hpp"
 #include "slosh/spatial/lqr.hpp"
 #include "slosh/spatial/planar.hpp"
@@ -634,6 +635,87 @@ TEST(SpatialLinear, FrequencyResponseOfABadlyScaledLoop) {
     }
   }
   EXPECT_LT(worst, 1e-9);
+}
+
+// --- A tank under prescribed motion -----------------------------------------------------------
+
+// The spherical pendulum with a point bob (I = 0) in the tank's frame, which accelerates by
+// (g, y'', z''): Lagrange's equations of L = m a^2 (cos^2 phi psi'^2 + phi'^2) / 2 - V,
+// V = m (g r_x + y'' r_y + z'' r_z), r = a (-cos psi cos phi, sin phi, sin psi cos phi), with
+// the dissipation eps (cos^2 phi psi'^2 + phi'^2) / 2, derived by hand (independent of the
+// element code):
+//   m a^2 (cos^2 phi psi'' - 2 sin phi cos phi phi' psi') = -m a cos phi (g sin psi + z'' cos psi)
+//                                                          - eps cos^2 phi psi'
+//   m a^2 (phi'' + sin phi cos phi psi'^2) = -m a (g cos psi sin phi + y'' cos phi
+//                                                  - z'' sin psi sin phi) - eps phi'
+TEST(ExcitedTank, PendulumEqualsLagrangesEquationsInTheAcceleratingFrame) {
+  sp::SphericalPendulumParameters p;
+  p.m = 80.0;
+  p.a = 0.3;
+  p.epsilon = 4.0;
+  p.hinge = Eigen::Vector3d(0.1, 0.0, 0.0);
+  sp::Tank t;
+  t.elements.push_back(sp::Element::make_pendulum(p));
+  const double g = 1.7, Y = 0.01, Z = 0.004, W = 2.0;
+  const sp::ExcitedTank tank(t, g, slosh::excitation::Excitation::sinusoid(Y, W),
+                             slosh::excitation::Excitation::sinusoid(Z, 1.3 * W, 0.4));
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    Eigen::Vector4d x(0.8 * u(rng), 0.8 * u(rng), u(rng), u(rng));
+    const double t0 = 3.0 * (1.0 + u(rng));
+    Eigen::VectorXd xd(4);
+    tank.derivative(t0, x, xd);
+    const double yy = -Y * W * W * std::sin(W * t0),
+                 zz = -Z * 1.69 * W * W * std::sin(1.3 * W * t0 + 0.4);
+    const double ps = x(0), ph = x(1), psd = x(2), phd = x(3), a = p.a, m = p.m;
+    const double cph = std::cos(ph), sph = std::sin(ph);
+    const double psdd = (-m * a * cph * (g * std::sin(ps) + zz * std::cos(ps)) -
+                         p.epsilon * cph * cph * psd + m * a * a * 2.0 * sph * cph * phd * psd) /
+                        (m * a * a * cph * cph);
+    const double phdd =
+        (-m * a * (g * std::cos(ps) * sph + yy * cph - zz * std::sin(ps) * sph) - p.epsilon * phd) /
+            (m * a * a) -
+        sph * cph * psd * psd;
+    EXPECT_NEAR(xd(0), psd, 1e-15);
+    EXPECT_NEAR(xd(2), psdd, 1e-12 * (1.0 + std::abs(psdd))) << "trial " << trial;
+    EXPECT_NEAR(xd(3), phdd, 1e-12 * (1.0 + std::abs(phdd))) << "trial " << trial;
+  }
+}
+
+TEST(ExcitedTank, PowerIsTheRateOfEnergy) {
+  sp::SphericalPendulumParameters p;
+  p.m = 50.0;
+  p.a = 0.25;
+  p.I = 0.4;
+  p.epsilon = 2.0;
+  sp::SpringMass2DParameters s;
+  s.m = 20.0;
+  s.k_z = 90.0;
+  s.k_y = 70.0;
+  s.c_z = 3.0;
+  s.c_y = 2.0;
+  s.rest = Eigen::Vector3d(0.2, 0.0, 0.0);
+  sp::Tank t;
+  t.elements = {sp::Element::make_pendulum(p), sp::Element::make_spring_mass(s)};
+  const sp::ExcitedTank tank(t, 2.0, slosh::excitation::Excitation::sinusoid(0.02, 1.7),
+                             slosh::excitation::Excitation::sinusoid(0.01, 2.3));
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    Eigen::VectorXd x(8);
+    for (int i = 0; i < 8; ++i) x(i) = 0.5 * u(rng);
+    const double t0 = 2.0 + u(rng);
+    Eigen::VectorXd f(8);
+    tank.derivative(t0, x, f);
+    const double h = 1e-6;
+    const double dE = (tank.energy(x + h * f) - tank.energy(x - h * f)) / (2.0 * h);
+    const double P = tank.power(t0, x);
+    EXPECT_NEAR(dE, P, 1e-7 * (1.0 + std::abs(P))) << "trial " << trial;
+  }
+  using slosh::test::expect_invalid;
+  expect_invalid([&] { sp::ExcitedTank(t, 0.0, {}); }, {"axial_acceleration", "> 0"});
+  expect_invalid([&] { sp::ExcitedTank(sp::Tank{}, 1.0, {}); }, {"elements.size()", ">= 1"});
 }
 
 TEST(SpatialLinear, BadInputIsRefusedByName) {
