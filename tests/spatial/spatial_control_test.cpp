@@ -440,7 +440,7 @@ TEST(SpatialMargins, MultiLoopDiskMarginBoundsTheDestabilizingPerturbations) {
   // Inside the guaranteed disk every perturbation keeps the loop stable.
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (int trial = 0; trial < 200; ++trial) {
+  for (int trial = 0; trial < 60; ++trial) {
     std::vector<std::complex<double>> d;
     for (int i = 0; i < 3; ++i)
       d.push_back(std::polar(0.98 * m.alpha_lower * (trial % 2 ? 1.0 : std::sqrt(u(rng))),

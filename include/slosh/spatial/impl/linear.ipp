@@ -105,11 +105,13 @@ inline double mu_upper(const Eigen::MatrixXcd& M, Eigen::VectorXcd& u, Eigen::Ve
       Eigen::VectorXcd ut, vt;
       const double st = sigma(trial, &ut, &vt);
       if (st < s * (1.0 - 1e-14)) {
+        // A decrease below 1e-10 relative ends the descent: the bound is then tight to that
+        // (it stays an upper bound of mu whatever D is).
+        improved = st < s * (1.0 - 1e-10);
         ld = trial;
         s = st;
         u = ut;
         v = vt;
-        improved = true;
         step *= 2.0;
         break;
       }
