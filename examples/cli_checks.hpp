@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: MIT
-// The command-line checks of the example programs (CLI11 validators), in a header of their own
-// so that a program need not include the reproduction helpers (common.hpp) to use them.
+// The command-line checks of the example programs (CLI11 validators) and their default output
+// directory, in a header of their own so that a program need not include the reproduction
+// helpers (common.hpp) to use them.
 #pragma once
 
 #include <cmath>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -14,6 +17,17 @@
 namespace slosh::examples {
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Default output directory: $SLOSH_RESULTS_DIR, else "results".
+inline std::string default_out_dir() {
+  const char* env = std::getenv("SLOSH_RESULTS_DIR");
+  return (env != nullptr && *env != '\0') ? std::string(env) : std::string("results");
+}
+
+/// A program's default output directory: default_out_dir() / name.
+inline std::string results_subdir(const std::string& name) {
+  return (std::filesystem::path(default_out_dir()) / name).string();
+}
 
 /// CLI11 check: a finite number > 0 (lo_open) or >= 0, and <= hi.
 inline CLI::Validator finite_number(double lo, double hi, bool lo_open,

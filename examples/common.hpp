@@ -76,12 +76,6 @@ struct CommonOptions {
   bool no_plots = false;          ///< --no-plots
 };
 
-/// Default output directory: $SLOSH_RESULTS_DIR, else "results".
-inline std::string default_out_dir() {
-  const char* env = std::getenv("SLOSH_RESULTS_DIR");
-  return (env != nullptr && *env != '\0') ? std::string(env) : std::string("results");
-}
-
 /// Adds the common options to `app`. `controllers` lists the accepted --controller values
 /// (including "none" and "all"); `slosh_unit` is "m" or "deg".
 inline void add_common_options(CLI::App& app, CommonOptions& o,

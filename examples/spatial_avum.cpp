@@ -83,12 +83,6 @@ struct Options {
   bool no_plots = false, quiet = false, export_models = false;
 };
 
-std::string default_out() {
-  const char* env = std::getenv("SLOSH_RESULTS_DIR");
-  const std::string base = (env != nullptr && *env != '\0') ? env : "results";
-  return (fs::path(base) / "spatial_avum").string();
-}
-
 /// Open loop: no gimbal deflection, no moment.
 struct OpenLoop {
   sp::Inputs<double> operator()(double, const Eigen::Ref<const Eigen::VectorXd>&) const {
@@ -650,7 +644,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("slosh ") + SLOSH_VERSION_STRING);
   slosh::remove_temporaries_on_signals();
   Options o;
-  o.out = default_out();
+  o.out = slosh::examples::results_subdir("spatial_avum");
   app.add_option("--out", o.out,
                  "output directory (created; default $SLOSH_RESULTS_DIR/spatial_avum or "
                  "results/spatial_avum)")

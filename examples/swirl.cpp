@@ -57,12 +57,6 @@ struct Options {
   bool no_plots = false, quiet = false;
 };
 
-std::string default_out() {
-  const char* env = std::getenv("SLOSH_RESULTS_DIR");
-  const std::string base = (env != nullptr && *env != '\0') ? env : "results";
-  return (fs::path(base) / "swirl").string();
-}
-
 /// The tank as an ODE problem for CVODE.
 struct Problem {
   const sp::ExcitedTank* tank;
@@ -255,7 +249,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("slosh ") + SLOSH_VERSION_STRING);
   slosh::remove_temporaries_on_signals();
   Options o;
-  o.out = default_out();
+  o.out = slosh::examples::results_subdir("swirl");
   app.add_option("--out", o.out, "output directory (created)")->capture_default_str();
   app.add_option("--amplitude", o.amplitude, "lateral excitation amplitude X [m]")
       ->capture_default_str()

@@ -20,12 +20,11 @@ Exit 77 (ctest: skipped) when Octave or its control package is not installed.
 
 import csv
 import math
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
-SKIP = 77
+from octave_common import SKIP, close, find_octave, number
 
 
 def main():
@@ -33,17 +32,8 @@ def main():
         print(__doc__)
         return 2
     exe, out = sys.argv[1], Path(sys.argv[2])
-    octave = sys.argv[3] if len(sys.argv) > 3 else (shutil.which("octave-cli") or
-                                                    shutil.which("octave"))
-    if not octave or not shutil.which(octave):
-        print(f"octave_margins: Octave is not installed ({octave or 'octave-cli, octave'}): "
-              "skipped")
-        return SKIP
-    probe = subprocess.run([octave, "--no-gui", "-q", "--eval", "pkg load control"],
-                           capture_output=True, text=True)
-    if probe.returncode != 0:
-        print("octave_margins: Octave's control package is not installed "
-              f"(octave-control): skipped\n{probe.stderr}")
+    octave = find_octave("octave_margins", sys.argv[3] if len(sys.argv) > 3 else None)
+    if octave is None:
         return SKIP
     subprocess.run([exe, "--out", str(out), "--no-plots"], check=True, stdout=subprocess.DEVNULL)
     rows = list(csv.DictReader(open(out / "margins.csv", newline="")))
@@ -79,17 +69,6 @@ def main():
         if len(parts) == 7:
             octave_rows[parts[0]] = [float(p) for p in parts[1:]]
 
-    def f(text):
-        return math.inf if text == "inf" else (math.nan if text in ("", "undefined")
-                                               else float(text))
-
-    def close(a, b, rel):
-        if math.isinf(a) or math.isinf(b):
-            return a == b
-        if math.isnan(a) or math.isnan(b):
-            return math.isnan(a) and math.isnan(b)
-        return abs(a - b) <= rel * max(abs(a), abs(b))
-
     failures = 0
     print("case: library GM (w_pc), PM (w_gc) | Octave margin() | agreement")
     for r in cases:
@@ -99,8 +78,8 @@ def main():
             failures += 1
             continue
         gm, wpc, pm, wgc, max_re, phase_at_wpc = octave_rows[name]
-        lib = (f(r["gain_margin"]), f(r["gain_margin_omega"]), f(r["phase_margin_deg"]),
-               f(r["phase_margin_omega"]))
+        lib = (number(r["gain_margin"]), number(r["gain_margin_omega"]), number(r["phase_margin_deg"]),
+               number(r["phase_margin_omega"]))
         # Octave's margin() flags a "phase crossover" where arg L only approaches -180 deg
         # (e.g. at 1.8e-8 rad/s on a rigid double integrator under PD, |L| = 1e16): its own
         # L there is not at -180 deg. The library reports none; that is the right answer.

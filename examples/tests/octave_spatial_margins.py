@@ -22,12 +22,11 @@ Exit 77 (ctest: skipped) when Octave or its control package is not installed.
 
 import csv
 import math
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
-SKIP = 77
+from octave_common import SKIP, close, find_octave, number
 
 
 def main():
@@ -35,16 +34,8 @@ def main():
         print(__doc__)
         return 2
     exe, out = sys.argv[1], Path(sys.argv[2])
-    octave = sys.argv[3] if len(sys.argv) > 3 else (shutil.which("octave-cli") or
-                                                    shutil.which("octave"))
-    if not octave or not shutil.which(octave):
-        print("octave_spatial_margins: Octave is not installed: skipped")
-        return SKIP
-    probe = subprocess.run([octave, "--no-gui", "-q", "--eval", "pkg load control"],
-                           capture_output=True, text=True)
-    if probe.returncode != 0:
-        print("octave_spatial_margins: Octave's control package is not installed "
-              f"(octave-control): skipped\n{probe.stderr}")
+    octave = find_octave("octave_spatial_margins", sys.argv[3] if len(sys.argv) > 3 else None)
+    if octave is None:
         return SKIP
     subprocess.run([exe, "--out", str(out), "--no-plots", "--export-models", "--quiet"],
                    check=True, stdout=subprocess.DEVNULL)
@@ -87,14 +78,6 @@ def main():
         if len(parts) == 9:
             got[parts[0]] = [float(p) for p in parts[1:]]
 
-    def f(text):
-        return math.inf if text == "inf" else (math.nan if text in ("", "nan") else float(text))
-
-    def close(a, b, rel):
-        if math.isinf(a) or math.isinf(b):
-            return a == b
-        return abs(a - b) <= rel * max(abs(a), abs(b))
-
     failures = 0
     print("loop: library GM, PM (w_gc) | Octave margin() | agreement")
     for r, key in zip(rows, keys):
@@ -103,8 +86,8 @@ def main():
             failures += 1
             continue
         gm, wpc, pm, wgc, closed_re, open_re, l_at_wgc, arg_at_wpc = got[key]
-        lib_gm, lib_pm, lib_wgc = f(r["gain_margin"]), f(r["phase_margin_deg"]), \
-            f(r["phase_margin_omega_rad_s"])
+        lib_gm, lib_pm, lib_wgc = number(r["gain_margin"]), number(r["phase_margin_deg"]), \
+            number(r["phase_margin_omega_rad_s"])
         defined = not math.isnan(lib_pm)
         if defined:
             # A crossover only Octave reports is accepted as spurious when Octave's own L is

@@ -255,21 +255,10 @@ class DepletingVehicle {
                     static_cast<double>(x.size() != state_size() ? x.size() : xdot.size()),
                     "must equal the state size " + std::to_string(state_size()));
     const Eigen::Index n = vehicle_state_size();
-    MassVector m(tank_count());
-    for (Eigen::Index i = 0; i < tank_count(); ++i)
-      m(i) = model_mass(static_cast<std::size_t>(i), detail::value_of(x(n + i)), t);
-    const MassVector q = flows(t);
-    detail::Assembly a;
-    assemble(m, a);
-    if (options_.jet_damping && q.maxCoeff() > 0.0) {
-      const auto jet = [&](const detail::V3<T>& /*v*/, const detail::V3<T>& w) {
-        return jet_forces(w, m, q);
-      };
-      detail::derivative(a, x.head(n), u, xdot.head(n), jet);
-    } else {
-      detail::derivative(a, x.head(n), u, xdot.head(n));
-    }
-    for (Eigen::Index i = 0; i < tank_count(); ++i) xdot(n + i) = x(n + i) * 0.0 - q(i);
+    at_state<T>(t, x, [&](const detail::Assembly& a, const auto& extra, const MassVector& q) {
+      detail::derivative(a, x.head(n), u, xdot.head(n), extra);
+      for (Eigen::Index i = 0; i < tank_count(); ++i) xdot(n + i) = x(n + i) * 0.0 - q(i);
+    });
   }
 
   /// The rigid rows at (t, x) with the slosh accelerations eliminated (RigidRows; the jet
@@ -282,19 +271,9 @@ class DepletingVehicle {
                     static_cast<double>(x.size()),
                     "must equal the state size " + std::to_string(state_size()));
     const Eigen::Index n = vehicle_state_size();
-    MassVector m(tank_count());
-    for (Eigen::Index i = 0; i < tank_count(); ++i)
-      m(i) = model_mass(static_cast<std::size_t>(i), detail::value_of(x(n + i)), t);
-    const MassVector q = flows(t);
-    detail::Assembly a;
-    assemble(m, a);
-    if (options_.jet_damping && q.maxCoeff() > 0.0) {
-      const auto jet = [&](const detail::V3<T>& /*v*/, const detail::V3<T>& w) {
-        return jet_forces(w, m, q);
-      };
-      return detail::rigid_rows(a, x.head(n), jet);
-    }
-    return detail::rigid_rows(a, x.head(n));
+    return at_state<T>(t, x, [&](const detail::Assembly& a, const auto& extra, const MassVector&) {
+      return detail::rigid_rows(a, x.head(n), extra);
+    });
   }
 
   /// Mechanical energy [J] of the vehicle at its current liquid masses.
@@ -398,6 +377,28 @@ class DepletingVehicle {
     if (size != tank_count())
       throw_invalid("liquid_masses.size()", static_cast<double>(size),
                     "must equal the number of draining tanks " + std::to_string(tank_count()));
+  }
+
+  // The vehicle assembled at the liquid masses of (t, x) (on the stack), passed to
+  // fn(assembly, extra, flows) with extra the jet damping's generalized force on the rigid
+  // speeds (detail::NoRigidForce when it is off or nothing flows): what derivative() and
+  // rigid_rows() share.
+  template <class T, class DX, class Fn>
+  decltype(auto) at_state(double t, const Eigen::MatrixBase<DX>& x, Fn&& fn) const {
+    const Eigen::Index n = vehicle_state_size();
+    MassVector m(tank_count());
+    for (Eigen::Index i = 0; i < tank_count(); ++i)
+      m(i) = model_mass(static_cast<std::size_t>(i), detail::value_of(x(n + i)), t);
+    const MassVector q = flows(t);
+    detail::Assembly a;
+    assemble(m, a);
+    if (options_.jet_damping && q.maxCoeff() > 0.0) {
+      const auto jet = [&](const detail::V3<T>& /*v*/, const detail::V3<T>& w) {
+        return jet_forces(w, m, q);
+      };
+      return fn(a, jet, q);
+    }
+    return fn(a, detail::NoRigidForce{}, q);
   }
 
   // The jet-damping forces at flows q (jet_damping_forces).
