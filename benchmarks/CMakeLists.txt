@@ -55,7 +55,7 @@ add_custom_target(work_precision_plot
 
 # The spatial vehicle next to the planar one (RHS rate, 3-D burn against the planar burn).
 add_executable(bench_spatial bench_spatial.cpp)
-target_link_libraries(bench_spatial PRIVATE slosh::compiled slosh::cvode slosh_warnings
+target_link_libraries(bench_spatial PRIVATE slosh_instances slosh_warnings
                       benchmark::benchmark_main)
 find_package(nlohmann_json 3 CONFIG REQUIRED)  # the example's vehicle file (examples/spatial)
 target_link_libraries(bench_spatial PRIVATE nlohmann_json::nlohmann_json)

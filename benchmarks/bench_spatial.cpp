@@ -24,6 +24,8 @@
 #include <slosh/spatial.hpp>
 #include <slosh/spatial/vehicle_json.hpp>
 
+#include "instances/spatial_loops.hpp"  // the spatial closed loop, compiled once
+
 namespace {
 
 namespace sp = slosh::spatial;

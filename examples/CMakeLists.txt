@@ -234,7 +234,7 @@ add_executable(swirl swirl.cpp)
 target_link_libraries(swirl PRIVATE slosh::compiled slosh::cvode slosh_warnings CLI11::CLI11)
 target_compile_definitions(swirl PRIVATE SLOSH_EXAMPLES_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
 add_executable(spatial_avum spatial_avum.cpp)
-target_link_libraries(spatial_avum PRIVATE slosh::compiled slosh::cvode slosh_warnings CLI11::CLI11
+target_link_libraries(spatial_avum PRIVATE slosh_instances slosh_warnings CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 target_compile_definitions(spatial_avum PRIVATE SLOSH_EXAMPLES_PLOTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/plots")
 
@@ -521,6 +521,16 @@ if(SLOSH_BUILD_TESTS)
                      -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DMPIFLAGS=--oversubscribe
                      -P "${_campaign_check}")
     set_tests_properties(example.campaign.mpi PROPERTIES PROCESSORS 2
+      ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    # The 3-D AVUM scenario (slosh/spatial/campaign.hpp) the same way: 1 process x 1 thread
+    # against 2 ranks x 2 threads, byte for byte.
+    add_test(NAME example.campaign.spatial_mpi
+             COMMAND "${CMAKE_COMMAND}" -DEXE=$<TARGET_FILE:slosh_campaign> -DMODE=mpi
+                     -DSPEC=${CMAKE_CURRENT_SOURCE_DIR}/campaigns/spatial_avum.json
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/campaign_spatial_mpi
+                     -DMPIEXEC=${MPIEXEC_EXECUTABLE} -DMPIFLAGS=--oversubscribe
+                     -P "${_campaign_check}")
+    set_tests_properties(example.campaign.spatial_mpi PROPERTIES PROCESSORS 2
       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   else()
     add_test(NAME example.campaign.mpi COMMAND "${CMAKE_COMMAND}" -E echo

@@ -29,12 +29,14 @@
 #include <CLI/CLI.hpp>
 
 #include "common.hpp"
+#include "instances/spatial_loops.hpp"  // the spatial closed loop, compiled once
 #include "integer_option.hpp"
 #include "slosh/campaign/campaign.hpp"
 #include "slosh/campaign/output.hpp"
 #include "slosh/campaign/scenarios.hpp"
 #include "slosh/campaign/spec_json.hpp"
 #include "slosh/integrators/csv_writer.hpp"
+#include "slosh/spatial/campaign.hpp"
 #include "slosh/version.hpp"
 #if defined(SLOSH_CAMPAIGN_MPI)
 #include "slosh/campaign/mpi.hpp"
@@ -66,13 +68,22 @@ sc::Scenario make_scenario(const std::string& name, const sc::ScenarioOptions& s
                            const std::string& source) {
   if (name == "two_mass_lyapunov") return sc::two_mass_lyapunov_scenario(so);
   if (name == "pendulum_lqr") return sc::pendulum_lqr_scenario(so);
+  if (name == "spatial_avum") {
+    if (!std::isnan(so.slosh_bound))
+      throw std::invalid_argument(
+          source + ": slosh_bound = " + slosh::detail::format_value(so.slosh_bound) +
+          ": not used by scenario spatial_avum (its bounds are 30 deg of swing and 0.5 m of "
+          "displacement, and its slosh metric is the excursion over its bound); remove the key");
+    return slosh::spatial::avum_scenario(so);
+  }
   throw std::invalid_argument(source + ": scenario = '" + name +
-                              "': unknown (known: two_mass_lyapunov, pendulum_lqr)");
+                              "': unknown (known: two_mass_lyapunov, pendulum_lqr, spatial_avum)");
 }
 
 /// The scenarios make_scenario() knows (their names lead the PNG names).
 const std::vector<std::string>& scenario_names() {
-  static const std::vector<std::string> names = {"two_mass_lyapunov", "pendulum_lqr"};
+  static const std::vector<std::string> names = {"two_mass_lyapunov", "pendulum_lqr",
+                                                 "spatial_avum"};
   return names;
 }
 

@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 
 #include "cli_checks.hpp"
+#include "instances/spatial_loops.hpp"  // the spatial closed loop, compiled once
 #include "plot_scripts.hpp"
 #include "slosh/analysis/state_space_io.hpp"
 #include "slosh/core/files.hpp"
@@ -37,6 +38,7 @@
 #include "slosh/spatial/linear.hpp"
 #include "slosh/spatial/lqr.hpp"
 #include "slosh/spatial/planar.hpp"
+#include "slosh/spatial/presets.hpp"
 #include "slosh/spatial/simulate.hpp"
 #include "slosh/spatial/tanks.hpp"
 #include "slosh/spatial/vehicle_json.hpp"
@@ -58,7 +60,6 @@ using slosh::examples::fmt;
 namespace {
 
 constexpr double kDeg = slosh::presets::kDeg;
-constexpr double kPi = std::numbers::pi;
 
 // --- the case -------------------------------------------------------------------------------
 constexpr double kRollInertia = 150.0;       // dry roll inertia [kg m^2] (assumption)
@@ -90,37 +91,7 @@ struct OpenLoop {
   }
 };
 
-struct Liquid {
-  slosh::tanks::EquivalentModel model;
-  double x_bottom = 0;  // relative to the tank centre [m]
-  std::string shape;
-};
-
-Liquid fuel_liquid(const std::string& kind, double accel) {
-  Liquid l;
-  if (kind == "sphere") {
-    const auto shape = slosh::tanks::TankShape::sphere(kFuelSphereRadius);
-    const double h = shape.height_at_volume(kFuelMass / kFuelDensity);
-    l.model = slosh::tanks::axisymmetric_model(shape, h, accel, kFuelDensity, kModes);
-    l.x_bottom = -kFuelSphereRadius;
-    l.shape = "sphere R = " + fmt(kFuelSphereRadius) + " m (finite elements)";
-  } else {
-    const double R = kFuelCylinderRadius, h = kFuelMass / (kFuelDensity * kPi * R * R);
-    l.model = slosh::tanks::cylinder_model(R, h, accel, kFuelDensity, kModes);
-    l.x_bottom = -0.5 * h;
-    l.shape = "cylinder R = " + fmt(R) + " m (closed form)";
-  }
-  return l;
-}
-
-Liquid ox_liquid(double accel) {
-  Liquid l;
-  const double R = kOxRadius, h = kOxMass / (kOxDensity * kPi * R * R);
-  l.model = slosh::tanks::cylinder_model(R, h, accel, kOxDensity, kModes);
-  l.x_bottom = -0.5 * h;
-  l.shape = "cylinder R = " + fmt(R) + " m (closed form)";
-  return l;
-}
+using Liquid = sp::AvumLiquid;
 
 struct Case {
   sp::Vehicle vehicle;
@@ -137,31 +108,28 @@ Case file_case(const Options& o) {
   return Case{std::move(v), {}, {}, accel, y, true};
 }
 
+/// The built-in case (slosh/spatial/presets.hpp) with the example's assumptions.
+sp::AvumOptions case_options(const Options& o) {
+  sp::AvumOptions a;
+  a.fuel_tank = o.fuel_tank;
+  a.fuel_mass = kFuelMass;
+  a.ox_mass = kOxMass;
+  a.fuel_density = kFuelDensity;
+  a.ox_density = kOxDensity;
+  a.fuel_sphere_radius = kFuelSphereRadius;
+  a.fuel_cylinder_radius = kFuelCylinderRadius;
+  a.ox_radius = kOxRadius;
+  a.ox_centre = kOxCentre;
+  a.roll_inertia = kRollInertia;
+  a.slosh_zeta = o.slosh_zeta;
+  a.modes = kModes;
+  return a;
+}
+
 Case build_case(const Options& o) {
-  const slosh::RigidBody planar = slosh::presets::avum_two_mass().parameters.body;
-  sp::RigidBody body = sp::from_planar(planar, kRollInertia);
-  // The axial acceleration from the liquid masses of a first model (at the dry body's
-  // acceleration), then the models again at a = F / (total mass): one iteration (the modal
-  // masses and lengths do not depend on a, only the frequencies do).
-  double accel = body.F / body.m;
-  {
-    const double total = body.m + fuel_liquid(o.fuel_tank, accel).model.liquid_mass +
-                         ox_liquid(accel).model.liquid_mass;
-    accel = body.F / total;
-  }
-  Liquid fuel = fuel_liquid(o.fuel_tank, accel), ox = ox_liquid(accel);
-  const std::vector<double> zeta{o.slosh_zeta};
-  std::vector<sp::Tank> tanks{
-      sp::tank_from_model(fuel.model, Eigen::Vector3d::Zero(), fuel.x_bottom,
-                          sp::ElementKind::SphericalPendulum, "fuel", zeta),
-      sp::tank_from_model(ox.model, kOxCentre, ox.x_bottom, sp::ElementKind::SpringMass2D,
-                          "oxidizer", zeta)};
-  // Balance: the dry mass centre moved laterally so that the loaded vehicle's is on the axis.
-  const sp::Vehicle unbalanced(body, tanks);
-  const Eigen::Vector3d c = unbalanced.mass_centre(unbalanced.rest_state());
-  body.centre(1) -= c(1) * unbalanced.mass() / body.m;
-  body.centre(2) -= c(2) * unbalanced.mass() / body.m;
-  return Case{sp::Vehicle(body, tanks), std::move(fuel), std::move(ox), accel, body.centre(1)};
+  sp::AvumCase c = sp::avum_case(case_options(o));
+  const double y = c.vehicle.body().centre(1);
+  return Case{std::move(c.vehicle), std::move(c.fuel), std::move(c.ox), c.accel, y};
 }
 
 // --- output -----------------------------------------------------------------------------------
@@ -460,14 +428,11 @@ int run(const Options& o) {
   const bool say = !o.quiet;
 
   // Initial state: attitude error, roll rate, velocity, first fuel mode swung in psi.
-  const Eigen::Vector4d q0 = sp::quaternion_from_euler(0.0, 3.0 * kDeg, -2.0 * kDeg);
-  const Eigen::Vector3d e0 = sp::euler_angles(q0);
+  const Eigen::Vector3d e0 =
+      sp::euler_angles(sp::quaternion_from_euler(0.0, 3.0 * kDeg, -2.0 * kDeg));
   if ((e0 - Eigen::Vector3d(0.0, 3.0 * kDeg, -2.0 * kDeg)).cwiseAbs().maxCoeff() > 1e-12)
     throw std::logic_error("quaternion_from_euler does not invert euler_angles");
-  Eigen::VectorXd x0 = v.rest_state(q0);
-  x0.segment<3>(sp::Spatial::kV) = Eigen::Vector3d(3000.0, 20.0, 150.0);
-  x0(sp::Spatial::kW) = 0.05;
-  x0(sp::Spatial::kRigidStates) = 5.0 * kDeg;  // psi_1: fuel mode 1, towards +z
+  const Eigen::VectorXd x0 = sp::avum_initial_state(v);
 
   // Gains from the authorities at rest (slosh accelerations eliminated).
   const Eigen::VectorXd xr = v.rest_state();

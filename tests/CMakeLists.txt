@@ -78,17 +78,20 @@ slosh_add_test(two_coordinate_element_test SOURCES models/two_coordinate_element
 find_package(nlohmann_json 3 CONFIG QUIET)
 if(TARGET nlohmann_json::nlohmann_json)
   slosh_add_test(spatial_vehicle_test SOURCES spatial/spatial_vehicle_test.cpp
-                 LIBS slosh::cvode nlohmann_json::nlohmann_json NO_PCH)
+                 LIBS slosh_instances nlohmann_json::nlohmann_json NO_PCH)
 else()
   message(FATAL_ERROR "tests: the spatial vehicle's JSON tests need nlohmann-json "
                       "(apt-get install nlohmann-json3-dev; scripts/install-deps.sh installs it)")
 endif()
 # Depletion of the spatial vehicle: the planar special case, jet damping, balances, burn-out.
 slosh_add_test(spatial_depletion_test SOURCES spatial/spatial_depletion_test.cpp
-               LIBS slosh::cvode NO_PCH)
+               LIBS slosh_instances NO_PCH)
 # Controlling the spatial vehicle: actuator inversion and limits, linear models in
 # attitude-error coordinates, per-channel and multi-loop disk margins, labelled poles.
-slosh_add_test(spatial_control_test SOURCES spatial/spatial_control_test.cpp)
+# Spatial campaigns: the measures of a 3-D run, the AVUM scenario, threads (campaign_test's
+# machinery; the spatial closed loop from slosh_instances).
+slosh_add_test(spatial_control_test SOURCES spatial/spatial_control_test.cpp
+               spatial/spatial_campaign_test.cpp LIBS slosh_instances)
 get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME element_contract.message
          COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"

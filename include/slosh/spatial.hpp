@@ -5,11 +5,13 @@
 
 #include "slosh/spatial/actuation.hpp"
 #include "slosh/spatial/attitude.hpp"
+#include "slosh/spatial/campaign.hpp"
 #include "slosh/spatial/depletion.hpp"
 #include "slosh/spatial/elements.hpp"
 #include "slosh/spatial/linear.hpp"
 #include "slosh/spatial/lqr.hpp"
 #include "slosh/spatial/planar.hpp"
+#include "slosh/spatial/presets.hpp"
 #include "slosh/spatial/simulate.hpp"
 #include "slosh/spatial/space.hpp"
 #include "slosh/spatial/tanks.hpp"

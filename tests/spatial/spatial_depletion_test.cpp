@@ -26,6 +26,8 @@
 #include "slosh/spatial.hpp"
 #include "slosh/tanks/depletion.hpp"
 
+#include "instances/spatial_loops.hpp"  // the spatial closed loop, compiled once
+
 namespace slosh::spatial {
 namespace {
 

@@ -25,7 +25,9 @@
 #include <slosh/models/presets.hpp>
 #include <slosh/spatial.hpp>
 #include <slosh/spatial/vehicle_json.hpp>
+
 #include <slosh/tanks/cylinder.hpp>
+#include "instances/spatial_loops.hpp"  // the spatial closed loop, compiled once
 
 #include "reference/spatial_newton_euler.hpp"
 #include "support/expect_invalid.hpp"

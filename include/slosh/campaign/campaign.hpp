@@ -80,6 +80,20 @@ struct Scenario {
   /// so that a fixed value no model accepts is refused before any run instead of failing all.
   std::function<void(std::span<const double> values)> validate;
 
+  /// Optional, for a plant whose state is not the planar layout (v_x, v_z, theta, theta_dot,
+  /// slosh coordinates, rates), e.g. the spatial vehicle (slosh/spatial/campaign.hpp): how its
+  /// runs are measured. Each member left empty keeps the planar default.
+  struct Measures {
+    /// The metrics of a trajectory (default compute_metrics(tr, metrics, modes)). The fields keep
+    /// their meaning as far as the plant allows; the scenario documents its reading of them.
+    std::function<RunMetrics(const Trajectory&)> metrics;
+    /// The envelope samples, kEnvelopeCount blocks of envelope_times.size() values in the order
+    /// of kEnvelopeQuantities (default: theta [deg], the felt gimbal angle [deg], max |eta_n|).
+    std::function<std::vector<float>(const Trajectory&)> envelope;
+    /// The tolerances of the verdict check (default verdict_tolerances_for(tr, slosh_bound)).
+    std::function<VerdictTolerances(const Trajectory&)> tolerances;
+  } measures;
+
   /// Position of the parameter called `name`, or -1.
   [[nodiscard]] long find(std::string_view parameter) const {
     for (std::size_t i = 0; i < parameters.size(); ++i)
@@ -204,6 +218,7 @@ float interpolate_sample(const std::vector<double>& ts, double t, Y&& y) {
 }
 
 inline std::vector<float> envelope_of(const Scenario& s, const Trajectory& tr) {
+  if (s.measures.envelope) return s.measures.envelope(tr);
   const std::size_t n = s.envelope_times.size();
   std::vector<float> e(kEnvelopeCount * n, std::numeric_limits<float>::quiet_NaN());
   constexpr double deg = 180.0 / 3.14159265358979323846;
@@ -223,6 +238,11 @@ inline std::vector<float> envelope_of(const Scenario& s, const Trajectory& tr) {
   return e;
 }
 
+/// The metrics of a run of the scenario (Scenario::measures.metrics, else compute_metrics()).
+inline RunMetrics metrics_of(const Scenario& s, const Trajectory& tr) {
+  return s.measures.metrics ? s.measures.metrics(tr) : compute_metrics(tr, s.metrics, s.modes);
+}
+
 /// Flies the scenario's check run (Scenario::check) and compares it with the run: returns why
 /// the verdict is unresolved (a different status, a judged metric that moved, or a check run
 /// that failed), or an empty string when it stands.
@@ -234,12 +254,15 @@ inline std::string check_verdict(const Scenario& s, std::span<const double> valu
   } catch (const std::exception& e) {
     return std::string("the check run at a 10x tighter tolerance failed: ") + e.what();
   }
-  const RunMetrics mc = compute_metrics(chk.trajectory, s.metrics, s.modes);
+  const RunMetrics mc = metrics_of(s, chk.trajectory);
   const RunStatus sc = completed_status(mc, chk.burned_out);
   if (sc != status)
     return std::string("status ") + status_name(status) + " here, " + status_name(sc) +
            " at a 10x tighter tolerance";
-  return verdict_difference(m, mc, verdict_tolerances_for(out.trajectory, s.metrics.slosh_bound));
+  return verdict_difference(m, mc,
+                            s.measures.tolerances
+                                ? s.measures.tolerances(out.trajectory)
+                                : verdict_tolerances_for(out.trajectory, s.metrics.slosh_bound));
 }
 
 }  // namespace detail
@@ -271,7 +294,7 @@ inline RunRecord run_one(const Scenario& s, const DispersionSpec& spec, std::uin
   };
   try {
     RunOutcome out = s.run(values);
-    r.metrics = compute_metrics(out.trajectory, s.metrics, s.modes);
+    r.metrics = detail::metrics_of(s, out.trajectory);
     r.has_metrics = true;
     r.status = completed_status(r.metrics, out.burned_out);
     if (r.status == RunStatus::kBurnOut)

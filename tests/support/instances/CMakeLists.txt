@@ -4,6 +4,6 @@
 # of this project only: never installed or exported.
 add_library(slosh_instances STATIC
   closed_loops_physical.cpp closed_loops_actuated.cpp closed_loops_ideal.cpp
-  closed_loops_campaign.cpp)
+  closed_loops_campaign.cpp closed_loops_spatial.cpp)
 target_include_directories(slosh_instances PUBLIC "${PROJECT_SOURCE_DIR}/tests/support")
 target_link_libraries(slosh_instances PUBLIC slosh::compiled slosh::cvode PRIVATE slosh_warnings)
