@@ -1,15 +1,18 @@
 // SPDX-License-Identifier: MIT
 // Campaign throughput (slosh::campaign::run_campaign, docs/benchmarks.md): runs/s of a dispersed
 // campaign of the AVUM two-mass Lyapunov and pendulum LQR scenarios (slosh/campaign/scenarios.hpp,
-// 660 s burns), on 1 thread and on every hardware thread.
+// 660 s burns) and of the 3-D AVUM scenario (slosh/spatial/campaign.hpp, 660 s burns), on 1
+// thread and on every hardware thread.
 //
-// Each iteration runs the whole campaign (128 runs, seed 1, thread start-up included). With more
+// Each iteration runs the whole campaign (128 planar runs or 200 spatial runs, seed 1, thread
+// start-up included). With more
 // than one thread every iteration also runs the same campaign on one thread just before and just
 // after the timed pass (not part of the reported time; the two are averaged), so that `speedup`
 // compares passes made under the same machine load, in the same run. Counters: runs_per_s (wall
 // clock), steps and rhs_calls (per run, CVODE's), and for threads > 1 runs_per_s_1thread and
 // speedup.
 #include "instances/campaign_loops.hpp"
+#include "instances/spatial_loops.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -20,6 +23,7 @@
 
 #include "slosh/campaign/campaign.hpp"
 #include "slosh/campaign/scenarios.hpp"
+#include "slosh/spatial/campaign.hpp"
 
 namespace {
 
@@ -45,9 +49,31 @@ sc::DispersionSpec spec_for(const sc::Scenario& s) {
   return spec;
 }
 
+/// The 3-D scenario's dispersions (those of examples/campaigns/spatial_avum.json, in part): the
+/// tank fills and positions, the dry inertia products, the thrust misalignment in both planes and
+/// the initial rates.
+sc::DispersionSpec spatial_spec_for(const sc::Scenario& s) {
+  const auto nominal = [&](const char* p) {
+    return s.parameters[static_cast<std::size_t>(s.find(p))].nominal;
+  };
+  const auto around = [&](sc::DispersionSpec& spec, const char* p, double sd) {
+    spec.add(p, sc::Distribution::normal(nominal(p), sd));
+  };
+  sc::DispersionSpec spec;
+  around(spec, "fuel.mass", 4.0);
+  around(spec, "ox.mass", 2.5);
+  for (const char* p : {"fuel.x", "fuel.y", "fuel.z", "ox.x", "ox.y", "ox.z"})
+    around(spec, p, 0.005);
+  for (const char* p : {"body.Ixy", "body.Ixz", "body.Iyz"}) around(spec, p, 3.0);
+  for (const char* p : {"actuator.delta_p_bias", "actuator.delta_y_bias"})
+    around(spec, p, 0.1 * std::numbers::pi / 180.0);
+  for (const char* p : {"x0.w_x", "x0.w_y", "x0.w_z"}) around(spec, p, 0.005);
+  return spec;
+}
+
 void campaign(benchmark::State& st, const sc::Scenario& s, long runs) {
   const int threads = static_cast<int>(st.range(0));
-  const sc::DispersionSpec spec = spec_for(s);
+  const sc::DispersionSpec spec = s.name == "spatial_avum" ? spatial_spec_for(s) : spec_for(s);
   sc::CampaignOptions o;
   o.runs = runs;
   o.seed = 1;
@@ -95,6 +121,14 @@ int register_all() {
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("campaign/pendulum_lqr",
                                [](benchmark::State& st) { campaign(st, pendulum, 128); })
+      ->ArgName("threads")
+      ->Arg(1)
+      ->Arg(hw)
+      ->UseManualTime()
+      ->Unit(benchmark::kMillisecond);
+  static const sc::Scenario spatial = slosh::spatial::avum_scenario();
+  benchmark::RegisterBenchmark("campaign/spatial_avum",
+                               [](benchmark::State& st) { campaign(st, spatial, 200); })
       ->ArgName("threads")
       ->Arg(1)
       ->Arg(hw)
