@@ -6,7 +6,9 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -342,9 +344,28 @@ inline campaign::Scenario avum_scenario(const campaign::ScenarioOptions& so = {}
     x(Spatial::kRigidStates) = 5.0 * std::numbers::pi / 180.0;
     return Built{std::move(c.vehicle), std::move(x)};
   };
+  // A run and its check run (the same values, one after the other on the same thread, in
+  // campaign::run_one) share one vehicle: the sphere's finite-element modes cost about as much
+  // as a run. The cache is per thread and per scenario (its id), and returns exactly what
+  // build() would.
+  static std::atomic<std::uint64_t> next_id{1};
+  const std::uint64_t id = next_id.fetch_add(1);
+  const auto built = [build, id](std::span<const double> p) {
+    struct Cache {
+      std::uint64_t id = 0;
+      std::vector<double> values;
+      std::shared_ptr<const Built> built;
+    };
+    thread_local Cache cache;
+    if (cache.id != id || !std::equal(p.begin(), p.end(), cache.values.begin(), cache.values.end()))
+      cache = Cache{id, std::vector<double>(p.begin(), p.end()),
+                    std::make_shared<const Built>(build(p))};
+    return cache.built;
+  };
   const CampaignMeasureOptions mo = ao.measures;
-  const auto fly = [build, law, mo, so](std::span<const double> p, double tighten) {
-    const Built bt = build(p);
+  const auto fly = [built, law, mo, so](std::span<const double> p, double tighten) {
+    const std::shared_ptr<const Built> shared = built(p);
+    const Built& bt = *shared;
     const double bias_p = p[detail::kBiasP], bias_y = p[detail::kBiasY];
     const auto policy = [law, bias_p, bias_y](double t,
                                               const Eigen::Ref<const Eigen::VectorXd>& x) {

@@ -131,8 +131,17 @@ inline AvumCase avum_case(const AvumOptions& o) {
   }
   double accel = body.F / body.m;
   {
-    const double total = body.m + detail::avum_fuel_liquid(o, accel).model.liquid_mass +
-                         detail::avum_ox_liquid(o, accel).model.liquid_mass;
+    // The first model's liquid masses: density x the liquid's volume at the fill height, as the
+    // models compute them (no finite-element solve for the sphere's, which costs about 30 ms).
+    double fuel_mass = 0.0;
+    if (o.fuel_tank == "sphere") {
+      const auto shape = tanks::TankShape::sphere(o.fuel_sphere_radius);
+      fuel_mass = o.fuel_density *
+                  shape.liquid(shape.height_at_volume(o.fuel_mass / o.fuel_density)).volume;
+    } else {
+      fuel_mass = detail::avum_fuel_liquid(o, accel).model.liquid_mass;
+    }
+    const double total = body.m + fuel_mass + detail::avum_ox_liquid(o, accel).model.liquid_mass;
     accel = body.F / total;
   }
   AvumLiquid fuel = detail::avum_fuel_liquid(o, accel), ox = detail::avum_ox_liquid(o, accel);
