@@ -68,22 +68,26 @@ sc::Scenario make_scenario(const std::string& name, const sc::ScenarioOptions& s
                            const std::string& source) {
   if (name == "two_mass_lyapunov") return sc::two_mass_lyapunov_scenario(so);
   if (name == "pendulum_lqr") return sc::pendulum_lqr_scenario(so);
-  if (name == "spatial_avum") {
+  if (name == "spatial_avum" || name == "spatial_avum_pid") {
     if (!std::isnan(so.slosh_bound))
       throw std::invalid_argument(
           source + ": slosh_bound = " + slosh::detail::format_value(so.slosh_bound) +
-          ": not used by scenario spatial_avum (its bounds are 30 deg of swing and 0.5 m of "
+          ": not used by scenario " + name +
+          " (its bounds are 30 deg of swing and 0.5 m of "
           "displacement, and its slosh metric is the excursion over its bound); remove the key");
-    return slosh::spatial::avum_scenario(so);
+    slosh::spatial::AvumScenarioOptions ao;
+    if (name == "spatial_avum_pid") ao.law = slosh::spatial::AvumScenarioOptions::Law::kPid;
+    return slosh::spatial::avum_scenario(so, ao);
   }
   throw std::invalid_argument(source + ": scenario = '" + name +
-                              "': unknown (known: two_mass_lyapunov, pendulum_lqr, spatial_avum)");
+                              "': unknown (known: two_mass_lyapunov, pendulum_lqr, spatial_avum, "
+                              "spatial_avum_pid)");
 }
 
 /// The scenarios make_scenario() knows (their names lead the PNG names).
 const std::vector<std::string>& scenario_names() {
   static const std::vector<std::string> names = {"two_mass_lyapunov", "pendulum_lqr",
-                                                 "spatial_avum"};
+                                                 "spatial_avum", "spatial_avum_pid"};
   return names;
 }
 

@@ -65,12 +65,22 @@ slosh_add_test(dual_test SOURCES core/dual_test.cpp)
 slosh_add_test(files_test SOURCES core/files_test.cpp)
 # The element contract: a new element defined in its test file alone (custom_element_test), and
 # the readable message for an element that lacks a piece (bad_element.cpp must not compile).
+# SLOSH_SANITIZER_SUBSET (ON in the sanitizer presets): these two are not built there. Both
+# instantiate the generic vehicle over element types of their own (80 s of the sanitizer build
+# together); the same generic code runs under the sanitizers in vehicle_properties_test (every
+# built-in kind) and two_coordinate_element_test (multi-coordinate and mixed layouts). The
+# release run builds and runs both (docs/development.md, "Session 18").
+option(SLOSH_SANITIZER_SUBSET "Skip the tests the sanitizer stage does not need (see above)" OFF)
+if(NOT SLOSH_SANITIZER_SUBSET)
 slosh_add_test(custom_element_test SOURCES models/custom_element_test.cpp LIBS slosh::cvode)
+endif()
 # An element with two coordinates (support/sliding_pendulum.hpp) through the property suite,
 # linearization, simulate(), the CSV writer and a campaign scenario.
 # Mixed element kinds against an independent SymPy derivation (tests/reference/README.md).
+if(NOT SLOSH_SANITIZER_SUBSET)
 slosh_add_test(mixed_vehicle_reference_test SOURCES models/mixed_vehicle_reference_test.cpp
                LIBS slosh::cvode)
+endif()
 slosh_add_test(two_coordinate_element_test SOURCES models/two_coordinate_element_test.cpp
                LIBS slosh::cvode)
 # The spatial (3-D) vehicle: planar special case, independent Newton-Euler reference

@@ -3,7 +3,13 @@
 // run against the run's own diagnostics and independent formulas, the nominal run against the
 // example's closed loop flown directly, the steady pointing error of a thrust misalignment
 // against the PD law's closed form, identical records on 1 and 2 threads, and the refusals.
+// The spatial PID (include/slosh/spatial/pid.hpp), which removes that error: its closed-loop
+// poles from a finite-difference Jacobian against the tuning's polynomial, its integrals at the
+// end against their closed form, the anti-windup, the refusals.
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -11,12 +17,14 @@
 
 #include <gtest/gtest.h>
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "instances/spatial_loops.hpp"  // the spatial closed loop, compiled once
 #include "slosh/campaign/campaign.hpp"
 #include "slosh/spatial/attitude.hpp"
 #include "slosh/spatial/campaign.hpp"
+#include "slosh/spatial/pid.hpp"
 #include "slosh/spatial/presets.hpp"
 #include "slosh/spatial/simulate.hpp"
 #include "support/expect_invalid.hpp"
@@ -198,6 +206,164 @@ TEST(SpatialCampaign, RefusesBadInput) {
   tr.t = {0.0};
   tr.x = {Eigen::VectorXd::Zero(8)};
   slosh::test::expect_invalid([&] { (void)s.measures.metrics(tr); }, {"state size", "8"});
+}
+
+// A thrust misalignment flown by a wrapper: the plant sees (delta_p + b_p, delta_y + b_y).
+template <class Law>
+struct Misaligned {
+  Law law;
+  double bp, by;
+  sp::Inputs<double> operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    sp::Inputs<double> u = law(t, x);
+    u.delta_p += bp;
+    u.delta_y += by;
+    return u;
+  }
+};
+
+sp::SimulationOptions burn(double t_end) {
+  sp::SimulationOptions o;
+  o.cvode.rtol = 1e-8;
+  o.cvode.atol = 1e-10;
+  o.cvode.stop_time = t_end;
+  o.cvode.output = slosh::OutputTimes{sc::scenario_output_times(t_end)};
+  return o;
+}
+
+// The closed loop of the rigid vehicle (the AVUM dry body with its liquids frozen: tanks of
+// fixed mass only, both on the axis) linearized by central differences at rest: among its
+// eigenvalues are the roots of (s^2 + 2 zeta omega s + omega^2)(s + p), twice (pitch and yaw),
+// whatever the signs of the two authorities, and the roll rate's -1 / roll_time.
+TEST(SpatialPid, ClosedLoopPolesAreTheTuningsPolynomial) {
+  sp::AvumOptions on_axis;  // both tanks on the axis: no product of inertia couples the axes
+  on_axis.ox_centre = Eigen::Vector3d(0.95, 0.0, 0.0);
+  const sp::AvumCase c = sp::avum_case(on_axis);
+  std::vector<sp::Tank> frozen = c.vehicle.tanks();
+  for (sp::Tank& t : frozen) {
+    double m = t.fixed.m0;
+    for (const sp::Element& e : t.elements) m += e.mass();
+    t.fixed.m0 = m;  // the liquid as a rigid mass at the fixed mass's point
+    t.elements.clear();
+  }
+  const sp::Vehicle v(c.vehicle.body(), frozen);
+  sp::PidAttitude::Tuning g;
+  g.omega = 0.4;
+  g.zeta = 0.6;
+  g.integral_pole = 0.15;
+  g.roll_time = 8.0;
+  const sp::PidAttitude pid = sp::PidAttitude::tuned(v, v.rest_state(), g);
+  const sp::WithAttitudeIntegral plant = pid.plant(v);
+  Eigen::VectorXd x0 = plant.initial_state(v.rest_state());
+  x0(sp::Spatial::kV) = 3000.0;
+  const Eigen::Index n = plant.state_size();
+  const auto f = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd xd(n);
+    plant.derivative(x, pid(0.0, x), xd);
+    return xd;
+  };
+  Eigen::MatrixXd J(n, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x0(j)));
+    Eigen::VectorXd xp = x0, xm = x0;
+    xp(j) += h;
+    xm(j) -= h;
+    J.col(j) = (f(xp) - f(xm)) / (2.0 * h);
+  }
+  const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(J).eigenvalues();
+  const double w = g.omega, z = g.zeta;
+  const std::complex<double> pair(-z * w, w * std::sqrt(1.0 - z * z));
+  const std::vector<std::complex<double>> expected = {pair,
+                                                      std::conj(pair),
+                                                      pair,
+                                                      std::conj(pair),
+                                                      -g.integral_pole,
+                                                      -g.integral_pole,
+                                                      -1.0 / g.roll_time};
+  std::vector<bool> used(static_cast<std::size_t>(n), false);
+  for (const std::complex<double>& r : expected) {
+    Eigen::Index best = -1;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (!used[static_cast<std::size_t>(i)] &&
+          (best < 0 || std::abs(lambda(i) - r) < std::abs(lambda(best) - r)))
+        best = i;
+    ASSERT_GE(best, 0);
+    used[static_cast<std::size_t>(best)] = true;
+    EXPECT_LT(std::abs(lambda(best) - r), 1e-5) << "root " << r << ", nearest " << lambda(best);
+  }
+  // Every other eigenvalue is 0 (velocities, the quaternion's norm and the roll angle).
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!used[static_cast<std::size_t>(i)]) {
+      EXPECT_LT(std::abs(lambda(i)), 1e-5) << lambda(i);
+    }
+}
+
+// The misalignment that leaves the PD law 9 deg off the axis (MisalignmentLeaves...): the PID
+// takes the pointing error to zero, and its integrals end at the closed form of the
+// equilibrium, ki z = b per axis (the gimbal command cancels the misalignment: u_p = -b_p,
+// u_y = -b_y), with the energy balance closed.
+TEST(SpatialPid, RemovesTheMisalignmentsPointingError) {
+  const sp::AvumCase c = sp::avum_case({});
+  const sp::Vehicle& v = c.vehicle;
+  sp::PidAttitude::Tuning g;
+  g.gimbal_max = 5.0 * kDeg;
+  const sp::PidAttitude pid = sp::PidAttitude::tuned(v, v.rest_state(), g);
+  const sp::WithAttitudeIntegral plant = pid.plant(v);
+  const double bp = 0.2 * kDeg, by = -0.15 * kDeg;
+  const sp::Run r = sp::simulate(plant, Misaligned<sp::PidAttitude>{pid, bp, by},
+                                 plant.initial_state(sp::avum_initial_state(v)), burn(660.0));
+  const Eigen::VectorXd& xf = r.trajectory.x.back();
+  EXPECT_EQ(r.trajectory.t.back(), 660.0);
+  EXPECT_LT(sp::pointing_error(xf.head(v.state_size())), 1e-3 * kDeg);
+  const Eigen::Index k = plant.integral_index();
+  EXPECT_NEAR(xf(k), bp / pid.law().pitch.ki, 1e-3 * std::abs(bp / pid.law().pitch.ki));
+  EXPECT_NEAR(xf(k + 1), by / pid.law().yaw.ki, 1e-3 * std::abs(by / pid.law().yaw.ki));
+  EXPECT_LT(r.trajectory.energy_balance.max_relative_residual, 1e-6);
+  EXPECT_EQ(r.trajectory.names.back(), "z_z");
+}
+
+// In saturation the back-calculation holds the integral near what keeps the command at the
+// limit; without it the integral winds up. A 20 deg pitch error asks for about 0.5 deg of
+// gimbal; the limit is 0.1 deg.
+TEST(SpatialPid, BackCalculationLimitsTheWindUp) {
+  const sp::AvumCase c = sp::avum_case({});
+  const sp::Vehicle& v = c.vehicle;
+  sp::PidAttitude::Tuning g;
+  g.gimbal_max = 0.1 * kDeg;
+  const auto peak_integral = [&](double tracking) {
+    g.tracking_time = tracking;
+    const sp::PidAttitude pid = sp::PidAttitude::tuned(v, v.rest_state(), g);
+    const sp::WithAttitudeIntegral plant = pid.plant(v);
+    const sp::Run r = sp::simulate(
+        plant, pid, plant.initial_state(v.rest_state(sp::quaternion_from_euler(0, 20 * kDeg, 0))),
+        burn(60.0));
+    double peak = 0.0;
+    for (const Eigen::VectorXd& x : r.trajectory.x)
+      peak = std::max(peak, std::abs(x(plant.integral_index())));
+    return peak;
+  };
+  const double wound = peak_integral(std::numeric_limits<double>::infinity());
+  const double tracked = peak_integral(5.0);
+  EXPECT_LT(tracked, 0.5 * wound) << tracked << " vs " << wound;
+}
+
+TEST(SpatialPid, RefusesBadInput) {
+  const sp::AvumCase c = sp::avum_case({});
+  sp::PidAttitude::Tuning g;
+  g.integral_pole = 0.0;
+  slosh::test::expect_invalid(
+      [&] { (void)sp::PidAttitude::tuned(c.vehicle, c.vehicle.rest_state(), g); },
+      {"Tuning.integral_pole", "> 0"});
+  g = {};
+  g.tracking_time = -1.0;
+  slosh::test::expect_invalid(
+      [&] { (void)sp::PidAttitude::tuned(c.vehicle, c.vehicle.rest_state(), g); },
+      {"tracking_time", "> 0"});
+  const sp::PidAttitude pid = sp::PidAttitude::tuned(c.vehicle, c.vehicle.rest_state(), {});
+  const sp::Vehicle other(c.vehicle.body(), {c.vehicle.tanks()[0]});
+  slosh::test::expect_invalid([&] { (void)pid.plant(other); }, {"state_size", "must equal"});
+  const sp::WithAttitudeIntegral plant = pid.plant(c.vehicle);
+  slosh::test::expect_invalid([&] { plant.check_state(c.vehicle.rest_state(), "x0"); },
+                              {"x0.size()", "z_y"});
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include "slosh/campaign/scenario_options.hpp"
 #include "slosh/core/errors.hpp"
 #include "slosh/spatial/attitude.hpp"
+#include "slosh/spatial/pid.hpp"
 #include "slosh/spatial/presets.hpp"
 #include "slosh/spatial/simulate.hpp"
 #include "slosh/spatial/space.hpp"
@@ -75,7 +76,8 @@ inline double pointing_error(const Eigen::Ref<const Eigen::VectorXd>& x) {
 class CampaignMeasures {
  public:
   /// `vehicle` gives the element kinds and the state size (a dispersed run of the same layout
-  /// is measured by the nominal vehicle's).
+  /// is measured by the nominal vehicle's). A trajectory's states may go on after the
+  /// vehicle's (a plant's own states, e.g. WithAttitudeIntegral's z): those are not measured.
   CampaignMeasures(const Vehicle& vehicle, const CampaignMeasureOptions& o,
                    std::vector<double> envelope_times = {})
       : kinds_(), size_(vehicle.state_size()), o_(o), times_(std::move(envelope_times)) {
@@ -142,7 +144,7 @@ class CampaignMeasures {
   [[nodiscard]] std::vector<float> envelope(const Trajectory& tr) const {
     const std::size_t n = times_.size();
     std::vector<float> e(campaign::kEnvelopeCount * n, std::numeric_limits<float>::quiet_NaN());
-    if (tr.size() == 0 || tr.x.front().size() != size_) return e;
+    if (tr.size() == 0 || tr.x.front().size() < size_) return e;
     constexpr double deg = 180.0 / std::numbers::pi;
     const bool outputs = tr.outputs.size() == tr.size();
     for (std::size_t i = 0; i < n; ++i) {
@@ -165,7 +167,7 @@ class CampaignMeasures {
     campaign::VerdictTolerances tol;
     tol.duration = campaign::switch_interval(tr);
     tol.slosh = 1e-3;
-    if (tr.size() > 0 && tr.x.front().size() == size_)
+    if (tr.size() > 0 && tr.x.front().size() >= size_)
       tol.velocity = std::max(tol.velocity, 1e-4 * std::hypot(tr.x.front()(Spatial::kV + 1),
                                                               tr.x.front()(Spatial::kV + 2)));
     return tol;
@@ -185,10 +187,11 @@ class CampaignMeasures {
     if (tr.size() == 0)
       throw std::invalid_argument(std::string("spatial::CampaignMeasures::") + what +
                                   ": the trajectory is empty");
-    if (tr.x.back().size() != size_)
+    if (tr.x.back().size() < size_)
       throw_invalid(std::string("spatial::CampaignMeasures::") + what + ": the state size",
                     static_cast<double>(tr.x.back().size()),
-                    "must equal the vehicle's " + std::to_string(size_));
+                    "must be at least the vehicle's " + std::to_string(size_) +
+                        " (its state, then any states of the plant, e.g. a PID's integrals)");
   }
 
   std::vector<ElementKind> kinds_;
@@ -203,7 +206,11 @@ class CampaignMeasures {
 struct AvumScenarioOptions {
   AvumOptions vehicle{};              ///< the nominal case (balanced; dispersions apply to it)
   CampaignMeasureOptions measures{};  ///< the bounds and bands
-  PdAttitude::Tuning tuning{};        ///< the PD law, tuned on the nominal vehicle at rest
+  /// The law: the per-axis PD (scenario "spatial_avum") or the per-axis PID with the
+  /// pointing-error integrals in the plant (WithAttitudeIntegral; scenario "spatial_avum_pid").
+  enum class Law { kPd, kPid } law = Law::kPd;
+  PdAttitude::Tuning tuning{};       ///< the PD law, tuned on the nominal vehicle at rest
+  PidAttitude::Tuning pid_tuning{};  ///< the PID law, tuned likewise
 };
 
 namespace detail {
@@ -239,9 +246,10 @@ enum AvumParameter : std::size_t {
 };
 }  // namespace detail
 
-/// The 3-D AVUM case (avum_case(), balanced) as a campaign scenario "spatial_avum": each
-/// run builds the vehicle from its parameter values and flies the per-axis PD law tuned on the
-/// nominal vehicle (the law does not know the dispersions), gimbal limited per axis and in the
+/// The 3-D AVUM case (avum_case(), balanced) as a campaign scenario "spatial_avum" (or
+/// "spatial_avum_pid", AvumScenarioOptions::law): each run builds the vehicle from its parameter
+/// values and flies the per-axis PD (or PID) law tuned on the nominal vehicle (the law does not
+/// know the dispersions; the PID's integrals start at 0), gimbal limited per axis and in the
 /// cone delta_max, |M_x| <= moment_max, behind the thrust misalignment. Measured by
 /// CampaignMeasures (slosh in units of its bound). Parameters (SI units):
 ///   body.m, body.F, body.Ixx, body.Iyy, body.Izz, body.Ixy, body.Ixz, body.Iyz, body.centre_y,
@@ -267,16 +275,27 @@ inline campaign::Scenario avum_scenario(const campaign::ScenarioOptions& so = {}
   const RigidBody& b = v.body();
   const Eigen::VectorXd x0 = avum_initial_state(v);
   const Eigen::Vector3d e0 = euler_angles(Eigen::Vector4d(x0.segment<4>(Spatial::kQ)));
+  const bool pid = ao.law == AvumScenarioOptions::Law::kPid;
   PdAttitude::Tuning tuning = ao.tuning;
   tuning.gimbal_max = so.delta_max;
   tuning.moment_max = so.moment_max;
-  auto law = std::make_shared<const PdAttitude>(PdAttitude::tuned(v, v.rest_state(), tuning));
+  PidAttitude::Tuning pid_tuning = ao.pid_tuning;
+  pid_tuning.gimbal_max = so.delta_max;
+  pid_tuning.moment_max = so.moment_max;
+  std::shared_ptr<const PdAttitude> pd_law;
+  std::shared_ptr<const PidAttitude> pid_law;
+  if (pid)
+    pid_law =
+        std::make_shared<const PidAttitude>(PidAttitude::tuned(v, v.rest_state(), pid_tuning));
+  else
+    pd_law = std::make_shared<const PdAttitude>(PdAttitude::tuned(v, v.rest_state(), tuning));
 
   campaign::Scenario s;
-  s.name = "spatial_avum";
-  s.description =
-      "3-D AVUM-like burn (beyond the thesis): per-axis PD gimbal law with roll "
-      "damping, spherical-pendulum fuel and spring-mass oxidizer";
+  s.name = pid ? "spatial_avum_pid" : "spatial_avum";
+  s.description = std::string("3-D AVUM-like burn (beyond the thesis): per-axis ") +
+                  (pid ? "PID" : "PD") +
+                  " gimbal law with roll damping, spherical-pendulum fuel and spring-mass "
+                  "oxidizer";
   const auto add = [&](std::string name, double nominal_value, std::string unit, std::string what) {
     s.parameters.push_back({std::move(name), nominal_value, std::move(unit), std::move(what)});
   };
@@ -363,13 +382,11 @@ inline campaign::Scenario avum_scenario(const campaign::ScenarioOptions& so = {}
     return cache.built;
   };
   const CampaignMeasureOptions mo = ao.measures;
-  const auto fly = [built, law, mo, so](std::span<const double> p, double tighten) {
+  const auto fly = [built, pd_law, pid_law, mo, so](std::span<const double> p, double tighten) {
     const std::shared_ptr<const Built> shared = built(p);
     const Built& bt = *shared;
     const double bias_p = p[detail::kBiasP], bias_y = p[detail::kBiasY];
-    const auto policy = [law, bias_p, bias_y](double t,
-                                              const Eigen::Ref<const Eigen::VectorXd>& x) {
-      Inputs<double> u = (*law)(t, x);
+    const auto misaligned = [bias_p, bias_y](Inputs<double> u) {
       u.delta_p += bias_p;
       u.delta_y += bias_y;
       return u;
@@ -383,7 +400,23 @@ inline campaign::Scenario avum_scenario(const campaign::ScenarioOptions& so = {}
     opt.swing_bound = mo.swing_bound;
     opt.displacement_bound = mo.displacement_bound;
     opt.energy_balance = so.energy_balance;
-    Run r = simulate(bt.vehicle, policy, bt.x0, opt);
+    Run r;
+    if (pid_law) {
+      const WithAttitudeIntegral plant = pid_law->plant(bt.vehicle);
+      r = simulate(
+          plant,
+          [&](double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+            return misaligned((*pid_law)(t, x));
+          },
+          plant.initial_state(bt.x0), opt);
+    } else {
+      r = simulate(
+          bt.vehicle,
+          [&](double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+            return misaligned((*pd_law)(t, x));
+          },
+          bt.x0, opt);
+    }
     campaign::RunOutcome out;
     out.trajectory = std::move(r.trajectory);
     out.trajectory.slosh_out_of_bounds = std::move(r.out_of_bounds);

@@ -64,7 +64,17 @@ struct Run {
 using Policy = std::function<Inputs<double>(double, const Eigen::Ref<const Eigen::VectorXd>&)>;
 
 namespace detail {
-// The plant's right-hand side and power: the constant-mass vehicle's do not depend on t.
+// The plant's right-hand side and power: the constant-mass vehicle's do not depend on t, nor do
+// those of any other plant of this form (e.g. WithAttitudeIntegral, spatial/pid.hpp).
+template <class P, class X, class XD>
+void plant_rhs(const P& v, double /*t*/, const X& x, const Inputs<double>& u, XD& xdot) {
+  v.derivative(x, u, xdot);
+}
+template <class P>
+double plant_power(const P& v, double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x,
+                   const Inputs<double>& u) {
+  return v.power(x, u);
+}
 template <class X, class XD>
 void plant_rhs(const Vehicle& v, double /*t*/, const X& x, const Inputs<double>& u, XD& xdot) {
   v.derivative(x, u, xdot);
@@ -228,10 +238,14 @@ inline Run simulate_policy(const DepletingVehicle& vehicle, const Policy& policy
 }
 
 /// simulate_policy() for any callable `policy(double t, const Eigen::Ref<const
-/// Eigen::VectorXd>& x) -> Inputs<double>` (a lambda, a functor; held by reference for the run).
+/// Eigen::VectorXd>& x) -> Inputs<double>` (a lambda, a functor; held by reference for the run),
+/// on any plant simulate_policy() takes (Vehicle, DepletingVehicle, WithAttitudeIntegral).
 template <class Plant, class P>
-requires(std::is_same_v<Plant, Vehicle> || std::is_same_v<Plant, DepletingVehicle>) Run
-    simulate(const Plant& vehicle, const P& policy, const Eigen::VectorXd& x0,
+requires requires(const Plant& v, const Policy& p, const Eigen::VectorXd& x,
+                  const SimulationOptions& o) {
+  simulate_policy(v, p, x, o);
+}
+Run simulate(const Plant& vehicle, const P& policy, const Eigen::VectorXd& x0,
              const SimulationOptions& options) {
   static_assert(std::is_invocable_r_v<Inputs<double>, const P&, double,
                                       const Eigen::Ref<const Eigen::VectorXd>&>,

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Explicit-instantiation declarations of the spatial closed loop (slosh/spatial/simulate.hpp),
+// Explicit-instantiation declarations of the spatial closed loops (slosh/spatial/simulate.hpp;
+// the constant-mass and depleting vehicles and the PID's WithAttitudeIntegral),
 // defined once in closed_loops_spatial.cpp (slosh_instances). Include it before (or instead of)
 // slosh/spatial/simulate.hpp in every project unit that flies a spatial vehicle.
 #pragma once
@@ -22,7 +23,14 @@
                                             const SimulationOptions&);                           \
   }
 
+namespace slosh::spatial {
+class WithAttitudeIntegral;  // spatial/pid.hpp, included below: its simulate_policy() is inline
+}  // namespace slosh::spatial
+
 #if !defined(SLOSH_INSTANCES_DEFINING)
 SLOSH_INSTANTIATE_SPATIAL_SIMULATE(extern, ::slosh::spatial::Vehicle)
 SLOSH_INSTANTIATE_SPATIAL_SIMULATE(extern, ::slosh::spatial::DepletingVehicle)
+SLOSH_INSTANTIATE_SPATIAL_SIMULATE(extern, ::slosh::spatial::WithAttitudeIntegral)
 #endif
+
+#include "slosh/spatial/pid.hpp"

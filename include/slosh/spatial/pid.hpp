@@ -1,0 +1,267 @@
+// SPDX-License-Identifier: MIT
+// A per-axis PID attitude law of the spatial vehicle (the 3-D form of slosh::PidAttitude): pitch
+// and yaw through the gimbal with integral action and back-calculation anti-windup, roll through
+// the body moment. The integrals of the pointing error live in the plant WithAttitudeIntegral.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "slosh/core/errors.hpp"
+#include "slosh/spatial/attitude.hpp"
+#include "slosh/spatial/simulate.hpp"
+#include "slosh/spatial/space.hpp"
+#include "slosh/spatial/vehicle.hpp"
+
+namespace slosh::spatial {
+
+/// Gains of one gimbal axis of the PID: command = -(kp e + ki z + kd w), z the integral of e.
+struct PidAxisGains {
+  double kp = 0.0;  ///< [rad of gimbal per rad]
+  double ki = 0.0;  ///< [rad of gimbal per (rad s)]
+  double kd = 0.0;  ///< [rad of gimbal per (rad/s)]
+};
+
+/// The law's arithmetic, shared by the policy (its output) and by the plant that integrates its
+/// two states. With e = attitude_error(q, q_ref) (body axes) and z = (z_y, z_z) [rad s]:
+///   u_p = -(kp_p e_y + ki_p z_y + kd_p w_y),   u_y = -(kp_y e_z + ki_y z_z + kd_y w_z),
+///   (delta_p, delta_y) = clamp_gimbal(u_p, u_y, gimbal_max, gimbal_max) (per axis and cone),
+///   z_y' = e_y - (delta_p - u_p) / (ki_p T_t),   z_z' = e_z - (delta_y - u_y) / (ki_y T_t)
+/// (back-calculation anti-windup with tracking time T_t; T_t = +inf or ki = 0 on an axis: z' = e
+/// there), M = (clamp(-(kp_r e_x + kd_r w_x), +-moment_max), 0, 0).
+/// The integral is of the body-axis pointing error: a body-fixed disturbance (a thrust
+/// misalignment, a lateral mass-centre offset) is removed whatever the roll.
+struct SpatialPidLaw {
+  PidAxisGains pitch, yaw;
+  AxisGains roll;                                                  ///< the roll moment's PD
+  double gimbal_max = std::numbers::pi / 2;                        ///< per axis and cone [rad]
+  double moment_max = std::numeric_limits<double>::infinity();     ///< |M_x| bound [N m]
+  double tracking_time = std::numeric_limits<double>::infinity();  ///< T_t [s], > 0
+  Eigen::Vector4d q_ref = Eigen::Vector4d(1, 0, 0, 0);             ///< reference attitude
+
+  /// Throws std::invalid_argument naming the field, value and rule.
+  void validate() const {
+    const std::array<std::pair<const char*, double>, 8> g = {{{"pitch.kp", pitch.kp},
+                                                              {"pitch.ki", pitch.ki},
+                                                              {"pitch.kd", pitch.kd},
+                                                              {"yaw.kp", yaw.kp},
+                                                              {"yaw.ki", yaw.ki},
+                                                              {"yaw.kd", yaw.kd},
+                                                              {"roll.kp", roll.kp},
+                                                              {"roll.kd", roll.kd}}};
+    for (const auto& [name, value] : g)
+      require_finite(std::string("spatial::SpatialPidLaw.") + name, value);
+    if (!(gimbal_max > 0.0 && gimbal_max <= std::numbers::pi / 2))
+      throw_invalid("spatial::SpatialPidLaw.gimbal_max", gimbal_max, "must be in (0, pi/2] rad");
+    if (!(moment_max > 0.0))
+      throw_invalid("spatial::SpatialPidLaw.moment_max", moment_max,
+                    "must be > 0 N m (infinity: none)");
+    if (!(tracking_time > 0.0))
+      throw_invalid("spatial::SpatialPidLaw.tracking_time", tracking_time,
+                    "must be > 0 s (infinity: no anti-windup)");
+    for (int i = 0; i < 4; ++i)
+      require_finite("spatial::SpatialPidLaw.q_ref[" + std::to_string(i) + "]", q_ref(i));
+    if (!(q_ref.norm() > 0.0))
+      throw_invalid("spatial::SpatialPidLaw.q_ref: norm", q_ref.norm(), "must be > 0");
+  }
+
+  /// What the law computes at (vehicle state part, integrals).
+  struct Evaluation {
+    Inputs<double> inputs;    ///< the limited inputs
+    Eigen::Vector2d command;  ///< (u_p, u_y) before the gimbal limits
+    Eigen::Vector2d rate;     ///< (z_y', z_z')
+  };
+
+  /// @param xv the vehicle's state (the quaternion at Spatial::kQ, w at Spatial::kW);
+  /// @param z the integrals (z_y, z_z).
+  template <class XV>
+  Evaluation evaluate(const XV& xv, const Eigen::Vector2d& z) const {
+    const Eigen::Vector3d e =
+        attitude_error(Eigen::Vector4d(xv.template segment<4>(Spatial::kQ)), q_ref);
+    const Eigen::Vector3d w = xv.template segment<3>(Spatial::kW);
+    Evaluation r;
+    r.command << -(pitch.kp * e(1) + pitch.ki * z(0) + pitch.kd * w(1)),
+        -(yaw.kp * e(2) + yaw.ki * z(1) + yaw.kd * w(2));
+    const auto [dp, dy] = clamp_gimbal(r.command(0), r.command(1), gimbal_max, gimbal_max);
+    r.inputs.delta_p = dp;
+    r.inputs.delta_y = dy;
+    r.inputs.M(0) = std::clamp(-(roll.kp * e(0) + roll.kd * w(0)), -moment_max, moment_max);
+    const bool tracking = std::isfinite(tracking_time);
+    r.rate(0) =
+        e(1) -
+        (tracking && pitch.ki != 0.0 ? (dp - r.command(0)) / (pitch.ki * tracking_time) : 0.0);
+    r.rate(1) =
+        e(2) - (tracking && yaw.ki != 0.0 ? (dy - r.command(1)) / (yaw.ki * tracking_time) : 0.0);
+    return r;
+  }
+};
+
+/// The plant of a spatial PID law: the vehicle's state followed by the pointing-error integrals
+/// (z_y, z_z) [rad s] (columns `z_y`, `z_z`), z' = SpatialPidLaw::evaluate().rate. The inputs
+/// go to the vehicle unchanged; the energy, power, elements and excursions are the vehicle's
+/// (the integrals store no energy), so spatial::simulate() flies it with its energy balance and
+/// bounds. Build it with PidAttitude::plant(); it holds a pointer to the vehicle.
+class WithAttitudeIntegral {
+ public:
+  WithAttitudeIntegral(const Vehicle& vehicle, const SpatialPidLaw& law)
+      : vehicle_(&vehicle), law_(law), n_(vehicle.state_size()) {
+    law_.validate();
+  }
+  WithAttitudeIntegral(const Vehicle&&, const SpatialPidLaw&) = delete;  ///< no temporaries
+
+  const Vehicle& vehicle() const { return *vehicle_; }
+  const SpatialPidLaw& law() const { return law_; }
+  Eigen::Index state_size() const { return n_ + 2; }
+  /// Index of z_y (z_z follows): the vehicle's state size.
+  Eigen::Index integral_index() const { return n_; }
+  Eigen::Index element_count() const { return vehicle_->element_count(); }
+  const Element& element(Eigen::Index k) const { return vehicle_->element(k); }
+  std::vector<std::string> state_names() const {
+    std::vector<std::string> names = vehicle_->state_names();
+    names.emplace_back("z_y");
+    names.emplace_back("z_z");
+    return names;
+  }
+
+  /// Throws std::invalid_argument naming `what` unless x is a vehicle state (Vehicle::
+  /// check_state) followed by two finite integrals.
+  template <class DX>
+  void check_state(const Eigen::MatrixBase<DX>& x, std::string_view what) const {
+    const std::string w(what);
+    if (x.size() != state_size())
+      throw_invalid(w + ".size()", static_cast<double>(x.size()),
+                    "must equal " + std::to_string(state_size()) +
+                        " (the spatial vehicle's state, then z_y and z_z)");
+    vehicle_->check_state(x.head(n_), what);
+    require_finite(w + "[z_y]", x(n_));
+    require_finite(w + "[z_z]", x(n_ + 1));
+  }
+
+  double excursion(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k) const {
+    return vehicle_->excursion(x.head(n_), k);
+  }
+  double energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    return vehicle_->energy(x.head(n_));
+  }
+  double power(const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) const {
+    return vehicle_->power(x.head(n_), u);
+  }
+
+  /// The vehicle's derivative under u, then (z_y', z_z') (allocation-free).
+  template <class DX, class DXD>
+  void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<double>& u,
+                  const Eigen::MatrixBase<DXD>& xdot_out) const {
+    auto& xdot = const_cast<Eigen::MatrixBase<DXD>&>(xdot_out);
+    vehicle_->derivative(x.head(n_), u, xdot.head(n_));
+    xdot.template tail<2>() = law_.evaluate(x.head(n_), Eigen::Vector2d(x(n_), x(n_ + 1))).rate;
+  }
+
+  /// The state with z = z0 after the vehicle state xv.
+  Eigen::VectorXd initial_state(const Eigen::VectorXd& xv,
+                                const Eigen::Vector2d& z0 = Eigen::Vector2d::Zero()) const {
+    vehicle_->check_state(xv, "WithAttitudeIntegral::initial_state.xv");
+    Eigen::VectorXd x(state_size());
+    x << xv, z0;
+    check_state(x, "WithAttitudeIntegral::initial_state");
+    return x;
+  }
+
+ private:
+  const Vehicle* vehicle_;
+  SpatialPidLaw law_;
+  Eigen::Index n_;
+};
+
+/// The PID law as a policy on WithAttitudeIntegral's state (the vehicle's, then z).
+class PidAttitude {
+ public:
+  /// What tuned() aims at: each rigid gimbal axis w' = b u closed by the PID has the
+  /// characteristic polynomial (s^2 + 2 zeta omega s + omega^2)(s + integral_pole):
+  ///   kd = (2 zeta omega + p) / b,  kp = (omega^2 + 2 zeta omega p) / b,  ki = omega^2 p / b.
+  struct Tuning {
+    double omega = 0.3;          ///< pitch and yaw bandwidth [rad/s], > 0
+    double zeta = 0.7;           ///< their damping ratio, >= 0
+    double integral_pole = 0.1;  ///< p [rad/s], > 0 (the integral's pole)
+    /// Roll: rate damping M_x = -kd w_x of closed-loop time constant roll_time [s].
+    double roll_time = 10.0;
+    double gimbal_max = std::numbers::pi / 2;                        ///< (0, pi/2] [rad]
+    double moment_max = std::numeric_limits<double>::infinity();     ///< |M_x| bound [N m]
+    double tracking_time = std::numeric_limits<double>::infinity();  ///< anti-windup T_t [s]
+  };
+
+  explicit PidAttitude(const SpatialPidLaw& law, Eigen::Index vehicle_states)
+      : law_(law), n_(vehicle_states) {
+    law_.validate();
+    if (vehicle_states < Spatial::kRigidStates)
+      throw_invalid("spatial::PidAttitude: vehicle_states", static_cast<double>(vehicle_states),
+                    "must be >= 10 (the rigid states)");
+  }
+
+  /// The gains of Tuning from the authorities at x (slosh accelerations eliminated), as
+  /// PdAttitude::tuned. @throws std::invalid_argument naming the field.
+  static PidAttitude tuned(const Vehicle& vehicle, const Eigen::VectorXd& x, const Tuning& g) {
+    require_positive("spatial::PidAttitude::Tuning.omega", g.omega);
+    require_non_negative("spatial::PidAttitude::Tuning.zeta", g.zeta);
+    require_positive("spatial::PidAttitude::Tuning.integral_pole", g.integral_pole);
+    require_positive("spatial::PidAttitude::Tuning.roll_time", g.roll_time);
+    vehicle.check_state(x, "spatial::PidAttitude::tuned.x");
+    const Authorities b = authorities(vehicle.rigid_rows(x));
+    for (const auto& [axis, v] : {std::pair{"pitch", b.pitch}, {"yaw", b.yaw}, {"roll", b.roll}})
+      if (!std::isfinite(v) || std::abs(v) < 1e-12)
+        throw_invalid(std::string("spatial::PidAttitude::tuned: the ") + axis + " authority", v,
+                      "must be nonzero: the input has no authority on that axis at x");
+    const double w = g.omega, z = g.zeta, p = g.integral_pole;
+    const auto axis = [&](double bb) {
+      return PidAxisGains{(w * w + 2.0 * z * w * p) / bb, w * w * p / bb, (2.0 * z * w + p) / bb};
+    };
+    SpatialPidLaw law;
+    law.pitch = axis(b.pitch);
+    law.yaw = axis(b.yaw);
+    law.roll = AxisGains{0.0, 1.0 / (b.roll * g.roll_time)};
+    law.gimbal_max = g.gimbal_max;
+    law.moment_max = g.moment_max;
+    law.tracking_time = g.tracking_time;
+    return PidAttitude(law, vehicle.state_size());
+  }
+
+  Inputs<double> operator()(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    return law_.evaluate(x.head(n_), Eigen::Vector2d(x(n_), x(n_ + 1))).inputs;
+  }
+
+  /// The plant that integrates this law's states: `vehicle` (of the size tuned for), then z.
+  WithAttitudeIntegral plant(const Vehicle& vehicle) const {
+    if (vehicle.state_size() != n_)
+      throw_invalid("spatial::PidAttitude::plant: vehicle.state_size()",
+                    static_cast<double>(vehicle.state_size()),
+                    "must equal the law's " + std::to_string(n_));
+    return WithAttitudeIntegral(vehicle, law_);
+  }
+
+  const SpatialPidLaw& law() const { return law_; }
+
+ private:
+  SpatialPidLaw law_;
+  Eigen::Index n_;
+};
+
+/// simulate_policy() for the vehicle with the PID's integrals (spatial::simulate() takes it too).
+/// A template, so that a unit that includes this header without flying the PID does not compile
+/// its CVODE stepper.
+template <class Plant>
+requires std::is_same_v<Plant, WithAttitudeIntegral> Run
+simulate_policy(const Plant& plant, const Policy& policy, const Eigen::VectorXd& x0,
+                const SimulationOptions& options) {
+  return detail::simulate_plant(plant, policy, x0, options);
+}
+
+}  // namespace slosh::spatial
