@@ -29,9 +29,18 @@ function(slosh_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_PREFIX "${T_TEST_PREFIX}")
 endfunction()
 
+# SLOSH_SANITIZER_SUBSET (ON in the sanitizer presets): three test programs are not built there,
+# each for the reason given where it is added; the release run builds and runs them all
+# (docs/development.md, "Session 18").
+option(SLOSH_SANITIZER_SUBSET "Skip the test programs the sanitizer stage does not need" OFF)
 # Packaging tests (version header, find_package and add_subdirectory consumers).
 add_subdirectory(consumer)
+# Not in the sanitizer stage (SLOSH_SANITIZER_SUBSET, above): its typed property suite over the
+# built-in kinds is 35 s of that build; the same kinds run under the sanitizers in
+# simulate_test, thesis_equations_test, validation_test and lagrangian_residual_test.
+if(NOT SLOSH_SANITIZER_SUBSET)
 slosh_add_test(vehicle_properties_test SOURCES models/vehicle_properties_test.cpp)
+endif()
 slosh_add_test(thesis_equations_test SOURCES models/thesis_equations_test.cpp)
 slosh_add_test(cvode_test SOURCES integrators/cvode_test.cpp integrators/nvector_test.cpp
                LIBS slosh::cvode NO_PCH)
@@ -65,12 +74,11 @@ slosh_add_test(dual_test SOURCES core/dual_test.cpp)
 slosh_add_test(files_test SOURCES core/files_test.cpp)
 # The element contract: a new element defined in its test file alone (custom_element_test), and
 # the readable message for an element that lacks a piece (bad_element.cpp must not compile).
-# SLOSH_SANITIZER_SUBSET (ON in the sanitizer presets): these two are not built there. Both
-# instantiate the generic vehicle over element types of their own (80 s of the sanitizer build
-# together); the same generic code runs under the sanitizers in vehicle_properties_test (every
-# built-in kind) and two_coordinate_element_test (multi-coordinate and mixed layouts). The
-# release run builds and runs both (docs/development.md, "Session 18").
-option(SLOSH_SANITIZER_SUBSET "Skip the tests the sanitizer stage does not need (see above)" OFF)
+# SLOSH_SANITIZER_SUBSET: these two are not built in the sanitizer stage. Both instantiate the
+# generic vehicle over element types of their own (80 s of the sanitizer build together); the
+# same generic code runs under the sanitizers for the built-in kinds (simulate_test,
+# thesis_equations_test, validation_test) and for multi-coordinate and mixed layouts in
+# two_coordinate_element_test.
 if(NOT SLOSH_SANITIZER_SUBSET)
 slosh_add_test(custom_element_test SOURCES models/custom_element_test.cpp LIBS slosh::cvode)
 endif()

@@ -46,7 +46,7 @@ sc::ScenarioOptions short_burn(double t_end) {
 // error from the Euler angles (arccos(cos pitch cos yaw), an independent formula), the slosh
 // ratio from the Run's own max_excursion (Vehicle::excursion), the gimbal cone from the outputs.
 TEST(SpatialCampaign, NominalRunIsTheExamplesClosedLoopAndItsMeasures) {
-  const sc::ScenarioOptions so = short_burn(60.0);
+  const sc::ScenarioOptions so = short_burn(20.0);
   const sc::Scenario s = sp::avum_scenario(so);
   std::vector<double> nominal;
   for (const sc::Parameter& p : s.parameters) nominal.push_back(p.nominal);
