@@ -43,7 +43,7 @@ sc::ScenarioOptions short_burn(double t_end) {
 
 // The nominal run equals the example's PD closed loop flown directly (presets + PdAttitude +
 // spatial::simulate at the scenario's options), and its metrics read that run: the pointing
-// error from the Euler angles (arccos(cos pitch cos yaw), an independent formula), the slosh
+// error from Eigen's quaternion (an independent rotation), the slosh
 // ratio from the Run's own max_excursion (Vehicle::excursion), the gimbal cone from the outputs.
 TEST(SpatialCampaign, NominalRunIsTheExamplesClosedLoopAndItsMeasures) {
   const sc::ScenarioOptions so = short_burn(20.0);
@@ -115,7 +115,8 @@ TEST(SpatialCampaign, MisalignmentLeavesThePdClosedFormPointingError) {
   const double bp = 0.2 * kDeg, by = -0.15 * kDeg;
   spec.add("actuator.delta_p_bias", sc::Distribution::fixed(bp));
   spec.add("actuator.delta_y_bias", sc::Distribution::fixed(by));
-  const sc::RunRecord r = sc::run_one(s, spec, 1, 0);
+  slosh::Trajectory tr;
+  const sc::RunRecord r = sc::run_one(s, spec, 1, 0, false, &tr);
   ASSERT_EQ(r.status, sc::RunStatus::kOk) << r.reason;
 
   const sp::AvumCase c = sp::avum_case({});
@@ -128,8 +129,6 @@ TEST(SpatialCampaign, MisalignmentLeavesThePdClosedFormPointingError) {
   EXPECT_GT(expected, 0.05 * kDeg);  // well above the unbiased run's residue
   // The thrust the vehicle feels (command + misalignment) ends through the mass centre: along
   // the axis. The transient needs more than the misalignment's |b| at some point.
-  slosh::Trajectory tr;
-  (void)sc::run_one(s, spec, 1, 0, false, &tr);
   const Eigen::VectorXd& u = tr.outputs.back();
   EXPECT_LT(std::hypot(u(0), u(1)), 0.01 * std::hypot(bp, by));
   EXPECT_GT(r.metrics.peak_delta_deg, 0.5 * std::hypot(bp, by) / kDeg);
@@ -142,12 +141,15 @@ TEST(SpatialCampaign, MisalignmentLeavesThePdClosedFormPointingError) {
 TEST(SpatialCampaign, DispersedCampaignIsIdenticalOnOneAndTwoThreads) {
   const sc::Scenario s = sp::avum_scenario(short_burn(60.0));
   sc::DispersionSpec spec;
-  spec.add("fuel.mass", sc::Distribution::normal(s.parameters[10].nominal, 4.0));
+  const auto nominal = [&](const char* name) {
+    return s.parameters[static_cast<std::size_t>(s.find(name))].nominal;
+  };
+  spec.add("fuel.mass", sc::Distribution::normal(nominal("fuel.mass"), 4.0));
   spec.add("ox.y", sc::Distribution::normal(0.45, 0.005));
   spec.add("fuel.z", sc::Distribution::normal(0.0, 0.005));
   spec.add("body.Ixy", sc::Distribution::normal(0.0, 3.0));
   spec.add("body.Iyz", sc::Distribution::normal(0.0, 3.0));
-  spec.add("body.centre_z", sc::Distribution::normal(s.parameters[9].nominal, 0.005));
+  spec.add("body.centre_z", sc::Distribution::normal(nominal("body.centre_z"), 0.005));
   spec.add("actuator.delta_p_bias", sc::Distribution::normal(0.0, 0.0017));
   spec.add("actuator.delta_y_bias", sc::Distribution::normal(0.0, 0.0017));
   spec.add("x0.w_x", sc::Distribution::uniform(0.02, 0.08));
@@ -346,6 +348,28 @@ TEST(SpatialPid, BackCalculationLimitsTheWindUp) {
   EXPECT_LT(tracked, 0.5 * wound) << tracked << " vs " << wound;
 }
 
+// The PID scenario (spatial_avum_pid): the states carry z_y, z_z after the vehicle's, the
+// measures read the vehicle's part, and the misalignment that leaves the PD about 9 deg off ends
+// on the axis; a run and its check run agree (ok, not unresolved).
+TEST(SpatialPid, CampaignScenarioFliesThePidAndRemovesTheMisalignment) {
+  sp::AvumScenarioOptions ao;
+  ao.law = sp::AvumScenarioOptions::Law::kPid;
+  const sc::Scenario s = sp::avum_scenario(short_burn(200.0), ao);
+  EXPECT_EQ(s.name, "spatial_avum_pid");
+  sc::DispersionSpec spec;
+  spec.add("actuator.delta_p_bias", sc::Distribution::fixed(0.2 * kDeg));
+  spec.add("actuator.delta_y_bias", sc::Distribution::fixed(-0.15 * kDeg));
+  slosh::Trajectory tr;
+  const sc::RunRecord r = sc::run_one(s, spec, 1, 0, false, &tr);
+  ASSERT_EQ(r.status, sc::RunStatus::kOk) << r.reason;
+  const sp::AvumCase c = sp::avum_case({});
+  EXPECT_EQ(tr.x.back().size(), c.vehicle.state_size() + 2);
+  EXPECT_EQ(tr.names.back(), "z_z");
+  EXPECT_LT(r.metrics.theta_end_deg, 1e-3);
+  EXPECT_LT(r.metrics.slosh_end, 0.01);
+}
+
+// The bare vehicle's state given to the PID's policy is refused (it reads z after it).
 TEST(SpatialPid, RefusesBadInput) {
   const sp::AvumCase c = sp::avum_case({});
   sp::PidAttitude::Tuning g;
@@ -364,6 +388,8 @@ TEST(SpatialPid, RefusesBadInput) {
   const sp::WithAttitudeIntegral plant = pid.plant(c.vehicle);
   slosh::test::expect_invalid([&] { plant.check_state(c.vehicle.rest_state(), "x0"); },
                               {"x0.size()", "z_y"});
+  slosh::test::expect_invalid([&] { (void)pid(0.0, c.vehicle.rest_state()); },
+                              {"spatial::PidAttitude: x.size()", "plant(vehicle)"});
 }
 
 }  // namespace

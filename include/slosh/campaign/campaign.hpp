@@ -82,7 +82,8 @@ struct Scenario {
 
   /// Optional, for a plant whose state is not the planar layout (v_x, v_z, theta, theta_dot,
   /// slosh coordinates, rates), e.g. the spatial vehicle (slosh/spatial/campaign.hpp): how its
-  /// runs are measured. Each member left empty keeps the planar default.
+  /// runs are measured. Each member left empty keeps the planar default, which reads the planar
+  /// layout: a plant off that layout sets all three (CampaignMeasures::install does).
   struct Measures {
     /// The metrics of a trajectory (default compute_metrics(tr, metrics, modes)). The fields keep
     /// their meaning as far as the plant allows; the scenario documents its reading of them.

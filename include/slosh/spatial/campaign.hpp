@@ -9,10 +9,12 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <numbers>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -173,7 +175,8 @@ class CampaignMeasures {
     return tol;
   }
 
-  /// Installs these measures in a scenario (Scenario::measures), with its envelope times.
+  /// Installs these measures in a scenario (Scenario::measures), with its envelope times as
+  /// they are now (set Scenario::envelope_times first).
   void install(campaign::Scenario& s) const {
     auto self = std::make_shared<CampaignMeasures>(*this);
     self->times_ = s.envelope_times;
@@ -325,6 +328,10 @@ inline campaign::Scenario avum_scenario(const campaign::ScenarioOptions& so = {}
   add("x0.w_x", x0(Spatial::kW), "rad/s", "initial roll rate");
   add("x0.w_y", x0(Spatial::kW + 1), "rad/s", "initial pitch rate");
   add("x0.w_z", x0(Spatial::kW + 2), "rad/s", "initial yaw rate");
+  if (s.parameters.size() != detail::kAvumParameterCount)
+    throw std::logic_error(
+        "spatial::avum_scenario: the parameters and detail::AvumParameter "
+        "are out of step");
   s.modes = v.element_count() * 2;
   s.slosh_unit = "1";
   s.metrics.theta_tolerance = ao.measures.pointing_tolerance;
@@ -338,8 +345,8 @@ inline campaign::Scenario avum_scenario(const campaign::ScenarioOptions& so = {}
     Eigen::VectorXd x0;
   };
   const AvumOptions base = ao.vehicle;
-  const Eigen::Vector3d body_centre = b.centre;
-  auto build = [base, body_centre](std::span<const double> p) {
+  const RigidBody nominal_body = b;
+  auto build = [base, nominal_body](std::span<const double> p) {
     using namespace detail;
     AvumOptions o = base;
     o.balance = false;
@@ -349,11 +356,11 @@ inline campaign::Scenario avum_scenario(const campaign::ScenarioOptions& so = {}
     o.ox_centre = Eigen::Vector3d(p[kOxX], p[kOxY], p[kOxZ]);
     o.slosh_zeta = p[kZeta];
     require_non_negative("tanks.zeta", p[kZeta]);
-    RigidBody body =
-        from_planar(slosh::presets::avum_two_mass().parameters.body, base.roll_inertia);
+    RigidBody body = nominal_body;  // the engine and the centre's x stay the nominal body's
     body.m = p[kBodyM];
     body.F = p[kBodyF];
-    body.centre = Eigen::Vector3d(body_centre(0), p[kCentreY], p[kCentreZ]);
+    body.centre(1) = p[kCentreY];
+    body.centre(2) = p[kCentreZ];
     body.inertia << p[kIxx], p[kIxy], p[kIxz], p[kIxy], p[kIyy], p[kIyz], p[kIxz], p[kIyz], p[kIzz];
     o.body = body;
     AvumCase c = avum_case(o);
@@ -376,7 +383,9 @@ inline campaign::Scenario avum_scenario(const campaign::ScenarioOptions& so = {}
       std::shared_ptr<const Built> built;
     };
     thread_local Cache cache;
-    if (cache.id != id || !std::equal(p.begin(), p.end(), cache.values.begin(), cache.values.end()))
+    // The key compares bits (-0.0 and +0.0 differ; a NaN value is refused by build()).
+    if (cache.id != id || cache.values.size() != p.size() ||
+        std::memcmp(cache.values.data(), p.data(), p.size() * sizeof(double)) != 0)
       cache = Cache{id, std::vector<double>(p.begin(), p.end()),
                     std::make_shared<const Built>(build(p))};
     return cache.built;

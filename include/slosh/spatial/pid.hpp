@@ -234,7 +234,14 @@ class PidAttitude {
     return PidAttitude(law, vehicle.state_size());
   }
 
+  /// The inputs at x, the state of plant(): the vehicle's, then z.
+  /// @throws std::invalid_argument for a state of another size (e.g. the bare vehicle's: fly
+  ///         the law on plant(vehicle)).
   Inputs<double> operator()(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    if (x.size() != n_ + 2)
+      throw_invalid("spatial::PidAttitude: x.size()", static_cast<double>(x.size()),
+                    "must be " + std::to_string(n_ + 2) +
+                        " (the vehicle's state, then z_y and z_z: fly the law on plant(vehicle))");
     return law_.evaluate(x.head(n_), Eigen::Vector2d(x(n_), x(n_ + 1))).inputs;
   }
 
@@ -246,6 +253,7 @@ class PidAttitude {
                     "must equal the law's " + std::to_string(n_));
     return WithAttitudeIntegral(vehicle, law_);
   }
+  WithAttitudeIntegral plant(const Vehicle&&) const = delete;  ///< it keeps a pointer
 
   const SpatialPidLaw& law() const { return law_; }
 

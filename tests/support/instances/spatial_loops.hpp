@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: MIT
 // Explicit-instantiation declarations of the spatial closed loops (slosh/spatial/simulate.hpp;
 // the constant-mass and depleting vehicles and the PID's WithAttitudeIntegral),
-// defined once in closed_loops_spatial.cpp (slosh_instances). Include it before (or instead of)
-// slosh/spatial/simulate.hpp in every project unit that flies a spatial vehicle.
+// defined once in closed_loops_spatial.cpp (slosh_instances). Include it in every project unit
+// that flies a spatial vehicle (it includes slosh/spatial/simulate.hpp and pid.hpp; the
+// instantiations a unit would make are deferred to its end, after these declarations).
 #pragma once
 
 /// @file
@@ -24,7 +25,7 @@
   }
 
 namespace slosh::spatial {
-class WithAttitudeIntegral;  // spatial/pid.hpp, included below: its simulate_policy() is inline
+class WithAttitudeIntegral;  // spatial/pid.hpp, included below
 }  // namespace slosh::spatial
 
 #if !defined(SLOSH_INSTANCES_DEFINING)
