@@ -120,7 +120,14 @@ function(slosh_define_reproduce_target)
                  --out "${SLOSH_RESULTS_DIR}/campaign_two_mass"
          COMMAND $<TARGET_FILE:slosh_campaign> --spec "${CMAKE_CURRENT_SOURCE_DIR}/campaigns/pendulum.json"
                  --runs 200 --seed 1 --threads 0 --save-trajectories 3 --quiet
-                 --out "${SLOSH_RESULTS_DIR}/campaign_pendulum")
+                 --out "${SLOSH_RESULTS_DIR}/campaign_pendulum"
+         # The 3-D AVUM case, PD and PID (docs/campaigns.md section 8.2; beyond the thesis).
+         COMMAND $<TARGET_FILE:slosh_campaign> --spec "${CMAKE_CURRENT_SOURCE_DIR}/campaigns/spatial_avum.json"
+                 --runs 200 --seed 1 --threads 0 --quiet
+                 --out "${SLOSH_RESULTS_DIR}/campaign_spatial_avum"
+         COMMAND $<TARGET_FILE:slosh_campaign> --spec "${CMAKE_CURRENT_SOURCE_DIR}/campaigns/spatial_avum_pid.json"
+                 --runs 200 --seed 1 --threads 0 --quiet
+                 --out "${SLOSH_RESULTS_DIR}/campaign_spatial_avum_pid")
     list(APPEND deps slosh_campaign)
   endif()
   add_custom_target(reproduce

@@ -2,9 +2,10 @@
 # The main command of the README: installs missing Debian packages (scripts/install-deps.sh),
 # configures the `release` preset (build/release), builds the reproduction examples and runs the
 # `reproduce` target: every Vega AVUM case of the thesis (chapters 3 and 4, examples/*.cpp) and
-# the same cases with their propellant depleting (depletion, issue #14), two Monte Carlo
-# dispersion campaigns of 200 runs (slosh_campaign, into campaign_two_mass/ and
-# campaign_pendulum/, docs/campaigns.md), the
+# the same cases with their propellant depleting (depletion, issue #14), four Monte Carlo
+# dispersion campaigns of 200 runs (slosh_campaign, into campaign_two_mass/,
+# campaign_pendulum/ and, for the 3-D case, campaign_spatial_avum/ and
+# campaign_spatial_avum_pid/, docs/campaigns.md), the
 # chapter-2 excitation sweep, the TVC loop margins (tvc_margins, into margins/) and the tank
 # slosh-mode sweeps (tank_modes, into tanks/) and the ring-baffle sizing (baffle_sizing, into
 # baffles/, docs/tanks.md "Damping") and a 3-D AVUM-like burn beyond the thesis (spatial_avum,
