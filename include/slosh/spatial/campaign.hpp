@@ -364,10 +364,10 @@ inline campaign::Scenario avum_scenario(const campaign::ScenarioOptions& so = {}
     body.inertia << p[kIxx], p[kIxy], p[kIxz], p[kIxy], p[kIyy], p[kIyz], p[kIxz], p[kIyz], p[kIzz];
     o.body = body;
     AvumCase c = avum_case(o);
-    Eigen::VectorXd x = c.vehicle.rest_state(quaternion_from_euler(0.0, p[kX0Pitch], p[kX0Yaw]));
-    x.segment<3>(Spatial::kV) = Eigen::Vector3d(3000.0, 20.0, 150.0);
+    // The example's initial state with the run's attitude and rates.
+    Eigen::VectorXd x = avum_initial_state(c.vehicle);
+    x.segment<4>(Spatial::kQ) = quaternion_from_euler(0.0, p[kX0Pitch], p[kX0Yaw]);
     x.segment<3>(Spatial::kW) = Eigen::Vector3d(p[kX0Wx], p[kX0Wy], p[kX0Wz]);
-    x(Spatial::kRigidStates) = 5.0 * std::numbers::pi / 180.0;
     return Built{std::move(c.vehicle), std::move(x)};
   };
   // A run and its check run (the same values, one after the other on the same thread, in
