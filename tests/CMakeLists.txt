@@ -107,9 +107,12 @@ slosh_add_test(spatial_depletion_test SOURCES spatial/spatial_depletion_test.cpp
 # Controlling the spatial vehicle: actuator inversion and limits, linear models in
 # attitude-error coordinates, per-channel and multi-loop disk margins, labelled poles.
 # Spatial campaigns: the measures of a 3-D run, the AVUM scenario, threads (campaign_test's
-# machinery; the spatial closed loop from slosh_instances).
+# machinery; the spatial closed loop from slosh_instances). The plants around the vehicle (the
+# PID's integrals, the gimbal servo, depletion) in the linear analysis and in flight, and the
+# spatial Lyapunov law.
 slosh_add_test(spatial_control_test SOURCES spatial/spatial_control_test.cpp
-               spatial/spatial_campaign_test.cpp LIBS slosh_instances)
+               spatial/spatial_campaign_test.cpp spatial/spatial_plants_test.cpp
+               LIBS slosh_instances)
 get_target_property(_slosh_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 add_test(NAME element_contract.message
          COMMAND "${CMAKE_CXX_COMPILER}" -std=c++20 -fsyntax-only "-I${PROJECT_SOURCE_DIR}/include"

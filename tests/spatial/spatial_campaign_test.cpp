@@ -254,7 +254,7 @@ TEST(SpatialPid, ClosedLoopPolesAreTheTuningsPolynomial) {
   g.integral_pole = 0.15;
   g.roll_time = 8.0;
   const sp::PidAttitude pid = sp::PidAttitude::tuned(v, v.rest_state(), g);
-  const sp::WithAttitudeIntegral plant = pid.plant(v);
+  const auto plant = pid.plant(v);
   Eigen::VectorXd x0 = plant.initial_state(v.rest_state());
   x0(sp::Spatial::kV) = 3000.0;
   const Eigen::Index n = plant.state_size();
@@ -309,7 +309,7 @@ TEST(SpatialPid, RemovesTheMisalignmentsPointingError) {
   sp::PidAttitude::Tuning g;
   g.gimbal_max = 5.0 * kDeg;
   const sp::PidAttitude pid = sp::PidAttitude::tuned(v, v.rest_state(), g);
-  const sp::WithAttitudeIntegral plant = pid.plant(v);
+  const auto plant = pid.plant(v);
   const double bp = 0.2 * kDeg, by = -0.15 * kDeg;
   const sp::Run r = sp::simulate(plant, Misaligned<sp::PidAttitude>{pid, bp, by},
                                  plant.initial_state(sp::avum_initial_state(v)), burn(660.0));
@@ -334,7 +334,7 @@ TEST(SpatialPid, BackCalculationLimitsTheWindUp) {
   const auto peak_integral = [&](double tracking) {
     g.tracking_time = tracking;
     const sp::PidAttitude pid = sp::PidAttitude::tuned(v, v.rest_state(), g);
-    const sp::WithAttitudeIntegral plant = pid.plant(v);
+    const auto plant = pid.plant(v);
     const sp::Run r = sp::simulate(
         plant, pid, plant.initial_state(v.rest_state(sp::quaternion_from_euler(0, 20 * kDeg, 0))),
         burn(60.0));
@@ -385,7 +385,7 @@ TEST(SpatialPid, RefusesBadInput) {
   const sp::PidAttitude pid = sp::PidAttitude::tuned(c.vehicle, c.vehicle.rest_state(), {});
   const sp::Vehicle other(c.vehicle.body(), {c.vehicle.tanks()[0]});
   slosh::test::expect_invalid([&] { (void)pid.plant(other); }, {"state_size", "must equal"});
-  const sp::WithAttitudeIntegral plant = pid.plant(c.vehicle);
+  const auto plant = pid.plant(c.vehicle);
   slosh::test::expect_invalid([&] { plant.check_state(c.vehicle.rest_state(), "x0"); },
                               {"x0.size()", "z_y"});
   slosh::test::expect_invalid([&] { (void)pid(0.0, c.vehicle.rest_state()); },

@@ -15,6 +15,7 @@
 
 #include "slosh/core/errors.hpp"
 #include "slosh/spatial/depletion.hpp"
+#include "slosh/spatial/plant.hpp"
 #include "slosh/spatial/space.hpp"
 #include "slosh/spatial/vehicle.hpp"
 
@@ -223,7 +224,8 @@ Actuation<S> actuate(const RigidRows<S>& rows, const Eigen::MatrixBase<DX>& x,
 }
 
 /// A policy that flies an acceleration law `law(t, x) -> AccelerationCommand` through the
-/// exact inversion and the limits on `vehicle` (a Vehicle or a DepletingVehicle, held by
+/// exact inversion and the limits on `vehicle` (a Vehicle, a DepletingVehicle or a plant
+/// wrapping one, e.g. RateLimitedGimbal, whose inner vehicle's rigid rows it inverts; held by
 /// reference): `(t, x) -> Inputs`, for simulate() and the linear analysis (templated on the
 /// state's scalar when the law is).
 template <class Plant, class Law>
@@ -244,11 +246,7 @@ class Actuated {
   Actuation<typename DX::Scalar> actuation(double t, const Eigen::MatrixBase<DX>& x) const {
     using S = typename DX::Scalar;
     const AccelerationCommand<S> cmd = law_(t, x);
-    if constexpr (std::is_same_v<Plant, DepletingVehicle>) {
-      return actuate(vehicle_->rigid_rows(t, x), x, cmd, limits_);
-    } else {
-      return actuate(vehicle_->rigid_rows(x), x, cmd, limits_);
-    }
+    return actuate(detail::plant_rigid_rows(*vehicle_, t, x), x, cmd, limits_);
   }
 
   const Law& law() const { return law_; }

@@ -17,6 +17,7 @@
 
 #include "slosh/core/errors.hpp"
 #include "slosh/spatial/depletion.hpp"
+#include "slosh/spatial/plant.hpp"
 #include "slosh/spatial/space.hpp"
 #include "slosh/spatial/vehicle.hpp"
 
@@ -153,13 +154,7 @@ class PdAttitude {
     require_non_negative("spatial::PdAttitude::Tuning.roll_zeta", g.roll_zeta);
     if (g.roll_omega == 0.0) require_positive("spatial::PdAttitude::Tuning.roll_time", g.roll_time);
     vehicle.check_state(x, "spatial::PdAttitude::tuned.x");
-    RigidRows<double> rows;
-    if constexpr (std::is_same_v<Plant, DepletingVehicle>) {
-      rows = vehicle.rigid_rows(t, x);
-    } else {
-      rows = vehicle.rigid_rows(x);
-    }
-    const Authorities b = authorities(rows);
+    const Authorities b = authorities(detail::plant_rigid_rows(vehicle, t, x));
     const auto check = [](const char* axis, double v) {
       if (!std::isfinite(v) || std::abs(v) < 1e-12)
         throw_invalid(std::string("spatial::PdAttitude::tuned: the ") + axis + " authority", v,

@@ -411,7 +411,7 @@ inline campaign::Scenario avum_scenario(const campaign::ScenarioOptions& so = {}
     opt.energy_balance = so.energy_balance;
     Run r;
     if (pid_law) {
-      const WithAttitudeIntegral plant = pid_law->plant(bt.vehicle);
+      const auto plant = pid_law->plant(bt.vehicle);
       r = simulate(
           plant,
           [&](double t, const Eigen::Ref<const Eigen::VectorXd>& x) {

@@ -10,6 +10,7 @@
 #include <complex>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -18,6 +19,7 @@
 #include "slosh/analysis/state_space.hpp"
 #include "slosh/core/config.hpp"
 #include "slosh/core/errors.hpp"
+#include "slosh/spatial/plant.hpp"
 #include "slosh/spatial/space.hpp"
 #include "slosh/spatial/vehicle.hpp"
 
@@ -95,7 +97,114 @@ Eigen::MatrixXd spatial_policy_gain(const P& policy, double t0, const Eigen::Vec
 SLOSH_DECL StateSpace loop_at_actuators(const Vehicle& vehicle, const Eigen::VectorXd& x0,
                                         const Inputs<double>& u0, const Eigen::MatrixXd& K,
                                         double t0);
+/// The loop broken at the actuators from a plant's open loop `open` and the policy's gain K.
+SLOSH_DECL StateSpace with_policy_gain(StateSpace open, const Eigen::MatrixXd& K, double t0);
+
+/// Which entries of a plant's attitude-error coordinates z (attitude_error_of_state()) its
+/// linear model keeps: all but a depleting plant's liquid masses, which a frozen-time model
+/// holds at their values at t0 (their rates do not depend on the state).
+template <class Plant>
+std::vector<bool> kept_coordinates(const Plant& plant, Eigen::Index nz) {
+  std::vector<bool> keep(static_cast<std::size_t>(nz), true);
+  if constexpr (DepletingPlant<Plant>) {
+    for (Eigen::Index i = 0; i < plant.tank_count(); ++i)
+      keep[static_cast<std::size_t>(plant.mass_index(i) - 1)] = false;  // z drops one entry
+  }
+  return keep;
+}
+
+/// The open loop of any plant from its Jacobian J = d zdot / d [z, u] (nz x (nz + 5), the rows
+/// of theta left for this function: d theta/dt = dw - w0 x theta), dropping the coordinates not
+/// in `keep`: names and units from the plant's state names.
+SLOSH_DECL StateSpace plant_open_loop(const std::vector<std::string>& state_names,
+                                      const std::vector<bool>& keep, const Eigen::VectorXd& x0,
+                                      const Inputs<double>& u0, Eigen::MatrixXd J, double t0);
+
+/// d f / d [z, u] of any spatial plant at (t0, x0, u0) by central differences (steps 1e-6
+/// max(1, |.|); theta's 1e-6 rad), f mapped to z's rows (those of theta left zero).
+template <class Plant>
+Eigen::MatrixXd plant_jacobian(const Plant& plant, const Eigen::VectorXd& x0,
+                               const Inputs<double>& u0, double t0, const std::vector<bool>& keep) {
+  const Eigen::Index n = x0.size(), nz = n - 1;
+  const Eigen::VectorXd z0 = attitude_error_of_state(x0);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nz, nz + kChannels);
+  Eigen::VectorXd fp(n), fm(n), z = z0;
+  const auto at = [&](const Eigen::VectorXd& zz, const Inputs<double>& u, Eigen::VectorXd& f) {
+    plant_rhs(plant, t0, state_of_attitude_error(x0, zz), u, f);
+  };
+  const Eigen::Matrix<double, kChannels, 1> uv = input_vector(u0);
+  const auto inputs_of = [](const Eigen::Matrix<double, kChannels, 1>& v) {
+    Inputs<double> u;
+    u.delta_p = v(0);
+    u.delta_y = v(1);
+    u.M = v.tail<3>();
+    return u;
+  };
+  for (Eigen::Index j = 0; j < nz + kChannels; ++j) {
+    if (j < nz && !keep[static_cast<std::size_t>(j)]) continue;
+    double h = 0.0;
+    if (j < nz) {
+      h = 1e-6 * std::max(1.0, std::abs(z0(j)));
+      z(j) = z0(j) + h;
+      at(z, u0, fp);
+      z(j) = z0(j) - h;
+      at(z, u0, fm);
+      z(j) = z0(j);
+    } else {
+      Eigen::Matrix<double, kChannels, 1> v = uv;
+      const Eigen::Index c = j - nz;
+      h = 1e-6 * std::max(1.0, std::abs(uv(c)));
+      v(c) = uv(c) + h;
+      at(z0, inputs_of(v), fp);
+      v(c) = uv(c) - h;
+      at(z0, inputs_of(v), fm);
+    }
+    for (Eigen::Index r = 0; r < nz; ++r) {
+      if (r >= 6 && r < 9) continue;  // theta: plant_open_loop()
+      const Eigen::Index xr = r < 6 ? r : r + 1;
+      J(r, j) = (fp(xr) - fm(xr)) / (2.0 * h);
+    }
+  }
+  return J;
+}
+
+/// K = d policy / dz over the kept coordinates (spatial_policy_gain() with the others fixed).
+template <class P>
+Eigen::MatrixXd spatial_policy_gain(const P& policy, double t0, const Eigen::VectorXd& x0,
+                                    const std::vector<bool>& keep) {
+  const Eigen::MatrixXd full = spatial_policy_gain(policy, t0, x0);
+  Eigen::Index kept = 0;
+  for (bool k : keep) kept += k ? 1 : 0;
+  Eigen::MatrixXd K(kChannels, kept);
+  for (Eigen::Index j = 0, c = 0; j < full.cols(); ++j)
+    if (keep[static_cast<std::size_t>(j)]) K.col(c++) = full.col(j);
+  return K;
+}
 }  // namespace detail
+
+/// The open loop of any other spatial plant at (t0, x0, u0) in attitude-error coordinates:
+/// a DepletingVehicle (a frozen-time model: the liquid masses are parameters at their values in
+/// x0, and the jet damping and the parameters at m_F(x0) enter A), the PID's
+/// WithAttitudeIntegral (its integrals are states, z' the pointing error), the servo
+/// RateLimitedGimbal (its angles are states, the inputs its commands), or a plant wrapping one
+/// of them. A and B by central differences of the plant's derivative (steps 1e-6 max(1, |.|));
+/// the rows of theta as for the Vehicle (d theta/dt = dw - w0 x theta). For a Vehicle, the
+/// overload above differentiates automatically (the two agree to about 1e-7 relative: test
+/// SpatialPlants.DifferencesEqualTheAutomaticJacobian).
+/// @throws std::invalid_argument for a bad x0 or u0 (named).
+template <class Plant>
+requires(!std::is_same_v<Plant, Vehicle>) StateSpace
+    open_loop_state_space(const Plant& plant, const Eigen::VectorXd& x0,
+                          const Inputs<double>& u0 = {}, double t0 = 0.0) {
+  plant.check_state(x0, "x0");
+  require_finite("u0.delta_p", u0.delta_p);
+  require_finite("u0.delta_y", u0.delta_y);
+  for (int i = 0; i < 3; ++i) require_finite("u0.M[" + std::to_string(i) + "]", u0.M(i));
+  require_finite("t0", t0);
+  const std::vector<bool> keep = detail::kept_coordinates(plant, x0.size() - 1);
+  return detail::plant_open_loop(plant.state_names(), keep, x0, u0,
+                                 detail::plant_jacobian(plant, x0, u0, t0, keep), t0);
+}
 
 /// The loop broken at all five actuator inputs, at (t0, x0): A and B of
 /// open_loop_state_space() at u0 = policy(t0, x0), C = K = d policy / dz (5 x nz, central
@@ -110,15 +219,29 @@ StateSpace loop_at_actuator_state_space(const Vehicle& vehicle, const P& policy,
                                    t0);
 }
 
+/// loop_at_actuator_state_space() of any other spatial plant (open_loop_state_space() of that
+/// plant; K over the coordinates it keeps): a DepletingVehicle at time t0, the PID loop through
+/// WithAttitudeIntegral, a loop through the RateLimitedGimbal servo.
+template <class Plant, class P>
+requires(!std::is_same_v<Plant, Vehicle>) StateSpace
+    loop_at_actuator_state_space(const Plant& plant, const P& policy, const Eigen::VectorXd& x0,
+                                 double t0 = 0.0) {
+  plant.check_state(x0, "x0");
+  const Inputs<double> u0 = policy(t0, x0);
+  const std::vector<bool> keep = detail::kept_coordinates(plant, x0.size() - 1);
+  return detail::with_policy_gain(open_loop_state_space(plant, x0, u0, t0),
+                                  detail::spatial_policy_gain(policy, t0, x0, keep), t0);
+}
+
 /// The closed loop at (t0, x0): A = A_p + B_p K, B = B_p (an additive input at the actuators,
 /// u = policy + u_ext), outputs the states and the five applied inputs (C = [I; K], D = [0; I]).
 SLOSH_DECL StateSpace closed_loop_state_space(const StateSpace& loop_at_actuators);
 
-/// The closed loop of `policy` on `vehicle` at (t0, x0) (closed_loop_state_space() of
-/// loop_at_actuator_state_space()).
-template <class P>
-StateSpace closed_loop_state_space(const Vehicle& vehicle, const P& policy,
-                                   const Eigen::VectorXd& x0, double t0 = 0.0) {
+/// The closed loop of `policy` on `vehicle` (any spatial plant) at (t0, x0)
+/// (closed_loop_state_space() of loop_at_actuator_state_space()).
+template <class Plant, class P>
+StateSpace closed_loop_state_space(const Plant& vehicle, const P& policy, const Eigen::VectorXd& x0,
+                                   double t0 = 0.0) {
   return closed_loop_state_space(loop_at_actuator_state_space(vehicle, policy, x0, t0));
 }
 
@@ -177,9 +300,10 @@ struct SpatialPole {
   double damping = 0.0;        ///< -Re lambda / |lambda|; 0 for lambda = 0
   /// "rigid pitch" (v_z, w_y, theta_y), "rigid yaw" (v_y, w_z, theta_z), "rigid roll" (w_x,
   /// theta_x), "axial" (v_x), "slosh n (pitch)" or "slosh n (yaw)" (element n's coordinates,
-  /// 1-based; pitch when its pitch-plane coordinate psi_n / s_z_n has the larger share), or
-  /// "other" (states of an augmented model): the group with the largest participation factor
-  /// |v_ik w_ki|.
+  /// 1-based; pitch when its pitch-plane coordinate psi_n / s_z_n has the larger share),
+  /// "actuator" (a servo's angles, delta_p_gimbal and delta_y_gimbal), "integral" (a PID's z_y,
+  /// z_z), or "other" (states of another augmented model): the group with the largest
+  /// participation factor |v_ik w_ki|.
   std::string mode;
   double participation = 0.0;  ///< that group's share, in (0, 1]
 };

@@ -19,7 +19,7 @@
 
 #include "slosh/core/errors.hpp"
 #include "slosh/spatial/attitude.hpp"
-#include "slosh/spatial/simulate.hpp"
+#include "slosh/spatial/plant.hpp"
 #include "slosh/spatial/space.hpp"
 #include "slosh/spatial/vehicle.hpp"
 
@@ -106,23 +106,30 @@ struct SpatialPidLaw {
   }
 };
 
-/// The plant of a spatial PID law: the vehicle's state followed by the pointing-error integrals
-/// (z_y, z_z) [rad s] (columns `z_y`, `z_z`), z' = SpatialPidLaw::evaluate().rate. The inputs
-/// go to the vehicle unchanged; the energy, power, elements and excursions are the vehicle's
-/// (the integrals store no energy), so spatial::simulate() flies it with its energy balance and
-/// bounds. Build it with PidAttitude::plant(); it holds a pointer to the vehicle.
+/// The plant of a spatial PID law: the state of the plant `Inner` (a Vehicle, a
+/// DepletingVehicle, or a plant wrapping one such as RateLimitedGimbal) followed by the
+/// pointing-error integrals (z_y, z_z) [rad s] (columns `z_y`, `z_z`), z' =
+/// SpatialPidLaw::evaluate().rate. The inputs go to the inner plant unchanged; the energy, power,
+/// elements and excursions are its own (the integrals store no energy), so spatial::simulate()
+/// flies it with its energy balance and bounds, and over a depleting vehicle it ends at burn-out.
+/// Build it with PidAttitude::plant(); it holds a pointer to the inner plant.
+template <class Inner>
 class WithAttitudeIntegral {
  public:
-  WithAttitudeIntegral(const Vehicle& vehicle, const SpatialPidLaw& law)
-      : vehicle_(&vehicle), law_(law), n_(vehicle.state_size()) {
+  using InnerPlant = Inner;
+  using SpaceType = Spatial;
+
+  WithAttitudeIntegral(const Inner& inner, const SpatialPidLaw& law)
+      : vehicle_(&inner), law_(law), n_(inner.state_size()) {
     law_.validate();
   }
-  WithAttitudeIntegral(const Vehicle&&, const SpatialPidLaw&) = delete;  ///< no temporaries
+  WithAttitudeIntegral(const Inner&&, const SpatialPidLaw&) = delete;  ///< no temporaries
 
-  const Vehicle& vehicle() const { return *vehicle_; }
+  /// The inner plant.
+  const Inner& vehicle() const { return *vehicle_; }
   const SpatialPidLaw& law() const { return law_; }
   Eigen::Index state_size() const { return n_ + 2; }
-  /// Index of z_y (z_z follows): the vehicle's state size.
+  /// Index of z_y (z_z follows): the inner plant's state size.
   Eigen::Index integral_index() const { return n_; }
   Eigen::Index element_count() const { return vehicle_->element_count(); }
   const Element& element(Eigen::Index k) const { return vehicle_->element(k); }
@@ -133,8 +140,8 @@ class WithAttitudeIntegral {
     return names;
   }
 
-  /// Throws std::invalid_argument naming `what` unless x is a vehicle state (Vehicle::
-  /// check_state) followed by two finite integrals.
+  /// Throws std::invalid_argument naming `what` unless x is a state of the inner plant
+  /// (its check_state) followed by two finite integrals.
   template <class DX>
   void check_state(const Eigen::MatrixBase<DX>& x, std::string_view what) const {
     const std::string w(what);
@@ -153,20 +160,49 @@ class WithAttitudeIntegral {
   double energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     return vehicle_->energy(x.head(n_));
   }
-  double power(const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) const {
-    return vehicle_->power(x.head(n_), u);
+  /// dE/dt [W] at (t, x) under u: the inner plant's.
+  double power(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+               const Inputs<double>& u) const {
+    return detail::plant_power(*vehicle_, t, x.head(n_), u);
+  }
+  /// The inputs the vehicle feels: the inner plant's (u itself unless it is a servo).
+  template <class DX>
+  Inputs<double> applied_inputs(const Eigen::MatrixBase<DX>& x, const Inputs<double>& u) const {
+    return detail::plant_applied_inputs(*vehicle_, x.head(n_), u);
+  }
+  /// The inner plant's rigid rows at (t, x) (for the actuator inversion and tuning).
+  template <class DX>
+  RigidRows<typename DX::Scalar> rigid_rows(double t, const Eigen::MatrixBase<DX>& x) const {
+    return detail::plant_rigid_rows(*vehicle_, t, x.head(n_));
   }
 
-  /// The vehicle's derivative under u, then (z_y', z_z') (allocation-free).
+  /// The inner plant's derivative under u at time t, then (z_y', z_z') (allocation-free).
   template <class DX, class DXD>
-  void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<double>& u,
+  void derivative(double t, const Eigen::MatrixBase<DX>& x, const Inputs<double>& u,
                   const Eigen::MatrixBase<DXD>& xdot_out) const {
     auto& xdot = const_cast<Eigen::MatrixBase<DXD>&>(xdot_out);
-    vehicle_->derivative(x.head(n_), u, xdot.head(n_));
+    auto head = xdot.head(n_);
+    detail::plant_rhs(*vehicle_, t, x.head(n_), u, head);
     xdot.template tail<2>() = law_.evaluate(x.head(n_), Eigen::Vector2d(x(n_), x(n_ + 1))).rate;
   }
+  /// derivative() at t = 0, for an inner plant whose equations do not depend on time.
+  template <class DX, class DXD>
+  void derivative(const Eigen::MatrixBase<DX>& x, const Inputs<double>& u,
+                  const Eigen::MatrixBase<DXD>& xdot_out) const requires(!DepletingPlant<Inner>) {
+    derivative(0.0, x, u, xdot_out);
+  }
 
-  /// The state with z = z0 after the vehicle state xv.
+  /// Draining tanks of a depleting inner plant (their masses keep their indices).
+  Eigen::Index tank_count() const requires DepletingPlant<Inner> { return vehicle_->tank_count(); }
+  Eigen::Index mass_index(Eigen::Index i) const requires DepletingPlant<Inner> {
+    return vehicle_->mass_index(i);
+  }
+  double residual_mass(Eigen::Index i) const requires DepletingPlant<Inner> {
+    return vehicle_->residual_mass(i);
+  }
+  const auto& tanks() const requires DepletingPlant<Inner> { return vehicle_->tanks(); }
+
+  /// The state with z = z0 after the inner plant's state xv.
   Eigen::VectorXd initial_state(const Eigen::VectorXd& xv,
                                 const Eigen::Vector2d& z0 = Eigen::Vector2d::Zero()) const {
     vehicle_->check_state(xv, "WithAttitudeIntegral::initial_state.xv");
@@ -177,7 +213,7 @@ class WithAttitudeIntegral {
   }
 
  private:
-  const Vehicle* vehicle_;
+  const Inner* vehicle_;
   SpatialPidLaw law_;
   Eigen::Index n_;
 };
@@ -209,13 +245,18 @@ class PidAttitude {
 
   /// The gains of Tuning from the authorities at x (slosh accelerations eliminated), as
   /// PdAttitude::tuned. @throws std::invalid_argument naming the field.
-  static PidAttitude tuned(const Vehicle& vehicle, const Eigen::VectorXd& x, const Tuning& g) {
+  /// `vehicle` is any spatial plant (a Vehicle; a DepletingVehicle, read at time t; a plant
+  /// wrapping one): the authorities are its rigid rows' at (t, x), and the law is tuned for a
+  /// state of its size (plant() then appends z).
+  template <class Plant>
+  static PidAttitude tuned(const Plant& vehicle, const Eigen::VectorXd& x, const Tuning& g,
+                           double t = 0.0) {
     require_positive("spatial::PidAttitude::Tuning.omega", g.omega);
     require_non_negative("spatial::PidAttitude::Tuning.zeta", g.zeta);
     require_positive("spatial::PidAttitude::Tuning.integral_pole", g.integral_pole);
     require_positive("spatial::PidAttitude::Tuning.roll_time", g.roll_time);
     vehicle.check_state(x, "spatial::PidAttitude::tuned.x");
-    const Authorities b = authorities(vehicle.rigid_rows(x));
+    const Authorities b = authorities(detail::plant_rigid_rows(vehicle, t, x));
     for (const auto& [axis, v] : {std::pair{"pitch", b.pitch}, {"yaw", b.yaw}, {"roll", b.roll}})
       if (!std::isfinite(v) || std::abs(v) < 1e-12)
         throw_invalid(std::string("spatial::PidAttitude::tuned: the ") + axis + " authority", v,
@@ -245,15 +286,18 @@ class PidAttitude {
     return law_.evaluate(x.head(n_), Eigen::Vector2d(x(n_), x(n_ + 1))).inputs;
   }
 
-  /// The plant that integrates this law's states: `vehicle` (of the size tuned for), then z.
-  WithAttitudeIntegral plant(const Vehicle& vehicle) const {
+  /// The plant that integrates this law's states: `vehicle` (a plant of the size tuned for:
+  /// a Vehicle, a DepletingVehicle or a plant wrapping one), then z.
+  template <class Inner>
+  WithAttitudeIntegral<Inner> plant(const Inner& vehicle) const {
     if (vehicle.state_size() != n_)
       throw_invalid("spatial::PidAttitude::plant: vehicle.state_size()",
                     static_cast<double>(vehicle.state_size()),
                     "must equal the law's " + std::to_string(n_));
-    return WithAttitudeIntegral(vehicle, law_);
+    return WithAttitudeIntegral<Inner>(vehicle, law_);
   }
-  WithAttitudeIntegral plant(const Vehicle&&) const = delete;  ///< it keeps a pointer
+  template <class Inner>
+  WithAttitudeIntegral<Inner> plant(const Inner&&) const = delete;  ///< it keeps a pointer
 
   const SpatialPidLaw& law() const { return law_; }
 
@@ -261,15 +305,5 @@ class PidAttitude {
   SpatialPidLaw law_;
   Eigen::Index n_;
 };
-
-/// simulate_policy() for the vehicle with the PID's integrals (spatial::simulate() takes it too).
-/// A template, so that a unit that includes this header without flying the PID does not compile
-/// its CVODE stepper.
-template <class Plant>
-requires std::is_same_v<Plant, WithAttitudeIntegral> Run
-simulate_policy(const Plant& plant, const Policy& policy, const Eigen::VectorXd& x0,
-                const SimulationOptions& options) {
-  return detail::simulate_plant(plant, policy, x0, options);
-}
 
 }  // namespace slosh::spatial

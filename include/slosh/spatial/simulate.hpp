@@ -21,6 +21,7 @@
 #include "slosh/ode/integrate.hpp"
 #include "slosh/ode/result.hpp"
 #include "slosh/spatial/depletion.hpp"
+#include "slosh/spatial/plant.hpp"
 #include "slosh/spatial/vehicle.hpp"
 
 namespace slosh::spatial {
@@ -64,33 +65,6 @@ struct Run {
 using Policy = std::function<Inputs<double>(double, const Eigen::Ref<const Eigen::VectorXd>&)>;
 
 namespace detail {
-// The plant's right-hand side and power: the constant-mass vehicle's do not depend on t, nor do
-// those of any other plant of this form (e.g. WithAttitudeIntegral, spatial/pid.hpp).
-template <class P, class X, class XD>
-void plant_rhs(const P& v, double /*t*/, const X& x, const Inputs<double>& u, XD& xdot) {
-  v.derivative(x, u, xdot);
-}
-template <class P>
-double plant_power(const P& v, double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x,
-                   const Inputs<double>& u) {
-  return v.power(x, u);
-}
-template <class X, class XD>
-void plant_rhs(const Vehicle& v, double /*t*/, const X& x, const Inputs<double>& u, XD& xdot) {
-  v.derivative(x, u, xdot);
-}
-template <class X, class XD>
-void plant_rhs(const DepletingVehicle& v, double t, const X& x, const Inputs<double>& u, XD& xdot) {
-  v.derivative(t, x, u, xdot);
-}
-inline double plant_power(const Vehicle& v, double /*t*/,
-                          const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) {
-  return v.power(x, u);
-}
-inline double plant_power(const DepletingVehicle& v, double t,
-                          const Eigen::Ref<const Eigen::VectorXd>& x, const Inputs<double>& u) {
-  return v.power(t, x, u);
-}
 
 /// The closed loop as an OdeProblem: x' = f(t, x, policy(t, x)), with the power as a
 /// quadrature and, for a DepletingVehicle, its burn-out events as roots.
@@ -121,11 +95,11 @@ struct ClosedLoopProblem {
   static double quadrature_rtol_factor() { return 1e3; }
 
   // Burn-out: g_i = m_F_i - residual_i, one per draining tank.
-  int num_roots() const requires std::is_same_v<Plant, DepletingVehicle> {
+  int num_roots() const requires DepletingPlant<Plant> {
     return static_cast<int>(vehicle->tank_count());
   }
   void roots(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x,
-             Eigen::Ref<Eigen::VectorXd> g) const requires std::is_same_v<Plant, DepletingVehicle> {
+             Eigen::Ref<Eigen::VectorXd> g) const requires DepletingPlant<Plant> {
     for (Eigen::Index i = 0; i < vehicle->tank_count(); ++i)
       g(i) = x(vehicle->mass_index(i)) - vehicle->residual_mass(i);
   }
@@ -134,6 +108,27 @@ struct ClosedLoopProblem {
 }  // namespace detail
 
 namespace detail {
+/// A depleting plant's run must end at burn-out and start before it.
+template <class Plant>
+void check_depleting_start(const Plant& vehicle, const Eigen::VectorXd& x0,
+                           const SimulationOptions& options) {
+  if (!options.cvode.stop_at_root)
+    throw_invalid("SimulationOptions.cvode.stop_at_root", 0.0,
+                  "must be true for a DepletingVehicle: a run must end at burn-out (beyond it "
+                  "the liquid mass leaves its propellant table)");
+  vehicle.check_state(x0, "x0");
+  for (Eigen::Index i = 0; i < vehicle.tank_count(); ++i) {
+    const Eigen::Index k = vehicle.mass_index(i);
+    if (!(x0(k) > vehicle.residual_mass(i)))
+      throw_invalid("x0[" + std::to_string(k) + "] (m_F of tank " +
+                        vehicle.tanks()[static_cast<std::size_t>(i)].name + ")",
+                    x0(k),
+                    "must be > the tank's residual mass " +
+                        slosh::detail::format_value(vehicle.residual_mass(i)) +
+                        " kg: the run ends at burn-out, which this state has passed");
+  }
+}
+
 template <class Plant>
 Run simulate_plant(const Plant& vehicle, const Policy& policy, const Eigen::VectorXd& x0,
                    const SimulationOptions& options) {
@@ -151,6 +146,11 @@ Run simulate_plant(const Plant& vehicle, const Policy& policy, const Eigen::Vect
   Trajectory& traj = run.trajectory;
   traj.names = vehicle.state_names();
   traj.output_names = {"delta_p", "delta_y", "M_x", "M_y", "M_z"};
+  // A plant with a servo (RateLimitedGimbal): the outputs are the inputs the vehicle feels,
+  // followed by the commanded angles.
+  constexpr bool kCommands = requires { vehicle.command_names(); };
+  if constexpr (kCommands)
+    for (const std::string& c : vehicle.command_names()) traj.output_names.push_back(c);
   traj.limits_reported = false;
   run.max_excursion.assign(static_cast<std::size_t>(vehicle.element_count()), 0.0);
   EnergyBalance& balance = traj.energy_balance;
@@ -159,8 +159,10 @@ Run simulate_plant(const Plant& vehicle, const Policy& policy, const Eigen::Vect
   double scale = 0.0;
   auto record = [&](double t, const Eigen::VectorXd& x) {
     const Inputs<double> u = policy(t, x);
-    Eigen::VectorXd out(5);
-    out << u.delta_p, u.delta_y, u.M(0), u.M(1), u.M(2);
+    const Inputs<double> felt = plant_applied_inputs(vehicle, x, u);
+    Eigen::VectorXd out(traj.output_names.size());
+    out.head<5>() << felt.delta_p, felt.delta_y, felt.M(0), felt.M(1), felt.M(2);
+    if constexpr (kCommands) out.tail<2>() << u.delta_p, u.delta_y;
     if (!out.allFinite())
       throw NumericalError(
           "the policy returned non-finite inputs at t = " + slosh::detail::format_value(t) + " s");
@@ -185,7 +187,7 @@ Run simulate_plant(const Plant& vehicle, const Policy& policy, const Eigen::Vect
     traj.outputs.push_back(std::move(out));
   };
   slosh::detail::integrate_into(cvode, traj, record);
-  if constexpr (std::is_same_v<Plant, DepletingVehicle>) {
+  if constexpr (DepletingPlant<Plant>) {
     if (!traj.root_events.empty()) {
       const auto& found = traj.root_events.front().directions;
       for (std::size_t k = 0; k < found.size(); ++k)
@@ -219,27 +221,27 @@ inline Run simulate_policy(const Vehicle& vehicle, const Policy& policy, const E
 /// (Run::burned_out_tank; options.cvode.stop_at_root must be true).
 inline Run simulate_policy(const DepletingVehicle& vehicle, const Policy& policy,
                            const Eigen::VectorXd& x0, const SimulationOptions& options) {
-  if (!options.cvode.stop_at_root)
-    throw_invalid("SimulationOptions.cvode.stop_at_root", 0.0,
-                  "must be true for a DepletingVehicle: a run must end at burn-out (beyond it "
-                  "the liquid mass leaves its propellant table)");
-  vehicle.check_state(x0, "x0");
-  for (Eigen::Index i = 0; i < vehicle.tank_count(); ++i) {
-    const Eigen::Index k = vehicle.mass_index(i);
-    if (!(x0(k) > vehicle.residual_mass(i)))
-      throw_invalid("x0[" + std::to_string(k) + "] (m_F of tank " +
-                        vehicle.tanks()[static_cast<std::size_t>(i)].name + ")",
-                    x0(k),
-                    "must be > the tank's residual mass " +
-                        slosh::detail::format_value(vehicle.residual_mass(i)) +
-                        " kg: the run ends at burn-out, which this state has passed");
-  }
+  detail::check_depleting_start(vehicle, x0, options);
   return detail::simulate_plant(vehicle, policy, x0, options);
+}
+
+/// simulate_policy() for a plant that wraps a Vehicle or a DepletingVehicle (`Plant::
+/// InnerPlant`: the PID's WithAttitudeIntegral, the servo RateLimitedGimbal, or one wrapping
+/// the other). A template, so that a unit that includes a wrapper's header without flying it
+/// does not compile its CVODE stepper. A wrapper of a depleting vehicle ends at burn-out as the
+/// vehicle does.
+template <class Plant>
+requires requires { typename Plant::InnerPlant; }
+Run simulate_policy(const Plant& plant, const Policy& policy, const Eigen::VectorXd& x0,
+                    const SimulationOptions& options) {
+  if constexpr (DepletingPlant<Plant>) detail::check_depleting_start(plant, x0, options);
+  return detail::simulate_plant(plant, policy, x0, options);
 }
 
 /// simulate_policy() for any callable `policy(double t, const Eigen::Ref<const
 /// Eigen::VectorXd>& x) -> Inputs<double>` (a lambda, a functor; held by reference for the run),
-/// on any plant simulate_policy() takes (Vehicle, DepletingVehicle, WithAttitudeIntegral).
+/// on any plant simulate_policy() takes (Vehicle, DepletingVehicle, and the plants wrapping
+/// them: WithAttitudeIntegral, RateLimitedGimbal).
 template <class Plant, class P>
 requires requires(const Plant& v, const Policy& p, const Eigen::VectorXd& x,
                   const SimulationOptions& o) {

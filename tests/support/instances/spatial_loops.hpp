@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Explicit-instantiation declarations of the spatial closed loops (slosh/spatial/simulate.hpp;
-// the constant-mass and depleting vehicles and the PID's WithAttitudeIntegral),
+// the constant-mass and depleting vehicles, the PID's WithAttitudeIntegral over either, the
+// rate-limited gimbal servo),
 // defined once in closed_loops_spatial.cpp (slosh_instances). Include it in every project unit
-// that flies a spatial vehicle (it includes slosh/spatial/simulate.hpp and pid.hpp; the
-// instantiations a unit would make are deferred to its end, after these declarations).
+// that flies a spatial vehicle (it includes slosh/spatial/simulate.hpp, pid.hpp and gimbal.hpp;
+// the instantiations a unit would make are deferred to its end, after these declarations).
 #pragma once
 
 /// @file
@@ -15,6 +16,8 @@
 #include <Eigen/Core>
 
 #include "slosh/spatial/depletion.hpp"
+#include "slosh/spatial/gimbal.hpp"
+#include "slosh/spatial/pid.hpp"
 #include "slosh/spatial/simulate.hpp"
 #include "slosh/spatial/vehicle.hpp"
 
@@ -24,14 +27,17 @@
                                             const SimulationOptions&);                           \
   }
 
-namespace slosh::spatial {
-class WithAttitudeIntegral;  // spatial/pid.hpp, included below
-}  // namespace slosh::spatial
+// Each plant the project's tests, examples and benchmarks fly (a new one goes here and into
+// closed_loops_spatial.cpp).
+#define SLOSH_SPATIAL_PLANTS(X)                                                 \
+  X(::slosh::spatial::Vehicle)                                                  \
+  X(::slosh::spatial::DepletingVehicle)                                         \
+  X(::slosh::spatial::WithAttitudeIntegral<::slosh::spatial::Vehicle>)          \
+  X(::slosh::spatial::WithAttitudeIntegral<::slosh::spatial::DepletingVehicle>) \
+  X(::slosh::spatial::RateLimitedGimbal<::slosh::spatial::Vehicle>)
 
 #if !defined(SLOSH_INSTANCES_DEFINING)
-SLOSH_INSTANTIATE_SPATIAL_SIMULATE(extern, ::slosh::spatial::Vehicle)
-SLOSH_INSTANTIATE_SPATIAL_SIMULATE(extern, ::slosh::spatial::DepletingVehicle)
-SLOSH_INSTANTIATE_SPATIAL_SIMULATE(extern, ::slosh::spatial::WithAttitudeIntegral)
+#define SLOSH_SPATIAL_EXTERN(PLANT) SLOSH_INSTANTIATE_SPATIAL_SIMULATE(extern, PLANT)
+SLOSH_SPATIAL_PLANTS(SLOSH_SPATIAL_EXTERN)
+#undef SLOSH_SPATIAL_EXTERN
 #endif
-
-#include "slosh/spatial/pid.hpp"

@@ -42,6 +42,8 @@ inline std::string attitude_error_unit(const std::string& name) {
   if (base == "w_x" || base == "w_y" || base == "w_z") return "rad/s";
   if (base.starts_with("theta_") || base.starts_with("psi_") || base.starts_with("phi_")) u = "rad";
   if (base.starts_with("s_")) u = "m";
+  if (base == "delta_p_gimbal" || base == "delta_y_gimbal") u = "rad";
+  if (base == "z_y" || base == "z_z") u = "rad s";
   if (u.empty()) return "";
   return rate ? u + "/s" : u;
 }
@@ -300,7 +302,56 @@ namespace detail {
 SLOSH_DECL StateSpace loop_at_actuators(const Vehicle& vehicle, const Eigen::VectorXd& x0,
                                         const Inputs<double>& u0, const Eigen::MatrixXd& K,
                                         double t0) {
-  StateSpace ss = spatial::open_loop_state_space(vehicle, x0, u0);
+  return with_policy_gain(spatial::open_loop_state_space(vehicle, x0, u0), K, t0);
+}
+
+SLOSH_DECL StateSpace plant_open_loop(const std::vector<std::string>& state_names,
+                                      const std::vector<bool>& keep, const Eigen::VectorXd& x0,
+                                      const Inputs<double>& u0, Eigen::MatrixXd J, double t0) {
+  const Eigen::Index nz = x0.size() - 1;
+  if (static_cast<Eigen::Index>(state_names.size()) != x0.size() ||
+      static_cast<Eigen::Index>(keep.size()) != nz || J.rows() != nz || J.cols() != nz + kChannels)
+    throw std::invalid_argument("spatial::detail::plant_open_loop: inconsistent sizes");
+  // d theta / dt = dw - w0 x theta.
+  const Eigen::Vector3d w0 = x0.segment<3>(Spatial::kW);
+  J.block(6, 0, 3, J.cols()).setZero();
+  J.block<3, 3>(6, 3) = Eigen::Matrix3d::Identity();
+  J.block<3, 3>(6, 6) = -cross_matrix(w0);
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < nz; ++i)
+    if (keep[static_cast<std::size_t>(i)]) kept.push_back(i);
+  const Eigen::Index nk = static_cast<Eigen::Index>(kept.size());
+  StateSpace ss;
+  ss.kind = "open loop (spatial plant, attitude-error coordinates)";
+  ss.A.resize(nk, nk);
+  ss.B.resize(nk, kChannels);
+  for (Eigen::Index r = 0; r < nk; ++r) {
+    for (Eigen::Index c = 0; c < nk; ++c) ss.A(r, c) = J(kept[r], kept[c]);
+    ss.B.row(r) = J.row(kept[r]).tail(kChannels);
+  }
+  ss.C = Eigen::MatrixXd::Identity(nk, nk);
+  ss.D = Eigen::MatrixXd::Zero(nk, kChannels);
+  std::vector<std::string> z_names = {"v_x", "v_y",     "v_z",     "w_x",    "w_y",
+                                      "w_z", "theta_x", "theta_y", "theta_z"};
+  z_names.insert(z_names.end(), state_names.begin() + Spatial::kRigidStates, state_names.end());
+  for (Eigen::Index i : kept) {
+    const std::string& s = z_names[static_cast<std::size_t>(i)];
+    ss.states.push_back({s, attitude_error_unit(s)});
+  }
+  ss.inputs = channel_signals("");
+  ss.outputs = ss.states;
+  ss.x0 = x0;
+  ss.t0 = t0;
+  const Eigen::Matrix<double, kChannels, 1> uv = input_vector(u0);
+  for (int i = 0; i < kChannels; ++i) ss.u0_named.emplace_back(kChannelNames[i], uv(i));
+  if (!ss.A.allFinite() || !ss.B.allFinite())
+    throw NumericalError(
+        "spatial::open_loop_state_space: the plant's Jacobian is not finite at t0 = " +
+        slosh::detail::format_value(t0) + " s");
+  return ss;
+}
+
+SLOSH_DECL StateSpace with_policy_gain(StateSpace ss, const Eigen::MatrixXd& K, double t0) {
   if (K.rows() != kChannels || K.cols() != ss.A.rows())
     throw std::invalid_argument("spatial::loop_at_actuator_state_space: the policy gain is " +
                                 std::to_string(K.rows()) + " x " + std::to_string(K.cols()) +
@@ -529,6 +580,8 @@ SLOSH_DECL std::vector<SpatialPole> label_poles(const StateSpace& cl) {
     if (name == "v_y" || name == "w_z" || name == "theta_z") g = "rigid yaw";
     if (name == "w_x" || name == "theta_x") g = "rigid roll";
     if (name == "v_x") g = "axial";
+    if (name == "delta_p_gimbal" || name == "delta_y_gimbal") g = "actuator";
+    if (name == "z_y" || name == "z_z") g = "integral";
     for (const char* p : {"psi_", "phi_", "s_z_", "s_y_"}) {
       if (name.starts_with(p)) {
         const std::string num = name.substr(std::string(p).size());
