@@ -101,6 +101,21 @@ if(SLOSH_COMPILED_LIBRARY)
   target_link_libraries(slosh_compiled PUBLIC slosh)
 endif()
 
+# SLOSH_USE_LLD (ON in the sanitizer presets): link the project's own programs with LLVM's lld
+# when it is installed (Debian: lld). An ASan test program links in about 2 s with lld against 8 s
+# with GNU ld (docs/development.md, "Session 19"); without lld the default linker is kept.
+option(SLOSH_USE_LLD "Link slosh's own programs with lld when ld.lld is found" OFF)
+if(SLOSH_USE_LLD)
+  find_program(SLOSH_LLD NAMES ld.lld ld.lld-14 DOC "LLVM's linker, for SLOSH_USE_LLD")
+  if(SLOSH_LLD)
+    add_link_options(-fuse-ld=lld)
+    message(STATUS "slosh: SLOSH_USE_LLD: linking with ${SLOSH_LLD}")
+  else()
+    message(STATUS "slosh: SLOSH_USE_LLD: ld.lld not found, the default linker is used "
+                   "(Debian: apt-get install lld)")
+  endif()
+endif()
+
 # Strict warnings for the project's own targets only (never propagated to consumers,
 # never installed or exported).
 add_library(slosh_warnings INTERFACE)

@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -37,6 +38,7 @@
 #include "slosh/spatial/attitude.hpp"
 #include "slosh/spatial/linear.hpp"
 #include "slosh/spatial/lqr.hpp"
+#include "slosh/spatial/pid.hpp"
 #include "slosh/spatial/planar.hpp"
 #include "slosh/spatial/presets.hpp"
 #include "slosh/spatial/simulate.hpp"
@@ -278,10 +280,11 @@ bool run_plots(const Options& o, const sp::Vehicle& v, const std::vector<std::st
   return true;
 }
 
-/// A law and its name, for the linear analysis.
+/// A law and its name, for the linear analysis: `loop(x)` is the loop broken at the actuators
+/// at vehicle state x (the law's plant: the vehicle, or the PID's WithAttitudeIntegral).
 struct NamedLaw {
   std::string name;
-  sp::Policy policy;
+  std::function<slosh::StateSpace(const Eigen::VectorXd&)> loop;
 };
 
 /// The linear analysis of the closed loops at the start of the burn (attitude-error
@@ -298,7 +301,8 @@ void write_margins(const Options& o, const sp::Vehicle& v, const std::vector<Nam
          "phase_margin_omega_rad_s,delay_margin_s,disk_alpha,disk_omega_rad_s,"
          "disk_alpha_upper,slow_crossovers,note\n";
   std::vector<std::vector<std::string>> table{{"law", "operating point", "loop", "GM", "PM [deg]",
-                                               "delay [s]", "disk alpha", "at [rad/s]"}};
+                                               "delay [s]", "disk alpha", "at [rad/s]",
+                                               "slower than the burn"}};
   const auto num = [](double x) {
     std::ostringstream os;
     os.precision(10);
@@ -313,12 +317,21 @@ void write_margins(const Options& o, const sp::Vehicle& v, const std::vector<Nam
       x(sp::Spatial::kW) = p;
       const std::string point = "w_x = " + fmt(p) + " rad/s";
       const std::string tag = p == 0.0 ? "rest" : "roll";
-      const slosh::StateSpace br = sp::loop_at_actuator_state_space(v, law.policy, x);
+      const slosh::StateSpace br = law.loop(x);
       for (const sp::ChannelMargins& c : sp::channel_margins(br, mo)) {
         const slosh::LoopMargins& m = c.margins;
         int slow = 0;
-        for (const auto& k : m.gain_crossovers) slow += k.slower_than_time_scale;
-        for (const auto& k : m.phase_crossovers) slow += k.slower_than_time_scale;
+        std::string slow_label;  // e.g. "gain 2.1e-05 rad/s" per crossover below 1 / t_burn
+        const auto label = [&](const char* kind, const auto& crossings) {
+          for (const auto& k : crossings) {
+            if (!k.slower_than_time_scale) continue;
+            ++slow;
+            slow_label += (slow_label.empty() ? "" : "; ") + std::string(kind) + " " +
+                          fmt(k.omega, 2) + " rad/s";
+          }
+        };
+        label("gain", m.gain_crossovers);
+        label("phase", m.phase_crossovers);
         std::string note = m.undefined_reason;
         std::replace(note.begin(), note.end(), ',', ';');
         csv << law.name << ',' << point << ',' << sp::channel_name(c.channel) << ','
@@ -331,7 +344,7 @@ void write_margins(const Options& o, const sp::Vehicle& v, const std::vector<Nam
                          m.classical_defined ? fmt(m.gain_margin) : "-",
                          m.classical_defined ? fmt(m.phase_margin_deg) : "-",
                          m.classical_defined ? fmt(m.delay_margin) : "-", fmt(m.disk_alpha),
-                         fmt(m.disk_omega)});
+                         fmt(m.disk_omega), slow_label.empty() ? "none" : slow_label});
         if (o.export_models) {
           const fs::path mfile = fs::path(o.out) / ("loop_" + law.name + "_" + tag + "_" +
                                                     sp::channel_name(c.channel) + ".m");
@@ -343,7 +356,7 @@ void write_margins(const Options& o, const sp::Vehicle& v, const std::vector<Nam
       csv << law.name << ',' << point << ",all (multi-loop),,,,,," << num(all.alpha_lower) << ','
           << num(all.omega) << ',' << num(all.alpha_upper) << ",,\n";
       table.push_back({law.name, point, "all at once (multi-loop disk)", "", "", "",
-                       fmt(all.alpha_lower) + " .. " + fmt(all.alpha_upper), fmt(all.omega)});
+                       fmt(all.alpha_lower) + " .. " + fmt(all.alpha_upper), fmt(all.omega), ""});
     }
   }
   const fs::path path = fs::path(o.out) / "margins_spatial_avum.csv";
@@ -565,8 +578,25 @@ int run(const Options& o) {
                3)
         << " 1/s\n";
   fly("spatial_avum_lqr", lqr);
-  write_margins(o, v, {{"pd", sp::Policy(pd)}, {"lqr", sp::Policy(std::cref(lqr))}},
-                x0(sp::Spatial::kW));
+  // The PID of the campaign scenario spatial_avum_pid (same bandwidth and limits as the PD; its
+  // integrals are states of the loop), in the linear analysis only.
+  sp::PidAttitude::Tuning pid_tuning;
+  pid_tuning.omega = o.omega;
+  pid_tuning.zeta = o.zeta;
+  pid_tuning.roll_time = o.roll_time;
+  pid_tuning.gimbal_max = o.gimbal_deg * kDeg;
+  const sp::PidAttitude pid = sp::PidAttitude::tuned(v, xr, pid_tuning);
+  const auto pid_plant = pid.plant(v);
+  write_margins(
+      o, v,
+      {{"pd", [&](const Eigen::VectorXd& x) { return sp::loop_at_actuator_state_space(v, pd, x); }},
+       {"lqr",
+        [&](const Eigen::VectorXd& x) { return sp::loop_at_actuator_state_space(v, lqr, x); }},
+       {"pid",
+        [&](const Eigen::VectorXd& x) {
+          return sp::loop_at_actuator_state_space(pid_plant, pid, pid_plant.initial_state(x));
+        }}},
+      x0(sp::Spatial::kW));
 
   std::ostringstream csv;
   csv << "run";

@@ -302,12 +302,20 @@ slosh_spatial_check(closed_loop summary_spatial_avum.csv --where run=spatial_avu
   --max max_quaternion_norm_error=1e-6 --max max_swing_1_deg=5.000001)
 # The LQR with the slosh states does the same inside the cone, its first fuel mode swinging a
 # little more (it trades slosh for pointing); every loop of both laws, broken at one channel or at
-# all of them at once, keeps a disk margin above 1 at rest and with the roll rate.
+# all of them at once, keeps a disk margin above 1 at rest and with the roll rate. The PID of the
+# same bandwidth pays for its integral with margin (docs/reproduction.md section 9): its disk
+# margins stay above 0.9 (0.94 at rest: its gimbal loops are conditionally stable, a gain
+# reduction by about 6 destabilizes them).
 slosh_spatial_check(lqr summary_spatial_avum.csv --where run=spatial_avum_lqr
   --final-near t_reached_s=660:1e-9 --max final_axis_error_deg=0.1 --max final_w_x_abs_rad_s=1e-3
   --max max_gimbal_deflection_deg=5.000000001 --max energy_residual_rel=1e-6
   --max max_quaternion_norm_error=1e-6 --max max_swing_1_deg=6)
-slosh_spatial_check(margins margins_spatial_avum.csv --min-rows 16 --min disk_alpha=1.0)
+slosh_spatial_check(margins_pd margins_spatial_avum.csv --where law=pd --min-rows 8
+  --min disk_alpha=1.0)
+slosh_spatial_check(margins_lqr margins_spatial_avum.csv --where law=lqr --min-rows 8
+  --min disk_alpha=1.0)
+slosh_spatial_check(margins_pid margins_spatial_avum.csv --where law=pid --min-rows 8
+  --min disk_alpha=0.9 --max disk_alpha=2.0)
 slosh_spatial_check(open_loop summary_spatial_avum.csv --where run=spatial_avum_open_loop
   --final-near t_reached_s=660:1e-9 --min final_axis_error_deg=1 --min final_w_x_abs_rad_s=0.01
   --max max_gimbal_deflection_deg=0 --max energy_residual_rel=1e-6)

@@ -72,7 +72,7 @@ double max_row_difference(const slosh::StateSpace& a, const slosh::StateSpace& b
   return worst;
 }
 
-// The AVUM dry body with one draining fuel cylinder (R = 0.5 m, L = 0.8 m, 406 kg full, two
+// The AVUM dry body with one draining fuel cylinder (R = 0.5 m, L = 0.8 m, 403 kg full, two
 // spherical pendulums) at body x = -0.3 m, flow q [kg/s].
 sp::DepletingVehicle depleting_vehicle(double q) {
   constexpr double kR = 0.5, kL = 0.8, kRho = 1166.0;
@@ -212,6 +212,27 @@ TEST(SpatialPlants, PidLoopThroughItsIntegralsHasTheTuningPoles) {
   const std::vector<sp::ChannelMargins> mpd = sp::channel_margins(
       sp::loop_at_actuator_state_space(v, pd, Eigen::VectorXd(x0.head(v.state_size()))));
   EXPECT_LT(m[0].margins.phase_margin_deg, mpd[0].margins.phase_margin_deg);
+
+  // With the slosh (the AVUM case itself): the loop broken at the pitch gimbal leaves a triple
+  // pole at the origin (theta_y, w_y and z_y with that channel open), which rounding in the
+  // eigenvalue solver would split into a pole with Re ~ 1e-5 (a wrong "unstable open loop");
+  // taken exactly (isolated by the matrix's sparsity) the classical margins are defined, and
+  // the loop is conditionally stable: a gain margin below 1 (the integral's phase lag at low
+  // frequency), a positive phase margin.
+  const sp::PidAttitude pid_s = sp::PidAttitude::tuned(c.vehicle, c.vehicle.rest_state(), g);
+  const auto plant_s = pid_s.plant(c.vehicle);
+  Eigen::VectorXd xs = plant_s.initial_state(c.vehicle.rest_state());
+  xs(sp::Spatial::kV) = 3000.0;
+  const std::vector<sp::ChannelMargins> ms =
+      sp::channel_margins(sp::loop_at_actuator_state_space(plant_s, pid_s, xs));
+  for (int ch = 0; ch < 2; ++ch) {
+    const slosh::LoopMargins& lm = ms[static_cast<std::size_t>(ch)].margins;
+    EXPECT_EQ(lm.open_loop_unstable_poles, 0) << ch;
+    EXPECT_TRUE(lm.closed_loop_stable) << ch;
+    EXPECT_TRUE(lm.classical_defined) << ch << ": " << lm.undefined_reason;
+    EXPECT_LT(lm.gain_margin, 1.0) << ch;
+    EXPECT_GT(lm.phase_margin_deg, 30.0) << ch;
+  }
 }
 
 // --- the PID on a depleting vehicle --------------------------------------------------------------

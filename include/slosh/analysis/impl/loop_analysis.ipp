@@ -151,6 +151,51 @@ inline void check_grid(std::span<const double> omega) {
 
 inline bool unstable(std::complex<double> l) { return l.real() > 1e-9 * (1.0 + std::abs(l)); }
 
+/// The eigenvalues of A with the ones its sparsity isolates taken exactly, as LAPACK's
+/// balancing permutation does (dgebal, job 'P'): while some remaining column (or row) has no
+/// nonzero off the diagonal among the remaining indices, its diagonal entry is an eigenvalue
+/// and the index leaves; the rest goes to the QR algorithm. A state that feeds nothing (a PID's
+/// integral with its channel open, an axial speed) then gives its exact eigenvalue instead of a
+/// member of a Jordan block that rounding splits by eps^(1/k) (a triple pole at the origin
+/// would come out with a real part of 1e-5 and count as unstable).
+inline Eigen::VectorXcd isolated_eigenvalues(const Eigen::MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  std::vector<bool> active(static_cast<std::size_t>(n), true);
+  std::vector<std::complex<double>> out;
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (!active[static_cast<std::size_t>(j)]) continue;
+      bool col_free = true, row_free = true;
+      for (Eigen::Index i = 0; i < n && (col_free || row_free); ++i) {
+        if (i == j || !active[static_cast<std::size_t>(i)]) continue;
+        if (A(i, j) != 0.0) col_free = false;
+        if (A(j, i) != 0.0) row_free = false;
+      }
+      if (col_free || row_free) {
+        out.emplace_back(A(j, j), 0.0);
+        active[static_cast<std::size_t>(j)] = false;
+        changed = true;
+      }
+    }
+  }
+  std::vector<Eigen::Index> rest;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (active[static_cast<std::size_t>(i)]) rest.push_back(i);
+  const Eigen::Index m = static_cast<Eigen::Index>(rest.size());
+  Eigen::VectorXcd e(n);
+  for (std::size_t k = 0; k < out.size(); ++k) e(static_cast<Eigen::Index>(k)) = out[k];
+  if (m > 0) {
+    Eigen::MatrixXd B(m, m);
+    for (Eigen::Index r = 0; r < m; ++r)
+      for (Eigen::Index c = 0; c < m; ++c)
+        B(r, c) = A(rest[static_cast<std::size_t>(r)], rest[static_cast<std::size_t>(c)]);
+    e.tail(m) = B.eigenvalues();
+  }
+  return e;
+}
+
 /// Whether eigenvalue i of a matrix of 1-norm `norm` (all its eigenvalues in `e`) lies in the
 /// open right half-plane beyond rounding: Re > 1e-9 (1 + |l|), except one of a real pair +-a
 /// with a < 100 sqrt(eps (1 + norm)) and a sum at rounding level, which is how rounding splits
@@ -366,12 +411,12 @@ SLOSH_DECL LoopMargins loop_margins(const StateSpace& L, const MarginOptions& op
   const Eigen::Index n = L.A.rows();
   std::string reason;
   if (n > 0) {
-    const Eigen::VectorXcd open = L.A.eigenvalues();
+    const Eigen::VectorXcd open = detail::isolated_eigenvalues(L.A);
     const double open_norm = L.A.cwiseAbs().colwise().sum().maxCoeff();
     for (Eigen::Index i = 0; i < n; ++i)
       r.open_loop_unstable_poles += detail::unstable_beyond_rounding(open, i, open_norm);
     const Eigen::MatrixXd Acl = L.A - L.B * L.C;
-    const Eigen::VectorXcd closed = Acl.eigenvalues();
+    const Eigen::VectorXcd closed = detail::isolated_eigenvalues(Acl);
     const double closed_norm = Acl.cwiseAbs().colwise().sum().maxCoeff();
     r.closed_loop_stable = true;
     for (Eigen::Index i = 0; i < n; ++i) {

@@ -472,14 +472,13 @@ SLOSH_DECL DiskMarginMimo disk_margin_mimo(const StateSpace& br, std::vector<Cha
   // The nominal closed loop.
   {
     const Eigen::MatrixXd Acl = G.A + G.B * G.C;
-    const Eigen::EigenSolver<Eigen::MatrixXd> es(Acl, false);
+    const Eigen::VectorXcd ev = slosh::detail::isolated_eigenvalues(Acl);
     const double norm = Acl.cwiseAbs().colwise().sum().maxCoeff();
-    for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i)
-      if (slosh::detail::unstable_beyond_rounding(es.eigenvalues(), i, norm)) {
+    for (Eigen::Index i = 0; i < ev.size(); ++i)
+      if (slosh::detail::unstable_beyond_rounding(ev, i, norm)) {
         r.undefined_reason = "the closed loop is unstable (a pole at " +
-                             slosh::detail::format_value(es.eigenvalues()(i).real()) + " + " +
-                             slosh::detail::format_value(es.eigenvalues()(i).imag()) +
-                             " j 1/s): no disk margin";
+                             slosh::detail::format_value(ev(i).real()) + " + " +
+                             slosh::detail::format_value(ev(i).imag()) + " j 1/s): no disk margin";
         return r;
       }
   }
