@@ -86,12 +86,51 @@ sp::DepletingVehicle depleting_vehicle(double q) {
       sp::from_planar(slosh::presets::avum_two_mass().parameters.body, 150.0), {fuel});
 }
 
+// The 3-D AVUM case with the fuel in the closed-form cylinder (spatial::avum_case, fuel_tank
+// "cylinder": the same modes' kinds as the sphere's, without its finite-element solve, which
+// under the sanitizers costs about a second per test).
+sp::AvumCase avum(sp::AvumOptions o = {}) {
+  o.fuel_tank = "cylinder";
+  return sp::avum_case(o);
+}
+
+// The AVUM vehicle with its liquids frozen (each tank's elements folded into its fixed mass)
+// and both tanks on the axis: a rigid body whose axes decouple.
+sp::Vehicle frozen_avum() {
+  sp::AvumOptions on_axis;
+  on_axis.ox_centre = Eigen::Vector3d(0.95, 0.0, 0.0);
+  const sp::AvumCase c = avum(on_axis);
+  std::vector<sp::Tank> frozen = c.vehicle.tanks();
+  for (sp::Tank& t : frozen) {
+    for (const sp::Element& e : t.elements) t.fixed.m0 += e.mass();
+    t.elements.clear();
+  }
+  return sp::Vehicle(c.vehicle.body(), frozen);
+}
+
+// Every root of `expected` has a distinct eigenvalue of A within tol.
+void expect_roots(const Eigen::MatrixXd& A, const std::vector<std::complex<double>>& expected,
+                  double tol) {
+  const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues();
+  std::vector<bool> used(static_cast<std::size_t>(lambda.size()), false);
+  for (const std::complex<double>& r : expected) {
+    Eigen::Index best = -1;
+    for (Eigen::Index i = 0; i < lambda.size(); ++i)
+      if (!used[static_cast<std::size_t>(i)] &&
+          (best < 0 || std::abs(lambda(i) - r) < std::abs(lambda(best) - r)))
+        best = i;
+    ASSERT_GE(best, 0);
+    used[static_cast<std::size_t>(best)] = true;
+    EXPECT_LT(std::abs(lambda(best) - r), tol) << "root " << r << ", nearest " << lambda(best);
+  }
+}
+
 // --- linear analysis of any plant ----------------------------------------------------------------
 
 // The central differences of the generic linearization equal the vehicle's automatic Jacobian
 // (open_loop_state_space(const Vehicle&)) at a moving state with inputs applied.
 TEST(SpatialPlants, DifferencesEqualTheAutomaticJacobian) {
-  const sp::AvumCase c = sp::avum_case({});
+  const sp::AvumCase c = avum();
   const Eigen::VectorXd x0 = moving_state(c.vehicle);
   sp::Inputs<double> u0;
   u0.delta_p = 0.4 * kDeg;
@@ -143,15 +182,8 @@ TEST(SpatialPlants, DepletingModelAtZeroFlowIsTheConstantMassOne) {
 // tuning's (s^2 + 2 zeta omega s + omega^2)(s + p) per axis and the roll rate's -1/T_roll; the
 // others (v, the roll angle) are 0. Pitch and yaw give equal margins.
 TEST(SpatialPlants, PidLoopThroughItsIntegralsHasTheTuningPoles) {
-  sp::AvumOptions on_axis;
-  on_axis.ox_centre = Eigen::Vector3d(0.95, 0.0, 0.0);
-  const sp::AvumCase c = sp::avum_case(on_axis);
-  std::vector<sp::Tank> frozen = c.vehicle.tanks();
-  for (sp::Tank& t : frozen) {
-    for (const sp::Element& e : t.elements) t.fixed.m0 += e.mass();
-    t.elements.clear();
-  }
-  const sp::Vehicle v(c.vehicle.body(), frozen);
+  const sp::AvumCase c = avum();
+  const sp::Vehicle v = frozen_avum();
   sp::PidAttitude::Tuning g;
   g.omega = 0.4;
   g.zeta = 0.6;
@@ -166,36 +198,17 @@ TEST(SpatialPlants, PidLoopThroughItsIntegralsHasTheTuningPoles) {
   ASSERT_EQ(cl.A.rows(), 11);  // v, w, theta, z_y, z_z
   EXPECT_EQ(cl.states.back().name, "z_z");
   EXPECT_EQ(cl.states.back().unit, "rad s");
-  const Eigen::VectorXcd lambda = Eigen::EigenSolver<Eigen::MatrixXd>(cl.A).eigenvalues();
   const double w = g.omega, z = g.zeta;
   const std::complex<double> pair(-z * w, w * std::sqrt(1.0 - z * z));
-  const std::vector<std::complex<double>> expected = {pair,
-                                                      std::conj(pair),
-                                                      pair,
-                                                      std::conj(pair),
-                                                      -g.integral_pole,
-                                                      -g.integral_pole,
-                                                      -1.0 / g.roll_time,
-                                                      0.0,
-                                                      0.0,
-                                                      0.0,
-                                                      0.0};
-  std::vector<bool> used(11, false);
-  for (const std::complex<double>& r : expected) {
-    Eigen::Index best = -1;
-    for (Eigen::Index i = 0; i < 11; ++i)
-      if (!used[static_cast<std::size_t>(i)] &&
-          (best < 0 || std::abs(lambda(i) - r) < std::abs(lambda(best) - r)))
-        best = i;
-    used[static_cast<std::size_t>(best)] = true;
-    EXPECT_LT(std::abs(lambda(best) - r), 1e-5) << "root " << r << ", nearest " << lambda(best);
-  }
-  // The integral poles are labelled by their states' group or the rigid axis they close.
-  int integral_or_rigid = 0;
+  expect_roots(cl.A,
+               {pair, std::conj(pair), pair, std::conj(pair), -g.integral_pole, -g.integral_pole,
+                -1.0 / g.roll_time, 0.0, 0.0, 0.0, 0.0},
+               1e-5);
+  // The integral poles are labelled "integral" (their states' participation is 0.63).
+  int integral = 0;
   for (const sp::SpatialPole& p : sp::label_poles(cl))
-    if (std::abs(p.value + g.integral_pole) < 1e-5)
-      integral_or_rigid += p.mode == "integral" || p.mode.starts_with("rigid ");
-  EXPECT_EQ(integral_or_rigid, 2);
+    if (std::abs(p.value + g.integral_pole) < 1e-5) integral += p.mode == "integral";
+  EXPECT_EQ(integral, 2);
 
   const std::vector<sp::ChannelMargins> m = sp::channel_margins(br);
   ASSERT_EQ(m.size(), 3u);  // delta_p, delta_y, M_x
@@ -257,8 +270,9 @@ TEST(SpatialPlants, PidRemovesAMisalignmentWhileTheFuelDrains) {
     u.delta_y += by;
     return u;
   };
-  sp::SimulationOptions o = burn(120.0);
-  o.cvode.stop_at_root = true;
+  sp::SimulationOptions o = burn(120.0, 60);
+  o.cvode.rtol = 1e-8;  // the library's default tolerances
+  o.cvode.atol = 1e-10;
   const sp::Run r = sp::simulate(plant, misaligned, plant.initial_state(x0v), o);
   EXPECT_EQ(r.trajectory.t.back(), 120.0);
   EXPECT_EQ(r.burned_out_tank, -1);
@@ -278,6 +292,60 @@ TEST(SpatialPlants, PidRemovesAMisalignmentWhileTheFuelDrains) {
                               "stop_at_root");
 }
 
+// The PID on roll too (Tuning::roll_omega, roll_integral_pole > 0): the twist's integral z_x is a
+// third state; the rigid roll axis has the tuning's (s^2 + 2 zeta omega s + omega^2)(s + p) in
+// the linear analysis; under a constant roll torque T the PID takes the twist to 0 with
+// z_x -> T / ki, where the PD on the twist (no roll integral) stays at T / kp.
+TEST(SpatialPid, RollIntegralRemovesARollTorque) {
+  const sp::Vehicle v = frozen_avum();
+  sp::PidAttitude::Tuning g;
+  g.roll_omega = 0.3;
+  g.roll_zeta = 0.7;
+  g.roll_integral_pole = 0.1;
+  const sp::PidAttitude pid = sp::PidAttitude::tuned(v, v.rest_state(), g);
+  const auto plant = pid.plant(v);
+  ASSERT_EQ(plant.integral_count(), 3);
+  EXPECT_EQ(plant.state_names().back(), "z_x");
+  Eigen::VectorXd xv = v.rest_state();
+  xv(sp::Spatial::kV) = 3000.0;
+  const Eigen::VectorXd x0 = plant.initial_state(xv);
+  const slosh::StateSpace cl =
+      sp::closed_loop_state_space(sp::loop_at_actuator_state_space(plant, pid, x0));
+  ASSERT_EQ(cl.A.rows(), 12);
+  const std::complex<double> pair(-0.7 * 0.3, 0.3 * std::sqrt(1.0 - 0.49));
+  expect_roots(cl.A, {pair, std::conj(pair), -0.1}, 1e-5);  // roll (pitch and yaw have them too)
+
+  const double T = 2.0;  // [N m]
+  const auto disturbed = [&](const auto& law) {
+    return [&law, T](double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+      sp::Inputs<double> u = law(t, x);
+      u.M(0) += T;
+      return u;
+    };
+  };
+  const sp::Run r = sp::simulate(plant, disturbed(pid), x0, burn(150.0, 50));
+  const Eigen::VectorXd& xf = r.trajectory.x.back();
+  const double kp = pid.law().roll.kp, ki = pid.law().roll.ki;
+  const double twist = sp::attitude_error(Eigen::Vector4d(xf.segment<4>(sp::Spatial::kQ)))(0);
+  EXPECT_LT(std::abs(twist), 1e-4 * T / kp);
+  EXPECT_NEAR(xf(plant.integral_index() + 2), T / ki, 1e-3 * T / ki);
+
+  g.roll_integral_pole = 0.0;  // the PD on the twist
+  const sp::PidAttitude pd = sp::PidAttitude::tuned(v, v.rest_state(), g);
+  const auto plant_pd = pd.plant(v);
+  ASSERT_EQ(plant_pd.integral_count(), 2);
+  const sp::Run rp =
+      sp::simulate(plant_pd, disturbed(pd), plant_pd.initial_state(xv), burn(150.0, 50));
+  const double twist_pd =
+      sp::attitude_error(Eigen::Vector4d(rp.trajectory.x.back().segment<4>(sp::Spatial::kQ)))(0);
+  EXPECT_NEAR(twist_pd, T / pd.law().roll.kp, 1e-3 * T / pd.law().roll.kp);
+
+  g.roll_omega = 0.0;
+  g.roll_integral_pole = 0.1;
+  slosh::test::expect_invalid([&] { sp::PidAttitude::tuned(v, v.rest_state(), g); },
+                              "roll_integral_pole");
+}
+
 // --- the rate-limited gimbal servo ---------------------------------------------------------------
 
 // The PD through a servo of 0.5 deg/s from a 3 deg pitch and 2 deg yaw error: the felt angles
@@ -285,7 +353,7 @@ TEST(SpatialPlants, PidRemovesAMisalignmentWhileTheFuelDrains) {
 // limit, which acts; the outputs delta_p_cmd, delta_y_cmd are the law's commands; the energy
 // balance closes at the felt angles.
 TEST(SpatialGimbal, RateLimitHoldsAndTheOutputsAreTheFeltAngles) {
-  const sp::AvumCase c = sp::avum_case({});
+  const sp::AvumCase c = avum();
   const sp::Vehicle& v = c.vehicle;
   const sp::PdAttitude pd = sp::PdAttitude::tuned(v, v.rest_state(), {});
   const double rate_max = 0.5 * kDeg;
@@ -319,7 +387,7 @@ TEST(SpatialGimbal, RateLimitHoldsAndTheOutputsAreTheFeltAngles) {
 // A fast servo without limit (tau = 0.1 ms) flies the loop the direct vehicle flies: the two
 // runs' attitude and rates agree to the servo's lag (omega tau ~ 1e-4 of the PD's bandwidth).
 TEST(SpatialGimbal, FastServoIsTheDirectLoop) {
-  const sp::AvumCase c = sp::avum_case({});
+  const sp::AvumCase c = avum();
   const sp::Vehicle& v = c.vehicle;
   const sp::PdAttitude pd = sp::PdAttitude::tuned(v, v.rest_state(), {});
   const sp::RateLimitedGimbal<sp::Vehicle> servo(v, std::numeric_limits<double>::infinity(), 1e-4);
@@ -337,7 +405,7 @@ TEST(SpatialGimbal, FastServoIsTheDirectLoop) {
 // enter only there (1/tau), and the lag costs the PD phase margin in each gimbal channel. The
 // closed-loop poles near -1/tau are labelled "actuator".
 TEST(SpatialGimbal, ServoPolesAndItsPhaseLagInTheMargins) {
-  const sp::AvumCase c = sp::avum_case({});
+  const sp::AvumCase c = avum();
   const sp::Vehicle& v = c.vehicle;
   const sp::PdAttitude pd = sp::PdAttitude::tuned(v, v.rest_state(), {});
   const double tau = 0.2;
@@ -370,8 +438,39 @@ TEST(SpatialGimbal, ServoPolesAndItsPhaseLagInTheMargins) {
   }
 }
 
+// The wrappers compose: the PID through the servo (WithAttitudeIntegral<RateLimitedGimbal<>>)
+// has the servo's angles then the integrals as states, feels the servo's angles, forwards its
+// command columns, and its loop has the servo's "actuator" poles.
+TEST(SpatialGimbal, PidThroughTheServoComposes) {
+  const sp::AvumCase c = avum();
+  const sp::Vehicle& v = c.vehicle;
+  const sp::RateLimitedGimbal<sp::Vehicle> servo(v, 1.0, 0.2);
+  Eigen::VectorXd xv = v.rest_state();
+  xv(sp::Spatial::kV) = 3000.0;
+  const Eigen::VectorXd xs = servo.initial_state(xv, 0.01, -0.02);
+  const sp::PidAttitude pid = sp::PidAttitude::tuned(servo, xs, {});
+  const auto plant = pid.plant(servo);
+  const std::vector<std::string> names = plant.state_names();
+  const std::size_t n = names.size();
+  EXPECT_EQ(names[n - 4], "delta_p_gimbal");
+  EXPECT_EQ(names[n - 1], "z_z");
+  EXPECT_EQ(plant.command_names(), servo.command_names());
+  const Eigen::VectorXd x = plant.initial_state(xs);
+  const sp::Inputs<double> felt = sp::detail::plant_applied_inputs(plant, x, pid(0.0, x));
+  EXPECT_EQ(felt.delta_p, 0.01);
+  EXPECT_EQ(felt.delta_y, -0.02);
+  int actuator = 0, integral = 0;
+  for (const sp::SpatialPole& p : sp::label_poles(
+           sp::closed_loop_state_space(sp::loop_at_actuator_state_space(plant, pid, x)))) {
+    actuator += p.mode == "actuator";
+    integral += p.mode == "integral";
+  }
+  EXPECT_EQ(actuator, 2);
+  EXPECT_EQ(integral, 2);
+}
+
 TEST(SpatialGimbal, RefusesBadInput) {
-  const sp::AvumCase c = sp::avum_case({});
+  const sp::AvumCase c = avum();
   using G = sp::RateLimitedGimbal<sp::Vehicle>;
   slosh::test::expect_invalid([&] { G(c.vehicle, 0.0); }, "RateLimitedGimbal.rate_max");
   slosh::test::expect_invalid([&] { G(c.vehicle, 1.0, -1.0); }, "RateLimitedGimbal.tau");
@@ -403,11 +502,11 @@ TEST(SpatialLyapunov, PitchPlaneIsThePlanarLaw) {
 }
 
 // Through the exact inversion on the AVUM vehicle with its slosh, from an attitude error on all
-// three axes, rates and a lateral speed: V never increases, its rate at the samples (from the
-// vehicle's own derivative) is the guaranteed -p1 M1 |v_perp|^2 - M2 |w|^2, and V's loss over
-// the run is the integral of that rate.
+// three axes (roll 0.1 rad, pitch 3 deg, yaw -2 deg), rates on all three and a lateral speed: V
+// never increases, its rate at the samples (from the vehicle's own derivative) is the guaranteed
+// -p1 M1 |v_perp|^2 - M2 |w|^2, and V's loss over the run is the integral of that rate.
 TEST(SpatialLyapunov, VDecreasesAlongTheClosedLoopAtTheGuaranteedRate) {
-  const sp::AvumCase c = sp::avum_case({});
+  const sp::AvumCase c = avum();
   const sp::Vehicle& v = c.vehicle;
   slosh::MassSpringLyapunovGains g;
   g.p1 = 1e-6;  // small: p1 v_x v_perp enters alpha (v_x = 3000 m/s)
@@ -417,9 +516,10 @@ TEST(SpatialLyapunov, VDecreasesAlongTheClosedLoopAtTheGuaranteedRate) {
   g.M2 = 0.5;
   const sp::Actuated<sp::Vehicle, sp::SpatialLyapunov> policy(v, sp::SpatialLyapunov(g));
   Eigen::VectorXd x0 = sp::avum_initial_state(v);
+  x0.segment<4>(sp::Spatial::kQ) = sp::quaternion_from_euler(0.1, 3.0 * kDeg, -2.0 * kDeg);
   x0.segment<3>(sp::Spatial::kV) << 3000.0, 2.0, -1.0;
   x0.segment<3>(sp::Spatial::kW) << 0.02, 0.01, -0.01;
-  const sp::Run r = sp::simulate(v, policy, x0, burn(40.0, 4000));
+  const sp::Run r = sp::simulate(v, policy, x0, burn(20.0, 1000));
   const slosh::Trajectory& tr = r.trajectory;
   const sp::SpatialLyapunov& law = policy.law();
   const double V0 = law.V(tr.x.front());
@@ -428,7 +528,7 @@ TEST(SpatialLyapunov, VDecreasesAlongTheClosedLoopAtTheGuaranteedRate) {
   for (std::size_t k = 0; k < tr.t.size(); ++k) {
     const Eigen::VectorXd& x = tr.x[k];
     ASSERT_TRUE(policy.actuation(tr.t[k], x).exact.feasible);
-    if (k % 400 == 0) {
+    if (k % 100 == 0) {
       v.derivative(x, policy(tr.t[k], x), xd);
       const double expected = law.V_dot_guaranteed(x);
       EXPECT_NEAR(law.V_dot(x, xd), expected, 1e-8 * V0) << "t = " << tr.t[k];

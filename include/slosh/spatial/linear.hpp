@@ -173,6 +173,10 @@ template <class P>
 Eigen::MatrixXd spatial_policy_gain(const P& policy, double t0, const Eigen::VectorXd& x0,
                                     const std::vector<bool>& keep) {
   const Eigen::MatrixXd full = spatial_policy_gain(policy, t0, x0);
+  if (static_cast<Eigen::Index>(keep.size()) != full.cols())
+    throw_invalid("spatial::detail::spatial_policy_gain: keep.size()",
+                  static_cast<double>(keep.size()),
+                  "must equal x0.size() - 1 = " + std::to_string(full.cols()));
   Eigen::Index kept = 0;
   for (bool k : keep) kept += k ? 1 : 0;
   Eigen::MatrixXd K(kChannels, kept);
@@ -189,7 +193,7 @@ Eigen::MatrixXd spatial_policy_gain(const P& policy, double t0, const Eigen::Vec
 /// RateLimitedGimbal (its angles are states, the inputs its commands), or a plant wrapping one
 /// of them. A and B by central differences of the plant's derivative (steps 1e-6 max(1, |.|));
 /// the rows of theta as for the Vehicle (d theta/dt = dw - w0 x theta). For a Vehicle, the
-/// overload above differentiates automatically (the two agree to about 1e-7 relative: test
+/// overload above differentiates automatically (the two agree to 1e-6 per row: test
 /// SpatialPlants.DifferencesEqualTheAutomaticJacobian).
 /// @throws std::invalid_argument for a bad x0 or u0 (named).
 template <class Plant>
@@ -302,7 +306,7 @@ struct SpatialPole {
   /// theta_x), "axial" (v_x), "slosh n (pitch)" or "slosh n (yaw)" (element n's coordinates,
   /// 1-based; pitch when its pitch-plane coordinate psi_n / s_z_n has the larger share),
   /// "actuator" (a servo's angles, delta_p_gimbal and delta_y_gimbal), "integral" (a PID's z_y,
-  /// z_z), or "other" (states of another augmented model): the group with the largest
+  /// z_z, z_x), or "other" (states of another augmented model): the group with the largest
   /// participation factor |v_ik w_ki|.
   std::string mode;
   double participation = 0.0;  ///< that group's share, in (0, 1]

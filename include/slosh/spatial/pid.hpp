@@ -25,25 +25,28 @@
 
 namespace slosh::spatial {
 
-/// Gains of one gimbal axis of the PID: command = -(kp e + ki z + kd w), z the integral of e.
+/// Gains of one axis of the PID: command = -(kp e + ki z + kd w), z the integral of e. Units:
+/// the axis's input (rad of gimbal, or N m of roll moment) per rad, per (rad s), per (rad/s).
 struct PidAxisGains {
-  double kp = 0.0;  ///< [rad of gimbal per rad]
-  double ki = 0.0;  ///< [rad of gimbal per (rad s)]
-  double kd = 0.0;  ///< [rad of gimbal per (rad/s)]
+  double kp = 0.0;  ///< [input per rad]
+  double ki = 0.0;  ///< [input per (rad s)]
+  double kd = 0.0;  ///< [input per (rad/s)]
 };
 
 /// The law's arithmetic, shared by the policy (its output) and by the plant that integrates its
-/// two states. With e = attitude_error(q, q_ref) (body axes) and z = (z_y, z_z) [rad s]:
+/// states. With e = attitude_error(q, q_ref) (body axes) and z = (z_y, z_z, z_x) [rad s]:
 ///   u_p = -(kp_p e_y + ki_p z_y + kd_p w_y),   u_y = -(kp_y e_z + ki_y z_z + kd_y w_z),
 ///   (delta_p, delta_y) = clamp_gimbal(u_p, u_y, gimbal_max, gimbal_max) (per axis and cone),
-///   z_y' = e_y - (delta_p - u_p) / (ki_p T_t),   z_z' = e_z - (delta_y - u_y) / (ki_y T_t)
+///   u_r = -(kp_r e_x + ki_r z_x + kd_r w_x),   M = (clamp(u_r, +-moment_max), 0, 0),
+///   z_y' = e_y - (delta_p - u_p) / (ki_p T_t),   z_z' = e_z - (delta_y - u_y) / (ki_y T_t),
+///   z_x' = e_x - (M_x - u_r) / (ki_r T_t)
 /// (back-calculation anti-windup with tracking time T_t; T_t = +inf or ki = 0 on an axis: z' = e
-/// there), M = (clamp(-(kp_r e_x + kd_r w_x), +-moment_max), 0, 0).
+/// there). The roll integral z_x is a state only when roll.ki != 0 (integral_count() = 3).
 /// The integral is of the body-axis pointing error: a body-fixed disturbance (a thrust
-/// misalignment, a lateral mass-centre offset) is removed whatever the roll.
+/// misalignment, a lateral mass-centre offset, a roll torque) is removed whatever the roll.
 struct SpatialPidLaw {
   PidAxisGains pitch, yaw;
-  AxisGains roll;                                                  ///< the roll moment's PD
+  PidAxisGains roll;  ///< the roll moment's PID [N m per rad, per (rad s), per (rad/s)]
   double gimbal_max = std::numbers::pi / 2;                        ///< per axis and cone [rad]
   double moment_max = std::numeric_limits<double>::infinity();     ///< |M_x| bound [N m]
   double tracking_time = std::numeric_limits<double>::infinity();  ///< T_t [s], > 0
@@ -51,13 +54,14 @@ struct SpatialPidLaw {
 
   /// Throws std::invalid_argument naming the field, value and rule.
   void validate() const {
-    const std::array<std::pair<const char*, double>, 8> g = {{{"pitch.kp", pitch.kp},
+    const std::array<std::pair<const char*, double>, 9> g = {{{"pitch.kp", pitch.kp},
                                                               {"pitch.ki", pitch.ki},
                                                               {"pitch.kd", pitch.kd},
                                                               {"yaw.kp", yaw.kp},
                                                               {"yaw.ki", yaw.ki},
                                                               {"yaw.kd", yaw.kd},
                                                               {"roll.kp", roll.kp},
+                                                              {"roll.ki", roll.ki},
                                                               {"roll.kd", roll.kd}}};
     for (const auto& [name, value] : g)
       require_finite(std::string("spatial::SpatialPidLaw.") + name, value);
@@ -75,17 +79,22 @@ struct SpatialPidLaw {
       throw_invalid("spatial::SpatialPidLaw.q_ref: norm", q_ref.norm(), "must be > 0");
   }
 
+  /// The number of integral states: 2 (z_y, z_z), 3 with a roll integral (roll.ki != 0).
+  Eigen::Index integral_count() const { return roll.ki != 0.0 ? 3 : 2; }
+
   /// What the law computes at (vehicle state part, integrals).
   struct Evaluation {
-    Inputs<double> inputs;    ///< the limited inputs
-    Eigen::Vector2d command;  ///< (u_p, u_y) before the gimbal limits
-    Eigen::Vector2d rate;     ///< (z_y', z_z')
+    Inputs<double> inputs;      ///< the limited inputs
+    Eigen::Vector2d command;    ///< (u_p, u_y) before the gimbal limits
+    double roll_command = 0.0;  ///< u_r before the moment limit [N m]
+    /// (z_y', z_z', z_x') (z_x' = 0 without a roll integral).
+    Eigen::Vector3d rate = Eigen::Vector3d::Zero();
   };
 
   /// @param xv the vehicle's state (the quaternion at Spatial::kQ, w at Spatial::kW);
-  /// @param z the integrals (z_y, z_z).
+  /// @param z the integrals (z_y, z_z, z_x) (z_x ignored without a roll integral).
   template <class XV>
-  Evaluation evaluate(const XV& xv, const Eigen::Vector2d& z) const {
+  Evaluation evaluate(const XV& xv, const Eigen::Vector3d& z) const {
     const Eigen::Vector3d e =
         attitude_error(Eigen::Vector4d(xv.template segment<4>(Spatial::kQ)), q_ref);
     const Eigen::Vector3d w = xv.template segment<3>(Spatial::kW);
@@ -95,20 +104,26 @@ struct SpatialPidLaw {
     const auto [dp, dy] = clamp_gimbal(r.command(0), r.command(1), gimbal_max, gimbal_max);
     r.inputs.delta_p = dp;
     r.inputs.delta_y = dy;
-    r.inputs.M(0) = std::clamp(-(roll.kp * e(0) + roll.kd * w(0)), -moment_max, moment_max);
+    r.roll_command = roll.ki != 0.0 ? -(roll.kp * e(0) + roll.ki * z(2) + roll.kd * w(0))
+                                    : -(roll.kp * e(0) + roll.kd * w(0));
+    r.inputs.M(0) = std::clamp(r.roll_command, -moment_max, moment_max);
     const bool tracking = std::isfinite(tracking_time);
     r.rate(0) =
         e(1) -
         (tracking && pitch.ki != 0.0 ? (dp - r.command(0)) / (pitch.ki * tracking_time) : 0.0);
     r.rate(1) =
         e(2) - (tracking && yaw.ki != 0.0 ? (dy - r.command(1)) / (yaw.ki * tracking_time) : 0.0);
+    if (roll.ki != 0.0)
+      r.rate(2) =
+          e(0) - (tracking ? (r.inputs.M(0) - r.roll_command) / (roll.ki * tracking_time) : 0.0);
     return r;
   }
 };
 
 /// The plant of a spatial PID law: the state of the plant `Inner` (a Vehicle, a
 /// DepletingVehicle, or a plant wrapping one such as RateLimitedGimbal) followed by the
-/// pointing-error integrals (z_y, z_z) [rad s] (columns `z_y`, `z_z`), z' =
+/// pointing-error integrals (z_y, z_z) [rad s] (columns `z_y`, `z_z`) and, with a roll integral
+/// (SpatialPidLaw::roll.ki != 0), the twist's z_x (column `z_x`), z' =
 /// SpatialPidLaw::evaluate().rate. The inputs go to the inner plant unchanged; the energy, power,
 /// elements and excursions are its own (the integrals store no energy), so spatial::simulate()
 /// flies it with its energy balance and bounds, and over a depleting vehicle it ends at burn-out.
@@ -120,7 +135,7 @@ class WithAttitudeIntegral {
   using SpaceType = Spatial;
 
   WithAttitudeIntegral(const Inner& inner, const SpatialPidLaw& law)
-      : vehicle_(&inner), law_(law), n_(inner.state_size()) {
+      : vehicle_(&inner), law_(law), n_(inner.state_size()), m_(law.integral_count()) {
     law_.validate();
   }
   WithAttitudeIntegral(const Inner&&, const SpatialPidLaw&) = delete;  ///< no temporaries
@@ -128,30 +143,35 @@ class WithAttitudeIntegral {
   /// The inner plant.
   const Inner& vehicle() const { return *vehicle_; }
   const SpatialPidLaw& law() const { return law_; }
-  Eigen::Index state_size() const { return n_ + 2; }
-  /// Index of z_y (z_z follows): the inner plant's state size.
+  Eigen::Index state_size() const { return n_ + m_; }
+  /// Index of z_y (z_z, then z_x with a roll integral, follow): the inner plant's state size.
   Eigen::Index integral_index() const { return n_; }
+  /// The number of integral states (2, or 3 with a roll integral).
+  Eigen::Index integral_count() const { return m_; }
   Eigen::Index element_count() const { return vehicle_->element_count(); }
   const Element& element(Eigen::Index k) const { return vehicle_->element(k); }
   std::vector<std::string> state_names() const {
     std::vector<std::string> names = vehicle_->state_names();
     names.emplace_back("z_y");
     names.emplace_back("z_z");
+    if (m_ == 3) names.emplace_back("z_x");
     return names;
   }
 
   /// Throws std::invalid_argument naming `what` unless x is a state of the inner plant
-  /// (its check_state) followed by two finite integrals.
+  /// (its check_state) followed by the finite integrals.
   template <class DX>
   void check_state(const Eigen::MatrixBase<DX>& x, std::string_view what) const {
     const std::string w(what);
     if (x.size() != state_size())
       throw_invalid(w + ".size()", static_cast<double>(x.size()),
                     "must equal " + std::to_string(state_size()) +
-                        " (the spatial vehicle's state, then z_y and z_z)");
+                        (m_ == 3 ? " (the inner plant's state, then z_y, z_z and z_x)"
+                                 : " (the inner plant's state, then z_y and z_z)"));
     vehicle_->check_state(x.head(n_), what);
     require_finite(w + "[z_y]", x(n_));
     require_finite(w + "[z_z]", x(n_ + 1));
+    if (m_ == 3) require_finite(w + "[z_x]", x(n_ + 2));
   }
 
   double excursion(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k) const {
@@ -170,20 +190,32 @@ class WithAttitudeIntegral {
   Inputs<double> applied_inputs(const Eigen::MatrixBase<DX>& x, const Inputs<double>& u) const {
     return detail::plant_applied_inputs(*vehicle_, x.head(n_), u);
   }
+  /// The commanded angles' output columns of a servo inside (RateLimitedGimbal::command_names).
+  std::vector<std::string> command_names() const requires requires(const Inner& p) {
+    p.command_names();
+  }
+  { return vehicle_->command_names(); }
   /// The inner plant's rigid rows at (t, x) (for the actuator inversion and tuning).
   template <class DX>
   RigidRows<typename DX::Scalar> rigid_rows(double t, const Eigen::MatrixBase<DX>& x) const {
     return detail::plant_rigid_rows(*vehicle_, t, x.head(n_));
   }
 
-  /// The inner plant's derivative under u at time t, then (z_y', z_z') (allocation-free).
+  /// The integrals of a state (z_x = 0 without a roll integral).
+  template <class DX>
+  Eigen::Vector3d integrals(const Eigen::MatrixBase<DX>& x) const {
+    return Eigen::Vector3d(x(n_), x(n_ + 1), m_ == 3 ? double(x(n_ + 2)) : 0.0);
+  }
+
+  /// The inner plant's derivative under u at time t, then z' (allocation-free).
   template <class DX, class DXD>
   void derivative(double t, const Eigen::MatrixBase<DX>& x, const Inputs<double>& u,
                   const Eigen::MatrixBase<DXD>& xdot_out) const {
     auto& xdot = const_cast<Eigen::MatrixBase<DXD>&>(xdot_out);
     auto head = xdot.head(n_);
     detail::plant_rhs(*vehicle_, t, x.head(n_), u, head);
-    xdot.template tail<2>() = law_.evaluate(x.head(n_), Eigen::Vector2d(x(n_), x(n_ + 1))).rate;
+    const Eigen::Vector3d zd = law_.evaluate(x.head(n_), integrals(x)).rate;
+    for (Eigen::Index k = 0; k < m_; ++k) xdot(n_ + k) = zd(k);
   }
   /// derivative() at t = 0, for an inner plant whose equations do not depend on time.
   template <class DX, class DXD>
@@ -202,12 +234,18 @@ class WithAttitudeIntegral {
   }
   const auto& tanks() const requires DepletingPlant<Inner> { return vehicle_->tanks(); }
 
-  /// The state with z = z0 after the inner plant's state xv.
+  /// The state with z = z0 after the inner plant's state xv (z0 = (z_y, z_z), or (z_y, z_z,
+  /// z_x) with a roll integral).
   Eigen::VectorXd initial_state(const Eigen::VectorXd& xv,
-                                const Eigen::Vector2d& z0 = Eigen::Vector2d::Zero()) const {
+                                const Eigen::VectorXd& z0 = Eigen::VectorXd()) const {
     vehicle_->check_state(xv, "WithAttitudeIntegral::initial_state.xv");
-    Eigen::VectorXd x(state_size());
-    x << xv, z0;
+    if (z0.size() != 0 && z0.size() != m_)
+      throw_invalid("WithAttitudeIntegral::initial_state: z0.size()",
+                    static_cast<double>(z0.size()),
+                    "must be 0 (all zero) or the integral count " + std::to_string(m_));
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(state_size());
+    x.head(n_) = xv;
+    if (z0.size() != 0) x.tail(m_) = z0;
     check_state(x, "WithAttitudeIntegral::initial_state");
     return x;
   }
@@ -215,7 +253,7 @@ class WithAttitudeIntegral {
  private:
   const Inner* vehicle_;
   SpatialPidLaw law_;
-  Eigen::Index n_;
+  Eigen::Index n_, m_;
 };
 
 /// The PID law as a policy on WithAttitudeIntegral's state (the vehicle's, then z).
@@ -224,12 +262,20 @@ class PidAttitude {
   /// What tuned() aims at: each rigid gimbal axis w' = b u closed by the PID has the
   /// characteristic polynomial (s^2 + 2 zeta omega s + omega^2)(s + integral_pole):
   ///   kd = (2 zeta omega + p) / b,  kp = (omega^2 + 2 zeta omega p) / b,  ki = omega^2 p / b.
+  /// Roll: rate damping by default; a PD on the twist with roll_omega > 0; a PID placing
+  /// (s^2 + 2 roll_zeta roll_omega s + roll_omega^2)(s + roll_integral_pole) with both > 0.
   struct Tuning {
     double omega = 0.3;          ///< pitch and yaw bandwidth [rad/s], > 0
     double zeta = 0.7;           ///< their damping ratio, >= 0
     double integral_pole = 0.1;  ///< p [rad/s], > 0 (the integral's pole)
-    /// Roll: rate damping M_x = -kd w_x of closed-loop time constant roll_time [s].
+    /// Roll with roll_omega = 0 (default): rate damping M_x = -kd w_x of closed-loop time
+    /// constant roll_time [s], > 0 (the twist left free).
     double roll_time = 10.0;
+    double roll_omega = 0.0;  ///< roll bandwidth [rad/s], >= 0 (0: rate damping only)
+    double roll_zeta = 0.7;   ///< roll damping ratio, >= 0 (with roll_omega > 0)
+    /// The roll integral's pole [rad/s], >= 0 (0: no roll integral; > 0 needs roll_omega > 0):
+    /// the state z_x then removes a constant roll torque.
+    double roll_integral_pole = 0.0;
     double gimbal_max = std::numbers::pi / 2;                        ///< (0, pi/2] [rad]
     double moment_max = std::numeric_limits<double>::infinity();     ///< |M_x| bound [N m]
     double tracking_time = std::numeric_limits<double>::infinity();  ///< anti-windup T_t [s]
@@ -254,21 +300,28 @@ class PidAttitude {
     require_positive("spatial::PidAttitude::Tuning.omega", g.omega);
     require_non_negative("spatial::PidAttitude::Tuning.zeta", g.zeta);
     require_positive("spatial::PidAttitude::Tuning.integral_pole", g.integral_pole);
-    require_positive("spatial::PidAttitude::Tuning.roll_time", g.roll_time);
+    require_non_negative("spatial::PidAttitude::Tuning.roll_omega", g.roll_omega);
+    require_non_negative("spatial::PidAttitude::Tuning.roll_zeta", g.roll_zeta);
+    require_non_negative("spatial::PidAttitude::Tuning.roll_integral_pole", g.roll_integral_pole);
+    if (g.roll_omega == 0.0)
+      require_positive("spatial::PidAttitude::Tuning.roll_time", g.roll_time);
+    if (g.roll_integral_pole > 0.0 && g.roll_omega == 0.0)
+      throw_invalid("spatial::PidAttitude::Tuning.roll_integral_pole", g.roll_integral_pole,
+                    "needs roll_omega > 0 (a roll integral on a free twist would wind up)");
     vehicle.check_state(x, "spatial::PidAttitude::tuned.x");
     const Authorities b = authorities(detail::plant_rigid_rows(vehicle, t, x));
     for (const auto& [axis, v] : {std::pair{"pitch", b.pitch}, {"yaw", b.yaw}, {"roll", b.roll}})
       if (!std::isfinite(v) || std::abs(v) < 1e-12)
         throw_invalid(std::string("spatial::PidAttitude::tuned: the ") + axis + " authority", v,
                       "must be nonzero: the input has no authority on that axis at x");
-    const double w = g.omega, z = g.zeta, p = g.integral_pole;
-    const auto axis = [&](double bb) {
+    const auto pid = [](double w, double z, double p, double bb) {
       return PidAxisGains{(w * w + 2.0 * z * w * p) / bb, w * w * p / bb, (2.0 * z * w + p) / bb};
     };
     SpatialPidLaw law;
-    law.pitch = axis(b.pitch);
-    law.yaw = axis(b.yaw);
-    law.roll = AxisGains{0.0, 1.0 / (b.roll * g.roll_time)};
+    law.pitch = pid(g.omega, g.zeta, g.integral_pole, b.pitch);
+    law.yaw = pid(g.omega, g.zeta, g.integral_pole, b.yaw);
+    law.roll = g.roll_omega > 0.0 ? pid(g.roll_omega, g.roll_zeta, g.roll_integral_pole, b.roll)
+                                  : PidAxisGains{0.0, 0.0, 1.0 / (b.roll * g.roll_time)};
     law.gimbal_max = g.gimbal_max;
     law.moment_max = g.moment_max;
     law.tracking_time = g.tracking_time;
@@ -279,11 +332,16 @@ class PidAttitude {
   /// @throws std::invalid_argument for a state of another size (e.g. the bare vehicle's: fly
   ///         the law on plant(vehicle)).
   Inputs<double> operator()(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    if (x.size() != n_ + 2)
+    const Eigen::Index m = law_.integral_count();
+    if (x.size() != n_ + m)
       throw_invalid("spatial::PidAttitude: x.size()", static_cast<double>(x.size()),
-                    "must be " + std::to_string(n_ + 2) +
-                        " (the vehicle's state, then z_y and z_z: fly the law on plant(vehicle))");
-    return law_.evaluate(x.head(n_), Eigen::Vector2d(x(n_), x(n_ + 1))).inputs;
+                    "must be " + std::to_string(n_ + m) +
+                        (m == 3 ? " (the vehicle's state, then z_y, z_z and z_x: fly the law on "
+                                  "plant(vehicle))"
+                                : " (the vehicle's state, then z_y and z_z: fly the law on "
+                                  "plant(vehicle))"));
+    return law_.evaluate(x.head(n_), Eigen::Vector3d(x(n_), x(n_ + 1), m == 3 ? x(n_ + 2) : 0.0))
+        .inputs;
   }
 
   /// The plant that integrates this law's states: `vehicle` (a plant of the size tuned for:

@@ -114,7 +114,8 @@ void check_depleting_start(const Plant& vehicle, const Eigen::VectorXd& x0,
                            const SimulationOptions& options) {
   if (!options.cvode.stop_at_root)
     throw_invalid("SimulationOptions.cvode.stop_at_root", 0.0,
-                  "must be true for a DepletingVehicle: a run must end at burn-out (beyond it "
+                  "must be true for a DepletingVehicle (or a plant wrapping one): a run must end "
+                  "at burn-out (beyond it "
                   "the liquid mass leaves its propellant table)");
   vehicle.check_state(x0, "x0");
   for (Eigen::Index i = 0; i < vehicle.tank_count(); ++i) {

@@ -43,7 +43,7 @@ inline std::string attitude_error_unit(const std::string& name) {
   if (base.starts_with("theta_") || base.starts_with("psi_") || base.starts_with("phi_")) u = "rad";
   if (base.starts_with("s_")) u = "m";
   if (base == "delta_p_gimbal" || base == "delta_y_gimbal") u = "rad";
-  if (base == "z_y" || base == "z_z") u = "rad s";
+  if (base == "z_y" || base == "z_z" || base == "z_x") u = "rad s";
   if (u.empty()) return "";
   return rate ? u + "/s" : u;
 }
@@ -311,7 +311,12 @@ SLOSH_DECL StateSpace plant_open_loop(const std::vector<std::string>& state_name
   const Eigen::Index nz = x0.size() - 1;
   if (static_cast<Eigen::Index>(state_names.size()) != x0.size() ||
       static_cast<Eigen::Index>(keep.size()) != nz || J.rows() != nz || J.cols() != nz + kChannels)
-    throw std::invalid_argument("spatial::detail::plant_open_loop: inconsistent sizes");
+    throw std::invalid_argument(
+        "spatial::detail::plant_open_loop: sizes must agree with x0.size() = " +
+        std::to_string(x0.size()) + ": state_names " + std::to_string(state_names.size()) +
+        " (must be x0.size()), keep " + std::to_string(keep.size()) + " (x0.size() - 1), J " +
+        std::to_string(J.rows()) + " x " + std::to_string(J.cols()) +
+        " (x0.size() - 1 by x0.size() + 4)");
   // d theta / dt = dw - w0 x theta.
   const Eigen::Vector3d w0 = x0.segment<3>(Spatial::kW);
   J.block(6, 0, 3, J.cols()).setZero();
@@ -580,7 +585,7 @@ SLOSH_DECL std::vector<SpatialPole> label_poles(const StateSpace& cl) {
     if (name == "w_x" || name == "theta_x") g = "rigid roll";
     if (name == "v_x") g = "axial";
     if (name == "delta_p_gimbal" || name == "delta_y_gimbal") g = "actuator";
-    if (name == "z_y" || name == "z_z") g = "integral";
+    if (name == "z_y" || name == "z_z" || name == "z_x") g = "integral";
     for (const char* p : {"psi_", "phi_", "s_z_", "s_y_"}) {
       if (name.starts_with(p)) {
         const std::string num = name.substr(std::string(p).size());
