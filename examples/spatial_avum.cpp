@@ -456,12 +456,15 @@ int run(const Options& o) {
   if (!(b_p > 0.0) || !(b_y < 0.0) || !(b_r > 0.0))
     throw std::logic_error("unexpected control authority signs: b_p = " + fmt(b_p) +
                            ", b_y = " + fmt(b_y) + ", b_r = " + fmt(b_r));
-  sp::PdAttitude::Tuning tuning;
-  tuning.omega = o.omega;
-  tuning.zeta = o.zeta;
-  tuning.roll_time = o.roll_time;
-  tuning.gimbal_max = o.gimbal_deg * kDeg;
-  const sp::PdAttitude pd = sp::PdAttitude::tuned(v, xr, tuning);
+  // The PD's and the PID's common tuning (bandwidth, damping, roll time, gimbal limit).
+  const auto tune = [&](auto tuning) {
+    tuning.omega = o.omega;
+    tuning.zeta = o.zeta;
+    tuning.roll_time = o.roll_time;
+    tuning.gimbal_max = o.gimbal_deg * kDeg;
+    return tuning;
+  };
+  const sp::PdAttitude pd = sp::PdAttitude::tuned(v, xr, tune(sp::PdAttitude::Tuning{}));
 
   if (say && c.from_file) {
     info << "spatial_avum: the vehicle of " << o.vehicle_file << " (" << v.tanks().size()
@@ -580,12 +583,7 @@ int run(const Options& o) {
   fly("spatial_avum_lqr", lqr);
   // The PID of the campaign scenario spatial_avum_pid (same bandwidth and limits as the PD; its
   // integrals are states of the loop), in the linear analysis only.
-  sp::PidAttitude::Tuning pid_tuning;
-  pid_tuning.omega = o.omega;
-  pid_tuning.zeta = o.zeta;
-  pid_tuning.roll_time = o.roll_time;
-  pid_tuning.gimbal_max = o.gimbal_deg * kDeg;
-  const sp::PidAttitude pid = sp::PidAttitude::tuned(v, xr, pid_tuning);
+  const sp::PidAttitude pid = sp::PidAttitude::tuned(v, xr, tune(sp::PidAttitude::Tuning{}));
   const auto pid_plant = pid.plant(v);
   write_margins(
       o, v,

@@ -31,15 +31,12 @@ namespace slosh::spatial {
 /// leaves it briefly (limit the commands, e.g. with Actuated's ActuatorLimits; the servo limits
 /// only the rate).
 template <class Inner>
-class RateLimitedGimbal {
+class RateLimitedGimbal : public WrappedPlant<Inner> {
  public:
-  using InnerPlant = Inner;
-  using SpaceType = Spatial;
-
   /// @param rate_max gimbal rate limit of each axis [rad/s], > 0 (infinity: a first-order servo
   /// without limit); @param tau servo time constant [s], > 0.
   RateLimitedGimbal(const Inner& inner, double rate_max, double tau = 0.05)
-      : vehicle_(&inner), rate_max_(rate_max), tau_(tau), n_(inner.state_size()) {
+      : WrappedPlant<Inner>(inner), rate_max_(rate_max), tau_(tau) {
     if (!(rate_max > 0.0))
       throw_invalid("spatial::RateLimitedGimbal.rate_max", rate_max,
                     "must be > 0 rad/s (infinity: no rate limit)");
@@ -48,15 +45,11 @@ class RateLimitedGimbal {
   }
   RateLimitedGimbal(const Inner&&, double, double = 0.05) = delete;  ///< keeps a pointer
 
-  /// The inner plant.
-  const Inner& vehicle() const { return *vehicle_; }
   double rate_max() const { return rate_max_; }
   double tau() const { return tau_; }
   Eigen::Index state_size() const { return n_ + 2; }
   /// Index of delta_p_g (delta_y_g follows): the inner plant's state size.
   Eigen::Index gimbal_index() const { return n_; }
-  Eigen::Index element_count() const { return vehicle_->element_count(); }
-  const Element& element(Eigen::Index k) const { return vehicle_->element(k); }
   std::vector<std::string> state_names() const {
     std::vector<std::string> names = vehicle_->state_names();
     names.emplace_back("delta_p_gimbal");
@@ -96,12 +89,6 @@ class RateLimitedGimbal {
     return f;
   }
 
-  double excursion(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k) const {
-    return vehicle_->excursion(x.head(n_), k);
-  }
-  double energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    return vehicle_->energy(x.head(n_));
-  }
   /// dE/dt [W]: the inner plant's power under the felt inputs.
   double power(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                const Inputs<double>& u) const {
@@ -138,16 +125,6 @@ class RateLimitedGimbal {
     derivative(0.0, x, u, xdot_out);
   }
 
-  /// Draining tanks of a depleting inner plant (their masses keep their indices).
-  Eigen::Index tank_count() const requires DepletingPlant<Inner> { return vehicle_->tank_count(); }
-  Eigen::Index mass_index(Eigen::Index i) const requires DepletingPlant<Inner> {
-    return vehicle_->mass_index(i);
-  }
-  double residual_mass(Eigen::Index i) const requires DepletingPlant<Inner> {
-    return vehicle_->residual_mass(i);
-  }
-  const auto& tanks() const requires DepletingPlant<Inner> { return vehicle_->tanks(); }
-
   /// The state with the servo at the angles (delta_p_0, delta_y_0) after the inner plant's
   /// state xv.
   Eigen::VectorXd initial_state(const Eigen::VectorXd& xv, double delta_p0 = 0.0,
@@ -160,9 +137,9 @@ class RateLimitedGimbal {
   }
 
  private:
-  const Inner* vehicle_;
+  using WrappedPlant<Inner>::vehicle_;
+  using WrappedPlant<Inner>::n_;
   double rate_max_, tau_;
-  Eigen::Index n_;
 };
 
 }  // namespace slosh::spatial

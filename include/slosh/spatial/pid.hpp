@@ -129,27 +129,21 @@ struct SpatialPidLaw {
 /// flies it with its energy balance and bounds, and over a depleting vehicle it ends at burn-out.
 /// Build it with PidAttitude::plant(); it holds a pointer to the inner plant.
 template <class Inner>
-class WithAttitudeIntegral {
+class WithAttitudeIntegral : public WrappedPlant<Inner> {
  public:
-  using InnerPlant = Inner;
-  using SpaceType = Spatial;
-
   WithAttitudeIntegral(const Inner& inner, const SpatialPidLaw& law)
-      : vehicle_(&inner), law_(law), n_(inner.state_size()), m_(law.integral_count()) {
+      : WrappedPlant<Inner>(inner), law_(law), m_(law.integral_count()) {
     law_.validate();
   }
   WithAttitudeIntegral(const Inner&&, const SpatialPidLaw&) = delete;  ///< no temporaries
 
-  /// The inner plant.
-  const Inner& vehicle() const { return *vehicle_; }
   const SpatialPidLaw& law() const { return law_; }
+
   Eigen::Index state_size() const { return n_ + m_; }
   /// Index of z_y (z_z, then z_x with a roll integral, follow): the inner plant's state size.
   Eigen::Index integral_index() const { return n_; }
   /// The number of integral states (2, or 3 with a roll integral).
   Eigen::Index integral_count() const { return m_; }
-  Eigen::Index element_count() const { return vehicle_->element_count(); }
-  const Element& element(Eigen::Index k) const { return vehicle_->element(k); }
   std::vector<std::string> state_names() const {
     std::vector<std::string> names = vehicle_->state_names();
     names.emplace_back("z_y");
@@ -174,12 +168,6 @@ class WithAttitudeIntegral {
     if (m_ == 3) require_finite(w + "[z_x]", x(n_ + 2));
   }
 
-  double excursion(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k) const {
-    return vehicle_->excursion(x.head(n_), k);
-  }
-  double energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    return vehicle_->energy(x.head(n_));
-  }
   /// dE/dt [W] at (t, x) under u: the inner plant's.
   double power(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                const Inputs<double>& u) const {
@@ -224,16 +212,6 @@ class WithAttitudeIntegral {
     derivative(0.0, x, u, xdot_out);
   }
 
-  /// Draining tanks of a depleting inner plant (their masses keep their indices).
-  Eigen::Index tank_count() const requires DepletingPlant<Inner> { return vehicle_->tank_count(); }
-  Eigen::Index mass_index(Eigen::Index i) const requires DepletingPlant<Inner> {
-    return vehicle_->mass_index(i);
-  }
-  double residual_mass(Eigen::Index i) const requires DepletingPlant<Inner> {
-    return vehicle_->residual_mass(i);
-  }
-  const auto& tanks() const requires DepletingPlant<Inner> { return vehicle_->tanks(); }
-
   /// The state with z = z0 after the inner plant's state xv (z0 = (z_y, z_z), or (z_y, z_z,
   /// z_x) with a roll integral).
   Eigen::VectorXd initial_state(const Eigen::VectorXd& xv,
@@ -251,9 +229,10 @@ class WithAttitudeIntegral {
   }
 
  private:
-  const Inner* vehicle_;
+  using WrappedPlant<Inner>::vehicle_;
+  using WrappedPlant<Inner>::n_;
   SpatialPidLaw law_;
-  Eigen::Index n_, m_;
+  Eigen::Index m_;
 };
 
 /// The PID law as a policy on WithAttitudeIntegral's state (the vehicle's, then z).

@@ -23,6 +23,45 @@ concept DepletingPlant = requires(const P& p, Eigen::Index i) {
   { p.residual_mass(i) } -> std::convertible_to<double>;
 };
 
+/// What a plant that wraps another (`Inner`: a Vehicle, a DepletingVehicle or another wrapper)
+/// and appends states of its own forwards to it: the elements, excursions and energy (the
+/// appended states store none) and, over a depleting plant, its draining tanks. The base of
+/// WithAttitudeIntegral and RateLimitedGimbal; it holds a pointer to the inner plant.
+template <class Inner>
+class WrappedPlant {
+ public:
+  using InnerPlant = Inner;
+  using SpaceType = Spatial;
+
+  /// The inner plant.
+  const Inner& vehicle() const { return *vehicle_; }
+  Eigen::Index element_count() const { return vehicle_->element_count(); }
+  const Element& element(Eigen::Index k) const { return vehicle_->element(k); }
+  double excursion(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Index k) const {
+    return vehicle_->excursion(x.head(n_), k);
+  }
+  /// The inner plant's mechanical energy [J].
+  double energy(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    return vehicle_->energy(x.head(n_));
+  }
+
+  /// Draining tanks of a depleting inner plant (their masses keep their indices).
+  Eigen::Index tank_count() const requires DepletingPlant<Inner> { return vehicle_->tank_count(); }
+  Eigen::Index mass_index(Eigen::Index i) const requires DepletingPlant<Inner> {
+    return vehicle_->mass_index(i);
+  }
+  double residual_mass(Eigen::Index i) const requires DepletingPlant<Inner> {
+    return vehicle_->residual_mass(i);
+  }
+  const auto& tanks() const requires DepletingPlant<Inner> { return vehicle_->tanks(); }
+
+ protected:
+  explicit WrappedPlant(const Inner& inner) : vehicle_(&inner), n_(inner.state_size()) {}
+
+  const Inner* vehicle_;
+  Eigen::Index n_;  ///< the inner plant's state size (the appended states follow)
+};
+
 namespace detail {
 
 /// xdot = f(t, x, u) of any spatial plant: `derivative(t, x, u, xdot)` when the plant's
