@@ -146,6 +146,10 @@ set_tests_properties(policy_contract.shape_message PROPERTIES
   PASS_REGULAR_EXPRESSION "slosh: a policy is a copyable callable")
 add_test(NAME house.include_rules COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
          -P "${PROJECT_SOURCE_DIR}/cmake/check_include_rules.cmake")
+# The test presets' name filters are regexes CTest can apply (at most 9 groups; a regex it cannot
+# compile would exclude nothing, silently).
+add_test(NAME house.preset_filters COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+         -P "${PROJECT_SOURCE_DIR}/cmake/check_preset_filters.cmake")
 # Monte Carlo campaigns (include/slosh/campaign, docs/campaigns.md).
 # campaign/random_test.cpp: the draws over full 64-bit seeds, runs and streams against an
 # independent Philox (tests/reference/make_campaign_random_reference.py).
