@@ -37,6 +37,32 @@ inline void deprecated(const char* old, const char* replacement) {
   if (PyErr_WarnEx(PyExc_DeprecationWarning, text.c_str(), 1) != 0) throw py::error_already_set();
 }
 
+/// Ctrl-C for a run that holds no GIL (a built-in policy): Python's own SIGINT handler only
+/// sets a flag that Python reads when it runs bytecode again, after the run. Constructed with
+/// the GIL held in the main thread while SIGINT has Python's default handler, it installs a
+/// handler that sets stop() (checked at every policy evaluation, AnyPolicy::set_stop) and puts
+/// Python's back on destruction; elsewhere (another thread, a program's own SIGINT handler) it
+/// does nothing and stop() stays null. python_policy.cpp.
+class SigintScope {
+ public:
+  SigintScope();
+  ~SigintScope();
+  SigintScope(const SigintScope&) = delete;
+  SigintScope& operator=(const SigintScope&) = delete;
+  /// The flag to give the run, or null when this scope installed nothing.
+  const std::atomic<bool>* stop() const { return previous_ != nullptr ? &flag_ : nullptr; }
+  bool interrupted() const { return flag_.load(); }
+
+ private:
+  std::atomic<bool> flag_{false};
+  void* previous_ = nullptr;  // struct sigaction of the handler replaced
+};
+
+/// Raises KeyboardInterrupt with `partial` (the trajectory up to where the run stopped) as its
+/// attributes `partial` and, as for a Python policy's exception, `slosh_failure.partial`
+/// (errors.cpp). Throws error_already_set.
+[[noreturn]] void raise_keyboard_interrupt(const Trajectory& partial, const std::string& where);
+
 /// A Python event `g(t, x) -> float` as a slosh::EventFunction (GIL taken on each call).
 EventFunction make_event(const py::object& fn);
 
@@ -62,6 +88,33 @@ class PyActuated {
   py::object vehicle_;
   Variant p_;
 };
+
+/// slosh.Limited: a built-in physical policy (FixedInputs, PdAttitude, LqrPolicy: the library's
+/// Limited<P>, run in C++) or any Python callable policy(t, x) behind ActuatorLimits (clamped
+/// after each call, saturation reported; the callable's path: difference-quotient Jacobian).
+class PyLimited {
+ public:
+  /// @throws std::invalid_argument for limits that validate() refuses; TypeError for a policy
+  /// that is neither.
+  PyLimited(py::object policy, ActuatorLimits limits);
+  /// The built-in form, or null for a callable.
+  const LimitedAny* builtin() const { return builtin_ ? &*builtin_ : nullptr; }
+  /// The wrapped Python object (the policy or the callable as given).
+  const py::object& policy() const { return policy_; }
+  const ActuatorLimits& limits() const { return limits_; }
+  /// The callable with its limits (for a callable policy; needs the GIL).
+  PyPolicyFunction callable() const { return {PyHandle(policy_.ptr()), limits_}; }
+
+ private:
+  py::object policy_;
+  ActuatorLimits limits_;
+  std::optional<LimitedAny> builtin_;
+};
+
+/// The Python callable of `policy` as the double-only policy: a Limited around a callable (with
+/// its limits), or a callable that is not a slosh policy object; nothing otherwise. Needs the
+/// GIL.
+std::optional<PyPolicyFunction> callable_policy_of(const py::handle& policy);
 
 /// The physical policy of a Python object (FixedInputs, PdAttitude, LqrPolicy), or nothing.
 std::optional<PhysicalAny::Variant> physical_of(const py::handle& obj);
@@ -107,6 +160,7 @@ void bind_errors(py::module_& m);       // errors.cpp
 void bind_models(py::module_& m);       // models.cpp: parameters, presets, inputs
 void bind_integration(py::module_& m);  // integration.cpp: options, trajectory, simulate
 void bind_control(py::module_& m);      // control.cpp: lqr, designs, policies, state space
+void bind_analysis(py::module_& m);     // analysis.cpp: state space, loop analysis, export, CSV
 void bind_vehicles(py::module_& m);     // vehicles.cpp: both vehicle classes and their functions
 void bind_tanks(py::module_& m);        // tanks.cpp
 void bind_reference(py::module_& m);    // reference.cpp: fixed-N C++ runs (slosh_instances)

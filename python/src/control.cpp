@@ -6,6 +6,7 @@
 
 #include "common.hpp"
 #include "slosh/analysis/state_space.hpp"
+#include "slosh/control/callable_policy.hpp"
 #include "slosh/control/controllability.hpp"
 #include "slosh/control/lqr.hpp"
 
@@ -54,13 +55,6 @@ TransformedAny law_of(const py::handle& obj) {
   throw py::type_error("ExactInversion: law must be a MassSpringLyapunov or a PendulumLyapunov");
 }
 
-PhysicalAny physical_or_throw(const py::handle& obj) {
-  if (auto p = physical_of(obj)) return PhysicalAny(*p);
-  throw py::type_error(
-      "Limited: policy must be a FixedInputs, PdAttitude or LqrPolicy (wrap a Python callable's "
-      "limits in Python: clamp what it returns)");
-}
-
 std::string fmt(double v) { return slosh::detail::format_value(v); }
 
 /// Binds policy(t, x) and report(t, x) on a policy class.
@@ -79,6 +73,38 @@ void callable_policy(Cls& cls) {
 }
 
 }  // namespace
+
+PyLimited::PyLimited(py::object policy, ActuatorLimits limits)
+    : policy_(std::move(policy)), limits_(limits) {
+  validate(limits_);
+  if (auto p = physical_of(policy_)) {
+    builtin_.emplace(PhysicalAny(*p), limits_);
+    return;
+  }
+  const bool slosh_object = py::isinstance<PyLimited>(policy_) ||
+                            py::isinstance<PyActuated>(policy_) ||
+                            transformed_of(policy_).has_value();
+  if (slosh_object || PyCallable_Check(policy_.ptr()) == 0) {
+    throw py::type_error(
+        "Limited: policy must be a FixedInputs, PdAttitude, LqrPolicy or a Python callable "
+        "policy(t, x) -> (delta, M); got " +
+        std::string(py::str(py::type::handle_of(policy_).attr("__name__"))) +
+        (slosh_object ? " (already limited, or a transformed-input law: ExactInversion takes "
+                        "limits itself)"
+                      : ""));
+  }
+}
+
+std::optional<PyPolicyFunction> callable_policy_of(const py::handle& policy) {
+  if (py::isinstance<PyLimited>(policy)) {
+    const PyLimited& l = policy.cast<const PyLimited&>();
+    if (l.builtin() != nullptr) return std::nullopt;
+    return l.callable();
+  }
+  if (physical_of(policy) || py::isinstance<PyActuated>(policy)) return std::nullopt;
+  if (PyCallable_Check(policy.ptr()) == 0) return std::nullopt;
+  return PyPolicyFunction{PyHandle(policy.ptr()), std::nullopt};
+}
 
 PyActuated::PyActuated(py::object vehicle, TransformedAny law, ActuatorLimits limits,
                        OnLimit on_limit)
@@ -99,7 +125,10 @@ std::optional<AnyPolicy<V>> builtin_policy(const py::handle& obj) {
   if (auto p = physical_of(obj)) {
     return std::visit([](const auto& q) { return AnyPolicy<V>(Var(q)); }, *p);
   }
-  if (py::isinstance<LimitedAny>(obj)) return AnyPolicy<V>(Var(obj.cast<LimitedAny>()));
+  if (py::isinstance<PyLimited>(obj)) {
+    if (const LimitedAny* l = obj.cast<const PyLimited&>().builtin()) return AnyPolicy<V>(Var(*l));
+    return std::nullopt;  // a callable behind limits: callable_policy_of()
+  }
   if (py::isinstance<PyActuated>(obj)) {
     const PyActuated& a = obj.cast<const PyActuated&>();
     if (const auto* q = std::get_if<ExactInversion<V, TransformedAny>>(&a.variant()))
@@ -238,19 +267,33 @@ void bind_control(py::module_& m) {
                ", moment_max=" + fmt(l.moment_max) + ")";
       });
 
-  auto limited = py::class_<LimitedAny>(
+  py::class_<PyLimited>(
       m, "Limited",
-      "A FixedInputs, PdAttitude or LqrPolicy with its gimbal angle and moment clamped to "
-      "ActuatorLimits; reports the saturated samples.");
-  limited
-      .def(py::init([](const py::object& policy, const ActuatorLimits& limits) {
-             return LimitedAny(physical_or_throw(policy), limits);
-           }),
-           py::arg("policy"), py::arg("limits"))
-      .def_property_readonly("policy",
-                             [](const LimitedAny& l) { return to_python(l.policy().variant()); })
-      .def_property_readonly("limits", &LimitedAny::limits);
-  callable_policy(limited);
+      "A policy with its gimbal angle clamped to +-limits.delta_max [rad] and its moment to "
+      "+-limits.moment_max [N m] (C++ Limited<P>); reports the saturated samples. The policy is a "
+      "FixedInputs, PdAttitude or LqrPolicy (run in C++, the GIL released, the automatic-"
+      "differentiation Jacobian) or any Python callable policy(t, x) -> (delta, M) (clamped "
+      "after each call; CVODE's difference-quotient Jacobian).")
+      .def(py::init<py::object, ActuatorLimits>(), py::arg("policy"), py::arg("limits"))
+      .def_property_readonly("policy", &PyLimited::policy, "the wrapped policy, as given")
+      .def_property_readonly("limits", &PyLimited::limits)
+      .def(
+          "__call__",
+          [](const PyLimited& l, double t, const Vec<"x">& x) -> Inputs<double> {
+            if (const LimitedAny* b = l.builtin()) return (*b)(t, x.value);
+            return l.callable()(t, x.value);
+          },
+          py::arg("t"), py::arg("x"),
+          "The clamped inputs (delta [rad], M [N m]) at time t [s], state x.")
+      .def(
+          "report",
+          [](const PyLimited& l, double t, const Vec<"x">& x) {
+            if (const LimitedAny* b = l.builtin()) return sample_policy(*b, t, x.value);
+            return CallablePolicy<PyPolicyFunction>(l.callable()).report(t, x.value);
+          },
+          py::arg("t"), py::arg("x"), "The PolicySample at (t, x): requested, command, saturated.")
+      .def_property_readonly("extra_names",
+                             [](const PyLimited&) { return std::vector<std::string>{}; });
 
   py::enum_<OnLimit>(m, "OnLimit",
                      "What an ExactInversion policy does when a command cannot be met.")
@@ -360,57 +403,6 @@ void bind_control(py::module_& m) {
       });
   // Former name (deprecated, kept one minor version): slosh.Actuated is slosh.ExactInversion.
   m.attr("Actuated") = exact_inversion;
-
-  // --- State space ----------------------------------------------------------------------------
-  py::class_<StateSpace>(m, "StateSpace",
-                         "dx/dt = A dx + B du, dy = C dx + D du in deviations from (x0, u0), "
-                         "with named signals (state_names, input_names, output_names; units in "
-                         "*_units).")
-      .def_readonly("A", &StateSpace::A)
-      .def_readonly("B", &StateSpace::B)
-      .def_readonly("C", &StateSpace::C)
-      .def_readonly("D", &StateSpace::D)
-      .def_readonly("kind", &StateSpace::kind)
-      .def_readonly("x0", &StateSpace::x0)
-      .def_readonly("u0", &StateSpace::u0)
-      .def_readonly("t0", &StateSpace::t0)
-      .def_property_readonly("state_names",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.states) v.push_back(g.name);
-                               return v;
-                             })
-      .def_property_readonly("state_units",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.states) v.push_back(g.unit);
-                               return v;
-                             })
-      .def_property_readonly("input_names",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.inputs) v.push_back(g.name);
-                               return v;
-                             })
-      .def_property_readonly("input_units",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.inputs) v.push_back(g.unit);
-                               return v;
-                             })
-      .def_property_readonly("output_names",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.outputs) v.push_back(g.name);
-                               return v;
-                             })
-      .def_property_readonly("output_units",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.outputs) v.push_back(g.unit);
-                               return v;
-                             })
-      .def("validate", &StateSpace::validate);
 }
 
 }  // namespace slosh::python

@@ -6,7 +6,10 @@
 // unit, so that the heavy code compiles once and in parallel.
 #pragma once
 
+#include <atomic>
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -93,10 +96,26 @@ class ReleasedInterval {
 /// A Python callable `policy(t, x) -> (delta, M)` as a double-only slosh policy (the
 /// CallablePolicy path: CVODE's difference-quotient Jacobian). Each call takes the GIL, passes
 /// t [s] and a copy of x (a 1-D float64 array) and reads two floats (a 2-sequence, or an
-/// slosh.Inputs); a Python exception propagates as pybind11::error_already_set.
+/// slosh.Inputs); a Python exception propagates as pybind11::error_already_set. With `limits`
+/// (slosh.Limited around a callable) the result is clamped to them, as Limited<P> clamps, and
+/// the reporting form says what was requested and whether a limit acted. One type for both, so
+/// that the callable closed loop is compiled once per vehicle kind (core_callable.cpp); whether
+/// limits were reported is the trajectory's runtime field (simulate_callable sets it).
 struct PyPolicyFunction {
   PyHandle fn;
+  std::optional<ActuatorLimits> limits;
   Inputs<double> operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// The ReportingCallable form: fills report.requested and report.saturated.
+  Inputs<double> operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                            PolicySample& report) const;
+};
+
+/// Thrown from a built-in policy's evaluation when Ctrl-C (SIGINT) arrived during a run from
+/// the main thread (SigintScope, python_policy.cpp): the integration ends as an
+/// IntegrationFailure with this as its cause, which the binding raises as KeyboardInterrupt
+/// with the partial trajectory.
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("interrupted by SIGINT (Ctrl-C)") {}
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -157,14 +176,20 @@ class AnyPolicy {
                                ExactInversion<V, TransformedAny>>;
   explicit AnyPolicy(Variant p) : p_(std::move(p)) {}
 
+  /// Makes every evaluation throw Interrupted once `*stop` is true (null: never). The flag
+  /// must outlive the runs of this policy (simulate_builtin: the run's SigintScope).
+  void set_stop(const std::atomic<bool>* stop) { stop_ = stop; }
+
   template <class D>
   Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    check_stop();
     return std::visit([&](const auto& q) -> Inputs<typename D::Scalar> { return q(t, x); }, p_);
   }
   template <class D>
   Inputs<typename D::Scalar> operator()(
       double t, const Eigen::MatrixBase<D>& x,
       const VehicleTerms<typename D::Scalar, V::kCoordinates>& terms) const {
+    check_stop();
     return std::visit(
         [&](const auto& q) -> Inputs<typename D::Scalar> {
           if constexpr (std::is_same_v<std::decay_t<decltype(q)>,
@@ -184,7 +209,13 @@ class AnyPolicy {
   }
 
  private:
+  // One relaxed load per evaluation (the right-hand side costs microseconds): Ctrl-C stops a
+  // run within one step, however long its output intervals are.
+  void check_stop() const {
+    if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) throw Interrupted();
+  }
   Variant p_;
+  const std::atomic<bool>* stop_ = nullptr;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -193,9 +224,11 @@ class AnyPolicy {
 // ---------------------------------------------------------------------------------------------
 
 /// simulate() under a built-in policy, with the GIL released; `released` receives when it was.
+/// The run ends (IntegrationFailure caused by Interrupted) once `*stop` is true; null: never.
 template <class V>
 Trajectory simulate_builtin(const V& vehicle, const AnyPolicy<V>& policy, const Eigen::VectorXd& x0,
-                            const SimulationOptions& options, Interval& released);
+                            const SimulationOptions& options, Interval& released,
+                            const std::atomic<bool>* stop);
 /// (start, end) of `repeats` runs of the same simulate() in C++, on the steady clock [s] (the
 /// benchmark's reference, and the GIL test's timestamps).
 template <class V>
@@ -203,7 +236,9 @@ std::vector<std::pair<double, double>> time_builtin(const V& vehicle, const AnyP
                                                     const Eigen::VectorXd& x0,
                                                     const SimulationOptions& options, int repeats,
                                                     bool release_gil);
-/// simulate() under a Python callable: the GIL is released and re-acquired at every call.
+/// simulate() under a Python callable: the GIL is released and re-acquired at every call (and
+/// Ctrl-C is Python's: a KeyboardInterrupt raised in the callable). The trajectory's
+/// limits_reported is whether the callable has limits (slosh.Limited around it).
 template <class V>
 Trajectory simulate_callable(const V& vehicle, const PyPolicyFunction& policy,
                              const Eigen::VectorXd& x0, const SimulationOptions& options,

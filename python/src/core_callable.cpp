@@ -13,7 +13,11 @@ Trajectory simulate_callable(const V& vehicle, const PyPolicyFunction& f, const 
   const CallablePolicy<PyPolicyFunction> policy(f);
   const GilRelease release;  // taken back by every call of the policy
   const ReleasedInterval stamp(released);
-  return simulate(vehicle, policy, x0, options);
+  Trajectory tr = simulate(vehicle, policy, x0, options);
+  // One closed loop for both (PyPolicyFunction always reports): a bare callable's own clamping,
+  // if any, is not seen, so its saturated samples are "not reported", not "none".
+  tr.limits_reported = f.limits.has_value();
+  return tr;
 }
 
 template Trajectory simulate_callable<MassSpringV>(const MassSpringV&, const PyPolicyFunction&,

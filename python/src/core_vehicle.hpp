@@ -16,10 +16,13 @@ namespace slosh::python {
 
 template <class V>
 Trajectory simulate_builtin(const V& vehicle, const AnyPolicy<V>& policy, const Eigen::VectorXd& x0,
-                            const SimulationOptions& options, Interval& released) {
+                            const SimulationOptions& options, Interval& released,
+                            const std::atomic<bool>* stop) {
+  AnyPolicy<V> run_policy = policy;
+  run_policy.set_stop(stop);
   const GilRelease release;  // the built-in policies run without Python
   const ReleasedInterval stamp(released);
-  return simulate(vehicle, policy, x0, options);
+  return simulate(vehicle, run_policy, x0, options);
 }
 
 template <class V>
@@ -90,7 +93,8 @@ PdAttitude pd_tuned(const V& vehicle, const Eigen::VectorXd& x, double omega, do
 /// Explicit instantiations of the core for vehicle type V (in core_<kind>.cpp).
 #define SLOSH_PYTHON_CORE_INSTANCES(V)                                                             \
   template ::slosh::Trajectory slosh::python::simulate_builtin<V>(                                 \
-      const V&, const AnyPolicy<V>&, const Eigen::VectorXd&, const SimulationOptions&, Interval&); \
+      const V&, const AnyPolicy<V>&, const Eigen::VectorXd&, const SimulationOptions&, Interval&,  \
+      const std::atomic<bool>*);                                                                   \
   template std::vector<std::pair<double, double>> slosh::python::time_builtin<V>(                  \
       const V&, const AnyPolicy<V>&, const Eigen::VectorXd&, const SimulationOptions&, int, bool); \
   template ::slosh::LinearModel slosh::python::linearize_vehicle<V>(                               \

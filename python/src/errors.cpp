@@ -132,8 +132,50 @@ bool python_cause(const std::exception_ptr& cause, py::error_already_set** out,
   }
 }
 
+bool interrupted_cause(const std::exception_ptr& cause) {
+  if (!cause) return false;
+  try {
+    std::rethrow_exception(cause);
+  } catch (const Interrupted&) {
+    return true;
+  } catch (...) {
+    return false;
+  }
+}
+
+/// KeyboardInterrupt("slosh: <what>"), with .partial and .slosh_failure (None or a new
+/// reference that it steals); raised, or a Python error already set.
+void raise_interrupt(const Trajectory& partial, const std::string& what, PyObject* failure) {
+  PyObject* k = instance(PyExc_KeyboardInterrupt, ("slosh: " + what).c_str());
+  if (k == nullptr) {
+    Py_XDECREF(failure);
+    return;
+  }
+  try {
+    py::handle h(k);
+    h.attr("partial") = py::cast(PyTrajectory(partial));
+    h.attr("slosh_failure") = failure != nullptr ? py::handle(failure) : py::none();
+  } catch (py::error_already_set&) {
+    Py_XDECREF(failure);
+    Py_DECREF(k);
+    throw;
+  }
+  Py_XDECREF(failure);
+  raise(k);
+}
+
 /// Raises the Python exception for an IntegrationError (IntegrationFailure when `partial`).
 void raise_integration(const IntegrationError& e, const Trajectory* partial) {
+  if (partial != nullptr && interrupted_cause(e.cause())) {
+    // Ctrl-C during a built-in policy's run (SigintScope): a KeyboardInterrupt, as Python's
+    // own, carrying what was integrated.
+    raise_interrupt(*partial,
+                    std::string("simulate() interrupted by Ctrl-C (SIGINT) at t = ") +
+                        slosh::detail::format_value(e.time()) +
+                        " s; the trajectory up to there is .partial",
+                    integration_instance(e, partial));
+    return;
+  }
   PyObject* failure = integration_instance(e, partial);
   if (failure == nullptr) return;
   std::exception_ptr holder;
@@ -144,6 +186,10 @@ void raise_integration(const IntegrationError& e, const Trajectory* partial) {
     if (value) {
       try {
         value.attr("slosh_failure") = py::handle(failure);
+        // Ctrl-C seen by a Python policy: the trajectory as .partial, as for a built-in one.
+        if (PyErr_GivenExceptionMatches(value.ptr(), PyExc_KeyboardInterrupt) != 0 &&
+            partial != nullptr)
+          value.attr("partial") = py::cast(PyTrajectory(*partial));
         if (py::hasattr(value, "add_note")) {
           value.attr("add_note")(std::string("slosh: raised inside the integration, which "
                                              "stopped: ") +
@@ -171,6 +217,11 @@ void raise_integration(const IntegrationError& e, const Trajectory* partial) {
 }  // namespace
 
 py::handle validation_error_type() { return py::handle(g_validation); }
+
+void raise_keyboard_interrupt(const Trajectory& partial, const std::string& where) {
+  raise_interrupt(partial, where, nullptr);
+  throw py::error_already_set();
+}
 
 void bind_errors(py::module_& m) {
   g_error = new_class(m, "Error", "Base class of the exceptions raised by slosh.",

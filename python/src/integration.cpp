@@ -51,12 +51,17 @@ py::object run(const V& vehicle, const py::handle& policy, const Eigen::VectorXd
                const SimulationOptions& options) {
   Interval released{-1.0, -1.0};
   if (auto p = builtin_policy<V>(policy)) {
-    Trajectory tr = simulate_builtin(vehicle, *p, x0, options, released);
+    const SigintScope sigint;  // Ctrl-C ends the run (KeyboardInterrupt with .partial)
+    Trajectory tr = simulate_builtin(vehicle, *p, x0, options, released, sigint.stop());
+    if (sigint.interrupted()) {  // after the policy's last evaluation: the run is complete
+      raise_keyboard_interrupt(tr,
+                               "Ctrl-C (SIGINT) at the end of simulate(); the whole trajectory "
+                               "is .partial");
+    }
     return py::cast(PyTrajectory(std::move(tr), released));
   }
-  if (PyCallable_Check(policy.ptr()) != 0) {
-    const PyPolicyFunction f{PyHandle(policy.ptr())};
-    Trajectory tr = simulate_callable(vehicle, f, x0, options, released);
+  if (auto f = callable_policy_of(policy)) {
+    Trajectory tr = simulate_callable(vehicle, *f, x0, options, released);
     return py::cast(PyTrajectory(std::move(tr), released));
   }
   throw py::type_error(

@@ -14,6 +14,7 @@ PYBIND11_MODULE(_slosh, m) {
   sp::bind_models(m);
   sp::bind_integration(m);
   sp::bind_control(m);
+  sp::bind_analysis(m);
   sp::bind_vehicles(m);
   sp::bind_tanks(m);
   sp::bind_reference(m);

@@ -3,6 +3,8 @@
 // library's double-only policy path, core_callable.cpp) and event functions g(t, x); the GIL
 // handling of the core. The integration runs with the GIL released; every call into Python
 // takes it back for the duration of the call.
+#include <signal.h>
+
 #include <chrono>
 #include <cstring>
 #include <string>
@@ -70,9 +72,72 @@ Inputs<double> to_inputs(const py::handle& r, const char* who) {
 
 Inputs<double> PyPolicyFunction::operator()(double t,
                                             const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  py::gil_scoped_acquire gil;
-  const py::object result = py::handle(fn.get())(t, array_of(x));
-  return to_inputs(result, "the policy");
+  Inputs<double> u;
+  {
+    py::gil_scoped_acquire gil;
+    const py::object result = py::handle(fn.get())(t, array_of(x));
+    u = to_inputs(result, "the policy");
+  }
+  if (limits) {  // Limited<P>'s clamp (a NaN passes through, and the run then fails on it)
+    u.delta = clamp_symmetric<double>(u.delta, limits->delta_max);
+    u.M = clamp_symmetric<double>(u.M, limits->moment_max);
+  }
+  return u;
+}
+
+Inputs<double> PyPolicyFunction::operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                            PolicySample& report) const {
+  if (!limits) return (*this)(t, x);  // requested = command (CallablePolicy's default)
+  const PyPolicyFunction bare{fn, std::nullopt};
+  report.requested = bare(t, x);
+  const Inputs<double> u{clamp_symmetric<double>(report.requested.delta, limits->delta_max),
+                         clamp_symmetric<double>(report.requested.M, limits->moment_max)};
+  report.saturated = u.delta != report.requested.delta || u.M != report.requested.M;
+  return u;
+}
+
+// --- Ctrl-C during a run without the GIL ------------------------------------------------------
+
+namespace {
+
+std::atomic<bool>* g_sigint_flag = nullptr;  // the SigintScope in force (main thread only)
+
+extern "C" void slosh_sigint_handler(int) {
+  if (std::atomic<bool>* f = g_sigint_flag) f->store(true, std::memory_order_relaxed);
+}
+
+/// True in the main thread of the main interpreter while SIGINT is Python's default handler
+/// (a program that installed its own, or ignores SIGINT, keeps it: nothing is swapped then).
+bool python_default_sigint() {
+  const py::module_ threading = py::module_::import("threading");
+  if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return false;
+  const py::module_ signal_module = py::module_::import("signal");
+  return signal_module.attr("getsignal")(SIGINT).is(signal_module.attr("default_int_handler"));
+}
+
+}  // namespace
+
+SigintScope::SigintScope() {
+  if (!python_default_sigint()) return;
+  struct sigaction ours {};
+  ours.sa_handler = slosh_sigint_handler;
+  sigemptyset(&ours.sa_mask);
+  auto* previous = new struct sigaction;
+  g_sigint_flag = &flag_;
+  if (::sigaction(SIGINT, &ours, previous) != 0) {
+    g_sigint_flag = nullptr;
+    delete previous;
+    return;
+  }
+  previous_ = previous;
+}
+
+SigintScope::~SigintScope() {
+  if (previous_ == nullptr) return;
+  auto* previous = static_cast<struct sigaction*>(previous_);
+  ::sigaction(SIGINT, previous, nullptr);  // Python's handler again
+  g_sigint_flag = nullptr;
+  delete previous;
 }
 
 EventFunction make_event(const py::object& fn) {

@@ -49,8 +49,29 @@ template <int N, class V, class Law>
 Trajectory commanded(const V& v, const Law& law, const Eigen::VectorXd& x0,
                      const SimulationOptions& options) {
   const auto fixed = fixed_vehicle<N>(v);
-  const GilRelease release;
-  return simulate_commanded_acceleration(fixed, law, x0, options);
+  // Ctrl-C: these closed loops are the C++ programs' (precompiled, no stop check in the law), so
+  // an event function carries the check: CVODE evaluates it after every step. It never fires
+  // (its value stays 1), so the run is the same; its column is dropped from the root events.
+  const SigintScope sigint;
+  SimulationOptions o = options;
+  const std::size_t user_events = o.events.size();
+  if (const std::atomic<bool>* stop = sigint.stop()) {
+    o.events.push_back([stop](double, const Eigen::Ref<const Eigen::VectorXd>&) -> double {
+      if (stop->load(std::memory_order_relaxed)) throw Interrupted();
+      return 1.0;
+    });
+  }
+  Trajectory tr;
+  {
+    const GilRelease release;
+    tr = simulate_commanded_acceleration(fixed, law, x0, o);
+  }
+  for (RootEvent& e : tr.root_events) e.directions.resize(user_events);
+  if (sigint.interrupted())
+    raise_keyboard_interrupt(tr,
+                             "Ctrl-C (SIGINT) at the end of simulate_commanded_acceleration()"
+                             "; the whole trajectory is .partial");
+  return tr;
 }
 
 [[noreturn]] void unsupported_commanded(const std::string& what) {

@@ -26,8 +26,7 @@ template <class V>
 StateSpace state_space(const V& v, const py::handle& policy, const Eigen::VectorXd& x0, double t0,
                        bool closed) {
   if (auto p = builtin_policy<V>(policy)) return with_policy(v, *p, x0, t0, closed);
-  if (PyCallable_Check(policy.ptr()) != 0)
-    return with_policy(v, PyPolicyFunction{PyHandle(policy.ptr())}, x0, t0, closed);
+  if (auto f = callable_policy_of(policy)) return with_policy(v, *f, x0, t0, closed);
   throw py::type_error("policy must be a slosh policy or a Python callable policy(t, x)");
 }
 

@@ -61,7 +61,7 @@ def test_bad_state_and_options(pendulum):
     with pytest.raises(TypeError):
         slosh.simulate(v, 42, x0, 1.0)  # neither a slosh policy nor callable
     with pytest.raises(TypeError):
-        slosh.Limited(lambda t, x: (0.0, 0.0), slosh.ActuatorLimits())
+        slosh.Limited("pd", slosh.ActuatorLimits())  # neither a slosh policy nor callable
 
 
 def test_non_finite_derivative_is_a_numerical_error(pendulum):

@@ -1,0 +1,180 @@
+# SPDX-License-Identifier: MIT
+"""Loop analysis, state-space models and their export, the trajectory CSV writer, from Python
+(issue #29): against closed forms and numpy computed here, and against the C++ structures."""
+
+import importlib.util
+import json
+import math
+
+import numpy as np
+import pytest
+
+import slosh
+from conftest import pendulum_lqr_design
+
+
+def third_order_loop(k):
+    """L(s) = k / (s + 1)^3 as a StateSpace (a chain of three first-order lags)."""
+    A = [[-1.0, 0.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, -1.0]]
+    return slosh.StateSpace(A, [[k], [0.0], [0.0]], [[0.0, 0.0, 1.0]], [[0.0]])
+
+
+def test_margins_of_k_over_s_plus_1_cubed_equal_the_closed_forms():
+    # Independent derivation: arg L = -3 atan(w) = -180 deg at w = sqrt(3), where |L| = k / 8,
+    # so GM = 8 / k; |L| = 1 at 1 + w^2 = k^(2/3), PM = 180 - 3 atan(w), delay margin PM / w.
+    k = 2.0
+    m = slosh.loop_margins(third_order_loop(k))
+    assert m.closed_loop_stable and m.classical_defined and m.undefined_reason == ""
+    assert m.gain_margin == pytest.approx(8.0 / k, rel=1e-9)
+    assert m.gain_margin_db == pytest.approx(20 * math.log10(8.0 / k), rel=1e-9)
+    assert m.gain_margin_omega == pytest.approx(math.sqrt(3.0), rel=1e-9)
+    wc = math.sqrt(k ** (2.0 / 3.0) - 1.0)
+    pm = 180.0 - 3.0 * math.degrees(math.atan(wc))
+    assert m.phase_margin_omega == pytest.approx(wc, rel=1e-9)
+    assert m.phase_margin_deg == pytest.approx(pm, rel=1e-9)
+    assert m.delay_margin == pytest.approx(math.radians(pm) / wc, rel=1e-9)
+    assert [c.omega for c in m.phase_crossovers] == pytest.approx([math.sqrt(3.0)], rel=1e-9)
+    # the disk margin against numpy on the same grid: alpha = 2 / max |(1 - L) / (1 + L)|
+    w = slosh.log_frequency_grid(1e-3, 1e3, 1201)
+    L = k / (1j * w + 1.0) ** 3
+    assert m.disk_alpha == pytest.approx(2.0 / np.max(np.abs((1 - L) / (1 + L))), rel=1e-3)
+    # unstable closed loop: k beyond the gain margin, the margins undefined (NaN), and said why
+    u = slosh.loop_margins(third_order_loop(9.0))
+    assert not u.closed_loop_stable and not u.classical_defined
+    assert math.isnan(u.gain_margin) and "unstable" in u.undefined_reason
+
+
+def test_frequency_response_equals_the_direct_evaluation():
+    v = slosh.make_vehicle(slosh.presets.pendulum_table_4_1().parameters)
+    x = np.zeros(6)
+    x[0] = 10000.0
+    ss = slosh.open_loop_state_space(v, x, slosh.Inputs())
+    w = np.array([0.0, 0.05, 0.3, 2.0])
+    A, B, C, D = ss.A, ss.B, ss.C, ss.D
+    G = slosh.frequency_response(ss, w[1:])
+    assert G.shape == (3, C.shape[0], B.shape[1]) and G.dtype == np.complex128
+    for k, wk in enumerate(w[1:]):
+        direct = C @ np.linalg.solve(1j * wk * np.eye(A.shape[0]) - A, B) + D
+        np.testing.assert_allclose(G[k], direct, rtol=1e-9, atol=1e-12)
+    with pytest.raises(slosh.ValidationError):
+        slosh.frequency_response(ss, [1.0, 0.5])  # not increasing
+    g = slosh.log_frequency_grid(0.01, 100.0, 5)
+    np.testing.assert_allclose(g, [0.01, 0.1, 1.0, 10.0, 100.0], rtol=1e-12)
+
+
+def test_loop_of_the_pendulum_lqr_and_its_labelled_poles(pendulum):
+    v, _ = pendulum
+    x = np.zeros(6)
+    x[0] = 10000.0
+    lqr = slosh.LqrPolicy(pendulum_lqr_design(v))
+    brk = slosh.loop_at_actuator_state_space(v, lqr, x)
+    L = slosh.loop_transfer(brk, slosh.InputChannel.DELTA)
+    assert (L.state_count(), L.input_count(), L.output_count()) == (6, 1, 1)
+    m = slosh.loop_margins(L, slosh.MarginOptions(time_scale=660.0))
+    assert m.closed_loop_stable and m.disk_defined and 0.0 < m.disk_alpha < 2.0
+    # an LQR loop has at least 60 deg of phase margin at its crossovers (return difference >= 1)
+    assert all(abs(c.margin) >= 60.0 - 1e-6 for c in m.gain_crossovers)
+    cl = slosh.closed_loop_state_space(v, lqr, x)
+    poles = slosh.label_poles(cl, L)
+    got = np.sort_complex(np.array([p.value for p in poles]))
+    np.testing.assert_allclose(got, np.sort_complex(np.linalg.eigvals(cl.A)), rtol=1e-9,
+                               atol=1e-12)
+    assert [p.frequency for p in poles] == sorted(p.frequency for p in poles)
+    modes = {p.mode for p in poles}
+    assert "slosh 1" in modes and "rigid" in modes
+    for p in poles:
+        expected = -p.value.real / abs(p.value) if p.value != 0 else 0.0  # 0 for lambda = 0
+        assert p.damping == pytest.approx(expected, rel=1e-12)
+        assert math.isnan(p.loop_gain) == (not p.mode.startswith("slosh"))
+
+
+def test_state_space_from_matrices_names_units_and_errors():
+    ss = slosh.StateSpace([[0, 1], [-4, -0.4]], [[0], [1]], states=["theta", "theta_dot"],
+                          inputs=[("tau", "N m")], kind="oscillator")
+    assert ss.state_units == ["rad", "rad/s"] and ss.input_units == ["N m"]
+    assert ss.output_names == ss.state_names and np.array_equal(ss.C, np.eye(2))
+    assert ss.D.shape == (2, 1) and not ss.D.any() and ss.kind == "oscillator"
+    with pytest.raises(slosh.ValidationError, match=r"StateSpace\.B is 2 x 1, must be 2 x 2"):
+        slosh.StateSpace(np.eye(2), [[0], [1]], inputs=["a", "b"])
+    with pytest.raises(slosh.ValidationError, match=r"StateSpace\.A\(0, 1\)"):
+        slosh.StateSpace([[0, math.nan], [0, 0]], [[0], [1]])
+    with pytest.raises(slosh.ValidationError, match="^A = "):
+        slosh.StateSpace([[0, 1j], [0, 0]], [[0], [1]])
+
+
+def test_state_space_export_round_trips(tmp_path):
+    ss = slosh.StateSpace([[0, 1], [-4, -0.4]], [[0], [1]], [[1, 0]], [[0.5]],
+                          states=["theta", "theta_dot"], inputs=["delta"], outputs=["theta"])
+    j = json.loads(slosh.to_json(ss))
+    np.testing.assert_array_equal(np.array(j["A"]), ss.A)
+    assert "theta_dot" in json.dumps(j)
+    assert slosh.to_csv(ss, "A").splitlines()[0].count(",") == 2
+    with pytest.raises(slosh.ValidationError, match="which = 'E'"):
+        slosh.to_csv(ss, "E")
+    assert "A = [" in slosh.to_matlab(ss)
+    slosh.write_state_space(ss, tmp_path / "osc")
+    spec = importlib.util.spec_from_file_location("osc", tmp_path / "osc.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    for name in "ABCD":
+        np.testing.assert_array_equal(np.asarray(getattr(mod, name), dtype=float),
+                                      getattr(ss, name))
+        assert (tmp_path / f"osc_{name}.csv").exists()
+    assert (tmp_path / "osc.m").exists() and (tmp_path / "osc.json").exists()
+    with pytest.raises(slosh.ValidationError, match="must be a MATLAB/Octave and Python name"):
+        slosh.write_state_space(ss, tmp_path / "osc.v2")
+
+
+def test_write_csv_writes_the_table_and_its_metadata(tmp_path, pendulum):
+    v, x0 = pendulum
+    lim = slosh.Limited(slosh.LqrPolicy(pendulum_lqr_design(v)), slosh.ActuatorLimits(1e-3, 10.0))
+    tr = slosh.simulate(v, lim, x0, 20.0, dt=0.5, rtol=1e-9)
+    path = tmp_path / "run.csv"
+    slosh.write_csv(str(path), tr, slosh.CsvMetadata(model="Table 4.1", rtol=1e-9))
+    header = path.read_text().splitlines()[0].split(",")
+    assert header == tr.columns
+    data = np.loadtxt(path, delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(data, tr.table())  # 17 significant digits: lossless
+    meta = json.loads((tmp_path / "run.csv.meta.json").read_text())
+    assert meta["library"] == "slosh " + slosh.__version__
+    assert meta["model"] == "Table 4.1" and meta["samples"] == len(tr) and meta["rtol"] == 1e-9
+    assert meta["steps"] == tr.stats.steps and meta["columns"] == tr.columns
+    assert meta["atol"] is None  # NaN: not given
+    with pytest.raises(RuntimeError, match="no_such_dir"):
+        slosh.write_csv(str(tmp_path / "no_such_dir" / "x.csv"), tr)
+
+
+def test_limited_takes_a_python_callable(pendulum):
+    # The same law built in and as a Python callable, behind the same limits: the same flight
+    # (difference-quotient Jacobian against AD: to the integrator's tolerance), the same
+    # saturated samples, and the clamp reported.
+    v, x0 = pendulum
+    lqr = slosh.LqrPolicy(pendulum_lqr_design(v))
+    limits = slosh.ActuatorLimits(0.2 * slosh.DEG, 50.0)
+    law = lambda t, x: tuple(lqr(t, x))  # noqa: E731
+    py = slosh.Limited(law, limits)
+    assert py.policy is law and py.limits.delta_max == limits.delta_max
+    built_in = slosh.simulate(v, slosh.Limited(lqr, limits), x0, 60.0, dt=0.5, rtol=1e-10)
+    from_py = slosh.simulate(v, py, x0, 60.0, dt=0.5, rtol=1e-10)
+    assert from_py.limits_reported and built_in.limits_reported
+    assert from_py.stats.jacobian != built_in.stats.jacobian
+    assert from_py.saturated.any()
+    np.testing.assert_array_equal(from_py.saturated, built_in.saturated)
+    np.testing.assert_allclose(from_py.x, built_in.x, rtol=0, atol=1e-6 * np.abs(x0).max())
+    assert np.abs(from_py.inputs[:, 0]).max() <= limits.delta_max
+    s = py.report(0.0, x0)
+    assert s.saturated == (abs(s.requested.delta) > limits.delta_max)
+    assert py(0.0, x0).delta == pytest.approx(max(-limits.delta_max,
+                                                  min(limits.delta_max, s.requested.delta)))
+    # a bare callable's own clamping is not seen: its limits are "not reported"
+    assert not slosh.simulate(v, law, x0, 1.0, dt=0.5).limits_reported
+    # the state-space models take it too (central differences of the clamped law)
+    x = np.zeros(6)
+    x[0] = 10000.0
+    wide = slosh.Limited(law, slosh.ActuatorLimits(10 * slosh.DEG, 1e4))
+    np.testing.assert_allclose(slosh.closed_loop_state_space(v, wide, x).A,
+                               slosh.closed_loop_state_space(v, lqr, x).A, rtol=1e-6, atol=1e-9)
+    with pytest.raises(TypeError, match="already limited"):
+        slosh.Limited(py, limits)
+    with pytest.raises(TypeError, match="Python callable"):
+        slosh.Limited(42, limits)
