@@ -327,7 +327,71 @@ def _repr(self):
     )
 
 
+def _to_dataframe(self):
+    """The trajectory as a pandas DataFrame: one column per name of ``columns`` (SI units; the
+    flags as bool), indexed by nothing but the row number (``t`` is a column). Needs pandas
+    (``pip install pandas``, Debian: ``apt-get install python3-pandas``); raises ImportError
+    saying so otherwise."""
+    try:
+        import pandas
+    except ImportError as e:
+        raise ImportError(
+            "Trajectory.to_dataframe() needs pandas, which this interpreter cannot import "
+            f"({e}): pip install pandas (Debian: apt-get install python3-pandas), or use "
+            "tr.to_dict() / tr.table()"
+        ) from e
+    return pandas.DataFrame(self.to_dict(), columns=self.columns)
+
+
+#: Units of the trajectory columns for plot labels (state names by their prefix).
+_UNITS = {"t": "s", "v_x": "m/s", "v_z": "m/s", "theta": "rad", "theta_dot": "rad/s",
+          "delta": "rad", "delta_cmd": "rad", "M": "N m", "M_cmd": "N m", "V": ""}
+
+
+def _unit(name):
+    if name in _UNITS:
+        return _UNITS[name]
+    rate = name.endswith("_dot")
+    base = name[:-4] if rate else name
+    if base.startswith("s_"):
+        return "m/s" if rate else "m"
+    if base.startswith("psi_"):
+        return "rad/s" if rate else "rad"
+    return ""
+
+
+def _plot(self, *names, ax=None, degrees=False, **kwargs):
+    """Plots the columns ``names`` (default: theta) against t with matplotlib, on ``ax`` (a new
+    figure's axes by default); ``degrees=True`` shows angles (rad columns) in degrees. Extra
+    keywords go to ``ax.plot``. Returns the axes. Raises ValidationError for a name that is no
+    column (``columns`` lists them)."""
+    import math
+
+    import matplotlib.pyplot as plt
+
+    names = names or ("theta",)
+    if ax is None:
+        _, ax = plt.subplots()
+    units = set()
+    for name in names:
+        y = self.column(name)
+        unit = _unit(name)
+        if degrees and unit.startswith("rad"):
+            y = y * (180.0 / math.pi)
+            unit = "deg" + unit[3:]
+        units.add(unit)
+        ax.plot(self.t, y, label=f"{name} [{unit}]" if unit else name, **kwargs)
+    ax.set_xlabel("t [s]")
+    if len(units) == 1 and next(iter(units)):
+        ax.set_ylabel(next(iter(units)))
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return ax
+
+
 Trajectory.columns = property(_columns)
+Trajectory.to_dataframe = _to_dataframe
+Trajectory.plot = _plot
 Trajectory.column = _column
 Trajectory.table = _table
 Trajectory.to_dict = _to_dict

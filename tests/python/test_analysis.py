@@ -178,3 +178,46 @@ def test_limited_takes_a_python_callable(pendulum):
         slosh.Limited(py, limits)
     with pytest.raises(TypeError, match="Python callable"):
         slosh.Limited(42, limits)
+
+
+def test_trajectory_plots_itself_and_converts_to_a_dataframe(pendulum, tmp_path):
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    v, x0 = pendulum
+    tr = slosh.simulate(v, slosh.PdAttitude.tuned(v, x0, omega=0.5, zeta=0.7), x0, 10.0, dt=0.5)
+    ax = tr.plot("theta", "psi_1", degrees=True)
+    lines = ax.get_lines()
+    assert [ln.get_label() for ln in lines] == ["theta [deg]", "psi_1 [deg]"]
+    np.testing.assert_allclose(lines[0].get_ydata(), np.degrees(tr.column("theta")))
+    np.testing.assert_array_equal(lines[1].get_xdata(), tr.t)
+    assert ax.get_xlabel() == "t [s]" and ax.get_ylabel() == "deg"
+    ax.figure.savefig(tmp_path / "theta.png")
+    assert (tmp_path / "theta.png").stat().st_size > 1000
+    with pytest.raises(slosh.ValidationError, match="column = 'nope'"):
+        tr.plot("nope")
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="needs pandas"):
+            tr.to_dataframe()
+    else:
+        df = tr.to_dataframe()
+        assert list(df.columns) == tr.columns and len(df) == len(tr)
+        np.testing.assert_array_equal(df["theta"].to_numpy(), tr.column("theta"))
+
+
+def test_to_dataframe_hands_pandas_every_column(pendulum, monkeypatch):
+    # pandas is not a dependency: a stand-in module records what to_dataframe() gives it (the
+    # real pandas runs in the test above where it is installed).
+    import sys
+    import types
+
+    v, x0 = pendulum
+    tr = slosh.simulate(v, slosh.FixedInputs(), x0, 1.0, dt=0.5)
+    fake = types.ModuleType("pandas")
+    fake.DataFrame = lambda data, columns: ("frame", data, columns)
+    monkeypatch.setitem(sys.modules, "pandas", fake)
+    tag, data, columns = tr.to_dataframe()
+    assert tag == "frame" and columns == tr.columns and list(data) == tr.columns
+    for name in tr.columns:
+        np.testing.assert_array_equal(data[name], tr.column(name))
