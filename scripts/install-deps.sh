@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libsundials-dev libgtest-dev libbenchmark-dev
   gnuplot-nox libcli11-dev nlohmann-json3-dev
   ninja-build ccache
-  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib python3-venv
   libopenmpi-dev openmpi-bin
 )
 
