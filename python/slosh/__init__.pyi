@@ -13,6 +13,11 @@ from . import tanks as tanks
 
 DEG: float
 INPUT_COLUMNS: tuple
+MAX_GIMBAL_ANGLE: float
+version_major: int
+version_minor: int
+version_patch: int
+version_string: str
 
 __version__: str
 
@@ -35,6 +40,49 @@ class ActuatorLimits:
     @moment_max.setter
     def moment_max(self, value: float) -> None: ...
     def validate(self) -> None: ...
+
+class CareOptions:
+    """Tolerances and limits of care() and lqr()."""
+    def __init__(self) -> None: ...
+    @property
+    def max_refinement_steps(self) -> int:
+        """Newton-Kleinman steps after the Schur solution (0: none)"""
+    @max_refinement_steps.setter
+    def max_refinement_steps(self, value: int) -> None: ...
+    @property
+    def pbh_tolerance(self) -> float:
+        """relative PBH sigma_min below which a mode is uncontrollable/unobservable"""
+    @pbh_tolerance.setter
+    def pbh_tolerance(self, value: float) -> None: ...
+    @property
+    def psd_tolerance(self) -> float:
+        """Q accepted as positive semidefinite down to -psd_tolerance ||Q||_2"""
+    @psd_tolerance.setter
+    def psd_tolerance(self, value: float) -> None: ...
+    @property
+    def stability_margin(self) -> float:
+        """eigenvalues with Re >= -margin ||A||_F are PBH-tested"""
+    @stability_margin.setter
+    def stability_margin(self, value: float) -> None: ...
+    @property
+    def symmetry_tolerance(self) -> float:
+        """Q, R accepted as symmetric within this relative Frobenius distance"""
+    @symmetry_tolerance.setter
+    def symmetry_tolerance(self, value: float) -> None: ...
+
+class CareResult:
+    """Result of care()."""
+    @property
+    def S(self) -> numpy.ndarray:
+        """stabilizing solution (symmetric PSD)"""
+    @property
+    def refinement_steps(self) -> int: ...
+    @property
+    def relative_residual(self) -> float:
+        """residual relative to the size of the equation's terms"""
+    @property
+    def residual(self) -> float:
+        """||CARE residual||_F, units of Q"""
 
 class ControllabilityReport:
     """Kalman rank and scaled PBH test per mode of (A, B)."""
@@ -321,6 +369,21 @@ class FixedMass:
         """fixed fuel mass [kg], > 0 for mass-spring models, >= 0 for pendulum models"""
     @m0.setter
     def m0(self, value: float) -> None: ...
+
+class GramianInfo:
+    """A finite-horizon controllability Gramian."""
+    @property
+    def W(self) -> numpy.ndarray:
+        """W(T), symmetrized"""
+    @property
+    def condition_number(self) -> float: ...
+    @property
+    def horizon(self) -> float:
+        """T [s]"""
+    @property
+    def max_eigenvalue(self) -> float: ...
+    @property
+    def min_eigenvalue(self) -> float: ...
 
 class InputChannel:
     """Which input enters a linearization."""
@@ -899,6 +962,15 @@ class OutputTimes:
     @times.setter
     def times(self, value: List[float]) -> None: ...
 
+class PbhTest:
+    """Result of pbh_test()."""
+    @property
+    def left_vector(self) -> numpy.ndarray:
+        """its unit left singular vector"""
+    @property
+    def sigma_min(self) -> float:
+        """smallest singular value of [A - lambda I, B]"""
+
 class PdAttitude:
     """The TVC baseline: delta = clamp(-(kp (theta - theta_ref) + kd theta_dot), +-delta_max), M = 0; kp [rad/rad], kd [rad/(rad/s)]. PdAttitude.tuned(vehicle, x, omega, zeta) picks the gains for a rigid pitch loop of bandwidth omega [rad/s] and damping zeta."""
     def __call__(self, t: float, x: numpy.ndarray) -> Inputs:
@@ -1365,6 +1437,10 @@ class ValidationError(Error, ValueError):
 
 Actuated = ExactInversion  # former name
 
+def care(A: numpy.ndarray, B: numpy.ndarray, Q: numpy.ndarray, R: numpy.ndarray, options: CareOptions = ...) -> CareResult:
+    """The stabilizing solution S of A^T S + S A - S B R^-1 B^T S + Q = 0 (ordered Schur method and Newton-Kleinman refinement). ValidationError names a bad shape, a non-symmetric or indefinite weight, or the eigenvalue that makes (A, B) unstabilizable."""
+def care_residual(A: numpy.ndarray, B: numpy.ndarray, Q: numpy.ndarray, R: numpy.ndarray, S: numpy.ndarray) -> numpy.ndarray:
+    """A^T S + S A - S B R^-1 B^T S + Q for a given S."""
 @typing.overload
 def closed_loop_state_space(vehicle: MassSpringVehicle, policy: object, x0: numpy.ndarray, t0: float = ...) -> StateSpace: ...
 @typing.overload
@@ -1373,6 +1449,8 @@ def conservative_options(stop_time: float) -> SimulationOptions:
     """Options for a conservative run (no thrust, no damping) to stop_time [s]: Adams at rtol 1e-11, atol 1e-13; the spinning two-mass vehicle drifts 1.6e-11 (100 s) and 1.3e-10 (660 s) in energy instead of 6.6e-7 and 5.5e-6 at the defaults (C++ slosh::conservative_options)."""
 def controllability(A: numpy.ndarray, B: numpy.ndarray, state_scale: numpy.ndarray = ..., input_scale: numpy.ndarray = ...) -> ControllabilityReport:
     """Controllability diagnostics of (A, B), states and inputs scaled by the given characteristic magnitudes (empty: ones)."""
+def controllability_gramian(A: numpy.ndarray, B: numpy.ndarray, horizon: float) -> GramianInfo:
+    """W(T) = integral_0^T e^(A t) B B^T e^(A^T t) dt (Van Loan's block exponential), T [s]."""
 @typing.overload
 def design_lqr(vehicle: MassSpringVehicle, x_ref: numpy.ndarray, u_ref: Inputs, states: List[int], inputs: List[InputChannel], Q: numpy.ndarray, R: numpy.ndarray) -> LqrDesign: ...
 @typing.overload
@@ -1405,12 +1483,22 @@ def make_vehicle(parameters: PendulumParameters) -> PendulumVehicle: ...
 def open_loop_state_space(vehicle: MassSpringVehicle, x0: numpy.ndarray, u0: Inputs = ...) -> StateSpace: ...
 @typing.overload
 def open_loop_state_space(vehicle: PendulumVehicle, x0: numpy.ndarray, u0: Inputs = ...) -> StateSpace: ...
+def pbh_test(A: numpy.ndarray, B: numpy.ndarray, lambda_: complex) -> PbhTest:
+    """Popov-Belevitch-Hautus test of one eigenvalue: SVD of [A - lambda I, B]."""
 def simulate(vehicle, policy, x0, t_final=..., *, events=..., **options):
     """Simulates ``vehicle`` under ``policy`` from ``x0`` (at t = 0) to ``t_final`` [s]."""
 def simulate_commanded_acceleration(vehicle, law, x0, t_final=..., *, events=..., **options):
     """The thesis's ideal transformed-input plant flown by a Lyapunov law (MassSpringLyapunov or PendulumLyapunov): the plant follows (u1, u2) exactly and the delta, M that would realize them are reported (``infeasible`` where no real gimbal angle does). Options as simulate()."""
 def simulation_options(t_final=..., *, options=..., dt=..., count=..., output_times=..., every_step=..., atol_vector=..., slosh_bound=..., energy_balance=..., method=..., iteration=..., jacobian=..., linear_solver=..., **cvode):
     """The SimulationOptions of simulate()'s keyword arguments (see simulate())."""
+def solve_lyapunov(A: numpy.ndarray, C: numpy.ndarray) -> numpy.ndarray:
+    """X with A^T X + X A + C = 0 (Bartels-Stewart)."""
+def state_unit(name: str) -> str:
+    """The SI unit of a library state column ('theta' -> 'rad', 's_1' -> 'm'); '' if unknown."""
+def thesis_mass_spring_gains() -> MassSpringLyapunovGains:
+    """The printed gains of thesis Table 3.3 (MassSpringLyapunovGains)."""
+def thesis_pendulum_gains() -> PendulumLyapunovGains:
+    """The printed gains of thesis Table 4.2 (PendulumLyapunovGains)."""
 def tighter_tolerances(options: SimulationOptions, factor: float = ...) -> SimulationOptions:
     """The same options with rtol, atol and atol_vector divided by factor (> 1): the check run behind every verdict (docs/theory.md, section 12)."""
 def to_csv(ss: StateSpace, which: str) -> str:

@@ -14,7 +14,11 @@
 #include "common.hpp"
 #include "slosh/analysis/loop_analysis.hpp"
 #include "slosh/analysis/state_space_io.hpp"
+#include "slosh/control/controllability.hpp"
+#include "slosh/control/lyapunov_laws.hpp"
+#include "slosh/control/riccati.hpp"
 #include "slosh/integrators/csv_writer.hpp"
+#include "slosh/version.hpp"
 
 namespace slosh::python {
 
@@ -291,6 +295,80 @@ void bind_analysis(py::module_& m) {
       "The poles of a closed loop (closed_loop_state_space()), labelled from its state names, "
       "sorted by frequency; with L (a loop_transfer()) each slosh mode's loop gain says whether "
       "it is gain- or phase-stabilized.");
+
+  m.def("state_unit", &state_unit, py::arg("name"),
+        "The SI unit of a library state column ('theta' -> 'rad', 's_1' -> 'm'); '' if unknown.");
+
+  // --- Riccati, Lyapunov, PBH, Gramian (slosh/control/riccati.hpp, controllability.hpp) ------
+  py::class_<CareOptions>(m, "CareOptions", "Tolerances and limits of care() and lqr().")
+      .def(py::init<>())
+      .def_readwrite("symmetry_tolerance", &CareOptions::symmetry_tolerance,
+                     "Q, R accepted as symmetric within this relative Frobenius distance")
+      .def_readwrite("psd_tolerance", &CareOptions::psd_tolerance,
+                     "Q accepted as positive semidefinite down to -psd_tolerance ||Q||_2")
+      .def_readwrite("stability_margin", &CareOptions::stability_margin,
+                     "eigenvalues with Re >= -margin ||A||_F are PBH-tested")
+      .def_readwrite("pbh_tolerance", &CareOptions::pbh_tolerance,
+                     "relative PBH sigma_min below which a mode is uncontrollable/unobservable")
+      .def_readwrite("max_refinement_steps", &CareOptions::max_refinement_steps,
+                     "Newton-Kleinman steps after the Schur solution (0: none)");
+  py::class_<CareResult>(m, "CareResult", "Result of care().")
+      .def_readonly("S", &CareResult::S, "stabilizing solution (symmetric PSD)")
+      .def_readonly("residual", &CareResult::residual, "||CARE residual||_F, units of Q")
+      .def_readonly("relative_residual", &CareResult::relative_residual,
+                    "residual relative to the size of the equation's terms")
+      .def_readonly("refinement_steps", &CareResult::refinement_steps);
+  m.def(
+      "care",
+      [](const Mat<"A">& A, const Mat<"B">& B, const Mat<"Q">& Q, const Mat<"R">& R,
+         const CareOptions& options) { return care(A.value, B.value, Q.value, R.value, options); },
+      py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"), py::arg("options") = CareOptions{},
+      "The stabilizing solution S of A^T S + S A - S B R^-1 B^T S + Q = 0 (ordered Schur method "
+      "and Newton-Kleinman refinement). ValidationError names a bad shape, a non-symmetric or "
+      "indefinite weight, or the eigenvalue that makes (A, B) unstabilizable.");
+  m.def(
+      "care_residual",
+      [](const Mat<"A">& A, const Mat<"B">& B, const Mat<"Q">& Q, const Mat<"R">& R,
+         const Mat<"S">& S) { return care_residual(A.value, B.value, Q.value, R.value, S.value); },
+      py::arg("A"), py::arg("B"), py::arg("Q"), py::arg("R"), py::arg("S"),
+      "A^T S + S A - S B R^-1 B^T S + Q for a given S.");
+  m.def(
+      "solve_lyapunov",
+      [](const Mat<"A">& A, const Mat<"C">& C) { return solve_lyapunov(A.value, C.value); },
+      py::arg("A"), py::arg("C"), "X with A^T X + X A + C = 0 (Bartels-Stewart).");
+  py::class_<PbhTest>(m, "PbhTest", "Result of pbh_test().")
+      .def_readonly("sigma_min", &PbhTest::sigma_min,
+                    "smallest singular value of [A - lambda I, B]")
+      .def_readonly("left_vector", &PbhTest::left_vector, "its unit left singular vector");
+  m.def(
+      "pbh_test",
+      [](const Mat<"A">& A, const Mat<"B">& B, std::complex<double> lambda) {
+        return pbh_test(A.value, B.value, lambda);
+      },
+      py::arg("A"), py::arg("B"), py::arg("lambda_"),
+      "Popov-Belevitch-Hautus test of one eigenvalue: SVD of [A - lambda I, B].");
+  py::class_<GramianInfo>(m, "GramianInfo", "A finite-horizon controllability Gramian.")
+      .def_readonly("horizon", &GramianInfo::horizon, "T [s]")
+      .def_readonly("W", &GramianInfo::W, "W(T), symmetrized")
+      .def_readonly("min_eigenvalue", &GramianInfo::min_eigenvalue)
+      .def_readonly("max_eigenvalue", &GramianInfo::max_eigenvalue)
+      .def_readonly("condition_number", &GramianInfo::condition_number);
+  m.def(
+      "controllability_gramian",
+      [](const Mat<"A">& A, const Mat<"B">& B, double horizon) {
+        return controllability_gramian(A.value, B.value, horizon);
+      },
+      py::arg("A"), py::arg("B"), py::arg("horizon"),
+      "W(T) = integral_0^T e^(A t) B B^T e^(A^T t) dt (Van Loan's block exponential), T [s].");
+  m.def("thesis_mass_spring_gains", &thesis_mass_spring_gains,
+        "The printed gains of thesis Table 3.3 (MassSpringLyapunovGains).");
+  m.def("thesis_pendulum_gains", &thesis_pendulum_gains,
+        "The printed gains of thesis Table 4.2 (PendulumLyapunovGains).");
+  m.attr("version_major") = version_major;
+  m.attr("version_minor") = version_minor;
+  m.attr("version_patch") = version_patch;
+  m.attr("version_string") = std::string(version_string);
+  m.attr("MAX_GIMBAL_ANGLE") = kMaxGimbalAngle;  // [rad]: simulate() refuses a larger command
 
   // --- Export ---------------------------------------------------------------------------------
   m.def("to_json", &to_json, py::arg("ss"), "The model as JSON text (matrices, signals, units).");
