@@ -122,6 +122,10 @@ add_library(slosh_warnings INTERFACE)
 target_compile_options(slosh_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Werror)
 if(TARGET slosh_compiled)
   target_link_libraries(slosh_compiled PRIVATE slosh_warnings)
+  # Its numerics (CARE, loop analysis, the tank finite elements, the spatial linearization) run on
+  # small dense matrices and sparse FE systems: -O2 compiles its one unit in 94 s against 113 s
+  # at -O3 (GCC 12, 2-core VM) with the same results (no reassociation at either level).
+  target_compile_options(slosh_compiled PRIVATE "$<$<CONFIG:Release>:-O2>")
 endif()
 # GCC 12 reports false -Warray-bounds/-Wstringop-overflow positives inside inlined Eigen code
 # (GCC bugs 106247, 105593; Eigen issue 2506); keep every other warning fatal. Real

@@ -6,6 +6,12 @@
 #   * every reproduction program is run by the `reproduce` target (scripts/reproduce.sh) and
 #     writes its results and plots below SLOSH_RESULTS_DIR.
 
+# The example programs compile at -O2 in Release, as the tests (tests/CMakeLists.txt): each runs
+# in well under a second, their closed loops mostly come from slosh_instances (-O3), and -O2
+# compiles the heavy ones 14 % faster (depletion.cpp: 35.9 s against 41.7 s) with the same
+# output. The benchmarks stay at -O3.
+add_compile_options("$<$<CONFIG:Release>:-O2>")
+
 find_package(CLI11 CONFIG QUIET)
 if(NOT CLI11_FOUND)
   message(FATAL_ERROR

@@ -39,6 +39,17 @@ set_target_properties(slosh_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY "${_slosh_py_package}"
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
+# slosh.campaign (src/campaign.cpp) reads campaign specifications with nlohmann-json (Debian:
+# nlohmann-json3-dev); without it the module has no campaign submodule.
+find_package(nlohmann_json 3 CONFIG QUIET)
+if(nlohmann_json_FOUND)
+  target_sources(slosh_python PRIVATE src/campaign.cpp)
+  target_link_libraries(slosh_python PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(slosh_python PRIVATE SLOSH_PYTHON_CAMPAIGN=1)
+else()
+  message(STATUS "slosh: nlohmann-json not found: the Python module has no slosh.campaign "
+                 "(apt-get install nlohmann-json3-dev)")
+endif()
 target_precompile_headers(slosh_python PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src/common.hpp")
 # The binding code is not where the time goes: -O1 compiles it about 30 % faster than -O3. The
 # loop that calls a Python policy stays at -O3. (The core's objects come first on the link
@@ -55,7 +66,7 @@ target_link_libraries(slosh_python PRIVATE slosh_python_core slosh_instances slo
 set(_slosh_py_sources
     "${CMAKE_CURRENT_SOURCE_DIR}/slosh/__init__.py" "${CMAKE_CURRENT_SOURCE_DIR}/slosh/__init__.pyi"
     "${CMAKE_CURRENT_SOURCE_DIR}/slosh/presets.pyi" "${CMAKE_CURRENT_SOURCE_DIR}/slosh/tanks.pyi"
-    "${CMAKE_CURRENT_SOURCE_DIR}/slosh/py.typed")
+    "${CMAKE_CURRENT_SOURCE_DIR}/slosh/campaign.pyi" "${CMAKE_CURRENT_SOURCE_DIR}/slosh/py.typed")
 set(_slosh_py_outputs "")
 foreach(_src IN LISTS _slosh_py_sources)
   get_filename_component(_name "${_src}" NAME)
@@ -111,6 +122,25 @@ if(_slosh_has_matplotlib)
 else()
   message(STATUS "slosh: matplotlib not found for ${Python3_EXECUTABLE}: "
                  "python.example.pendulum_lqr not registered (apt-get install python3-matplotlib)")
+endif()
+# The Python examples of the C++ programs' cores, each checked against the C++ program's own
+# output (run by the example itself): their numbers must equal the C++ summary rows.
+if(TARGET tvc_margins)
+  add_test(NAME python.example.tvc_margins
+           COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/tvc_margins.py"
+                   --out "${CMAKE_CURRENT_BINARY_DIR}/example_tvc_margins"
+                   --cpp $<TARGET_FILE:tvc_margins>)
+  set_tests_properties(python.example.tvc_margins PROPERTIES ENVIRONMENT "${_slosh_py_env}"
+                       LABELS python TIMEOUT 120)
+endif()
+if(TARGET slosh_campaign AND nlohmann_json_FOUND)
+  add_test(NAME python.example.campaign
+           COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/campaign.py"
+                   --spec "${PROJECT_SOURCE_DIR}/examples/campaigns/two_mass.json" --runs 24
+                   --t-end 120 --threads 2 --out "${CMAKE_CURRENT_BINARY_DIR}/example_campaign"
+                   --cpp $<TARGET_FILE:slosh_campaign>)
+  set_tests_properties(python.example.campaign PROPERTIES ENVIRONMENT "${_slosh_py_env}"
+                       LABELS python TIMEOUT 300 PROCESSORS 2)
 endif()
 if(SLOSH_INSTALL)
   # The install rules of this directory only (`cmake --install <build>/python`): the package,

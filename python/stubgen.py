@@ -27,6 +27,7 @@ _TYPE_REPLACEMENTS = [
     (re.compile(r"numpy\.ndarray\[[^\]]*\]\]|numpy\.ndarray\[[^\[\]]*\]"), "numpy.ndarray"),
     (re.compile(r"\bslosh\._slosh\.tanks\."), ""),
     (re.compile(r"\bslosh\._slosh\.presets\."), ""),
+    (re.compile(r"\bslosh\._slosh\.campaign\."), ""),
     (re.compile(r"\bslosh\._slosh\."), ""),
     (re.compile(r"\bos\.PathLike\b"), "os.PathLike"),
 ]
@@ -304,7 +305,7 @@ def main():
     import slosh
 
     out = pathlib.Path(args.out)
-    subs = ["presets", "tanks"]
+    subs = [n for n in ("presets", "tanks", "campaign") if hasattr(slosh, n)]
     (out / "__init__.pyi").write_text(stub_of(slosh, "slosh", subs))
     for sub in subs:
         (out / f"{sub}.pyi").write_text(stub_of(getattr(slosh, sub), f"slosh.{sub}", []))

@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The test programs compile at -O2 in Release (CMake's Release is -O3): 10 to 25 % less compile
+# time for the heavy units and the same run time, the shared closed loops and the numerics they
+# call being compiled apart (slosh_instances at -O3). GCC does not reassociate floating point at
+# either level, so the results are the same (docs/development.md, "Session 20").
+add_compile_options("$<$<CONFIG:Release>:-O2>")
+
 # One precompiled header for the test programs: GoogleTest, Eigen and <slosh/slosh.hpp>, parsed
 # once instead of in every test (about 5 s of GCC's front end per test at -O3, in both CI stages;
 # docs/development.md). The tests' own includes still come first in their files; the header only

@@ -10,6 +10,7 @@ import numpy
 
 from . import presets as presets
 from . import tanks as tanks
+from . import campaign as campaign
 
 DEG: float
 INPUT_COLUMNS: tuple
@@ -721,17 +722,17 @@ class MassSpringLyapunovGains:
     def __init__(self, p1: float = ..., p2: float = ..., p3: float = ..., M1: float = ..., M2: float = ...) -> None: ...
     @property
     def p1(self) -> float:
-        """weight of v_z^2/2"""
+        """weight of v_z^2/2 in V [1/(m/s)^2 in units of V]"""
     @p1.setter
     def p1(self, value: float) -> None: ...
     @property
     def p2(self) -> float:
-        """weight of theta^2/2"""
+        """weight of theta^2/2 [1/rad^2]"""
     @p2.setter
     def p2(self, value: float) -> None: ...
     @property
     def p3(self) -> float:
-        """weight of theta_dot^2/2"""
+        """weight of theta_dot^2/2 [1/(rad/s)^2]"""
     @p3.setter
     def p3(self, value: float) -> None: ...
 
@@ -1335,9 +1336,11 @@ class StateSpace:
     @property
     def state_units(self) -> typing.Any: ...
     @property
-    def t0(self) -> float: ...
+    def t0(self) -> float:
+        """time of the operating point [s]"""
     @property
-    def u0(self) -> Inputs: ...
+    def u0(self) -> Inputs:
+        """inputs at the operating point [rad, N m]"""
     def validate(self) -> None:
         """ValidationError unless the sizes match the signal lists and every entry is finite"""
     @property
@@ -1369,7 +1372,8 @@ class Trajectory:
     @property
     def extra_names(self) -> typing.Any: ...
     @property
-    def first_out_of_bounds_time(self) -> typing.Any: ...
+    def first_out_of_bounds_time(self) -> typing.Any:
+        """first sample time with |eta_n| beyond slosh_bound [s]; NaN if none"""
     @property
     def infeasible(self) -> typing.Any: ...
     @property
@@ -1379,7 +1383,8 @@ class Trajectory:
     def limits_reported(self) -> typing.Any:
         """whether the policy reported its limits: False for a plain callable, whose saturated/infeasible flags are False whatever it did ("not reported")"""
     @property
-    def max_abs_slosh(self) -> typing.Any: ...
+    def max_abs_slosh(self) -> typing.Any:
+        """largest |eta_n| over the samples [m or rad]"""
     @property
     def names(self) -> typing.Any:
         """state column names"""
@@ -1392,7 +1397,8 @@ class Trajectory:
     @property
     def root_events(self) -> typing.Any: ...
     @property
-    def root_times(self) -> typing.Any: ...
+    def root_times(self) -> typing.Any:
+        """times of the root events [s] (also samples of t)"""
     @property
     def saturated(self) -> typing.Any: ...
     @property
@@ -1413,7 +1419,7 @@ class Trajectory:
         """W(t_k) [J]"""
     @property
     def x(self) -> typing.Any:
-        """states, one row per sample"""
+        """states, one row per sample (columns `names`, SI units)"""
 
 class TransformedInputs:
     """Transformed inputs of the control transformation (3.28)/(4.23): u1 = a_z = v_z_dot - theta_dot v_x [m/s^2], u2 = theta_ddot [rad/s^2]."""

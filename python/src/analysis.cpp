@@ -121,8 +121,8 @@ void bind_analysis(py::module_& m) {
       .def_readonly("D", &StateSpace::D)
       .def_readonly("kind", &StateSpace::kind)
       .def_readonly("x0", &StateSpace::x0)
-      .def_readonly("u0", &StateSpace::u0)
-      .def_readonly("t0", &StateSpace::t0)
+      .def_readonly("u0", &StateSpace::u0, "inputs at the operating point [rad, N m]")
+      .def_readonly("t0", &StateSpace::t0, "time of the operating point [s]")
       .def_property_readonly("state_names",
                              [](const StateSpace& s) {
                                std::vector<std::string> v;

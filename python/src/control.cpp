@@ -313,9 +313,10 @@ void bind_control(py::module_& m) {
            }),
            py::arg("p1") = 8e-7, py::arg("p2") = 2500.0, py::arg("p3") = 500.0, py::arg("M1") = 1e4,
            py::arg("M2") = 1e4)
-      .def_readwrite("p1", &MassSpringLyapunovGains::p1, "weight of v_z^2/2")
-      .def_readwrite("p2", &MassSpringLyapunovGains::p2, "weight of theta^2/2")
-      .def_readwrite("p3", &MassSpringLyapunovGains::p3, "weight of theta_dot^2/2")
+      .def_readwrite("p1", &MassSpringLyapunovGains::p1,
+                     "weight of v_z^2/2 in V [1/(m/s)^2 in units of V]")
+      .def_readwrite("p2", &MassSpringLyapunovGains::p2, "weight of theta^2/2 [1/rad^2]")
+      .def_readwrite("p3", &MassSpringLyapunovGains::p3, "weight of theta_dot^2/2 [1/(rad/s)^2]")
       .def_readwrite("M1", &MassSpringLyapunovGains::M1, "gain of u1 = -M1 v_z [1/s]")
       .def_readwrite("M2", &MassSpringLyapunovGains::M2, "damping gain on theta_dot");
 

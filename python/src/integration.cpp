@@ -322,7 +322,8 @@ void bind_integration(py::module_& m) {
                            "infeasible, extra (columns "
                            "`extra_names`), work and energy_residual [J].")
       .def_property_readonly("t", &PyTrajectory::t, "sample times [s]")
-      .def_property_readonly("x", &PyTrajectory::x, "states, one row per sample")
+      .def_property_readonly("x", &PyTrajectory::x,
+                             "states, one row per sample (columns `names`, SI units)")
       .def_property_readonly("inputs", &PyTrajectory::inputs,
                              "the command the plant received, after limits (delta [rad], M "
                              "[N m]), one row per sample")
@@ -349,17 +350,22 @@ void bind_integration(py::module_& m) {
           "names", [](const PyTrajectory& t) { return t.get().names; }, "state column names")
       .def_property_readonly("extra_names",
                              [](const PyTrajectory& t) { return t.get().extra_names; })
-      .def_property_readonly("root_times", [](const PyTrajectory& t) { return t.get().root_times; })
+      .def_property_readonly(
+          "root_times", [](const PyTrajectory& t) { return t.get().root_times; },
+          "times of the root events [s] (also samples of t)")
       .def_property_readonly("root_events",
                              [](const PyTrajectory& t) { return t.get().root_events; })
-      .def_property_readonly("max_abs_slosh",
-                             [](const PyTrajectory& t) { return t.get().max_abs_slosh; })
+      .def_property_readonly(
+          "max_abs_slosh", [](const PyTrajectory& t) { return t.get().max_abs_slosh; },
+          "largest |eta_n| over the samples [m or rad]")
       .def_property_readonly(
           "limits_reported", [](const PyTrajectory& t) { return t.get().limits_reported; },
           "whether the policy reported its limits: False for a plain callable, whose "
           "saturated/infeasible flags are False whatever it did (\"not reported\")")
-      .def_property_readonly("first_out_of_bounds_time",
-                             [](const PyTrajectory& t) { return t.get().first_out_of_bounds_time; })
+      .def_property_readonly(
+          "first_out_of_bounds_time",
+          [](const PyTrajectory& t) { return t.get().first_out_of_bounds_time; },
+          "first sample time with |eta_n| beyond slosh_bound [s]; NaN if none")
       .def_property_readonly(
           "stats", [](const PyTrajectory& t) -> const IntegratorStats& { return t.get().stats; },
           py::return_value_policy::reference_internal)

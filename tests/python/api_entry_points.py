@@ -175,11 +175,11 @@ def python_form(cpp):
     candidates = []
     if len(parts) == 1:
         candidates.append(("slosh", parts[0]))
-    elif parts[0] in ("tanks", "presets"):
+    elif parts[0] in ("tanks", "presets", "campaign"):
         candidates.append((f"slosh.{parts[0]}", parts[-1]))
     for mod, name in candidates:
-        obj = slosh if mod == "slosh" else getattr(slosh, mod.split(".")[1])
-        if hasattr(obj, name):
+        obj = slosh if mod == "slosh" else getattr(slosh, mod.split(".")[1], None)
+        if obj is not None and hasattr(obj, name):
             return f"{mod}.{name}"
     return None
 
@@ -233,6 +233,28 @@ OVERRIDES = {
     "slosh::transformed_extra_names": (["slosh.ExactInversion.extra_names"], ""),
     "slosh::wrapped_vehicle_t": ([], "C++ type trait"),
     "slosh::validate": (["slosh.ActuatorLimits.validate"], ""),
+    "slosh::campaign::validate": (["slosh.campaign.ScenarioOptions"], "its constructor validates"),
+    "slosh::campaign::serialize": ([], "MPI transport of run records (slosh_campaign under "
+                                       "mpirun)"),
+    "slosh::campaign::deserialize": ([], "MPI transport of run records (slosh_campaign under "
+                                         "mpirun)"),
+    "slosh::campaign::interrupt_flag": ([], "Ctrl-C stops run_campaign() (KeyboardInterrupt "
+                                            "with the finished runs)"),
+    "slosh::campaign::stop_on_interrupt": ([], "Ctrl-C stops run_campaign() (KeyboardInterrupt "
+                                               "with the finished runs)"),
+    "slosh::campaign::two_mass_lyapunov_scenario": (["slosh.campaign.scenario"],
+                                                    "scenario('two_mass_lyapunov')"),
+    "slosh::campaign::pendulum_lqr_scenario": (["slosh.campaign.scenario"],
+                                               "scenario('pendulum_lqr')"),
+    "slosh::campaign::CampaignOptions": (["slosh.campaign.run_campaign"],
+                                         "its keywords runs, seed, indices, threads, envelopes, "
+                                         "progress"),
+    "slosh::campaign::Progress": (["slosh.campaign.run_campaign"],
+                                  "progress(done, total, elapsed_s, final)"),
+    "slosh::campaign::mpi::run_campaign": ([], "MPI: run slosh_campaign under mpirun (Python "
+                                               "runs campaigns on threads)"),
+    "slosh::campaign::RunOutcome": (["slosh.campaign.Scenario"], "a Python run returns the "
+                                                                 "Trajectory"),
 }
 
 _BY_HEADER = [
@@ -293,7 +315,9 @@ def main():
             if h != header:
                 print(f"\n| C++ (`{h}`) | Python | notes |\n|---|---|---|")
                 header = h
-            forms, note = existing[q] if q in existing else default_row(q, kind, h)
+            forms, note = existing.get(q, ([], "not bound yet"))
+            if not forms and note.startswith("not bound yet"):
+                forms, note = default_row(q, kind, h)  # bound since, perhaps
             py = ", ".join(f"`{f}`" for f in forms) or "—"
             print(f"| `{q}` | {py} | {note} |")
     return 0

@@ -93,3 +93,40 @@ def test_a_programs_own_sigint_handler_is_kept():
     out = run_child("builtin", "custom")
     assert out["completed"] and out["signal_during_run"] and out["custom_seen"] == 1, out
     assert not out["handler_restored"], out  # still the program's own
+
+
+CAMPAIGN_CHILD = textwrap.dedent(
+    """
+    import json, os, signal, threading, time
+    import slosh
+    sc = slosh.campaign
+    scenario = sc.scenario("two_mass_lyapunov", sc.ScenarioOptions(check_verdicts=False))
+    spec = sc.DispersionSpec().add("body.F", sc.Distribution.normal(scenario.parameters[
+        scenario.find("body.F")].nominal, 100.0))
+    fired = []
+    def fire():
+        time.sleep(0.5)
+        fired.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+    threading.Thread(target=fire, daemon=True).start()
+    try:
+        sc.run_campaign(scenario, spec, runs=100000, threads=2)
+        out = {"completed": True}
+    except KeyboardInterrupt as e:
+        r = e.partial
+        out = {"completed": False, "latency": time.monotonic() - fired[0], "partial": r.partial,
+               "finished": len(r.records), "requested": r.requested,
+               "indices_ok": all(rec.status == sc.RunStatus.OK for rec in r.records)}
+    print(json.dumps(out))
+    """
+)
+
+
+def test_ctrl_c_stops_a_campaign_with_its_finished_runs():
+    r = subprocess.run([sys.executable, "-c", CAMPAIGN_CHILD], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout.strip().splitlines()[-1])
+    assert not out["completed"] and out["partial"], out
+    assert 0 < out["finished"] < out["requested"] == 100000 and out["indices_ok"], out
+    assert out["latency"] < 1.0, out  # the runs in progress finish (milliseconds each)

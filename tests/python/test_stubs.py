@@ -13,6 +13,8 @@ import slosh
 
 PACKAGE = pathlib.Path(slosh.__file__).resolve().parent
 STUBS = {"slosh": "__init__.pyi", "slosh.presets": "presets.pyi", "slosh.tanks": "tanks.pyi"}
+if hasattr(slosh, "campaign"):
+    STUBS["slosh.campaign"] = "campaign.pyi"
 REGENERATE = "regenerate the stubs: PYTHONPATH=build/release/python python3 python/stubgen.py"
 
 
@@ -55,6 +57,8 @@ def test_stubs_are_shipped_valid_and_every_declared_name_imports(module_name):
     module = module_of(module_name)
     missing = []
     for name, members in declared(tree).items():
+        if name == "campaign" and "campaign" not in STUBS:
+            continue  # a module built without nlohmann-json has no slosh.campaign
         if not hasattr(module, name):
             missing.append(f"{module_name}.{name}")
             continue
