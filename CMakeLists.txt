@@ -128,10 +128,13 @@ if(TARGET slosh_compiled)
   target_compile_options(slosh_compiled PRIVATE "$<$<CONFIG:Release>:-O2>")
 endif()
 # GCC 12 reports false -Warray-bounds/-Wstringop-overflow positives inside inlined Eigen code
-# (GCC bugs 106247, 105593; Eigen issue 2506); keep every other warning fatal. Real
-# out-of-bounds accesses are still caught at run time by the `asan` preset.
+# (GCC bugs 106247, 105593; Eigen issue 2506), and at -O2 a false -Wuse-after-free in the inlined
+# destructor of Eigen::AutoDiffScalar (Eigen's aligned_free after a realloc, seen in
+# tests/core/dual_test.cpp); keep every other warning fatal. Real out-of-bounds and use-after-free accesses are
+# still caught at run time by the `asan` preset.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
-  target_compile_options(slosh_warnings INTERFACE -Wno-array-bounds -Wno-stringop-overflow)
+  target_compile_options(slosh_warnings INTERFACE -Wno-array-bounds -Wno-stringop-overflow
+                                                  -Wno-use-after-free)
 endif()
 
 # --- Install / export -------------------------------------------------------------------------

@@ -66,7 +66,10 @@ target_link_libraries(slosh_python PRIVATE slosh_python_core slosh_instances slo
 set(_slosh_py_sources
     "${CMAKE_CURRENT_SOURCE_DIR}/slosh/__init__.py" "${CMAKE_CURRENT_SOURCE_DIR}/slosh/__init__.pyi"
     "${CMAKE_CURRENT_SOURCE_DIR}/slosh/presets.pyi" "${CMAKE_CURRENT_SOURCE_DIR}/slosh/tanks.pyi"
-    "${CMAKE_CURRENT_SOURCE_DIR}/slosh/campaign.pyi" "${CMAKE_CURRENT_SOURCE_DIR}/slosh/py.typed")
+    "${CMAKE_CURRENT_SOURCE_DIR}/slosh/py.typed")
+if(nlohmann_json_FOUND)  # slosh.campaign is built
+  list(APPEND _slosh_py_sources "${CMAKE_CURRENT_SOURCE_DIR}/slosh/campaign.pyi")
+endif()
 set(_slosh_py_outputs "")
 foreach(_src IN LISTS _slosh_py_sources)
   get_filename_component(_name "${_src}" NAME)

@@ -2,8 +2,9 @@
 """Writes the type stubs of the package slosh (python/slosh/*.pyi) from the built module: every
 public class, function, constant and submodule, with the signatures pybind11 records and the
 first paragraph of each docstring (units included). The stubs are committed and shipped in the
-package (py.typed); the ctest python.stubs (tests/python/check_stubs.py) fails when the module
-has a public name the stubs do not declare, or the stubs declare one it does not have.
+package (py.typed); a test fails when the module
+has a public name the stubs do not declare, or the stubs declare one it does not have
+(tests/python/test_stubs.py, in python.pytest).
 
     PYTHONPATH=build/release/python python3 python/stubgen.py [--out python/slosh]
 """
@@ -170,7 +171,8 @@ def _function_lines(name, obj, indent, method=False):
 def _property_type(prop):
     fget = getattr(prop, "fget", None)
     doc = getattr(fget, "__doc__", "") or ""
-    m = re.match(r"^\s*\(self: [^)]*\)\s*->\s*(.+)$", doc.splitlines()[0] if doc else "")
+    m = re.match(r"^\s*\((?:self|arg0): [^)]*\)\s*->\s*(.+)$",
+                 doc.splitlines()[0] if doc else "")
     if m:
         t = _clean_type(m.group(1))
         if _valid(f"x: {t}"):

@@ -47,8 +47,9 @@ def _version():
 def _tag():
     """The wheel tag of this interpreter: cpXY-cpXY-<platform> (the extension is CPython's)."""
     impl = f"cp{sys.version_info.major}{sys.version_info.minor}"
+    abi = impl + getattr(sys, "abiflags", "")  # e.g. cp313t for a free-threaded build
     platform = sysconfig.get_platform().replace("-", "_").replace(".", "_")
-    return f"{impl}-{impl}-{platform}"
+    return f"{impl}-{abi}-{platform}"
 
 
 def _metadata():
@@ -58,7 +59,7 @@ def _metadata():
         f"Version: {_version()}\n"
         f"Summary: {SUMMARY}\n"
         "License: MIT\n"
-        "Requires-Python: >=3.8\n"
+        "Requires-Python: >=3.9\n"
         "Requires-Dist: numpy\n"
         "Provides-Extra: plot\n"
         "Requires-Dist: matplotlib; extra == \"plot\"\n"
@@ -183,7 +184,12 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
     record = []
     with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED) as z:
         def add(arcname, data):
-            z.writestr(arcname, data)
+            # A fixed date and the usual modes: the same build gives the same wheel.
+            info = zipfile.ZipInfo(arcname, date_time=(2020, 1, 1, 0, 0, 0))
+            mode = 0o755 if arcname.endswith(".so") else 0o644
+            info.external_attr = (0o100000 | mode) << 16
+            info.compress_type = zipfile.ZIP_DEFLATED
+            z.writestr(info, data)
             record.append(_record_line(arcname, data))
 
         for f in files:
@@ -194,7 +200,10 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
             f"Tag: {_tag()}\n").encode())
         add(f"{info}/LICENSE", (SOURCE / "LICENSE").read_bytes())
         record.append(f"{info}/RECORD,,")
-        z.writestr(f"{info}/RECORD", "\n".join(record) + "\n")
+        rec = zipfile.ZipInfo(f"{info}/RECORD", date_time=(2020, 1, 1, 0, 0, 0))
+        rec.external_attr = (0o100000 | 0o644) << 16
+        rec.compress_type = zipfile.ZIP_DEFLATED
+        z.writestr(rec, "\n".join(record) + "\n")
     return name
 
 

@@ -72,6 +72,20 @@ from ._slosh import (  # noqa: F401,E402  (names used below, and the private ref
 
 __version__ = _slosh.__version__
 
+
+def _register_submodules():
+    """`import slosh.tanks` (and presets, campaign) as for any package: the submodules live in
+    the compiled module, so they are entered in sys.modules under their package names."""
+    import sys
+
+    for name in ("presets", "tanks", "campaign"):
+        sub = getattr(_slosh, name, None)
+        if sub is not None:
+            sys.modules.setdefault(f"{__name__}.{name}", sub)
+
+
+_register_submodules()
+
 #: Columns of Trajectory.table(), after the state columns: the command (after limits), the request
 #: and the per-sample flags (the CSV layout of the C++ CsvWriter).
 INPUT_COLUMNS = ("delta", "M", "delta_cmd", "M_cmd", "saturated", "infeasible")

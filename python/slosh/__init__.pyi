@@ -151,7 +151,7 @@ class CvodeIteration:
     @property
     def name(self) -> typing.Any: ...
     @property
-    def value(self) -> typing.Any: ...
+    def value(self) -> int: ...
 
 class CvodeJacobian:
     """Jacobian of the Newton iteration."""
@@ -164,7 +164,7 @@ class CvodeJacobian:
     @property
     def name(self) -> typing.Any: ...
     @property
-    def value(self) -> typing.Any: ...
+    def value(self) -> int: ...
 
 class CvodeLinearSolver:
     """Dense linear solver of the Newton steps."""
@@ -176,7 +176,7 @@ class CvodeLinearSolver:
     @property
     def name(self) -> typing.Any: ...
     @property
-    def value(self) -> typing.Any: ...
+    def value(self) -> int: ...
 
 class CvodeMethod:
     """Integration method of CVODE."""
@@ -188,7 +188,7 @@ class CvodeMethod:
     @property
     def name(self) -> typing.Any: ...
     @property
-    def value(self) -> typing.Any: ...
+    def value(self) -> int: ...
 
 class CvodeOptions:
     """Options of the CVODE integrator (docs/api-cvode-reference.md); every field is validated when the run starts (ValidationError)."""
@@ -199,10 +199,10 @@ class CvodeOptions:
     @atol.setter
     def atol(self, value: float) -> None: ...
     @property
-    def atol_vector(self) -> typing.Any:
+    def atol_vector(self) -> Optional[numpy.ndarray]:
         """per-state absolute tolerances (or None)"""
     @atol_vector.setter
-    def atol_vector(self, value: typing.Any) -> None: ...
+    def atol_vector(self, value: Optional[numpy.ndarray]) -> None: ...
     @property
     def initial_step(self) -> float:
         """initial step [s], 0 = estimated"""
@@ -321,14 +321,14 @@ class ExactInversion:
     def __call__(self, t: float, x: numpy.ndarray) -> Inputs: ...
     def __init__(self, vehicle: object, law: object, limits: ActuatorLimits = ..., on_limit: OnLimit = ...) -> None: ...
     @property
-    def extra_names(self) -> typing.Any: ...
+    def extra_names(self) -> List[str]: ...
     @property
-    def law(self) -> typing.Any: ...
+    def law(self) -> object: ...
     @property
-    def limits(self) -> typing.Any: ...
+    def limits(self) -> ActuatorLimits: ...
     def report(self, t: float, x: numpy.ndarray) -> PolicySample: ...
     @property
-    def vehicle(self) -> typing.Any: ...
+    def vehicle(self) -> object: ...
 
 class FixedInputs:
     """Constant inputs (the policy 'none')."""
@@ -347,7 +347,7 @@ class FixedInputs:
     @delta.setter
     def delta(self, value: float) -> None: ...
     @property
-    def extra_names(self) -> typing.Any: ...
+    def extra_names(self) -> List[str]: ...
     def report(self, t: float, x: numpy.ndarray) -> PolicySample:
         """The PolicySample at (t, x): requested, command, flags."""
 
@@ -396,7 +396,7 @@ class InputChannel:
     @property
     def name(self) -> typing.Any: ...
     @property
-    def value(self) -> typing.Any: ...
+    def value(self) -> int: ...
 
 class Inputs:
     """Physical inputs: gimbal angle delta [rad] (thrust in body axes F (cos delta, sin delta)) and pitching moment M [N m]. A tuple (delta, M) converts to it."""
@@ -503,12 +503,13 @@ class Limited:
         """The clamped inputs (delta [rad], M [N m]) at time t [s], state x."""
     def __init__(self, policy: object, limits: ActuatorLimits) -> None: ...
     @property
-    def extra_names(self) -> typing.Any: ...
+    def extra_names(self) -> List[str]: ...
     @property
-    def limits(self) -> typing.Any: ...
+    def limits(self) -> ActuatorLimits:
+        """the limits (a copy: make a new Limited to change them)"""
     @property
-    def policy(self) -> typing.Any:
-        """the wrapped policy, as given"""
+    def policy(self) -> object:
+        """the wrapped policy, as given (a built-in one is copied when the Limited is made: changing it afterwards does not change this one)"""
     def report(self, t: float, x: numpy.ndarray) -> PolicySample:
         """The PolicySample at (t, x): requested, command, saturated."""
 
@@ -611,9 +612,9 @@ class LqrPolicy:
     @typing.overload
     def __init__(self, designs: List[LqrDesign], speeds: List[float]) -> None: ...
     @property
-    def extra_names(self) -> typing.Any: ...
+    def extra_names(self) -> List[str]: ...
     @property
-    def gains(self) -> typing.Any: ...
+    def gains(self) -> List[numpy.ndarray]: ...
     def report(self, t: float, x: numpy.ndarray) -> PolicySample:
         """The PolicySample at (t, x): requested, command, flags."""
 
@@ -689,7 +690,7 @@ class MassSpringLaw:
     @property
     def name(self) -> typing.Any: ...
     @property
-    def value(self) -> typing.Any: ...
+    def value(self) -> int: ...
 
 class MassSpringLyapunov:
     """Mass-spring Lyapunov law, a transformed-input policy (u1 = a_z, u2 = theta_ddot): fly it through ExactInversion(vehicle, law, limits) or simulate_commanded_acceleration()."""
@@ -703,9 +704,9 @@ class MassSpringLyapunov:
         """The transformed inputs (u1 [m/s^2], u2 [rad/s^2])."""
     def __init__(self, gains: MassSpringLyapunovGains = ..., law: MassSpringLaw = ...) -> None: ...
     @property
-    def extra_names(self) -> typing.Any: ...
+    def extra_names(self) -> List[str]: ...
     @property
-    def gains(self) -> typing.Any: ...
+    def gains(self) -> MassSpringLyapunovGains: ...
 
 class MassSpringLyapunovGains:
     """Weights and gains of the mass-spring Lyapunov law (3.39)-(3.43); the defaults are Table 3.3."""
@@ -834,13 +835,13 @@ class MassSpringPreset:
     @parameters.setter
     def parameters(self, value: MassSpringParameters) -> None: ...
     @property
-    def source(self) -> typing.Any:
+    def source(self) -> str:
         """where the numbers come from"""
     @property
-    def x0(self) -> typing.Any:
+    def x0(self) -> numpy.ndarray:
         """initial state [v_x, v_z, theta, theta_dot, s_1..s_N, s_1_dot..s_N_dot] (m/s, rad, rad/s, m, m/s)"""
     @x0.setter
-    def x0(self, value: typing.Any) -> None: ...
+    def x0(self, value: numpy.ndarray) -> None: ...
 
 class MassSpringVehicle:
     """A rigid vehicle with fixed fuel and N mass-spring slosh modes (any N), pitch plane. State [v_x, v_z, theta, theta_dot, s_1..s_N, s_1_dot..s_N_dot] (m/s, rad, rad/s, m, m/s)."""
@@ -848,7 +849,7 @@ class MassSpringVehicle:
         """Builds and validates the vehicle (ValidationError names the offending field)."""
     def __repr__(self) -> str: ...
     @property
-    def body(self) -> typing.Any:
+    def body(self) -> RigidBody:
         """the dry vehicle (a copy: vehicles are immutable; change the parameters and build a new one)"""
     def check_state(self, x: numpy.ndarray, name: str = ...) -> None:
         """Raises ValidationError unless x has 4 + 2N finite entries."""
@@ -859,13 +860,13 @@ class MassSpringVehicle:
     def energy(self, x: numpy.ndarray) -> float:
         """T + U [J]"""
     @property
-    def fixed(self) -> typing.Any:
+    def fixed(self) -> FixedMass:
         """the fixed fuel (a copy)"""
     @property
-    def fuel_first_moment_at_rest(self) -> typing.Any:
+    def fuel_first_moment_at_rest(self) -> float:
         """m0 L0 + sum m_n x_n(0) [kg m] (errata E1)"""
     @property
-    def fuel_mass(self) -> typing.Any:
+    def fuel_mass(self) -> float:
         """m0 + sum m_n [kg]"""
     def fuel_mass_centre(self, x: numpy.ndarray) -> numpy.ndarray:
         """fuel mass centre in body axes from the tank centre [m]"""
@@ -874,18 +875,18 @@ class MassSpringVehicle:
     def mass_matrix(self, x: numpy.ndarray) -> numpy.ndarray:
         """M(eta) over nu = [v_x, v_z, theta_dot, eta_dot], T = nu^T M nu / 2"""
     @property
-    def mode_count(self) -> typing.Any:
+    def mode_count(self) -> int:
         """number of slosh modes N"""
     @property
-    def modes(self) -> typing.Any:
+    def modes(self) -> MassSpringModeList:
         """the slosh elements (copies)"""
     def momentum(self, x: numpy.ndarray) -> dict:
         """dict: linear momentum in body and inertial axes [kg m/s], angular momentum about the mass centre [kg m^2/s]"""
     @property
-    def nominal_axial_acceleration(self) -> typing.Any:
+    def nominal_axial_acceleration(self) -> float:
         """F / (m + m_f) [m/s^2]"""
     @property
-    def parameters(self) -> typing.Any:
+    def parameters(self) -> MassSpringParameters:
         """the parameters it was built from (a copy)"""
     def potential_energy(self, x: numpy.ndarray) -> float:
         """U of the slosh springs [J] (0 for pendulums)"""
@@ -894,13 +895,13 @@ class MassSpringVehicle:
     def reduced_rigid_dynamics(self, x: numpy.ndarray) -> tuple:
         """(S, c): S [v_x_dot, v_z_dot, theta_ddot] = tau(delta, M) + c, slosh eliminated"""
     @property
-    def state_names(self) -> typing.Any:
+    def state_names(self) -> List[str]:
         """v_x, v_z, theta, theta_dot, eta_1..eta_N, eta_1_dot..eta_N_dot"""
     @property
-    def state_size(self) -> typing.Any:
+    def state_size(self) -> int:
         """4 + 2N"""
     @property
-    def total_mass(self) -> typing.Any:
+    def total_mass(self) -> float:
         """[kg]"""
     def zero_state(self) -> numpy.ndarray:
         """A zero state of the right size."""
@@ -934,7 +935,7 @@ class OnLimit:
     @property
     def name(self) -> typing.Any: ...
     @property
-    def value(self) -> typing.Any: ...
+    def value(self) -> int: ...
 
 class OutputEveryStep:
     """Output after every internal CVODE step."""
@@ -979,18 +980,18 @@ class PdAttitude:
     def __init__(self, kp: float, kd: float, delta_max: float = ..., theta_ref: float = ...) -> None: ...
     def __repr__(self) -> str: ...
     @property
-    def delta_max(self) -> typing.Any:
+    def delta_max(self) -> float:
         """[rad]"""
     @property
-    def extra_names(self) -> typing.Any: ...
+    def extra_names(self) -> List[str]: ...
     @property
-    def kd(self) -> typing.Any: ...
+    def kd(self) -> float: ...
     @property
-    def kp(self) -> typing.Any: ...
+    def kp(self) -> float: ...
     def report(self, t: float, x: numpy.ndarray) -> PolicySample:
         """The PolicySample at (t, x): requested, command, flags."""
     @property
-    def theta_ref(self) -> typing.Any:
+    def theta_ref(self) -> float:
         """[rad]"""
     @staticmethod
     @typing.overload
@@ -1010,13 +1011,13 @@ class PendulumLyapunov:
         """The transformed inputs (u1 [m/s^2], u2 [rad/s^2])."""
     def __init__(self, vehicle: typing.Any, gains: PendulumLyapunovGains = ...) -> None: ...
     @property
-    def eps_over_J(self) -> typing.Any: ...
+    def eps_over_J(self) -> float: ...
     @property
-    def extra_names(self) -> typing.Any: ...
+    def extra_names(self) -> List[str]: ...
     @property
-    def k(self) -> typing.Any: ...
+    def k(self) -> float: ...
     @property
-    def k_ax(self) -> typing.Any: ...
+    def k_ax(self) -> float: ...
 
 class PendulumLyapunovGains:
     """Weights and gains of the pendulum Lyapunov law (4.34)-(4.38); the defaults are Table 4.2."""
@@ -1145,13 +1146,13 @@ class PendulumPreset:
     @parameters.setter
     def parameters(self, value: PendulumParameters) -> None: ...
     @property
-    def source(self) -> typing.Any:
+    def source(self) -> str:
         """where the numbers come from"""
     @property
-    def x0(self) -> typing.Any:
+    def x0(self) -> numpy.ndarray:
         """initial state [v_x, v_z, theta, theta_dot, psi_1..psi_N, psi_1_dot..psi_N_dot] (m/s, rad, rad/s)"""
     @x0.setter
-    def x0(self, value: typing.Any) -> None: ...
+    def x0(self, value: numpy.ndarray) -> None: ...
 
 class PendulumVehicle:
     """A rigid vehicle with optional fixed fuel and N pendulum slosh modes (any N), pitch plane. State [v_x, v_z, theta, theta_dot, psi_1..psi_N, psi_1_dot..psi_N_dot] (m/s, rad, rad/s)."""
@@ -1159,7 +1160,7 @@ class PendulumVehicle:
         """Builds and validates the vehicle (ValidationError names the offending field)."""
     def __repr__(self) -> str: ...
     @property
-    def body(self) -> typing.Any:
+    def body(self) -> RigidBody:
         """the dry vehicle (a copy: vehicles are immutable; change the parameters and build a new one)"""
     def check_state(self, x: numpy.ndarray, name: str = ...) -> None:
         """Raises ValidationError unless x has 4 + 2N finite entries."""
@@ -1170,13 +1171,13 @@ class PendulumVehicle:
     def energy(self, x: numpy.ndarray) -> float:
         """T + U [J]"""
     @property
-    def fixed(self) -> typing.Any:
+    def fixed(self) -> FixedMass:
         """the fixed fuel (a copy)"""
     @property
-    def fuel_first_moment_at_rest(self) -> typing.Any:
+    def fuel_first_moment_at_rest(self) -> float:
         """m0 L0 + sum m_n x_n(0) [kg m] (errata E1)"""
     @property
-    def fuel_mass(self) -> typing.Any:
+    def fuel_mass(self) -> float:
         """m0 + sum m_n [kg]"""
     def fuel_mass_centre(self, x: numpy.ndarray) -> numpy.ndarray:
         """fuel mass centre in body axes from the tank centre [m]"""
@@ -1185,18 +1186,18 @@ class PendulumVehicle:
     def mass_matrix(self, x: numpy.ndarray) -> numpy.ndarray:
         """M(eta) over nu = [v_x, v_z, theta_dot, eta_dot], T = nu^T M nu / 2"""
     @property
-    def mode_count(self) -> typing.Any:
+    def mode_count(self) -> int:
         """number of slosh modes N"""
     @property
-    def modes(self) -> typing.Any:
+    def modes(self) -> PendulumModeList:
         """the slosh elements (copies)"""
     def momentum(self, x: numpy.ndarray) -> dict:
         """dict: linear momentum in body and inertial axes [kg m/s], angular momentum about the mass centre [kg m^2/s]"""
     @property
-    def nominal_axial_acceleration(self) -> typing.Any:
+    def nominal_axial_acceleration(self) -> float:
         """F / (m + m_f) [m/s^2]"""
     @property
-    def parameters(self) -> typing.Any:
+    def parameters(self) -> PendulumParameters:
         """the parameters it was built from (a copy)"""
     def potential_energy(self, x: numpy.ndarray) -> float:
         """U of the slosh springs [J] (0 for pendulums)"""
@@ -1205,13 +1206,13 @@ class PendulumVehicle:
     def reduced_rigid_dynamics(self, x: numpy.ndarray) -> tuple:
         """(S, c): S [v_x_dot, v_z_dot, theta_ddot] = tau(delta, M) + c, slosh eliminated"""
     @property
-    def state_names(self) -> typing.Any:
+    def state_names(self) -> List[str]:
         """v_x, v_z, theta, theta_dot, eta_1..eta_N, eta_1_dot..eta_N_dot"""
     @property
-    def state_size(self) -> typing.Any:
+    def state_size(self) -> int:
         """4 + 2N"""
     @property
-    def total_mass(self) -> typing.Any:
+    def total_mass(self) -> float:
         """[kg]"""
     def zero_state(self) -> numpy.ndarray:
         """A zero state of the right size."""
@@ -1222,13 +1223,13 @@ class PolicySample:
     def actual(self) -> Inputs:
         """inputs the vehicle felt (behind a servo or a delay); NaN when unknown"""
     @property
-    def applied(self) -> typing.Any:
+    def applied(self) -> Inputs:
         """deprecated: command"""
     @property
     def command(self) -> Inputs:
         """inputs the plant received (after limits)"""
     @property
-    def commanded(self) -> typing.Any:
+    def commanded(self) -> Inputs:
         """deprecated: requested"""
     @property
     def extra(self) -> numpy.ndarray:
@@ -1320,21 +1321,21 @@ class StateSpace:
     def __repr__(self) -> str: ...
     def input_count(self) -> int: ...
     @property
-    def input_names(self) -> typing.Any: ...
+    def input_names(self) -> List[str]: ...
     @property
-    def input_units(self) -> typing.Any: ...
+    def input_units(self) -> List[str]: ...
     @property
     def kind(self) -> str: ...
     def output_count(self) -> int: ...
     @property
-    def output_names(self) -> typing.Any: ...
+    def output_names(self) -> List[str]: ...
     @property
-    def output_units(self) -> typing.Any: ...
+    def output_units(self) -> List[str]: ...
     def state_count(self) -> int: ...
     @property
-    def state_names(self) -> typing.Any: ...
+    def state_names(self) -> List[str]: ...
     @property
-    def state_units(self) -> typing.Any: ...
+    def state_units(self) -> List[str]: ...
     @property
     def t0(self) -> float:
         """time of the operating point [s]"""
@@ -1351,7 +1352,7 @@ class Trajectory:
     def __len__(self) -> int: ...
     def __repr__(self): ...
     @property
-    def actual(self) -> typing.Any:
+    def actual(self) -> numpy.ndarray:
         """what the vehicle felt, behind a servo or a delay (delta [rad], M [N m]); NaN where unknown"""
     def column(self, name):
         """The column called ``name`` (a state name such as 'theta' or 's_1', 't', 'delta', 'M', 'delta_cmd', 'M_cmd', 'saturated', 'infeasible', or an extra column such as 'V') as a 1-D numpy array, SI units. Raises ValidationError naming the column when there is none."""
@@ -1359,54 +1360,54 @@ class Trajectory:
     def columns(self) -> typing.Any:
         """Column names of table(): t, the states, delta, M, delta_cmd, M_cmd, saturated, infeasible, then the policy's extra columns."""
     @property
-    def commanded(self) -> typing.Any:
+    def commanded(self) -> numpy.ndarray:
         """deprecated: requested"""
     @property
-    def energy_balance(self) -> typing.Any: ...
+    def energy_balance(self) -> EnergyBalance: ...
     @property
-    def energy_residual(self) -> typing.Any:
+    def energy_residual(self) -> numpy.ndarray:
         """r(t_k) = E(t_k) - E(0) - W(t_k) [J]"""
     @property
-    def extra(self) -> typing.Any:
+    def extra(self) -> numpy.ndarray:
         """the policy's columns (extra_names)"""
     @property
-    def extra_names(self) -> typing.Any: ...
+    def extra_names(self) -> List[str]: ...
     @property
-    def first_out_of_bounds_time(self) -> typing.Any:
+    def first_out_of_bounds_time(self) -> float:
         """first sample time with |eta_n| beyond slosh_bound [s]; NaN if none"""
     @property
-    def infeasible(self) -> typing.Any: ...
+    def infeasible(self) -> numpy.ndarray: ...
     @property
-    def inputs(self) -> typing.Any:
+    def inputs(self) -> numpy.ndarray:
         """the command the plant received, after limits (delta [rad], M [N m]), one row per sample"""
     @property
-    def limits_reported(self) -> typing.Any:
+    def limits_reported(self) -> bool:
         """whether the policy reported its limits: False for a plain callable, whose saturated/infeasible flags are False whatever it did ("not reported")"""
     @property
-    def max_abs_slosh(self) -> typing.Any:
+    def max_abs_slosh(self) -> float:
         """largest |eta_n| over the samples [m or rad]"""
     @property
-    def names(self) -> typing.Any:
+    def names(self) -> List[str]:
         """state column names"""
     def out_of_bounds_samples(self) -> int: ...
     def plot(self, *names, ax=..., degrees=..., **kwargs):
         """Plots the columns ``names`` (default: theta) against t with matplotlib, on ``ax`` (a new figure's axes by default); ``degrees=True`` shows angles (rad columns) in degrees. Extra keywords go to ``ax.plot``. Returns the axes. Raises ValidationError for a name that is no column (``columns`` lists them)."""
     @property
-    def requested(self) -> typing.Any:
+    def requested(self) -> numpy.ndarray:
         """what the controller asked for, before limits (delta [rad], M [N m])"""
     @property
-    def root_events(self) -> typing.Any: ...
+    def root_events(self) -> List[CvodeRootEvent]: ...
     @property
-    def root_times(self) -> typing.Any:
+    def root_times(self) -> List[float]:
         """times of the root events [s] (also samples of t)"""
     @property
-    def saturated(self) -> typing.Any: ...
+    def saturated(self) -> numpy.ndarray: ...
     @property
-    def slosh_out_of_bounds(self) -> typing.Any: ...
+    def slosh_out_of_bounds(self) -> numpy.ndarray: ...
     @property
-    def stats(self) -> typing.Any: ...
+    def stats(self) -> IntegratorStats: ...
     @property
-    def t(self) -> typing.Any:
+    def t(self) -> numpy.ndarray:
         """sample times [s]"""
     def table(self):
         """Every column of ``columns`` as one float64 array, one row per sample (flags as 0/1)."""
@@ -1415,10 +1416,10 @@ class Trajectory:
     def to_dict(self):
         """{column name: 1-D numpy array} for every column (e.g. ``pandas.DataFrame(tr.to_dict())``)."""
     @property
-    def work(self) -> typing.Any:
+    def work(self) -> numpy.ndarray:
         """W(t_k) [J]"""
     @property
-    def x(self) -> typing.Any:
+    def x(self) -> numpy.ndarray:
         """states, one row per sample (columns `names`, SI units)"""
 
 class TransformedInputs:
@@ -1515,7 +1516,7 @@ def to_matlab(ss: StateSpace) -> str:
     """The model as a MATLAB/Octave script (A, B, C, D, names; ss() when the control package is there)."""
 def to_python(ss: StateSpace) -> str:
     """The model as a Python module's source (numpy matrices; control.ss when installed)."""
-def write_csv(path: str, trajectory: Trajectory, meta: CsvMetadata = ...) -> None:
+def write_csv(path: os.PathLike, trajectory: Trajectory, meta: CsvMetadata = ...) -> None:
     """Writes a simulate() trajectory as CSV (t, the states, delta, M, delta_cmd, M_cmd, saturated, infeasible, the policy's columns; SI units, 17 digits) and <path>.meta.json (library version, model, status, tolerances, steps, the energy balance), each atomically."""
 def write_state_space(ss: StateSpace, stem: os.PathLike) -> None:
     """Writes <stem>.json, <stem>_A.csv .. _D.csv, <stem>.m and <stem>.py as one set (all or none). The stem's file name must be a MATLAB and Python name."""

@@ -11,7 +11,7 @@ import numpy
 class CampaignFile:
     """A campaign specification (JSON)."""
     @property
-    def dispersions_json(self) -> typing.Any: ...
+    def dispersions_json(self) -> str: ...
     @property
     def runs(self) -> Optional[int]: ...
     @property
@@ -59,7 +59,7 @@ class CampaignSummary:
     @property
     def envelope_times(self) -> List[float]: ...
     @property
-    def failures(self) -> typing.Any: ...
+    def failures(self) -> list: ...
     @property
     def finished(self) -> int: ...
     @property
@@ -72,7 +72,7 @@ class CampaignSummary:
     def sensitivity(self) -> numpy.ndarray:
         """Spearman rank correlations: dispersed parameters x metrics"""
     @property
-    def status_counts(self) -> typing.Any:
+    def status_counts(self) -> dict:
         """{status name: runs}"""
 
 class DispersionSpec:
@@ -82,11 +82,11 @@ class DispersionSpec:
     def add(self, parameter: str, distribution: Distribution) -> DispersionSpec:
         """ValidationError for an invalid distribution or a parameter dispersed twice"""
     @property
-    def descriptions(self) -> typing.Any: ...
+    def descriptions(self) -> List[str]: ...
     def draw_all(self, seed: int, run: int) -> List[float]:
         """run `run`'s value of every dispersion (depends on seed, run and the name only)"""
     @property
-    def parameters(self) -> typing.Any: ...
+    def parameters(self) -> List[str]: ...
 
 class Distribution:
     """The distribution of one dispersed parameter."""
@@ -224,7 +224,7 @@ class RunRecord:
     def drawn(self) -> List[float]:
         """the run's value of each dispersion"""
     @property
-    def envelope(self) -> typing.Any:
+    def envelope(self) -> numpy.ndarray:
         """theta [deg], felt delta [deg], max |eta_n| at each envelope time (3 x times)"""
     @property
     def failure_time(self) -> float:
@@ -257,7 +257,7 @@ class RunStatus:
     @property
     def name(self) -> typing.Any: ...
     @property
-    def value(self) -> typing.Any: ...
+    def value(self) -> int: ...
 
 class SampleStatistics:
     """Statistics of one metric."""
@@ -272,7 +272,7 @@ class SampleStatistics:
     @property
     def missing(self) -> int: ...
     @property
-    def percentiles(self) -> typing.Any: ...
+    def percentiles(self) -> dict: ...
     @property
     def sd(self) -> float: ...
 
@@ -280,7 +280,7 @@ class Scenario:
     """How one run is flown from the values of its parameters: a built-in one (scenario(name)) or a Python callable run(values) -> Trajectory (values: one per parameter, a float64 array). A Python scenario is called from the campaign's threads, each call holding the GIL except inside slosh.simulate(): its own Python code runs one thread at a time (docs/python.md, 'Campaigns')."""
     def __init__(self, name: str, parameters: List[Parameter], run: object, *, modes: int, slosh_unit: str = ..., slosh_bound: float = ..., envelope_times: List[float] = ..., description: str = ...) -> None: ...
     @property
-    def builtin_check(self) -> typing.Any:
+    def builtin_check(self) -> bool:
         """flies a verdict check run (ScenarioOptions.check_verdicts)"""
     @property
     def description(self) -> str: ...
@@ -345,7 +345,7 @@ class ScenarioOptions:
     @t_end.setter
     def t_end(self, value: float) -> None: ...
 
-def compute_metrics(*args: typing.Any, **kwargs: typing.Any) -> typing.Any:
+def compute_metrics(trajectory: Trajectory, modes: int, options: MetricOptions = ...) -> RunMetrics:
     """The campaign metrics of any planar trajectory with `modes` slosh coordinates."""
 def make_spec(file: CampaignFile, scenario: Scenario) -> DispersionSpec:
     """The file's dispersions resolved against the scenario's parameters."""

@@ -216,13 +216,13 @@ class SloshModeProperties:
 class TankShape:
     """An axisymmetric tank: build it with cylinder(), sphere(), capsule(), elliptical_heads() or profile()."""
     @property
-    def capacity(self) -> typing.Any:
+    def capacity(self) -> float:
         """[m^3]"""
     @staticmethod
     def capsule(radius: float, cylinder_length: float) -> TankShape:
         """cylinder between two hemispherical heads [m]"""
     @property
-    def closed_top(self) -> typing.Any: ...
+    def closed_top(self) -> bool: ...
     @staticmethod
     def cylinder(radius: float, length: float) -> TankShape:
         """flat-bottomed cylinder of radius R [m] and wall length H [m] (open top)"""
@@ -230,10 +230,10 @@ class TankShape:
     def elliptical_heads(radius: float, cylinder_length: float, head_height: float) -> TankShape:
         """cylinder between two semi-ellipsoidal heads of axial height b [m]"""
     @property
-    def geometric_centre(self) -> typing.Any:
+    def geometric_centre(self) -> float:
         """[m]"""
     @property
-    def height(self) -> typing.Any:
+    def height(self) -> float:
         """[m]"""
     def height_at_fill_fraction(self, fill_fraction: float) -> float:
         """fill height [m] for V / capacity in (0, 1]"""
@@ -242,10 +242,10 @@ class TankShape:
     def liquid(self, h: float) -> LiquidGeometry:
         """LiquidGeometry below h"""
     @property
-    def max_radius(self) -> typing.Any:
+    def max_radius(self) -> float:
         """[m]"""
     @property
-    def name(self) -> typing.Any: ...
+    def name(self) -> str: ...
     @staticmethod
     def profile(points: List[Tuple[float, float]]) -> TankShape:
         """a meridian profile: (z, r) points [m] from the bottom up"""

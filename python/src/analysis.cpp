@@ -68,6 +68,14 @@ py::array_t<std::complex<double>> response_array(const std::vector<Eigen::Matrix
 
 std::string fmt(double v) { return slosh::detail::format_value(v); }
 
+/// One field of a StateSpace's signal list, e.g. the state names.
+template <std::vector<Signal> StateSpace::*List, std::string Signal::*Field>
+std::vector<std::string> column(const StateSpace& s) {
+  std::vector<std::string> v;
+  for (const Signal& g : s.*List) v.push_back(g.*Field);
+  return v;
+}
+
 }  // namespace
 
 void bind_analysis(py::module_& m) {
@@ -123,42 +131,12 @@ void bind_analysis(py::module_& m) {
       .def_readonly("x0", &StateSpace::x0)
       .def_readonly("u0", &StateSpace::u0, "inputs at the operating point [rad, N m]")
       .def_readonly("t0", &StateSpace::t0, "time of the operating point [s]")
-      .def_property_readonly("state_names",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.states) v.push_back(g.name);
-                               return v;
-                             })
-      .def_property_readonly("state_units",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.states) v.push_back(g.unit);
-                               return v;
-                             })
-      .def_property_readonly("input_names",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.inputs) v.push_back(g.name);
-                               return v;
-                             })
-      .def_property_readonly("input_units",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.inputs) v.push_back(g.unit);
-                               return v;
-                             })
-      .def_property_readonly("output_names",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.outputs) v.push_back(g.name);
-                               return v;
-                             })
-      .def_property_readonly("output_units",
-                             [](const StateSpace& s) {
-                               std::vector<std::string> v;
-                               for (const auto& g : s.outputs) v.push_back(g.unit);
-                               return v;
-                             })
+      .def_property_readonly("state_names", column<&StateSpace::states, &Signal::name>)
+      .def_property_readonly("state_units", column<&StateSpace::states, &Signal::unit>)
+      .def_property_readonly("input_names", column<&StateSpace::inputs, &Signal::name>)
+      .def_property_readonly("input_units", column<&StateSpace::inputs, &Signal::unit>)
+      .def_property_readonly("output_names", column<&StateSpace::outputs, &Signal::name>)
+      .def_property_readonly("output_units", column<&StateSpace::outputs, &Signal::unit>)
       .def("state_count", &StateSpace::state_count)
       .def("input_count", &StateSpace::input_count)
       .def("output_count", &StateSpace::output_count)
@@ -407,8 +385,8 @@ void bind_analysis(py::module_& m) {
       .def_readwrite("atol", &CsvMetadata::atol);
   m.def(
       "write_csv",
-      [](const std::string& path, const PyTrajectory& tr, const CsvMetadata& meta) {
-        write_csv(path, tr.get(), meta);
+      [](const std::filesystem::path& path, const PyTrajectory& tr, const CsvMetadata& meta) {
+        write_csv(path.string(), tr.get(), meta);
       },
       py::arg("path"), py::arg("trajectory"), py::arg("meta") = CsvMetadata{},
       "Writes a simulate() trajectory as CSV (t, the states, delta, M, delta_cmd, M_cmd, "

@@ -59,7 +59,9 @@ sc::Scenario python_scenario(std::string name, std::vector<sc::Parameter> parame
                              std::string description) {
   if (PyCallable_Check(run.ptr()) == 0)
     throw py::type_error("Scenario: run must be a callable run(values) -> slosh.Trajectory");
-  if (modes < 0) throw_invalid("Scenario.modes", static_cast<double>(modes), "must be >= 0");
+  if (modes < 1)
+    throw_invalid("Scenario.modes", static_cast<double>(modes),
+                  "must be >= 1 (the number of slosh coordinates of the plant's state)");
   if (slosh_unit != "m" && slosh_unit != "rad")
     throw std::invalid_argument("Scenario.slosh_unit = '" + slosh_unit + "': must be m or rad");
   if (!(slosh_bound > 0.0)) throw_invalid("Scenario.slosh_bound", slosh_bound, "must be > 0");
@@ -304,10 +306,10 @@ void bind_campaign(py::module_& top) {
       .def_readwrite("slosh_bound", &sc::MetricOptions::slosh_bound, "[m or rad], > 0");
   m.def(
       "compute_metrics",
-      [](const PyTrajectory& tr, const sc::MetricOptions& o, Eigen::Index modes) {
+      [](const PyTrajectory& tr, Eigen::Index modes, const sc::MetricOptions& o) {
         return sc::compute_metrics(tr.get(), o, modes);
       },
-      py::arg("trajectory"), py::arg("options") = sc::MetricOptions{}, py::arg("modes"),
+      py::arg("trajectory"), py::arg("modes"), py::arg("options") = sc::MetricOptions{},
       "The campaign metrics of any planar trajectory with `modes` slosh coordinates.");
   m.def("metric_values", &sc::metric_values, py::arg("metrics"),
         "The metrics as numbers, in metric_names() order.");
@@ -326,6 +328,9 @@ void bind_campaign(py::module_& top) {
           [](const sc::RunRecord& r) {
             const auto n = static_cast<py::ssize_t>(r.envelope.size());
             const py::ssize_t q = sc::kEnvelopeCount;
+            if (n % q != 0)
+              throw std::invalid_argument("RunRecord.envelope: " + std::to_string(n) +
+                                          " values, not a multiple of " + std::to_string(q));
             py::array_t<float> a({q, q > 0 ? n / q : 0});
             std::copy(r.envelope.begin(), r.envelope.end(), a.mutable_data());
             return a;
@@ -399,7 +404,7 @@ void bind_campaign(py::module_& top) {
           };
         }
         sc::validate_campaign(s, spec, o);
-        const SigintScope sigint;  // Ctrl-C: no new run starts, the result is partial
+        SigintScope sigint;  // Ctrl-C: no new run starts, the result is partial
         o.stop = sigint.stop();
         sc::CampaignResult r;
         {
@@ -407,14 +412,14 @@ void bind_campaign(py::module_& top) {
           r = sc::run_campaign(s, spec, o);
         }
         if (sigint.interrupted()) {
-          PyObject* k = PyObject_CallFunction(
+          sigint.reported();
+          py::object k = py::reinterpret_steal<py::object>(PyObject_CallFunction(
               PyExc_KeyboardInterrupt, "s",
               "slosh: run_campaign() interrupted by Ctrl-C (SIGINT); the finished runs are "
-              ".partial");
-          if (k == nullptr) throw py::error_already_set();
-          py::handle(k).attr("partial") = py::cast(std::move(r));
-          PyErr_SetObject(PyExc_KeyboardInterrupt, k);
-          Py_DECREF(k);
+              ".partial"));
+          if (!k) throw py::error_already_set();
+          k.attr("partial") = py::cast(std::move(r));
+          PyErr_SetObject(PyExc_KeyboardInterrupt, k.ptr());
           throw py::error_already_set();
         }
         return r;

@@ -49,13 +49,17 @@ class SigintScope {
   ~SigintScope();
   SigintScope(const SigintScope&) = delete;
   SigintScope& operator=(const SigintScope&) = delete;
-  /// The flag to give the run, or null when this scope installed nothing.
-  const std::atomic<bool>* stop() const { return previous_ != nullptr ? &flag_ : nullptr; }
-  bool interrupted() const { return flag_.load(); }
+  /// The flag to give the run, or null when no handler of the module is in place. A scope
+  /// opened inside a Python callback of a run (nested) shares the outer one's handler and flag.
+  const std::atomic<bool>* stop() const;
+  bool interrupted() const;
+  /// Says that the caller raised the interruption itself (no second one is handed to Python).
+  void reported() { reported_ = true; }
 
  private:
-  std::atomic<bool> flag_{false};
-  void* previous_ = nullptr;  // struct sigaction of the handler replaced
+  bool active_ = false;
+  bool reported_ = false;
+  int uncaught_ = 0;
 };
 
 /// Raises KeyboardInterrupt with `partial` (the trajectory up to where the run stopped) as its

@@ -102,6 +102,12 @@ std::optional<PyPolicyFunction> callable_policy_of(const py::handle& policy) {
     return l.callable();
   }
   if (physical_of(policy) || py::isinstance<PyActuated>(policy)) return std::nullopt;
+  if (transformed_of(policy)) {
+    throw py::type_error(
+        "policy: a transformed-input law (MassSpringLyapunov, PendulumLyapunov) is not a policy "
+        "of the physical plant: fly it through ExactInversion(vehicle, law, limits), or on the "
+        "ideal plant with simulate_commanded_acceleration()");
+  }
   if (PyCallable_Check(policy.ptr()) == 0) return std::nullopt;
   return PyPolicyFunction{PyHandle(policy.ptr()), std::nullopt};
 }
@@ -275,8 +281,12 @@ void bind_control(py::module_& m) {
       "differentiation Jacobian) or any Python callable policy(t, x) -> (delta, M) (clamped "
       "after each call; CVODE's difference-quotient Jacobian).")
       .def(py::init<py::object, ActuatorLimits>(), py::arg("policy"), py::arg("limits"))
-      .def_property_readonly("policy", &PyLimited::policy, "the wrapped policy, as given")
-      .def_property_readonly("limits", &PyLimited::limits)
+      .def_property_readonly("policy", &PyLimited::policy,
+                             "the wrapped policy, as given (a built-in one is copied when the "
+                             "Limited is made: changing it afterwards does not change this one)")
+      .def_property_readonly(
+          "limits", [](const PyLimited& l) { return l.limits(); },
+          "the limits (a copy: make a new Limited to change them)")
       .def(
           "__call__",
           [](const PyLimited& l, double t, const Vec<"x">& x) -> Inputs<double> {

@@ -13,11 +13,18 @@ Trajectory simulate_callable(const V& vehicle, const PyPolicyFunction& f, const 
   const CallablePolicy<PyPolicyFunction> policy(f);
   const GilRelease release;  // taken back by every call of the policy
   const ReleasedInterval stamp(released);
-  Trajectory tr = simulate(vehicle, policy, x0, options);
   // One closed loop for both (PyPolicyFunction always reports): a bare callable's own clamping,
-  // if any, is not seen, so its saturated samples are "not reported", not "none".
-  tr.limits_reported = f.limits.has_value();
-  return tr;
+  // if any, is not seen, so its saturated samples are "not reported", not "none" (also in the
+  // partial trajectory of a failed or interrupted run).
+  try {
+    Trajectory tr = simulate(vehicle, policy, x0, options);
+    tr.limits_reported = f.limits.has_value();
+    return tr;
+  } catch (const IntegrationFailure& e) {
+    Trajectory partial = e.partial();
+    partial.limits_reported = f.limits.has_value();
+    throw IntegrationFailure(e, std::move(partial));
+  }
 }
 
 template Trajectory simulate_callable<MassSpringV>(const MassSpringV&, const PyPolicyFunction&,

@@ -169,11 +169,13 @@ void raise_integration(const IntegrationError& e, const Trajectory* partial) {
   if (partial != nullptr && interrupted_cause(e.cause())) {
     // Ctrl-C during a built-in policy's run (SigintScope): a KeyboardInterrupt, as Python's
     // own, carrying what was integrated.
+    PyObject* failure = integration_instance(e, partial);
+    if (failure == nullptr) return;  // a Python error is set
     raise_interrupt(*partial,
                     std::string("simulate() interrupted by Ctrl-C (SIGINT) at t = ") +
                         slosh::detail::format_value(e.time()) +
                         " s; the trajectory up to there is .partial",
-                    integration_instance(e, partial));
+                    failure);
     return;
   }
   PyObject* failure = integration_instance(e, partial);
@@ -258,6 +260,8 @@ void bind_errors(py::module_& m) {
       raise_integration(e, &e.partial());
     } catch (const IntegrationError& e) {
       raise_integration(e, nullptr);
+    } catch (const Interrupted& e) {  // outside an integration (none today): as Python's own
+      raise(instance(PyExc_KeyboardInterrupt, e.what()));
     } catch (const ActuatorLimitError& e) {
       raise(instance(g_actuator, e.what()));
     } catch (const NumericalError& e) {

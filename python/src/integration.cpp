@@ -51,9 +51,10 @@ py::object run(const V& vehicle, const py::handle& policy, const Eigen::VectorXd
                const SimulationOptions& options) {
   Interval released{-1.0, -1.0};
   if (auto p = builtin_policy<V>(policy)) {
-    const SigintScope sigint;  // Ctrl-C ends the run (KeyboardInterrupt with .partial)
+    SigintScope sigint;  // Ctrl-C ends the run (KeyboardInterrupt with .partial)
     Trajectory tr = simulate_builtin(vehicle, *p, x0, options, released, sigint.stop());
     if (sigint.interrupted()) {  // after the policy's last evaluation: the run is complete
+      sigint.reported();
       raise_keyboard_interrupt(tr,
                                "Ctrl-C (SIGINT) at the end of simulate(); the whole trajectory "
                                "is .partial");

@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <exception>
 #include <string>
 
 #include "common.hpp"
@@ -14,12 +15,10 @@
 namespace slosh::python {
 
 PyHandle::PyHandle(PyObject* borrowed)
-    : obj_(borrowed, [](PyObject* p) {
+    : obj_((Py_XINCREF(borrowed), borrowed), [](PyObject* p) {
         py::gil_scoped_acquire gil;  // the last copy may be dropped by the integration thread
         Py_XDECREF(p);
-      }) {
-  Py_XINCREF(borrowed);
-}
+      }) {}
 
 double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -88,8 +87,11 @@ Inputs<double> PyPolicyFunction::operator()(double t,
 Inputs<double> PyPolicyFunction::operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                                             PolicySample& report) const {
   if (!limits) return (*this)(t, x);  // requested = command (CallablePolicy's default)
-  const PyPolicyFunction bare{fn, std::nullopt};
-  report.requested = bare(t, x);
+  {
+    py::gil_scoped_acquire gil;
+    const py::object result = py::handle(fn.get())(t, array_of(x));
+    report.requested = to_inputs(result, "the policy");
+  }
   const Inputs<double> u{clamp_symmetric<double>(report.requested.delta, limits->delta_max),
                          clamp_symmetric<double>(report.requested.M, limits->moment_max)};
   report.saturated = u.delta != report.requested.delta || u.M != report.requested.M;
@@ -100,45 +102,61 @@ Inputs<double> PyPolicyFunction::operator()(double t, const Eigen::Ref<const Eig
 
 namespace {
 
-std::atomic<bool>* g_sigint_flag = nullptr;  // the SigintScope in force (main thread only)
+// Static storage: the handler may run on any thread at any time, also after a scope ended.
+std::atomic<bool> g_sigint{false};  // set by the handler
+static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
+int g_depth = 0;                 // nested scopes (main thread, GIL held)
+struct sigaction g_previous {};  // the handler the outermost scope replaced
 
-extern "C" void slosh_sigint_handler(int) {
-  if (std::atomic<bool>* f = g_sigint_flag) f->store(true, std::memory_order_relaxed);
-}
+extern "C" void slosh_sigint_handler(int) { g_sigint.store(true, std::memory_order_relaxed); }
 
-/// True in the main thread of the main interpreter while SIGINT is Python's default handler
-/// (a program that installed its own, or ignores SIGINT, keeps it: nothing is swapped then).
+/// True in the main thread while SIGINT is Python's default handler (a program that installed
+/// its own, or ignores SIGINT, keeps it: nothing is swapped then). GIL held.
 bool python_default_sigint() {
-  const py::module_ threading = py::module_::import("threading");
-  if (!threading.attr("current_thread")().is(threading.attr("main_thread")())) return false;
-  const py::module_ signal_module = py::module_::import("signal");
-  return signal_module.attr("getsignal")(SIGINT).is(signal_module.attr("default_int_handler"));
+  // The main thread's identity and the default handler, looked up once (owned references kept
+  // for the life of the process).
+  static const unsigned long main_ident =
+      py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  static PyObject* const getsignal =
+      py::object(py::module_::import("signal").attr("getsignal")).release().ptr();
+  static PyObject* const default_handler =
+      py::object(py::module_::import("signal").attr("default_int_handler")).release().ptr();
+  if (PyThread_get_thread_ident() != main_ident) return false;
+  return py::handle(getsignal)(SIGINT).is(py::handle(default_handler));
 }
 
 }  // namespace
 
-SigintScope::SigintScope() {
+SigintScope::SigintScope() : uncaught_(std::uncaught_exceptions()) {
+  if (g_depth > 0) {  // a run inside a Python callback of a run: the outer scope's handler
+    ++g_depth;
+    active_ = true;
+    return;
+  }
   if (!python_default_sigint()) return;
   struct sigaction ours {};
   ours.sa_handler = slosh_sigint_handler;
+  ours.sa_flags = SA_ONSTACK;  // as Python's own handler
   sigemptyset(&ours.sa_mask);
-  auto* previous = new struct sigaction;
-  g_sigint_flag = &flag_;
-  if (::sigaction(SIGINT, &ours, previous) != 0) {
-    g_sigint_flag = nullptr;
-    delete previous;
-    return;
-  }
-  previous_ = previous;
+  g_sigint.store(false);
+  if (::sigaction(SIGINT, &ours, &g_previous) != 0) return;
+  g_depth = 1;
+  active_ = true;
 }
 
 SigintScope::~SigintScope() {
-  if (previous_ == nullptr) return;
-  auto* previous = static_cast<struct sigaction*>(previous_);
-  ::sigaction(SIGINT, previous, nullptr);  // Python's handler again
-  g_sigint_flag = nullptr;
-  delete previous;
+  if (!active_) return;
+  if (--g_depth > 0) return;
+  ::sigaction(SIGINT, &g_previous, nullptr);  // Python's handler again
+  // A Ctrl-C that came after the run's last check and raised nothing (no exception in flight):
+  // hand it to Python, which raises KeyboardInterrupt at its next check.
+  if (g_sigint.exchange(false) && !reported_ && std::uncaught_exceptions() == uncaught_)
+    PyErr_SetInterrupt();
 }
+
+const std::atomic<bool>* SigintScope::stop() const { return active_ ? &g_sigint : nullptr; }
+
+bool SigintScope::interrupted() const { return active_ && g_sigint.load(); }
 
 EventFunction make_event(const py::object& fn) {
   if (PyCallable_Check(fn.ptr()) == 0)

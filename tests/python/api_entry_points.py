@@ -275,7 +275,7 @@ _BY_HEADER = [
      "modes; a custom element is a C++ type"),
     (("slosh/sample_models.hpp",), "sample models of the C++ tests and benchmarks"),
     (("slosh/spatial/",), "not bound yet: the 3-D vehicle (#29)"),
-    (("slosh/campaign/",), "not bound yet: campaigns (#29)"),
+    (("slosh/campaign/",), "not bound yet (#29): slosh.campaign binds the campaign itself"),
     (("slosh/excitation/",), "not bound yet: tank excitation (#29)"),
     (("slosh/models/plants/", "slosh/control/pid_attitude.hpp", "slosh/tanks/depletion.hpp",
       "slosh/tanks/propellant.hpp", "slosh/control/actuator_errors.hpp"),

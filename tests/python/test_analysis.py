@@ -162,6 +162,10 @@ def test_limited_takes_a_python_callable(pendulum):
     np.testing.assert_array_equal(from_py.saturated, built_in.saturated)
     np.testing.assert_allclose(from_py.x, built_in.x, rtol=0, atol=1e-6 * np.abs(x0).max())
     assert np.abs(from_py.inputs[:, 0]).max() <= limits.delta_max
+    assert np.abs(from_py.inputs[:, 1]).max() <= limits.moment_max
+    # the limits are the Limited's own: a copy handed out cannot change them behind its back
+    py.limits.delta_max = 1.0
+    assert py.limits.delta_max == limits.delta_max
     s = py.report(0.0, x0)
     assert s.saturated == (abs(s.requested.delta) > limits.delta_max)
     assert py(0.0, x0).delta == pytest.approx(max(-limits.delta_max,
@@ -221,3 +225,15 @@ def test_to_dataframe_hands_pandas_every_column(pendulum, monkeypatch):
     assert tag == "frame" and columns == tr.columns and list(data) == tr.columns
     for name in tr.columns:
         np.testing.assert_array_equal(data[name], tr.column(name))
+
+
+def test_a_transformed_law_is_refused_as_a_policy_and_submodules_import(pendulum):
+    v, x0 = pendulum
+    with pytest.raises(TypeError, match="ExactInversion"):
+        slosh.simulate(v, slosh.PendulumLyapunov(v, slosh.thesis_pendulum_gains()), x0, 1.0)
+    import importlib
+
+    assert importlib.import_module("slosh.tanks") is slosh.tanks
+    assert importlib.import_module("slosh.presets") is slosh.presets
+    if hasattr(slosh, "campaign"):
+        from slosh.campaign import run_campaign  # noqa: F401

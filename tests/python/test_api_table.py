@@ -9,6 +9,12 @@ import warnings
 
 import api_entry_points as api
 
+def api_slosh():
+    import slosh
+
+    return slosh
+
+
 HOW = "PYTHONPATH=build/release/python python3 tests/python/api_entry_points.py --table"
 
 
@@ -40,6 +46,8 @@ def test_every_python_form_of_the_table_exists_and_every_dash_says_why():
             if not forms and not note.strip():
                 silent.append(q)
             for f in forms:
+                if f.startswith("slosh.campaign.") and not hasattr(api_slosh(), "campaign"):
+                    continue  # a module built without nlohmann-json has no slosh.campaign
                 try:
                     api.resolve(f)
                 except AttributeError:

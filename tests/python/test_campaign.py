@@ -55,7 +55,7 @@ def test_builtin_campaign_equals_its_runs_one_at_a_time_on_any_thread_count():
                                                           rel=1e-12, abs=1e-15)
         assert rec.envelope.shape == (3, len(one.envelope_times))
         # the metrics of the run's trajectory measured from Python: the same
-        same_metrics(sc.compute_metrics(tr, sc.MetricOptions(slosh_bound=0.5), modes=2),
+        same_metrics(sc.compute_metrics(tr, 2, sc.MetricOptions(slosh_bound=0.5)),
                      rec.metrics)
     # the draws: run k's value depends on (seed, k, name) only
     np.testing.assert_array_equal(one.records[3].drawn, spec.draw_all(7, 3))

@@ -33,8 +33,8 @@ CHILD = textwrap.dedent(
         signal.signal(signal.SIGINT, lambda s, f: seen.append(s))
     def fire():
         time.sleep(0.4)
-        os.kill(os.getpid(), signal.SIGINT)
         fired.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
     fired = []
     threading.Thread(target=fire, daemon=True).start()
     # a 1e6 s flight at 1 ms steps (minutes of work) with one output interval: only the
