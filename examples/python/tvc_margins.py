@@ -10,12 +10,13 @@ Writes margins.csv (the C++ program's columns, one row per case) and poles_<case
 prints the table. The cases are the C++ program's that the module binds: the section 4.2.1 LQR
 and the pendulum Lyapunov law (through ExactInversion) on the Table 4.1 vehicle, PdAttitude.tuned
 at 0.5 and 2 rad/s and the corrected mass-spring Lyapunov law on the Table 3.1 vehicle (the
-frozen-fuel "_rigid" and PID rows need FrozenFuel and the PID, not bound yet: listed as skipped).
+PID rows need the PID, not bound yet: listed as skipped), each also with the fuel frozen
+(FrozenFuel, OnFrozenFuel: the "_rigid" rows).
 
 --cpp PATH runs the C++ program (PATH: its executable) into <out>/cpp and exits with status 1
 unless every number of every row here equals the C++ row to 1e-12 relative (the loops are the
 same mathematics; the C++ program fixes N at compile time, the module has any N; on 2026-12-25
-all 105 values were bit-identical) and every flag, count and reason is the same.
+all values were bit-identical) and every flag, count and reason is the same.
 """
 
 import argparse
@@ -35,9 +36,7 @@ COLUMNS = ["case", "description", "closed_loop_stable", "open_loop_unstable_pole
            "disk_phase_deg", "undefined_reason", "slow_crossovers", "gain_margin_within_burn",
            "phase_margin_within_burn_deg", "phase_margin_within_burn_omega",
            "delay_margin_within_burn_s"]
-NOT_BOUND = ["pendulum_lqr_rigid", "pendulum_lyapunov_rigid", "two_mass_pd_w0p5_rigid",
-             "two_mass_pd_w2_rigid", "two_mass_pid_w0p5", "two_mass_pid_w0p5_rigid",
-             "two_mass_lyapunov_rigid"]
+NOT_BOUND = ["two_mass_pid_w0p5", "two_mass_pid_w0p5_rigid"]
 
 
 def num(v):
@@ -108,9 +107,18 @@ def row(name, description, m):
     }
 
 
+def both(cases_):
+    """Each case, then the same loop with the fuel frozen (tvc_margins.cpp's analyse_both)."""
+    for name, description, vehicle, policy, x in cases_:
+        yield name, description, vehicle, policy, x
+        rigid = slosh.FrozenFuel(vehicle)
+        yield (name + "_rigid", description + ", fuel frozen (no slosh)", rigid,
+               slosh.OnFrozenFuel(rigid, policy), x[:4])
+
+
 def analyse(out, options):
     rows = []
-    for name, description, vehicle, policy, x in cases():
+    for name, description, vehicle, policy, x in both(cases()):
         broken = slosh.loop_at_actuator_state_space(vehicle, policy, x)
         L = slosh.loop_transfer(broken, slosh.InputChannel.DELTA)
         m = slosh.loop_margins(L, options)

@@ -120,6 +120,28 @@ class PyLimited {
 /// GIL.
 std::optional<PyPolicyFunction> callable_policy_of(const py::handle& policy);
 
+/// slosh.FrozenFuel: the vehicle with its fuel frozen (FrozenFuel<V>: the four rigid states, the
+/// fuel moving rigidly with the tank), for either vehicle kind. Keeps the Python vehicle alive
+/// (the C++ plant holds a pointer to it).
+class PyFrozenFuel {
+ public:
+  using Variant = std::variant<FrozenFuel<MassSpringV>, FrozenFuel<PendulumV>>;
+  explicit PyFrozenFuel(py::object vehicle);
+  const Variant& variant() const { return p_; }
+  const py::object& vehicle() const { return vehicle_; }
+
+ private:
+  py::object vehicle_;
+  Variant p_;
+};
+
+/// slosh.OnFrozenFuel: a built-in policy of the vehicle flown on its FrozenFuel (C++
+/// OnFrozenFuel<V, P>: the policy sees the rigid state with every slosh coordinate 0).
+struct PyOnFrozenFuel {
+  py::object plant;   ///< the slosh.FrozenFuel
+  py::object policy;  ///< the built-in policy of the vehicle
+};
+
 /// The physical policy of a Python object (FixedInputs, PdAttitude, LqrPolicy), or nothing.
 std::optional<PhysicalAny::Variant> physical_of(const py::handle& obj);
 /// The transformed law of a Python object (MassSpringLyapunov, PendulumLyapunov), or nothing.

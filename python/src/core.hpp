@@ -29,6 +29,7 @@
 #include "slosh/integrators/simulate.hpp"
 #include "slosh/models/mass_spring.hpp"
 #include "slosh/models/pendulum.hpp"
+#include "slosh/models/plants/frozen_fuel.hpp"
 #include "slosh/tanks/equivalent.hpp"
 #include "slosh/tanks/geometry.hpp"
 
@@ -265,6 +266,20 @@ StateSpace with_policy(const V& vehicle, const PyPolicyFunction& policy, const E
 template <class V>
 PdAttitude pd_tuned(const V& vehicle, const Eigen::VectorXd& x, double omega, double zeta,
                     double delta_max, double theta_ref);
+
+/// The vehicle with its fuel frozen (FrozenFuel<V>, the four rigid states) under a built-in
+/// policy of the vehicle, which sees the rigid state with every slosh coordinate 0
+/// (OnFrozenFuel<V, AnyPolicy<V>>): simulate() with the GIL released, and the state spaces.
+template <class V>
+Trajectory simulate_rigid(const FrozenFuel<V>& plant, const AnyPolicy<V>& policy,
+                          const Eigen::VectorXd& x0, const SimulationOptions& options,
+                          Interval& released, const std::atomic<bool>* stop);
+template <class V>
+StateSpace open_loop_rigid(const FrozenFuel<V>& plant, const Eigen::VectorXd& x0,
+                           const Inputs<double>& u0);
+template <class V>
+StateSpace with_policy_rigid(const FrozenFuel<V>& plant, const AnyPolicy<V>& policy,
+                             const Eigen::VectorXd& x0, double t0, bool closed);
 
 /// The tank models (core_tanks.cpp).
 struct FeSettings {

@@ -88,6 +88,32 @@ PdAttitude pd_tuned(const V& vehicle, const Eigen::VectorXd& x, double omega, do
   return PdAttitude::tuned(vehicle, x, omega, zeta, delta_max, theta_ref);
 }
 
+template <class V>
+Trajectory simulate_rigid(const FrozenFuel<V>& plant, const AnyPolicy<V>& policy,
+                          const Eigen::VectorXd& x0, const SimulationOptions& options,
+                          Interval& released, const std::atomic<bool>* stop) {
+  AnyPolicy<V> run_policy = policy;
+  run_policy.set_stop(stop);
+  const OnFrozenFuel<V, AnyPolicy<V>> on_rigid(plant, run_policy);
+  const GilRelease release;
+  const ReleasedInterval stamp(released);
+  return simulate(plant, on_rigid, x0, options);
+}
+
+template <class V>
+StateSpace open_loop_rigid(const FrozenFuel<V>& plant, const Eigen::VectorXd& x0,
+                           const Inputs<double>& u0) {
+  return open_loop_state_space(plant, x0, u0);
+}
+
+template <class V>
+StateSpace with_policy_rigid(const FrozenFuel<V>& plant, const AnyPolicy<V>& policy,
+                             const Eigen::VectorXd& x0, double t0, bool closed) {
+  const OnFrozenFuel<V, AnyPolicy<V>> on_rigid(plant, policy);
+  return closed ? closed_loop_state_space(plant, on_rigid, x0, t0)
+                : loop_at_actuator_state_space(plant, on_rigid, x0, t0);
+}
+
 }  // namespace slosh::python
 
 /// Explicit instantiations of the core for vehicle type V (in core_<kind>.cpp).
@@ -110,4 +136,11 @@ PdAttitude pd_tuned(const V& vehicle, const Eigen::VectorXd& x, double omega, do
   template ::slosh::StateSpace slosh::python::with_policy<V>(                                      \
       const V&, const PyPolicyFunction&, const Eigen::VectorXd&, double, bool);                    \
   template ::slosh::PdAttitude slosh::python::pd_tuned<V>(const V&, const Eigen::VectorXd&,        \
-                                                          double, double, double, double);
+                                                          double, double, double, double);         \
+  template ::slosh::Trajectory slosh::python::simulate_rigid<V>(                                   \
+      const ::slosh::FrozenFuel<V>&, const AnyPolicy<V>&, const Eigen::VectorXd&,                  \
+      const SimulationOptions&, Interval&, const std::atomic<bool>*);                              \
+  template ::slosh::StateSpace slosh::python::open_loop_rigid<V>(                                  \
+      const ::slosh::FrozenFuel<V>&, const Eigen::VectorXd&, const Inputs<double>&);               \
+  template ::slosh::StateSpace slosh::python::with_policy_rigid<V>(                                \
+      const ::slosh::FrozenFuel<V>&, const AnyPolicy<V>&, const Eigen::VectorXd&, double, bool);

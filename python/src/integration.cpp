@@ -71,6 +71,43 @@ py::object run(const V& vehicle, const py::handle& policy, const Eigen::VectorXd
       std::string(py::str(py::type::handle_of(policy).attr("__name__"))));
 }
 
+/// simulate() on a FrozenFuel: `policy` an OnFrozenFuel of it, or a built-in policy of its
+/// vehicle (flown the same way).
+py::object run_rigid(const py::object& rigid_obj, const py::handle& policy,
+                     const Eigen::VectorXd& x0, const SimulationOptions& options) {
+  const PyFrozenFuel& rigid = rigid_obj.cast<const PyFrozenFuel&>();
+  py::handle inner = policy;
+  if (py::isinstance<PyOnFrozenFuel>(policy)) {
+    const PyOnFrozenFuel& on = policy.cast<const PyOnFrozenFuel&>();
+    if (!on.plant.is(rigid_obj))
+      throw std::invalid_argument(
+          "OnFrozenFuel.plant: the policy was made for another FrozenFuel than the one "
+          "simulated");
+    inner = on.policy;
+  }
+  return std::visit(
+      [&](const auto& plant) -> py::object {
+        using V = std::decay_t<decltype(plant.vehicle())>;
+        const std::optional<AnyPolicy<V>> p = builtin_policy<V>(inner);
+        if (!p)
+          throw py::type_error(
+              "simulate: a FrozenFuel flies a built-in policy of its vehicle (FixedInputs, "
+              "PdAttitude, LqrPolicy, a Limited of one, ExactInversion), or OnFrozenFuel(plant, "
+              "policy) of one");
+        Interval released{-1.0, -1.0};
+        SigintScope sigint;
+        Trajectory tr = simulate_rigid(plant, *p, x0, options, released, sigint.stop());
+        if (sigint.interrupted()) {
+          sigint.reported();
+          raise_keyboard_interrupt(tr,
+                                   "Ctrl-C (SIGINT) at the end of simulate(); the whole "
+                                   "trajectory is .partial");
+        }
+        return py::cast(PyTrajectory(std::move(tr), released));
+      },
+      rigid.variant());
+}
+
 }  // namespace
 
 py::array PyTrajectory::t() const {
@@ -400,7 +437,10 @@ void bind_integration(py::module_& m) {
           return run(vehicle.cast<const MassSpringV&>(), policy, x0.value, options);
         if (py::isinstance<PendulumV>(vehicle))
           return run(vehicle.cast<const PendulumV&>(), policy, x0.value, options);
-        throw py::type_error("simulate: vehicle must be a MassSpringVehicle or a PendulumVehicle");
+        if (py::isinstance<PyFrozenFuel>(vehicle))
+          return run_rigid(vehicle, policy, x0.value, options);
+        throw py::type_error(
+            "simulate: vehicle must be a MassSpringVehicle, a PendulumVehicle or a FrozenFuel");
       },
       py::arg("vehicle"), py::arg("policy"), py::arg("x0"), py::arg("options"), py::arg("events"),
       "The C++ simulate(); use slosh.simulate().");

@@ -224,7 +224,98 @@ void bind_vehicle(py::module_& m, const char* name, const char* doc, const char*
       "C++ runs of simulate(), with the GIL released (or held: release_gil=False).");
 }
 
+/// The FrozenFuel overloads of the state-space functions: the built-in policy of the vehicle
+/// (or an OnFrozenFuel of it).
+StateSpace rigid_state_space(const PyFrozenFuel& rigid, const py::handle& policy,
+                             const Eigen::VectorXd& x0, double t0, bool closed) {
+  const py::handle inner = py::isinstance<PyOnFrozenFuel>(policy)
+                               ? py::handle(policy.cast<const PyOnFrozenFuel&>().policy)
+                               : policy;
+  return std::visit(
+      [&](const auto& plant) {
+        using V = std::decay_t<decltype(plant.vehicle())>;
+        const std::optional<AnyPolicy<V>> p = builtin_policy<V>(inner);
+        if (!p)
+          throw py::type_error(
+              "a FrozenFuel's loop needs a built-in policy of its vehicle (or "
+              "OnFrozenFuel of one)");
+        return with_policy_rigid(plant, *p, x0, t0, closed);
+      },
+      rigid.variant());
+}
+
+void bind_frozen_fuel(py::module_& m) {
+  py::class_<PyFrozenFuel>(
+      m, "FrozenFuel",
+      "The vehicle with its fuel frozen: every slosh element held at rest, its mass moving "
+      "rigidly with the tank (C++ FrozenFuel<V>). State [v_x, v_z, theta, theta_dot] (m/s, "
+      "rad, rad/s); the same vehicle with and without slosh, e.g. for margins. Keeps the vehicle "
+      "alive.")
+      .def(py::init<py::object>(), py::arg("vehicle"))
+      .def_property_readonly("vehicle", &PyFrozenFuel::vehicle)
+      .def_property_readonly("state_size", [](const PyFrozenFuel&) { return 4; })
+      .def_property_readonly("state_names",
+                             [](const PyFrozenFuel& r) {
+                               return std::visit([](const auto& p) { return p.state_names(); },
+                                                 r.variant());
+                             })
+      .def(
+          "derivative",
+          [](const PyFrozenFuel& r, const Vec<"x">& x, const Inputs<double>& u) {
+            return std::visit(
+                [&](const auto& p) -> Eigen::VectorXd {
+                  p.check_state(x.value, "x");
+                  return p.derivative(x.value, u);
+                },
+                r.variant());
+          },
+          py::arg("x"), py::arg("u") = Inputs<double>{},
+          "x_dot of the four rigid states at inputs u = (delta [rad], M [N m])");
+  py::class_<PyOnFrozenFuel>(
+      m, "OnFrozenFuel",
+      "A built-in policy of the vehicle flown on its FrozenFuel: it sees the rigid state with "
+      "every slosh coordinate 0 (C++ OnFrozenFuel<V, P>).")
+      .def(py::init([](py::object plant, py::object policy) {
+             if (!py::isinstance<PyFrozenFuel>(plant))
+               throw py::type_error("OnFrozenFuel: plant must be a FrozenFuel");
+             return PyOnFrozenFuel{std::move(plant), std::move(policy)};
+           }),
+           py::arg("plant"), py::arg("policy"))
+      .def_readonly("plant", &PyOnFrozenFuel::plant)
+      .def_readonly("policy", &PyOnFrozenFuel::policy);
+  m.def(
+      "open_loop_state_space",
+      [](const PyFrozenFuel& r, const Vec<"x0">& x0, const Inputs<double>& u0) {
+        return std::visit([&](const auto& p) { return open_loop_rigid(p, x0.value, u0); },
+                          r.variant());
+      },
+      py::arg("vehicle"), py::arg("x0"), py::arg("u0") = Inputs<double>{},
+      "The frozen-fuel vehicle alone at (x0, u0), x0 its four rigid states.");
+  m.def(
+      "closed_loop_state_space",
+      [](const PyFrozenFuel& r, const py::object& policy, const Vec<"x0">& x0, double t0) {
+        return rigid_state_space(r, policy, x0.value, t0, true);
+      },
+      py::arg("vehicle"), py::arg("policy"), py::arg("x0"), py::arg("t0") = 0.0);
+  m.def(
+      "loop_at_actuator_state_space",
+      [](const PyFrozenFuel& r, const py::object& policy, const Vec<"x0">& x0, double t0) {
+        return rigid_state_space(r, policy, x0.value, t0, false);
+      },
+      py::arg("vehicle"), py::arg("policy"), py::arg("x0"), py::arg("t0") = 0.0);
+}
+
 }  // namespace
+
+PyFrozenFuel::PyFrozenFuel(py::object vehicle)
+    : vehicle_(std::move(vehicle)), p_([&]() -> Variant {
+        if (py::isinstance<MassSpringV>(vehicle_))
+          return FrozenFuel<MassSpringV>(vehicle_.cast<const MassSpringV&>());
+        if (py::isinstance<PendulumV>(vehicle_))
+          return FrozenFuel<PendulumV>(vehicle_.cast<const PendulumV&>());
+        throw py::type_error(
+            "FrozenFuel: vehicle must be a MassSpringVehicle or a PendulumVehicle");
+      }()) {}
 
 void bind_vehicles(py::module_& m) {
   bind_vehicle<MassSpringV, MassSpringParameters>(
@@ -238,6 +329,7 @@ void bind_vehicles(py::module_& m) {
       "State [v_x, v_z, theta, theta_dot, psi_1..psi_N, psi_1_dot..psi_N_dot] (m/s, rad, "
       "rad/s).",
       "rad");
+  bind_frozen_fuel(m);
 }
 
 }  // namespace slosh::python

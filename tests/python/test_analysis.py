@@ -237,3 +237,50 @@ def test_a_transformed_law_is_refused_as_a_policy_and_submodules_import(pendulum
     assert importlib.import_module("slosh.presets") is slosh.presets
     if hasattr(slosh, "campaign"):
         from slosh.campaign import run_campaign  # noqa: F401
+
+
+def test_frozen_fuel_flies_the_rigid_vehicle_and_gives_its_loops(two_mass):
+    v, x0 = two_mass
+    rigid = slosh.FrozenFuel(v)
+    assert rigid.state_names == ["v_x", "v_z", "theta", "theta_dot"] and rigid.vehicle is v
+    # its linearization (automatic differentiation) against central differences of its own
+    # derivative, computed here
+    x = np.array(x0[:4], dtype=float)
+    x[2] = 0.02
+    ol = slosh.open_loop_state_space(rigid, x)
+    f0 = rigid.derivative(x)
+    for j in range(4):
+        h = 1e-6 * max(1.0, abs(x[j]))
+        e = np.zeros(4)
+        e[j] = h
+        col = (rigid.derivative(x + e) - rigid.derivative(x - e)) / (2 * h)
+        np.testing.assert_allclose(ol.A[:, j], col, rtol=1e-6, atol=1e-9)
+    assert f0.shape == (4,)
+    # physics: thrust along the axis with the gimbal centred and no rotation accelerates every
+    # mass alike, v_x(t) = v_x(0) + F t / m_total, and nothing else moves
+    p = slosh.presets.avum_two_mass().parameters
+    m_total = p.body.m + p.fixed.m0 + sum(mode.m for mode in p.modes)
+    rest = np.array([x0[0], 0.0, 0.0, 0.0])
+    tr = slosh.simulate(rigid, slosh.FixedInputs(), rest, 100.0, dt=10.0, rtol=1e-10)
+    np.testing.assert_allclose(tr.column("v_x"), x0[0] + p.body.F * tr.t / m_total, rtol=1e-9)
+    np.testing.assert_allclose(tr.x[:, 1:], 0.0, atol=1e-9)
+    # a vehicle policy flies the rigid vehicle through OnFrozenFuel (and bare, the same way)
+    pd = slosh.PdAttitude.tuned(v, x0, omega=0.5, zeta=0.7)
+    on = slosh.OnFrozenFuel(rigid, pd)
+    a = slosh.simulate(rigid, on, x, 60.0, dt=1.0)
+    b = slosh.simulate(rigid, pd, x, 60.0, dt=1.0)
+    np.testing.assert_array_equal(a.x, b.x)
+    assert abs(a.column("theta")[-1]) < 1e-3 * abs(x[2])  # the PD settles the rigid vehicle
+    cl = slosh.closed_loop_state_space(rigid, on, x)
+    assert np.all(np.linalg.eigvals(cl.A).real <= 1e-12)
+    L = slosh.loop_transfer(slosh.loop_at_actuator_state_space(rigid, on, x),
+                            slosh.InputChannel.DELTA)
+    assert slosh.loop_margins(L).closed_loop_stable
+    with pytest.raises(TypeError):
+        slosh.FrozenFuel(42)
+    with pytest.raises(TypeError, match="built-in policy"):
+        slosh.simulate(rigid, lambda t, x: (0.0, 0.0), x, 1.0)
+    with pytest.raises(slosh.ValidationError, match="another FrozenFuel"):
+        slosh.simulate(slosh.FrozenFuel(v), on, x, 1.0)
+    with pytest.raises(slosh.ValidationError, match="size"):
+        slosh.simulate(rigid, pd, x0, 1.0)  # the vehicle's state, not the rigid one
