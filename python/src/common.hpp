@@ -67,6 +67,21 @@ class SigintScope {
 /// (errors.cpp). Throws error_already_set.
 [[noreturn]] void raise_keyboard_interrupt(const Trajectory& partial, const std::string& where);
 
+/// Runs `run(stop)` (a run without the GIL that ends once `*stop` is true, `stop` possibly null)
+/// under a SigintScope, and raises KeyboardInterrupt with the whole trajectory when Ctrl-C came
+/// after the run's last check. `what` names the call in the message.
+template <class Run>
+Trajectory interruptible(const char* what, Run&& run) {
+  SigintScope sigint;
+  Trajectory tr = run(sigint.stop());
+  if (sigint.interrupted()) {
+    sigint.reported();
+    raise_keyboard_interrupt(tr, std::string("Ctrl-C (SIGINT) at the end of ") + what +
+                                     "; the whole trajectory is .partial");
+  }
+  return tr;
+}
+
 /// A Python event `g(t, x) -> float` as a slosh::EventFunction (GIL taken on each call).
 EventFunction make_event(const py::object& fn);
 

@@ -109,6 +109,10 @@ struct PyPolicyFunction {
   /// The ReportingCallable form: fills report.requested and report.saturated.
   Inputs<double> operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                             PolicySample& report) const;
+
+ private:
+  Inputs<double> call(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;  ///< unclamped
+  Inputs<double> clamped(const Inputs<double>& u) const;
 };
 
 /// Thrown from a built-in policy's evaluation when Ctrl-C (SIGINT) arrived during a run from

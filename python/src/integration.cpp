@@ -51,14 +51,9 @@ py::object run(const V& vehicle, const py::handle& policy, const Eigen::VectorXd
                const SimulationOptions& options) {
   Interval released{-1.0, -1.0};
   if (auto p = builtin_policy<V>(policy)) {
-    SigintScope sigint;  // Ctrl-C ends the run (KeyboardInterrupt with .partial)
-    Trajectory tr = simulate_builtin(vehicle, *p, x0, options, released, sigint.stop());
-    if (sigint.interrupted()) {  // after the policy's last evaluation: the run is complete
-      sigint.reported();
-      raise_keyboard_interrupt(tr,
-                               "Ctrl-C (SIGINT) at the end of simulate(); the whole trajectory "
-                               "is .partial");
-    }
+    Trajectory tr = interruptible("simulate()", [&](const std::atomic<bool>* stop) {
+      return simulate_builtin(vehicle, *p, x0, options, released, stop);
+    });
     return py::cast(PyTrajectory(std::move(tr), released));
   }
   if (auto f = callable_policy_of(policy)) {
@@ -95,14 +90,9 @@ py::object run_rigid(const py::object& rigid_obj, const py::handle& policy,
               "PdAttitude, LqrPolicy, a Limited of one, ExactInversion), or OnFrozenFuel(plant, "
               "policy) of one");
         Interval released{-1.0, -1.0};
-        SigintScope sigint;
-        Trajectory tr = simulate_rigid(plant, *p, x0, options, released, sigint.stop());
-        if (sigint.interrupted()) {
-          sigint.reported();
-          raise_keyboard_interrupt(tr,
-                                   "Ctrl-C (SIGINT) at the end of simulate(); the whole "
-                                   "trajectory is .partial");
-        }
+        Trajectory tr = interruptible("simulate()", [&](const std::atomic<bool>* stop) {
+          return simulate_rigid(plant, *p, x0, options, released, stop);
+        });
         return py::cast(PyTrajectory(std::move(tr), released));
       },
       rigid.variant());

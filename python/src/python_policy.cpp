@@ -69,31 +69,29 @@ Inputs<double> to_inputs(const py::handle& r, const char* who) {
                    "slosh.Inputs, got " + Py_TYPE(o)->tp_name);
 }
 
+Inputs<double> PyPolicyFunction::call(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  py::gil_scoped_acquire gil;
+  const py::object result = py::handle(fn.get())(t, array_of(x));
+  return to_inputs(result, "the policy");
+}
+
+Inputs<double> PyPolicyFunction::clamped(const Inputs<double>& u) const {
+  if (!limits) return u;
+  // Limited<P>'s clamp (a NaN passes through, and the run then fails on it)
+  return {clamp_symmetric<double>(u.delta, limits->delta_max),
+          clamp_symmetric<double>(u.M, limits->moment_max)};
+}
+
 Inputs<double> PyPolicyFunction::operator()(double t,
                                             const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  Inputs<double> u;
-  {
-    py::gil_scoped_acquire gil;
-    const py::object result = py::handle(fn.get())(t, array_of(x));
-    u = to_inputs(result, "the policy");
-  }
-  if (limits) {  // Limited<P>'s clamp (a NaN passes through, and the run then fails on it)
-    u.delta = clamp_symmetric<double>(u.delta, limits->delta_max);
-    u.M = clamp_symmetric<double>(u.M, limits->moment_max);
-  }
-  return u;
+  return clamped(call(t, x));
 }
 
 Inputs<double> PyPolicyFunction::operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                                             PolicySample& report) const {
-  if (!limits) return (*this)(t, x);  // requested = command (CallablePolicy's default)
-  {
-    py::gil_scoped_acquire gil;
-    const py::object result = py::handle(fn.get())(t, array_of(x));
-    report.requested = to_inputs(result, "the policy");
-  }
-  const Inputs<double> u{clamp_symmetric<double>(report.requested.delta, limits->delta_max),
-                         clamp_symmetric<double>(report.requested.M, limits->moment_max)};
+  if (!limits) return call(t, x);  // requested = command (CallablePolicy's default)
+  report.requested = call(t, x);
+  const Inputs<double> u = clamped(report.requested);
   report.saturated = u.delta != report.requested.delta || u.M != report.requested.M;
   return u;
 }

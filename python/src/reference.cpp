@@ -52,35 +52,29 @@ Trajectory commanded(const V& v, const Law& law, const Eigen::VectorXd& x0,
   // Ctrl-C: these closed loops are the C++ programs' (precompiled, no stop check in the law), so
   // an event function carries the check: CVODE evaluates it after every step. It never fires
   // (its value stays 1), so the run is the same; its column is dropped from the root events.
-  SigintScope sigint;
-  SimulationOptions o = options;
-  const std::size_t user_events = o.events.size();
-  if (const std::atomic<bool>* stop = sigint.stop()) {
-    o.events.push_back([stop](double, const Eigen::Ref<const Eigen::VectorXd>&) -> double {
-      if (stop->load(std::memory_order_relaxed)) throw Interrupted();
-      return 1.0;
-    });
-  }
-  const auto drop_stop_column = [user_events](Trajectory& t) {
-    for (RootEvent& e : t.root_events) e.directions.resize(user_events);
-  };
-  Trajectory tr;
-  try {
-    const GilRelease release;
-    tr = simulate_commanded_acceleration(fixed, law, x0, o);
-  } catch (const IntegrationFailure& e) {
-    Trajectory partial = e.partial();
-    drop_stop_column(partial);
-    throw IntegrationFailure(e, std::move(partial));
-  }
-  drop_stop_column(tr);
-  if (sigint.interrupted()) {
-    sigint.reported();
-    raise_keyboard_interrupt(tr,
-                             "Ctrl-C (SIGINT) at the end of simulate_commanded_acceleration()"
-                             "; the whole trajectory is .partial");
-  }
-  return tr;
+  return interruptible("simulate_commanded_acceleration()", [&](const std::atomic<bool>* stop) {
+    SimulationOptions o = options;
+    const std::size_t user_events = o.events.size();
+    if (stop != nullptr) {
+      o.events.push_back([stop](double, const Eigen::Ref<const Eigen::VectorXd>&) -> double {
+        if (stop->load(std::memory_order_relaxed)) throw Interrupted();
+        return 1.0;
+      });
+    }
+    const auto drop_stop_column = [user_events](Trajectory& t) {
+      for (RootEvent& e : t.root_events) e.directions.resize(user_events);
+    };
+    try {
+      const GilRelease release;
+      Trajectory tr = simulate_commanded_acceleration(fixed, law, x0, o);
+      drop_stop_column(tr);
+      return tr;
+    } catch (const IntegrationFailure& e) {
+      Trajectory partial = e.partial();
+      drop_stop_column(partial);
+      throw IntegrationFailure(e, std::move(partial));
+    }
+  });
 }
 
 [[noreturn]] void unsupported_commanded(const std::string& what) {
