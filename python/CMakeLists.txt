@@ -33,7 +33,8 @@ set_source_files_properties(src/core_tanks.cpp PROPERTIES COMPILE_OPTIONS
 # link-time optimization (it would compile the module a second time at link) and no stripping.
 pybind11_add_module(slosh_python MODULE NO_EXTRAS
   src/module.cpp src/errors.cpp src/models.cpp src/integration.cpp src/control.cpp
-  src/analysis.cpp src/vehicles.cpp src/python_policy.cpp src/tanks.cpp src/reference.cpp)
+  src/analysis.cpp src/vehicles.cpp src/python_policy.cpp src/tanks.cpp src/reference.cpp
+  src/excitation.cpp src/spatial.cpp)
 set_target_properties(slosh_python PROPERTIES
   OUTPUT_NAME _slosh
   LIBRARY_OUTPUT_DIRECTORY "${_slosh_py_package}"
@@ -173,6 +174,8 @@ else()
   message(STATUS "slosh: ${Python3_EXECUTABLE} has no venv/ensurepip: python.pip_install and "
                  "python.pip_wheel not registered (apt-get install python3-venv)")
 endif()
+# The Python forms of the C++ examples (examples/python), each checked against its C++ program.
+include("${CMAKE_CURRENT_SOURCE_DIR}/examples.cmake")
 add_test(NAME python.benchmark.smoke
          COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/benchmarks/python/bench_python.py"
                  --smoke)

@@ -78,7 +78,7 @@ def _register_submodules():
     the compiled module, so they are entered in sys.modules under their package names."""
     import sys
 
-    for name in ("presets", "tanks", "campaign"):
+    for name in ("presets", "tanks", "excitation", "spatial", "campaign"):
         sub = getattr(_slosh, name, None)
         if sub is not None:
             sys.modules.setdefault(f"{__name__}.{name}", sub)

@@ -204,6 +204,8 @@ void bind_control(py::module_& m);      // control.cpp: lqr, designs, policies, 
 void bind_analysis(py::module_& m);     // analysis.cpp: state space, loop analysis, export, CSV
 void bind_vehicles(py::module_& m);     // vehicles.cpp: both vehicle classes and their functions
 void bind_tanks(py::module_& m);        // tanks.cpp
+void bind_excitation(py::module_& m);   // excitation.cpp: slosh.excitation
+void bind_spatial(py::module_& m);      // spatial.cpp: slosh.spatial (the 3-D vehicle)
 void bind_campaign(py::module_& m);     // campaign.cpp: slosh.campaign
 void bind_reference(py::module_& m);    // reference.cpp: fixed-N C++ runs (slosh_instances)
 
