@@ -175,7 +175,7 @@ def python_form(cpp):
     candidates = []
     if len(parts) == 1:
         candidates.append(("slosh", parts[0]))
-    elif parts[0] in ("tanks", "presets", "campaign"):
+    elif parts[0] in ("tanks", "presets", "campaign", "excitation", "spatial"):
         candidates.append((f"slosh.{parts[0]}", parts[-1]))
     for mod, name in candidates:
         obj = slosh if mod == "slosh" else getattr(slosh, mod.split(".")[1], None)
