@@ -29,6 +29,8 @@ _TYPE_REPLACEMENTS = [
     (re.compile(r"\bslosh\._slosh\.tanks\."), ""),
     (re.compile(r"\bslosh\._slosh\.presets\."), ""),
     (re.compile(r"\bslosh\._slosh\.campaign\."), ""),
+    (re.compile(r"\bslosh\._slosh\.excitation\."), ""),
+    (re.compile(r"\bslosh\._slosh\.spatial\."), ""),
     (re.compile(r"\bslosh\._slosh\."), ""),
     (re.compile(r"\bos\.PathLike\b"), "os.PathLike"),
 ]
@@ -307,7 +309,7 @@ def main():
     import slosh
 
     out = pathlib.Path(args.out)
-    subs = [n for n in ("presets", "tanks", "campaign") if hasattr(slosh, n)]
+    subs = [n for n in ("presets", "tanks", "excitation", "spatial", "campaign") if hasattr(slosh, n)]
     (out / "__init__.pyi").write_text(stub_of(slosh, "slosh", subs))
     for sub in subs:
         (out / f"{sub}.pyi").write_text(stub_of(getattr(slosh, sub), f"slosh.{sub}", []))

@@ -173,6 +173,7 @@ def build_wheel(wheel_directory, config_settings=None, metadata_directory=None):
     package = _build(config_settings)
     suffix = importlib.machinery.EXTENSION_SUFFIXES[0]
     files = [f"_slosh{suffix}", "__init__.py", "__init__.pyi", "presets.pyi", "tanks.pyi",
+             "excitation.pyi", "spatial.pyi",
              "py.typed"]
     files += [f for f in ("campaign.pyi",) if (package / f).exists()]
     missing = [f for f in files if not (package / f).exists()]

@@ -66,7 +66,9 @@ from ._slosh import (  # noqa: F401,E402  (names used below, and the private ref
     SimulationOptions,
     Trajectory,
     ValidationError,
+    excitation,
     presets,
+    spatial,
     tanks,
 )
 
@@ -278,12 +280,65 @@ def simulate_commanded_acceleration(vehicle, law, x0, t_final=None, *, events=()
     return _slosh._simulate_commanded_acceleration(vehicle, law, x0, opt, list(events))
 
 
+def _spatial_simulate(plant, policy, x0, t_final=None, *, swing_bound=None,
+                      displacement_bound=None, options=None, **keywords):
+    """Simulates a spatial ``plant`` under ``policy`` from ``x0`` (at t = 0) to ``t_final`` [s]
+    (C++ slosh::spatial::simulate()); returns a slosh.spatial.Run.
+
+    plant:   a slosh.spatial Vehicle, DepletingVehicle (the run ends at the first burn-out),
+             RateLimitedGimbal or WithAttitudeIntegral.
+    policy:  a slosh.spatial PdAttitude, LqrPolicy, PidAttitude (on its WithAttitudeIntegral),
+             Actuated, PitchPlanePolicy or Inputs (constant): run in C++ with the GIL released;
+             or a Python callable ``policy(t, x) -> Inputs`` (or five numbers delta_p, delta_y
+             [rad], M_x, M_y, M_z [N m]), the GIL taken for each call. Either way CVODE's
+             difference-quotient Jacobian (the spatial closed loop is not differentiated).
+    x0:      initial state (layout ``plant.state_names``).
+
+    Options: swing_bound [rad] and displacement_bound [m] (validity bounds of the pendulums and
+    spring-masses; default none), energy_balance, and the CVODE and output keywords of
+    slosh.simulate() (rtol, atol, method, dt, count, output_times, every_step, ...); or
+    options= a spatial.SimulationOptions or a CvodeOptions to start from. Raises as
+    slosh.simulate() (ValidationError, IntegrationFailure with ``.partial``, KeyboardInterrupt
+    on Ctrl-C with ``.partial``)."""
+    from . import spatial as _spatial
+
+    if "slosh_bound" in keywords:
+        raise TypeError("spatial.simulate(): slosh_bound is planar; use swing_bound [rad] and "
+                        "displacement_bound [m]")
+    base = None
+    if isinstance(options, _spatial.SimulationOptions):
+        base = options
+        planar = simulation_options(t_final, options=options.cvode, **keywords)
+    else:
+        planar = simulation_options(t_final, options=options, **keywords)
+    opt = _spatial.SimulationOptions(cvode=planar.cvode, energy_balance=planar.energy_balance)
+    if base is not None:
+        opt.swing_bound = base.swing_bound
+        opt.displacement_bound = base.displacement_bound
+        if "energy_balance" not in keywords:
+            opt.energy_balance = base.energy_balance
+    if swing_bound is not None:
+        opt.swing_bound = swing_bound
+    if displacement_bound is not None:
+        opt.displacement_bound = displacement_bound
+    return _spatial._simulate(plant, policy, x0, opt)
+
+
+spatial.simulate = _spatial_simulate  # the compiled submodule takes the pure-Python wrapper
+spatial.simulate.__module__ = "slosh.spatial"
+spatial.simulate.__name__ = "simulate"
+spatial.simulate.__qualname__ = "simulate"
+
+
 # --- Trajectory helpers (pure Python) ----------------------------------------------------------
 
 
 def _columns(self):
     """Column names of table(): t, the states, delta, M, delta_cmd, M_cmd, saturated,
-    infeasible, then the policy's extra columns."""
+    infeasible, then the policy's extra columns; for a run with outputs (a spatial run, a tank
+    under prescribed motion): t, the states, then ``output_names``."""
+    if self.output_names:
+        return ["t", *self.names, *self.output_names]
     return ["t", *self.names, *INPUT_COLUMNS, *self.extra_names]
 
 
@@ -296,6 +351,13 @@ def _column(self, name):
     names = self.names
     if name in names:
         return self.x[:, names.index(name)]
+    outputs = self.output_names
+    if name in outputs:
+        return self.outputs[:, outputs.index(name)]
+    if outputs:
+        raise ValidationError(
+            f"column = '{name}': not a column of this trajectory ({', '.join(self.columns)})"
+        )
     if name in INPUT_COLUMNS[:4]:
         block = self.inputs if name in ("delta", "M") else self.requested
         return block[:, 0 if name.startswith("delta") else 1]
@@ -316,6 +378,9 @@ def _table(self):
     import numpy as np
 
     n = len(self)
+    if self.output_names:
+        return np.hstack([self.t.reshape(n, 1), self.x.reshape(n, len(self.names)),
+                          self.outputs.reshape(n, len(self.output_names))])
     parts = [
         self.t.reshape(n, 1),
         self.x.reshape(n, len(self.names)),

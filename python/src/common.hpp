@@ -185,7 +185,8 @@ class PyTrajectory {
   py::array actual() const;     ///< actual (delta, M) per sample, as the vehicle felt them
   py::array saturated() const;
   py::array infeasible() const;
-  py::array extra() const;  ///< samples x extra_names
+  py::array extra() const;    ///< samples x extra_names
+  py::array outputs() const;  ///< samples x output_names
   py::array work() const;
   py::array energy_residual() const;
   py::array slosh_out_of_bounds() const;
@@ -193,8 +194,8 @@ class PyTrajectory {
  private:
   std::shared_ptr<const Trajectory> tr_;
   Interval released_;
-  mutable py::object t_, x_, inputs_, requested_, actual_, saturated_, infeasible_, extra_, work_,
-      residual_, oob_;
+  mutable py::object t_, x_, inputs_, requested_, actual_, saturated_, infeasible_, extra_,
+      outputs_, work_, residual_, oob_;
 };
 
 void bind_errors(py::module_& m);       // errors.cpp
@@ -204,6 +205,7 @@ void bind_control(py::module_& m);      // control.cpp: lqr, designs, policies, 
 void bind_analysis(py::module_& m);     // analysis.cpp: state space, loop analysis, export, CSV
 void bind_vehicles(py::module_& m);     // vehicles.cpp: both vehicle classes and their functions
 void bind_tanks(py::module_& m);        // tanks.cpp
+void bind_propellant(py::module_& m);   // propellant.cpp: slosh.tanks' propellant over a burn
 void bind_excitation(py::module_& m);   // excitation.cpp: slosh.excitation
 void bind_spatial(py::module_& m);      // spatial.cpp: slosh.spatial (the 3-D vehicle)
 void bind_campaign(py::module_& m);     // campaign.cpp: slosh.campaign

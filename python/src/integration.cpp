@@ -165,6 +165,18 @@ py::array PyTrajectory::extra() const {
   });
 }
 
+py::array PyTrajectory::outputs() const {
+  return cached(outputs_, [&] {
+    const std::size_t n = tr_->output_names.size();
+    return matrix(tr_->outputs.size(), n, [&](std::size_t k, double* row) {
+      const Eigen::VectorXd& o = tr_->outputs[k];
+      for (std::size_t j = 0; j < n; ++j)
+        row[j] = static_cast<Eigen::Index>(j) < o.size() ? o(static_cast<Eigen::Index>(j))
+                                                         : std::numeric_limits<double>::quiet_NaN();
+    });
+  });
+}
+
 py::array PyTrajectory::work() const {
   return cached(work_, [&] { return vector_of(tr_->work); });
 }
@@ -370,6 +382,13 @@ void bind_integration(py::module_& m) {
       .def_property_readonly("saturated", &PyTrajectory::saturated)
       .def_property_readonly("infeasible", &PyTrajectory::infeasible)
       .def_property_readonly("extra", &PyTrajectory::extra, "the policy's columns (extra_names)")
+      .def_property_readonly("outputs", &PyTrajectory::outputs,
+                             "per-sample outputs, one row per sample (columns `output_names`): "
+                             "a spatial run's applied inputs (delta_p, delta_y [rad], M_x, M_y, "
+                             "M_z [N m]), a tank run's motion and loads; empty for a planar run")
+      .def_property_readonly(
+          "output_names", [](const PyTrajectory& t) { return t.get().output_names; },
+          "names of the columns of `outputs`")
       .def_property_readonly("work", &PyTrajectory::work, "W(t_k) [J]")
       .def_property_readonly("energy_residual", &PyTrajectory::energy_residual,
                              "r(t_k) = E(t_k) - E(0) - W(t_k) [J]")

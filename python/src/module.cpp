@@ -17,6 +17,7 @@ PYBIND11_MODULE(_slosh, m) {
   sp::bind_analysis(m);
   sp::bind_vehicles(m);
   sp::bind_tanks(m);
+  sp::bind_propellant(m);
   sp::bind_excitation(m);
   sp::bind_spatial(m);
 #if defined(SLOSH_PYTHON_CAMPAIGN)

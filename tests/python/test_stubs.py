@@ -12,7 +12,8 @@ import pytest
 import slosh
 
 PACKAGE = pathlib.Path(slosh.__file__).resolve().parent
-STUBS = {"slosh": "__init__.pyi", "slosh.presets": "presets.pyi", "slosh.tanks": "tanks.pyi"}
+STUBS = {"slosh": "__init__.pyi", "slosh.presets": "presets.pyi", "slosh.tanks": "tanks.pyi",
+         "slosh.excitation": "excitation.pyi", "slosh.spatial": "spatial.pyi"}
 if hasattr(slosh, "campaign"):
     STUBS["slosh.campaign"] = "campaign.pyi"
 REGENERATE = "regenerate the stubs: PYTHONPATH=build/release/python python3 python/stubgen.py"
