@@ -14,9 +14,19 @@ transients last about 30 s of the 660 s burn), one PNG each, as examples/pendulu
 
 --t-end shortens the run; --check exits with status 1 unless the design matches the printed
 one to its rounding and theta, psi settle (docs/reproduction.md, section 4.2.1).
+
+--cpp PATH runs examples/pendulum_lqr.cpp (PATH: its executable) with the same options into
+<out>/cpp and exits with status 1 unless pendulum_lqr_thesis_design.csv (A, B, K, the poles, the
+CARE residual, the K of the printed rounded matrices, written here too) equals the C++ one to
+1e-12 relative (bit-identical: the same linearization and CARE code), and its summary row
+(summary_pendulum_lqr.csv) and the settling times equal the C++ ones to the integrator's
+accuracy: the module flies a dynamic-N vehicle whose AD Jacobian differs from the C++ fixed-N
+one in its last bits, so the step sequences differ (reproduction_common.py, "INTEGRATION").
+--no-plots skips the PNGs (and matplotlib).
 """
 
 import argparse
+import math
 import os
 import pathlib
 import sys
@@ -82,16 +92,24 @@ def main(argv=None):
     ap.add_argument("--atol", type=float, default=1e-10)
     ap.add_argument("--gimbal-limit", type=float, default=5.0, help="|delta| bound [deg]")
     ap.add_argument("--moment-limit", type=float, default=300.0, help="|M| bound [N m]")
+    ap.add_argument("--slosh-bound", type=float, default=30.0,
+                    help="model-validity bound on the pendulum angle [deg] (flags the samples)")
     ap.add_argument("--check", action="store_true",
                     help="exit 1 unless the design and the flight agree with section 4.2.1")
+    ap.add_argument("--cpp", help="the pendulum_lqr executable: run it with the same options into "
+                                  "<out>/cpp and compare its design and summary files with ours")
+    ap.add_argument("--no-plots", action="store_true", help="write no PNG (no matplotlib)")
     args = ap.parse_args(argv)
     if not args.t_end > 0:
         ap.error("--t-end must be > 0")
+    if not args.slosh_bound > 0:
+        ap.error("--slosh-bound must be > 0")
 
-    import matplotlib
+    if not args.no_plots:
+        import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
 
     preset = slosh.presets.pendulum_table_4_1()
     vehicle = slosh.make_vehicle(preset.parameters)
@@ -120,8 +138,9 @@ def main(argv=None):
 
     limits = slosh.ActuatorLimits(args.gimbal_limit * DEG, args.moment_limit)
     policy = slosh.Limited(slosh.LqrPolicy(design), limits)
-    tr = slosh.simulate(vehicle, policy, preset.x0, args.t_end, rtol=args.rtol, atol=args.atol,
-                        output_times=output_times(args.t_end), max_steps=500000)
+    sim = dict(rtol=args.rtol, atol=args.atol, output_times=output_times(args.t_end),
+               max_steps=500000, slosh_bound=args.slosh_bound * DEG)
+    tr = slosh.simulate(vehicle, policy, preset.x0, args.t_end, **sim)
     x0 = preset.x0
     th = settling_time(tr.t, tr.column("theta"), 1e-3 * abs(x0[2]))
     ps = settling_time(tr.t, tr.column("psi_1"), 1e-3 * abs(x0[4]))
@@ -149,7 +168,7 @@ def main(argv=None):
     }
     figure = {"v_x": "Thesis figure 4.2 (controller not stated): "}
     written = []
-    for q, (label, scale) in labels.items():
+    for q, (label, scale) in ({} if args.no_plots else labels).items():
         fig, ax = plt.subplots(figsize=(6.4, 4.3), dpi=100)
         t, y = tr.t, tr.column(q) * scale
         pos = t > 0
@@ -171,8 +190,11 @@ def main(argv=None):
         fig.savefig(path)
         plt.close(fig)
         written.append(path)
-    print("wrote", ", ".join(str(p) for p in written))
+    print("wrote", ", ".join(str(p) for p in [out / "pendulum_lqr_thesis.csv"] + written))
 
+    status = 0
+    if args.cpp:
+        status = compare_with_cpp(args, out, vehicle, preset, design, policy, sim, tr, th, ps)
     if args.check:
         problems = []
         if pole_diff > 1e-4:
@@ -189,8 +211,73 @@ def main(argv=None):
             problems.append("a PNG is missing")
         for p in problems:
             print("CHECK FAILED:", p, file=sys.stderr)
-        return 1 if problems else 0
-    return 0
+        return 1 if problems else status
+    return status
+
+
+def design_key_values(design, poles):
+    """pendulum_lqr.cpp's design keys, in its order (pendulum_lqr_thesis_design.csv)."""
+    A, B, K = design.model.A, design.model.B, design.lqr.K
+    worst = max(min(abs(p - q) for p in poles) for q in PRINTED_POLES)
+    kv = []
+    for i, p in enumerate(poles):
+        kv += [(f"pole_{i + 1}_re", p.real), (f"pole_{i + 1}_im", p.imag)]
+    kv.append(("pole_max_diff_to_printed", worst))
+    for r in range(2):
+        for c in range(4):
+            kv += [(f"K_{r + 1}_{c + 1}", K[r, c]), (f"K_printed_{r + 1}_{c + 1}", PRINTED_K[r, c])]
+    kv += [(f"A_{r + 1}_{c + 1}", A[r, c]) for r in range(4) for c in range(4)]
+    kv += [(f"B_{r + 1}_{c + 1}", B[r, c]) for r in range(4) for c in range(2)]
+    kv.append(("care_relative_residual", design.lqr.relative_residual))
+    # the thesis's own numbers: the LQR of the printed (rounded) A, B with A(2,4) = +0.00025
+    A_fixed = PRINTED_A.astype(float).copy()
+    A_fixed[1, 3] = +0.00025
+    rounded = slosh.lqr(A_fixed, PRINTED_B, np.eye(4), np.diag([10.0, 0.01]))
+    kv += [(f"K_rounded_{r + 1}_{c + 1}", rounded.K[r, c]) for r in range(2) for c in range(4)]
+    kv.append(("K_rounded_max_diff_to_printed", float(np.abs(rounded.K - PRINTED_K).max())))
+    return kv
+
+
+def compare_with_cpp(args, out, vehicle, preset, design, policy, sim, tr, th, ps):
+    """Writes summary_pendulum_lqr.csv and pendulum_lqr_thesis_design.csv as the C++ program
+    does, runs it into <out>/cpp with the same options and compares; returns the exit status."""
+    import reproduction_common as rc
+
+    x0 = preset.x0
+    check = slosh.simulate(vehicle, policy, x0, args.t_end, **rc.tighter(sim))
+    th_c = settling_time(check.t, check.column("theta"), 1e-3 * abs(x0[2]))
+    ps_c = settling_time(check.t, check.column("psi_1"), 1e-3 * abs(x0[4]))
+    z0 = -math.sin(x0[2]) * x0[0] + math.cos(x0[2]) * x0[1]  # libm, as C++ (not numpy's sin)
+    kv = design_key_values(design, design.lqr.closed_loop_poles)
+    flown = [("settling_theta_s", th, th_c), ("settling_psi_s", ps, ps_c)]
+    kv += [(k, v) for k, v, _ in flown] + [("inertial_Z0", float(z0))]
+    rc.write_key_values(out / "pendulum_lqr_thesis_design.csv", kv)
+    run = rc.Run("pendulum_lqr_thesis", "physical",
+                 f"thesis LQR (Q = I, R = diag(10, 0.01)), physical plant, |delta| <= "
+                 f"{args.gimbal_limit:.4g} deg, |M| <= {args.moment_limit:.4g} N m", tr,
+                 "integration", "Limited", check)
+    row = rc.summary_row(run, vehicle.mode_count, 1.0 / DEG, args.slosh_bound, "deg")
+    rc.write_summary(out, "pendulum_lqr", [row])
+
+    cmp = rc.Comparison()
+    cpp_out = out / "cpp"
+    cpp_args = ["--t-end", repr(args.t_end), "--rtol", repr(args.rtol), "--atol", repr(args.atol),
+                "--controller", "lqr", "--gimbal-limit", repr(args.gimbal_limit),
+                "--moment-limit", repr(args.moment_limit), "--slosh-bound",
+                repr(args.slosh_bound)]
+    problem = rc.run_cpp(args.cpp, cpp_args, cpp_out)
+    if problem:
+        cmp.fail(problem)
+        return cmp.report("pendulum_lqr")
+    design_csv = "pendulum_lqr_thesis_design.csv"
+    theirs = {r["key"]: float(r["value"]) for r in rc.read_csv_rows(cpp_out / design_csv)}
+    exact = [(k, v) for k, v in kv if k not in {f[0] for f in flown}]
+    cmp.key_values(design_csv, exact, cpp_out / design_csv, skipped=[f[0] for f in flown])
+    for k, v, v_check in flown:  # sample times of the flown run: the integration tier
+        cmp.integration_value(f"{design_csv}: {k}", run, k, v, theirs[k], args, 1.0, v_check)
+    cmp.summary_rows([run], [row], rc.read_csv_rows(cpp_out / "summary_pendulum_lqr.csv"), args,
+                     skipped=(), slosh_scale=1.0 / DEG)
+    return cmp.report(f"{design_csv} and summary_pendulum_lqr.csv")
 
 
 if __name__ == "__main__":
