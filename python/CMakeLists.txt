@@ -125,9 +125,15 @@ else()
 endif()
 _slosh_python_has(matplotlib _slosh_has_matplotlib)
 if(_slosh_has_matplotlib)
+  # With the C++ program built: also every number against its output (--cpp).
+  set(_slosh_pendulum_lqr_cpp "")
+  if(TARGET pendulum_lqr)
+    set(_slosh_pendulum_lqr_cpp --cpp $<TARGET_FILE:pendulum_lqr>)
+  endif()
   add_test(NAME python.example.pendulum_lqr
            COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/pendulum_lqr.py"
-                   --out "${CMAKE_CURRENT_BINARY_DIR}/example_pendulum_lqr" --check)
+                   --out "${CMAKE_CURRENT_BINARY_DIR}/example_pendulum_lqr" --check
+                   ${_slosh_pendulum_lqr_cpp})
   set_tests_properties(python.example.pendulum_lqr PROPERTIES ENVIRONMENT "${_slosh_py_env}"
                        LABELS python TIMEOUT 300)
 else()

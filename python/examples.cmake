@@ -36,16 +36,6 @@ if(nlohmann_json_FOUND)
     set_tests_properties(python.example.pendulum_lyapunov PROPERTIES
                          ENVIRONMENT "${_slosh_py_env}" LABELS python TIMEOUT 60)
   endif()
-  # examples/python/pendulum_lqr.py against the C++ program (python.example.pendulum_lqr runs it
-  # with its plots and --check against the thesis's printed numbers; this one without plots).
-  if(TARGET pendulum_lqr)
-    add_test(NAME python.example.pendulum_lqr_cpp
-             COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/pendulum_lqr.py"
-                     --no-plots --check --out "${CMAKE_CURRENT_BINARY_DIR}/example_pendulum_lqr_cpp"
-                     --cpp $<TARGET_FILE:pendulum_lqr>)
-    set_tests_properties(python.example.pendulum_lqr_cpp PROPERTIES
-                         ENVIRONMENT "${_slosh_py_env}" LABELS python TIMEOUT 60)
-  endif()
 endif()
 # Tank geometry to slosh parameters (slosh.tanks): every JSON number of tank_modes --json to
 # 1e-12 relative and its sweep CSVs as text.
@@ -55,5 +45,15 @@ if(TARGET tank_modes)
                    --out "${CMAKE_CURRENT_BINARY_DIR}/example_tank_modes"
                    --cpp $<TARGET_FILE:tank_modes>)
   set_tests_properties(python.example.tank_modes PROPERTIES ENVIRONMENT "${_slosh_py_env}"
+                       LABELS python TIMEOUT 60)
+endif()
+# The 3-D AVUM burn (slosh.spatial): the full 660 s burn's three runs, every sample of them, the
+# summary rows and the PD/LQR/PID margins rows must equal spatial_avum's to 1e-12 relative.
+if(TARGET spatial_avum)
+  add_test(NAME python.example.spatial_avum
+           COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/spatial_avum.py"
+                   --out "${CMAKE_CURRENT_BINARY_DIR}/example_spatial_avum"
+                   --cpp $<TARGET_FILE:spatial_avum>)
+  set_tests_properties(python.example.spatial_avum PROPERTIES ENVIRONMENT "${_slosh_py_env}"
                        LABELS python TIMEOUT 60)
 endif()

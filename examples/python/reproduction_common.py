@@ -325,14 +325,6 @@ class Comparison:
                       f"{sorted(missing)}")
 
     def integration_value(self, where, run, col, mine, cpp, a, unit_scale, check):
-        if math.isnan(cpp) and mine == 0.0 and col in ("saturated_s", "infeasible_s") \
-                and run.policy_kind == "FixedInputs":
-            # C++ FixedInputs does not report limits ("not reported", NaN); the module's
-            # built-in policy wrapper always does (Trajectory.limits_reported is True)
-            self.notes.append(f"{where}: Python 0 (limits_reported {run.traj.limits_reported}), "
-                              "C++ not reported: the module's FixedInputs claims to report its "
-                              "limits (a binding difference)")
-            return
         # the run's integration error: its difference to the check run at 10x tighter tolerances
         error = abs(mine - check) if not math.isnan(check) else 0.0
         tol = max(TOLERANCE_FACTOR * (a.rtol * abs(cpp) + a.atol * unit_scale),

@@ -212,6 +212,14 @@ class AnyPolicy {
   std::vector<std::string> extra_names() const {
     return std::visit([](const auto& q) { return policy_extra_names(q); }, p_);
   }
+  /// Whether the held policy's samples say when a limit acted (slosh::reports_limits() of its
+  /// type: false for FixedInputs, PdAttitude and LqrPolicy, as in C++). The closed loop always
+  /// sees a reporting policy (this class), so the run's Trajectory::limits_reported is set from
+  /// this afterwards (simulate_builtin, simulate_rigid).
+  bool reports_limits() const {
+    return std::visit(
+        [](const auto& q) { return slosh::reports_limits<std::decay_t<decltype(q)>>(); }, p_);
+  }
 
  private:
   // One relaxed load per evaluation (the right-hand side costs microseconds): Ctrl-C stops a

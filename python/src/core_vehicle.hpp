@@ -14,6 +14,22 @@
 
 namespace slosh::python {
 
+/// run() with the trajectory's limits_reported (also a failed run's partial one) set to whether
+/// the held policy reports its limits (AnyPolicy::reports_limits: the variant always does).
+template <class V, class Run>
+Trajectory with_reported_limits(const AnyPolicy<V>& policy, Run&& run) {
+  const bool reports = policy.reports_limits();
+  try {
+    Trajectory tr = run();
+    tr.limits_reported = reports;
+    return tr;
+  } catch (const IntegrationFailure& e) {
+    Trajectory partial = e.partial();
+    partial.limits_reported = reports;
+    throw IntegrationFailure(e, std::move(partial));
+  }
+}
+
 template <class V>
 Trajectory simulate_builtin(const V& vehicle, const AnyPolicy<V>& policy, const Eigen::VectorXd& x0,
                             const SimulationOptions& options, Interval& released,
@@ -22,7 +38,7 @@ Trajectory simulate_builtin(const V& vehicle, const AnyPolicy<V>& policy, const 
   run_policy.set_stop(stop);
   const GilRelease release;  // the built-in policies run without Python
   const ReleasedInterval stamp(released);
-  return simulate(vehicle, run_policy, x0, options);
+  return with_reported_limits(policy, [&] { return simulate(vehicle, run_policy, x0, options); });
 }
 
 template <class V>
@@ -97,7 +113,7 @@ Trajectory simulate_rigid(const FrozenFuel<V>& plant, const AnyPolicy<V>& policy
   const OnFrozenFuel<V, AnyPolicy<V>> on_rigid(plant, run_policy);
   const GilRelease release;
   const ReleasedInterval stamp(released);
-  return simulate(plant, on_rigid, x0, options);
+  return with_reported_limits(policy, [&] { return simulate(plant, on_rigid, x0, options); });
 }
 
 template <class V>

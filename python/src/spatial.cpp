@@ -437,40 +437,6 @@ void bind_spatial(py::module_& parent) {
           },
           py::arg("field") = "spring", "ValidationError naming the field unless valid");
 
-  m.def(
-      "from_planar", [](const PendulumMode& p) { return ss::from_planar(p); }, py::arg("mode"),
-      "the spherical pendulum of a planar pendulum mode (slosh.PendulumMode)");
-  m.def(
-      "from_planar", [](const MassSpringMode& p) { return ss::from_planar(p); }, py::arg("mode"),
-      "the isotropic 2-D spring-mass of a planar mass-spring mode (slosh.MassSpringMode)");
-  m.def(
-      "from_planar",
-      [](const slosh::RigidBody& b, double roll_inertia) {
-        return ss::from_planar(b, roll_inertia);
-      },
-      py::arg("body"), py::arg("roll_inertia"),
-      "the dry body of a planar one with roll inertia [kg m^2] (pitch and yaw inertia I)");
-  m.def(
-      "from_planar",
-      [](const MassSpringParameters& p, double roll_inertia) {
-        return ss::from_planar(p, roll_inertia);
-      },
-      py::arg("parameters"), py::arg("roll_inertia"),
-      "the spatial Vehicle of planar mass-spring parameters: one tank, its modes as 2-D "
-      "spring-masses; in the pitch plane it is the planar vehicle exactly");
-  m.def(
-      "from_planar",
-      [](const PendulumParameters& p, double roll_inertia) {
-        return ss::from_planar(p, roll_inertia);
-      },
-      py::arg("parameters"), py::arg("roll_inertia"),
-      "the spatial Vehicle of planar pendulum parameters: one tank, its modes as spherical "
-      "pendulums");
-  m.def("pendulum_from_equivalent_mode", &ss::pendulum_from_equivalent_mode, py::arg("mode"),
-        "the spherical pendulum of a tank's equivalent mode (slosh.tanks.EquivalentMode)");
-  m.def("spring_mass_from_equivalent_mode", &ss::spring_mass_from_equivalent_mode, py::arg("mode"),
-        "the 2-D spring-mass of a tank's equivalent mode");
-
   py::class_<ss::Element>(m, "Element",
                           "One slosh element: make_pendulum(p) or make_spring_mass(p).")
       .def_static("make_pendulum", &ss::Element::make_pendulum, py::arg("parameters"))
@@ -632,6 +598,60 @@ void bind_spatial(py::module_& parent) {
                " kg>";
       });
 
+  py::class_<EquivalentMode>(parent, "EquivalentMode",
+                             "One lateral mode of a tank's equivalent model in body axes (what "
+                             "the tank solvers hand an element kind), SI units.")
+      .def(py::init([](double mass, double stiffness, double omega, double position, double length,
+                       double hinge, double zeta, double zeta_amplitude) {
+             return EquivalentMode{mass,   stiffness, omega, position,
+                                   length, hinge,     zeta,  zeta_amplitude};
+           }),
+           py::arg("mass"), py::arg("stiffness"), py::arg("omega"), py::arg("position"),
+           py::arg("length"), py::arg("hinge"), py::arg("zeta") = 0.0,
+           py::arg("zeta_amplitude") = 0.0)
+      .def_readwrite("mass", &EquivalentMode::mass, "modal mass m_n [kg]")
+      .def_readwrite("stiffness", &EquivalentMode::stiffness, "k_n = m_n omega_n^2 [N/m]")
+      .def_readwrite("omega", &EquivalentMode::omega, "natural frequency [rad/s]")
+      .def_readwrite("position", &EquivalentMode::position, "body x of the modal mass [m]")
+      .def_readwrite("length", &EquivalentMode::length, "pendulum length a / omega_n^2 [m]")
+      .def_readwrite("hinge", &EquivalentMode::hinge, "body x of the pendulum hinge [m]")
+      .def_readwrite("zeta", &EquivalentMode::zeta, "damping ratio [1]")
+      .def_readwrite("zeta_amplitude", &EquivalentMode::zeta_amplitude,
+                     "amplitude coefficient of the damping ratio [m^-1/2]");
+  m.def(
+      "from_planar", [](const PendulumMode& p) { return ss::from_planar(p); }, py::arg("mode"),
+      "the spherical pendulum of a planar pendulum mode (slosh.PendulumMode)");
+  m.def(
+      "from_planar", [](const MassSpringMode& p) { return ss::from_planar(p); }, py::arg("mode"),
+      "the isotropic 2-D spring-mass of a planar mass-spring mode (slosh.MassSpringMode)");
+  m.def(
+      "from_planar",
+      [](const slosh::RigidBody& b, double roll_inertia) {
+        return ss::from_planar(b, roll_inertia);
+      },
+      py::arg("body"), py::arg("roll_inertia"),
+      "the dry body of a planar one with roll inertia [kg m^2] (pitch and yaw inertia I)");
+  m.def(
+      "from_planar",
+      [](const MassSpringParameters& p, double roll_inertia) {
+        return ss::from_planar(p, roll_inertia);
+      },
+      py::arg("parameters"), py::arg("roll_inertia"),
+      "the spatial Vehicle of planar mass-spring parameters: one tank, its modes as 2-D "
+      "spring-masses; in the pitch plane it is the planar vehicle exactly");
+  m.def(
+      "from_planar",
+      [](const PendulumParameters& p, double roll_inertia) {
+        return ss::from_planar(p, roll_inertia);
+      },
+      py::arg("parameters"), py::arg("roll_inertia"),
+      "the spatial Vehicle of planar pendulum parameters: one tank, its modes as spherical "
+      "pendulums");
+  m.def("pendulum_from_equivalent_mode", &ss::pendulum_from_equivalent_mode, py::arg("mode"),
+        "the spherical pendulum of a tank's equivalent mode (slosh.tanks.EquivalentMode)");
+  m.def("spring_mass_from_equivalent_mode", &ss::spring_mass_from_equivalent_mode, py::arg("mode"),
+        "the 2-D spring-mass of a tank's equivalent mode");
+
   // --- Depletion -------------------------------------------------------------------------------
   py::class_<ss::DepletingTank>(m, "DepletingTank",
                                 "A draining tank: axis along body x, bottom at `bottom`, liquid "
@@ -728,6 +748,53 @@ void bind_spatial(py::module_& parent) {
            "dE/dt [W], with the energy the leaving propellant carries")
       .def("momentum", &ss::DepletingVehicle::momentum, py::arg("x"))
       .def("excursion", &ss::DepletingVehicle::excursion, py::arg("x"), py::arg("k"));
+
+  py::class_<ss::PidAxisGains>(m, "PidAxisGains", "command = -(kp e + ki z + kd w)")
+      .def(py::init([](double kp, double ki, double kd) {
+             return ss::PidAxisGains{kp, ki, kd};
+           }),
+           py::arg("kp") = 0.0, py::arg("ki") = 0.0, py::arg("kd") = 0.0)
+      .def_readwrite("kp", &ss::PidAxisGains::kp, "[input per rad]")
+      .def_readwrite("ki", &ss::PidAxisGains::ki, "[input per (rad s)]")
+      .def_readwrite("kd", &ss::PidAxisGains::kd, "[input per (rad/s)]");
+  auto pid_law = py::class_<ss::SpatialPidLaw>(m, "SpatialPidLaw",
+                                               "The PID's arithmetic (pitch, yaw gimbal; roll "
+                                               "moment) with back-calculation anti-windup.");
+  py::class_<ss::SpatialPidLaw::Evaluation>(pid_law, "Evaluation")
+      .def_readonly("inputs", &ss::SpatialPidLaw::Evaluation::inputs, "the limited inputs")
+      .def_readonly("command", &ss::SpatialPidLaw::Evaluation::command,
+                    "(u_p, u_y) before the limits [rad]")
+      .def_readonly("roll_command", &ss::SpatialPidLaw::Evaluation::roll_command, "[N m]")
+      .def_readonly("rate", &ss::SpatialPidLaw::Evaluation::rate, "(z_y', z_z', z_x') [rad]");
+  pid_law
+      .def(py::init([](ss::PidAxisGains pitch, ss::PidAxisGains yaw, ss::PidAxisGains roll,
+                       double gimbal_max, double moment_max, double tracking_time,
+                       const Eigen::Vector4d& q_ref) {
+             ss::SpatialPidLaw l{pitch, yaw, roll, gimbal_max, moment_max, tracking_time, q_ref};
+             l.validate();
+             return l;
+           }),
+           py::arg("pitch"), py::arg("yaw"), py::arg("roll") = ss::PidAxisGains{},
+           py::arg("gimbal_max") = std::numbers::pi / 2,
+           py::arg("moment_max") = std::numeric_limits<double>::infinity(),
+           py::arg("tracking_time") = std::numeric_limits<double>::infinity(),
+           py::arg("q_ref") = Eigen::Vector4d(1, 0, 0, 0).eval())
+      .def_readwrite("pitch", &ss::SpatialPidLaw::pitch)
+      .def_readwrite("yaw", &ss::SpatialPidLaw::yaw)
+      .def_readwrite("roll", &ss::SpatialPidLaw::roll, "[N m per rad, per (rad s), per (rad/s)]")
+      .def_readwrite("gimbal_max", &ss::SpatialPidLaw::gimbal_max, "[rad]")
+      .def_readwrite("moment_max", &ss::SpatialPidLaw::moment_max, "|M_x| bound [N m]")
+      .def_readwrite("tracking_time", &ss::SpatialPidLaw::tracking_time,
+                     "anti-windup T_t [s] (inf: none)")
+      .def_readwrite("q_ref", &ss::SpatialPidLaw::q_ref, "reference attitude")
+      .def("validate", &ss::SpatialPidLaw::validate)
+      .def("integral_count", &ss::SpatialPidLaw::integral_count)
+      .def(
+          "evaluate",
+          [](const ss::SpatialPidLaw& l, const Vec<"xv">& xv, const Eigen::Vector3d& z) {
+            return l.evaluate(xv.value, z);
+          },
+          py::arg("xv"), py::arg("z"));
 
   // --- Wrapped plants --------------------------------------------------------------------------
   py::class_<SpGimbal>(m, "RateLimitedGimbal",
@@ -1070,52 +1137,6 @@ void bind_spatial(py::module_& parent) {
       .def_property_readonly("gimbal_max", &ss::PdAttitude::gimbal_max)
       .def_property_readonly("moment_max", &ss::PdAttitude::moment_max)
       .def_property_readonly("reference", &ss::PdAttitude::reference);
-
-  py::class_<ss::PidAxisGains>(m, "PidAxisGains", "command = -(kp e + ki z + kd w)")
-      .def(py::init([](double kp, double ki, double kd) {
-             return ss::PidAxisGains{kp, ki, kd};
-           }),
-           py::arg("kp") = 0.0, py::arg("ki") = 0.0, py::arg("kd") = 0.0)
-      .def_readwrite("kp", &ss::PidAxisGains::kp, "[input per rad]")
-      .def_readwrite("ki", &ss::PidAxisGains::ki, "[input per (rad s)]")
-      .def_readwrite("kd", &ss::PidAxisGains::kd, "[input per (rad/s)]");
-  auto law = py::class_<ss::SpatialPidLaw>(m, "SpatialPidLaw",
-                                           "The PID's arithmetic (pitch, yaw gimbal; roll "
-                                           "moment) with back-calculation anti-windup.");
-  py::class_<ss::SpatialPidLaw::Evaluation>(law, "Evaluation")
-      .def_readonly("inputs", &ss::SpatialPidLaw::Evaluation::inputs, "the limited inputs")
-      .def_readonly("command", &ss::SpatialPidLaw::Evaluation::command,
-                    "(u_p, u_y) before the limits [rad]")
-      .def_readonly("roll_command", &ss::SpatialPidLaw::Evaluation::roll_command, "[N m]")
-      .def_readonly("rate", &ss::SpatialPidLaw::Evaluation::rate, "(z_y', z_z', z_x') [rad]");
-  law.def(py::init([](ss::PidAxisGains pitch, ss::PidAxisGains yaw, ss::PidAxisGains roll,
-                      double gimbal_max, double moment_max, double tracking_time,
-                      const Eigen::Vector4d& q_ref) {
-            ss::SpatialPidLaw l{pitch, yaw, roll, gimbal_max, moment_max, tracking_time, q_ref};
-            l.validate();
-            return l;
-          }),
-          py::arg("pitch"), py::arg("yaw"), py::arg("roll") = ss::PidAxisGains{},
-          py::arg("gimbal_max") = std::numbers::pi / 2,
-          py::arg("moment_max") = std::numeric_limits<double>::infinity(),
-          py::arg("tracking_time") = std::numeric_limits<double>::infinity(),
-          py::arg("q_ref") = Eigen::Vector4d(1, 0, 0, 0).eval())
-      .def_readwrite("pitch", &ss::SpatialPidLaw::pitch)
-      .def_readwrite("yaw", &ss::SpatialPidLaw::yaw)
-      .def_readwrite("roll", &ss::SpatialPidLaw::roll, "[N m per rad, per (rad s), per (rad/s)]")
-      .def_readwrite("gimbal_max", &ss::SpatialPidLaw::gimbal_max, "[rad]")
-      .def_readwrite("moment_max", &ss::SpatialPidLaw::moment_max, "|M_x| bound [N m]")
-      .def_readwrite("tracking_time", &ss::SpatialPidLaw::tracking_time,
-                     "anti-windup T_t [s] (inf: none)")
-      .def_readwrite("q_ref", &ss::SpatialPidLaw::q_ref, "reference attitude")
-      .def("validate", &ss::SpatialPidLaw::validate)
-      .def("integral_count", &ss::SpatialPidLaw::integral_count)
-      .def(
-          "evaluate",
-          [](const ss::SpatialPidLaw& l, const Vec<"xv">& xv, const Eigen::Vector3d& z) {
-            return l.evaluate(xv.value, z);
-          },
-          py::arg("xv"), py::arg("z"));
 
   auto pid = py::class_<ss::PidAttitude>(
       m, "PidAttitude",

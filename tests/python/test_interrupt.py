@@ -44,7 +44,15 @@ CHILD = textwrap.dedent(
     out = {"kind": kind}
     try:
         start = time.monotonic()
-        if kind == "commanded":  # the thesis's ideal plant (the C++ programs' closed loop)
+        if kind.startswith("spatial"):  # the 3-D vehicle: PdAttitude in C++, or a callable
+            sp = slosh.spatial
+            case = sp.avum_case()
+            x3 = sp.avum_initial_state(case.vehicle)
+            pd3 = sp.PdAttitude.tuned(case.vehicle, x3)
+            pol = pd3 if kind == "spatial" else (lambda t, x: pd3(t, x))
+            tr = sp.simulate(case.vehicle, pol, x3, t_final, count=1, max_step=1e-3,
+                             max_steps=10**9).trajectory
+        elif kind == "commanded":  # the thesis's ideal plant (the C++ programs' closed loop)
             tr = slosh.simulate_commanded_acceleration(
                 two_mass, slosh.MassSpringLyapunov(), two.x0, t_final, count=1, max_step=1e-3,
                 max_steps=10**9)
@@ -76,16 +84,21 @@ def run_child(kind, mode="default"):
 
 
 @pytest.mark.parametrize("kind",
-                         ["builtin", "limited", "callable", "limited_callable", "commanded"])
+                         ["builtin", "limited", "callable", "limited_callable", "commanded",
+                          "spatial", "spatial_callable"])
 def test_ctrl_c_interrupts_a_run_within_a_second(kind):
     out = run_child(kind)
     assert not out["completed"], out
     assert out["latency"] < 1.0, out
-    # the partial trajectory: the initial sample and the state where the run stopped
-    assert out["samples"] == 2 and 0.0 < out["t_end"] < 1e6, out
+    # the partial trajectory: the initial sample and the state where the run stopped (a spatial
+    # run stopped by the C++ check keeps its output samples only: here the initial one)
+    if kind == "spatial":
+        assert out["samples"] == 1 and out["t_end"] == 0.0, out
+    else:
+        assert out["samples"] == 2 and 0.0 < out["t_end"] < 1e6, out
     assert out["failure"] == "IntegrationFailure", out
     assert out["handler_restored"], out
-    if kind in ("builtin", "limited", "commanded"):
+    if kind in ("builtin", "limited", "commanded", "spatial"):
         assert "interrupted by Ctrl-C" in out["message"], out
 
 

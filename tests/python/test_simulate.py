@@ -270,6 +270,11 @@ def test_conservative_options_conserve_and_lambdas_do_not_report_limits():
     assert t.cvode.rtol == pytest.approx(1e-12) and t.cvode.atol == pytest.approx(1e-14)
     with pytest.raises(slosh.ValidationError):
         slosh.tighter_tolerances(o, 1.0)
-    assert tr.limits_reported
+    # FixedInputs applies no limits and reports none (C++ reports_limits<FixedInputs>() is
+    # false: its saturated time is "not reported", as the C++ programs' summaries say)
+    assert not tr.limits_reported
+    lim = slosh.simulate(v, slosh.Limited(slosh.FixedInputs(0.0, 0.0), slosh.ActuatorLimits()),
+                         x0, 1.0, dt=0.5)
+    assert lim.limits_reported
     lam = slosh.simulate(v, lambda t, x: (0.0, 0.0), x0, 1.0, dt=0.5)
     assert not lam.limits_reported
