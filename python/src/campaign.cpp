@@ -25,6 +25,7 @@
 #include "slosh/campaign/scenarios.hpp"
 #include "slosh/campaign/spec_json.hpp"
 #include "slosh/spatial/campaign.hpp"
+#include "slosh/spatial/vehicle_json.hpp"
 
 namespace slosh::python {
 
@@ -455,6 +456,81 @@ void bind_campaign(py::module_& top) {
       py::arg("dir"), py::arg("result"), py::arg("summary"), py::arg("description") = "",
       "Writes runs.csv, summary.json, sensitivity.csv and envelopes.csv (slosh_campaign's files) "
       "into dir, as one set.");
+
+  // slosh.spatial's campaign measures, AVUM scenario and vehicle files (here: they need the
+  // campaign types and nlohmann-json, which this unit has).
+  py::module_ spm = top.attr("spatial").cast<py::module_>();
+  py::class_<spatial::CampaignMeasureOptions>(spm, "CampaignMeasureOptions",
+                                              "The bounds and bands of the spatial measures.")
+      .def(py::init([](double swing, double displacement, double pointing, double lateral) {
+             spatial::CampaignMeasureOptions o{swing, displacement, pointing, lateral};
+             spatial::validate(o);
+             return o;
+           }),
+           py::arg("swing_bound") = 30.0 * std::numbers::pi / 180.0,
+           py::arg("displacement_bound") = 0.5,
+           py::arg("pointing_tolerance") = 0.1 * std::numbers::pi / 180.0,
+           py::arg("lateral_velocity_tolerance") = 0.1)
+      .def_readwrite("swing_bound", &spatial::CampaignMeasureOptions::swing_bound,
+                     "spherical pendulums' swing [rad], > 0")
+      .def_readwrite("displacement_bound", &spatial::CampaignMeasureOptions::displacement_bound,
+                     "2-D spring-masses' |s| [m], > 0")
+      .def_readwrite("pointing_tolerance", &spatial::CampaignMeasureOptions::pointing_tolerance,
+                     "band of the pointing error for settle_theta_s [rad]")
+      .def_readwrite("lateral_velocity_tolerance",
+                     &spatial::CampaignMeasureOptions::lateral_velocity_tolerance,
+                     "band of |(v_y, v_z)| for settle_vz_s [m/s]")
+      .def("validate",
+           [](const spatial::CampaignMeasureOptions& o) { spatial::validate(o); });
+  spm.def(
+      "pointing_error", [](const Vec<"x">& x) { return spatial::pointing_error(x.value); },
+      py::arg("x"), "angle of the body x axis from the reference x axis, roll aside [rad]");
+  py::class_<spatial::CampaignMeasures>(spm, "CampaignMeasures",
+                                        "The campaign metrics of a spatial trajectory (the "
+                                        "pointing error as theta, |(v_y, v_z)| as v_z, the "
+                                        "elements' excursion / bound as the slosh ratio).")
+      .def(py::init<const spatial::Vehicle&, const spatial::CampaignMeasureOptions&,
+                    std::vector<double>>(),
+           py::arg("vehicle"), py::arg("options") = spatial::CampaignMeasureOptions{},
+           py::arg("envelope_times") = std::vector<double>{})
+      .def(
+          "slosh_ratio",
+          [](const spatial::CampaignMeasures& c, const Vec<"x">& x) {
+            return c.slosh_ratio(x.value);
+          },
+          py::arg("x"), "max over the elements of excursion / bound [1]")
+      .def(
+          "metrics",
+          [](const spatial::CampaignMeasures& c, const PyTrajectory& tr) {
+            return c.metrics(tr.get());
+          },
+          py::arg("trajectory"), "the RunMetrics of a spatial run's trajectory");
+  auto avum = py::class_<spatial::AvumScenarioOptions>(spm, "AvumScenarioOptions",
+                                                       "Options of avum_scenario().");
+  py::enum_<spatial::AvumScenarioOptions::Law>(avum, "Law")
+      .value("PD", spatial::AvumScenarioOptions::Law::kPd, "the per-axis PD ('spatial_avum')")
+      .value("PID", spatial::AvumScenarioOptions::Law::kPid,
+             "the per-axis PID with the integrals in the plant ('spatial_avum_pid')");
+  avum.def(py::init<>())
+      .def_readwrite("vehicle", &spatial::AvumScenarioOptions::vehicle,
+                     "the nominal AvumOptions (a copy: assign a whole one)")
+      .def_readwrite("measures", &spatial::AvumScenarioOptions::measures)
+      .def_readwrite("law", &spatial::AvumScenarioOptions::law)
+      .def_readwrite("tuning", &spatial::AvumScenarioOptions::tuning,
+                     "PdAttitude.Tuning of the PD law")
+      .def_readwrite("pid_tuning", &spatial::AvumScenarioOptions::pid_tuning,
+                     "PidAttitude.Tuning of the PID law");
+  spm.def("avum_scenario", &spatial::avum_scenario,
+          py::arg("options") = sc::ScenarioOptions{},
+          py::arg("avum") = spatial::AvumScenarioOptions{},
+          "The dispersed 3-D AVUM campaign scenario (slosh.campaign.Scenario; "
+          "slosh.campaign.scenario('spatial_avum') is its default).");
+  spm.def("parse_vehicle_json", &spatial::parse_vehicle_json, py::arg("text"),
+          py::arg("source") = "<string>",
+          "A Vehicle from a JSON document (format: include/slosh/spatial/vehicle_json.hpp); "
+          "ValidationError naming the field");
+  spm.def("read_vehicle_file", &spatial::read_vehicle_file, py::arg("path"),
+          "A Vehicle from a JSON file (e.g. examples/spatial/avum_3d.json)");
 }
 
 }  // namespace slosh::python

@@ -283,3 +283,26 @@ def test_lqr_design_and_policy():
     keep = [s for s in states]  # z indices: the states the design used
     got = np.sort_complex(np.linalg.eigvals(A[np.ix_(keep, keep)]))
     assert np.allclose(got, designed, rtol=1e-5, atol=1e-7)
+
+
+@pytest.mark.skipif(not hasattr(slosh, "campaign"), reason="built without nlohmann-json")
+def test_vehicle_json_and_the_avum_scenario():
+    # A vehicle file (vehicle_json.hpp's format) and its refusal of a missing field.
+    text = """{"body": {"m": 975, "inertia": [150, 400, 400], "centre": [-0.6, 0, 0],
+                        "F": 2450, "engine": [-1.8, 0, 0]},
+               "tanks": [{"name": "ox", "centre": [0.95, 0.45, 0],
+                          "shape": {"type": "cylinder", "radius": 0.25, "fill_height": 0.5,
+                                    "x_bottom": -0.25, "density": 1440, "modes": 1,
+                                    "element": "spring_mass_2d", "damping_ratio": 0.05}}]}"""
+    v = sp.parse_vehicle_json(text)
+    assert v.element_count == 1 and v.tanks[0].name == "ox"
+    with pytest.raises(slosh.ValidationError, match="body.inertia"):
+        sp.parse_vehicle_json('{"body": {"m": 1}}')
+    # The built-in scenario's run, measured from Python, is the campaign's record.
+    sc = slosh.campaign
+    scenario = sp.avum_scenario()
+    assert scenario.name == "spatial_avum"
+    rec, tr = sc.run_one(scenario, sc.DispersionSpec(), 1, 0)
+    m = sp.CampaignMeasures(sp.avum_case().vehicle).metrics(tr)
+    assert m.theta_end_deg == rec.metrics.theta_end_deg
+    assert m.peak_slosh == rec.metrics.peak_slosh
