@@ -4,7 +4,8 @@
 #include <vector>
 
 #include "common.hpp"
-#include "slosh/tanks/cylinder.hpp"  // viscous_damping_ratio (the models are in core_tanks.cpp)
+#include "slosh/tanks/axisymmetric.hpp"  // mesh_size (precompiled in slosh::compiled)
+#include "slosh/tanks/cylinder.hpp"      // viscous_damping_ratio (the models are in core_tanks.cpp)
 #include "slosh/tanks/damping.hpp"
 #include "slosh/tanks/equivalent.hpp"
 #include "slosh/tanks/geometry.hpp"
@@ -191,6 +192,105 @@ void bind_tanks(py::module_& parent) {
         "The damping of every retained mode of model (docs/tanks.md, Damping).");
   m.def("with_damping", &with_damping, py::arg("model"), py::arg("shape"), py::arg("options"),
         "model with each mode's damping_ratio and damping_amplitude set.");
+
+  // --- Plausibility bounds, mesh size, Bessel roots, wall pieces ------------------------------
+  m.attr("MIN_TANK_DIMENSION") = kMinTankDimension;  // [m]
+  m.attr("MAX_TANK_DIMENSION") = kMaxTankDimension;  // [m]
+  m.attr("CYLINDER_SERIES_TERMS") = kCylinderSeriesTerms;
+  m.attr("MAX_BESSEL_ZEROS") = kMaxBesselZeros;
+  m.attr("FE_MAX_MEMORY_GIB") = kFeMaxMemoryGiB;  // [GiB]
+  m.def(
+      "require_tank_dimension",
+      [](const std::string& field, double value) { require_tank_dimension(field, value); },
+      py::arg("field"), py::arg("value"),
+      "Raises ValidationError naming `field` unless value is a tank dimension in "
+      "[MIN_TANK_DIMENSION, MAX_TANK_DIMENSION] = [1e-6 m, 1000 m].");
+  m.def(
+      "require_tank_dimension_or_zero",
+      [](const std::string& field, double value) { require_tank_dimension_or_zero(field, value); },
+      py::arg("field"), py::arg("value"), "As require_tank_dimension, but 0 is allowed too [m].");
+  m.def(
+      "bessel_j1_prime_zeros",
+      [](int n) {
+        const std::vector<double> z = bessel_j1_prime_zeros(n);
+        return Eigen::VectorXd(
+            Eigen::Map<const Eigen::VectorXd>(z.data(), static_cast<Eigen::Index>(z.size())));
+      },
+      py::arg("n"),
+      "The first n positive roots of J1'(xi) = 0 (1.841184, 5.331443, 8.536316, ...) [1], as a "
+      "numpy array; 1 <= n <= MAX_BESSEL_ZEROS.");
+  py::class_<MeshSize>(m, "MeshSize", "Size of the finite-element mesh for a fill (mesh_size()).")
+      .def_readonly("elements_r", &MeshSize::elements_r,
+                    "elements along the bottom/free-surface direction")
+      .def_readonly("elements_z", &MeshSize::elements_z,
+                    "elements along the axis/side-wall direction")
+      .def_readonly("order", &MeshSize::order, "polynomial order p")
+      .def_readonly("surface_dofs", &MeshSize::surface_dofs,
+                    "free-surface degrees of freedom p * elements_r")
+      .def_readonly("total_dofs", &MeshSize::total_dofs, "unknowns after removing the axis")
+      .def_readonly("memory_bytes", &MeshSize::memory_bytes,
+                    "estimated peak memory of the solver [bytes] (at most FE_MAX_MEMORY_GIB GiB)")
+      .def("__repr__", [](const MeshSize& s) {
+        return "MeshSize(elements_r=" + std::to_string(s.elements_r) +
+               ", elements_z=" + std::to_string(s.elements_z) +
+               ", order=" + std::to_string(s.order) +
+               ", total_dofs=" + std::to_string(s.total_dofs) +
+               ", memory_bytes=" + std::to_string(s.memory_bytes) + ")";
+      });
+  m.def(
+      "mesh_size",
+      [](const TankShape& shape, double fill_height, const FeSettings& o) {
+        return mesh_size(shape, fill_height,
+                         FeOptions{o.order, o.surface_elements, o.max_wall_factor});
+      },
+      py::arg("shape"), py::arg("fill_height"), py::arg("options") = FeSettings{},
+      "The mesh axisymmetric_model() builds for fill height h [m] (cheap: no assembly); "
+      "ValidationError naming FeOptions.surface_elements when it needs more than "
+      "FE_MAX_MEMORY_GIB GiB.");
+  py::class_<WallPiece>(m, "WallPiece",
+                        "One piece of the tank wall in the meridian plane, t in [0, 1] from its "
+                        "lower to its upper end: a line (z0, r0)-(z1, r1) or an elliptical arc "
+                        "z = zc - b cos(alpha), r = a sin(alpha), alpha0 <= alpha <= alpha1.")
+      .def(py::init([](bool arc, double z0, double r0, double z1, double r1, double zc, double b,
+                       double a, double alpha0, double alpha1) {
+             return WallPiece{arc, z0, r0, z1, r1, zc, b, a, alpha0, alpha1};
+           }),
+           py::arg("arc") = false, py::arg("z0") = 0.0, py::arg("r0") = 0.0, py::arg("z1") = 0.0,
+           py::arg("r1") = 0.0, py::arg("zc") = 0.0, py::arg("b") = 0.0, py::arg("a") = 0.0,
+           py::arg("alpha0") = 0.0, py::arg("alpha1") = 0.0)
+      .def_readwrite("arc", &WallPiece::arc, "False: straight line; True: elliptical arc")
+      .def_readwrite("z0", &WallPiece::z0, "line: lower end height [m]")
+      .def_readwrite("r0", &WallPiece::r0, "line: lower end radius [m]")
+      .def_readwrite("z1", &WallPiece::z1, "line: upper end height [m]")
+      .def_readwrite("r1", &WallPiece::r1, "line: upper end radius [m]")
+      .def_readwrite("zc", &WallPiece::zc, "arc: axial position of the ellipse centre [m]")
+      .def_readwrite("b", &WallPiece::b, "arc: axial semi-axis (head height) [m], > 0")
+      .def_readwrite("a", &WallPiece::a, "arc: radial semi-axis (head radius) [m], > 0")
+      .def_readwrite("alpha0", &WallPiece::alpha0, "arc: start angle [rad]")
+      .def_readwrite("alpha1", &WallPiece::alpha1, "arc: end angle [rad]")
+      .def("at", &WallPiece::at, py::arg("t"), "The MeridianPoint at parameter t in [0, 1].")
+      .def("z_begin", &WallPiece::z_begin, "height of the lower end [m]")
+      .def("z_end", &WallPiece::z_end, "height of the upper end [m]")
+      .def("flat", &WallPiece::flat, "True for a flat (constant-z) piece, i.e. a flat bottom")
+      .def("parameter_at_height", &WallPiece::parameter_at_height, py::arg("z"),
+           "The parameter where the piece reaches height z [m] (clamped to [0, 1]); not for "
+           "flat pieces.")
+      .def("radius_squared", &WallPiece::radius_squared, py::arg("z"),
+           "Squared radius at height z [m] inside the piece [m^2].")
+      .def("length", &WallPiece::length, py::arg("t0") = 0.0, py::arg("t1") = 1.0,
+           "Arc length of the part t in [t0, t1] [m].")
+      .def("__repr__", [](const WallPiece& p) {
+        const auto f = [](double v) { return slosh::detail::format_value(v); };
+        if (!p.arc)
+          return "WallPiece(z0=" + f(p.z0) + ", r0=" + f(p.r0) + ", z1=" + f(p.z1) +
+                 ", r1=" + f(p.r1) + ")";
+        return "WallPiece(arc=True, zc=" + f(p.zc) + ", b=" + f(p.b) + ", a=" + f(p.a) +
+               ", alpha0=" + f(p.alpha0) + ", alpha1=" + f(p.alpha1) + ")";
+      });
+  py::reinterpret_borrow<py::class_<TankShape>>(m.attr("TankShape"))
+      .def_property_readonly(
+          "pieces", [](const TankShape& s) { return s.pieces(); },
+          "the wall pieces from the bottom up (WallPiece copies)");
 }
 
 }  // namespace slosh::python

@@ -255,6 +255,26 @@ OVERRIDES = {
                                                "runs campaigns on threads)"),
     "slosh::campaign::RunOutcome": (["slosh.campaign.Scenario"], "a Python run returns the "
                                                                  "Trajectory"),
+    # slosh::excitation
+    "slosh::excitation::PrescribedMotionTank": (["slosh.excitation.MassSpringTank",
+                                                 "slosh.excitation.PendulumTank"],
+                                                "the tank template, bound for both element "
+                                                "kinds"),
+    "slosh::excitation::Tank": (["slosh.excitation.MassSpringTank",
+                                 "slosh.excitation.PendulumTank"],
+                                "deprecated alias of PrescribedMotionTank: nothing new bound"),
+    "slosh::excitation::TankTraits": ([], "C++ trait of the element kinds (parameter type, fuel "
+                                          "mapping): Python binds MassSpringTank and "
+                                          "PendulumTank"),
+    "slosh::excitation::TankTimeResponse": (["slosh.Trajectory"],
+                                            "deprecated alias of Trajectory (what simulate_tank "
+                                            "returns): nothing new bound"),
+    # slosh::tanks (the leftovers bound with slosh.excitation)
+    "slosh::tanks::kFeMaxMemoryGiB": (["slosh.tanks.FE_MAX_MEMORY_GIB"], "[GiB]"),
+    "slosh::tanks::kCylinderSeriesTerms": (["slosh.tanks.CYLINDER_SERIES_TERMS"], ""),
+    "slosh::tanks::kMaxBesselZeros": (["slosh.tanks.MAX_BESSEL_ZEROS"], ""),
+    "slosh::tanks::kMinTankDimension": (["slosh.tanks.MIN_TANK_DIMENSION"], "[m]"),
+    "slosh::tanks::kMaxTankDimension": (["slosh.tanks.MAX_TANK_DIMENSION"], "[m]"),
 }
 
 _BY_HEADER = [
