@@ -68,9 +68,11 @@ slosh_add_test(callable_policy_test SOURCES control/callable_policy_test.cpp LIB
 slosh_add_test(state_space_test SOURCES analysis/state_space_test.cpp LIBS slosh_instances)
 slosh_add_test(loop_analysis_test SOURCES analysis/loop_analysis_test.cpp LIBS slosh_instances)
 slosh_add_test(margin_simulation_test SOURCES analysis/margin_simulation_test.cpp LIBS slosh_instances)
-slosh_add_test(excitation_validation_test SOURCES excitation/validation_test.cpp LIBS slosh::cvode)
+slosh_add_test(excitation_validation_test SOURCES excitation/validation_test.cpp
+               LIBS slosh_instances slosh::cvode)
 slosh_add_test(excitation_frequency_response_test SOURCES excitation/frequency_response_test.cpp LIBS slosh::cvode)
-slosh_add_test(excitation_time_domain_test SOURCES excitation/time_domain_test.cpp LIBS slosh::cvode)
+slosh_add_test(excitation_time_domain_test SOURCES excitation/time_domain_test.cpp
+               LIBS slosh_instances slosh::cvode)
 slosh_add_test(eigen_assertions_test SOURCES support/eigen_assertions_test.cpp)
 slosh_add_test(closed_loop_test SOURCES core/closed_loop_test.cpp)
 # The ODE room's fixed-step RK4 (include/slosh/ode/rk4.hpp): order, schedules, no allocation,

@@ -10,6 +10,8 @@ import numpy
 
 from . import presets as presets
 from . import tanks as tanks
+from . import excitation as excitation
+from . import spatial as spatial
 from . import campaign as campaign
 
 DEG: float
@@ -311,6 +313,50 @@ class EnergyBalance:
         """max |r| / max(|E|, |W|)"""
     @property
     def note(self) -> str: ...
+
+class EquivalentMode:
+    """One lateral mode of a tank's equivalent model in body axes (what the tank solvers hand an element kind), SI units."""
+    def __init__(self, mass: float, stiffness: float, omega: float, position: float, length: float, hinge: float, zeta: float = ..., zeta_amplitude: float = ...) -> None: ...
+    @property
+    def hinge(self) -> float:
+        """body x of the pendulum hinge [m]"""
+    @hinge.setter
+    def hinge(self, value: float) -> None: ...
+    @property
+    def length(self) -> float:
+        """pendulum length a / omega_n^2 [m]"""
+    @length.setter
+    def length(self, value: float) -> None: ...
+    @property
+    def mass(self) -> float:
+        """modal mass m_n [kg]"""
+    @mass.setter
+    def mass(self, value: float) -> None: ...
+    @property
+    def omega(self) -> float:
+        """natural frequency [rad/s]"""
+    @omega.setter
+    def omega(self, value: float) -> None: ...
+    @property
+    def position(self) -> float:
+        """body x of the modal mass [m]"""
+    @position.setter
+    def position(self, value: float) -> None: ...
+    @property
+    def stiffness(self) -> float:
+        """k_n = m_n omega_n^2 [N/m]"""
+    @stiffness.setter
+    def stiffness(self, value: float) -> None: ...
+    @property
+    def zeta(self) -> float:
+        """damping ratio [1]"""
+    @zeta.setter
+    def zeta(self, value: float) -> None: ...
+    @property
+    def zeta_amplitude(self) -> float:
+        """amplitude coefficient of the damping ratio [m^-1/2]"""
+    @zeta_amplitude.setter
+    def zeta_amplitude(self, value: float) -> None: ...
 
 class Error(Exception):
     """Base class of the exceptions raised by slosh."""
@@ -1378,7 +1424,7 @@ class Trajectory:
         """The column called ``name`` (a state name such as 'theta' or 's_1', 't', 'delta', 'M', 'delta_cmd', 'M_cmd', 'saturated', 'infeasible', or an extra column such as 'V') as a 1-D numpy array, SI units. Raises ValidationError naming the column when there is none."""
     @property
     def columns(self) -> typing.Any:
-        """Column names of table(): t, the states, delta, M, delta_cmd, M_cmd, saturated, infeasible, then the policy's extra columns."""
+        """Column names of table(): t, the states, delta, M, delta_cmd, M_cmd, saturated, infeasible, then the policy's extra columns; for a run with outputs (a spatial run, a tank under prescribed motion): t, the states, then ``output_names``."""
     @property
     def commanded(self) -> numpy.ndarray:
         """deprecated: requested"""
@@ -1410,6 +1456,12 @@ class Trajectory:
     def names(self) -> List[str]:
         """state column names"""
     def out_of_bounds_samples(self) -> int: ...
+    @property
+    def output_names(self) -> List[str]:
+        """names of the columns of `outputs`"""
+    @property
+    def outputs(self) -> numpy.ndarray:
+        """per-sample outputs, one row per sample (columns `output_names`): a spatial run's applied inputs (delta_p, delta_y [rad], M_x, M_y, M_z [N m]), a tank run's motion and loads; empty for a planar run"""
     def plot(self, *names, ax=..., degrees=..., **kwargs):
         """Plots the columns ``names`` (default: theta) against t with matplotlib, on ``ax`` (a new figure's axes by default); ``degrees=True`` shows angles (rad columns) in degrees. Extra keywords go to ``ax.plot``. Returns the axes. Raises ValidationError for a name that is no column (``columns`` lists them)."""
     @property

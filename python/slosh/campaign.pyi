@@ -8,6 +8,12 @@ from typing import Any, Callable, Dict, Iterable, Iterator, List, Optional, Sequ
 
 import numpy
 
+DAMPING_SCALE: str
+ENVELOPE_COUNT: int
+MAX_RESOLVED_ENERGY_RESIDUAL: float
+RUN_STATUS_COUNT: int
+WORST_RUNS: int
+
 class CampaignFile:
     """A campaign specification (JSON)."""
     @property
@@ -59,6 +65,9 @@ class CampaignSummary:
     @property
     def envelope_times(self) -> List[float]: ...
     @property
+    def envelopes(self) -> List[EnvelopeBands]:
+        """EnvelopeBands of each envelope quantity"""
+    @property
     def failures(self) -> list: ...
     @property
     def finished(self) -> int: ...
@@ -75,6 +84,13 @@ class CampaignSummary:
     def status_counts(self) -> dict:
         """{status name: runs}"""
 
+class Dispersion:
+    """One dispersed parameter (DispersionSpec.items)."""
+    @property
+    def distribution(self) -> Distribution: ...
+    @property
+    def parameter(self) -> str: ...
+
 class DispersionSpec:
     """The dispersions of a campaign, in the order added."""
     def __init__(self) -> None: ...
@@ -85,6 +101,9 @@ class DispersionSpec:
     def descriptions(self) -> List[str]: ...
     def draw_all(self, seed: int, run: int) -> List[float]:
         """run `run`'s value of every dispersion (depends on seed, run and the name only)"""
+    @property
+    def items(self) -> typing.Any:
+        """the Dispersion of each parameter, in the order added (copies)"""
     @property
     def parameters(self) -> List[str]: ...
 
@@ -106,6 +125,17 @@ class Distribution:
         """the value at the uniform number u in (0, 1) (inverse distribution function)"""
     @staticmethod
     def uniform(min: float, max: float) -> Distribution: ...
+
+class EnvelopeBands:
+    """Percentile bands of one envelope quantity."""
+    @property
+    def band(self) -> List[List[float]]:
+        """band[p][i]: percentile p (of the summary's percentiles) at time i"""
+    @property
+    def count(self) -> List[int]:
+        """runs with a value at each time"""
+    @property
+    def quantity(self) -> str: ...
 
 class MetricOptions:
     """The bands and the bound of the metrics."""
@@ -345,6 +375,51 @@ class ScenarioOptions:
     @t_end.setter
     def t_end(self, value: float) -> None: ...
 
+class VerdictTolerances:
+    """How closely a run and its check run must agree for its verdict to stand."""
+    def __init__(self) -> None: ...
+    @property
+    def angle_deg(self) -> float:
+        """[deg]"""
+    @angle_deg.setter
+    def angle_deg(self, value: float) -> None: ...
+    @property
+    def duration(self) -> float:
+        """[s]"""
+    @duration.setter
+    def duration(self, value: float) -> None: ...
+    @property
+    def end_slosh(self) -> bool: ...
+    @end_slosh.setter
+    def end_slosh(self, value: bool) -> None: ...
+    @property
+    def end_time(self) -> float: ...
+    @end_time.setter
+    def end_time(self, value: float) -> None: ...
+    @property
+    def moment(self) -> float:
+        """[N m]"""
+    @moment.setter
+    def moment(self, value: float) -> None: ...
+    @property
+    def relative(self) -> float: ...
+    @relative.setter
+    def relative(self, value: float) -> None: ...
+    @property
+    def slosh(self) -> float:
+        """[m or rad]"""
+    @slosh.setter
+    def slosh(self, value: float) -> None: ...
+    @property
+    def velocity(self) -> float:
+        """[m/s]"""
+    @velocity.setter
+    def velocity(self, value: float) -> None: ...
+
+def check_parameters(scenario: Scenario, spec: DispersionSpec) -> None:
+    """ValidationError unless every dispersed parameter is one of the scenario's"""
+def completed_status(metrics: RunMetrics, burned_out: bool) -> RunStatus:
+    """the RunStatus of a completed run from its metrics"""
 def compute_metrics(trajectory: Trajectory, modes: int, options: MetricOptions = ...) -> RunMetrics:
     """The campaign metrics of any planar trajectory with `modes` slosh coordinates."""
 def make_spec(file: CampaignFile, scenario: Scenario) -> DispersionSpec:
@@ -353,20 +428,51 @@ def metric_names() -> List[str]:
     """The metrics of a run, in runs.csv's order."""
 def metric_values(metrics: RunMetrics) -> List[float]:
     """The metrics as numbers, in metric_names() order."""
+def metrics_from_values(values: List[float]) -> RunMetrics:
+    """RunMetrics from metric_values() order"""
+def name_hash(name: str) -> int:
+    """FNV-1a 64-bit hash of a parameter name (its random stream)"""
+def normal_cdf(x: float) -> float:
+    """the standard normal CDF"""
+def normal_quantile(p: float) -> float:
+    """the standard normal quantile, p in (0, 1) (Acklam's rational approximation, refined)"""
+def parameter_values(scenario: Scenario, spec: DispersionSpec, seed: int, index: int) -> tuple:
+    """(the parameter values of run `index`, the draws in the spec's order)"""
 def parse_campaign_json(text: str, source: str = ...) -> CampaignFile:
     """Parses a campaign specification; ValidationError '<source>: <field>: <problem>'."""
+def percentile_sorted(sorted: numpy.ndarray, p: float) -> float:
+    """percentile p [%] of sorted values (linear interpolation)"""
+def philox4x32(counter: List[int[4]], key: List[int[2]]) -> List[int[4]]:
+    """Philox-4x32-10 (Salmon et al. 2011): four 32-bit words of a counter and a key"""
+def rank_correlation(x: numpy.ndarray, y: numpy.ndarray) -> float:
+    """Spearman's rank correlation (NaN when undefined)"""
+def ranks(values: numpy.ndarray) -> List[float]:
+    """1-based ranks, ties averaged"""
 def read_campaign_file(path: os.PathLike) -> CampaignFile: ...
 def run_campaign(scenario: Scenario, spec: DispersionSpec, *, runs: int = ..., seed: int = ..., indices: List[int] = ..., threads: int = ..., envelopes: bool = ..., progress: object = ...) -> CampaignResult:
     """Flies runs 0 .. runs - 1 (or `indices`) on `threads` threads (0: every core) with the GIL released; progress(done, total, elapsed_s, final) is called about every 0.5 s. Ctrl-C starts no new run and raises KeyboardInterrupt with the finished runs as .partial."""
 def run_one(scenario: Scenario, spec: DispersionSpec, seed: int, index: int) -> tuple:
     """Run `index` of a campaign: (RunRecord, its Trajectory)."""
+def sample_statistics(values: numpy.ndarray) -> SampleStatistics:
+    """SampleStatistics of values (NaN and infinities counted as missing)"""
 def scenario(name: str, options: ScenarioOptions = ...) -> Scenario:
     """A built-in scenario: 'two_mass_lyapunov', 'pendulum_lqr', 'spatial_avum', 'spatial_avum_pid' (slosh_campaign's)."""
 def scenario_names() -> List[str]:
     """The built-in scenarios."""
+def scenario_output_times(t_end: float) -> List[float]:
+    """the built-in scenarios' output times up to t_end [s]"""
 def status_name(status: RunStatus) -> str:
     """The status as runs.csv writes it ('ok', 'burn_out', ...)."""
 def summarize(result: CampaignResult) -> CampaignSummary:
     """Statistics, status counts, worst runs, sensitivities and envelope bands."""
+def switch_interval(trajectory: Trajectory) -> float:
+    """largest sample interval next to a switch of a flag [s]"""
+def uniform01(seed: int, run: int, stream: int) -> float:
+    """the campaign's uniform draw of (seed, run, stream), in (0, 1)"""
+def unit_interval(bits: int) -> float:
+    """a double in (0, 1) from 64 random bits"""
+def verdict_difference(run: RunMetrics, check: RunMetrics, tolerances: VerdictTolerances = ...) -> str:
+    """what differs between a run's and its check run's judged metrics ('' when they agree)"""
+def verdict_tolerances_for(trajectory: Trajectory, slosh_bound: float = ...) -> VerdictTolerances: ...
 def write_results(dir: os.PathLike, result: CampaignResult, summary: CampaignSummary, description: str = ...) -> None:
     """Writes runs.csv, summary.json, sensitivity.csv and envelopes.csv (slosh_campaign's files) into dir, as one set."""

@@ -8,6 +8,13 @@ from typing import Any, Callable, Dict, Iterable, Iterator, List, Optional, Sequ
 
 import numpy
 
+CYLINDER_SERIES_TERMS: int
+FE_MAX_MEMORY_GIB: float
+MAX_BESSEL_ZEROS: int
+MAX_TANK_DIMENSION: float
+MIN_TANK_DIMENSION: float
+STANDARD_GRAVITY: float
+
 class DampingOptions:
     """The liquid's viscosity and the ring baffles."""
     def __init__(self, kinematic_viscosity: float, baffles: List[RingBaffle] = ...) -> None: ...
@@ -97,6 +104,30 @@ class FeOptions:
     @surface_elements.setter
     def surface_elements(self, value: int) -> None: ...
 
+class LiquidAtMass:
+    """The liquid and its fixed part at a liquid mass."""
+    @property
+    def centroid(self) -> float:
+        """liquid mass centre height [m]"""
+    @property
+    def dfixed_inertia(self) -> float:
+        """d I_0 / d m_F [m^2]"""
+    @property
+    def fill_height(self) -> float:
+        """h above the tank bottom [m]"""
+    @property
+    def fixed_inertia(self) -> float:
+        """I_0 [kg m^2] (may be < 0)"""
+    @property
+    def fixed_mass(self) -> float:
+        """m_0 = m_F - sum m_n [kg]"""
+    @property
+    def fixed_position(self) -> float:
+        """z_0 [m]"""
+    @property
+    def liquid_mass(self) -> float:
+        """m_F [kg]"""
+
 class LiquidGeometry:
     """Volume and moments of the liquid below h."""
     @property
@@ -118,6 +149,21 @@ class LiquidGeometry:
     def volume(self) -> float:
         """[m^3]"""
 
+class MassProperties:
+    """Mass properties with the slosh at rest."""
+    @property
+    def acceleration(self) -> float:
+        """F / total_mass [m/s^2]"""
+    @property
+    def mass_centre(self) -> float:
+        """body x of the mass centre (tank centre at 0) [m]"""
+    @property
+    def pitch_inertia(self) -> float:
+        """about it [kg m^2]"""
+    @property
+    def total_mass(self) -> float:
+        """[kg]"""
+
 class MeridianPoint:
     """A point (z [m] above the bottom, r [m])."""
     def __init__(self, z: float, r: float) -> None: ...
@@ -131,6 +177,55 @@ class MeridianPoint:
         """height above the tank bottom [m]"""
     @z.setter
     def z(self, value: float) -> None: ...
+
+class MeshSize:
+    """Size of the finite-element mesh for a fill (mesh_size())."""
+    def __repr__(self) -> str: ...
+    @property
+    def elements_r(self) -> int:
+        """elements along the bottom/free-surface direction"""
+    @property
+    def elements_z(self) -> int:
+        """elements along the axis/side-wall direction"""
+    @property
+    def memory_bytes(self) -> int:
+        """estimated peak memory of the solver [bytes] (at most FE_MAX_MEMORY_GIB GiB)"""
+    @property
+    def order(self) -> int:
+        """polynomial order p"""
+    @property
+    def surface_dofs(self) -> int:
+        """free-surface degrees of freedom p * elements_r"""
+    @property
+    def total_dofs(self) -> int:
+        """unknowns after removing the axis"""
+
+class ModeAtMass:
+    """One lateral mode at a liquid mass, with its rates."""
+    @property
+    def dlambda(self) -> float:
+        """d lambda_n / d m_F [1/(m kg)]"""
+    @property
+    def dmass(self) -> float:
+        """d m_n / d m_F [-]"""
+    @property
+    def dposition(self) -> float:
+        """d z_n / d m_F [m/kg]"""
+    @property
+    def lambda_(self) -> float:
+        """lambda_n = omega_n^2 / a [1/m]"""
+    @property
+    def mass(self) -> float:
+        """slosh mass m_n [kg]"""
+    @property
+    def position(self) -> float:
+        """height z_n above the bottom [m]"""
+    @property
+    def zeta_amplitude(self) -> float:
+        """baffles' amplitude coefficient of the damping ratio [m^-1/2]"""
+    @property
+    def zeta_unit(self) -> float:
+        """wall damping ratio at unit axial acceleration [1]"""
 
 class ModeDamping:
     """A mode's damping: ratio wall + amplitude sqrt(A), A [m] the modal mass's amplitude."""
@@ -153,6 +248,64 @@ class ModeDamping:
     def wall_in_range(self) -> bool: ...
     @property
     def wall_method(self) -> str: ...
+
+class PropellantFlow:
+    """The propellant mass flow out of a tank, q(t) >= 0 [kg/s]: constant(), engine() or schedule()."""
+    def __repr__(self) -> str: ...
+    @staticmethod
+    def constant(mass_flow: float) -> PropellantFlow:
+        """a constant flow q >= 0 [kg/s] (0: no depletion)"""
+    @property
+    def description(self) -> str: ...
+    @staticmethod
+    def engine(thrust: float, specific_impulse: float, g0: float = ...) -> PropellantFlow:
+        """q = F / (I_sp g0) for thrust F [N] and specific impulse I_sp [s]"""
+    @property
+    def is_constant(self) -> bool: ...
+    def rate(self, t: float) -> float:
+        """q(t) [kg/s]"""
+    @staticmethod
+    def schedule(mass_flow: object, description: str = ...) -> PropellantFlow:
+        """a Python schedule q(t) [kg/s] (t [s] from the start of the run), called with the GIL at every evaluation; a value that is not finite and >= 0 stops the run"""
+
+class PropellantTable:
+    """A tank's equivalent model as functions of its liquid mass m_F over [min_mass, max_mass] (samples interpolated by C1 cubics): cylinder(), axisymmetric(), or from any Python model(h) at unit axial acceleration."""
+    def __init__(self, shape: TankShape, density: float, min_mass: float, max_mass: float, samples: int, model: object) -> None:
+        """model(h) -> EquivalentModel at fill height h [m] and unit acceleration, sampled at `samples` >= 5 masses [kg] (density [kg/m^3])"""
+    @staticmethod
+    def axisymmetric(shape: TankShape, density: float, modes: int, min_mass: float, max_mass: float, samples: int = ..., options: FeOptions = ..., damping: DampingOptions = ...) -> PropellantTable:
+        """any axisymmetric tank by the finite-element solver (each sample a solve)"""
+    @staticmethod
+    def cylinder(radius: float, length: float, density: float, modes: int, min_mass: float, max_mass: float, samples: int = ..., damping: DampingOptions = ...) -> PropellantTable:
+        """an upright flat-bottomed cylinder [m] by the closed forms"""
+    @property
+    def damped(self) -> bool: ...
+    @property
+    def damping_exponent(self) -> float: ...
+    @property
+    def density(self) -> float:
+        """[kg/m^3]"""
+    def exact(self, m: float, acceleration: float) -> EquivalentModel:
+        """the sampled model at h(m) and axial acceleration [m/s^2] (what is interpolated)"""
+    def height(self, m: float) -> float:
+        """fill height of liquid mass m [m]"""
+    def liquid(self, m: float) -> LiquidAtMass:
+        """the liquid at mass m [kg]"""
+    @property
+    def max_mass(self) -> float:
+        """[kg]"""
+    @property
+    def min_mass(self) -> float:
+        """[kg]"""
+    def mode(self, n: int, m: float) -> ModeAtMass:
+        """mode n (0-based) at liquid mass m [kg], interpolated"""
+    @property
+    def mode_count(self) -> int: ...
+    @property
+    def shape(self) -> TankShape: ...
+    @property
+    def spacing(self) -> float:
+        """mass spacing [kg]"""
 
 class RigidPart:
     """A rigid part of the liquid on the axis."""
@@ -246,6 +399,9 @@ class TankShape:
         """[m]"""
     @property
     def name(self) -> str: ...
+    @property
+    def pieces(self) -> List[WallPiece]:
+        """the wall pieces from the bottom up (WallPiece copies)"""
     @staticmethod
     def profile(points: List[Tuple[float, float]]) -> TankShape:
         """a meridian profile: (z, r) points [m] from the bottom up"""
@@ -258,8 +414,79 @@ class TankShape:
     def volume(self, h: float) -> float:
         """liquid volume below h [m^3]"""
 
+class WallPiece:
+    """One piece of the tank wall in the meridian plane, t in [0, 1] from its lower to its upper end: a line (z0, r0)-(z1, r1) or an elliptical arc z = zc - b cos(alpha), r = a sin(alpha), alpha0 <= alpha <= alpha1."""
+    def __init__(self, arc: bool = ..., z0: float = ..., r0: float = ..., z1: float = ..., r1: float = ..., zc: float = ..., b: float = ..., a: float = ..., alpha0: float = ..., alpha1: float = ...) -> None: ...
+    def __repr__(self) -> str: ...
+    @property
+    def a(self) -> float:
+        """arc: radial semi-axis (head radius) [m], > 0"""
+    @a.setter
+    def a(self, value: float) -> None: ...
+    @property
+    def alpha0(self) -> float:
+        """arc: start angle [rad]"""
+    @alpha0.setter
+    def alpha0(self, value: float) -> None: ...
+    @property
+    def alpha1(self) -> float:
+        """arc: end angle [rad]"""
+    @alpha1.setter
+    def alpha1(self, value: float) -> None: ...
+    @property
+    def arc(self) -> bool:
+        """False: straight line; True: elliptical arc"""
+    @arc.setter
+    def arc(self, value: bool) -> None: ...
+    def at(self, t: float) -> MeridianPoint:
+        """The MeridianPoint at parameter t in [0, 1]."""
+    @property
+    def b(self) -> float:
+        """arc: axial semi-axis (head height) [m], > 0"""
+    @b.setter
+    def b(self, value: float) -> None: ...
+    def flat(self) -> bool:
+        """True for a flat (constant-z) piece, i.e. a flat bottom"""
+    def length(self, t0: float = ..., t1: float = ...) -> float:
+        """Arc length of the part t in [t0, t1] [m]."""
+    def parameter_at_height(self, z: float) -> float:
+        """The parameter where the piece reaches height z [m] (clamped to [0, 1]); not for flat pieces."""
+    @property
+    def r0(self) -> float:
+        """line: lower end radius [m]"""
+    @r0.setter
+    def r0(self, value: float) -> None: ...
+    @property
+    def r1(self) -> float:
+        """line: upper end radius [m]"""
+    @r1.setter
+    def r1(self, value: float) -> None: ...
+    def radius_squared(self, z: float) -> float:
+        """Squared radius at height z [m] inside the piece [m^2]."""
+    @property
+    def z0(self) -> float:
+        """line: lower end height [m]"""
+    @z0.setter
+    def z0(self, value: float) -> None: ...
+    @property
+    def z1(self) -> float:
+        """line: upper end height [m]"""
+    @z1.setter
+    def z1(self, value: float) -> None: ...
+    def z_begin(self) -> float:
+        """height of the lower end [m]"""
+    def z_end(self) -> float:
+        """height of the upper end [m]"""
+    @property
+    def zc(self) -> float:
+        """arc: axial position of the ellipse centre [m]"""
+    @zc.setter
+    def zc(self, value: float) -> None: ...
+
 def axisymmetric_model(shape: TankShape, fill_height: float, acceleration: float, density: float, n_modes: int, options: FeOptions = ...) -> EquivalentModel:
     """Finite elements for any TankShape: h [m], a [m/s^2], rho [kg/m^3]."""
+def bessel_j1_prime_zeros(n: int) -> numpy.ndarray:
+    """The first n positive roots of J1'(xi) = 0 (1.841184, 5.331443, 8.536316, ...) [1], as a numpy array; 1 <= n <= MAX_BESSEL_ZEROS."""
 def boundary_layer_calibration() -> float:
     """Mikishev-Dorozhkin deep cylinder over the boundary-layer theory (1.417)."""
 def boundary_layer_damping_ratio(factor: float, omega: float, kinematic_viscosity: float) -> float:
@@ -270,10 +497,20 @@ def damping_acceleration_exponent(shape: TankShape) -> float:
     """p in zeta ~ a^-p for the shape's wall damping."""
 def galileo_number(radius: float, kinematic_viscosity: float, acceleration: float) -> float:
     """Ga = nu / (R^1.5 a^0.5) [1]."""
+def mesh_size(shape: TankShape, fill_height: float, options: FeOptions = ...) -> MeshSize:
+    """The mesh axisymmetric_model() builds for fill height h [m] (cheap: no assembly); ValidationError naming FeOptions.surface_elements when it needs more than FE_MAX_MEMORY_GIB GiB."""
 def miles_baffle_coefficient(radius: float, depth: float, width: float) -> float:
     """Miles' ring-baffle K: zeta = K sqrt(eta / R), K = 2.83 exp(-4.6 d/R) alpha^1.5."""
 def mode_damping(shape: TankShape, model: EquivalentModel, options: DampingOptions) -> List[ModeDamping]:
     """The damping of every retained mode of model (docs/tanks.md, Damping)."""
+def require_tank_dimension(field: str, value: float) -> None:
+    """Raises ValidationError naming `field` unless value is a tank dimension in [MIN_TANK_DIMENSION, MAX_TANK_DIMENSION] = [1e-6 m, 1000 m]."""
+def require_tank_dimension_or_zero(field: str, value: float) -> None:
+    """As require_tank_dimension, but 0 is allowed too [m]."""
+@typing.overload
+def rest_mass_properties(vehicle: MassSpringVehicle) -> MassProperties: ...
+@typing.overload
+def rest_mass_properties(vehicle: PendulumVehicle) -> MassProperties: ...
 def sphere_damping_ratio(radius: float, fill_height: float, kinematic_viscosity: float, acceleration: float) -> float:
     """First-mode damping ratio of a sphere (Mikishev-Dorozhkin, NASA SP-106 ch. 4)."""
 def stephens_damping_ratio(radius: float, fill_height: float, kinematic_viscosity: float, acceleration: float) -> float:

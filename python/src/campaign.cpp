@@ -238,6 +238,9 @@ void bind_campaign(py::module_& top) {
           py::arg("parameter"), py::arg("distribution"),
           py::return_value_policy::reference_internal,
           "ValidationError for an invalid distribution or a parameter dispersed twice")
+      .def_property_readonly(
+          "items", [](const sc::DispersionSpec& s) { return s.items(); },
+          "the Dispersion of each parameter, in the order added (copies)")
       .def_property_readonly("parameters",
                              [](const sc::DispersionSpec& s) {
                                std::vector<std::string> v;
@@ -370,6 +373,11 @@ void bind_campaign(py::module_& top) {
       .def_readonly("worst", &sc::MetricSummary::worst, "indices of the largest |value|")
       .def_readonly("most_influential", &sc::MetricSummary::most_influential)
       .def_readonly("rank_correlation", &sc::MetricSummary::rank_correlation);
+  py::class_<sc::EnvelopeBands>(m, "EnvelopeBands", "Percentile bands of one envelope quantity.")
+      .def_readonly("quantity", &sc::EnvelopeBands::quantity)
+      .def_readonly("band", &sc::EnvelopeBands::band,
+                    "band[p][i]: percentile p (of the summary's percentiles) at time i")
+      .def_readonly("count", &sc::EnvelopeBands::count, "runs with a value at each time");
   py::class_<sc::CampaignSummary>(m, "CampaignSummary", "summarize(result).")
       .def_readonly("requested", &sc::CampaignSummary::requested)
       .def_readonly("finished", &sc::CampaignSummary::finished)
@@ -380,6 +388,8 @@ void bind_campaign(py::module_& top) {
       .def_readonly("sensitivity", &sc::CampaignSummary::sensitivity,
                     "Spearman rank correlations: dispersed parameters x metrics")
       .def_readonly("envelope_times", &sc::CampaignSummary::envelope_times)
+      .def_readonly("envelopes", &sc::CampaignSummary::envelopes,
+                    "EnvelopeBands of each envelope quantity")
       .def_property_readonly("failures", [](const sc::CampaignSummary& s) {
         py::list l;
         for (const auto& f : s.failures) l.append(py::make_tuple(f.index, f.status, f.reason));
@@ -457,6 +467,95 @@ void bind_campaign(py::module_& top) {
       "Writes runs.csv, summary.json, sensitivity.csv and envelopes.csv (slosh_campaign's files) "
       "into dir, as one set.");
 
+  // The campaign's building blocks (statistics, random numbers, verdicts), as C++ has them.
+  m.attr("ENVELOPE_COUNT") = sc::kEnvelopeCount;
+  m.attr("WORST_RUNS") = sc::kWorstRuns;
+  m.attr("RUN_STATUS_COUNT") = sc::kRunStatusCount;
+  m.attr("MAX_RESOLVED_ENERGY_RESIDUAL") = sc::kMaxResolvedEnergyResidual;
+  m.attr("DAMPING_SCALE") = std::string(sc::kDampingScale);
+  m.def("normal_cdf", &sc::normal_cdf, py::arg("x"), "the standard normal CDF");
+  m.def("normal_quantile", &sc::normal_quantile, py::arg("p"),
+        "the standard normal quantile, p in (0, 1) (Acklam's rational approximation, refined)");
+  m.def(
+      "percentile_sorted",
+      [](const Vec<"sorted">& v, double p) {
+        return sc::percentile_sorted(std::span<const double>(v.value.data(), v.value.size()), p);
+      },
+      py::arg("sorted"), py::arg("p"), "percentile p [%] of sorted values (linear interpolation)");
+  m.def(
+      "sample_statistics",
+      [](const Vec<"values">& v) {
+        return sc::sample_statistics(std::span<const double>(v.value.data(), v.value.size()));
+      },
+      py::arg("values"), "SampleStatistics of values (NaN and infinities counted as missing)");
+  m.def(
+      "ranks",
+      [](const Vec<"values">& v) {
+        return sc::ranks(std::span<const double>(v.value.data(), v.value.size()));
+      },
+      py::arg("values"), "1-based ranks, ties averaged");
+  m.def(
+      "rank_correlation",
+      [](const Vec<"x">& x, const Vec<"y">& y) {
+        return sc::rank_correlation(std::span<const double>(x.value.data(), x.value.size()),
+                                    std::span<const double>(y.value.data(), y.value.size()));
+      },
+      py::arg("x"), py::arg("y"), "Spearman's rank correlation (NaN when undefined)");
+  m.def("philox4x32", &sc::philox4x32, py::arg("counter"), py::arg("key"),
+        "Philox-4x32-10 (Salmon et al. 2011): four 32-bit words of a counter and a key");
+  m.def(
+      "name_hash", [](const std::string& name) { return sc::name_hash(name); }, py::arg("name"),
+      "FNV-1a 64-bit hash of a parameter name (its random stream)");
+  m.def("unit_interval", &sc::unit_interval, py::arg("bits"),
+        "a double in (0, 1) from 64 random bits");
+  m.def("uniform01", &sc::uniform01, py::arg("seed"), py::arg("run"), py::arg("stream"),
+        "the campaign's uniform draw of (seed, run, stream), in (0, 1)");
+  m.def("scenario_output_times", &sc::scenario_output_times, py::arg("t_end"),
+        "the built-in scenarios' output times up to t_end [s]");
+  m.def("completed_status", &sc::completed_status, py::arg("metrics"), py::arg("burned_out"),
+        "the RunStatus of a completed run from its metrics");
+  m.def(
+      "switch_interval", [](const PyTrajectory& t) { return sc::switch_interval(t.get()); },
+      py::arg("trajectory"), "largest sample interval next to a switch of a flag [s]");
+  py::class_<sc::VerdictTolerances>(m, "VerdictTolerances",
+                                    "How closely a run and its check run must agree for its "
+                                    "verdict to stand.")
+      .def(py::init<>())
+      .def_readwrite("relative", &sc::VerdictTolerances::relative)
+      .def_readwrite("end_time", &sc::VerdictTolerances::end_time)
+      .def_readwrite("duration", &sc::VerdictTolerances::duration, "[s]")
+      .def_readwrite("angle_deg", &sc::VerdictTolerances::angle_deg, "[deg]")
+      .def_readwrite("velocity", &sc::VerdictTolerances::velocity, "[m/s]")
+      .def_readwrite("slosh", &sc::VerdictTolerances::slosh, "[m or rad]")
+      .def_readwrite("moment", &sc::VerdictTolerances::moment, "[N m]")
+      .def_readwrite("end_slosh", &sc::VerdictTolerances::end_slosh);
+  m.def(
+      "verdict_tolerances_for",
+      [](const PyTrajectory& t, double slosh_bound) {
+        return sc::verdict_tolerances_for(t.get(), slosh_bound);
+      },
+      py::arg("trajectory"), py::arg("slosh_bound") = std::numeric_limits<double>::infinity());
+  m.def("verdict_difference", &sc::verdict_difference, py::arg("run"), py::arg("check"),
+        py::arg("tolerances") = sc::VerdictTolerances{},
+        "what differs between a run's and its check run's judged metrics ('' when they agree)");
+  m.def("metrics_from_values", &sc::metrics_from_values, py::arg("values"),
+        "RunMetrics from metric_values() order");
+  m.def("check_parameters", &sc::check_parameters, py::arg("scenario"), py::arg("spec"),
+        "ValidationError unless every dispersed parameter is one of the scenario's");
+  m.def(
+      "parameter_values",
+      [](const sc::Scenario& s, const sc::DispersionSpec& spec, std::uint64_t seed,
+         std::uint64_t index) {
+        std::vector<double> drawn;
+        std::vector<double> v = sc::parameter_values(s, spec, seed, index, drawn);
+        return py::make_tuple(v, drawn);
+      },
+      py::arg("scenario"), py::arg("spec"), py::arg("seed"), py::arg("index"),
+      "(the parameter values of run `index`, the draws in the spec's order)");
+  py::class_<sc::Dispersion>(m, "Dispersion", "One dispersed parameter (DispersionSpec.items).")
+      .def_readonly("parameter", &sc::Dispersion::parameter)
+      .def_readonly("distribution", &sc::Dispersion::distribution);
+
   // slosh.spatial's campaign measures, AVUM scenario and vehicle files (here: they need the
   // campaign types and nlohmann-json, which this unit has).
   py::module_ spm = top.attr("spatial").cast<py::module_>();
@@ -480,8 +579,7 @@ void bind_campaign(py::module_& top) {
       .def_readwrite("lateral_velocity_tolerance",
                      &spatial::CampaignMeasureOptions::lateral_velocity_tolerance,
                      "band of |(v_y, v_z)| for settle_vz_s [m/s]")
-      .def("validate",
-           [](const spatial::CampaignMeasureOptions& o) { spatial::validate(o); });
+      .def("validate", [](const spatial::CampaignMeasureOptions& o) { spatial::validate(o); });
   spm.def(
       "pointing_error", [](const Vec<"x">& x) { return spatial::pointing_error(x.value); },
       py::arg("x"), "angle of the body x axis from the reference x axis, roll aside [rad]");
@@ -520,8 +618,7 @@ void bind_campaign(py::module_& top) {
                      "PdAttitude.Tuning of the PD law")
       .def_readwrite("pid_tuning", &spatial::AvumScenarioOptions::pid_tuning,
                      "PidAttitude.Tuning of the PID law");
-  spm.def("avum_scenario", &spatial::avum_scenario,
-          py::arg("options") = sc::ScenarioOptions{},
+  spm.def("avum_scenario", &spatial::avum_scenario, py::arg("options") = sc::ScenarioOptions{},
           py::arg("avum") = spatial::AvumScenarioOptions{},
           "The dispersed 3-D AVUM campaign scenario (slosh.campaign.Scenario; "
           "slosh.campaign.scenario('spatial_avum') is its default).");

@@ -3,9 +3,9 @@
 // the chapter-2 tank parameters and tanks, the prescribed motions (built-in ones run in C++, a
 // Python callable t -> MotionSample takes the GIL at each call), the AD-linearized model and its
 // frequency responses (precompiled in slosh::compiled), the corrected closed forms, the
-// time-domain run with CVODE (simulate_tank: its two instances, one per element kind, are
-// compiled here only; the run is a slosh.Trajectory with its outputs x, psi, F_x, M_y) and the
-// harmonic fits.
+// time-domain run with CVODE (simulate_tank: its two instances, one per element kind, come
+// precompiled from slosh_instances, instances/excitation_loops.hpp; the run is a
+// slosh.Trajectory with its outputs x, psi, F_x, M_y) and the harmonic fits.
 #include <atomic>
 #include <complex>
 #include <optional>
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "instances/excitation_loops.hpp"  // simulate_tank<.., CvodeOptions>: slosh_instances
 #include "slosh/excitation/frequency_response.hpp"
 #include "slosh/integrators/tank_time_response.hpp"
 

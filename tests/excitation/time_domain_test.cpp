@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Core>
 
+#include "instances/excitation_loops.hpp"  // simulate_tank<.., CvodeOptions>: slosh_instances
 #include "slosh/excitation/frequency_response.hpp"
 #include "slosh/integrators/tank_time_response.hpp"
 #include "slosh/sample_models.hpp"

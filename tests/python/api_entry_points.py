@@ -255,6 +255,56 @@ OVERRIDES = {
                                                "runs campaigns on threads)"),
     "slosh::campaign::RunOutcome": (["slosh.campaign.Scenario"], "a Python run returns the "
                                                                  "Trajectory"),
+    "slosh::campaign::kEnvelopeCount": (["slosh.campaign.ENVELOPE_COUNT"], ""),
+    "slosh::campaign::kWorstRuns": (["slosh.campaign.WORST_RUNS"], ""),
+    "slosh::campaign::kRunStatusCount": (["slosh.campaign.RUN_STATUS_COUNT"], ""),
+    "slosh::campaign::kMaxResolvedEnergyResidual": (["slosh.campaign.MAX_RESOLVED_ENERGY_RESIDUAL"],
+                                                    ""),
+    "slosh::campaign::kDampingScale": (["slosh.campaign.DAMPING_SCALE"], ""),
+    "slosh::campaign::flagged_time": ([], "C++ building block of compute_metrics() (a template "
+                                          "over a flag callable)"),
+    "slosh::campaign::settling_time": ([], "C++ building block of compute_metrics() (a template "
+                                           "over a value callable)"),
+    "slosh::campaign::validate_campaign": (["slosh.campaign.run_campaign"],
+                                           "run_campaign() validates its arguments first"),
+    "slosh::campaign::campaign_indices": (["slosh.campaign.run_campaign"],
+                                          "its keywords runs and indices"),
+    "slosh::campaign::FailedRun": (["slosh.campaign.CampaignSummary.failures"],
+                                   "(index, status, reason) tuples"),
+    "slosh::campaign::mpi::launched_by_mpi": ([], "MPI: run slosh_campaign under mpirun (Python "
+                                                  "runs campaigns on threads)"),
+    "slosh::campaign::mpi::Session": ([], "MPI: run slosh_campaign under mpirun (Python runs "
+                                          "campaigns on threads)"),
+    "slosh::campaign::scale_tank_damping": (["slosh.campaign.scenario"],
+                                            "the scenarios' tank.damping_scale parameter"),
+    "slosh::campaign::mass_spring_lyapunov_scenario": (["slosh.campaign.scenario"],
+                                                       "scenario('two_mass_lyapunov') is its "
+                                                       "N = 2 instance; other N are C++ only"),
+    # slosh::spatial
+    "slosh::spatial::validate": (["slosh.spatial.ActuatorLimits.validate",
+                                  "slosh.spatial.Element.validate",
+                                  "slosh.spatial.SphericalPendulumParameters.validate",
+                                  "slosh.spatial.SpringMass2DParameters.validate"],
+                                 "a method of each validated type"),
+    "slosh::spatial::kChannels": (["slosh.spatial.CHANNELS"], ""),
+    "slosh::spatial::kMaxPhi": (["slosh.spatial.MAX_PHI"], "[rad]"),
+    "slosh::spatial::kMaxElements": (["slosh.spatial.MAX_ELEMENTS"], ""),
+    "slosh::spatial::WrappedPlant": (["slosh.spatial.RateLimitedGimbal",
+                                      "slosh.spatial.WithAttitudeIntegral"],
+                                     "the C++ base of the two wrapped plants (their .vehicle)"),
+    "slosh::spatial::Policy": ([], "any Python callable policy(t, x) -> slosh.spatial.Inputs is "
+                                   "one (spatial.simulate())"),
+    "slosh::spatial::simulate_policy": (["slosh.spatial.simulate"], ""),
+    "slosh::spatial::SphericalPendulumKinematics": ([], "C++ element kinematics inside the "
+                                                        "vehicle's equations (Vehicle.derivative, "
+                                                        "mass_matrix)"),
+    "slosh::spatial::kinematics": ([], "C++ element kinematics inside the vehicle's equations"),
+    "slosh::spatial::generalized_force": ([], "C++ element forces inside the vehicle's "
+                                              "equations"),
+    "slosh::spatial::position": ([], "C++ element kinematics inside the vehicle's equations"),
+    "slosh::spatial::position_jacobian": ([], "C++ element kinematics inside the vehicle's "
+                                              "equations"),
+    "slosh::tanks::kStandardGravity": (["slosh.tanks.STANDARD_GRAVITY"], "[m/s^2]"),
     # slosh::excitation
     "slosh::excitation::PrescribedMotionTank": (["slosh.excitation.MassSpringTank",
                                                  "slosh.excitation.PendulumTank"],

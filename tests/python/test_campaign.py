@@ -137,3 +137,25 @@ def test_specification_errors_name_the_field():
         sc.ScenarioOptions(t_end=-1.0)
     choice = sc.Distribution.choice([1.0, 2.0, 4.0])
     assert {choice.sample(u) for u in (0.1, 0.5, 0.9)} == {1.0, 2.0, 4.0}
+
+
+def test_the_campaign_building_blocks_match_published_values():
+    sc = slosh.campaign
+    # Random123's known-answer vector of Philox-4x32-10, counter 0 and key 0 (kat_vectors).
+    assert sc.philox4x32([0, 0, 0, 0], [0, 0]) == [0x6627E8D5, 0xE169C58D, 0xBC57AC4C,
+                                                    0x9B00DBD8]
+    # FNV-1a 64-bit of the empty string is its offset basis.
+    assert sc.name_hash("") == 0xCBF29CE484222325
+    # the standard normal's 97.5 % point (Abramowitz & Stegun Table 26.5)
+    assert sc.normal_quantile(0.975) == pytest.approx(1.959963984540054, rel=1e-12)
+    assert sc.normal_cdf(sc.normal_quantile(0.3)) == pytest.approx(0.3, rel=1e-12)
+    with pytest.raises(slosh.ValidationError, match="must be in"):
+        sc.normal_quantile(1.0)
+    # Spearman by hand: d = (0, 1, 1, 0), rho = 1 - 6 sum d^2 / (n (n^2 - 1)) = 0.8
+    assert sc.rank_correlation([1, 2, 3, 4], [1, 3, 2, 4]) == pytest.approx(0.8)
+    assert sc.ranks([3.0, 1.0, 1.0]) == [3.0, 1.5, 1.5]
+    s = sc.sample_statistics([1.0, 2.0, 3.0, float("nan")])
+    assert (s.count, s.missing, s.mean) == (3, 1, 2.0)
+    assert sc.percentile_sorted([0.0, 10.0], 50.0) == 5.0
+    u = sc.uniform01(1, 2, sc.name_hash("body.F"))
+    assert 0.0 < u < 1.0 and u == sc.uniform01(1, 2, sc.name_hash("body.F"))
