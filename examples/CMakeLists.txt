@@ -6,11 +6,13 @@
 #   * every reproduction program is run by the `reproduce` target (scripts/reproduce.sh) and
 #     writes its results and plots below SLOSH_RESULTS_DIR.
 
-# The example programs compile at -O2 in Release, as the tests (tests/CMakeLists.txt): each runs
-# in well under a second, their closed loops mostly come from slosh_instances (-O3), and -O2
-# compiles the heavy ones 14 % faster (depletion.cpp: 35.9 s against 41.7 s) with the same
-# output. The benchmarks stay at -O3.
-add_compile_options("$<$<CONFIG:Release>:-O2>")
+# The example programs compile at -O1 in Release: each runs in well under a second, their closed
+# loops mostly come from slosh_instances (-O3) and their numerics from slosh::compiled, and -O1
+# compiles them about 20 % faster than -O2 (all examples: about 240 s of CPU against 300 s;
+# depletion.cpp 30 s against 36 s) with the same output: every CSV file the example ctests
+# write is byte-identical to the -O2 build's but for the wall_s column (docs/development.md,
+# "Session 21"). The benchmarks stay at -O3, the tests at -O2.
+add_compile_options("$<$<CONFIG:Release>:-O1>")
 
 find_package(CLI11 CONFIG QUIET)
 if(NOT CLI11_FOUND)

@@ -146,20 +146,35 @@ def python_vs_cpp(repeats):
         ("pendulum LQR (Limited), 60 s, 10 samples", v, lqr, np.array(x0),
          slosh.simulation_options(60.0, count=10)),
     ]
+    sp = slosh.spatial
+    case3 = sp.avum_case()
+    x3 = sp.avum_initial_state(case3.vehicle)
+    pd3 = sp.PdAttitude.tuned(case3.vehicle, x3)
+    opt3 = sp.SimulationOptions(cvode=slosh.simulation_options(660.0).cvode)
+    cases.append(("3-D AVUM PD (spatial.simulate), 660 s, 1001 samples", case3.vehicle, pd3, x3,
+                  opt3))
     for name, vehicle, policy, x, opt in cases:
+        spatial = isinstance(opt, sp.SimulationOptions)
+        run = sp.simulate if spatial else slosh.simulate
+        cpp_run = sp._time_cpp_run if spatial else slosh._slosh._time_cpp_run
+
+        def trajectory(r):
+            return r.trajectory if spatial else r
+
         def cpp():
-            s, e = slosh._slosh._time_cpp_run(vehicle, policy, x, opt, 1)[0]
+            s, e = cpp_run(vehicle, policy, x, opt, 1)[0]
             return e - s
 
         def py():
             start = time.perf_counter()
-            slosh.simulate(vehicle, policy, x, options=opt)
+            run(vehicle, policy, x, options=opt)
             return time.perf_counter() - start
 
         def py_arrays():
             start = time.perf_counter()
-            tr = slosh.simulate(vehicle, policy, x, options=opt)
-            tr.t, tr.x, tr.inputs  # first access builds the numpy arrays
+            tr = trajectory(run(vehicle, policy, x, options=opt))
+            tr.t, tr.x  # first access builds the numpy arrays
+            tr.outputs if spatial else tr.inputs
             return time.perf_counter() - start
 
         times = interleaved({"cpp": cpp, "python": py, "python + arrays": py_arrays}, repeats)
@@ -169,7 +184,7 @@ def python_vs_cpp(repeats):
             "median_ms": m,
             "ratio_python_to_cpp": m["python"] / m["cpp"],
             "ratio_with_arrays": m["python + arrays"] / m["cpp"],
-            "steps": slosh.simulate(vehicle, policy, x, options=opt).stats.steps,
+            "steps": trajectory(run(vehicle, policy, x, options=opt)).stats.steps,
         })
     return out
 

@@ -305,6 +305,12 @@ def _spatial_simulate(plant, policy, x0, t_final=None, *, swing_bound=None,
     if "slosh_bound" in keywords:
         raise TypeError("spatial.simulate(): slosh_bound is planar; use swing_bound [rad] and "
                         "displacement_bound [m]")
+    if isinstance(options, SimulationOptions):
+        raise TypeError("spatial.simulate(): options is a planar SimulationOptions; pass a "
+                        "spatial.SimulationOptions or a CvodeOptions")
+    if "events" in keywords:
+        raise TypeError("spatial.simulate(): a spatial run takes no events (a DepletingVehicle's "
+                        "burn-out ends it by itself)")
     base = None
     if isinstance(options, _spatial.SimulationOptions):
         base = options

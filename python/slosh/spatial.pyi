@@ -226,7 +226,7 @@ class AvumScenarioOptions:
     def tuning(self, value: PdAttitude.Tuning) -> None: ...
     @property
     def vehicle(self) -> AvumOptions:
-        """the nominal AvumOptions (a copy: assign a whole one)"""
+        """the nominal AvumOptions"""
     @vehicle.setter
     def vehicle(self, value: AvumOptions) -> None: ...
 
@@ -443,12 +443,12 @@ class Element:
         """column prefixes of its two coordinates"""
     @property
     def pendulum(self) -> SphericalPendulumParameters:
-        """the parameters of a SPHERICAL_PENDULUM (a copy: assign a whole object)"""
+        """the parameters of a SPHERICAL_PENDULUM"""
     @pendulum.setter
     def pendulum(self, value: SphericalPendulumParameters) -> None: ...
     @property
     def spring(self) -> SpringMass2DParameters:
-        """the parameters of a SPRING_MASS_2D (a copy: assign a whole object)"""
+        """the parameters of a SPRING_MASS_2D"""
     @spring.setter
     def spring(self, value: SpringMass2DParameters) -> None: ...
     def validate(self, field: str = ...) -> None:
@@ -744,7 +744,7 @@ class SimulationOptions:
     def __init__(self, cvode: CvodeOptions = ..., swing_bound: float = ..., displacement_bound: float = ..., energy_balance: bool = ...) -> None: ...
     @property
     def cvode(self) -> CvodeOptions:
-        """(a copy: assign a whole object)"""
+        """slosh.CvodeOptions"""
     @cvode.setter
     def cvode(self, value: CvodeOptions) -> None: ...
     @property
@@ -933,7 +933,7 @@ class Tank:
     def elements(self, value: tuple) -> None: ...
     @property
     def fixed(self) -> FixedMass:
-        """non-sloshing fuel (a copy: assign a whole one)"""
+        """non-sloshing fuel"""
     @fixed.setter
     def fixed(self, value: FixedMass) -> None: ...
     @property
@@ -1077,7 +1077,7 @@ def open_loop_state_space(plant: object, x0: numpy.ndarray, u0: Inputs = ..., t0
 def parse_vehicle_json(text: str, source: str = ...) -> Vehicle:
     """A Vehicle from a JSON document (format: include/slosh/spatial/vehicle_json.hpp); ValidationError naming the field"""
 def pendulum_from_equivalent_mode(mode: EquivalentMode) -> SphericalPendulumParameters:
-    """the spherical pendulum of a tank's equivalent mode (slosh.tanks.EquivalentMode)"""
+    """the spherical pendulum of a tank's equivalent mode (slosh.EquivalentMode)"""
 def planar_pitch(x: numpy.ndarray) -> float:
     """2 atan2(q_y, q_w) [rad]"""
 def planar_state(x: numpy.ndarray) -> numpy.ndarray:

@@ -611,7 +611,7 @@ void bind_campaign(py::module_& top) {
              "the per-axis PID with the integrals in the plant ('spatial_avum_pid')");
   avum.def(py::init<>())
       .def_readwrite("vehicle", &spatial::AvumScenarioOptions::vehicle,
-                     "the nominal AvumOptions (a copy: assign a whole one)")
+                     "the nominal AvumOptions")
       .def_readwrite("measures", &spatial::AvumScenarioOptions::measures)
       .def_readwrite("law", &spatial::AvumScenarioOptions::law)
       .def_readwrite("tuning", &spatial::AvumScenarioOptions::tuning,

@@ -8,6 +8,7 @@
 // slosh.Trajectory with its outputs x, psi, F_x, M_y) and the harmonic fits.
 #include <atomic>
 #include <complex>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -118,14 +119,16 @@ std::string repr_of(const ex::Excitation& e) {
   return out + (s.size() == 1 ? ")" : "])");
 }
 
-/// The motion of a run with a stop flag: its lateral excitation throws Interrupted once `*stop`
-/// is true (checked at every evaluation, i.e. every right-hand side), so that Ctrl-C ends a run
-/// without the GIL within one step (SigintScope).
+/// The motion of a run with a stop flag: its lateral excitation throws Interrupted the first
+/// time it is evaluated after `*stop` became true (checked at every evaluation, i.e. every
+/// right-hand side), so that Ctrl-C ends a run without the GIL within one step (SigintScope);
+/// once only, so that the outputs of the partial trajectory (evaluated from the motion after
+/// the failure) are still made.
 ex::BaseMotion stoppable(const ex::BaseMotion& motion, const std::atomic<bool>* stop) {
   ex::BaseMotion out = motion;
   out.lateral = ex::Excitation::custom(
-      [inner = motion.lateral, stop](double t) {
-        if (stop->load(std::memory_order_relaxed)) throw Interrupted();
+      [inner = motion.lateral, stop, fired = std::make_shared<std::atomic<bool>>(false)](double t) {
+        if (stop->load(std::memory_order_relaxed) && !fired->exchange(true)) throw Interrupted();
         return inner(t);
       },
       "lateral");

@@ -214,6 +214,14 @@ PolicyOf policy_of(const py::handle& obj) {
     return {ss::Policy([pp](double t, const XRef& x) { return pp(t, Eigen::VectorXd(x)); }),
             p.python};
   }
+  if (py::isinstance<ss::SpatialLyapunov>(obj))
+    throw py::type_error(
+        "a SpatialLyapunov is an acceleration law, not a policy: fly it through "
+        "slosh.spatial.Actuated(plant, law, limits)");
+  if (physical_of(obj) || py::isinstance<PyLimited>(obj))
+    throw py::type_error(
+        "a planar policy is no spatial policy: fly it in the pitch plane through "
+        "slosh.spatial.PitchPlanePolicy(policy)");
   if (PyCallable_Check(obj.ptr()) != 0)
     return {ss::Policy(PySpatialPolicy{PyHandle(obj.ptr())}), true};
   throw py::type_error(
@@ -247,8 +255,18 @@ SpRun to_python_run(ss::Run r, Interval released) {
   return out;
 }
 
+/// An Actuated inverts through the plant it was made for: flying it on another one would invert
+/// with the wrong rigid rows. std::invalid_argument (ValidationError) when it is not `plant`.
+void check_policy_plant(const py::handle& policy, const py::handle& plant) {
+  if (py::isinstance<SpActuated>(policy) && !policy.cast<const SpActuated&>().plant.is(plant))
+    throw std::invalid_argument(
+        "Actuated.plant: the policy was made for another plant than the one given (it inverts "
+        "through that plant's rigid rows): make it with Actuated(this plant, law)");
+}
+
 SpRun simulate_any(const py::object& plant, const py::object& policy, const Eigen::VectorXd& x0,
                    const ss::SimulationOptions& options) {
+  check_policy_plant(policy, plant);
   const PolicyOf p = policy_of(policy);
   Interval released{-1.0, -1.0};
   const auto run = [&](const ss::Policy& fn) {
@@ -261,11 +279,16 @@ SpRun simulate_any(const py::object& plant, const py::object& policy, const Eige
   if (p.python) return to_python_run(run(p.fn), released);  // Ctrl-C: Python's, in the callable
   SigintScope sigint;
   const std::atomic<bool>* stop = sigint.stop();
-  ss::Run r =
-      stop == nullptr ? run(p.fn) : run(ss::Policy([inner = p.fn, stop](double t, const XRef& x) {
-        if (stop->load(std::memory_order_relaxed)) throw Interrupted();
-        return inner(t, x);
-      }));
+  // Interrupted the first time the policy is evaluated after Ctrl-C (once only: the partial
+  // trajectory's last sample, recorded after the failure, evaluates the policy again).
+  const auto fired = std::make_shared<std::atomic<bool>>(false);
+  ss::Run r = stop == nullptr
+                  ? run(p.fn)
+                  : run(ss::Policy([inner = p.fn, stop, fired](double t, const XRef& x) {
+                      if (stop->load(std::memory_order_relaxed) && !fired->exchange(true))
+                        throw Interrupted();
+                      return inner(t, x);
+                    }));
   if (sigint.interrupted()) {
     sigint.reported();
     raise_keyboard_interrupt(r.trajectory,
@@ -390,7 +413,7 @@ void bind_spatial(py::module_& parent) {
   py::class_<ss::SphericalPendulumParameters>(
       m, "SphericalPendulumParameters",
       "A spherical pendulum: bob mass m at hinge + a e(psi, phi), hanging towards -x.")
-      .def(py::init([](double m_, double I, double a, double eps, const Eigen::Vector3d& hinge) {
+      .def(py::init([](double m_, double a, double I, double eps, const Eigen::Vector3d& hinge) {
              return ss::SphericalPendulumParameters{m_, I, a, eps, hinge};
            }),
            py::arg("m"), py::arg("a"), py::arg("I") = 0.0, py::arg("epsilon") = 0.0,
@@ -442,10 +465,8 @@ void bind_spatial(py::module_& parent) {
       .def_static("make_pendulum", &ss::Element::make_pendulum, py::arg("parameters"))
       .def_static("make_spring_mass", &ss::Element::make_spring_mass, py::arg("parameters"))
       .def_readwrite("kind", &ss::Element::kind)
-      .def_readwrite("pendulum", &ss::Element::pendulum,
-                     "the parameters of a SPHERICAL_PENDULUM (a copy: assign a whole object)")
-      .def_readwrite("spring", &ss::Element::spring,
-                     "the parameters of a SPRING_MASS_2D (a copy: assign a whole object)")
+      .def_readwrite("pendulum", &ss::Element::pendulum, "the parameters of a SPHERICAL_PENDULUM")
+      .def_readwrite("spring", &ss::Element::spring, "the parameters of a SPRING_MASS_2D")
       .def("mass", &ss::Element::mass, "the moving mass [kg]")
       .def(
           "names",
@@ -499,7 +520,7 @@ void bind_spatial(py::module_& parent) {
            py::arg("fixed") = ss::FixedMass{}, py::arg("elements") = std::vector<ss::Element>{})
       .def_readwrite("name", &ss::Tank::name)
       .def_readwrite("centre", &ss::Tank::centre, "tank centre, body point [m]")
-      .def_readwrite("fixed", &ss::Tank::fixed, "non-sloshing fuel (a copy: assign a whole one)")
+      .def_readwrite("fixed", &ss::Tank::fixed, "non-sloshing fuel")
       .def_property(
           "elements", [](const ss::Tank& t) { return py::tuple(py::cast(t.elements)); },
           [](ss::Tank& t, std::vector<ss::Element> e) { t.elements = std::move(e); },
@@ -541,7 +562,7 @@ void bind_spatial(py::module_& parent) {
       m, "Vehicle",
       "The spatial vehicle: RigidBody and tanks. Immutable (build a new one to change it).")
       .def(py::init<ss::RigidBody, std::vector<ss::Tank>>(), py::arg("body"), py::arg("tanks"))
-      .def_property_readonly("body", &ss::Vehicle::body)
+      .def_property_readonly("body", &ss::Vehicle::body, py::return_value_policy::copy)
       .def_property_readonly("tanks",
                              [](const ss::Vehicle& v) { return py::tuple(py::cast(v.tanks())); })
       .def_property_readonly("element_count", &ss::Vehicle::element_count)
@@ -648,7 +669,7 @@ void bind_spatial(py::module_& parent) {
       "the spatial Vehicle of planar pendulum parameters: one tank, its modes as spherical "
       "pendulums");
   m.def("pendulum_from_equivalent_mode", &ss::pendulum_from_equivalent_mode, py::arg("mode"),
-        "the spherical pendulum of a tank's equivalent mode (slosh.tanks.EquivalentMode)");
+        "the spherical pendulum of a tank's equivalent mode (slosh.EquivalentMode)");
   m.def("spring_mass_from_equivalent_mode", &ss::spring_mass_from_equivalent_mode, py::arg("mode"),
         "the 2-D spring-mass of a tank's equivalent mode");
 
@@ -683,13 +704,15 @@ void bind_spatial(py::module_& parent) {
                     ss::DepletionOptions>(),
            py::arg("dry"), py::arg("tanks"), py::arg("fixed_tanks") = std::vector<ss::Tank>{},
            py::arg("options") = ss::DepletionOptions{})
-      .def_property_readonly("dry_body", &ss::DepletingVehicle::dry_body)
+      .def_property_readonly("dry_body", &ss::DepletingVehicle::dry_body,
+                             py::return_value_policy::copy)
       .def_property_readonly(
           "tanks", [](const ss::DepletingVehicle& v) { return py::tuple(py::cast(v.tanks())); })
       .def_property_readonly(
           "fixed_tanks",
           [](const ss::DepletingVehicle& v) { return py::tuple(py::cast(v.fixed_tanks())); })
-      .def_property_readonly("options", &ss::DepletingVehicle::options)
+      .def_property_readonly("options", &ss::DepletingVehicle::options,
+                             py::return_value_policy::copy)
       .def_property_readonly("tank_count", &ss::DepletingVehicle::tank_count)
       .def_property_readonly("element_count", &ss::DepletingVehicle::element_count)
       .def_property_readonly("coordinate_count", &ss::DepletingVehicle::coordinate_count)
@@ -1014,8 +1037,9 @@ void bind_spatial(py::module_& parent) {
             return l.V_dot_guaranteed(x.value);
           },
           py::arg("x"))
-      .def_property_readonly("gains", &ss::SpatialLyapunov::gains)
-      .def_property_readonly("reference", &ss::SpatialLyapunov::reference);
+      .def_property_readonly("gains", &ss::SpatialLyapunov::gains, py::return_value_policy::copy)
+      .def_property_readonly("reference", &ss::SpatialLyapunov::reference,
+                             py::return_value_policy::copy);
 
   py::class_<SpActuated>(m, "Actuated",
                          "A policy: an acceleration law (SpatialLyapunov, or a Python callable "
@@ -1131,12 +1155,13 @@ void bind_spatial(py::module_& parent) {
           "__call__",
           [](const ss::PdAttitude& p, double t, const Vec<"x">& x) { return p(t, x.value); },
           py::arg("t"), py::arg("x"))
-      .def_property_readonly("pitch", &ss::PdAttitude::pitch)
-      .def_property_readonly("yaw", &ss::PdAttitude::yaw)
-      .def_property_readonly("roll", &ss::PdAttitude::roll)
+      .def_property_readonly("pitch", &ss::PdAttitude::pitch, py::return_value_policy::copy)
+      .def_property_readonly("yaw", &ss::PdAttitude::yaw, py::return_value_policy::copy)
+      .def_property_readonly("roll", &ss::PdAttitude::roll, py::return_value_policy::copy)
       .def_property_readonly("gimbal_max", &ss::PdAttitude::gimbal_max)
       .def_property_readonly("moment_max", &ss::PdAttitude::moment_max)
-      .def_property_readonly("reference", &ss::PdAttitude::reference);
+      .def_property_readonly("reference", &ss::PdAttitude::reference,
+                             py::return_value_policy::copy);
 
   auto pid = py::class_<ss::PidAttitude>(
       m, "PidAttitude",
@@ -1190,7 +1215,7 @@ void bind_spatial(py::module_& parent) {
           "__call__",
           [](const ss::PidAttitude& p, double t, const Vec<"x">& x) { return p(t, x.value); },
           py::arg("t"), py::arg("x"))
-      .def_property_readonly("law", &ss::PidAttitude::law);
+      .def_property_readonly("law", &ss::PidAttitude::law, py::return_value_policy::copy);
 
   // --- LQR -------------------------------------------------------------------------------------
   py::enum_<ss::Channel>(m, "Channel", "Actuator channels, in the input vector's order.")
@@ -1299,7 +1324,7 @@ void bind_spatial(py::module_& parent) {
            py::arg("swing_bound") = std::numeric_limits<double>::infinity(),
            py::arg("displacement_bound") = std::numeric_limits<double>::infinity(),
            py::arg("energy_balance") = true)
-      .def_readwrite("cvode", &ss::SimulationOptions::cvode, "(a copy: assign a whole object)")
+      .def_readwrite("cvode", &ss::SimulationOptions::cvode, "slosh.CvodeOptions")
       .def_readwrite("swing_bound", &ss::SimulationOptions::swing_bound,
                      "pendulums' swing-angle bound [rad] (inf: none)")
       .def_readwrite("displacement_bound", &ss::SimulationOptions::displacement_bound,
@@ -1335,6 +1360,29 @@ void bind_spatial(py::module_& parent) {
       },
       py::arg("plant"), py::arg("policy"), py::arg("x0"), py::arg("options"),
       "The C++ spatial::simulate(); use slosh.spatial.simulate().");
+  m.def(
+      "_time_cpp_run",
+      [](const py::object& plant, const py::object& policy, const Vec<"x0">& x0,
+         const ss::SimulationOptions& options, int repeats) {
+        check_policy_plant(policy, plant);
+        const PolicyOf p = policy_of(policy);
+        if (p.python) throw py::type_error("_time_cpp_run: a built-in policy only");
+        std::vector<std::pair<double, double>> times;
+        visit_plant(plant, "_time_cpp_run", [&](const auto& pl) {
+          const GilRelease release;
+          for (int k = 0; k < repeats; ++k) {
+            const double start = steady_seconds();
+            { const ss::Run r = ss::simulate_policy(pl, p.fn, x0.value, options); }
+            times.emplace_back(start, steady_seconds());
+          }
+          return 0;
+        });
+        return times;
+      },
+      py::arg("plant"), py::arg("policy"), py::arg("x0"), py::arg("options"), py::arg("repeats"),
+      "Private (benchmarks/python/bench_python.py): (start, end) on the clock of "
+      "time.perf_counter() of `repeats` runs of the same spatial::simulate() in C++, no Python "
+      "in between.");
 
   // --- Linear analysis -------------------------------------------------------------------------
   m.def(
@@ -1366,6 +1414,7 @@ void bind_spatial(py::module_& parent) {
       "t0 [s]).");
   const auto with_policy = [](const py::object& plant, const py::object& policy,
                               const Eigen::VectorXd& x0, double t0, bool closed) {
+    check_policy_plant(policy, plant);
     const PolicyOf p = policy_of(policy);
     return visit_plant(plant, "spatial state space", [&](const auto& pl) -> StateSpace {
       return closed ? ss::closed_loop_state_space(pl, p.fn, x0, t0)
@@ -1434,7 +1483,7 @@ void bind_spatial(py::module_& parent) {
              return ss::ExcitedTank(std::move(tank), g, std::move(y));
            }),
            py::arg("tank"), py::arg("axial_acceleration"), py::arg("y"), "z(t) = 0")
-      .def_property_readonly("tank", &ss::ExcitedTank::tank)
+      .def_property_readonly("tank", &ss::ExcitedTank::tank, py::return_value_policy::copy)
       .def_property_readonly("axial_acceleration", &ss::ExcitedTank::axial_acceleration)
       .def_property_readonly("element_count", &ss::ExcitedTank::element_count)
       .def_property_readonly("state_size", &ss::ExcitedTank::state_size)

@@ -350,6 +350,8 @@ def test_ctrl_c_ends_a_tank_run_with_the_partial_trajectory():
         ex.simulate_tank(ex.MassSpringTank(ex.avum_mass_spring_tank()), motion,
                          options(100.0, 0.01))
     assert sent and 1.0 < e.value.partial.t[-1] < 2.0
+    partial = e.value.partial  # whole: every sample has its outputs
+    assert len(partial.outputs) == len(partial) and partial.table().shape[0] == len(partial)
 
 
 # --- slosh.tanks: the plausibility bounds, the Bessel roots, the wall pieces, the mesh size ----

@@ -90,12 +90,8 @@ def test_ctrl_c_interrupts_a_run_within_a_second(kind):
     out = run_child(kind)
     assert not out["completed"], out
     assert out["latency"] < 1.0, out
-    # the partial trajectory: the initial sample and the state where the run stopped (a spatial
-    # run stopped by the C++ check keeps its output samples only: here the initial one)
-    if kind == "spatial":
-        assert out["samples"] == 1 and out["t_end"] == 0.0, out
-    else:
-        assert out["samples"] == 2 and 0.0 < out["t_end"] < 1e6, out
+    # the partial trajectory: the initial sample and the state where the run stopped
+    assert out["samples"] == 2 and 0.0 < out["t_end"] < 1e6, out
     assert out["failure"] == "IntegrationFailure", out
     assert out["handler_restored"], out
     if kind in ("builtin", "limited", "commanded", "spatial"):

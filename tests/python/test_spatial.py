@@ -181,12 +181,15 @@ def test_lyapunov_law_through_the_exact_inversion_decreases_v():
     law = sp.SpatialLyapunov()
     act = sp.Actuated(v, law)
     run = sp.simulate(v, act, x0, 10.0, count=50)
+    checked = 0
     for t, x in zip(run.trajectory.t, run.trajectory.x):
         a = act.actuation(t, x)
-        if a.limited():
+        if a.limited() or not a.exact.feasible:
             continue
         xdot = v.derivative(x, a.inputs)
         assert law.V_dot(x, xdot) == pytest.approx(law.V_dot_guaranteed(x), rel=1e-6, abs=1e-9)
+        checked += 1
+    assert checked > 40  # no limit acts here: (nearly) every sample is checked
 
 
 def test_pid_plant_integrates_the_pointing_error():
@@ -306,3 +309,41 @@ def test_vehicle_json_and_the_avum_scenario():
     m = sp.CampaignMeasures(sp.avum_case().vehicle).metrics(tr)
     assert m.theta_end_deg == rec.metrics.theta_end_deg
     assert m.peak_slosh == rec.metrics.peak_slosh
+
+
+def test_keywords_copies_and_lifetimes():
+    import gc
+
+    p = sp.SphericalPendulumParameters(m=1.0, a=2.0, I=3.0, epsilon=4.0)
+    assert (p.m, p.a, p.I, p.epsilon) == (1.0, 2.0, 3.0, 4.0)
+    q = sp.SpringMass2DParameters(m=1.0, k_z=2.0, k_y=3.0, c_z=4.0, c_y=5.0, I=6.0)
+    assert (q.m, q.k_z, q.k_y, q.c_z, q.c_y, q.I) == (1.0, 2.0, 3.0, 4.0, 5.0, 6.0)
+    # an immutable vehicle hands out copies: writing to one changes nothing
+    v = symmetric_vehicle()
+    b = v.body
+    b.m = 1.0
+    assert v.body.m == 1000.0
+    # the wrapped plants and the policies keep what they were made from alive
+    g = sp.RateLimitedGimbal(symmetric_vehicle(), 0.1)
+    act = sp.Actuated(symmetric_vehicle(), sp.SpatialLyapunov())
+    pid = sp.PidAttitude.tuned(symmetric_vehicle(), symmetric_vehicle().rest_state())
+    plant = pid.plant(symmetric_vehicle())
+    gc.collect()
+    x0 = disturbed_state(g.vehicle)
+    assert len(sp.simulate(g, sp.Inputs(), g.initial_state(x0), 1.0).trajectory) > 1
+    assert len(sp.simulate(act.plant, act, x0, 1.0).trajectory) > 1
+    assert len(sp.simulate(plant, pid, plant.initial_state(x0), 1.0).trajectory) > 1
+
+
+def test_a_policy_for_another_plant_or_no_spatial_policy_is_refused():
+    v = symmetric_vehicle()
+    x0 = disturbed_state(v)
+    act = sp.Actuated(symmetric_vehicle(), sp.SpatialLyapunov())  # made for another vehicle
+    with pytest.raises(slosh.ValidationError, match="another plant"):
+        sp.simulate(v, act, x0, 1.0)
+    with pytest.raises(TypeError, match="Actuated"):
+        sp.simulate(v, sp.SpatialLyapunov(), x0, 1.0)
+    with pytest.raises(TypeError, match="PitchPlanePolicy"):
+        sp.simulate(v, slosh.FixedInputs(), x0, 1.0)
+    with pytest.raises(TypeError, match="planar SimulationOptions"):
+        sp.simulate(v, sp.Inputs(), x0, options=slosh.SimulationOptions())
