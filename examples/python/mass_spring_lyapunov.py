@@ -125,18 +125,7 @@ def main():
     args = rc.common_cpp_args(a) + ["--tuning", ",".join(a.tuning)]
     if a.limited_gains:
         args += ["--limited-gains", ",".join(repr(g) for g in a.limited_gains)]
-    cmp = rc.Comparison()
-    cpp_out = a.out / "cpp"
-    problem = rc.run_cpp(a.cpp, args, cpp_out)
-    if problem:
-        cmp.fail(problem)
-    else:
-        cmp.summary_rows(done, rows, rc.read_csv_rows(cpp_out / f"summary_{program}.csv"), a,
-                         skipped=(), slosh_scale=1.0)
-        for r in done:
-            if r.tier == "exact":
-                cmp.trajectory(r, cpp_out / f"{r.name}.csv")
-    return cmp.report(f"{len(rows)} rows of summary_{program}.csv")
+    return rc.Comparison().program(a.cpp, args, a.out / "cpp", program, done, rows, a, 1.0)
 
 
 if __name__ == "__main__":

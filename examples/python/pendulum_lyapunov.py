@@ -95,18 +95,8 @@ def main():
     print(f"wrote {a.out / f'summary_{program}.csv'} and {len(done)} run CSVs")
     if not a.cpp:
         return 0
-    cmp = rc.Comparison()
-    cpp_out = a.out / "cpp"
-    problem = rc.run_cpp(a.cpp, rc.common_cpp_args(a) + ["--plant", ",".join(a.plant)], cpp_out)
-    if problem:
-        cmp.fail(problem)
-    else:
-        cmp.summary_rows(done, rows, rc.read_csv_rows(cpp_out / f"summary_{program}.csv"), a,
-                         skipped=(), slosh_scale=1.0 / DEG)
-        for r in done:
-            if r.tier == "exact":
-                cmp.trajectory(r, cpp_out / f"{r.name}.csv")
-    return cmp.report(f"{len(rows)} rows of summary_{program}.csv")
+    args = rc.common_cpp_args(a) + ["--plant", ",".join(a.plant)]
+    return rc.Comparison().program(a.cpp, args, a.out / "cpp", program, done, rows, a, 1.0 / DEG)
 
 
 if __name__ == "__main__":

@@ -384,6 +384,21 @@ class Comparison:
             self.fail(f"{name}: C++ keys neither reproduced nor listed as skipped: "
                       f"{sorted(missing)}")
 
+    def program(self, exe, args, cpp_out, program, runs, rows, a, slosh_scale):
+        """Runs the C++ program `exe` with `args` into cpp_out, compares its summary rows with
+        `rows` and, for the runs of the exact tier, its run CSVs with `runs`; returns the exit
+        status (report())."""
+        problem = run_cpp(exe, args, cpp_out)
+        if problem:
+            self.fail(problem)
+        else:
+            self.summary_rows(runs, rows, read_csv_rows(cpp_out / f"summary_{program}.csv"), a,
+                              skipped=(), slosh_scale=slosh_scale)
+            for r in runs:
+                if r.tier == "exact":
+                    self.trajectory(r, cpp_out / f"{r.name}.csv")
+        return self.report(f"{len(rows)} rows of summary_{program}.csv")
+
     def report(self, what):
         """Prints the result; returns the exit status."""
         for n in self.notes:

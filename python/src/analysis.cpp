@@ -66,8 +66,6 @@ py::array_t<std::complex<double>> response_array(const std::vector<Eigen::Matrix
   return a;
 }
 
-std::string fmt(double v) { return slosh::detail::format_value(v); }
-
 /// One field of a StateSpace's signal list, e.g. the state names.
 template <std::vector<Signal> StateSpace::*List, std::string Signal::*Field>
 std::vector<std::string> column(const StateSpace& s) {

@@ -30,6 +30,20 @@ namespace slosh::python {
 
 namespace py = pybind11;
 
+/// A number as the library's messages write it (slosh::detail::format_value).
+inline std::string fmt(double v) { return slosh::detail::format_value(v); }
+
+/// Binds the opaque vector Vec (a parameter struct's mode list) as a Python sequence of
+/// references named `name`, also made from a list or a tuple.
+template <class Vec>
+void bind_list(py::module_& m, const char* name, const char* doc) {
+  py::bind_vector<Vec>(m, name, doc).def("__repr__", [name](const py::object& self) {
+    return std::string(name) + "(" + std::string(py::repr(py::list(self))) + ")";
+  });
+  py::implicitly_convertible<py::list, Vec>();
+  py::implicitly_convertible<py::tuple, Vec>();
+}
+
 /// Issues a Python DeprecationWarning "<old> is deprecated: use <replacement>" (raises
 /// error_already_set when warnings are errors). Needs the GIL.
 inline void deprecated(const char* old, const char* replacement) {

@@ -55,8 +55,6 @@ TransformedAny law_of(const py::handle& obj) {
   throw py::type_error("ExactInversion: law must be a MassSpringLyapunov or a PendulumLyapunov");
 }
 
-std::string fmt(double v) { return slosh::detail::format_value(v); }
-
 /// Binds policy(t, x) and report(t, x) on a policy class.
 template <class Cls>
 void callable_policy(Cls& cls) {

@@ -33,17 +33,6 @@ namespace {
 
 namespace ex = slosh::excitation;
 
-std::string fmt(double v) { return slosh::detail::format_value(v); }
-
-template <class Vec>
-void bind_list(py::module_& m, const char* name, const char* doc) {
-  py::bind_vector<Vec>(m, name, doc).def("__repr__", [name](const py::object& self) {
-    return std::string(name) + "(" + std::string(py::repr(py::list(self))) + ")";
-  });
-  py::implicitly_convertible<py::list, Vec>();
-  py::implicitly_convertible<py::tuple, Vec>();
-}
-
 [[noreturn]] void raise_type_error(const std::string& message) {
   PyErr_SetString(PyExc_TypeError, message.c_str());
   throw py::error_already_set();

@@ -9,20 +9,7 @@
 
 namespace slosh::python {
 
-namespace {
-
-std::string fmt(double v) { return slosh::detail::format_value(v); }
-
-template <class Vec>
-void bind_list(py::module_& m, const char* name, const char* doc) {
-  py::bind_vector<Vec>(m, name, doc).def("__repr__", [name](const py::object& self) {
-    return std::string(name) + "(" + std::string(py::repr(py::list(self))) + ")";
-  });
-  py::implicitly_convertible<py::list, Vec>();
-  py::implicitly_convertible<py::tuple, Vec>();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 void bind_models(py::module_& m) {
   py::class_<RigidBody>(m, "RigidBody",
