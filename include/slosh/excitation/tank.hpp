@@ -82,7 +82,8 @@ struct PendulumTankParameters {
 };
 
 /// Validates a mass-spring tank; throws std::invalid_argument naming the field, its value and
-/// the rule, e.g. "MassSpringTank.modes[2].k = 0: must be > 0" (modes indexed from 0, as in the vector).
+/// the rule, e.g. "MassSpringTank.modes[2].k = 0: must be > 0" (modes indexed from 0, as in
+/// the vector).
 inline void validate(const MassSpringTankParameters& p) {
   require_non_negative("MassSpringTank.m0", p.m0);
   require_non_negative("MassSpringTank.I0", p.I0);
@@ -106,7 +107,8 @@ inline void validate(const MassSpringTankParameters& p) {
 }
 
 /// Validates a pendulum tank; throws std::invalid_argument naming the field, its value and
-/// the rule, e.g. "PendulumTank.pendulums[1].a = -1: must be > 0" (pendulums indexed from 0, as in the vector).
+/// the rule, e.g. "PendulumTank.pendulums[1].a = -1: must be > 0" (pendulums indexed from 0,
+/// as in the vector).
 inline void validate(const PendulumTankParameters& p) {
   require_non_negative("PendulumTank.m0", p.m0);
   require_non_negative("PendulumTank.I0", p.I0);
