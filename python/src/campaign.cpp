@@ -610,8 +610,7 @@ void bind_campaign(py::module_& top) {
       .value("PID", spatial::AvumScenarioOptions::Law::kPid,
              "the per-axis PID with the integrals in the plant ('spatial_avum_pid')");
   avum.def(py::init<>())
-      .def_readwrite("vehicle", &spatial::AvumScenarioOptions::vehicle,
-                     "the nominal AvumOptions")
+      .def_readwrite("vehicle", &spatial::AvumScenarioOptions::vehicle, "the nominal AvumOptions")
       .def_readwrite("measures", &spatial::AvumScenarioOptions::measures)
       .def_readwrite("law", &spatial::AvumScenarioOptions::law)
       .def_readwrite("tuning", &spatial::AvumScenarioOptions::tuning,
