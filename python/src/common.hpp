@@ -11,6 +11,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl_bind.h>
 
+#include <atomic>
+#include <memory>
 #include <optional>
 #include <string>
 #include <variant>
@@ -81,19 +83,44 @@ class SigintScope {
 /// (errors.cpp). Throws error_already_set.
 [[noreturn]] void raise_keyboard_interrupt(const Trajectory& partial, const std::string& where);
 
+/// Throws Interrupted the first time check() is called after `*stop` became true (never for a
+/// null `stop`); once only, so that what a failed run evaluates afterwards (the outputs or the
+/// last sample of its partial trajectory) still works. Copies share the once.
+class StopOnce {
+ public:
+  explicit StopOnce(const std::atomic<bool>* stop)
+      : stop_(stop), fired_(std::make_shared<std::atomic<bool>>(false)) {}
+  void check() const {
+    if (stop_ != nullptr && stop_->load(std::memory_order_relaxed) && !fired_->exchange(true))
+      throw Interrupted();
+  }
+
+ private:
+  const std::atomic<bool>* stop_;
+  std::shared_ptr<std::atomic<bool>> fired_;
+};
+
 /// Runs `run(stop)` (a run without the GIL that ends once `*stop` is true, `stop` possibly null)
-/// under a SigintScope, and raises KeyboardInterrupt with the whole trajectory when Ctrl-C came
-/// after the run's last check. `what` names the call in the message.
-template <class Run>
-Trajectory interruptible(const char* what, Run&& run) {
+/// under a SigintScope, and raises KeyboardInterrupt with the whole trajectory
+/// (`trajectory_of(result)`) when Ctrl-C came after the run's last check. `what` names the call
+/// in the message.
+template <class Run, class TrajectoryOf>
+auto interruptible(const char* what, Run&& run, TrajectoryOf&& trajectory_of) {
   SigintScope sigint;
-  Trajectory tr = run(sigint.stop());
+  auto result = run(sigint.stop());
   if (sigint.interrupted()) {
     sigint.reported();
-    raise_keyboard_interrupt(tr, std::string("Ctrl-C (SIGINT) at the end of ") + what +
-                                     "; the whole trajectory is .partial");
+    raise_keyboard_interrupt(trajectory_of(result), std::string("Ctrl-C (SIGINT) at the end of ") +
+                                                        what +
+                                                        "; the whole trajectory is .partial");
   }
-  return tr;
+  return result;
+}
+/// interruptible() of a run that returns its Trajectory.
+template <class Run>
+Trajectory interruptible(const char* what, Run&& run) {
+  return interruptible(what, std::forward<Run>(run),
+                       [](const Trajectory& t) -> const Trajectory& { return t; });
 }
 
 /// A Python event `g(t, x) -> float` as a slosh::EventFunction (GIL taken on each call).

@@ -116,8 +116,8 @@ std::string repr_of(const ex::Excitation& e) {
 ex::BaseMotion stoppable(const ex::BaseMotion& motion, const std::atomic<bool>* stop) {
   ex::BaseMotion out = motion;
   out.lateral = ex::Excitation::custom(
-      [inner = motion.lateral, stop, fired = std::make_shared<std::atomic<bool>>(false)](double t) {
-        if (stop->load(std::memory_order_relaxed) && !fired->exchange(true)) throw Interrupted();
+      [inner = motion.lateral, once = StopOnce(stop)](double t) {
+        once.check();
         return inner(t);
       },
       "lateral");

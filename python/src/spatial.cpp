@@ -277,24 +277,16 @@ SpRun simulate_any(const py::object& plant, const py::object& policy, const Eige
     });
   };
   if (p.python) return to_python_run(run(p.fn), released);  // Ctrl-C: Python's, in the callable
-  SigintScope sigint;
-  const std::atomic<bool>* stop = sigint.stop();
-  // Interrupted the first time the policy is evaluated after Ctrl-C (once only: the partial
-  // trajectory's last sample, recorded after the failure, evaluates the policy again).
-  const auto fired = std::make_shared<std::atomic<bool>>(false);
-  ss::Run r = stop == nullptr
-                  ? run(p.fn)
-                  : run(ss::Policy([inner = p.fn, stop, fired](double t, const XRef& x) {
-                      if (stop->load(std::memory_order_relaxed) && !fired->exchange(true))
-                        throw Interrupted();
-                      return inner(t, x);
-                    }));
-  if (sigint.interrupted()) {
-    sigint.reported();
-    raise_keyboard_interrupt(r.trajectory,
-                             "Ctrl-C (SIGINT) at the end of spatial.simulate(); the whole "
-                             "trajectory is .partial");
-  }
+  ss::Run r = interruptible(
+      "spatial.simulate()",
+      [&](const std::atomic<bool>* stop) {
+        if (stop == nullptr) return run(p.fn);
+        return run(ss::Policy([inner = p.fn, once = StopOnce(stop)](double t, const XRef& x) {
+          once.check();
+          return inner(t, x);
+        }));
+      },
+      [](const ss::Run& done) -> const Trajectory& { return done.trajectory; });
   return to_python_run(std::move(r), released);
 }
 
