@@ -34,7 +34,7 @@ set_source_files_properties(src/core_tanks.cpp PROPERTIES COMPILE_OPTIONS
 pybind11_add_module(slosh_python MODULE NO_EXTRAS
   src/module.cpp src/errors.cpp src/models.cpp src/integration.cpp src/control.cpp
   src/analysis.cpp src/vehicles.cpp src/python_policy.cpp src/tanks.cpp src/reference.cpp
-  src/excitation.cpp src/spatial.cpp src/propellant.cpp)
+  src/excitation.cpp src/spatial.cpp src/propellant.cpp src/plants.cpp)
 set_target_properties(slosh_python PROPERTIES
   OUTPUT_NAME _slosh
   LIBRARY_OUTPUT_DIRECTORY "${_slosh_py_package}"

@@ -490,6 +490,7 @@ _RENAMED = {
     "CvodeTimes": "OutputTimes",
     "CvodeEveryStep": "OutputEveryStep",
     "CvodeStats": "IntegratorStats",
+    "GimbalServo": "RateLimitedGimbal",
 }
 
 

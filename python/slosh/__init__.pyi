@@ -24,6 +24,43 @@ version_string: str
 
 __version__: str
 
+class ActuatorErrorParameters:
+    """Actuator errors: the vehicle receives delta_scale delta + delta_bias and moment_scale M + moment_bias for the controller's (delta, M). The defaults are no error."""
+    def __init__(self, delta_bias: float = ..., delta_scale: float = ..., moment_bias: float = ..., moment_scale: float = ...) -> None: ...
+    def __repr__(self) -> str: ...
+    @property
+    def delta_bias(self) -> float:
+        """thrust misalignment [rad], |.| < pi/2"""
+    @delta_bias.setter
+    def delta_bias(self, value: float) -> None: ...
+    @property
+    def delta_scale(self) -> float:
+        """gimbal gain (1 + gain error), > 0"""
+    @delta_scale.setter
+    def delta_scale(self, value: float) -> None: ...
+    @property
+    def moment_bias(self) -> float:
+        """pitching-moment bias [N m]"""
+    @moment_bias.setter
+    def moment_bias(self, value: float) -> None: ...
+    @property
+    def moment_scale(self) -> float:
+        """pitching-moment gain, > 0"""
+    @moment_scale.setter
+    def moment_scale(self, value: float) -> None: ...
+    def validate(self) -> None: ...
+
+class ActuatorErrors:
+    """A policy with actuator errors between it and the plant (C++ ActuatorErrors<P>): the plant receives the policy's inputs with ActuatorErrorParameters applied; its samples report the policy's request and the errored command. The policy: a built-in one (run in C++, the GIL released) or a Python callable (or a Limited of one)."""
+    def __call__(self, t: float, x: numpy.ndarray) -> Inputs:
+        """the inputs the plant receives at (t, x)"""
+    def __init__(self, policy: object, errors: ActuatorErrorParameters) -> None: ...
+    @property
+    def errors(self) -> ActuatorErrorParameters:
+        """a copy"""
+    @property
+    def policy(self) -> object: ...
+
 class ActuatorLimitError(Error, RuntimeError):
     """An ExactInversion policy with on_limit = OnLimit.THROW met a limit (C++ ActuatorLimitError)."""
     ...
@@ -1030,6 +1067,34 @@ class OutputTimes:
     @times.setter
     def times(self, value: List[float]) -> None: ...
 
+class PadeDelay:
+    """A vehicle whose gimbal angle is the command delayed by tau [s], through the (order, order) Pade approximant of exp(-s tau) (C++ PadeDelay<V>; error below 2e-6 for omega tau <= 1.5 at order 4; M applied at once). The state is the vehicle's, then the approximant's order states (delay_1 ... delay_n). Keeps the vehicle alive."""
+    def __init__(self, vehicle: object, tau: float, order: int = ...) -> None:
+        """tau: delay [s], > 0; order: Pade order, 1..8"""
+    def actual_inputs(self, x: numpy.ndarray, u: Inputs) -> Inputs:
+        """the inputs the vehicle feels at x under the command u"""
+    def check_state(self, x: numpy.ndarray, name: str = ...) -> None:
+        """ValidationError naming the field unless x is a valid state of the plant"""
+    @property
+    def delay(self) -> float:
+        """tau [s]"""
+    def derivative(self, x: numpy.ndarray, u: Inputs = ...) -> numpy.ndarray:
+        """x_dot at x under the command u = (delta_cmd [rad], M [N m])"""
+    def energy(self, x: numpy.ndarray) -> float:
+        """the vehicle's mechanical energy [J] (the actuator stores none)"""
+    @property
+    def mode_count(self) -> int: ...
+    @property
+    def order(self) -> int: ...
+    def power(self, x: numpy.ndarray, u: Inputs) -> float:
+        """dE/dt [W] under the command u"""
+    @property
+    def state_names(self) -> List[str]: ...
+    @property
+    def state_size(self) -> int: ...
+    @property
+    def vehicle(self) -> object: ...
+
 class PbhTest:
     """Result of pbh_test()."""
     @property
@@ -1283,6 +1348,88 @@ class PendulumVehicle:
     def zero_state(self) -> numpy.ndarray:
         """A zero state of the right size."""
 
+class PidAttitude:
+    """A PID attitude law through the gimbal with an angle limit and back-calculation anti-windup (C++ PidAttitude<P>; PidLaw), M = 0. Its integral is a state of the plant: fly it on plant() from initial_state(x). The plant it is made for: a vehicle, its FrozenFuel or a RateLimitedGimbal (kept alive). Run in C++ with the GIL released."""
+    def __call__(self, t: float, x: numpy.ndarray) -> Inputs:
+        """the inputs at (t, x), x a state of plant()"""
+    def __init__(self, plant: object, gains: PidGains, delta_max: float = ..., theta_ref: float = ..., tracking_time: float = ...) -> None:
+        """delta_max: gimbal limit [rad], (0, pi/2]; theta_ref [rad]; tracking_time: anti-windup T_t [s], > 0, inf for none, NaN (the default) for sqrt(T_i T_d)"""
+    @property
+    def delta_max(self) -> float:
+        """[rad]"""
+    def extra_names(self) -> List[str]: ...
+    @property
+    def gains(self) -> PidGains: ...
+    def initial_state(self, x: numpy.ndarray, z0: float = ...) -> numpy.ndarray:
+        """the inner plant's state x with z0 [rad s] appended"""
+    @property
+    def law(self) -> PidLaw: ...
+    def plant(self) -> WithAttitudeIntegral:
+        """the plant to fly this policy on: the inner plant with the integral state appended"""
+    @property
+    def plant_object(self) -> object:
+        """the Python plant the law was made for"""
+    def report(self, t: float, x: numpy.ndarray) -> PolicySample:
+        """the PolicySample at (t, x) (requested: before the clamp)"""
+    @property
+    def theta_ref(self) -> float:
+        """[rad]"""
+    @property
+    def tracking_time(self) -> float:
+        """[s]"""
+    @staticmethod
+    def tuned(plant: object, x: numpy.ndarray, omega: float, zeta: float, r: float = ..., delta_max: float = ..., theta_ref: float = ..., tracking_time: float = ...) -> PidAttitude:
+        """Gains that give the rigid pitch loop theta_ddot = b delta (b at x, slosh eliminated) the poles (s + r omega)(s^2 + 2 zeta omega s + omega^2): omega [rad/s] > 0, zeta >= 0, r > 0 (the integral pole over omega)."""
+
+class PidGains:
+    """Gains of the PID attitude law (signs as the plant needs them: PidAttitude.tuned() returns negative gains for a negative pitch authority)."""
+    def __init__(self, kp: float = ..., ki: float = ..., kd: float = ...) -> None: ...
+    def __repr__(self) -> str: ...
+    @property
+    def kd(self) -> float:
+        """derivative [rad of gimbal per (rad/s)]"""
+    @kd.setter
+    def kd(self, value: float) -> None: ...
+    @property
+    def ki(self) -> float:
+        """integral [rad of gimbal per (rad s)]"""
+    @ki.setter
+    def ki(self, value: float) -> None: ...
+    @property
+    def kp(self) -> float:
+        """proportional [rad of gimbal per rad]"""
+    @kp.setter
+    def kp(self, value: float) -> None: ...
+
+class PidLaw:
+    """The PID law's arithmetic: with e = theta - theta_ref and z the integral of e [rad s], u = -(kp e + ki z + kd theta_dot), delta = clamp(u, +-delta_max), z_dot = e - (delta - u) / (ki T_t) (back-calculation anti-windup; T_t = inf or ki = 0: z_dot = e)."""
+    def __init__(self, gains: PidGains = ..., delta_max: float = ..., theta_ref: float = ..., tracking_time: float = ...) -> None: ...
+    def clamp(self, u: float) -> float:
+        """clamp(u, +-delta_max) [rad]"""
+    def command(self, theta: float, theta_dot: float, z: float) -> float:
+        """u [rad], before the clamp"""
+    @property
+    def delta_max(self) -> float:
+        """gimbal limit [rad]"""
+    @delta_max.setter
+    def delta_max(self, value: float) -> None: ...
+    @property
+    def gains(self) -> PidGains: ...
+    @gains.setter
+    def gains(self, value: PidGains) -> None: ...
+    def integral_rate(self, theta: float, theta_dot: float, z: float) -> float:
+        """z_dot [rad]"""
+    @property
+    def theta_ref(self) -> float:
+        """attitude reference [rad]"""
+    @theta_ref.setter
+    def theta_ref(self, value: float) -> None: ...
+    @property
+    def tracking_time(self) -> float:
+        """T_t [s]"""
+    @tracking_time.setter
+    def tracking_time(self, value: float) -> None: ...
+
 class PolicySample:
     """What a policy reports for one sample."""
     @property
@@ -1307,6 +1454,31 @@ class PolicySample:
         """inputs the controller asked for, before any limit"""
     @property
     def saturated(self) -> bool: ...
+
+class RateLimitedGimbal:
+    """A vehicle behind a rate-limited gimbal servo (C++ RateLimitedGimbal<V>): the state is the vehicle's, then the actual gimbal angle delta_g [rad] (column gimbal_angle); the policy's delta is the servo command, delta_g_dot = clamp((delta_cmd - delta_g) / tau, +-rate_max). Keeps the vehicle alive."""
+    def __init__(self, vehicle: object, rate_max: float, tau: float = ...) -> None:
+        """rate_max: gimbal rate limit [rad/s], > 0; tau: servo time constant [s], > 0"""
+    def actual_inputs(self, x: numpy.ndarray, u: Inputs) -> Inputs:
+        """the inputs the vehicle feels at x under the command u"""
+    def check_state(self, x: numpy.ndarray, name: str = ...) -> None:
+        """ValidationError naming the field unless x is a valid state of the plant"""
+    def derivative(self, x: numpy.ndarray, u: Inputs = ...) -> numpy.ndarray:
+        """x_dot at x under the command u = (delta_cmd [rad], M [N m])"""
+    def energy(self, x: numpy.ndarray) -> float:
+        """the vehicle's mechanical energy [J] (the actuator stores none)"""
+    @property
+    def mode_count(self) -> int: ...
+    def power(self, x: numpy.ndarray, u: Inputs) -> float:
+        """dE/dt [W] under the command u"""
+    @property
+    def rate_max(self) -> float: ...
+    @property
+    def state_names(self) -> List[str]: ...
+    @property
+    def state_size(self) -> int: ...
+    @property
+    def vehicle(self) -> object: ...
 
 class RigidBody:
     """The dry vehicle (thesis Table 3.1 notation). Body axes: x along the vehicle axis, z transverse, origin at the tank centre; the vehicle mass centre is at x = -h1 and the gimbaled thruster at x = -(h1 + h2)."""
@@ -1514,6 +1686,25 @@ class ValidationError(Error, ValueError):
     """A parameter, option or state breaks a rule (C++ std::invalid_argument). The message is the library's, e.g. 'modes[0].k = -1: must be > 0'; `field` is the field it names ('modes[0].k'), or None when the message names none."""
     ...
 
+class WithAttitudeIntegral:
+    """The plant of a PID law (C++ WithAttitudeIntegral<P>): the inner plant's state, then the attitude-error integral z [rad s] (column theta_integral), z_dot = PidLaw.integral_rate(); the inputs go to the inner plant. The inner plant: a vehicle, its FrozenFuel or a RateLimitedGimbal (kept alive). Usually made by PidAttitude.plant()."""
+    def __init__(self, inner: object, law: PidLaw) -> None: ...
+    def check_state(self, x: numpy.ndarray, name: str = ...) -> None: ...
+    def derivative(self, x: numpy.ndarray, u: Inputs = ...) -> numpy.ndarray:
+        """x_dot: the inner plant's under u, then z_dot"""
+    def energy(self, x: numpy.ndarray) -> float:
+        """the inner plant's mechanical energy [J] (the integral stores none)"""
+    @property
+    def inner(self) -> object: ...
+    @property
+    def law(self) -> PidLaw: ...
+    @property
+    def mode_count(self) -> int: ...
+    @property
+    def state_names(self) -> List[str]: ...
+    @property
+    def state_size(self) -> int: ...
+
 Actuated = ExactInversion  # former name
 
 def care(A: numpy.ndarray, B: numpy.ndarray, Q: numpy.ndarray, R: numpy.ndarray, options: CareOptions = ...) -> CareResult:
@@ -1526,6 +1717,10 @@ def closed_loop_state_space(vehicle: MassSpringVehicle, policy: object, x0: nump
 def closed_loop_state_space(vehicle: PendulumVehicle, policy: object, x0: numpy.ndarray, t0: float = ...) -> StateSpace: ...
 @typing.overload
 def closed_loop_state_space(vehicle: FrozenFuel, policy: object, x0: numpy.ndarray, t0: float = ...) -> StateSpace: ...
+@typing.overload
+def closed_loop_state_space(vehicle: PadeDelay, policy: object, x0: numpy.ndarray, t0: float = ...) -> StateSpace: ...
+@typing.overload
+def closed_loop_state_space(vehicle: WithAttitudeIntegral, policy: object, x0: numpy.ndarray, t0: float = ...) -> StateSpace: ...
 def conservative_options(stop_time: float) -> SimulationOptions:
     """Options for a conservative run (no thrust, no damping) to stop_time [s]: Adams at rtol 1e-11, atol 1e-13; the spinning two-mass vehicle drifts 1.6e-11 (100 s) and 1.3e-10 (660 s) in energy instead of 6.6e-7 and 5.5e-6 at the defaults (C++ slosh::conservative_options)."""
 def controllability(A: numpy.ndarray, B: numpy.ndarray, state_scale: numpy.ndarray = ..., input_scale: numpy.ndarray = ...) -> ControllabilityReport:
@@ -1552,6 +1747,10 @@ def loop_at_actuator_state_space(vehicle: MassSpringVehicle, policy: object, x0:
 def loop_at_actuator_state_space(vehicle: PendulumVehicle, policy: object, x0: numpy.ndarray, t0: float = ...) -> StateSpace: ...
 @typing.overload
 def loop_at_actuator_state_space(vehicle: FrozenFuel, policy: object, x0: numpy.ndarray, t0: float = ...) -> StateSpace: ...
+@typing.overload
+def loop_at_actuator_state_space(vehicle: PadeDelay, policy: object, x0: numpy.ndarray, t0: float = ...) -> StateSpace: ...
+@typing.overload
+def loop_at_actuator_state_space(vehicle: WithAttitudeIntegral, policy: object, x0: numpy.ndarray, t0: float = ...) -> StateSpace: ...
 def loop_margins(L: StateSpace, options: MarginOptions = ...) -> LoopMargins:
     """Gain, phase, delay and disk margins of the SISO loop transfer L (loop_transfer()), every crossover on the whole frequency axis."""
 def loop_transfer(loop_at_actuator: StateSpace, channel: InputChannel) -> StateSpace:
@@ -1568,6 +1767,12 @@ def open_loop_state_space(vehicle: MassSpringVehicle, x0: numpy.ndarray, u0: Inp
 def open_loop_state_space(vehicle: PendulumVehicle, x0: numpy.ndarray, u0: Inputs = ...) -> StateSpace: ...
 @typing.overload
 def open_loop_state_space(vehicle: FrozenFuel, x0: numpy.ndarray, u0: Inputs = ...) -> StateSpace: ...
+@typing.overload
+def open_loop_state_space(vehicle: PadeDelay, x0: numpy.ndarray, u0: Inputs = ...) -> StateSpace: ...
+@typing.overload
+def open_loop_state_space(vehicle: WithAttitudeIntegral, x0: numpy.ndarray, u0: Inputs = ...) -> StateSpace: ...
+def pade_coefficients(order: int) -> List[float]:
+    """c_k of the (order, order) Pade approximant of exp(-s tau), k = 0..order (c_0 = 1): exp(-s tau) ~ sum (-1)^k c_k (s tau)^k / sum c_k (s tau)^k"""
 def pbh_test(A: numpy.ndarray, B: numpy.ndarray, lambda_: complex) -> PbhTest:
     """Popov-Belevitch-Hautus test of one eigenvalue: SVD of [A - lambda I, B]."""
 def simulate(vehicle, policy, x0, t_final=..., *, events=..., **options):
@@ -1594,6 +1799,8 @@ def to_matlab(ss: StateSpace) -> str:
     """The model as a MATLAB/Octave script (A, B, C, D, names; ss() when the control package is there)."""
 def to_python(ss: StateSpace) -> str:
     """The model as a Python module's source (numpy matrices; control.ss when installed)."""
+def tuned_pid_attitude(plant: object, x: numpy.ndarray, omega: float, zeta: float, r: float = ..., delta_max: float = ..., theta_ref: float = ..., tracking_time: float = ...) -> PidAttitude:
+    """PidAttitude.tuned(plant, x, omega, zeta, r, ...)"""
 def write_csv(path: os.PathLike, trajectory: Trajectory, meta: CsvMetadata = ...) -> None:
     """Writes a simulate() trajectory as CSV (t, the states, delta, M, delta_cmd, M_cmd, saturated, infeasible, the policy's columns; SI units, 17 digits) and <path>.meta.json (library version, model, status, tolerances, steps, the energy balance), each atomically."""
 def write_state_space(ss: StateSpace, stem: os.PathLike) -> None:

@@ -15,6 +15,17 @@ MAX_TANK_DIMENSION: float
 MIN_TANK_DIMENSION: float
 STANDARD_GRAVITY: float
 
+class BurnoutEvent:
+    """The burn-out event of a DepletingVehicle, g(t, x) = x[index] - residual [kg] (a C++ event: no GIL in a run)."""
+    def __call__(self, t: float, x: numpy.ndarray) -> float: ...
+    def __init__(self, residual: float, index: int) -> None: ...
+    @property
+    def index(self) -> int:
+        """the liquid mass's index in the state"""
+    @property
+    def residual(self) -> float:
+        """the burn-out mass [kg]"""
+
 class DampingOptions:
     """The liquid's viscosity and the ring baffles."""
     def __init__(self, kinematic_viscosity: float, baffles: List[RingBaffle] = ...) -> None: ...
@@ -32,6 +43,97 @@ class DampingOptions:
         """[m^2/s]"""
     @kinematic_viscosity.setter
     def kinematic_viscosity(self, value: float) -> None: ...
+
+class DepletingVehicle:
+    """The planar vehicle with its propellant depleting (C++ tanks::DepletingVehicle<E>, every mode of the table): the dry vehicle, the tank's liquid as a PropellantTable, the tank bottom at body x = x_bottom [m], the flow q(t). State: the vehicle's, then the liquid mass m_F [kg] (m_F_dot = -q). Every run ends at burn-out. element: 'mass_spring' or 'pendulum'."""
+    def __init__(self, dry: RigidBody, table: PropellantTable, flow: PropellantFlow, x_bottom: float, options: DepletionOptions = ..., element: str = ...) -> None: ...
+    def burnout_event(self) -> BurnoutEvent:
+        """the burn-out event (given in events=, it sits at that index of root_events)"""
+    def check_state(self, x: numpy.ndarray, name: str = ...) -> None: ...
+    @property
+    def coordinate_count(self) -> int: ...
+    def derivative(self, t: float, x: numpy.ndarray, u: Inputs = ...) -> numpy.ndarray:
+        """x_dot at time t [s]"""
+    @property
+    def dry_body(self) -> RigidBody: ...
+    @property
+    def element(self) -> str: ...
+    def energy(self, x: numpy.ndarray) -> float:
+        """mechanical energy [J] at the current liquid mass"""
+    @property
+    def flow(self) -> PropellantFlow: ...
+    def initial_state(self, x0: numpy.ndarray, liquid_mass: float) -> numpy.ndarray:
+        """the vehicle's state x0 (4 + 2N entries) and the liquid mass m_F0 [kg]"""
+    def jet_damping_forces(self, w: float, q: float, liquid_mass: float) -> numpy.ndarray:
+        """generalized jet-damping forces on (v_x, v_z, theta_dot) at pitch rate w [rad/s], flow q [kg/s], liquid mass [kg]"""
+    @property
+    def mass_index(self) -> int:
+        """index of the liquid mass in the state"""
+    def mass_properties(self, liquid_mass: float) -> MassProperties:
+        """mass properties at the liquid mass [kg], slosh at rest"""
+    @property
+    def mode_count(self) -> int: ...
+    @property
+    def options(self) -> DepletionOptions: ...
+    def power(self, t: float, x: numpy.ndarray, u: Inputs) -> float:
+        """dE/dt [W]: thrust, moment, dampers, jet damping and the propellant carried away"""
+    @property
+    def residual_mass(self) -> float:
+        """the burn-out mass [kg]"""
+    @property
+    def state_names(self) -> List[str]: ...
+    @property
+    def state_size(self) -> int:
+        """4 + 2N + 1"""
+    @property
+    def table(self) -> PropellantTable: ...
+    def vehicle_at(self, liquid_mass: float) -> object:
+        """the constant-mass vehicle (MassSpringVehicle or PendulumVehicle) at the liquid mass [kg], the springs at a = F / (m_dry + m)"""
+    def vehicle_state(self, x: numpy.ndarray) -> numpy.ndarray:
+        """every entry of x but the liquid mass"""
+    @property
+    def x_bottom(self) -> float: ...
+
+class DepletionOptions:
+    """Options of a DepletingVehicle."""
+    def __init__(self, residual_mass: float = ..., jet_damping: bool = ..., zeta: List[float] = ...) -> None: ...
+    @property
+    def jet_damping(self) -> bool:
+        """include the jet-damping forces of the draining propellant"""
+    @jet_damping.setter
+    def jet_damping(self, value: bool) -> None: ...
+    @property
+    def residual_mass(self) -> float:
+        """burn-out mass [kg]; NaN: the table's min_mass plus one sample spacing"""
+    @residual_mass.setter
+    def residual_mass(self, value: float) -> None: ...
+    @property
+    def zeta(self) -> List[float]:
+        """damping ratios: empty (the table's), one for all, or one per mode"""
+    @zeta.setter
+    def zeta(self, value: List[float]) -> None: ...
+
+class DepletionStatus:
+    """How a depleting run ended."""
+    def __repr__(self) -> str: ...
+    @property
+    def burned_out(self) -> bool:
+        """the burn-out event stopped the run"""
+    @property
+    def burnout_time(self) -> float:
+        """[s] (NaN if not)"""
+    @property
+    def final_mass(self) -> float:
+        """at the last sample [kg]"""
+    @property
+    def final_time(self) -> float:
+        """last sample [s]"""
+    @property
+    def initial_mass(self) -> float:
+        """liquid mass at the first sample [kg]"""
+    @property
+    def left_table(self) -> bool:
+        """the run went on below the table's min_mass"""
 
 class EquivalentModel:
     """The equivalent mechanical model of the liquid at one fill and axial acceleration. mass_spring_modes(x_bottom, zeta), pendulum_modes(x_bottom, zeta) and fixed_mass(x_bottom) give the library's parameters with the tank bottom at body x = x_bottom [m]."""
@@ -248,6 +350,16 @@ class ModeDamping:
     def wall_in_range(self) -> bool: ...
     @property
     def wall_method(self) -> str: ...
+
+class OnDepletingVehicle:
+    """A policy written for the vehicle's state (4 + 2N entries) flown on a DepletingVehicle: it sees every state but the liquid mass (C++ tanks::OnDepletingVehicle). The policy: a built-in one or a Python callable."""
+    def __call__(self, t: float, x: numpy.ndarray) -> Inputs:
+        """the policy's inputs at (t, x), x the plant's state"""
+    def __init__(self, plant: object, policy: object) -> None: ...
+    @property
+    def plant(self) -> object: ...
+    @property
+    def policy(self) -> object: ...
 
 class PropellantFlow:
     """The propellant mass flow out of a tank, q(t) >= 0 [kg/s]: constant(), engine() or schedule()."""
@@ -495,6 +607,8 @@ def cylinder_model(radius: float, fill_height: float, acceleration: float, densi
     """Closed form for an upright flat-bottomed cylinder: R, h [m], a [m/s^2], rho [kg/m^3]."""
 def damping_acceleration_exponent(shape: TankShape) -> float:
     """p in zeta ~ a^-p for the shape's wall damping."""
+def depletion_status(plant: DepletingVehicle, trajectory: Trajectory, event_index: int = ...) -> DepletionStatus:
+    """How a run of the plant ended; its burn-out event is root event event_index (-1: wherever it is)."""
 def galileo_number(radius: float, kinematic_viscosity: float, acceleration: float) -> float:
     """Ga = nu / (R^1.5 a^0.5) [1]."""
 def mesh_size(shape: TankShape, fill_height: float, options: FeOptions = ...) -> MeshSize:

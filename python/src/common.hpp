@@ -163,12 +163,19 @@ class PyLimited {
   const py::object& policy() const { return policy_; }
   const ActuatorLimits& limits() const { return limits_; }
   /// The callable with its limits (for a callable policy; needs the GIL).
-  PyPolicyFunction callable() const { return {PyHandle(policy_.ptr()), limits_}; }
+  PyPolicyFunction callable() const { return {PyHandle(policy_.ptr()), limits_, std::nullopt}; }
 
  private:
   py::object policy_;
   ActuatorLimits limits_;
   std::optional<LimitedAny> builtin_;
+};
+
+/// slosh.ActuatorErrors: a policy (built-in, or a Python callable) with actuator errors between
+/// it and the plant (the library's ActuatorErrors<P>; plants.cpp binds it).
+struct PyActuatorErrors {
+  py::object policy;
+  ActuatorErrorParameters errors;
 };
 
 /// The Python callable of `policy` as the double-only policy: a Limited around a callable (with
@@ -208,6 +215,12 @@ py::object to_python(const TransformedAny::Variant& p);
 /// The built-in policy of a Python object for vehicle V, or nothing (control.cpp).
 template <class V>
 std::optional<AnyPolicy<V>> builtin_policy(const py::handle& obj);
+
+/// simulate() of the plants bound in plants.cpp (RateLimitedGimbal, PadeDelay,
+/// WithAttitudeIntegral, tanks.DepletingVehicle); nothing when `plant` is none of them.
+std::optional<py::object> simulate_plant(const py::object& plant, const py::object& policy,
+                                         const Eigen::VectorXd& x0,
+                                         const SimulationOptions& options);
 
 /// slosh.Trajectory: a finished (or partial) run; numpy arrays are made on first access and
 /// cached (read-only).
@@ -249,6 +262,7 @@ void bind_tanks(py::module_& m);        // tanks.cpp
 void bind_propellant(py::module_& m);   // propellant.cpp: slosh.tanks' propellant over a burn
 void bind_excitation(py::module_& m);   // excitation.cpp: slosh.excitation
 void bind_spatial(py::module_& m);      // spatial.cpp: slosh.spatial (the 3-D vehicle)
+void bind_plants(py::module_& m);       // plants.cpp: servo, delay, PID, actuator errors, depletion
 void bind_campaign(py::module_& m);     // campaign.cpp: slosh.campaign
 void bind_reference(py::module_& m);    // reference.cpp: fixed-N C++ runs (slosh_instances)
 

@@ -99,6 +99,17 @@ std::optional<PyPolicyFunction> callable_policy_of(const py::handle& policy) {
     if (l.builtin() != nullptr) return std::nullopt;
     return l.callable();
   }
+  if (py::isinstance<PyActuatorErrors>(policy)) {
+    const PyActuatorErrors& e = policy.cast<const PyActuatorErrors&>();
+    std::optional<PyPolicyFunction> inner = callable_policy_of(e.policy);
+    if (!inner) return std::nullopt;  // a built-in policy inside: builtin_policy()
+    if (inner->errors)
+      throw py::type_error(
+          "ActuatorErrors: around a Python callable, give all the errors in one ActuatorErrors "
+          "(an ActuatorErrors of an ActuatorErrors of a callable is not supported)");
+    inner->errors = e.errors;
+    return inner;
+  }
   if (physical_of(policy) || py::isinstance<PyActuated>(policy)) return std::nullopt;
   if (transformed_of(policy)) {
     throw py::type_error(
@@ -107,7 +118,7 @@ std::optional<PyPolicyFunction> callable_policy_of(const py::handle& policy) {
         "ideal plant with simulate_commanded_acceleration()");
   }
   if (PyCallable_Check(policy.ptr()) == 0) return std::nullopt;
-  return PyPolicyFunction{PyHandle(policy.ptr()), std::nullopt};
+  return PyPolicyFunction{PyHandle(policy.ptr()), std::nullopt, std::nullopt};
 }
 
 PyActuated::PyActuated(py::object vehicle, TransformedAny law, ActuatorLimits limits,
@@ -140,6 +151,13 @@ std::optional<AnyPolicy<V>> builtin_policy(const py::handle& obj) {
     throw std::invalid_argument(
         "ExactInversion.vehicle: this ExactInversion was built for the other kind of vehicle "
         "(mass-spring or pendulum) than the one simulated: build it from the vehicle it flies");
+  }
+  if (py::isinstance<PyActuatorErrors>(obj)) {
+    const PyActuatorErrors& e = obj.cast<const PyActuatorErrors&>();
+    std::optional<AnyPolicy<V>> inner = builtin_policy<V>(e.policy);
+    if (!inner) return std::nullopt;  // a callable inside: callable_policy_of()
+    return AnyPolicy<V>(Var(ActuatorErrors<ErrorsInner<V>>(
+        ErrorsInner<V>(std::make_shared<const AnyPolicy<V>>(std::move(*inner))), e.errors)));
   }
   return std::nullopt;
 }

@@ -20,16 +20,21 @@
 
 #include "slosh/analysis/state_space.hpp"
 #include "slosh/control/actuation.hpp"
+#include "slosh/control/actuator_errors.hpp"
 #include "slosh/control/limited.hpp"
 #include "slosh/control/lqr_policy.hpp"
 #include "slosh/control/lyapunov_laws.hpp"
 #include "slosh/control/pd_attitude.hpp"
+#include "slosh/control/pid_attitude.hpp"
 #include "slosh/control/policy.hpp"
 #include "slosh/integrators/result.hpp"
 #include "slosh/integrators/simulate.hpp"
 #include "slosh/models/mass_spring.hpp"
 #include "slosh/models/pendulum.hpp"
 #include "slosh/models/plants/frozen_fuel.hpp"
+#include "slosh/models/plants/pade_delay.hpp"
+#include "slosh/models/plants/rate_limited_gimbal.hpp"
+#include "slosh/tanks/depletion.hpp"
 #include "slosh/tanks/equivalent.hpp"
 #include "slosh/tanks/geometry.hpp"
 
@@ -101,10 +106,14 @@ class ReleasedInterval {
 /// (slosh.Limited around a callable) the result is clamped to them, as Limited<P> clamps, and
 /// the reporting form says what was requested and whether a limit acted. One type for both, so
 /// that the callable closed loop is compiled once per vehicle kind (core_callable.cpp); whether
-/// limits were reported is the trajectory's runtime field (simulate_callable sets it).
+/// limits were reported is the trajectory's runtime field (simulate_callable sets it). With
+/// `errors` (slosh.ActuatorErrors around it) the plant receives the result with them applied.
 struct PyPolicyFunction {
   PyHandle fn;
   std::optional<ActuatorLimits> limits;
+  /// slosh.ActuatorErrors around the callable (or its Limited): applied to the clamped result,
+  /// as ActuatorErrors<P> applies them (the report's `requested` stays the callable's).
+  std::optional<ActuatorErrorParameters> errors;
   Inputs<double> operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;
   /// The ReportingCallable form: fills report.requested and report.saturated.
   Inputs<double> operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -113,6 +122,7 @@ struct PyPolicyFunction {
  private:
   Inputs<double> call(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;  ///< unclamped
   Inputs<double> clamped(const Inputs<double>& u) const;
+  Inputs<double> with_errors(const Inputs<double>& u) const;
 };
 
 /// Thrown from a built-in policy's evaluation when Ctrl-C (SIGINT) arrived during a run from
@@ -171,14 +181,38 @@ class TransformedAny {
 /// slosh.Limited: a physical built-in policy behind actuator limits.
 using LimitedAny = Limited<PhysicalAny>;
 
+template <class V>
+class AnyPolicy;
+
+/// The policy inside slosh.ActuatorErrors: a built-in policy of V (which may itself carry
+/// actuator errors), shared by the copies the closed loop makes. A PhysicalPolicy, so that the
+/// library's ActuatorErrors<P> wraps it.
+template <class V>
+class ErrorsInner {
+ public:
+  explicit ErrorsInner(std::shared_ptr<const AnyPolicy<V>> p) : p_(std::move(p)) {}
+  template <class D>
+  Inputs<typename D::Scalar> operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    return (*p_)(t, x);
+  }
+  PolicySample report(double t, const Eigen::VectorXd& x) const { return p_->report(t, x); }
+  std::vector<std::string> extra_names() const { return p_->extra_names(); }
+  const AnyPolicy<V>& policy() const { return *p_; }
+
+ private:
+  std::shared_ptr<const AnyPolicy<V>> p_;
+};
+
 /// Every built-in policy, for one vehicle type V: what simulate() integrates with the GIL
 /// released and the automatic-differentiation Jacobian. Dispatches with std::visit; shares the
 /// vehicle's per-evaluation terms with ExactInversion (as the library's closed loop does).
+/// Flown on V and on the plants around it whose state starts with V's (RateLimitedGimbal,
+/// PadeDelay; a DepletingVehicle through OnDepletingVehicle).
 template <class V>
 class AnyPolicy {
  public:
   using Variant = std::variant<FixedInputs, PdAttitude, LqrPolicy, LimitedAny,
-                               ExactInversion<V, TransformedAny>>;
+                               ExactInversion<V, TransformedAny>, ActuatorErrors<ErrorsInner<V>>>;
   explicit AnyPolicy(Variant p) : p_(std::move(p)) {}
 
   /// Makes every evaluation throw Interrupted once `*stop` is true (null: never). The flag
@@ -218,7 +252,15 @@ class AnyPolicy {
   /// this afterwards (simulate_builtin, simulate_rigid).
   bool reports_limits() const {
     return std::visit(
-        [](const auto& q) { return slosh::reports_limits<std::decay_t<decltype(q)>>(); }, p_);
+        [](const auto& q) {
+          using Q = std::decay_t<decltype(q)>;
+          if constexpr (std::is_same_v<Q, ActuatorErrors<ErrorsInner<V>>>) {
+            return q.policy().policy().reports_limits();  // as the wrapped policy's
+          } else {
+            return slosh::reports_limits<Q>();
+          }
+        },
+        p_);
   }
 
  private:
@@ -292,6 +334,70 @@ StateSpace open_loop_rigid(const FrozenFuel<V>& plant, const Eigen::VectorXd& x0
 template <class V>
 StateSpace with_policy_rigid(const FrozenFuel<V>& plant, const AnyPolicy<V>& policy,
                              const Eigen::VectorXd& x0, double t0, bool closed);
+
+// ---------------------------------------------------------------------------------------------
+// The planar plants around a vehicle (core_vehicle.hpp, core_callable.cpp): the servo, the
+// delay, the PID's integral, the depleting tank
+// ---------------------------------------------------------------------------------------------
+
+/// The depleting vehicle of V's element kind, with every mode of its table (N = Dynamic).
+template <class V>
+using DepletingOf = tanks::DepletingVehicle<typename V::ElementKind>;
+
+/// A policy P with AnyPolicy's Ctrl-C check: every evaluation throws Interrupted once `*stop` is
+/// true (null: never). The rest is P's (report, columns, whether it reports its limits).
+template <class P>
+class StopChecked {
+ public:
+  static constexpr bool kReportsLimits = slosh::reports_limits<P>();
+  StopChecked(const P& policy, const std::atomic<bool>* stop) : p_(policy), stop_(stop) {}
+  template <class D>
+  auto operator()(double t, const Eigen::MatrixBase<D>& x) const {
+    if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) throw Interrupted();
+    return p_(t, x);
+  }
+  PolicySample report(double t, const Eigen::VectorXd& x) const {
+    return sample_policy(p_, t, x);
+  }
+  std::vector<std::string> extra_names() const { return policy_extra_names(p_); }
+
+ private:
+  P p_;
+  const std::atomic<bool>* stop_;
+};
+
+/// simulate(plant, policy) with the GIL released, stopped by `*stop` (null: never); `released`
+/// receives when the GIL was released. P, Pol: RateLimitedGimbal<V> or PadeDelay<V> under
+/// AnyPolicy<V>; WithAttitudeIntegral<Q> under PidAttitude<Q> for Q = V, FrozenFuel<V>,
+/// RateLimitedGimbal<V>.
+template <class P, class Pol>
+Trajectory simulate_on(const P& plant, const Pol& policy, const Eigen::VectorXd& x0,
+                       const SimulationOptions& options, Interval& released,
+                       const std::atomic<bool>* stop);
+/// The loop of `policy` on `plant` broken at the actuators (closed = false) or closed (true):
+/// PadeDelay<V> under AnyPolicy<V>, WithAttitudeIntegral<Q> under PidAttitude<Q> (Q = V,
+/// FrozenFuel<V>).
+template <class P, class Pol>
+StateSpace state_space_on(const P& plant, const Pol& policy, const Eigen::VectorXd& x0, double t0,
+                          bool closed);
+/// open_loop_state_space(plant, x0, u0) for the same plants.
+template <class P>
+StateSpace open_loop_on(const P& plant, const Eigen::VectorXd& x0, const Inputs<double>& u0);
+/// PidAttitude<Q>::tuned (Q = V, FrozenFuel<V>, RateLimitedGimbal<V>).
+template <class Q>
+PidAttitude<Q> pid_tuned(const Q& plant, const Eigen::VectorXd& x, double omega, double zeta,
+                         double r, double delta_max, double theta_ref, double tracking_time);
+/// simulate() of a DepletingOf<V> under a built-in policy of V's state (OnDepletingVehicle).
+template <class V>
+Trajectory simulate_depleting(const DepletingOf<V>& plant, const AnyPolicy<V>& policy,
+                              const Eigen::VectorXd& x0, const SimulationOptions& options,
+                              Interval& released, const std::atomic<bool>* stop);
+/// simulate() of a plant around a vehicle (RateLimitedGimbal<V>, PadeDelay<V>, DepletingOf<V>)
+/// under a Python callable that sees the plant's whole state (core_callable.cpp).
+template <class P>
+Trajectory simulate_callable_on(const P& plant, const PyPolicyFunction& policy,
+                                const Eigen::VectorXd& x0, const SimulationOptions& options,
+                                Interval& released);
 
 /// The tank models (core_tanks.cpp).
 struct FeSettings {

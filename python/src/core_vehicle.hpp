@@ -130,6 +130,61 @@ StateSpace with_policy_rigid(const FrozenFuel<V>& plant, const AnyPolicy<V>& pol
                 : loop_at_actuator_state_space(plant, on_rigid, x0, t0);
 }
 
+template <class T>
+struct IsAnyPolicy : std::false_type {};
+template <class V>
+struct IsAnyPolicy<AnyPolicy<V>> : std::true_type {};
+
+template <class P, class Pol>
+Trajectory simulate_on(const P& plant, const Pol& policy, const Eigen::VectorXd& x0,
+                       const SimulationOptions& options, Interval& released,
+                       const std::atomic<bool>* stop) {
+  if constexpr (IsAnyPolicy<Pol>::value) {
+    Pol run_policy = policy;
+    run_policy.set_stop(stop);
+    const GilRelease release;
+    const ReleasedInterval stamp(released);
+    return with_reported_limits(policy,
+                                [&] { return simulate(plant, run_policy, x0, options); });
+  } else {
+    const StopChecked<Pol> run_policy(policy, stop);
+    const GilRelease release;
+    const ReleasedInterval stamp(released);
+    return simulate(plant, run_policy, x0, options);
+  }
+}
+
+template <class P, class Pol>
+StateSpace state_space_on(const P& plant, const Pol& policy, const Eigen::VectorXd& x0, double t0,
+                          bool closed) {
+  return closed ? closed_loop_state_space(plant, policy, x0, t0)
+                : loop_at_actuator_state_space(plant, policy, x0, t0);
+}
+
+template <class P>
+StateSpace open_loop_on(const P& plant, const Eigen::VectorXd& x0, const Inputs<double>& u0) {
+  return open_loop_state_space(plant, x0, u0);
+}
+
+template <class Q>
+PidAttitude<Q> pid_tuned(const Q& plant, const Eigen::VectorXd& x, double omega, double zeta,
+                         double r, double delta_max, double theta_ref, double tracking_time) {
+  return PidAttitude<Q>::tuned(plant, x, omega, zeta, r, delta_max, theta_ref, tracking_time);
+}
+
+template <class V>
+Trajectory simulate_depleting(const DepletingOf<V>& plant, const AnyPolicy<V>& policy,
+                              const Eigen::VectorXd& x0, const SimulationOptions& options,
+                              Interval& released, const std::atomic<bool>* stop) {
+  AnyPolicy<V> run_policy = policy;
+  run_policy.set_stop(stop);
+  const tanks::OnDepletingVehicle<typename V::ElementKind, Eigen::Dynamic, AnyPolicy<V>> on(
+      plant, run_policy);
+  const GilRelease release;
+  const ReleasedInterval stamp(released);
+  return with_reported_limits(policy, [&] { return simulate(plant, on, x0, options); });
+}
+
 }  // namespace slosh::python
 
 /// Explicit instantiations of the core for vehicle type V (in core_<kind>.cpp).
@@ -159,4 +214,34 @@ StateSpace with_policy_rigid(const FrozenFuel<V>& plant, const AnyPolicy<V>& pol
   template ::slosh::StateSpace slosh::python::open_loop_rigid<V>(                                  \
       const ::slosh::FrozenFuel<V>&, const Eigen::VectorXd&, const Inputs<double>&);               \
   template ::slosh::StateSpace slosh::python::with_policy_rigid<V>(                                \
-      const ::slosh::FrozenFuel<V>&, const AnyPolicy<V>&, const Eigen::VectorXd&, double, bool);
+      const ::slosh::FrozenFuel<V>&, const AnyPolicy<V>&, const Eigen::VectorXd&, double, bool); \
+  SLOSH_PYTHON_PLANT_INSTANCES(V)
+
+/// The plants around vehicle V (core.hpp: simulate_on and the rest).
+#define SLOSH_PYTHON_SIMULATE_ON(P, Pol)                                                          \
+  template ::slosh::Trajectory slosh::python::simulate_on<P, Pol>(                                 \
+      const P&, const Pol&, const Eigen::VectorXd&, const SimulationOptions&, Interval&,           \
+      const std::atomic<bool>*);
+#define SLOSH_PYTHON_LOOP_ON(P, Pol)                                                              \
+  SLOSH_PYTHON_SIMULATE_ON(P, Pol)                                                                \
+  template ::slosh::StateSpace slosh::python::state_space_on<P, Pol>(                              \
+      const P&, const Pol&, const Eigen::VectorXd&, double, bool);                                 \
+  template ::slosh::StateSpace slosh::python::open_loop_on<P>(const P&, const Eigen::VectorXd&,    \
+                                                              const Inputs<double>&);
+#define SLOSH_PYTHON_PID_TUNED(Q)                                                                 \
+  template ::slosh::PidAttitude<Q> slosh::python::pid_tuned<Q>(                                    \
+      const Q&, const Eigen::VectorXd&, double, double, double, double, double, double);
+#define SLOSH_PYTHON_PLANT_INSTANCES(V)                                                           \
+  SLOSH_PYTHON_SIMULATE_ON(::slosh::RateLimitedGimbal<V>, ::slosh::python::AnyPolicy<V>)                           \
+  SLOSH_PYTHON_LOOP_ON(::slosh::PadeDelay<V>, ::slosh::python::AnyPolicy<V>)                                   \
+  SLOSH_PYTHON_LOOP_ON(::slosh::WithAttitudeIntegral<V>, ::slosh::PidAttitude<V>)                 \
+  SLOSH_PYTHON_LOOP_ON(::slosh::WithAttitudeIntegral<::slosh::FrozenFuel<V>>,                     \
+                       ::slosh::PidAttitude<::slosh::FrozenFuel<V>>)                              \
+  SLOSH_PYTHON_SIMULATE_ON(::slosh::WithAttitudeIntegral<::slosh::RateLimitedGimbal<V>>,          \
+                           ::slosh::PidAttitude<::slosh::RateLimitedGimbal<V>>)                   \
+  SLOSH_PYTHON_PID_TUNED(V)                                                                       \
+  SLOSH_PYTHON_PID_TUNED(::slosh::FrozenFuel<V>)                                                  \
+  SLOSH_PYTHON_PID_TUNED(::slosh::RateLimitedGimbal<V>)                                           \
+  template ::slosh::Trajectory slosh::python::simulate_depleting<V>(                              \
+      const DepletingOf<V>&, const AnyPolicy<V>&, const Eigen::VectorXd&,                          \
+      const SimulationOptions&, Interval&, const std::atomic<bool>*);

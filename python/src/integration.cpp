@@ -61,7 +61,7 @@ py::object run(const V& vehicle, const py::handle& policy, const Eigen::VectorXd
     return py::cast(PyTrajectory(std::move(tr), released));
   }
   throw py::type_error(
-      "simulate: policy must be a slosh policy (FixedInputs, PdAttitude, LqrPolicy, Limited, "
+      "simulate: policy must be a slosh policy (FixedInputs, PdAttitude, LqrPolicy, Limited, ActuatorErrors, "
       "ExactInversion) or a Python callable policy(t, x) -> (delta, M); got " +
       std::string(py::str(py::type::handle_of(policy).attr("__name__"))));
 }
@@ -448,8 +448,11 @@ void bind_integration(py::module_& m) {
           return run(vehicle.cast<const PendulumV&>(), policy, x0.value, options);
         if (py::isinstance<PyFrozenFuel>(vehicle))
           return run_rigid(vehicle, policy, x0.value, options);
+        if (auto r = simulate_plant(vehicle, policy, x0.value, options)) return *r;
         throw py::type_error(
-            "simulate: vehicle must be a MassSpringVehicle, a PendulumVehicle or a FrozenFuel");
+            "simulate: vehicle must be a MassSpringVehicle, a PendulumVehicle, a FrozenFuel, a "
+            "RateLimitedGimbal, a PadeDelay, a WithAttitudeIntegral or a "
+            "tanks.DepletingVehicle");
       },
       py::arg("vehicle"), py::arg("policy"), py::arg("x0"), py::arg("options"), py::arg("events"),
       "The C++ simulate(); use slosh.simulate().");

@@ -18,6 +18,7 @@ PYBIND11_MODULE(_slosh, m) {
   sp::bind_vehicles(m);
   sp::bind_tanks(m);
   sp::bind_propellant(m);
+  sp::bind_plants(m);  // after bind_vehicles (overloads) and bind_propellant (slosh.tanks)
   sp::bind_excitation(m);
   sp::bind_spatial(m);
 #if defined(SLOSH_PYTHON_CAMPAIGN)

@@ -82,18 +82,25 @@ Inputs<double> PyPolicyFunction::clamped(const Inputs<double>& u) const {
           clamp_symmetric<double>(u.M, limits->moment_max)};
 }
 
+Inputs<double> PyPolicyFunction::with_errors(const Inputs<double>& u) const {
+  if (!errors) return u;
+  // ActuatorErrors<P>'s arithmetic
+  return {u.delta * errors->delta_scale + errors->delta_bias,
+          u.M * errors->moment_scale + errors->moment_bias};
+}
+
 Inputs<double> PyPolicyFunction::operator()(double t,
                                             const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  return clamped(call(t, x));
+  return with_errors(clamped(call(t, x)));
 }
 
 Inputs<double> PyPolicyFunction::operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                                             PolicySample& report) const {
-  if (!limits) return call(t, x);  // requested = command (CallablePolicy's default)
+  if (!limits && !errors) return call(t, x);  // requested = command (CallablePolicy's default)
   report.requested = call(t, x);
   const Inputs<double> u = clamped(report.requested);
   report.saturated = u.delta != report.requested.delta || u.M != report.requested.M;
-  return u;
+  return with_errors(u);
 }
 
 // --- Ctrl-C during a run without the GIL ------------------------------------------------------
@@ -157,6 +164,9 @@ const std::atomic<bool>* SigintScope::stop() const { return active_ ? &g_sigint 
 bool SigintScope::interrupted() const { return active_ && g_sigint.load(); }
 
 EventFunction make_event(const py::object& fn) {
+  // A DepletingVehicle's burn-out event stays the C++ BurnoutEvent (no GIL; and
+  // DepletingVehicle::required_events() recognizes it, so the run does not add a second one).
+  if (py::isinstance<tanks::BurnoutEvent>(fn)) return EventFunction(fn.cast<tanks::BurnoutEvent>());
   if (PyCallable_Check(fn.ptr()) == 0)
     throw py::type_error("simulate: every event must be a callable g(t, x) -> float");
   PyHandle h(fn.ptr());
