@@ -150,6 +150,16 @@ if(TARGET tvc_margins)
   set_tests_properties(python.example.tvc_margins PROPERTIES ENVIRONMENT "${_slosh_py_env}"
                        LABELS python TIMEOUT 120)
 endif()
+# The depletion case (slosh.tanks.DepletingVehicle): the tank keys to 1e-12, the summary rows to
+# the integrator's accuracy (physical-plant runs; the summary rows need slosh.campaign).
+if(TARGET depletion AND nlohmann_json_FOUND)
+  add_test(NAME python.example.depletion
+           COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/depletion.py"
+                   --out "${CMAKE_CURRENT_BINARY_DIR}/example_depletion"
+                   --cpp $<TARGET_FILE:depletion>)
+  set_tests_properties(python.example.depletion PROPERTIES ENVIRONMENT "${_slosh_py_env}"
+                       LABELS python TIMEOUT 120)
+endif()
 if(TARGET slosh_campaign AND nlohmann_json_FOUND)
   add_test(NAME python.example.campaign
            COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/campaign.py"

@@ -9,9 +9,9 @@ phase, delay and disk margins and its labelled closed-loop poles (docs/control.m
 Writes margins.csv (the C++ program's columns, one row per case) and poles_<case>.csv, and
 prints the table. The cases are the C++ program's that the module binds: the section 4.2.1 LQR
 and the pendulum Lyapunov law (through ExactInversion) on the Table 4.1 vehicle, PdAttitude.tuned
-at 0.5 and 2 rad/s and the corrected mass-spring Lyapunov law on the Table 3.1 vehicle (the
-PID rows need the PID, not bound yet: listed as skipped), each also with the fuel frozen
-(FrozenFuel, OnFrozenFuel: the "_rigid" rows).
+at 0.5 and 2 rad/s, tuned_pid_attitude at 0.5 rad/s (its integral a state of pid.plant()) and
+the corrected mass-spring Lyapunov law on the Table 3.1 vehicle, each also with the fuel frozen
+(FrozenFuel, OnFrozenFuel, or the PID's gains on the FrozenFuel: the "_rigid" rows).
 
 --cpp PATH runs the C++ program (PATH: its executable) into <out>/cpp and exits with status 1
 unless every number of every row here equals the C++ row to 1e-12 relative (the loops are the
@@ -36,7 +36,6 @@ COLUMNS = ["case", "description", "closed_loop_stable", "open_loop_unstable_pole
            "disk_phase_deg", "undefined_reason", "slow_crossovers", "gain_margin_within_burn",
            "phase_margin_within_burn_deg", "phase_margin_within_burn_omega",
            "delay_margin_within_burn_s"]
-NOT_BOUND = ["two_mass_pid_w0p5", "two_mass_pid_w0p5_rigid"]
 
 
 def num(v):
@@ -53,7 +52,8 @@ def brief(v):
 
 
 def cases():
-    """(name, description, vehicle, policy, operating state) as tvc_margins.cpp builds them."""
+    """(name, description, plant, policy, operating state), each followed by its frozen-fuel
+    twin, as tvc_margins.cpp builds them (analyse_both, and its PID block)."""
     pp = slosh.presets.pendulum_table_4_1()
     pendulum = slosh.make_vehicle(pp.parameters)
     ref = np.zeros(6)
@@ -61,25 +61,34 @@ def cases():
     design = slosh.design_lqr(pendulum, ref, slosh.Inputs(), [2, 3, 4, 5],
                               [slosh.InputChannel.DELTA, slosh.InputChannel.MOMENT], np.eye(4),
                               np.diag([10.0, 0.01]))
-    yield ("pendulum_lqr", "pendulum LQR (4.2.1), Table 4.1, 1 pendulum", pendulum,
-           slosh.LqrPolicy(design), ref)
+    yield from both("pendulum_lqr", "pendulum LQR (4.2.1), Table 4.1, 1 pendulum", pendulum,
+                    slosh.LqrPolicy(design), ref)
     law = slosh.PendulumLyapunov(pendulum, slosh.thesis_pendulum_gains())
-    yield ("pendulum_lyapunov",
-           "pendulum Lyapunov law (thesis gains) through Actuated, Table 4.1, 1 pendulum",
-           pendulum, slosh.ExactInversion(pendulum, law), ref)
+    yield from both("pendulum_lyapunov",
+                    "pendulum Lyapunov law (thesis gains) through Actuated, Table 4.1, 1 pendulum",
+                    pendulum, slosh.ExactInversion(pendulum, law), ref)
     preset = slosh.presets.avum_two_mass()
     two = slosh.make_vehicle(preset.parameters)
     trim = np.zeros(two.state_size)
     trim[0] = preset.x0[0]
     for w in (0.5, 2.0):
-        yield (f"two_mass_pd_w{brief(w).replace('.', 'p')}",
-               f"PdAttitude::tuned(omega = {brief(w)} rad/s, zeta = 0.7), Table 3.1, 2 masses",
-               two, slosh.PdAttitude.tuned(two, trim, omega=w, zeta=0.7), trim)
-    yield ("two_mass_lyapunov",
-           "corrected mass-spring Lyapunov law (thesis gains) through Actuated, Table 3.1, "
-           "2 masses", two,
-           slosh.ExactInversion(two, slosh.MassSpringLyapunov(slosh.thesis_mass_spring_gains())),
-           trim)
+        yield from both(f"two_mass_pd_w{brief(w).replace('.', 'p')}",
+                        f"PdAttitude::tuned(omega = {brief(w)} rad/s, zeta = 0.7), Table 3.1, "
+                        "2 masses", two, slosh.PdAttitude.tuned(two, trim, omega=w, zeta=0.7), trim)
+    # PID (integral pole at 0.3 omega): its integral is a state of pid.plant(); the frozen-fuel
+    # twin flies the same gains on the FrozenFuel's own integral plant.
+    pid = slosh.tuned_pid_attitude(two, trim, 0.5, 0.7, 0.3)
+    d = "tuned_pid_attitude(omega = 0.5 rad/s, zeta = 0.7, r = 0.3), Table 3.1, 2 masses"
+    yield "two_mass_pid_w0p5", d, pid.plant(), pid, pid.initial_state(trim)
+    rigid_pid = slosh.PidAttitude(slosh.FrozenFuel(two), pid.gains)
+    yield ("two_mass_pid_w0p5_rigid", d + ", fuel frozen (no slosh)", rigid_pid.plant(), rigid_pid,
+           rigid_pid.initial_state(trim[:4]))
+    yield from both("two_mass_lyapunov",
+                    "corrected mass-spring Lyapunov law (thesis gains) through Actuated, Table "
+                    "3.1, 2 masses", two,
+                    slosh.ExactInversion(two,
+                                         slosh.MassSpringLyapunov(slosh.thesis_mass_spring_gains())),
+                    trim)
 
 
 def row(name, description, m):
@@ -107,18 +116,17 @@ def row(name, description, m):
     }
 
 
-def both(cases_):
-    """Each case, then the same loop with the fuel frozen (tvc_margins.cpp's analyse_both)."""
-    for name, description, vehicle, policy, x in cases_:
-        yield name, description, vehicle, policy, x
-        rigid = slosh.FrozenFuel(vehicle)
-        yield (name + "_rigid", description + ", fuel frozen (no slosh)", rigid,
-               slosh.OnFrozenFuel(rigid, policy), x[:4])
+def both(name, description, vehicle, policy, x):
+    """The case, then the same loop with the fuel frozen (tvc_margins.cpp's analyse_both)."""
+    yield name, description, vehicle, policy, x
+    rigid = slosh.FrozenFuel(vehicle)
+    yield (name + "_rigid", description + ", fuel frozen (no slosh)", rigid,
+           slosh.OnFrozenFuel(rigid, policy), x[:4])
 
 
 def analyse(out, options):
     rows = []
-    for name, description, vehicle, policy, x in both(cases()):
+    for name, description, vehicle, policy, x in cases():
         broken = slosh.loop_at_actuator_state_space(vehicle, policy, x)
         L = slosh.loop_transfer(broken, slosh.InputChannel.DELTA)
         m = slosh.loop_margins(L, options)
@@ -140,7 +148,6 @@ def analyse(out, options):
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()
         w.writerows(rows)
-    print("  skipped (not bound in Python yet): " + ", ".join(NOT_BOUND))
     return rows
 
 
@@ -171,9 +178,9 @@ def check_against_cpp(exe, out, rows):
         for col in COLUMNS:
             if not same(mine[col], theirs[col]):
                 failures.append(f"{mine['case']}.{col}: Python {mine[col]!r}, C++ {theirs[col]!r}")
-    missing = set(cpp) - {r["case"] for r in rows} - set(NOT_BOUND)
+    missing = set(cpp) - {r["case"] for r in rows}
     if missing:
-        failures.append(f"C++ rows neither reproduced nor listed as not bound: {sorted(missing)}")
+        failures.append(f"C++ rows not reproduced: {sorted(missing)}")
     return failures
 
 

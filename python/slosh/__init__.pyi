@@ -124,6 +124,26 @@ class CareResult:
     def residual(self) -> float:
         """||CARE residual||_F, units of Q"""
 
+class CommandedAccelerationPlant:
+    """The thesis's ideal plant (C++ CommandedAccelerationPlant<V>, sections 3.2, 4.2): the body follows the transformed inputs (u1 = a_z [m/s^2], u2 = theta_ddot [rad/s^2]) exactly, the slosh responds to that motion; v_x_dot is the exact inversion's where a real gimbal angle exists, else F/(m + m_f). Keeps the vehicle alive. simulate(plant, law, x0) flies a Lyapunov law on it (= simulate_commanded_acceleration: the thesis cases)."""
+    def __init__(self, vehicle: object) -> None: ...
+    def body_accelerations(self, x: numpy.ndarray, u: TransformedInputs) -> numpy.ndarray:
+        """(v_x_dot, v_z_dot, theta_ddot) the body follows [m/s^2, m/s^2, rad/s^2]"""
+    def derivative(self, x: numpy.ndarray, u: TransformedInputs) -> numpy.ndarray:
+        """x_dot at x under the transformed inputs u"""
+    def energy(self, x: numpy.ndarray) -> float:
+        """the vehicle's mechanical energy [J]"""
+    @property
+    def mode_count(self) -> int: ...
+    def power(self, x: numpy.ndarray, u: TransformedInputs) -> float:
+        """dE/dt [W]: the power of the forces that make the body follow u, minus the dampers'"""
+    @property
+    def state_names(self) -> List[str]: ...
+    @property
+    def state_size(self) -> int: ...
+    @property
+    def vehicle(self) -> object: ...
+
 class ControllabilityReport:
     """Kalman rank and scaled PBH test per mode of (A, B)."""
     @property

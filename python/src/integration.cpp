@@ -451,8 +451,8 @@ void bind_integration(py::module_& m) {
         if (auto r = simulate_plant(vehicle, policy, x0.value, options)) return *r;
         throw py::type_error(
             "simulate: vehicle must be a MassSpringVehicle, a PendulumVehicle, a FrozenFuel, a "
-            "RateLimitedGimbal, a PadeDelay, a WithAttitudeIntegral or a "
-            "tanks.DepletingVehicle");
+            "RateLimitedGimbal, a PadeDelay, a WithAttitudeIntegral, a "
+            "CommandedAccelerationPlant or a tanks.DepletingVehicle");
       },
       py::arg("vehicle"), py::arg("policy"), py::arg("x0"), py::arg("options"), py::arg("events"),
       "The C++ simulate(); use slosh.simulate().");

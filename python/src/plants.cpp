@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The planar plants around a vehicle and what flies them: the rate-limited gimbal servo
-// (RateLimitedGimbal), the actuator delay (PadeDelay, pade_coefficients), the PID attitude law
+// (RateLimitedGimbal), the actuator delay (PadeDelay, pade_coefficients), the thesis's ideal
+// plant (CommandedAccelerationPlant), the PID attitude law
 // and its integral state (PidGains, PidLaw, PidAttitude, WithAttitudeIntegral,
 // tuned_pid_attitude), actuator errors (ActuatorErrorParameters, ActuatorErrors), and the
 // depleting tank (slosh.tanks: DepletingVehicle, OnDepletingVehicle, BurnoutEvent,
@@ -14,6 +15,7 @@
 #include <variant>
 
 #include "common.hpp"
+#include "slosh/models/plants/commanded_acceleration.hpp"
 
 namespace slosh::python {
 namespace {
@@ -59,6 +61,12 @@ struct PyIntegral {
 struct PyPid {
   py::object plant;
   PidVariant pid;
+};
+/// slosh.CommandedAccelerationPlant: keeps the Python vehicle alive.
+struct PyCommanded {
+  py::object vehicle;
+  std::variant<CommandedAccelerationPlant<MassSpringV>, CommandedAccelerationPlant<PendulumV>>
+      plant;
 };
 /// slosh.tanks.DepletingVehicle (owns its table and flow).
 struct PyDepleting {
@@ -106,8 +114,8 @@ std::variant<P<MassSpringV>, P<PendulumV>> around(const py::object& vehicle, con
 }
 
 /// x_dot of a plant at (x, u) in double (state checked, named "x").
-template <class P>
-Eigen::VectorXd derivative_of(const P& p, const Eigen::VectorXd& x, const Inputs<double>& u) {
+template <class P, class U>
+Eigen::VectorXd derivative_of(const P& p, const Eigen::VectorXd& x, const U& u) {
   p.check_state(x, "x");
   Eigen::VectorXd xdot(p.state_size());
   p.derivative(x, u, xdot);
@@ -484,6 +492,75 @@ void bind_actuators(py::module_& m) {
             return u;
           },
           py::arg("t"), py::arg("x"), "the inputs the plant receives at (t, x)");
+}
+
+void bind_commanded(py::module_& m) {
+  using U = TransformedInputs<double>;
+  const auto with = [](const PyCommanded& c, auto&& f) {
+    return std::visit([&](const auto& p) { return f(p); }, c.plant);
+  };
+  py::class_<PyCommanded>(
+      m, "CommandedAccelerationPlant",
+      "The thesis's ideal plant (C++ CommandedAccelerationPlant<V>, sections 3.2, 4.2): the body "
+      "follows the transformed inputs (u1 = a_z [m/s^2], u2 = theta_ddot [rad/s^2]) exactly, the "
+      "slosh responds to that motion; v_x_dot is the exact inversion's where a real gimbal angle "
+      "exists, else F/(m + m_f). Keeps the vehicle alive. simulate(plant, law, x0) flies a "
+      "Lyapunov law on it (= simulate_commanded_acceleration: the thesis cases).")
+      .def(py::init([](py::object vehicle) {
+             auto plant = around<CommandedAccelerationPlant>(vehicle, "CommandedAccelerationPlant");
+             return PyCommanded{std::move(vehicle), std::move(plant)};
+           }),
+           py::arg("vehicle"))
+      .def_property_readonly("vehicle", [](const PyCommanded& c) { return c.vehicle; })
+      .def_property_readonly("mode_count",
+                             [with](const PyCommanded& c) {
+                               return with(c, [](const auto& p) { return p.mode_count(); });
+                             })
+      .def_property_readonly("state_size",
+                             [with](const PyCommanded& c) {
+                               return with(c, [](const auto& p) { return p.state_size(); });
+                             })
+      .def_property_readonly("state_names",
+                             [with](const PyCommanded& c) {
+                               return with(c, [](const auto& p) { return p.state_names(); });
+                             })
+      .def(
+          "derivative",
+          [with](const PyCommanded& c, const Vec<"x">& x, const U& u) {
+            return with(c, [&](const auto& p) { return derivative_of(p, x.value, u); });
+          },
+          py::arg("x"), py::arg("u"), "x_dot at x under the transformed inputs u")
+      .def(
+          "body_accelerations",
+          [with](const PyCommanded& c, const Vec<"x">& x, const U& u) -> Eigen::Vector3d {
+            return with(c, [&](const auto& p) -> Eigen::Vector3d {
+              p.check_state(x.value, "x");
+              typename std::decay_t<decltype(p)>::template Terms<double> terms;
+              p.compute(x.value, terms);
+              return p.body_accelerations(terms, x.value, u);
+            });
+          },
+          py::arg("x"), py::arg("u"),
+          "(v_x_dot, v_z_dot, theta_ddot) the body follows [m/s^2, m/s^2, rad/s^2]")
+      .def(
+          "energy",
+          [with](const PyCommanded& c, const Vec<"x">& x) {
+            return with(c, [&](const auto& p) {
+              p.check_state(x.value, "x");
+              return p.energy(x.value);
+            });
+          },
+          py::arg("x"), "the vehicle's mechanical energy [J]")
+      .def(
+          "power",
+          [with](const PyCommanded& c, const Vec<"x">& x, const U& u) {
+            return with(c, [&](const auto& p) {
+              p.check_state(x.value, "x");
+              return p.power(x.value, u);
+            });
+          },
+          py::arg("x"), py::arg("u"),
+          "dE/dt [W]: the power of the forces that make the body follow u, minus the dampers'");
 }
 
 void bind_pid(py::module_& m) {
@@ -971,11 +1048,18 @@ std::optional<py::object> simulate_plant(const py::object& plant, const py::obje
     return run_pid(plant.cast<const PyIntegral&>(), policy, x0, options);
   if (py::isinstance<PyDepleting>(plant))
     return run_depleting(plant, plant.cast<const PyDepleting&>(), policy, x0, options);
+  if (py::isinstance<PyCommanded>(plant)) {
+    // the thesis cases' precompiled loops (reference.cpp), the events already in `options`
+    return py::module_::import("slosh._slosh")
+        .attr("_simulate_commanded_acceleration")(plant.cast<const PyCommanded&>().vehicle,
+                                                  policy, x0, options, py::list());
+  }
   return std::nullopt;
 }
 
 void bind_plants(py::module_& m) {
   bind_actuators(m);
+  bind_commanded(m);
   bind_pid(m);
   bind_state_spaces(m);
   py::module_ tanks = m.attr("tanks");

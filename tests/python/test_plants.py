@@ -317,3 +317,27 @@ def test_on_depleting_vehicle_gives_the_policy_the_vehicle_state():
         slosh.simulate(depleting(2.0), slosh.tanks.OnDepletingVehicle(d, pd), x0, 1.0)
     with pytest.raises(slosh.ValidationError, match="element"):
         depleting(2.0, "sloshing")
+
+
+# --- CommandedAccelerationPlant --------------------------------------------------------------
+
+
+def test_commanded_acceleration_plant_follows_the_transformed_inputs(vehicle, x0):
+    # Provenance: commanded_acceleration.hpp, v_z_dot = u1 + theta_dot v_x, theta_ddot = u2;
+    # simulate() on it is simulate_commanded_acceleration() (the same precompiled loop).
+    plant = slosh.CommandedAccelerationPlant(vehicle)
+    assert plant.vehicle is vehicle and plant.state_names == vehicle.state_names
+    x = x0.copy()
+    x[3] = 0.01
+    u = slosh.TransformedInputs(0.3, -0.02)
+    r = plant.body_accelerations(x, u)
+    assert r[1] == pytest.approx(0.3 + 0.01 * x[0], rel=1e-15) and r[2] == -0.02
+    xd = plant.derivative(x, u)
+    assert xd[2] == x[3] and xd[3] == -0.02 and xd[0] == r[0]
+    assert plant.energy(x) == vehicle.energy(x)
+    law = slosh.MassSpringLyapunov()
+    a = slosh.simulate(plant, law, x0, 50.0)
+    b = slosh.simulate_commanded_acceleration(vehicle, law, x0, 50.0)
+    np.testing.assert_array_equal(a.x, b.x)
+    with pytest.raises(TypeError, match="vehicle must be"):
+        slosh.CommandedAccelerationPlant(slosh.FrozenFuel(vehicle))
