@@ -77,6 +77,21 @@ def budget(F, isp, m_F0, residual):
     return q, (m_F0 - residual) / q
 
 
+def plants(a, body, element, R, L, h, h_over_r, rho, x_bottom, m_F0, residual, zeta):
+    """The tank's table (one mode per element of the case) and its two plants, no flow and the
+    engine's flow; the tank's keys."""
+    modes = 2 if element == "mass_spring" else 1
+    table = tanks.PropellantTable.cylinder(R, L, rho, modes, 0.5 * residual, m_F0, TABLE_SAMPLES)
+    options = tanks.DepletionOptions(residual_mass=residual, jet_damping=True, zeta=zeta)
+    constant = tanks.DepletingVehicle(body, table, tanks.PropellantFlow.constant(0.0), x_bottom,
+                                      options, element=element)
+    depleting = tanks.DepletingVehicle(body, table, tanks.PropellantFlow.engine(body.F, a.isp),
+                                       x_bottom, options, element=element)
+    keys = dict(radius_m=R, length_m=L, fill_height_m=h, h_over_R=h_over_r, density_kg_m3=rho,
+                x_bottom_m=x_bottom, m_F0_kg=m_F0, residual_kg=residual)
+    return constant, depleting, m_F0, residual, body.F, keys
+
+
 def two_mass_case(a):
     """The tank of Table 3.1 and the two plants (depletion.cpp's setup_two_mass)."""
     preset = slosh.presets.avum_two_mass()
@@ -95,15 +110,8 @@ def two_mass_case(a):
     L = -2.0 * x_bottom
     residual = a.residual_fraction * m_F0
     zeta = [md.c / (2.0 * math.sqrt(md.k * md.m)) for md in P.modes]
-    table = tanks.PropellantTable.cylinder(R, L, rho, 2, 0.5 * residual, m_F0, TABLE_SAMPLES)
-    options = tanks.DepletionOptions(residual_mass=residual, jet_damping=True, zeta=zeta)
-    constant = tanks.DepletingVehicle(body, table, tanks.PropellantFlow.constant(0.0), x_bottom,
-                                      options, element="mass_spring")
-    depleting = tanks.DepletingVehicle(body, table, tanks.PropellantFlow.engine(body.F, a.isp),
-                                       x_bottom, options, element="mass_spring")
-    keys = dict(radius_m=R, length_m=L, fill_height_m=h, h_over_R=h_over_r, density_kg_m3=rho,
-                x_bottom_m=x_bottom, m_F0_kg=m_F0, residual_kg=residual)
-    return preset, constant, depleting, m_F0, residual, body.F, keys
+    return (preset, *plants(a, body, "mass_spring", R, L, h, h_over_r, rho, x_bottom, m_F0,
+                            residual, zeta))
 
 
 def pendulum_case(a):
@@ -130,15 +138,8 @@ def pendulum_case(a):
                           F=tb.F, h1=-xd, h2=tb.h1 + tb.h2 + xd)
     omega1 = math.sqrt(tb.F / (tb.m + p1.m) * lambda1)
     zeta = [p1.epsilon / (2.0 * p1.m * omega1 * p1.a * p1.a)]
-    table = tanks.PropellantTable.cylinder(R, L, rho, 1, 0.5 * residual, m_F0, TABLE_SAMPLES)
-    options = tanks.DepletionOptions(residual_mass=residual, jet_damping=True, zeta=zeta)
-    constant = tanks.DepletingVehicle(dry, table, tanks.PropellantFlow.constant(0.0), x_bottom,
-                                      options, element="pendulum")
-    depleting = tanks.DepletingVehicle(dry, table, tanks.PropellantFlow.engine(dry.F, a.isp),
-                                       x_bottom, options, element="pendulum")
-    keys = dict(radius_m=R, length_m=L, fill_height_m=h, h_over_R=h_over_r, density_kg_m3=rho,
-                x_bottom_m=x_bottom, m_F0_kg=m_F0, residual_kg=residual)
-    return preset, constant, depleting, m_F0, residual, dry.F, keys
+    return (preset, *plants(a, dry, "pendulum", R, L, h, h_over_r, rho, x_bottom, m_F0, residual,
+                            zeta))
 
 
 def fly(a, stem, description, constant, depleting, policy, x0, m_F0, slosh_bound, kw):

@@ -356,9 +356,7 @@ class StopChecked {
     if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) throw Interrupted();
     return p_(t, x);
   }
-  PolicySample report(double t, const Eigen::VectorXd& x) const {
-    return sample_policy(p_, t, x);
-  }
+  PolicySample report(double t, const Eigen::VectorXd& x) const { return sample_policy(p_, t, x); }
   std::vector<std::string> extra_names() const { return policy_extra_names(p_); }
 
  private:

@@ -35,9 +35,9 @@ Trajectory simulate_callable_on(const P& vehicle, const PyPolicyFunction& f,
   }
 }
 
-#define SLOSH_PYTHON_CALLABLE_ON(P)                                                            \
-  template Trajectory simulate_callable_on<P>(const P&, const PyPolicyFunction&,                 \
-                                              const Eigen::VectorXd&, const SimulationOptions&,  \
+#define SLOSH_PYTHON_CALLABLE_ON(P)                                                             \
+  template Trajectory simulate_callable_on<P>(const P&, const PyPolicyFunction&,                \
+                                              const Eigen::VectorXd&, const SimulationOptions&, \
                                               Interval&);
 SLOSH_PYTHON_CALLABLE_ON(RateLimitedGimbal<MassSpringV>)
 SLOSH_PYTHON_CALLABLE_ON(RateLimitedGimbal<PendulumV>)

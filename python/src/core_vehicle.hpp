@@ -144,8 +144,7 @@ Trajectory simulate_on(const P& plant, const Pol& policy, const Eigen::VectorXd&
     run_policy.set_stop(stop);
     const GilRelease release;
     const ReleasedInterval stamp(released);
-    return with_reported_limits(policy,
-                                [&] { return simulate(plant, run_policy, x0, options); });
+    return with_reported_limits(policy, [&] { return simulate(plant, run_policy, x0, options); });
   } else {
     const StopChecked<Pol> run_policy(policy, stop);
     const GilRelease release;
@@ -214,34 +213,34 @@ Trajectory simulate_depleting(const DepletingOf<V>& plant, const AnyPolicy<V>& p
   template ::slosh::StateSpace slosh::python::open_loop_rigid<V>(                                  \
       const ::slosh::FrozenFuel<V>&, const Eigen::VectorXd&, const Inputs<double>&);               \
   template ::slosh::StateSpace slosh::python::with_policy_rigid<V>(                                \
-      const ::slosh::FrozenFuel<V>&, const AnyPolicy<V>&, const Eigen::VectorXd&, double, bool); \
+      const ::slosh::FrozenFuel<V>&, const AnyPolicy<V>&, const Eigen::VectorXd&, double, bool);   \
   SLOSH_PYTHON_PLANT_INSTANCES(V)
 
 /// The plants around vehicle V (core.hpp: simulate_on and the rest).
-#define SLOSH_PYTHON_SIMULATE_ON(P, Pol)                                                          \
-  template ::slosh::Trajectory slosh::python::simulate_on<P, Pol>(                                 \
-      const P&, const Pol&, const Eigen::VectorXd&, const SimulationOptions&, Interval&,           \
+#define SLOSH_PYTHON_SIMULATE_ON(P, Pol)                                                 \
+  template ::slosh::Trajectory slosh::python::simulate_on<P, Pol>(                       \
+      const P&, const Pol&, const Eigen::VectorXd&, const SimulationOptions&, Interval&, \
       const std::atomic<bool>*);
-#define SLOSH_PYTHON_LOOP_ON(P, Pol)                                                              \
-  SLOSH_PYTHON_SIMULATE_ON(P, Pol)                                                                \
-  template ::slosh::StateSpace slosh::python::state_space_on<P, Pol>(                              \
-      const P&, const Pol&, const Eigen::VectorXd&, double, bool);                                 \
-  template ::slosh::StateSpace slosh::python::open_loop_on<P>(const P&, const Eigen::VectorXd&,    \
+#define SLOSH_PYTHON_LOOP_ON(P, Pol)                                                            \
+  SLOSH_PYTHON_SIMULATE_ON(P, Pol)                                                              \
+  template ::slosh::StateSpace slosh::python::state_space_on<P, Pol>(                           \
+      const P&, const Pol&, const Eigen::VectorXd&, double, bool);                              \
+  template ::slosh::StateSpace slosh::python::open_loop_on<P>(const P&, const Eigen::VectorXd&, \
                                                               const Inputs<double>&);
-#define SLOSH_PYTHON_PID_TUNED(Q)                                                                 \
-  template ::slosh::PidAttitude<Q> slosh::python::pid_tuned<Q>(                                    \
+#define SLOSH_PYTHON_PID_TUNED(Q)                               \
+  template ::slosh::PidAttitude<Q> slosh::python::pid_tuned<Q>( \
       const Q&, const Eigen::VectorXd&, double, double, double, double, double, double);
-#define SLOSH_PYTHON_PLANT_INSTANCES(V)                                                           \
-  SLOSH_PYTHON_SIMULATE_ON(::slosh::RateLimitedGimbal<V>, ::slosh::python::AnyPolicy<V>)                           \
-  SLOSH_PYTHON_LOOP_ON(::slosh::PadeDelay<V>, ::slosh::python::AnyPolicy<V>)                                   \
-  SLOSH_PYTHON_LOOP_ON(::slosh::WithAttitudeIntegral<V>, ::slosh::PidAttitude<V>)                 \
-  SLOSH_PYTHON_LOOP_ON(::slosh::WithAttitudeIntegral<::slosh::FrozenFuel<V>>,                     \
-                       ::slosh::PidAttitude<::slosh::FrozenFuel<V>>)                              \
-  SLOSH_PYTHON_SIMULATE_ON(::slosh::WithAttitudeIntegral<::slosh::RateLimitedGimbal<V>>,          \
-                           ::slosh::PidAttitude<::slosh::RateLimitedGimbal<V>>)                   \
-  SLOSH_PYTHON_PID_TUNED(V)                                                                       \
-  SLOSH_PYTHON_PID_TUNED(::slosh::FrozenFuel<V>)                                                  \
-  SLOSH_PYTHON_PID_TUNED(::slosh::RateLimitedGimbal<V>)                                           \
-  template ::slosh::Trajectory slosh::python::simulate_depleting<V>(                              \
-      const DepletingOf<V>&, const AnyPolicy<V>&, const Eigen::VectorXd&,                          \
+#define SLOSH_PYTHON_PLANT_INSTANCES(V)                                                  \
+  SLOSH_PYTHON_SIMULATE_ON(::slosh::RateLimitedGimbal<V>, ::slosh::python::AnyPolicy<V>) \
+  SLOSH_PYTHON_LOOP_ON(::slosh::PadeDelay<V>, ::slosh::python::AnyPolicy<V>)             \
+  SLOSH_PYTHON_LOOP_ON(::slosh::WithAttitudeIntegral<V>, ::slosh::PidAttitude<V>)        \
+  SLOSH_PYTHON_LOOP_ON(::slosh::WithAttitudeIntegral<::slosh::FrozenFuel<V>>,            \
+                       ::slosh::PidAttitude<::slosh::FrozenFuel<V>>)                     \
+  SLOSH_PYTHON_SIMULATE_ON(::slosh::WithAttitudeIntegral<::slosh::RateLimitedGimbal<V>>, \
+                           ::slosh::PidAttitude<::slosh::RateLimitedGimbal<V>>)          \
+  SLOSH_PYTHON_PID_TUNED(V)                                                              \
+  SLOSH_PYTHON_PID_TUNED(::slosh::FrozenFuel<V>)                                         \
+  SLOSH_PYTHON_PID_TUNED(::slosh::RateLimitedGimbal<V>)                                  \
+  template ::slosh::Trajectory slosh::python::simulate_depleting<V>(                     \
+      const DepletingOf<V>&, const AnyPolicy<V>&, const Eigen::VectorXd&,                \
       const SimulationOptions&, Interval&, const std::atomic<bool>*);

@@ -61,7 +61,8 @@ py::object run(const V& vehicle, const py::handle& policy, const Eigen::VectorXd
     return py::cast(PyTrajectory(std::move(tr), released));
   }
   throw py::type_error(
-      "simulate: policy must be a slosh policy (FixedInputs, PdAttitude, LqrPolicy, Limited, ActuatorErrors, "
+      "simulate: policy must be a slosh policy (FixedInputs, PdAttitude, LqrPolicy, Limited, "
+      "ActuatorErrors, "
       "ExactInversion) or a Python callable policy(t, x) -> (delta, M); got " +
       std::string(py::str(py::type::handle_of(policy).attr("__name__"))));
 }

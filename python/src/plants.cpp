@@ -78,6 +78,20 @@ struct PyOnDepleting {
   py::object policy;
 };
 
+/// The C++ plant (or policy) variant a Python object of this unit holds.
+const auto& held(const PyGimbal& o) { return o.plant; }
+const auto& held(const PyDelay& o) { return o.plant; }
+const auto& held(const PyCommanded& o) { return o.plant; }
+const auto& held(const PyIntegral& o) { return o.plant; }
+const auto& held(const PyPid& o) { return o.pid; }
+const auto& held(const PyDepleting& o) { return o.plant; }
+
+/// A property getter of Python class Py: get(q) of the alternative q its object holds.
+template <class Py, class Get>
+auto held_property(Get get) {
+  return [get](const Py& o) { return std::visit(get, held(o)); };
+}
+
 std::string type_name(const py::handle& obj) {
   return std::string(py::str(py::type::handle_of(obj).attr("__name__")));
 }
@@ -161,10 +175,11 @@ const auto& pid_for(const W& /*w*/, const PyIntegral& integral, const py::handle
                     const char* who) {
   using Q = std::decay_t<decltype(std::declval<const W&>().inner())>;
   if (!py::isinstance<PyPid>(policy))
-    throw py::type_error(std::string(who) +
-                         ": a WithAttitudeIntegral flies the PidAttitude whose plant() it is (other "
-                         "policies on it are C++ only); got " +
-                         type_name(policy));
+    throw py::type_error(
+        std::string(who) +
+        ": a WithAttitudeIntegral flies the PidAttitude whose plant() it is (other "
+        "policies on it are C++ only); got " +
+        type_name(policy));
   const PyPid& pid = policy.cast<const PyPid&>();
   const auto* p = std::get_if<PidAttitude<Q>>(&pid.pid);
   if (p == nullptr || !pid.plant.is(integral.inner))
@@ -219,9 +234,8 @@ py::object run_depleting(const py::object& plant_obj, const PyDepleting& d,
           if (adapted) {  // OnDepletingVehicle: the callable sees the vehicle's state
             const py::object fn = py::reinterpret_borrow<py::object>(f->fn.get());
             const auto n = static_cast<py::ssize_t>(p.state_size() - 1);
-            const py::cpp_function sliced([fn, n](double t, const py::array& x) {
-              return fn(t, x[py::slice(0, n, 1)]);
-            });
+            const py::cpp_function sliced(
+                [fn, n](double t, const py::array& x) { return fn(t, x[py::slice(0, n, 1)]); });
             f->fn = PyHandle(sliced.ptr());
           }
           return trajectory(simulate_callable_on(p, *f, x0, options, released), released);
@@ -260,8 +274,8 @@ StateSpace delay_loop(const PyDelay& d, const py::handle& policy, const Eigen::V
       "have); use PadeDelay for an actuator lag in the linear analysis");
 }
 
-StateSpace pid_loop(const PyIntegral& integral, const py::handle& policy,
-                    const Eigen::VectorXd& x0, double t0, bool closed) {
+StateSpace pid_loop(const PyIntegral& integral, const py::handle& policy, const Eigen::VectorXd& x0,
+                    double t0, bool closed) {
   return std::visit(
       [&](const auto& w) -> StateSpace {
         using Q = std::decay_t<decltype(w.inner())>;
@@ -277,8 +291,8 @@ StateSpace pid_loop(const PyIntegral& integral, const py::handle& policy,
 
 // --- construction ----------------------------------------------------------------------------
 
-PyPid make_pid(const py::object& plant, const PidGains& gains, double delta_max,
-               double theta_ref, double tracking_time) {
+PyPid make_pid(const py::object& plant, const PidGains& gains, double delta_max, double theta_ref,
+               double tracking_time) {
   const InnerRef q = inner_of(plant, "PidAttitude");
   return PyPid{plant, std::visit(
                           [&](const auto* p) -> PidVariant {
@@ -309,16 +323,15 @@ PyIntegral make_integral(const py::object& inner, const PidLaw& law) {
                                q)};
 }
 
-
-PyDepleting make_depleting(const RigidBody& dry, tanks::PropellantTable table, tanks::PropellantFlow flow,
-                           double x_bottom, tanks::DepletionOptions options,
-                           const std::string& element) {
+PyDepleting make_depleting(const RigidBody& dry, tanks::PropellantTable table,
+                           tanks::PropellantFlow flow, double x_bottom,
+                           tanks::DepletionOptions options, const std::string& element) {
   if (element == "mass_spring")
-    return PyDepleting{DepletingMS(dry, std::move(table), std::move(flow), x_bottom,
-                                   std::move(options))};
+    return PyDepleting{
+        DepletingMS(dry, std::move(table), std::move(flow), x_bottom, std::move(options))};
   if (element == "pendulum")
-    return PyDepleting{DepletingP(dry, std::move(table), std::move(flow), x_bottom,
-                                  std::move(options))};
+    return PyDepleting{
+        DepletingP(dry, std::move(table), std::move(flow), x_bottom, std::move(options))};
   throw std::invalid_argument("DepletingVehicle.element = '" + element +
                               "': must be 'mass_spring' or 'pendulum'");
 }
@@ -334,17 +347,11 @@ void bind_around_common(py::class_<Py>& c) {
   };
   c.def_property_readonly("vehicle", [](const Py& g) { return g.vehicle; })
       .def_property_readonly("mode_count",
-                             [with](const Py& g) {
-                               return with(g, [](const auto& p) { return p.mode_count(); });
-                             })
+                             held_property<Py>([](const auto& p) { return p.mode_count(); }))
       .def_property_readonly("state_size",
-                             [with](const Py& g) {
-                               return with(g, [](const auto& p) { return p.state_size(); });
-                             })
+                             held_property<Py>([](const auto& p) { return p.state_size(); }))
       .def_property_readonly("state_names",
-                             [with](const Py& g) {
-                               return with(g, [](const auto& p) { return p.state_names(); });
-                             })
+                             held_property<Py>([](const auto& p) { return p.state_names(); }))
       .def(
           "check_state",
           [with](const Py& g, const Vec<"x">& x, const std::string& name) {
@@ -423,11 +430,12 @@ void bind_actuators(py::module_& m) {
            }),
            py::arg("vehicle"), py::arg("tau"), py::arg("order") = 4,
            "tau: delay [s], > 0; order: Pade order, 1..8")
-      .def_property_readonly("delay",
-                             [](const PyDelay& d) {
-                               return std::visit([](const auto& p) { return p.delay(); }, d.plant);
-                             },
-                             "tau [s]")
+      .def_property_readonly(
+          "delay",
+          [](const PyDelay& d) {
+            return std::visit([](const auto& p) { return p.delay(); }, d.plant);
+          },
+          "tau [s]")
       .def_property_readonly("order", [](const PyDelay& d) {
         return std::visit([](const auto& p) { return p.order(); }, d.plant);
       });
@@ -440,12 +448,12 @@ void bind_actuators(py::module_& m) {
       m, "ActuatorErrorParameters",
       "Actuator errors: the vehicle receives delta_scale delta + delta_bias and moment_scale M + "
       "moment_bias for the controller's (delta, M). The defaults are no error.")
-      .def(py::init([](double delta_bias, double delta_scale, double moment_bias,
-                       double moment_scale) {
-             ActuatorErrorParameters e{delta_bias, delta_scale, moment_bias, moment_scale};
-             validate(e);
-             return e;
-           }),
+      .def(py::init(
+               [](double delta_bias, double delta_scale, double moment_bias, double moment_scale) {
+                 ActuatorErrorParameters e{delta_bias, delta_scale, moment_bias, moment_scale};
+                 validate(e);
+                 return e;
+               }),
            py::arg("delta_bias") = 0.0, py::arg("delta_scale") = 1.0, py::arg("moment_bias") = 0.0,
            py::arg("moment_scale") = 1.0)
       .def_readwrite("delta_bias", &ActuatorErrorParameters::delta_bias,
@@ -473,9 +481,10 @@ void bind_actuators(py::module_& m) {
              validate(errors);
              if (PyCallable_Check(policy.ptr()) == 0 && !py::isinstance<PyLimited>(policy) &&
                  !py::isinstance<PyActuated>(policy))
-               throw py::type_error("ActuatorErrors: policy must be a slosh policy or a Python "
-                                    "callable policy(t, x) -> (delta, M), not " +
-                                    type_name(policy));
+               throw py::type_error(
+                   "ActuatorErrors: policy must be a slosh policy or a Python "
+                   "callable policy(t, x) -> (delta, M), not " +
+                   type_name(policy));
              return PyActuatorErrors{std::move(policy), errors};
            }),
            py::arg("policy"), py::arg("errors"))
@@ -512,18 +521,12 @@ void bind_commanded(py::module_& m) {
            }),
            py::arg("vehicle"))
       .def_property_readonly("vehicle", [](const PyCommanded& c) { return c.vehicle; })
-      .def_property_readonly("mode_count",
-                             [with](const PyCommanded& c) {
-                               return with(c, [](const auto& p) { return p.mode_count(); });
-                             })
-      .def_property_readonly("state_size",
-                             [with](const PyCommanded& c) {
-                               return with(c, [](const auto& p) { return p.state_size(); });
-                             })
-      .def_property_readonly("state_names",
-                             [with](const PyCommanded& c) {
-                               return with(c, [](const auto& p) { return p.state_names(); });
-                             })
+      .def_property_readonly(
+          "mode_count", held_property<PyCommanded>([](const auto& p) { return p.mode_count(); }))
+      .def_property_readonly(
+          "state_size", held_property<PyCommanded>([](const auto& p) { return p.state_size(); }))
+      .def_property_readonly(
+          "state_names", held_property<PyCommanded>([](const auto& p) { return p.state_names(); }))
       .def(
           "derivative",
           [with](const PyCommanded& c, const Vec<"x">& x, const U& u) {
@@ -564,10 +567,13 @@ void bind_commanded(py::module_& m) {
 }
 
 void bind_pid(py::module_& m) {
-  py::class_<PidGains>(m, "PidGains",
-                       "Gains of the PID attitude law (signs as the plant needs them: "
-                       "PidAttitude.tuned() returns negative gains for a negative pitch authority).")
-      .def(py::init([](double kp, double ki, double kd) { return PidGains{kp, ki, kd}; }),
+  py::class_<PidGains>(
+      m, "PidGains",
+      "Gains of the PID attitude law (signs as the plant needs them: "
+      "PidAttitude.tuned() returns negative gains for a negative pitch authority).")
+      .def(py::init([](double kp, double ki, double kd) {
+             return PidGains{kp, ki, kd};
+           }),
            py::arg("kp") = 0.0, py::arg("ki") = 0.0, py::arg("kd") = 0.0)
       .def_readwrite("kp", &PidGains::kp, "proportional [rad of gimbal per rad]")
       .def_readwrite("ki", &PidGains::ki, "integral [rad of gimbal per (rad s)]")
@@ -581,10 +587,10 @@ void bind_pid(py::module_& m) {
       "The PID law's arithmetic: with e = theta - theta_ref and z the integral of e [rad s], "
       "u = -(kp e + ki z + kd theta_dot), delta = clamp(u, +-delta_max), z_dot = e - (delta - u) / "
       "(ki T_t) (back-calculation anti-windup; T_t = inf or ki = 0: z_dot = e).")
-      .def(py::init([](const PidGains& gains, double delta_max, double theta_ref,
-                       double tracking_time) {
-             return PidLaw{gains, delta_max, theta_ref, tracking_time};
-           }),
+      .def(py::init(
+               [](const PidGains& gains, double delta_max, double theta_ref, double tracking_time) {
+                 return PidLaw{gains, delta_max, theta_ref, tracking_time};
+               }),
            py::arg("gains") = PidGains{}, py::arg("delta_max") = std::numbers::pi / 2,
            py::arg("theta_ref") = 0.0,
            py::arg("tracking_time") = std::numeric_limits<double>::infinity())
@@ -620,21 +626,13 @@ void bind_pid(py::module_& m) {
       .def(py::init(&make_integral), py::arg("inner"), py::arg("law"))
       .def_property_readonly("inner", [](const PyIntegral& p) { return p.inner; })
       .def_property_readonly("law",
-                             [integral](const PyIntegral& p) {
-                               return integral(p, [](const auto& w) { return w.law(); });
-                             })
-      .def_property_readonly("mode_count",
-                             [integral](const PyIntegral& p) {
-                               return integral(p, [](const auto& w) { return w.mode_count(); });
-                             })
-      .def_property_readonly("state_size",
-                             [integral](const PyIntegral& p) {
-                               return integral(p, [](const auto& w) { return w.state_size(); });
-                             })
-      .def_property_readonly("state_names",
-                             [integral](const PyIntegral& p) {
-                               return integral(p, [](const auto& w) { return w.state_names(); });
-                             })
+                             held_property<PyIntegral>([](const auto& w) { return w.law(); }))
+      .def_property_readonly(
+          "mode_count", held_property<PyIntegral>([](const auto& w) { return w.mode_count(); }))
+      .def_property_readonly(
+          "state_size", held_property<PyIntegral>([](const auto& w) { return w.state_size(); }))
+      .def_property_readonly(
+          "state_names", held_property<PyIntegral>([](const auto& w) { return w.state_names(); }))
       .def(
           "check_state",
           [integral](const PyIntegral& p, const Vec<"x">& x, const std::string& name) {
@@ -660,8 +658,7 @@ void bind_pid(py::module_& m) {
                 return w.energy(x.value);
               } else {
                 throw py::type_error("WithAttitudeIntegral.energy: the inner plant (" +
-                                     std::string(py::str(py::repr(p.inner))) +
-                                     ") has no energy");
+                                     std::string(py::str(py::repr(p.inner))) + ") has no energy");
               }
             });
           },
@@ -693,14 +690,14 @@ void bind_pid(py::module_& m) {
           "Gains that give the rigid pitch loop theta_ddot = b delta (b at x, slosh eliminated) "
           "the poles (s + r omega)(s^2 + 2 zeta omega s + omega^2): omega [rad/s] > 0, zeta >= 0, "
           "r > 0 (the integral pole over omega).")
-      .def_property_readonly("plant_object", [](const PyPid& p) { return p.plant; },
-                             "the Python plant the law was made for")
+      .def_property_readonly(
+          "plant_object", [](const PyPid& p) { return p.plant; },
+          "the Python plant the law was made for")
       .def(
           "plant",
           [with](const PyPid& p) {
-            return PyIntegral{p.plant, with(p, [](const auto& q) -> IntegralVariant {
-                                return q.plant();
-                              })};
+            return PyIntegral{p.plant,
+                              with(p, [](const auto& q) -> IntegralVariant { return q.plant(); })};
           },
           "the plant to fly this policy on: the inner plant with the integral state appended")
       .def(
@@ -709,28 +706,14 @@ void bind_pid(py::module_& m) {
             return with(p, [&](const auto& q) { return q.initial_state(x.value, z0); });
           },
           py::arg("x"), py::arg("z0") = 0.0, "the inner plant's state x with z0 [rad s] appended")
-      .def_property_readonly("gains",
-                             [with](const PyPid& p) {
-                               return with(p, [](const auto& q) { return q.gains(); });
-                             })
-      .def_property_readonly("law",
-                             [with](const PyPid& p) {
-                               return with(p, [](const auto& q) { return q.law(); });
-                             })
-      .def_property_readonly("delta_max",
-                             [with](const PyPid& p) {
-                               return with(p, [](const auto& q) { return q.delta_max(); });
-                             },
-                             "[rad]")
-      .def_property_readonly("theta_ref",
-                             [with](const PyPid& p) {
-                               return with(p, [](const auto& q) { return q.theta_ref(); });
-                             },
-                             "[rad]")
+      .def_property_readonly("gains", held_property<PyPid>([](const auto& q) { return q.gains(); }))
+      .def_property_readonly("law", held_property<PyPid>([](const auto& q) { return q.law(); }))
+      .def_property_readonly(
+          "delta_max", held_property<PyPid>([](const auto& q) { return q.delta_max(); }), "[rad]")
+      .def_property_readonly(
+          "theta_ref", held_property<PyPid>([](const auto& q) { return q.theta_ref(); }), "[rad]")
       .def_property_readonly("tracking_time",
-                             [with](const PyPid& p) {
-                               return with(p, [](const auto& q) { return q.tracking_time(); });
-                             },
+                             held_property<PyPid>([](const auto& q) { return q.tracking_time(); }),
                              "[s]")
       .def(
           "__call__",
@@ -772,9 +755,9 @@ void bind_depletion(py::module_& tanks) {
           "__call__",
           [](const tanks::BurnoutEvent& e, double t, const Vec<"x">& x) {
             if (e.index < 0 || e.index >= x.value.size())
-              throw std::invalid_argument("BurnoutEvent: x.size() = " +
-                                          std::to_string(x.value.size()) + " has no index " +
-                                          std::to_string(e.index));
+              throw std::invalid_argument(
+                  "BurnoutEvent: x.size() = " + std::to_string(x.value.size()) + " has no index " +
+                  std::to_string(e.index));
             return e(t, x.value);
           },
           py::arg("t"), py::arg("x"));
@@ -821,58 +804,38 @@ void bind_depletion(py::module_& tanks) {
       .def(py::init(&make_depleting), py::arg("dry"), py::arg("table"), py::arg("flow"),
            py::arg("x_bottom"), py::arg("options") = tanks::DepletionOptions{},
            py::arg("element") = "mass_spring")
-      .def_property_readonly("element",
-                             [](const PyDepleting& d) {
-                               return std::string(d.plant.index() == 0 ? "mass_spring"
-                                                                       : "pendulum");
-                             })
+      .def_property_readonly(
+          "element",
+          [](const PyDepleting& d) {
+            return std::string(d.plant.index() == 0 ? "mass_spring" : "pendulum");
+          })
       .def_property_readonly("dry_body",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.dry_body(); });
-                             })
+                             held_property<PyDepleting>([](const auto& p) { return p.dry_body(); }))
       .def_property_readonly("table",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.table(); });
-                             })
+                             held_property<PyDepleting>([](const auto& p) { return p.table(); }))
       .def_property_readonly("flow",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.flow(); });
-                             })
+                             held_property<PyDepleting>([](const auto& p) { return p.flow(); }))
       .def_property_readonly("x_bottom",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.x_bottom(); });
-                             })
+                             held_property<PyDepleting>([](const auto& p) { return p.x_bottom(); }))
       .def_property_readonly("options",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.options(); });
-                             })
-      .def_property_readonly("residual_mass",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.residual_mass(); });
-                             },
+                             held_property<PyDepleting>([](const auto& p) { return p.options(); }))
+      .def_property_readonly("residual_mass", held_property<PyDepleting>([](const auto& p) {
+                               return p.residual_mass();
+                             }),
                              "the burn-out mass [kg]")
-      .def_property_readonly("mode_count",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.mode_count(); });
-                             })
-      .def_property_readonly("coordinate_count",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.coordinate_count(); });
-                             })
-      .def_property_readonly("state_size",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.state_size(); });
-                             },
-                             "4 + 2N + 1")
-      .def_property_readonly("mass_index",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.mass_index(); });
-                             },
-                             "index of the liquid mass in the state")
-      .def_property_readonly("state_names",
-                             [with](const PyDepleting& d) {
-                               return with(d, [](const auto& p) { return p.state_names(); });
-                             })
+      .def_property_readonly(
+          "mode_count", held_property<PyDepleting>([](const auto& p) { return p.mode_count(); }))
+      .def_property_readonly("coordinate_count", held_property<PyDepleting>([](const auto& p) {
+                               return p.coordinate_count();
+                             }))
+      .def_property_readonly(
+          "state_size", held_property<PyDepleting>([](const auto& p) { return p.state_size(); }),
+          "4 + 2N + 1")
+      .def_property_readonly(
+          "mass_index", held_property<PyDepleting>([](const auto& p) { return p.mass_index(); }),
+          "index of the liquid mass in the state")
+      .def_property_readonly(
+          "state_names", held_property<PyDepleting>([](const auto& p) { return p.state_names(); }))
       .def(
           "initial_state",
           [with](const PyDepleting& d, const Vec<"x0">& x0, double liquid_mass) {
@@ -906,9 +869,8 @@ void bind_depletion(py::module_& tanks) {
       .def(
           "jet_damping_forces",
           [with](const PyDepleting& d, double w, double q, double m) -> Eigen::Vector3d {
-            return with(d, [&](const auto& p) -> Eigen::Vector3d {
-              return p.jet_damping_forces(w, q, m);
-            });
+            return with(
+                d, [&](const auto& p) -> Eigen::Vector3d { return p.jet_damping_forces(w, q, m); });
           },
           py::arg("w"), py::arg("q"), py::arg("liquid_mass"),
           "generalized jet-damping forces on (v_x, v_z, theta_dot) at pitch rate w [rad/s], flow "
@@ -1051,8 +1013,8 @@ std::optional<py::object> simulate_plant(const py::object& plant, const py::obje
   if (py::isinstance<PyCommanded>(plant)) {
     // the thesis cases' precompiled loops (reference.cpp), the events already in `options`
     return py::module_::import("slosh._slosh")
-        .attr("_simulate_commanded_acceleration")(plant.cast<const PyCommanded&>().vehicle,
-                                                  policy, x0, options, py::list());
+        .attr("_simulate_commanded_acceleration")(plant.cast<const PyCommanded&>().vehicle, policy,
+                                                  x0, options, py::list());
   }
   return std::nullopt;
 }
