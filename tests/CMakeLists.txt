@@ -1,11 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# The test programs compile at -O2 in Release (CMake's Release is -O3): 10 to 25 % less compile
-# time for the heavy units and the same run time, the shared closed loops and the numerics they
-# call being compiled apart (slosh_instances at -O3). GCC does not reassociate floating point at
-# either level, so the results are the same (docs/development.md, "Session 20").
-add_compile_options("$<$<CONFIG:Release>:-O2>")
+# The test programs compile at -O1 in Release (CMake's Release is -O3): less compile time for
+# the heavy units (-O2: 10 to 25 % less than -O3, "Session 20"; -O1: about 4 % less again,
+# "Session 22") and the same run time, the shared closed loops and the numerics they call being
+# compiled apart (slosh_instances at -O3, slosh::compiled at -O2). GCC does not reassociate
+# floating point at any of these levels, so the results are the same (docs/development.md).
+add_compile_options("$<$<CONFIG:Release>:-O1>")
+# GCC 12's -Wmaybe-uninitialized is known to misfire at -O1 (too little analysis to prove Eigen's
+# copies initialized: DenseStorage's smart_copy in riccati_test); the sanitizer stage's clang
+# still checks the test code for uninitialized reads (-Wall) and runs it under UBSan/ASan.
+add_compile_options("$<$<AND:$<CONFIG:Release>,$<CXX_COMPILER_ID:GNU>>:-Wno-maybe-uninitialized>")
 
 # One precompiled header for the test programs: GoogleTest, Eigen and <slosh/slosh.hpp>, parsed
 # once instead of in every test (about 5 s of GCC's front end per test at -O3, in both CI stages;

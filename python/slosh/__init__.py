@@ -247,12 +247,16 @@ def simulation_options(
 def simulate(vehicle, policy, x0, t_final=None, *, events=(), **options):
     """Simulates ``vehicle`` under ``policy`` from ``x0`` (at t = 0) to ``t_final`` [s].
 
-    vehicle:  a MassSpringVehicle or a PendulumVehicle.
-    policy:   a slosh policy (FixedInputs, PdAttitude, LqrPolicy, Limited, ExactInversion), integrated in
+    vehicle:  a MassSpringVehicle or a PendulumVehicle, or a plant around one: FrozenFuel,
+              RateLimitedGimbal, PadeDelay, WithAttitudeIntegral (flies its PidAttitude),
+              CommandedAccelerationPlant (flies a Lyapunov law: simulate_commanded_acceleration),
+              tanks.DepletingVehicle (every run ends at burn-out).
+    policy:   a slosh policy (FixedInputs, PdAttitude, LqrPolicy, Limited, ExactInversion,
+              ActuatorErrors; on a DepletingVehicle also OnDepletingVehicle), integrated in
               C++ with the GIL released and the automatic-differentiation Jacobian; or a Python
               callable ``policy(t, x) -> (delta [rad], M [N m])`` (x a float64 array, a copy),
               integrated with CVODE's difference-quotient Jacobian, the GIL taken for each call.
-    x0:       initial state, 4 + 2N values (layout ``vehicle.state_names``).
+    x0:       initial state (layout ``vehicle.state_names``: 4 + 2N values for a vehicle).
     events:   callables ``g(t, x) -> float``; a sign change is an event (recorded, and with
               stop_at_root=True, the default, the run stops there).
 

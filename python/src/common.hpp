@@ -123,8 +123,17 @@ Trajectory interruptible(const char* what, Run&& run) {
                        [](const Trajectory& t) -> const Trajectory& { return t; });
 }
 
-/// A Python event `g(t, x) -> float` as a slosh::EventFunction (GIL taken on each call).
-EventFunction make_event(const py::object& fn);
+/// A Python event `g(t, x) -> float` as a slosh::EventFunction (GIL taken on each call); a
+/// slosh.tanks.BurnoutEvent stays the C++ event, its index checked against `state_size` (the
+/// run's x0.size()).
+EventFunction make_event(const py::object& fn, Eigen::Index state_size);
+
+/// Whether `obj` is an object of a class of this module (its type's __module__ is slosh or a
+/// submodule): such a class with a __call__ is not a Python callable policy of the vehicle.
+inline bool is_slosh_object(const py::handle& obj) {
+  const std::string module = py::str(py::type::handle_of(obj).attr("__module__"));
+  return module == "slosh" || module.rfind("slosh.", 0) == 0;
+}
 
 /// Converts a Python result (slosh.Inputs or a 2-sequence of numbers) to Inputs; raises a Python
 /// TypeError (as error_already_set) naming `who` otherwise. Needs the GIL.
@@ -163,7 +172,7 @@ class PyLimited {
   const py::object& policy() const { return policy_; }
   const ActuatorLimits& limits() const { return limits_; }
   /// The callable with its limits (for a callable policy; needs the GIL).
-  PyPolicyFunction callable() const { return {PyHandle(policy_.ptr()), limits_, std::nullopt}; }
+  PyPolicyFunction callable() const { return {PyHandle(policy_.ptr()), limits_, {}}; }
 
  private:
   py::object policy_;

@@ -79,17 +79,18 @@ PyLimited::PyLimited(py::object policy, ActuatorLimits limits)
     builtin_.emplace(PhysicalAny(*p), limits_);
     return;
   }
-  const bool slosh_object = py::isinstance<PyLimited>(policy_) ||
-                            py::isinstance<PyActuated>(policy_) ||
-                            transformed_of(policy_).has_value();
+  const bool slosh_object = is_slosh_object(policy_);
   if (slosh_object || PyCallable_Check(policy_.ptr()) == 0) {
     throw py::type_error(
         "Limited: policy must be a FixedInputs, PdAttitude, LqrPolicy or a Python callable "
         "policy(t, x) -> (delta, M); got " +
         std::string(py::str(py::type::handle_of(policy_).attr("__name__"))) +
-        (slosh_object ? " (already limited, or a transformed-input law: ExactInversion takes "
-                        "limits itself)"
-                      : ""));
+        (!slosh_object                        ? ""
+         : py::isinstance<PyLimited>(policy_) ? " (already limited)"
+                                              : " (a slosh object: Limited wraps the three; "
+                                                "ExactInversion takes limits itself, "
+                                                "ActuatorErrors goes around a Limited, a PID "
+                                                "has its delta_max)"));
   }
 }
 
@@ -102,12 +103,8 @@ std::optional<PyPolicyFunction> callable_policy_of(const py::handle& policy) {
   if (py::isinstance<PyActuatorErrors>(policy)) {
     const PyActuatorErrors& e = policy.cast<const PyActuatorErrors&>();
     std::optional<PyPolicyFunction> inner = callable_policy_of(e.policy);
-    if (!inner) return std::nullopt;  // a built-in policy inside: builtin_policy()
-    if (inner->errors)
-      throw py::type_error(
-          "ActuatorErrors: around a Python callable, give all the errors in one ActuatorErrors "
-          "(an ActuatorErrors of an ActuatorErrors of a callable is not supported)");
-    inner->errors = e.errors;
+    if (!inner) return std::nullopt;    // a built-in policy inside: builtin_policy()
+    inner->errors.push_back(e.errors);  // after the inner ActuatorErrors' own
     return inner;
   }
   if (physical_of(policy) || py::isinstance<PyActuated>(policy)) return std::nullopt;
@@ -117,8 +114,10 @@ std::optional<PyPolicyFunction> callable_policy_of(const py::handle& policy) {
         "of the physical plant: fly it through ExactInversion(vehicle, law, limits), or on the "
         "ideal plant with simulate_commanded_acceleration()");
   }
-  if (PyCallable_Check(policy.ptr()) == 0) return std::nullopt;
-  return PyPolicyFunction{PyHandle(policy.ptr()), std::nullopt, std::nullopt};
+  // not a callable, or a slosh object that is no policy of the vehicle (a PidAttitude, an
+  // OnDepletingVehicle: the caller's TypeError lists what it flies)
+  if (PyCallable_Check(policy.ptr()) == 0 || is_slosh_object(policy)) return std::nullopt;
+  return PyPolicyFunction{PyHandle(policy.ptr()), std::nullopt, {}};
 }
 
 PyActuated::PyActuated(py::object vehicle, TransformedAny law, ActuatorLimits limits,

@@ -111,9 +111,10 @@ class ReleasedInterval {
 struct PyPolicyFunction {
   PyHandle fn;
   std::optional<ActuatorLimits> limits;
-  /// slosh.ActuatorErrors around the callable (or its Limited): applied to the clamped result,
-  /// as ActuatorErrors<P> applies them (the report's `requested` stays the callable's).
-  std::optional<ActuatorErrorParameters> errors;
+  /// slosh.ActuatorErrors around the callable (or its Limited), innermost first: applied in
+  /// turn to the clamped result, as nested ActuatorErrors<P> apply them (the report's
+  /// `requested` stays the callable's).
+  std::vector<ActuatorErrorParameters> errors;
   Inputs<double> operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x) const;
   /// The ReportingCallable form: fills report.requested and report.saturated.
   Inputs<double> operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x,

@@ -442,7 +442,8 @@ void bind_integration(py::module_& m) {
       [](const py::object& vehicle, const py::object& policy, const Vec<"x0">& x0,
          SimulationOptions options, const py::list& events) {
         for (const py::handle e : events)
-          options.events.push_back(make_event(py::reinterpret_borrow<py::object>(e)));
+          options.events.push_back(
+              make_event(py::reinterpret_borrow<py::object>(e), x0.value.size()));
         if (py::isinstance<MassSpringV>(vehicle))
           return run(vehicle.cast<const MassSpringV&>(), policy, x0.value, options);
         if (py::isinstance<PendulumV>(vehicle))

@@ -142,6 +142,24 @@ py::object trajectory(Trajectory tr, const Interval& released) {
 
 // --- simulate() ------------------------------------------------------------------------------
 
+/// Whether `policy` is an ExactInversion, or one inside ActuatorErrors.
+bool is_inversion(const py::handle& policy) {
+  if (py::isinstance<PyActuated>(policy)) return true;
+  if (py::isinstance<PyActuatorErrors>(policy))
+    return is_inversion(policy.cast<const PyActuatorErrors&>().policy);
+  return false;
+}
+
+/// ExactInversion is built from a bare vehicle and takes that vehicle's state only: on a servo or
+/// a delay it is C++ only (ExactInversion constructed from the plant it drives).
+void refuse_inversion(const py::handle& policy, const char* kind) {
+  if (is_inversion(policy))
+    throw py::type_error(std::string("an ExactInversion flies the vehicle it was built from (its "
+                                     "state only); on a ") +
+                         kind +
+                         " it is C++ only (ExactInversion constructed from the plant it drives)");
+}
+
 /// A RateLimitedGimbal or a PadeDelay under a built-in policy of its vehicle (the policy sees
 /// the plant's state, which starts with the vehicle's) or a Python callable (the whole state).
 template <class Variant>
@@ -150,6 +168,7 @@ py::object run_around(const Variant& plant, const char* kind, const py::handle& 
   return std::visit(
       [&](const auto& p) -> py::object {
         using V = std::decay_t<decltype(p.vehicle())>;
+        refuse_inversion(policy, kind);
         Interval released{-1.0, -1.0};
         if (auto b = builtin_policy<V>(policy)) {
           Trajectory tr = interruptible("simulate()", [&](const std::atomic<bool>* stop) {
@@ -161,8 +180,8 @@ py::object run_around(const Variant& plant, const char* kind, const py::handle& 
           return trajectory(simulate_callable_on(p, *f, x0, options, released), released);
         throw py::type_error(std::string("simulate: a ") + kind +
                              " flies a built-in policy of its vehicle (FixedInputs, PdAttitude, "
-                             "LqrPolicy, Limited, ExactInversion, ActuatorErrors) or a Python "
-                             "callable policy(t, x) -> (delta, M); got " +
+                             "LqrPolicy, Limited, ActuatorErrors of one) or a Python callable "
+                             "policy(t, x) -> (delta, M); got " +
                              type_name(policy));
       },
       plant);
@@ -171,7 +190,7 @@ py::object run_around(const Variant& plant, const char* kind, const py::handle& 
 /// The PidAttitude<Q> of `pid` for the WithAttitudeIntegral<Q> `w`, checked to be made for the
 /// same plant object.
 template <class W>
-const auto& pid_for(const W& /*w*/, const PyIntegral& integral, const py::handle& policy,
+const auto& pid_for(const W& w, const PyIntegral& integral, const py::handle& policy,
                     const char* who) {
   using Q = std::decay_t<decltype(std::declval<const W&>().inner())>;
   if (!py::isinstance<PyPid>(policy))
@@ -186,6 +205,21 @@ const auto& pid_for(const W& /*w*/, const PyIntegral& integral, const py::handle
     throw std::invalid_argument(std::string(who) +
                                 ": PidAttitude.plant: the PID was made for another plant than "
                                 "this WithAttitudeIntegral's inner plant (fly it on pid.plant())");
+  // The integral's rate is the plant's law: it must be the policy's (fly it on pid.plant()).
+  const PidLaw& a = w.law();
+  const PidLaw& b = p->law();
+  const auto differs = [&](const char* field, double mine, double theirs) {
+    if (!(mine == theirs || (std::isinf(mine) && std::isinf(theirs) && mine == theirs)))
+      throw std::invalid_argument(std::string(who) + ": WithAttitudeIntegral.law." + field + " = " +
+                                  fmt(mine) + " differs from the PidAttitude's " + fmt(theirs) +
+                                  ": fly the PID on pid.plant()");
+  };
+  differs("gains.kp", a.gains.kp, b.gains.kp);
+  differs("gains.ki", a.gains.ki, b.gains.ki);
+  differs("gains.kd", a.gains.kd, b.gains.kd);
+  differs("delta_max", a.delta_max, b.delta_max);
+  differs("theta_ref", a.theta_ref, b.theta_ref);
+  differs("tracking_time", a.tracking_time, b.tracking_time);
   return *p;
 }
 
@@ -256,11 +290,12 @@ StateSpace delay_loop(const PyDelay& d, const py::handle& policy, const Eigen::V
   return std::visit(
       [&](const auto& p) {
         using V = std::decay_t<decltype(p.vehicle())>;
+        refuse_inversion(policy, "PadeDelay");
         const std::optional<AnyPolicy<V>> b = builtin_policy<V>(policy);
         if (!b)
           throw py::type_error(
               "a PadeDelay's loop needs a built-in policy of its vehicle (FixedInputs, PdAttitude, "
-              "LqrPolicy, Limited, ExactInversion, ActuatorErrors); got " +
+              "LqrPolicy, Limited, ActuatorErrors of one); got " +
               type_name(policy));
         return state_space_on(p, *b, x0, t0, closed);
       },
@@ -479,11 +514,14 @@ void bind_actuators(py::module_& m) {
       "released) or a Python callable (or a Limited of one).")
       .def(py::init([](py::object policy, const ActuatorErrorParameters& errors) {
              validate(errors);
-             if (PyCallable_Check(policy.ptr()) == 0 && !py::isinstance<PyLimited>(policy) &&
-                 !py::isinstance<PyActuated>(policy))
+             const bool wraps = physical_of(policy) || py::isinstance<PyLimited>(policy) ||
+                                py::isinstance<PyActuated>(policy) ||
+                                py::isinstance<PyActuatorErrors>(policy);
+             if (!wraps && (PyCallable_Check(policy.ptr()) == 0 || is_slosh_object(policy)))
                throw py::type_error(
-                   "ActuatorErrors: policy must be a slosh policy or a Python "
-                   "callable policy(t, x) -> (delta, M), not " +
+                   "ActuatorErrors: policy must be a FixedInputs, PdAttitude, LqrPolicy, "
+                   "Limited, ExactInversion, ActuatorErrors or a Python callable policy(t, x) -> "
+                   "(delta, M), not " +
                    type_name(policy));
              return PyActuatorErrors{std::move(policy), errors};
            }),
@@ -746,6 +784,9 @@ void bind_depletion(py::module_& tanks) {
       "The burn-out event of a DepletingVehicle, g(t, x) = x[index] - residual [kg] (a C++ event: "
       "no GIL in a run).")
       .def(py::init([](double residual, Eigen::Index index) {
+             require_finite("BurnoutEvent.residual", residual);
+             if (index < 0)
+               throw_invalid("BurnoutEvent.index", static_cast<double>(index), "must be >= 0");
              return tanks::BurnoutEvent{residual, index};
            }),
            py::arg("residual"), py::arg("index"))
@@ -948,7 +989,15 @@ void bind_depletion(py::module_& tanks) {
       "depletion_status",
       [](const PyDepleting& d, const PyTrajectory& tr, int event_index) {
         return std::visit(
-            [&](const auto& p) { return tanks::depletion_status(p, tr.get(), event_index); },
+            [&](const auto& p) {
+              const Trajectory& t = tr.get();
+              if (!t.x.empty() && t.x.front().size() != p.state_size())
+                throw_invalid("depletion_status: trajectory state size",
+                              static_cast<double>(t.x.front().size()),
+                              "must equal the plant's state_size = " +
+                                  std::to_string(p.state_size()) + " (a run of this plant)");
+              return tanks::depletion_status(p, t, event_index);
+            },
             d.plant);
       },
       py::arg("plant"), py::arg("trajectory"), py::arg("event_index") = -1,
@@ -993,6 +1042,31 @@ void bind_state_spaces(py::module_& m) {
           return pid_loop(w, policy, x0.value, t0, closed);
         },
         py::arg("vehicle"), py::arg("policy"), py::arg("x0"), py::arg("t0") = 0.0);
+  }
+  // Last: what no overload above takes, with the reason (pybind11 would say only "incompatible
+  // function arguments").
+  for (const char* name :
+       {"open_loop_state_space", "closed_loop_state_space", "loop_at_actuator_state_space"}) {
+    m.def(name, [name](const py::args& args, const py::kwargs& kwargs) -> StateSpace {
+      const py::object plant = args.size() > 0              ? py::object(args[0])
+                               : kwargs.contains("vehicle") ? py::object(kwargs["vehicle"])
+                                                            : py::object(py::none());
+      if (py::isinstance<PyGimbal>(plant))
+        throw py::type_error(std::string(name) +
+                             ": a RateLimitedGimbal has no state space (C++ linearize() needs the "
+                             "plant's derivative(x, u), which the rate-limited servo does not "
+                             "have); use PadeDelay for an actuator lag");
+      if (py::isinstance<PyDepleting>(plant) || py::isinstance<PyCommanded>(plant))
+        throw py::type_error(std::string(name) + ": a " + type_name(plant) +
+                             " has no state space (in C++ neither): linearize "
+                             "vehicle_at(m) or the vehicle");
+      throw py::type_error(std::string(name) +
+                           ": the arguments match no form: (vehicle, x0, u0) for "
+                           "open_loop_state_space, (vehicle, policy, x0, t0) for the loops; "
+                           "vehicle a MassSpringVehicle, PendulumVehicle, FrozenFuel, PadeDelay "
+                           "or WithAttitudeIntegral, x0 a 1-D float array of its state; got " +
+                           type_name(plant));
+    });
   }
 }
 

@@ -19,7 +19,17 @@ struct PyFlowSchedule {
   PyHandle fn;
   double operator()(double t) const {
     py::gil_scoped_acquire gil;
-    return py::reinterpret_borrow<py::object>(fn.get())(t).cast<double>();
+    const py::object r = py::reinterpret_borrow<py::object>(fn.get())(t);
+    const double q = PyFloat_AsDouble(r.ptr());
+    if (q == -1.0 && PyErr_Occurred() != nullptr) {
+      PyErr_Clear();
+      PyErr_SetString(PyExc_TypeError, ("PropellantFlow.schedule: q(t) must return a number "
+                                        "[kg/s], not " +
+                                        std::string(Py_TYPE(r.ptr())->tp_name))
+                                           .c_str());
+      throw py::error_already_set();
+    }
+    return q;
   }
 };
 

@@ -83,10 +83,12 @@ Inputs<double> PyPolicyFunction::clamped(const Inputs<double>& u) const {
 }
 
 Inputs<double> PyPolicyFunction::with_errors(const Inputs<double>& u) const {
-  if (!errors) return u;
-  // ActuatorErrors<P>'s arithmetic
-  return {u.delta * errors->delta_scale + errors->delta_bias,
-          u.M * errors->moment_scale + errors->moment_bias};
+  Inputs<double> v = u;
+  for (const ActuatorErrorParameters& e : errors) {  // ActuatorErrors<P>'s arithmetic, in turn
+    v.delta = v.delta * e.delta_scale + e.delta_bias;
+    v.M = v.M * e.moment_scale + e.moment_bias;
+  }
+  return v;
 }
 
 Inputs<double> PyPolicyFunction::operator()(double t,
@@ -96,7 +98,8 @@ Inputs<double> PyPolicyFunction::operator()(double t,
 
 Inputs<double> PyPolicyFunction::operator()(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
                                             PolicySample& report) const {
-  if (!limits && !errors) return call(t, x);  // requested = command (CallablePolicy's default)
+  if (!limits && errors.empty())
+    return call(t, x);  // requested = command (CallablePolicy's default)
   report.requested = call(t, x);
   const Inputs<double> u = clamped(report.requested);
   report.saturated = u.delta != report.requested.delta || u.M != report.requested.M;
@@ -163,10 +166,18 @@ const std::atomic<bool>* SigintScope::stop() const { return active_ ? &g_sigint 
 
 bool SigintScope::interrupted() const { return active_ && g_sigint.load(); }
 
-EventFunction make_event(const py::object& fn) {
+EventFunction make_event(const py::object& fn, Eigen::Index state_size) {
   // A DepletingVehicle's burn-out event stays the C++ BurnoutEvent (no GIL; and
   // DepletingVehicle::required_events() recognizes it, so the run does not add a second one).
-  if (py::isinstance<tanks::BurnoutEvent>(fn)) return EventFunction(fn.cast<tanks::BurnoutEvent>());
+  if (py::isinstance<tanks::BurnoutEvent>(fn)) {
+    const auto e = fn.cast<tanks::BurnoutEvent>();
+    if (e.index >= state_size)
+      throw std::invalid_argument(
+          "simulate: events: BurnoutEvent.index = " + std::to_string(e.index) +
+          ": must be < x0.size() = " + std::to_string(state_size) +
+          " (the liquid mass's index in the state of the plant flown)");
+    return EventFunction(e);
+  }
   if (PyCallable_Check(fn.ptr()) == 0)
     throw py::type_error("simulate: every event must be a callable g(t, x) -> float");
   PyHandle h(fn.ptr());

@@ -105,7 +105,8 @@ void bind_reference(py::module_& m) {
       [](const py::object& vehicle, const py::object& law, const Vec<"x0">& x0,
          SimulationOptions options, const py::list& events) {
         for (const py::handle e : events)
-          options.events.push_back(make_event(py::reinterpret_borrow<py::object>(e)));
+          options.events.push_back(
+              make_event(py::reinterpret_borrow<py::object>(e), x0.value.size()));
         if (py::isinstance<MassSpringV>(vehicle)) {
           const auto& v = vehicle.cast<const MassSpringV&>();
           if (!py::isinstance<MassSpringLyapunov>(law))

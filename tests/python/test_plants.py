@@ -193,6 +193,8 @@ def test_pid_integral_state_integrates_the_attitude_error_in_flight(vehicle, x0)
 
 
 def test_pid_over_the_gimbal_servo_and_its_refusals(vehicle, x0, trim):
+    # Provenance: rate_limited_gimbal.hpp, |delta_g_dot| <= rate_max; from x0's attitude error
+    # the PID asks for more than 0.05 rad/s, so the servo runs at its limit for a while.
     g = slosh.RateLimitedGimbal(vehicle, 0.05)
     # the servo's plant has no direct pitch authority: tune on the vehicle, pass the gains (C++)
     with pytest.raises(slosh.ValidationError, match="tune on its vehicle"):
@@ -200,8 +202,9 @@ def test_pid_over_the_gimbal_servo_and_its_refusals(vehicle, x0, trim):
     pid = slosh.PidAttitude(g, slosh.tuned_pid_attitude(vehicle, trim, 0.5, 0.7, 0.3).gains)
     plant = pid.plant()
     assert plant.state_names[-2:] == ["gimbal_angle", "theta_integral"]
-    tr = slosh.simulate(plant, pid, pid.initial_state(np.append(x0, 0.0)), 10.0, dt=0.1)
-    assert np.all(np.abs(np.diff(tr.column("gimbal_angle")) / 0.1) <= 0.05 + 1e-9)
+    tr = slosh.simulate(plant, pid, pid.initial_state(np.append(x0, 0.0)), 10.0, dt=0.01)
+    rates = np.abs(np.diff(tr.column("gimbal_angle")) / 0.01)
+    assert np.all(rates <= 0.05 + 1e-9) and rates.max() > 0.05 * (1 - 1e-6)
     with pytest.raises(TypeError, match="RateLimitedGimbal"):
         slosh.closed_loop_state_space(plant, pid, pid.initial_state(np.append(trim, 0.0)))
     with pytest.raises(TypeError, match="PidAttitude"):
@@ -209,6 +212,19 @@ def test_pid_over_the_gimbal_servo_and_its_refusals(vehicle, x0, trim):
     other = slosh.tuned_pid_attitude(vehicle, trim, 0.5, 0.7)
     with pytest.raises(slosh.ValidationError, match="another plant"):
         slosh.simulate(plant, other, pid.initial_state(np.append(x0, 0.0)), 1.0)
+    law = pid.law
+    law.theta_ref = 0.01
+    with pytest.raises(slosh.ValidationError, match="law.theta_ref"):
+        slosh.simulate(slosh.WithAttitudeIntegral(g, law), pid, pid.initial_state(np.append(x0, 0.0)), 1.0)
+    with pytest.raises(TypeError, match="ExactInversion"):
+        act = slosh.ExactInversion(vehicle, slosh.MassSpringLyapunov(), slosh.ActuatorLimits())
+        slosh.simulate(g, act, np.append(x0, 0.0), 1.0)
+    with pytest.raises(TypeError, match="no state space"):
+        slosh.loop_at_actuator_state_space(g, slosh.PdAttitude(0.1, 0.1), np.append(trim, 0.0))
+    with pytest.raises(TypeError, match="Limited"):
+        slosh.Limited(pid, slosh.ActuatorLimits())
+    with pytest.raises(TypeError, match="PidAttitude"):  # a PID is not a callable of the vehicle
+        slosh.simulate(vehicle, pid, x0, 1.0)
     with pytest.raises(slosh.ValidationError, match="delta_max"):
         slosh.PidAttitude(vehicle, slosh.PidGains(1.0, 0.1, 1.0), delta_max=2.0)
     with pytest.raises(TypeError, match="plant must be"):
@@ -238,6 +254,16 @@ def test_actuator_errors_apply_scale_and_bias_after_the_policy(vehicle, x0):
     tc = slosh.simulate(vehicle, ec, x0, 5.0, dt=0.5)
     np.testing.assert_allclose(tc.x, tr.x, rtol=1e-5, atol=1e-7)
     np.testing.assert_array_equal(tc.inputs[:, 0], np.clip(tc.requested[:, 0], -0.002, 0.002) * 1.1 + 0.001)
+    bare = slosh.simulate(vehicle, slosh.ActuatorErrors(lambda t, x: (0.001, 0.0), err), x0, 1.0)
+    assert not bare.limits_reported  # a bare callable reports no limits, also with errors
+    # nested: the inner errors first, then the outer (ActuatorErrors<ActuatorErrors<P>>)
+    outer = slosh.ActuatorErrorParameters(delta_bias=-0.0005, delta_scale=0.9)
+    nested = slosh.simulate(vehicle, slosh.ActuatorErrors(slosh.ActuatorErrors(lambda t, x: (0.001, 0.0), err), outer),
+                            x0, 1.0, dt=0.5)
+    np.testing.assert_array_equal(nested.inputs[:, 0], np.full(len(nested), (0.001 * 1.1 + 0.001) * 0.9 - 0.0005))
+    built = slosh.simulate(vehicle, slosh.ActuatorErrors(slosh.ActuatorErrors(slosh.FixedInputs(0.001, 0.0), err), outer),
+                           x0, 1.0, dt=0.5)
+    np.testing.assert_array_equal(built.inputs[:, 0], nested.inputs[:, 0])
     with pytest.raises(slosh.ValidationError, match="delta_scale"):
         slosh.ActuatorErrorParameters(delta_scale=0.0)
     with pytest.raises(TypeError, match="ActuatorErrors"):
@@ -295,6 +321,9 @@ def test_depleting_vehicle_without_flow_is_the_vehicle_at_its_mass():
 
 
 def test_on_depleting_vehicle_gives_the_policy_the_vehicle_state():
+    # Provenance: depletion.hpp, OnDepletingVehicle passes every state but the liquid mass; a
+    # callable that evaluates the built-in policy on what it sees flies the built-in's run (to
+    # the integrator's accuracy: another Jacobian).
     d = depleting(2.0)
     v0 = d.vehicle_at(400.0)
     x0 = d.initial_state(np.zeros(v0.state_size), 400.0)
@@ -310,9 +339,32 @@ def test_on_depleting_vehicle_gives_the_policy_the_vehicle_state():
     slosh.simulate(d, policy, x0, 2.0)  # bare: the whole state, the liquid mass last
     assert set(seen) == {d.state_size}
     pd = slosh.PdAttitude.tuned(v0, np.zeros(v0.state_size), 0.5, 0.7)
-    a = slosh.simulate(d, pd, x0, 5.0)
-    b = slosh.simulate(d, slosh.tanks.OnDepletingVehicle(d, pd), x0, 5.0)
-    np.testing.assert_array_equal(a.x, b.x)
+    x1 = x0.copy()
+    x1[2] = 0.02  # an attitude error for the PD to act on
+    b = slosh.simulate(d, slosh.tanks.OnDepletingVehicle(d, pd), x1, 20.0)
+    c = slosh.simulate(d, slosh.tanks.OnDepletingVehicle(d, lambda t, x: pd(t, x)), x1, 20.0)
+    assert np.abs(b.inputs[:, 0]).max() > 5e-4
+    np.testing.assert_allclose(c.x, b.x, rtol=1e-5, atol=1e-7)
+    # a Python flow schedule is the same flow: the same run, bit for bit
+    table = slosh.tanks.PropellantTable.cylinder(0.5, 1.5, 1000.0, 2, 50.0, 500.0, samples=33)
+    dry = slosh.RigidBody(m=800.0, I=2000.0, F=10000.0, h1=0.5, h2=1.0)
+    ds = slosh.tanks.DepletingVehicle(dry, table, slosh.tanks.PropellantFlow.schedule(lambda t: 2.0),
+                                      -0.75)
+    e = slosh.simulate(ds, slosh.tanks.OnDepletingVehicle(ds, pd), x1, 20.0)
+    np.testing.assert_array_equal(e.x, b.x)
+    bad = slosh.tanks.DepletingVehicle(dry, table, slosh.tanks.PropellantFlow.schedule(lambda t: "2"),
+                                       -0.75)
+    with pytest.raises(TypeError, match="q\\(t\\) must return a number"):
+        slosh.simulate(bad, pd, x1, 1.0)
+    # the burn-out event's index and the trajectory's size are checked
+    with pytest.raises(slosh.ValidationError, match="BurnoutEvent.index"):
+        slosh.simulate(v0, pd, np.zeros(v0.state_size), 1.0, events=[d.burnout_event()])
+    with pytest.raises(slosh.ValidationError, match="index"):
+        slosh.tanks.BurnoutEvent(1.0, -1)
+    with pytest.raises(slosh.ValidationError, match="state size"):
+        slosh.tanks.depletion_status(d, slosh.simulate(v0, pd, np.zeros(v0.state_size), 1.0))
+    with pytest.raises(TypeError, match="no state space"):
+        slosh.open_loop_state_space(d, x0)
     with pytest.raises(slosh.ValidationError, match="another DepletingVehicle"):
         slosh.simulate(depleting(2.0), slosh.tanks.OnDepletingVehicle(d, pd), x0, 1.0)
     with pytest.raises(slosh.ValidationError, match="element"):
@@ -341,3 +393,30 @@ def test_commanded_acceleration_plant_follows_the_transformed_inputs(vehicle, x0
     np.testing.assert_array_equal(a.x, b.x)
     with pytest.raises(TypeError, match="vehicle must be"):
         slosh.CommandedAccelerationPlant(slosh.FrozenFuel(vehicle))
+
+
+# --- both vehicle kinds, lifetimes ----------------------------------------------------------
+
+
+def test_the_plants_fly_a_pendulum_vehicle_and_keep_their_vehicle_alive():
+    # Provenance: each plant's closed loop is compiled for both vehicle kinds (core_vehicle.hpp);
+    # the C++ plants hold pointers, so the Python objects must keep the vehicle alive.
+    import gc
+    pp = slosh.presets.pendulum_table_4_1()
+    x0 = np.array(pp.x0)
+    v = slosh.make_vehicle(pp.parameters)
+    pd = slosh.PdAttitude.tuned(v, x0, 0.5, 0.7)
+    g = slosh.RateLimitedGimbal(v, 0.1)
+    d = slosh.PadeDelay(v, 0.1, 2)
+    pid = slosh.tuned_pid_attitude(slosh.FrozenFuel(v), x0[:4], 0.5, 0.7, 0.3)
+    plant = pid.plant()
+    direct = slosh.PidAttitude(v, pid.gains)
+    del v
+    gc.collect()
+    for p, pol, x in [(g, pd, np.append(x0, 0.0)), (d, pd, np.append(x0, np.zeros(2))),
+                      (plant, pid, pid.initial_state(x0[:4])),
+                      (direct.plant(), direct, direct.initial_state(x0))]:
+        tr = slosh.simulate(p, pol, x, 5.0, dt=1.0)
+        assert tr.x.shape == (6, p.state_size) and np.isfinite(tr.x).all()
+    cl = slosh.closed_loop_state_space(direct.plant(), direct, direct.initial_state(x0))
+    assert cl.A.shape == (7, 7)
