@@ -187,6 +187,18 @@ struct PyActuatorErrors {
   ActuatorErrorParameters errors;
 };
 
+/// `f` with its callable replaced by one that passes `view(x)` (a numpy array or object) in place
+/// of the state x: the policy adapters OnFrozenFuel and OnDepletingVehicle around a Python
+/// callable. Needs the GIL (and so does every call of the new callable, which the run takes).
+template <class View>
+PyPolicyFunction with_state_view(PyPolicyFunction f, View view) {
+  const py::object fn = py::reinterpret_borrow<py::object>(f.fn.get());
+  const py::cpp_function adapted(
+      [fn, view](double t, const py::array_t<double>& x) { return fn(t, view(x)); });
+  f.fn = PyHandle(adapted.ptr());
+  return f;
+}
+
 /// The Python callable of `policy` as the double-only policy: a Limited around a callable (with
 /// its limits), or a callable that is not a slosh policy object; nothing otherwise. Needs the
 /// GIL.

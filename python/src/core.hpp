@@ -391,8 +391,8 @@ template <class V>
 Trajectory simulate_depleting(const DepletingOf<V>& plant, const AnyPolicy<V>& policy,
                               const Eigen::VectorXd& x0, const SimulationOptions& options,
                               Interval& released, const std::atomic<bool>* stop);
-/// simulate() of a plant around a vehicle (RateLimitedGimbal<V>, PadeDelay<V>, DepletingOf<V>)
-/// under a Python callable that sees the plant's whole state (core_callable.cpp).
+/// simulate() of a plant around a vehicle (RateLimitedGimbal<V>, PadeDelay<V>, DepletingOf<V>,
+/// FrozenFuel<V>) under a Python callable that sees the plant's whole state (core_callable.cpp).
 template <class P>
 Trajectory simulate_callable_on(const P& plant, const PyPolicyFunction& policy,
                                 const Eigen::VectorXd& x0, const SimulationOptions& options,

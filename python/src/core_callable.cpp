@@ -2,7 +2,7 @@
 // The compiled core (core.hpp) of a Python callable as the policy: the library's double-only
 // policy path (CallablePolicy, CVODE's difference-quotient Jacobian; no automatic
 // differentiation is compiled), for both vehicle kinds and the plants around them that fly a
-// policy of the whole plant state (the servo, the delay, the depleting tank).
+// policy of the whole plant state (the servo, the delay, the depleting tank, the frozen fuel).
 #include "core.hpp"
 #include "slosh/control/callable_policy.hpp"
 
@@ -45,6 +45,8 @@ SLOSH_PYTHON_CALLABLE_ON(PadeDelay<MassSpringV>)
 SLOSH_PYTHON_CALLABLE_ON(PadeDelay<PendulumV>)
 SLOSH_PYTHON_CALLABLE_ON(DepletingOf<MassSpringV>)
 SLOSH_PYTHON_CALLABLE_ON(DepletingOf<PendulumV>)
+SLOSH_PYTHON_CALLABLE_ON(FrozenFuel<MassSpringV>)
+SLOSH_PYTHON_CALLABLE_ON(FrozenFuel<PendulumV>)
 #undef SLOSH_PYTHON_CALLABLE_ON
 template Trajectory simulate_callable<MassSpringV>(const MassSpringV&, const PyPolicyFunction&,
                                                    const Eigen::VectorXd&, const SimulationOptions&,

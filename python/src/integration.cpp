@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // CVODE options, trajectories as numpy arrays, integrator statistics, and the simulate()
 // dispatcher over vehicles and policies.
+#include <algorithm>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -85,12 +86,28 @@ py::object run_rigid(const py::object& rigid_obj, const py::handle& policy,
       [&](const auto& plant) -> py::object {
         using V = std::decay_t<decltype(plant.vehicle())>;
         const std::optional<AnyPolicy<V>> p = builtin_policy<V>(inner);
-        if (!p)
-          throw py::type_error(
-              "simulate: a FrozenFuel flies a built-in policy of its vehicle (FixedInputs, "
-              "PdAttitude, LqrPolicy, a Limited of one, ExactInversion), or OnFrozenFuel(plant, "
-              "policy) of one");
         Interval released{-1.0, -1.0};
+        if (!p) {
+          std::optional<PyPolicyFunction> f = callable_policy_of(inner);
+          if (!f)
+            throw py::type_error(
+                "simulate: a FrozenFuel flies a built-in policy of its vehicle (FixedInputs, "
+                "PdAttitude, LqrPolicy, a Limited of one, ExactInversion, ActuatorErrors) or a "
+                "Python callable, bare (it sees the four rigid states) or in OnFrozenFuel(plant, "
+                "policy) (it sees the vehicle's state, every slosh coordinate 0)");
+          if (!inner.is(policy)) {  // OnFrozenFuel: the vehicle's state, the slosh at rest
+            const auto n = static_cast<py::ssize_t>(plant.vehicle().state_size());
+            f = with_state_view(*f, [n](const py::array_t<double>& x) -> py::object {
+              py::array_t<double> full(n);
+              double* d = full.mutable_data();
+              std::fill(d, d + n, 0.0);
+              std::copy(x.data(), x.data() + std::min<py::ssize_t>(x.size(), 4), d);
+              return full;
+            });
+          }
+          return py::cast(
+              PyTrajectory(simulate_callable_on(plant, *f, x0, options, released), released));
+        }
         Trajectory tr = interruptible("simulate()", [&](const std::atomic<bool>* stop) {
           return simulate_rigid(plant, *p, x0, options, released, stop);
         });

@@ -92,6 +92,32 @@ auto held_property(Get get) {
   return [get](const Py& o) { return std::visit(get, held(o)); };
 }
 
+/// A method (x) of Python class Py: f(q, x) on the alternative q its object holds, x checked as
+/// q's state first (named "x").
+template <class Py, class F>
+auto state_method(F f) {
+  return [f](const Py& o, const Vec<"x">& x) {
+    return std::visit(
+        [&](const auto& q) {
+          q.check_state(x.value, "x");
+          return f(q, x.value);
+        },
+        held(o));
+  };
+}
+/// A method (x, u) of Python class Py likewise, u of type U.
+template <class Py, class U, class F>
+auto state_input_method(F f) {
+  return [f](const Py& o, const Vec<"x">& x, const U& u) {
+    return std::visit(
+        [&](const auto& q) {
+          q.check_state(x.value, "x");
+          return f(q, x.value, u);
+        },
+        held(o));
+  };
+}
+
 std::string type_name(const py::handle& obj) {
   return std::string(py::str(py::type::handle_of(obj).attr("__name__")));
 }
@@ -127,14 +153,18 @@ std::variant<P<MassSpringV>, P<PendulumV>> around(const py::object& vehicle, con
                        type_name(vehicle));
 }
 
-/// x_dot of a plant at (x, u) in double (state checked, named "x").
-template <class P, class U>
-Eigen::VectorXd derivative_of(const P& p, const Eigen::VectorXd& x, const U& u) {
-  p.check_state(x, "x");
+/// What the plants' derivative, energy and power methods evaluate (x already checked).
+constexpr auto derivative_in = [](const auto& p, const Eigen::VectorXd& x, const auto& u) {
   Eigen::VectorXd xdot(p.state_size());
   p.derivative(x, u, xdot);
   return xdot;
-}
+};
+constexpr auto energy_in = [](const auto& p, const Eigen::VectorXd& x) -> double {
+  return p.energy(x);
+};
+constexpr auto power_in = [](const auto& p, const Eigen::VectorXd& x, const auto& u) -> double {
+  return p.power(x, u);
+};
 
 py::object trajectory(Trajectory tr, const Interval& released) {
   return py::cast(PyTrajectory(std::move(tr), released));
@@ -266,11 +296,10 @@ py::object run_depleting(const py::object& plant_obj, const PyDepleting& d,
         }
         if (auto f = callable_policy_of(inner)) {
           if (adapted) {  // OnDepletingVehicle: the callable sees the vehicle's state
-            const py::object fn = py::reinterpret_borrow<py::object>(f->fn.get());
             const auto n = static_cast<py::ssize_t>(p.state_size() - 1);
-            const py::cpp_function sliced(
-                [fn, n](double t, const py::array& x) { return fn(t, x[py::slice(0, n, 1)]); });
-            f->fn = PyHandle(sliced.ptr());
+            f = with_state_view(*f, [n](const py::array_t<double>& x) -> py::object {
+              return x[py::slice(0, n, 1)];
+            });
           }
           return trajectory(simulate_callable_on(p, *f, x0, options, released), released);
         }
@@ -294,7 +323,8 @@ StateSpace delay_loop(const PyDelay& d, const py::handle& policy, const Eigen::V
         const std::optional<AnyPolicy<V>> b = builtin_policy<V>(policy);
         if (!b)
           throw py::type_error(
-              "a PadeDelay's loop needs a built-in policy of its vehicle (FixedInputs, PdAttitude, "
+              "a PadeDelay's loop needs a built-in policy of its vehicle (FixedInputs, "
+              "PdAttitude, "
               "LqrPolicy, Limited, ActuatorErrors of one); got " +
               type_name(policy));
         return state_space_on(p, *b, x0, t0, closed);
@@ -397,40 +427,19 @@ void bind_around_common(py::class_<Py>& c) {
           },
           py::arg("x"), py::arg("name") = "state",
           "ValidationError naming the field unless x is a valid state of the plant")
-      .def(
-          "derivative",
-          [with](const Py& g, const Vec<"x">& x, const Inputs<double>& u) {
-            return with(g, [&](const auto& p) { return derivative_of(p, x.value, u); });
-          },
-          py::arg("x"), py::arg("u") = Inputs<double>{},
-          "x_dot at x under the command u = (delta_cmd [rad], M [N m])")
-      .def(
-          "actual_inputs",
-          [with](const Py& g, const Vec<"x">& x, const Inputs<double>& u) {
-            return with(g, [&](const auto& p) {
-              p.check_state(x.value, "x");
-              return p.actual_inputs(x.value, u);
-            });
-          },
-          py::arg("x"), py::arg("u"), "the inputs the vehicle feels at x under the command u")
-      .def(
-          "energy",
-          [with](const Py& g, const Vec<"x">& x) {
-            return with(g, [&](const auto& p) {
-              p.check_state(x.value, "x");
-              return p.energy(x.value);
-            });
-          },
-          py::arg("x"), "the vehicle's mechanical energy [J] (the actuator stores none)")
-      .def(
-          "power",
-          [with](const Py& g, const Vec<"x">& x, const Inputs<double>& u) {
-            return with(g, [&](const auto& p) {
-              p.check_state(x.value, "x");
-              return p.power(x.value, u);
-            });
-          },
-          py::arg("x"), py::arg("u"), "dE/dt [W] under the command u");
+      .def("derivative", state_input_method<Py, Inputs<double>>(derivative_in), py::arg("x"),
+           py::arg("u") = Inputs<double>{},
+           "x_dot at x under the command u = (delta_cmd [rad], M [N m])")
+      .def("actual_inputs",
+           state_input_method<Py, Inputs<double>>(
+               [](const auto& p, const Eigen::VectorXd& x, const Inputs<double>& u) {
+                 return p.actual_inputs(x, u);
+               }),
+           py::arg("x"), py::arg("u"), "the inputs the vehicle feels at x under the command u")
+      .def("energy", state_method<Py>(energy_in), py::arg("x"),
+           "the vehicle's mechanical energy [J] (the actuator stores none)")
+      .def("power", state_input_method<Py, Inputs<double>>(power_in), py::arg("x"), py::arg("u"),
+           "dE/dt [W] under the command u");
 }
 
 void bind_actuators(py::module_& m) {
@@ -454,7 +463,8 @@ void bind_actuators(py::module_& m) {
 
   auto delay = py::class_<PyDelay>(
       m, "PadeDelay",
-      "A vehicle whose gimbal angle is the command delayed by tau [s], through the (order, order) "
+      "A vehicle whose gimbal angle is the command delayed by tau [s], through the (order, "
+      "order) "
       "Pade approximant of exp(-s tau) (C++ PadeDelay<V>; error below 2e-6 for omega tau <= 1.5 "
       "at order 4; M applied at once). The state is the vehicle's, then the approximant's order "
       "states (delay_1 ... delay_n). Keeps the vehicle alive.");
@@ -543,9 +553,6 @@ void bind_actuators(py::module_& m) {
 
 void bind_commanded(py::module_& m) {
   using U = TransformedInputs<double>;
-  const auto with = [](const PyCommanded& c, auto&& f) {
-    return std::visit([&](const auto& p) { return f(p); }, c.plant);
-  };
   py::class_<PyCommanded>(
       m, "CommandedAccelerationPlant",
       "The thesis's ideal plant (C++ CommandedAccelerationPlant<V>, sections 3.2, 4.2): the body "
@@ -565,43 +572,21 @@ void bind_commanded(py::module_& m) {
           "state_size", held_property<PyCommanded>([](const auto& p) { return p.state_size(); }))
       .def_property_readonly(
           "state_names", held_property<PyCommanded>([](const auto& p) { return p.state_names(); }))
-      .def(
-          "derivative",
-          [with](const PyCommanded& c, const Vec<"x">& x, const U& u) {
-            return with(c, [&](const auto& p) { return derivative_of(p, x.value, u); });
-          },
-          py::arg("x"), py::arg("u"), "x_dot at x under the transformed inputs u")
-      .def(
-          "body_accelerations",
-          [with](const PyCommanded& c, const Vec<"x">& x, const U& u) -> Eigen::Vector3d {
-            return with(c, [&](const auto& p) -> Eigen::Vector3d {
-              p.check_state(x.value, "x");
-              typename std::decay_t<decltype(p)>::template Terms<double> terms;
-              p.compute(x.value, terms);
-              return p.body_accelerations(terms, x.value, u);
-            });
-          },
-          py::arg("x"), py::arg("u"),
-          "(v_x_dot, v_z_dot, theta_ddot) the body follows [m/s^2, m/s^2, rad/s^2]")
-      .def(
-          "energy",
-          [with](const PyCommanded& c, const Vec<"x">& x) {
-            return with(c, [&](const auto& p) {
-              p.check_state(x.value, "x");
-              return p.energy(x.value);
-            });
-          },
-          py::arg("x"), "the vehicle's mechanical energy [J]")
-      .def(
-          "power",
-          [with](const PyCommanded& c, const Vec<"x">& x, const U& u) {
-            return with(c, [&](const auto& p) {
-              p.check_state(x.value, "x");
-              return p.power(x.value, u);
-            });
-          },
-          py::arg("x"), py::arg("u"),
-          "dE/dt [W]: the power of the forces that make the body follow u, minus the dampers'");
+      .def("derivative", state_input_method<PyCommanded, U>(derivative_in), py::arg("x"),
+           py::arg("u"), "x_dot at x under the transformed inputs u")
+      .def("body_accelerations",
+           state_input_method<PyCommanded, U>(
+               [](const auto& p, const Eigen::VectorXd& x, const U& u) -> Eigen::Vector3d {
+                 typename std::decay_t<decltype(p)>::template Terms<double> terms;
+                 p.compute(x, terms);
+                 return p.body_accelerations(terms, x, u);
+               }),
+           py::arg("x"), py::arg("u"),
+           "(v_x_dot, v_z_dot, theta_ddot) the body follows [m/s^2, m/s^2, rad/s^2]")
+      .def("energy", state_method<PyCommanded>(energy_in), py::arg("x"),
+           "the vehicle's mechanical energy [J]")
+      .def("power", state_input_method<PyCommanded, U>(power_in), py::arg("x"), py::arg("u"),
+           "dE/dt [W]: the power of the forces that make the body follow u, minus the dampers'");
 }
 
 void bind_pid(py::module_& m) {
@@ -623,7 +608,8 @@ void bind_pid(py::module_& m) {
   py::class_<PidLaw>(
       m, "PidLaw",
       "The PID law's arithmetic: with e = theta - theta_ref and z the integral of e [rad s], "
-      "u = -(kp e + ki z + kd theta_dot), delta = clamp(u, +-delta_max), z_dot = e - (delta - u) / "
+      "u = -(kp e + ki z + kd theta_dot), delta = clamp(u, +-delta_max), z_dot = e - (delta - u) "
+      "/ "
       "(ki T_t) (back-calculation anti-windup; T_t = inf or ki = 0: z_dot = e).")
       .def(py::init(
                [](const PidGains& gains, double delta_max, double theta_ref, double tracking_time) {
@@ -658,7 +644,8 @@ void bind_pid(py::module_& m) {
   py::class_<PyIntegral>(
       m, "WithAttitudeIntegral",
       "The plant of a PID law (C++ WithAttitudeIntegral<P>): the inner plant's state, then the "
-      "attitude-error integral z [rad s] (column theta_integral), z_dot = PidLaw.integral_rate(); "
+      "attitude-error integral z [rad s] (column theta_integral), z_dot = "
+      "PidLaw.integral_rate(); "
       "the inputs go to the inner plant. The inner plant: a vehicle, its FrozenFuel or a "
       "RateLimitedGimbal (kept alive). Usually made by PidAttitude.plant().")
       .def(py::init(&make_integral), py::arg("inner"), py::arg("law"))
@@ -680,13 +667,9 @@ void bind_pid(py::module_& m) {
             });
           },
           py::arg("x"), py::arg("name") = "state")
-      .def(
-          "derivative",
-          [integral](const PyIntegral& p, const Vec<"x">& x, const Inputs<double>& u) {
-            return integral(p, [&](const auto& w) { return derivative_of(w, x.value, u); });
-          },
-          py::arg("x"), py::arg("u") = Inputs<double>{},
-          "x_dot: the inner plant's under u, then z_dot")
+      .def("derivative", state_input_method<PyIntegral, Inputs<double>>(derivative_in),
+           py::arg("x"), py::arg("u") = Inputs<double>{},
+           "x_dot: the inner plant's under u, then z_dot")
       .def(
           "energy",
           [integral](const PyIntegral& p, const Vec<"x">& x) {
@@ -704,7 +687,8 @@ void bind_pid(py::module_& m) {
 
   auto pid = py::class_<PyPid>(
       m, "PidAttitude",
-      "A PID attitude law through the gimbal with an angle limit and back-calculation anti-windup "
+      "A PID attitude law through the gimbal with an angle limit and back-calculation "
+      "anti-windup "
       "(C++ PidAttitude<P>; PidLaw), M = 0. Its integral is a state of the plant: fly it on "
       "plant() from initial_state(x). The plant it is made for: a vehicle, its FrozenFuel or a "
       "RateLimitedGimbal (kept alive). Run in C++ with the GIL released.");
@@ -726,7 +710,8 @@ void bind_pid(py::module_& m) {
           py::arg("delta_max") = std::numbers::pi / 2, py::arg("theta_ref") = 0.0,
           py::arg("tracking_time") = std::numeric_limits<double>::quiet_NaN(),
           "Gains that give the rigid pitch loop theta_ddot = b delta (b at x, slosh eliminated) "
-          "the poles (s + r omega)(s^2 + 2 zeta omega s + omega^2): omega [rad/s] > 0, zeta >= 0, "
+          "the poles (s + r omega)(s^2 + 2 zeta omega s + omega^2): omega [rad/s] > 0, zeta >= "
+          "0, "
           "r > 0 (the integral pole over omega).")
       .def_property_readonly(
           "plant_object", [](const PyPid& p) { return p.plant; },
@@ -779,10 +764,10 @@ void bind_pid(py::module_& m) {
 }
 
 void bind_depletion(py::module_& tanks) {
-  py::class_<tanks::BurnoutEvent>(
-      tanks, "BurnoutEvent",
-      "The burn-out event of a DepletingVehicle, g(t, x) = x[index] - residual [kg] (a C++ event: "
-      "no GIL in a run).")
+  py::class_<tanks::BurnoutEvent>(tanks, "BurnoutEvent",
+                                  "The burn-out event of a DepletingVehicle, g(t, x) = x[index] "
+                                  "- residual [kg] (a C++ event: "
+                                  "no GIL in a run).")
       .def(py::init([](double residual, Eigen::Index index) {
              require_finite("BurnoutEvent.residual", residual);
              if (index < 0)

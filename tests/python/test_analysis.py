@@ -278,8 +278,8 @@ def test_frozen_fuel_flies_the_rigid_vehicle_and_gives_its_loops(two_mass):
     assert slosh.loop_margins(L).closed_loop_stable
     with pytest.raises(TypeError):
         slosh.FrozenFuel(42)
-    with pytest.raises(TypeError, match="built-in policy"):
-        slosh.simulate(rigid, lambda t, x: (0.0, 0.0), x, 1.0)
+    with pytest.raises(TypeError, match="built-in policy"):  # a slosh object, no policy
+        slosh.simulate(rigid, slosh.FrozenFuel(v), x, 1.0)
     with pytest.raises(slosh.ValidationError, match="another FrozenFuel"):
         slosh.simulate(slosh.FrozenFuel(v), on, x, 1.0)
     with pytest.raises(slosh.ValidationError, match="size"):

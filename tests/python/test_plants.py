@@ -420,3 +420,26 @@ def test_the_plants_fly_a_pendulum_vehicle_and_keep_their_vehicle_alive():
         assert tr.x.shape == (6, p.state_size) and np.isfinite(tr.x).all()
     cl = slosh.closed_loop_state_space(direct.plant(), direct, direct.initial_state(x0))
     assert cl.A.shape == (7, 7)
+
+
+def test_a_python_callable_flies_the_frozen_fuel_bare_or_through_on_frozen_fuel(vehicle, x0):
+    # Provenance: frozen_fuel.hpp, OnFrozenFuel gives its policy the vehicle's state with every
+    # slosh coordinate 0; a callable on the FrozenFuel itself sees its four rigid states. A
+    # callable that evaluates the built-in policy flies the built-in's run (to the integrator's
+    # accuracy: CVODE's difference-quotient Jacobian instead of the AD one).
+    rigid = slosh.FrozenFuel(vehicle)
+    pd = slosh.PdAttitude.tuned(vehicle, x0, 0.5, 0.7)
+    seen = []
+
+    def on_vehicle_state(t, x):
+        seen.append(x.copy())
+        return pd(t, x)
+
+    a = slosh.simulate(rigid, slosh.OnFrozenFuel(rigid, pd), x0[:4], 20.0)
+    b = slosh.simulate(rigid, slosh.OnFrozenFuel(rigid, on_vehicle_state), x0[:4], 20.0)
+    assert {s.size for s in seen} == {vehicle.state_size}
+    assert all(not s[4:].any() for s in seen)
+    np.testing.assert_allclose(b.x, a.x, rtol=1e-5, atol=1e-5)
+    sizes = []
+    slosh.simulate(rigid, lambda t, x: (sizes.append(x.size), (0.0, 0.0))[1], x0[:4], 1.0)
+    assert set(sizes) == {4}
