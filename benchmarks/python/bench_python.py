@@ -147,6 +147,16 @@ def python_vs_cpp(repeats):
          slosh.simulation_options(60.0, count=10)),
     ]
     sp = slosh.spatial
+    # The planar plants (plants.cpp): the PID on its integral plant, a PD behind the servo.
+    two = slosh.make_vehicle(slosh.presets.avum_two_mass().parameters)
+    x2 = np.array(slosh.presets.avum_two_mass().x0)
+    pid = slosh.tuned_pid_attitude(two, x2, 0.5, 0.7, 0.3)
+    cases.append(("two-mass PID (WithAttitudeIntegral), 660 s, 1001 samples", pid.plant(), pid,
+                  pid.initial_state(x2), slosh.simulation_options(660.0)))
+    servo = slosh.RateLimitedGimbal(two, 0.1)
+    cases.append(("two-mass PD behind RateLimitedGimbal, 660 s, 1001 samples", servo,
+                  slosh.PdAttitude.tuned(two, x2, 0.5, 0.7), np.append(x2, 0.0),
+                  slosh.simulation_options(660.0)))
     case3 = sp.avum_case()
     x3 = sp.avum_initial_state(case3.vehicle)
     pd3 = sp.PdAttitude.tuned(case3.vehicle, x3)
@@ -156,7 +166,10 @@ def python_vs_cpp(repeats):
     for name, vehicle, policy, x, opt in cases:
         spatial = isinstance(opt, sp.SimulationOptions)
         run = sp.simulate if spatial else slosh.simulate
-        cpp_run = sp._time_cpp_run if spatial else slosh._slosh._time_cpp_run
+        planar_plant = isinstance(vehicle, (slosh.WithAttitudeIntegral, slosh.RateLimitedGimbal,
+                                            slosh.PadeDelay))
+        cpp_run = (sp._time_cpp_run if spatial else
+                   slosh._slosh._time_cpp_plant_run if planar_plant else slosh._slosh._time_cpp_run)
 
         def trajectory(r):
             return r.trajectory if spatial else r

@@ -373,6 +373,12 @@ template <class P, class Pol>
 Trajectory simulate_on(const P& plant, const Pol& policy, const Eigen::VectorXd& x0,
                        const SimulationOptions& options, Interval& released,
                        const std::atomic<bool>* stop);
+/// (start, end) on the steady clock [s] of `repeats` runs of the same simulate() as simulate_on()
+/// (the same instantiation, no stop flag), with the GIL released: the plants' benchmark
+/// reference (benchmarks/python/bench_python.py).
+template <class P, class Pol>
+std::vector<Interval> time_on(const P& plant, const Pol& policy, const Eigen::VectorXd& x0,
+                              const SimulationOptions& options, int repeats);
 /// The loop of `policy` on `plant` broken at the actuators (closed = false) or closed (true):
 /// PadeDelay<V> under AnyPolicy<V>, WithAttitudeIntegral<Q> under PidAttitude<Q> (Q = V,
 /// FrozenFuel<V>).

@@ -154,6 +154,25 @@ Trajectory simulate_on(const P& plant, const Pol& policy, const Eigen::VectorXd&
 }
 
 template <class P, class Pol>
+std::vector<Interval> time_on(const P& plant, const Pol& policy, const Eigen::VectorXd& x0,
+                              const SimulationOptions& options, int repeats) {
+  std::vector<Interval> times;
+  times.reserve(static_cast<std::size_t>(std::max(repeats, 0)));
+  const GilRelease release;
+  for (int k = 0; k < repeats; ++k) {
+    const double start = steady_seconds();
+    if constexpr (IsAnyPolicy<Pol>::value) {
+      const Trajectory tr = simulate(plant, policy, x0, options);  // made and dropped
+    } else {
+      const StopChecked<Pol> run_policy(policy, nullptr);
+      const Trajectory tr = simulate(plant, run_policy, x0, options);
+    }
+    times.emplace_back(start, steady_seconds());
+  }
+  return times;
+}
+
+template <class P, class Pol>
 StateSpace state_space_on(const P& plant, const Pol& policy, const Eigen::VectorXd& x0, double t0,
                           bool closed) {
   return closed ? closed_loop_state_space(plant, policy, x0, t0)
@@ -220,7 +239,9 @@ Trajectory simulate_depleting(const DepletingOf<V>& plant, const AnyPolicy<V>& p
 #define SLOSH_PYTHON_SIMULATE_ON(P, Pol)                                                 \
   template ::slosh::Trajectory slosh::python::simulate_on<P, Pol>(                       \
       const P&, const Pol&, const Eigen::VectorXd&, const SimulationOptions&, Interval&, \
-      const std::atomic<bool>*);
+      const std::atomic<bool>*);                                                         \
+  template std::vector<::slosh::python::Interval> slosh::python::time_on<P, Pol>(        \
+      const P&, const Pol&, const Eigen::VectorXd&, const SimulationOptions&, int);
 #define SLOSH_PYTHON_LOOP_ON(P, Pol)                                                            \
   SLOSH_PYTHON_SIMULATE_ON(P, Pol)                                                              \
   template ::slosh::StateSpace slosh::python::state_space_on<P, Pol>(                           \

@@ -1079,6 +1079,43 @@ std::optional<py::object> simulate_plant(const py::object& plant, const py::obje
 }
 
 void bind_plants(py::module_& m) {
+  // The C++ side of the plants' benchmark (benchmarks/python/bench_python.py): the same run as
+  // slosh.simulate() (the same instantiation of slosh::simulate, the same options), timed in C++.
+  m.def(
+      "_time_cpp_plant_run",
+      [](const py::object& plant, const py::object& policy, const Vec<"x0">& x0,
+         const SimulationOptions& options, int repeats) -> std::vector<Interval> {
+        const auto around_vehicle = [&](const auto& variant) {
+          return std::visit(
+              [&](const auto& p) {
+                using V = std::decay_t<decltype(p.vehicle())>;
+                const std::optional<AnyPolicy<V>> b = builtin_policy<V>(policy);
+                if (!b) throw py::type_error("_time_cpp_plant_run: needs a built-in policy");
+                return time_on(p, *b, x0.value, options, repeats);
+              },
+              variant);
+        };
+        if (py::isinstance<PyGimbal>(plant))
+          return around_vehicle(held(plant.cast<const PyGimbal&>()));
+        if (py::isinstance<PyDelay>(plant))
+          return around_vehicle(held(plant.cast<const PyDelay&>()));
+        if (py::isinstance<PyIntegral>(plant)) {
+          const PyIntegral& integral = plant.cast<const PyIntegral&>();
+          return std::visit(
+              [&](const auto& w) {
+                return time_on(w, pid_for(w, integral, policy, "_time_cpp_plant_run"), x0.value,
+                               options, repeats);
+              },
+              integral.plant);
+        }
+        throw py::type_error(
+            "_time_cpp_plant_run: plant must be a RateLimitedGimbal, PadeDelay or "
+            "WithAttitudeIntegral");
+      },
+      py::arg("plant"), py::arg("policy"), py::arg("x0"), py::arg("options"),
+      py::arg("repeats") = 1,
+      "Private (benchmark): (start, end) times [s] on the C++ steady clock of `repeats` C++ runs "
+      "of simulate() on a plant, with the GIL released.");
   bind_actuators(m);
   bind_commanded(m);
   bind_pid(m);
